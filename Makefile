@@ -1,0 +1,42 @@
+# orc: every target sets up what it needs from nothing (a venv and `pip install -e .[test]`).
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed-stamp
+
+.PHONY: all setup demo test golden bench lint typecheck clean
+
+all: test
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip
+	$(PY) -m pip install -q -e '.[test]'
+	touch $(STAMP)
+
+setup: $(STAMP)
+
+## The main job: compile and simulate a paper experiment, print its summary, write its plots.
+demo: $(STAMP)
+	$(PY) scripts/demo.py
+
+## Every test (what .ci/run calls).
+test: $(STAMP)
+	$(PY) -m pytest
+
+## Rewrite every golden file (generated C++, diagnostics, traces); review with `git diff`.
+golden: $(STAMP)
+	@for s in $(sort $(wildcard scripts/golden_*.py)); do echo "== $$s"; $(PY) $$s || exit 1; done
+
+## Benchmarks: ratios against a baseline run side by side (not tests).
+bench: $(STAMP)
+	@for s in $(sort $(wildcard bench/bench_*.py)); do echo "== $$s"; $(PY) $$s || exit 1; done
+
+lint: $(STAMP)
+	$(PY) -m ruff check orc tests scripts bench
+
+typecheck: $(STAMP)
+	$(PY) -m mypy orc
+
+clean:
+	rm -rf $(VENV) build runs .pytest_cache .hypothesis

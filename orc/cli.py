@@ -1,0 +1,92 @@
+"""Command line: argument parsing and exit codes only (0 ok, 1 user error, 2 usage error).
+
+Each command's work lives elsewhere; handlers are imported lazily so `orc --help` stays fast.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from . import __version__
+
+# command -> (module, function); each function takes the argparse Namespace and returns an exit code
+HANDLERS: dict[str, tuple[str, str]] = {
+    "check": ("orc.pipeline", "cmd_check"),
+    "dump": ("orc.pipeline", "cmd_dump"),
+    "compile": ("orc.pipeline", "cmd_compile"),
+    "run": ("orc.pipeline", "cmd_run"),
+    "model": ("orc.model.cli", "cmd_model"),
+    "esterel": ("orc.esterel.cli", "cmd_esterel"),
+    "verify": ("orc.esterel.cli", "cmd_verify"),
+}
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # usage errors exit 2, like argparse, without traceback
+        self.print_usage(sys.stderr)
+        print(f"orc: error: {message}", file=sys.stderr)
+        raise SystemExit(2)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="orc", description="orc: Robot-task compiler (ORCCAD rebuilt)")
+    p.add_argument("--version", action="version", version=f"orc {__version__}")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    c = sub.add_parser("check", help="parse and check .rt files")
+    c.add_argument("files", nargs="+", metavar="FILE")
+
+    d = sub.add_parser("dump", help="print one pipeline stage as canonical text")
+    d.add_argument("--stage", required=True,
+                   choices=["tokens", "tree", "ast", "ir", "esterel", "automaton", "context"])
+    d.add_argument("--task", help="robot task to dump (default: every task)")
+    d.add_argument("--set", action="append", default=[], metavar="MODULE.PARAM=VALUE")
+    d.add_argument("file", metavar="FILE")
+
+    for name, helptext in (("compile", "generate the C++ of a robot task"),
+                           ("run", "compile, build and simulate a robot task")):
+        r = sub.add_parser(name, help=helptext)
+        r.add_argument("file", metavar="SPEC")
+        r.add_argument("-o", "--output", metavar="DIR")
+        r.add_argument("--task", help="robot task to build (default: the file's only task)")
+        r.add_argument("--set", action="append", default=[], metavar="MODULE.PARAM=VALUE")
+        if name == "run":
+            r.add_argument("--quiet", action="store_true", help="no progress, no summary table")
+            r.add_argument("--plots", action="store_true", help="also write PNG plots")
+
+    m = sub.add_parser("model", help="evaluate a robot's models at a configuration")
+    m.add_argument("file", metavar="ROBOTFILE")
+    m.add_argument("--q", required=True, help="joint positions, comma separated (SI)")
+    m.add_argument("--qd", help="joint velocities, comma separated (SI)")
+    m.add_argument("--robot", help="robot name when the file declares several")
+    m.add_argument("--json", action="store_true")
+
+    e = sub.add_parser("esterel", help="run a standalone Esterel v5 module on instants")
+    e.add_argument("file", metavar="FILE.strl")
+    e.add_argument("--inputs", default="", help='instants separated by ";", e.g. "; A B; R"')
+    e.add_argument("--states", action="store_true", help="print the automaton")
+    e.add_argument("--dot", action="store_true", help="print the automaton as Graphviz DOT")
+
+    v = sub.add_parser("verify", help="check safety properties on a robot task's automaton")
+    v.add_argument("file", metavar="SPEC")
+    v.add_argument("--task")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not args.command:
+        parser.print_help()
+        return 2
+    module, func = HANDLERS[args.command]
+    handler = getattr(importlib.import_module(module), func)
+    try:
+        return int(handler(args))
+    except KeyboardInterrupt:
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

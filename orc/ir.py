@@ -1,0 +1,214 @@
+"""The checked intermediate representation: resolved names, folded numbers, SI values.
+
+Everything downstream of the checker (robot models, automaton, code generation, simulation)
+reads only this module's dataclasses. Units: every float is SI (m, kg, s, rad, N, N*m);
+times that drive the scheduler are integer microseconds. A frame is a 3x4 row-major tuple
+[R | p] (rotation then position in m). Nothing here holds a span-less user value: each node
+keeps the span of the declaration it came from, for diagnostics of later stages.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Union
+
+from .source import Span
+
+Frame = tuple[tuple[float, float, float, float], ...]  # 3 rows of 4: [R | p]
+Vector = tuple[float, ...]
+Matrix = tuple[tuple[float, ...], ...]
+
+IDENTITY_FRAME: Frame = ((1.0, 0.0, 0.0, 0.0), (0.0, 1.0, 0.0, 0.0), (0.0, 0.0, 1.0, 0.0))
+
+
+# --------------------------------------------------------------------------- robots
+@dataclass(frozen=True, slots=True)
+class Joint:
+    """Joint i and the link it moves, modified DH (Khalil-Kleinfinger), paper Table 1.
+
+    T_{i-1,i} = Rot(x, alpha) Trans(x, d) Rot(z, theta) Trans(z, r) with, for a revolute joint
+    (sigma = 0) theta = q_i + theta_offset, r = r_offset; for a prismatic one (sigma = 1)
+    theta = theta_offset, r = q_i + r_offset.
+    """
+
+    name: str
+    index: int  # 1-based, in chain order
+    sigma: int  # 0 revolute, 1 prismatic
+    alpha: float  # rad
+    d: float  # m
+    theta: float  # rad (offset added to q for revolute joints)
+    r: float  # m (offset added to q for prismatic joints)
+    q_min: float  # rad or m
+    q_max: float  # rad or m
+    mass: float  # kg
+    com: tuple[float, float, float]  # m, centre of mass in link frame i
+    inertia: Matrix  # 3x3 kg*m^2, about the centre of mass, axes of link frame i
+    viscous: float  # N*m*s/rad (or N*s/m), joint viscous friction
+    coulomb: float  # N*m (or N), joint Coulomb friction
+    rotor_inertia: float  # kg*m^2 (reflected to the joint), added to M(q) diagonal
+    tau_max: float  # N*m (or N); math.inf when the robot file gives no saturation
+    span: Span
+
+    @property
+    def revolute(self) -> bool:
+        return self.sigma == 0
+
+
+@dataclass(frozen=True, slots=True)
+class Robot:
+    name: str
+    joints: tuple[Joint, ...]
+    base: Frame  # T_world_0
+    tool: Frame  # T_N_tool (identity when absent)
+    gravity: tuple[float, float, float]  # m/s^2 in the world frame
+    span: Span
+    source_path: str  # the robot file as given (relative), for banners
+
+    @property
+    def dof(self) -> int:
+        return len(self.joints)
+
+
+# --------------------------------------------------------------------------- tasks
+PORT_SHAPES = ("scalar", "vec3", "vec6", "mat6", "frame", "twist", "jointvec", "bool", "event")
+
+
+@dataclass(frozen=True, slots=True)
+class PortType:
+    """`kind` is one of PORT_SHAPES; `shape` is resolved (jointvec -> (dof,))."""
+
+    kind: str
+    shape: tuple[int, ...]
+
+    def __str__(self) -> str:
+        return self.kind
+
+
+@dataclass(frozen=True, slots=True)
+class Port:
+    name: str
+    direction: str  # "in" | "out"
+    type: PortType
+    span: Span
+
+
+# A parameter value after folding: float, bool, word (enum-like identifier), string (a path),
+# vector, matrix, or a tuple of frames (trajectories).
+Value = Union[float, bool, str, Vector, Matrix, tuple[Frame, ...]]
+
+
+@dataclass(frozen=True, slots=True)
+class Param:
+    name: str
+    kind: str  # "scalar" | "bool" | "word" | "string" | "vector" | "matrix" | "frames" | "int"
+    value: Value
+    unit: str  # the SI unit the value is in ("s", "m", "rad", "1", ...), for docs and dumps
+    tunable: bool  # may be changed at run time by a T1 action or by `--set`
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Timing:
+    period_us: int  # release period, integer microseconds
+    duration_us: int  # estimated execution duration, integer microseconds
+    processor: str
+    priority: int  # larger runs first among modules released in the same instant
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Module:
+    """A module task: an algorithmic module, an observer or the plant."""
+
+    name: str
+    cls: str  # library class (TG_SE3, ...) or "USER"
+    role: str  # "module" | "observer" | "plant"
+    ports: tuple[Port, ...]
+    params: tuple[Param, ...]
+    emits: tuple[str, ...]  # event names this module can emit (observers, event out-ports)
+    user_source: str | None  # user module: C++ body file, relative to the spec
+    timing: Timing
+    span: Span
+
+    def port(self, name: str) -> Port | None:
+        return next((p for p in self.ports if p.name == name), None)
+
+    def param(self, name: str) -> Param | None:
+        return next((p for p in self.params if p.name == name), None)
+
+
+SYNC_KINDS = ("async/async", "async/sync", "sync/sync", "event")
+
+
+@dataclass(frozen=True, slots=True)
+class Connection:
+    src_module: str
+    src_port: str
+    dst_module: str
+    dst_port: str
+    sync: str  # one of SYNC_KINDS
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class Event:
+    """A discrete event. `name` as written ("sing_in", "TG.done"); `ident` a C/Esterel identifier."""
+
+    name: str
+    ident: str
+    emitted_by: tuple[str, ...]  # module names
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class ParamAction:
+    """T1 reaction: set `module.param` to `value` (the parameter is tunable)."""
+
+    module: str
+    param: str
+    value: Value
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class ExceptionHandler:
+    event: str  # Event.name
+    kind: str  # "T1" | "T2" | "T3"
+    actions: tuple[ParamAction, ...]  # T1 only
+    recovery: str | None  # T2: the robot task to activate
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class RobotTask:
+    name: str
+    robot: Robot
+    modules: tuple[Module, ...]  # declaration order
+    connections: tuple[Connection, ...]
+    events: tuple[Event, ...]  # sorted by name
+    preconditions: tuple[str, ...]  # event names, all required before activation
+    exceptions: tuple[ExceptionHandler, ...]
+    postconditions: tuple[str, ...]  # event names, any one ends the task normally
+    processors: tuple[str, ...]
+    base_tick_us: int  # every period is an integer multiple of it
+    behavior: object | None  # orc.esterel AST of the `behavior` block, when present
+    behavior_mode: str  # "parallel" (composed with the generated ATR) | "replace"
+    span: Span
+    source_path: str  # the spec as given on the command line (relative), for banners
+
+    def module(self, name: str) -> Module | None:
+        return next((m for m in self.modules if m.name == name), None)
+
+    def event(self, name: str) -> Event | None:
+        return next((e for e in self.events if e.name == name), None)
+
+
+@dataclass(frozen=True, slots=True)
+class Program:
+    """Everything one compilation produced: every robot and every (non-template) robot task."""
+
+    robots: tuple[Robot, ...]
+    tasks: tuple[RobotTask, ...]
+
+
+INF = math.inf

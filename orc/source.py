@@ -1,0 +1,50 @@
+"""Source files and spans (1-based lines and columns, end exclusive)."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True, slots=True)
+class Span:
+    """A region of one source file: 1-based line/col, end column exclusive."""
+
+    path: str
+    line: int
+    col: int
+    end_line: int
+    end_col: int
+
+    @staticmethod
+    def point(path: str, line: int, col: int) -> "Span":
+        return Span(path, line, col, line, col + 1)
+
+    def __str__(self) -> str:
+        return f"{self.path}:{self.line}:{self.col}"
+
+
+NO_SPAN = Span("<builtin>", 0, 0, 0, 0)
+
+
+@dataclass(frozen=True, slots=True)
+class SourceFile:
+    """The text of one file, with the path as the user gave it (never made absolute)."""
+
+    path: str
+    text: str
+    lines: tuple[str, ...] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "lines", tuple(self.text.split("\n")))
+
+    def line_text(self, line: int) -> str:
+        if 1 <= line <= len(self.lines):
+            return self.lines[line - 1].rstrip("\r")
+        return ""
+
+    def span_of(self, meta: object) -> Span:
+        """Span from a lark node or token's position attributes."""
+        line = getattr(meta, "line", None) or 1
+        col = getattr(meta, "column", None) or 1
+        end_line = getattr(meta, "end_line", None) or line
+        end_col = getattr(meta, "end_column", None) or col + 1
+        return Span(self.path, line, col, end_line, end_col)
