@@ -14,8 +14,8 @@ from . import __version__
 HANDLERS: dict[str, tuple[str, str]] = {
     "check": ("orc.pipeline", "cmd_check"),
     "dump": ("orc.pipeline", "cmd_dump"),
-    "compile": ("orc.pipeline", "cmd_compile"),
-    "run": ("orc.pipeline", "cmd_run"),
+    "compile": ("orc.sim.cli", "cmd_compile"),
+    "run": ("orc.sim.cli", "cmd_run"),
     "model": ("orc.model.cli", "cmd_model"),
     "esterel": ("orc.esterel.cli", "cmd_esterel"),
     "verify": ("orc.esterel.cli", "cmd_verify"),

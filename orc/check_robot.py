@@ -1,0 +1,157 @@
+"""Robot declarations -> ir.Robot: DH parameters, ranges, inertial data, base/tool, gravity."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import ast, ir
+from .diagnostics import DiagnosticSink
+from .names import check_identifier
+from .values import Consts, as_frame, as_matrix, as_scalar, as_vector, fold
+
+
+@dataclass(frozen=True, slots=True)
+class _Prop:
+    kind: str  # scalar | vec3 | range | inertia
+    unit: str  # for revolute joints (prismatic: see _PRISMATIC_UNITS)
+    default: object
+
+
+JOINT_PROPS: dict[str, _Prop] = {
+    "alpha": _Prop("scalar", "rad", 0.0), "d": _Prop("scalar", "m", 0.0),
+    "theta": _Prop("scalar", "rad", 0.0), "r": _Prop("scalar", "m", 0.0),
+    "range": _Prop("range", "rad", None), "mass": _Prop("scalar", "kg", 0.0),
+    "com": _Prop("vec3", "m", (0.0, 0.0, 0.0)), "inertia": _Prop("inertia", "kg*m^2", None),
+    "viscous": _Prop("scalar", "N*m*s/rad", 0.0), "coulomb": _Prop("scalar", "N*m", 0.0),
+    "rotor_inertia": _Prop("scalar", "kg*m^2", 0.0), "tau_max": _Prop("scalar", "N*m", math.inf),
+}
+# a prismatic joint's position is a length, its effort a force
+_PRISMATIC_UNITS = {"range": "m", "viscous": "N*s/m", "coulomb": "N", "tau_max": "N",
+                    "rotor_inertia": "kg"}
+ROBOT_PROPS = ("base", "tool", "gravity")
+ZERO3 = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
+
+
+def _props_by_name(props: tuple[ast.Prop, ...], allowed: tuple[str, ...] | dict[str, _Prop],
+                   where: str, sink: DiagnosticSink) -> dict[str, ast.Prop]:
+    seen: dict[str, ast.Prop] = {}
+    for p in props:
+        if p.name not in allowed:
+            sink.error(p.name_span, f"unknown {where} property '{p.name}', expected one of "
+                                    + ", ".join(f"'{a}'" for a in allowed))
+        elif p.name in seen:
+            sink.error(p.name_span, f"duplicate property '{p.name}'",
+                       sink.note(seen[p.name].name_span, "first given here"))
+        else:
+            seen[p.name] = p
+    return seen
+
+
+def _joint_value(p: ast.Prop, spec: _Prop, unit: str, consts: Consts, sink: DiagnosticSink) -> object:
+    q = fold(p.value, consts, sink)
+    if q is None:
+        return None
+    if spec.kind == "scalar":
+        return as_scalar(q, unit, sink, f"'{p.name}'")
+    if spec.kind == "vec3":
+        return as_vector(q, unit, sink, 3, f"'{p.name}'")
+    if spec.kind == "range":
+        return as_vector(q, unit, sink, 2, f"'{p.name}'")
+    if isinstance(q.data, list) and len(q.data) == 6:  # [ixx, iyy, izz, ixy, ixz, iyz]
+        v = as_vector(q, unit, sink, 6, f"'{p.name}'")
+        if v is None:
+            return None
+        return ((v[0], v[3], v[4]), (v[3], v[1], v[5]), (v[4], v[5], v[2]))
+    return as_matrix(q, unit, sink, 3, 3, f"'{p.name}'")
+
+
+def check_joint(j: ast.JointDecl, index: int, consts: Consts, sink: DiagnosticSink) -> ir.Joint | None:
+    ok = check_identifier(j.name, j.name_span, "joint", sink)
+    if j.kind not in ("revolute", "prismatic"):
+        sink.error(j.kind_span, f"unknown joint type '{j.kind}', expected 'revolute' or 'prismatic'")
+        return None
+    props = _props_by_name(j.props, JOINT_PROPS, "joint", sink)
+    values: dict[str, object] = {}
+    for name, spec in JOINT_PROPS.items():
+        unit = _PRISMATIC_UNITS.get(name, spec.unit) if j.kind == "prismatic" else spec.unit
+        if name in props:
+            values[name] = _joint_value(props[name], spec, unit, consts, sink)
+            ok = ok and values[name] is not None
+        elif name == "range":
+            sink.error(j.name_span, f"joint '{j.name}' has no 'range'")
+            ok = False
+        else:
+            values[name] = spec.default if name != "inertia" else ZERO3
+    if not ok:
+        return None
+    return _validated_joint(j, index, values, props, sink)
+
+
+def _validated_joint(j: ast.JointDecl, index: int, v: dict[str, object], props: dict[str, ast.Prop],
+                     sink: DiagnosticSink) -> ir.Joint | None:
+    lo, hi = v["range"]  # type: ignore[misc]
+    ok = True
+    if not lo < hi:
+        sink.error(props["range"].value.span, f"empty joint range [{lo:g}, {hi:g}]: the lower bound must be below the upper")
+        ok = False
+    for name in ("mass", "viscous", "coulomb", "rotor_inertia", "tau_max"):
+        if v[name] < 0:  # type: ignore[operator]
+            sink.error(props[name].value.span, f"'{name}' must not be negative")
+            ok = False
+    inertia = np.array(v["inertia"])
+    if "inertia" in props and np.any(inertia != 0.0):  # all zero: a point mass, or no link
+        span = props["inertia"].value.span
+        moments = np.linalg.eigvalsh((inertia + inertia.T) / 2)
+        if np.max(np.abs(inertia - inertia.T)) > 1e-12 * max(1.0, np.max(np.abs(inertia))):
+            sink.error(span, "inertia tensor is not symmetric")
+            ok = False
+        elif moments[0] <= 0.0:
+            sink.error(span, "inertia tensor is not positive definite")
+            ok = False
+        elif moments[0] + moments[1] < moments[2] * (1 - 1e-9):  # a real body: I1 + I2 >= I3
+            sink.error(span, "inertia tensor is not physical: its principal moments break the "
+                             "triangle inequality")
+            ok = False
+    if not ok:
+        return None
+    return ir.Joint(j.name, index, 0 if j.kind == "revolute" else 1, v["alpha"], v["d"], v["theta"],  # type: ignore[arg-type]
+                    v["r"], lo, hi, v["mass"], v["com"], v["inertia"], v["viscous"], v["coulomb"],  # type: ignore[arg-type]
+                    v["rotor_inertia"], v["tau_max"], j.span)  # type: ignore[arg-type]
+
+
+def check_robot(r: ast.RobotDecl, consts: Consts, sink: DiagnosticSink) -> ir.Robot | None:
+    ok = check_identifier(r.name, r.name_span, "robot", sink)
+    props = _props_by_name(r.props, ROBOT_PROPS, "robot", sink)
+    frames: dict[str, ir.Frame] = {}
+    for name in ("base", "tool"):
+        frames[name] = ir.IDENTITY_FRAME
+        if name in props:
+            q = fold(props[name].value, consts, sink)
+            f = as_frame(q, sink) if q is not None else None
+            ok = ok and f is not None
+            frames[name] = f or ir.IDENTITY_FRAME  # type: ignore[assignment]
+    gravity: tuple[float, ...] | None = (0.0, 0.0, -9.81)
+    if "gravity" in props:
+        q = fold(props["gravity"].value, consts, sink)
+        gravity = as_vector(q, "m/s^2", sink, 3, "'gravity'") if q is not None else None
+        ok = ok and gravity is not None
+    if not r.joints:
+        sink.error(r.name_span, f"robot '{r.name}' has no joint")
+        return None
+    joints = []
+    seen: dict[str, ast.JointDecl] = {}
+    for i, jd in enumerate(r.joints, start=1):
+        if jd.name in seen:
+            sink.error(jd.name_span, f"duplicate joint '{jd.name}'", sink.note(seen[jd.name].name_span, "first declared here"))
+            ok = False
+            continue
+        seen[jd.name] = jd
+        joint = check_joint(jd, i, consts, sink)
+        ok = ok and joint is not None
+        joints.append(joint)
+    if not ok:
+        return None
+    return ir.Robot(r.name, tuple(joints), frames["base"], frames["tool"], gravity,  # type: ignore[arg-type]
+                    r.span, r.span.path)

@@ -1,0 +1,383 @@
+"""Robot-task declarations -> ir.RobotTask.
+
+One `check_<thing>` per declaration kind; each reports to the sink and goes on, so that every
+error of the stage is collected. Order: inheritance, modules and parameters (with overrides),
+timing, connections, events and their handling, behavior.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from . import ast, ir
+from .check_params import check_action, check_params, port_shape
+from .check_timing import check_timing, tick_and_processors
+from .diagnostics import DiagnosticSink
+from .library import CLASSES, USER
+from .names import check_identifier
+from .source import Span
+from .values import Consts
+
+SYNC_HELP = ", ".join(f"'{s}'" for s in ir.SYNC_KINDS)
+
+
+@dataclass
+class TaskEnv:
+    """What a task can refer to: robots, every task declaration, the constants of the program."""
+
+    robots: dict[str, ir.Robot]
+    tasks: dict[str, ast.TaskDecl]
+    consts: Consts
+    set_overrides: list[ast.Override] = field(default_factory=list)
+
+
+def resolve_chain(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> list[ast.TaskDecl] | None:
+    """The task and its bases, root first; None after reporting a cycle or unknown base."""
+    chain = [decl]
+    while chain[-1].extends is not None:
+        name, span = chain[-1].extends
+        base = env.tasks.get(name)
+        if base is None:
+            sink.error(span, f"unknown robot task '{name}'")
+            return None
+        if base in chain:
+            sink.error(span, f"robot task '{decl.name}' extends itself through '{name}'")
+            return None
+        chain.append(base)
+    return chain[::-1]
+
+
+def _robot_of(chain: list[ast.TaskDecl], env: TaskEnv, sink: DiagnosticSink) -> ir.Robot | None:
+    named = [d.robot for d in chain if d.robot is not None]
+    if not named:
+        sink.error(chain[-1].name_span, f"robot task '{chain[-1].name}' names no robot ('on ROBOT')")
+        return None
+    for name, span in named[1:]:
+        if name != named[0][0]:
+            sink.error(span, f"robot '{name}' differs from the base task's robot '{named[0][0]}'")
+    name, span = named[-1]
+    if name not in env.robots:
+        sink.error(span, f"unknown robot '{name}'")
+        return None
+    return env.robots[name]
+
+
+def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.RobotTask | None:
+    chain = resolve_chain(decl, env, sink)
+    if chain is None:
+        return None
+    check_identifier(decl.name, decl.name_span, "robot task", sink)
+    robot = _robot_of(chain, env, sink)
+    if robot is None:
+        return None
+    items = [item for d in chain for item in d.items]
+    decls = _check_module_decls([i for i in items if isinstance(i, ast.ModuleDecl)], robot, sink)
+    overrides = [i for i in items if isinstance(i, ast.Override)] + env.set_overrides
+    blocks = [i for i in items if isinstance(i, ast.TimingBlock)]
+    modules = _build_modules(decls, overrides, blocks, robot, env, sink)
+    connections = tuple(c for c in (check_connection(c, modules, sink)
+                                    for c in items if isinstance(c, ast.ConnectionDecl)) if c)
+    _check_inputs_driven(modules, connections, decls, sink)
+    events = _collect_events(modules, decls, sink)
+    pre = _check_event_refs([i for i in items if isinstance(i, ast.Precondition)], events, sink)
+    post = _check_event_refs([i for i in items if isinstance(i, ast.Postcondition)], events, sink)
+    exceptions = tuple(x for x in (check_exception(e, modules, events, robot, env, sink)
+                                   for e in items if isinstance(e, ast.ExceptionDecl)) if x)
+    _check_duplicate_handlers(exceptions, sink)
+    behaviors = [i for i in items if isinstance(i, ast.Behavior)]
+    _warn_unhandled(events, pre, post, exceptions, behaviors, sink)
+    if len(behaviors) > 1:
+        sink.error(behaviors[1].span, "a robot task has at most one 'behavior' block")
+    tick_us, processors = check_timing_globals(blocks, env, sink)
+    if sink.has_errors:
+        return None
+    return ir.RobotTask(
+        decl.name, robot, tuple(modules.values()), connections,
+        tuple(sorted(events.values(), key=lambda e: e.name)), pre, exceptions, post, processors,
+        tick_us, behaviors[0].body if behaviors else None,
+        behaviors[0].mode if behaviors else "parallel", decl.span, decl.span.path)
+
+
+# ---------------------------------------------------------------- modules
+def _check_module_decls(decls: list[ast.ModuleDecl], robot: ir.Robot,
+                        sink: DiagnosticSink) -> dict[str, ast.ModuleDecl]:
+    out: dict[str, ast.ModuleDecl] = {}
+    plants: list[ast.ModuleDecl] = []
+    for m in decls:
+        if m.name in out:
+            sink.error(m.name_span, f"duplicate module '{m.name}'", sink.note(out[m.name].name_span, "first declared here"))
+            continue
+        check_identifier(m.name, m.name_span, "module", sink)
+        if m.cls != USER:
+            spec = CLASSES.get(m.cls)
+            if spec is None:
+                sink.error(m.cls_span, f"unknown module class '{m.cls}', expected one of "
+                           + ", ".join(sorted(CLASSES)) + " or user \"FILE\"")
+                continue
+            if spec.role != m.role:
+                sink.error(m.cls_span, f"'{m.cls}' is a {spec.role} class: declare '{m.name}' with '{spec.role}'")
+        if m.role == "plant":
+            plants.append(m)
+        out[m.name] = m
+    for extra in plants[1:]:
+        sink.error(extra.name_span, "a robot task has at most one plant",
+                   sink.note(plants[0].name_span, "the plant is declared here"))
+    return out
+
+
+def check_ports(m: ast.ModuleDecl, robot: ir.Robot, sink: DiagnosticSink) -> tuple[ir.Port, ...]:
+    spec = CLASSES.get(m.cls)
+    ports: dict[str, ir.Port] = {}
+    for p in m.ports:
+        if p.name in ports:
+            sink.error(p.name_span, f"duplicate port '{p.name}'")
+            continue
+        check_identifier(p.name, p.name_span, "port", sink)
+        shape = port_shape(p.type_name, robot)
+        if shape is None:
+            sink.error(p.type_span, f"unknown port type '{p.type_name}', expected one of "
+                       + ", ".join(f"'{k}'" for k in ir.PORT_SHAPES))
+            continue
+        if spec is not None:
+            ps = spec.port(p.name)
+            if ps is None:
+                sink.error(p.name_span, f"module class '{m.cls}' has no port '{p.name}', expected one of "
+                           + ", ".join(f"'{x.name}'" for x in spec.ports))
+                continue
+            if ps.direction != p.direction or ps.kind != p.type_name:
+                sink.error(p.span, f"port '{p.name}' of '{m.cls}' is '{ps.direction} {p.name}: {ps.kind}'")
+                continue
+        ports[p.name] = ir.Port(p.name, p.direction, ir.PortType(p.type_name, shape), p.span)
+    if spec is not None:
+        for ps in spec.ports:
+            if ps.required and ps.name not in ports and not any(p.name == ps.name for p in m.ports):
+                sink.error(m.name_span, f"module '{m.name}' lacks the required port '{ps.direction} {ps.name}: {ps.kind}' of '{m.cls}'")
+    return tuple(ports.values())
+
+
+def _check_emits(m: ast.ModuleDecl, sink: DiagnosticSink) -> tuple[str, ...]:
+    names: list[str] = []
+    for em in m.emits:
+        if m.role != "observer":
+            sink.error(em.span, f"only observers declare 'emits'; '{m.name}' signals events through 'out' event ports")
+            continue
+        for name, span in em.events:
+            if name in names:
+                sink.error(span, f"duplicate event '{name}'")
+            elif check_identifier(name, span, "event", sink):
+                names.append(name)
+    spec = CLASSES.get(m.cls)
+    if spec is not None and spec.role == "observer" and not spec.min_events <= len(names) <= spec.max_events:
+        want = str(spec.min_events) if spec.min_events == spec.max_events else f"{spec.min_events} to {spec.max_events}"
+        sink.error(m.name_span, f"observer '{m.name}' of class '{m.cls}' emits {want} event(s), found {len(names)}")
+    if m.cls == USER and m.role == "observer" and not names:
+        sink.error(m.name_span, f"observer '{m.name}' emits no event")
+    return tuple(names)
+
+
+def _build_modules(decls: dict[str, ast.ModuleDecl], overrides: list[ast.Override],
+                   blocks: list[ast.TimingBlock], robot: ir.Robot, env: TaskEnv,
+                   sink: DiagnosticSink) -> dict[str, ir.Module]:
+    props: dict[str, list[ast.Prop]] = {name: list(m.props) for name, m in decls.items()}
+    for o in overrides:
+        if o.target.module not in decls:
+            sink.error(o.target.span, f"unknown module '{o.target.module}'")
+            continue
+        props[o.target.module].append(ast.Prop(o.target.port, o.value, o.span, o.target.span))
+    timings = check_timing(blocks, decls, env.consts, sink)
+    out: dict[str, ir.Module] = {}
+    for name, m in decls.items():
+        if m.cls != USER and m.cls not in CLASSES:
+            continue
+        ports = check_ports(m, robot, sink)
+        emits = _check_emits(m, sink)
+        params = check_params(m, props[name], robot, env.consts, sink)
+        out_events = tuple(f"{name}.{p.name}" for p in ports if p.type.kind == "event" and p.direction == "out")
+        out[name] = ir.Module(name, m.cls, m.role, ports, params, emits + out_events, m.user_source,
+                              timings.get(name) or _plant_timing(params, m), m.span)
+    return out
+
+
+def _plant_timing(params: tuple[ir.Param, ...], m: ast.ModuleDecl) -> ir.Timing:
+    step = next((p.value for p in params if p.name == "step"), 0.001)
+    return ir.Timing(int(round(float(step) * 1e6)), 0, "cpu0", 0, m.span)  # type: ignore[arg-type]
+
+
+def check_timing_globals(blocks: list[ast.TimingBlock], env: TaskEnv,
+                         sink: DiagnosticSink) -> tuple[int, tuple[str, ...]]:
+    return tick_and_processors(blocks, env.consts, sink)
+
+
+# ---------------------------------------------------------------- connections
+def _endpoint(e: ast.Endpoint, modules: dict[str, ir.Module], direction: str,
+              sink: DiagnosticSink) -> ir.Port | None:
+    m = modules.get(e.module)
+    if m is None:
+        sink.error(e.span, f"unknown module '{e.module}'")
+        return None
+    port = m.port(e.port)
+    if port is None:
+        sink.error(e.span, f"module '{e.module}' has no port '{e.port}'")
+        return None
+    if port.direction != direction:
+        sink.error(e.span, f"'{e.module}.{e.port}' is an {port.direction}put port; "
+                           "a connection goes from an output to an input")
+        return None
+    return port
+
+
+def check_connection(c: ast.ConnectionDecl, modules: dict[str, ir.Module],
+                     sink: DiagnosticSink) -> ir.Connection | None:
+    src = _endpoint(c.src, modules, "out", sink)
+    dst = _endpoint(c.dst, modules, "in", sink)
+    if c.sync not in ir.SYNC_KINDS:
+        sink.error(c.sync_span, f"unknown synchronisation '{c.sync}', expected one of {SYNC_HELP}")
+        return None
+    if src is None or dst is None:
+        return None
+    is_event = src.type.kind == "event" or dst.type.kind == "event"
+    if is_event and (src.type.kind != dst.type.kind or c.sync != "event"):
+        sink.error(c.sync_span, "event ports connect only to event ports, with the 'event' synchronisation")
+        return None
+    if c.sync == "event" and not is_event:
+        sink.error(c.sync_span, "the 'event' synchronisation connects event ports only")
+        return None
+    if src.type.shape != dst.type.shape:
+        sink.error(c.span, f"type mismatch: '{c.src.module}.{c.src.port}' is {src.type.kind} "
+                           f"{_shape_text(src.type.shape)}, '{c.dst.module}.{c.dst.port}' is "
+                           f"{dst.type.kind} {_shape_text(dst.type.shape)}")
+        return None
+    if not _sync_allowed(c, modules[c.src.module], modules[c.dst.module], sink):
+        return None
+    return ir.Connection(c.src.module, c.src.port, c.dst.module, c.dst.port, c.sync, c.span)
+
+
+def _shape_text(shape: tuple[int, ...]) -> str:
+    return "(" + "x".join(str(s) for s in shape) + ")" if shape else "(scalar)"
+
+
+def _sync_allowed(c: ast.ConnectionDecl, w: ir.Module, r: ir.Module, sink: DiagnosticSink) -> bool:
+    """sync/sync is a rendezvous (equal periods); a sync side waits for the other side's rate."""
+    wp, rp = w.timing.period_us, r.timing.period_us
+    if "plant" in (w.role, r.role) or c.sync in ("async/async", "event"):
+        return True
+    if c.sync == "sync/sync" and wp != rp:
+        sink.error(c.sync_span, f"'sync/sync' is a rendezvous and needs equal periods: '{w.name}' runs "
+                                f"every {wp} us, '{r.name}' every {rp} us")
+        return False
+    if c.sync == "async/sync" and rp % wp != 0:
+        sink.error(c.sync_span, f"'async/sync' makes '{r.name}' wait for '{w.name}': its period "
+                                f"({rp} us) must be a multiple of {wp} us")
+        return False
+    if c.sync == "sync/async" and wp % rp != 0:
+        sink.error(c.sync_span, f"'sync/async' makes '{w.name}' wait for '{r.name}': its period "
+                                f"({wp} us) must be a multiple of {rp} us")
+        return False
+    return True
+
+
+def _check_inputs_driven(modules: dict[str, ir.Module], connections: tuple[ir.Connection, ...],
+                         decls: dict[str, ast.ModuleDecl], sink: DiagnosticSink) -> None:
+    drivers: dict[tuple[str, str], ir.Connection] = {}
+    for c in connections:
+        key = (c.dst_module, c.dst_port)
+        if key in drivers:
+            sink.error(c.span, f"input '{c.dst_module}.{c.dst_port}' is already driven by "
+                               f"'{drivers[key].src_module}.{drivers[key].src_port}'",
+                       sink.note(drivers[key].span, "first connection here"))
+        else:
+            drivers[key] = c
+    for m in modules.values():
+        for p in m.ports:
+            if p.direction == "in" and (m.name, p.name) not in drivers:
+                sink.error(p.span, f"input port '{m.name}.{p.name}' is not connected")
+
+
+# ---------------------------------------------------------------- events
+def _collect_events(modules: dict[str, ir.Module], decls: dict[str, ast.ModuleDecl],
+                    sink: DiagnosticSink) -> dict[str, ir.Event]:
+    events: dict[str, ir.Event] = {}
+    idents: dict[str, str] = {}
+    for m in modules.values():
+        for name in m.emits:
+            ident = name.replace(".", "_")
+            span = _emit_span(decls[m.name], name)
+            if ident in idents and idents[ident] != name:
+                sink.error(span, f"event '{name}' clashes with event '{idents[ident]}' (both are '{ident}' in C++)")
+                continue
+            idents[ident] = name
+            prev = events.get(name)
+            emitters = (prev.emitted_by if prev else ()) + (m.name,)
+            events[name] = ir.Event(name, ident, emitters, prev.span if prev else span)
+    return events
+
+
+def _emit_span(m: ast.ModuleDecl, name: str) -> Span:
+    for em in m.emits:
+        for n, span in em.events:
+            if n == name:
+                return span
+    return next((p.name_span for p in m.ports if f"{m.name}.{p.name}" == name), m.name_span)
+
+
+def _check_event_refs(decls: list[ast.Precondition] | list[ast.Postcondition],
+                      events: dict[str, ir.Event], sink: DiagnosticSink) -> tuple[str, ...]:
+    names: list[str] = []
+    for d in decls:
+        for ref in d.events:
+            if ref.name not in events:
+                sink.error(ref.span, f"unknown event '{ref.name}': no observer or event port emits it")
+            elif ref.name not in names:
+                names.append(ref.name)
+    return tuple(names)
+
+
+def check_exception(e: ast.ExceptionDecl, modules: dict[str, ir.Module], events: dict[str, ir.Event],
+                    robot: ir.Robot, env: TaskEnv, sink: DiagnosticSink) -> ir.ExceptionHandler | None:
+    ok = True
+    if e.event.name not in events:
+        sink.error(e.event.span, f"no observer emits event '{e.event.name}'")
+        ok = False
+    if e.kind not in ("T1", "T2", "T3"):
+        sink.error(e.kind_span, f"unknown exception type '{e.kind}', expected 'T1', 'T2' or 'T3'")
+        return None
+    if e.kind == "T1" and not e.actions:
+        sink.error(e.kind_span, "a T1 exception changes at least one parameter: 'exception E : T1 { M.p = v; }'")
+        ok = False
+    if e.kind != "T1" and e.actions:
+        sink.error(e.actions[0].span, f"only T1 exceptions change parameters; {e.kind} does not")
+        ok = False
+    if e.kind == "T2" and e.recovery is None:
+        sink.error(e.kind_span, "a T2 exception names its recovery task: 'exception E : T2 recover TASK;'")
+        ok = False
+    if e.recovery is not None:
+        name, span = e.recovery
+        if e.kind != "T2":
+            sink.error(span, f"only T2 exceptions name a recovery task; {e.kind} does not")
+            ok = False
+        elif name not in env.tasks or env.tasks[name].template:
+            sink.error(span, f"unknown recovery robot task '{name}'")
+            ok = False
+    actions = tuple(a for a in (check_action(a, modules, robot, env.consts, sink) for a in e.actions) if a)
+    if not ok or len(actions) != len(e.actions):
+        return None
+    return ir.ExceptionHandler(e.event.name, e.kind, actions, e.recovery[0] if e.recovery else None, e.span)
+
+
+def _check_duplicate_handlers(exceptions: tuple[ir.ExceptionHandler, ...], sink: DiagnosticSink) -> None:
+    seen: dict[str, ir.ExceptionHandler] = {}
+    for x in exceptions:
+        if x.event in seen:
+            sink.error(x.span, f"event '{x.event}' is already handled by an exception",
+                       sink.note(seen[x.event].span, "first handled here"))
+        else:
+            seen[x.event] = x
+
+
+def _warn_unhandled(events: dict[str, ir.Event], pre: tuple[str, ...], post: tuple[str, ...],
+                    exceptions: tuple[ir.ExceptionHandler, ...], behaviors: list[ast.Behavior],
+                    sink: DiagnosticSink) -> None:
+    handled = set(pre) | set(post) | {x.event for x in exceptions}
+    mentioned = " ".join(repr(b.body) for b in behaviors)
+    for ev in events.values():
+        if ev.name not in handled and f"'{ev.ident}'" not in mentioned:
+            sink.warning(ev.span, f"event '{ev.name}' is emitted but handled nowhere")

@@ -1,0 +1,121 @@
+"""Temporal properties: base tick, processors, per-module period, duration, processor, priority.
+
+Times become integer microseconds here; everything downstream counts logical time in them.
+"""
+from __future__ import annotations
+
+from . import ast, ir
+from .diagnostics import DiagnosticSink
+from .names import check_identifier
+from .values import Consts, as_int, as_scalar, as_word, fold
+
+DEFAULT_TICK_US = 1000  # 1 ms: the plant step of the paper's simulations
+DEFAULT_PERIOD_US = 10_000  # 10 ms: the paper's control period
+DEFAULT_PROCESSOR = "cpu0"
+ATTRS = ("period", "duration", "processor", "priority")
+
+
+def _us(v: ast.Value, consts: Consts, sink: DiagnosticSink, what: str) -> int | None:
+    q = fold(v, consts, sink)
+    seconds = as_scalar(q, "s", sink, what) if q is not None else None
+    if seconds is None:
+        return None
+    us = seconds * 1e6
+    if abs(us - round(us)) > 1e-6 * max(1.0, abs(us)):
+        sink.error(v.span, f"{what} is not a whole number of microseconds")
+        return None
+    return int(round(us))
+
+
+def tick_and_processors(blocks: list[ast.TimingBlock], consts: Consts,
+                        sink: DiagnosticSink) -> tuple[int, tuple[str, ...]]:
+    tick = DEFAULT_TICK_US
+    for b in blocks:
+        if b.tick is not None:
+            t = _us(b.tick, consts, sink, "'tick'")
+            if t is not None and t <= 0:
+                sink.error(b.tick.span, "'tick' must be positive")
+            elif t is not None:
+                tick = t
+    procs: list[str] = []
+    for b in blocks:
+        for name, span in b.processors:
+            if name in procs:
+                sink.error(span, f"duplicate processor '{name}'")
+            elif check_identifier(name, span, "processor", sink):
+                procs.append(name)
+    return tick, tuple(procs) or (DEFAULT_PROCESSOR,)
+
+
+def check_timing(blocks: list[ast.TimingBlock], decls: dict[str, ast.ModuleDecl], consts: Consts,
+                 sink: DiagnosticSink) -> dict[str, ir.Timing]:
+    """Timing of every non-plant module: its own entry, else the `default:` entry, else 10 ms."""
+    tick, procs = tick_and_processors(blocks, consts, sink) if blocks else (DEFAULT_TICK_US, (DEFAULT_PROCESSOR,))
+    entries: dict[str, ast.ModuleTiming] = {}
+    for b in blocks:
+        for mt in b.modules:
+            if mt.module != "default" and mt.module not in decls:
+                sink.error(mt.name_span, f"unknown module '{mt.module}'")
+            elif mt.module in decls and decls[mt.module].role == "plant":
+                sink.error(mt.name_span, f"'{mt.module}' is the plant: its step is its 'step' parameter")
+            elif mt.module in entries:
+                sink.error(mt.name_span, f"duplicate timing of '{mt.module}'",
+                           sink.note(entries[mt.module].name_span, "first given here"))
+            else:
+                entries[mt.module] = mt
+    default = _module_timing(entries.get("default"), None, tick, procs, consts, sink)
+    out: dict[str, ir.Timing] = {}
+    for name, m in decls.items():
+        if m.role != "plant":
+            out[name] = _module_timing(entries.get(name), default, tick, procs, consts, sink, m.span)
+    return out
+
+
+def _module_timing(mt: ast.ModuleTiming | None, default: ir.Timing | None, tick: int,
+                   procs: tuple[str, ...], consts: Consts, sink: DiagnosticSink,
+                   span: object = None) -> ir.Timing:
+    period = default.period_us if default else DEFAULT_PERIOD_US
+    duration = default.duration_us if default else 0
+    processor = default.processor if default else procs[0]
+    priority = default.priority if default else 0
+    if mt is None:
+        return ir.Timing(period, duration, processor, priority, span or (default.span if default else None))  # type: ignore[arg-type]
+    seen: set[str] = set()
+    for a in mt.attrs:
+        what = f"'{a.name}' of '{mt.module}'"
+        if a.name not in ATTRS:
+            sink.error(a.span, f"unknown timing attribute '{a.name}', expected one of " + ", ".join(f"'{x}'" for x in ATTRS))
+            continue
+        if a.name in seen:
+            sink.error(a.span, f"duplicate timing attribute '{a.name}'")
+            continue
+        seen.add(a.name)
+        if a.name in ("period", "duration"):
+            us = _us(a.value, consts, sink, what)
+            if us is None:
+                continue
+            if a.name == "period":
+                if us <= 0:
+                    sink.error(a.value.span, f"{what} must be positive")
+                elif us % tick:
+                    sink.error(a.value.span, f"{what} ({us} us) is not a multiple of the base tick ({tick} us)")
+                else:
+                    period = us
+            elif us < 0:
+                sink.error(a.value.span, f"{what} must not be negative")
+            else:
+                duration = us
+        elif a.name == "processor":
+            q = fold(a.value, consts, sink)
+            word = as_word(q, sink, (), "processor") if q is not None else None
+            if word is not None and word not in procs:
+                sink.error(a.value.span, f"unknown processor '{word}', expected one of " + ", ".join(f"'{p}'" for p in procs))
+            elif word is not None:
+                processor = word
+        else:
+            q = fold(a.value, consts, sink)
+            prio = as_int(q, sink, -1000, 1000) if q is not None else None
+            priority = prio if prio is not None else priority
+    if duration > period:
+        sink.error(mt.span, f"duration of '{mt.module}' ({duration} us) is longer than its period ({period} us)")
+    return ir.Timing(period, duration, processor, priority, mt.span)

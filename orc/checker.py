@@ -1,0 +1,55 @@
+"""Checked program: AST files -> ir.Program. Names are global across the files of a program."""
+from __future__ import annotations
+
+from . import ast, ir
+from .check_robot import check_robot
+from .check_task import TaskEnv, check_task
+from .diagnostics import DiagnosticSink
+from .names import check_identifier
+from .source import Span
+from .values import Consts, fold
+
+
+def _declare(kind: str, name: str, span: Span, seen: dict[str, tuple[str, Span]],
+             sink: DiagnosticSink) -> bool:
+    if name in seen:
+        other_kind, other = seen[name]
+        sink.error(span, f"duplicate name '{name}'", sink.note(other, f"the {other_kind} '{name}' is declared here"))
+        return False
+    seen[name] = (kind, span)
+    return True
+
+
+def check_program(files: list[ast.File], sink: DiagnosticSink,
+                  set_overrides: list[ast.Override] | None = None) -> ir.Program:
+    """`set_overrides` (from `--set`) apply to the tasks of the last file: the one on the command line."""
+    seen: dict[str, tuple[str, Span]] = {}
+    consts: Consts = {}
+    for f in files:
+        for c in f.consts:
+            if _declare("constant", c.name, c.name_span, seen, sink) and check_identifier(c.name, c.name_span, "constant", sink):
+                q = fold(c.value, consts, sink)
+                if q is not None:
+                    consts[c.name] = q
+    robots: dict[str, ir.Robot] = {}
+    for f in files:
+        for r in f.robots:
+            if _declare("robot", r.name, r.name_span, seen, sink):
+                robot = check_robot(r, consts, sink)
+                if robot is not None:
+                    robots[r.name] = robot
+    decls: dict[str, ast.TaskDecl] = {}
+    for f in files:
+        for t in f.tasks:
+            if _declare("robot task", t.name, t.name_span, seen, sink):
+                decls[t.name] = t
+    env = TaskEnv(robots, decls, consts)
+    top = files[-1].path if files else ""
+    with_set = TaskEnv(robots, decls, consts, list(set_overrides or ()))
+    tasks = []
+    for t in decls.values():
+        if not t.template:
+            task = check_task(t, with_set if t.span.path == top else env, sink)
+            if task is not None:
+                tasks.append(task)
+    return ir.Program(tuple(robots.values()), tuple(tasks))

@@ -1,0 +1,254 @@
+"""The pure Esterel kernel, and the expansion of derived statements into it.
+
+Kernel: nothing, pause, emit, present, suspend, seq, loop, par, trap, exit, signal (the notes'
+list). Derived statements expand as in Berry's primer (see `docs/esterel.md`):
+  halt = loop pause; sustain S = loop emit S; pause
+  await S = trap W in loop pause; present S then exit W end end      (delayed)
+  await immediate S = trap W in loop present S then exit W end; pause end
+  abort p when S = trap T in [suspend p when S; exit T] || [await S; exit T]   (strong)
+  weak abort p when S = trap T in [p; exit T] || [await S; exit T]
+  abort p when immediate S = present S else abort p when S
+  loop p each S = loop abort [p; halt] when S;  every S do p = await S; loop p each S
+Names are resolved here (signals to module or local declarations, traps to a depth), and the
+static checks run here: unknown names, emitting an input, instantaneous loops.
+
+Every node carries `mask` (the bit set of the pause ids below it: a node is active in a state
+iff mask & state) and `codes` (completion codes it may return in the instant it starts; a loop
+whose body may return 0 is instantaneous).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Union
+
+from ..diagnostics import DiagnosticSink
+from ..source import Span
+from . import ast
+
+Ref = tuple[str, object]  # ("i", name) input, ("o", name) output, ("l", decl_id) local
+
+
+# --------------------------------------------------------------------------- tests
+@dataclass(frozen=True, slots=True)
+class KSig:
+    ref: Ref
+    name: str
+
+
+@dataclass(frozen=True, slots=True)
+class KNot:
+    arg: "KTest"
+
+
+@dataclass(frozen=True, slots=True)
+class KAnd:
+    args: tuple["KTest", ...]
+
+
+@dataclass(frozen=True, slots=True)
+class KOr:
+    args: tuple["KTest", ...]
+
+
+KTest = Union[KSig, KNot, KAnd, KOr]
+
+
+# --------------------------------------------------------------------------- statements
+@dataclass(frozen=True, slots=True)
+class KNothing:
+    span: Span
+    mask: int = 0
+    codes: frozenset[int] = frozenset({0})
+
+
+@dataclass(frozen=True, slots=True)
+class KPause:
+    span: Span
+    pid: int
+    mask: int
+    codes: frozenset[int] = frozenset({1})
+
+
+@dataclass(frozen=True, slots=True)
+class KEmit:
+    span: Span
+    ref: Ref
+    name: str
+    mask: int = 0
+    codes: frozenset[int] = frozenset({0})
+
+
+@dataclass(frozen=True, slots=True)
+class KExit:
+    span: Span
+    depth: int
+    mask: int = 0
+    codes: frozenset[int] = frozenset()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "codes", frozenset({2 + self.depth}))
+
+
+@dataclass(frozen=True, slots=True)
+class KPresent:
+    span: Span
+    test: KTest
+    then: "KStmt"
+    orelse: "KStmt"
+    mask: int
+    codes: frozenset[int]
+
+
+@dataclass(frozen=True, slots=True)
+class KSuspend:
+    span: Span
+    body: "KStmt"
+    test: KTest
+    mask: int
+    codes: frozenset[int]
+    pids: tuple[int, ...]  # pauses kept selected when the body is frozen
+
+
+@dataclass(frozen=True, slots=True)
+class KSeq:
+    span: Span
+    items: tuple["KStmt", ...]
+    mask: int
+    codes: frozenset[int]
+
+
+@dataclass(frozen=True, slots=True)
+class KPar:
+    span: Span
+    branches: tuple["KStmt", ...]
+    mask: int
+    codes: frozenset[int]
+    pids: tuple[int, ...]  # pauses killed when a branch exits a trap
+
+
+@dataclass(frozen=True, slots=True)
+class KLoop:
+    span: Span
+    body: "KStmt"
+    lid: int
+    mask: int
+    codes: frozenset[int]
+
+
+@dataclass(frozen=True, slots=True)
+class KTrap:
+    span: Span
+    body: "KStmt"
+    mask: int
+    codes: frozenset[int]
+
+
+@dataclass(frozen=True, slots=True)
+class KSignal:
+    span: Span
+    decl: int
+    name: str
+    body: "KStmt"
+    mask: int
+    codes: frozenset[int]
+
+
+KStmt = Union[KNothing, KPause, KEmit, KExit, KPresent, KSuspend, KSeq, KPar, KLoop, KTrap, KSignal]
+
+
+@dataclass(frozen=True, slots=True)
+class PauseInfo:
+    label: str  # the source statement the pause belongs to ("await A", "halt", "pause")
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class KProgram:
+    name: str
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    body: KStmt
+    pauses: tuple[PauseInfo, ...]
+    span: Span
+
+
+# --------------------------------------------------------------------------- helpers
+def _pids(mask: int) -> tuple[int, ...]:
+    return tuple(i for i in range(mask.bit_length()) if mask >> i & 1)
+
+
+def _trap_codes(codes: frozenset[int]) -> frozenset[int]:
+    return frozenset(0 if k in (0, 2) else (1 if k == 1 else k - 1) for k in codes)
+
+
+def seq(span: Span, items: list[KStmt]) -> KStmt:
+    flat: list[KStmt] = []
+    for it in items:
+        flat.extend(it.items if isinstance(it, KSeq) else (it,))
+    flat = [it for it in flat if not isinstance(it, KNothing)] or [KNothing(span)]
+    if len(flat) == 1:
+        return flat[0]
+    codes: set[int] = set()
+    alive = True  # control may reach the next item
+    for it in flat:
+        if not alive:
+            break
+        codes |= it.codes - {0}
+        alive = 0 in it.codes
+    if alive:
+        codes.add(0)
+    mask = 0
+    for it in flat:
+        mask |= it.mask
+    return KSeq(span, tuple(flat), mask, frozenset(codes))
+
+
+def par(span: Span, branches: list[KStmt]) -> KStmt:
+    if len(branches) == 1:
+        return branches[0]
+    codes = {0}
+    for b in branches:
+        codes = {max(a, c) for a in codes for c in b.codes}
+    mask = 0
+    for b in branches:
+        mask |= b.mask
+    return KPar(span, tuple(branches), mask, frozenset(codes), _pids(mask))
+
+
+def present(span: Span, test: KTest, then: KStmt, orelse: KStmt) -> KStmt:
+    return KPresent(span, test, then, orelse, then.mask | orelse.mask, then.codes | orelse.codes)
+
+
+def trap(span: Span, body: KStmt) -> KStmt:
+    return KTrap(span, body, body.mask, _trap_codes(body.codes))
+
+
+def suspend(span: Span, body: KStmt, test: KTest) -> KStmt:
+    return KSuspend(span, body, test, body.mask, body.codes, _pids(body.mask))
+
+
+def signal(span: Span, decl: int, name: str, body: KStmt) -> KStmt:
+    return KSignal(span, decl, name, body, body.mask, body.codes)
+
+
+@dataclass
+class _TrapEntry:
+    names: dict[str, Ref | None]  # user names -> flag signal (multi-trap handlers) or None
+    synthetic: bool = False
+
+
+@dataclass
+class _State:
+    """Mutable expansion state: counters, the trap stack, signal scopes."""
+
+    pauses: list[PauseInfo] = field(default_factory=list)
+    loops: int = 0
+    decls: int = 0
+    traps: list[_TrapEntry] = field(default_factory=list)
+    scopes: list[dict[str, Ref]] = field(default_factory=list)
+
+
+# the statements' expansion lives in kernel_expand (kept apart to stay readable)
+from .kernel_expand import expand_module  # noqa: E402  (re-export)
+
+__all__ = ["KProgram", "KStmt", "KTest", "expand_module", "Ref", "ast", "DiagnosticSink"]

@@ -1,0 +1,92 @@
+"""Reading a program: the file named on the command line and every file it `use`s.
+
+Imports resolve relative to the importing file; a file is read once however often it is used;
+cycles and missing files are errors at the `use`. Nothing outside the project root is read:
+the root is the current directory when the top file lies inside it, else the top file's folder.
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+
+from . import ast
+from .diagnostics import CompileError, DiagnosticSink
+from .parser import parse
+from .source import SourceFile, Span
+from .to_ast import to_ast
+
+MAX_FILE_BYTES = 4 * 1024 * 1024
+
+
+@dataclass
+class Loaded:
+    files: list[ast.File] = field(default_factory=list)  # dependencies first
+    sources: dict[str, SourceFile] = field(default_factory=dict)
+
+
+def project_root(top: str) -> str:
+    here = os.path.realpath(os.getcwd())
+    top_real = os.path.realpath(top)
+    if os.path.commonpath([here, top_real]) == here:
+        return here
+    return os.path.dirname(top_real)
+
+
+def read_source(path: str, sink: DiagnosticSink, span: Span | None) -> SourceFile | None:
+    where = span or Span(path, 1, 1, 1, 2)
+    try:
+        if os.path.getsize(path) > MAX_FILE_BYTES:
+            sink.error(where, f"cannot read '{path}': larger than {MAX_FILE_BYTES // (1024 * 1024)} MiB")
+            return None
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except FileNotFoundError:
+        sink.error(where, f"cannot read '{path}': no such file")
+        return None
+    except IsADirectoryError:
+        sink.error(where, f"cannot read '{path}': is a directory")
+        return None
+    except (OSError, UnicodeDecodeError) as err:
+        sink.error(where, f"cannot read '{path}': {type(err).__name__}")
+        return None
+    if "\x00" in text:
+        sink.error(where, f"cannot read '{path}': not a text file")
+        return None
+    return SourceFile(path, text)
+
+
+def load(top: str, sink: DiagnosticSink) -> Loaded:
+    """Parse `top` and its imports; syntax errors of every file are collected."""
+    out = Loaded()
+    root = project_root(top)
+    done: set[str] = set()
+
+    def visit(path: str, stack: list[str], span: Span | None) -> None:
+        real = os.path.realpath(path)
+        if real in stack:
+            cycle = " -> ".join([os.path.basename(p) for p in stack[stack.index(real):]] + [os.path.basename(real)])
+            sink.error(span or Span(path, 1, 1, 1, 2), f"import cycle: {cycle}")
+            return
+        if real in done:
+            return
+        if span is not None and os.path.commonpath([root, real]) != root:
+            sink.error(span, f"'{path}' is outside the project root '{os.path.relpath(root)}'")
+            return
+        src = read_source(path, sink, span)
+        if src is None:
+            return
+        out.sources[path] = src
+        try:
+            file = to_ast(parse(src), src)
+        except CompileError as err:
+            sink.extend(err.diagnostics)
+            done.add(real)
+            return
+        for use in file.uses:
+            target = os.path.normpath(os.path.join(os.path.dirname(path), use.path))
+            visit(target, stack + [real], use.span)
+        done.add(real)
+        out.files.append(file)
+
+    visit(top, [], None)
+    return out

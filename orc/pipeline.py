@@ -1,0 +1,158 @@
+"""The stages in order: load (parse + AST) -> check (IR) -> later stages. The only module besides
+the CLI that does I/O; every stage it calls is a pure function of its inputs.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from . import ast, ir
+from .checker import check_program
+from .diagnostics import CompileError, Diagnostic, DiagnosticSink, Severity, render, sort_key
+from .dump import dump
+from .loader import Loaded, load
+from .parser import parse
+from .source import SourceFile, Span
+from .to_ast import value_to_ast
+
+
+def parse_set(text: str, index: int, sink: DiagnosticSink,
+              sources: dict[str, SourceFile]) -> ast.Override | None:
+    """`MODULE.PARAM=VALUE` from the command line, parsed with the language's value syntax."""
+    path = f"--set[{index}]"
+    src = SourceFile(path, text)
+    sources[path] = src
+    target, eq, value_text = text.partition("=")
+    parts = target.strip().split(".")
+    whole = Span(path, 1, 1, 1, len(text) + 1)
+    if not eq or len(parts) != 2 or not all(p.isidentifier() for p in parts):
+        sink.error(whole, "expected MODULE.PARAM=VALUE")
+        return None
+    offset = len(target) + 1
+    value_src = SourceFile(path, " " * offset + value_text)
+    try:
+        value = value_to_ast(parse(value_src, start="set_value"), value_src)
+    except CompileError as err:
+        sink.extend(err.diagnostics)
+        return None
+    ep = ast.Endpoint(parts[0], parts[1], Span(path, 1, 1, 1, len(target) + 1))
+    return ast.Override(ep, value, whole)
+
+
+def _dedupe(items: list[Diagnostic]) -> list[Diagnostic]:
+    """A template's error shows once, not once per task that extends it."""
+    seen: set[tuple[Severity, Span, str]] = set()
+    out = []
+    for d in sorted(items, key=sort_key):
+        key = (d.severity, d.span, d.message)
+        if key not in seen:
+            seen.add(key)
+            out.append(d)
+    return out
+
+
+def load_ast(path: str) -> tuple[Loaded, list[Diagnostic]]:
+    sink = DiagnosticSink()
+    loaded = load(path, sink)
+    return loaded, _dedupe(sink.items)
+
+
+def load_program(path: str, overrides: Sequence[str] = ()) -> tuple[ir.Program, dict[str, SourceFile]]:
+    """Parse and check `path` and its imports; raise CompileError (with warnings too) on errors.
+
+    Warnings of a successful check are available from `check_file`.
+    """
+    program, sources, diagnostics = check_file(path, overrides)
+    if any(d.severity is Severity.ERROR for d in diagnostics):
+        err = CompileError(diagnostics)
+        err.sources = sources  # type: ignore[attr-defined]
+        raise err
+    return program, sources
+
+
+def check_file(path: str, overrides: Sequence[str] = ()) -> tuple[ir.Program, dict[str, SourceFile], list[Diagnostic]]:
+    sink = DiagnosticSink()
+    loaded = load(path, sink)
+    sets = [parse_set(text, i, sink, loaded.sources) for i, text in enumerate(overrides, start=1)]
+    if sink.has_errors:
+        return ir.Program((), ()), loaded.sources, _dedupe(sink.items)
+    program = check_program(loaded.files, sink, [s for s in sets if s is not None])
+    return program, loaded.sources, _dedupe(sink.items)
+
+
+def print_diagnostics(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> None:
+    for d in diagnostics:
+        print(render(d, sources), file=sys.stderr)
+    errors = sum(d.severity is Severity.ERROR for d in diagnostics)
+    if errors:
+        print(f"{errors} error{'s' if errors != 1 else ''} generated.", file=sys.stderr)
+
+
+# ---------------------------------------------------------------- commands
+def cmd_check(args: argparse.Namespace) -> int:
+    status = 0
+    for path in args.files:
+        program, sources, diagnostics = check_file(path)
+        print_diagnostics(diagnostics, sources)
+        if any(d.severity is Severity.ERROR for d in diagnostics):
+            status = 1
+    return status
+
+
+def select_tasks(program: ir.Program, name: str | None) -> tuple[ir.RobotTask, ...] | None:
+    if name is None:
+        return program.tasks
+    chosen = tuple(t for t in program.tasks if t.name == name)
+    return chosen or None
+
+
+def cmd_dump(args: argparse.Namespace) -> int:
+    if args.stage in ("tokens", "tree", "ast"):
+        return _dump_syntax(args)
+    program, sources, diagnostics = check_file(args.file, args.set)
+    if any(d.severity is Severity.ERROR for d in diagnostics):
+        print_diagnostics(diagnostics, sources)
+        return 1
+    tasks = select_tasks(program, args.task)
+    if tasks is None:
+        print(f"orc: error: no robot task '{args.task}' in '{args.file}'", file=sys.stderr)
+        return 1
+    if args.stage == "ir":
+        sys.stdout.write(dump(ir.Program(program.robots, tasks), spans=False))
+        return 0
+    from .stages import dump_later_stage
+
+    return dump_later_stage(args.stage, program, tasks)
+
+
+def _dump_syntax(args: argparse.Namespace) -> int:
+    sink = DiagnosticSink()
+    if args.stage == "ast":
+        loaded, diagnostics = load_ast(args.file)
+        if diagnostics:
+            print_diagnostics(diagnostics, loaded.sources)
+        if any(d.severity is Severity.ERROR for d in diagnostics):
+            return 1
+        for f in loaded.files:
+            sys.stdout.write(dump(f))
+        return 0
+    from .loader import read_source
+
+    src = read_source(args.file, sink, None)
+    if src is None:
+        print_diagnostics(sink.items, {})
+        return 1
+    try:
+        tree = parse(src)
+    except CompileError as err:
+        print_diagnostics(err.diagnostics, {src.path: src})
+        return 1
+    if args.stage == "tree":
+        sys.stdout.write(tree.pretty())
+    else:
+        from .parser import _lark
+
+        for tok in _lark().lex(src.text, dont_ignore=False):
+            sys.stdout.write(f"{tok.line}:{tok.column} {tok.type} {tok!r}\n")
+    return 0

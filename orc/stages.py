@@ -1,0 +1,21 @@
+"""Dumps of the stages after the IR (Esterel source, automaton, template context)."""
+from __future__ import annotations
+
+import sys
+
+from . import ir
+
+
+def dump_later_stage(stage: str, program: ir.Program, tasks: tuple[ir.RobotTask, ...]) -> int:
+    for task in tasks:
+        if stage in ("esterel", "automaton"):
+            from .esterel import atr, automaton, printer
+
+            module = atr.generate_atr(task)
+            text = printer.print_module(module) if stage == "esterel" else automaton.build(module).to_text()
+        else:
+            from .codegen import context
+
+            text = context.dump_context(task)
+        sys.stdout.write(text if text.endswith("\n") else text + "\n")
+    return 0

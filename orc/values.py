@@ -1,0 +1,241 @@
+"""Constant folding of value expressions with units, and conversions to the IR's value kinds.
+
+A folded value is a `Q`: a number, bool, word (a bare name that is no constant), string or
+list of Q, with a dimension (None for a bare number, which takes the expected SI unit).
+Errors go to the sink and return None; the caller reports nothing more for that value.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Union
+
+import numpy as np
+
+from . import ast
+from .diagnostics import DiagnosticSink
+from .source import Span
+from .units import DIMLESS, UNITS, Dim, Unit, combine, format_dim, parse_unit_string, power
+
+
+@dataclass(frozen=True, slots=True)
+class Word:
+    name: str
+
+
+Data = Union[float, bool, str, Word, list["Q"]]
+
+
+@dataclass(frozen=True, slots=True)
+class Q:
+    data: Data
+    dim: Dim | None  # None: a bare number (or a non-numeric value)
+    span: Span
+
+
+Consts = dict[str, Q]
+FRAME_TOLERANCE = 0.05  # max |R^T R - I| entry accepted, then projected onto SO(3)
+
+
+def fold_unit(u: ast.UnitExpr, sink: DiagnosticSink) -> Unit | None:
+    result = Unit(1.0, DIMLESS)
+    for op, factor in u.factors:
+        unit = UNITS.get(factor.name)
+        if unit is None:
+            sink.error(factor.span, f"unknown unit '{factor.name}'")
+            return None
+        result = combine(result, power(unit, factor.power), op)
+    return result
+
+
+def fold(v: ast.Value, consts: Consts, sink: DiagnosticSink) -> Q | None:
+    q = fold_expr(v.expr, consts, sink)
+    if q is None or v.unit is None:
+        return q
+    unit = fold_unit(v.unit, sink)
+    return None if unit is None else _apply_unit(q, unit, v.unit.span, sink)
+
+
+def _apply_unit(q: Q, unit: Unit, span: Span, sink: DiagnosticSink) -> Q | None:
+    if isinstance(q.data, list):
+        items = [_apply_unit(x, unit, span, sink) for x in q.data]
+        return None if any(x is None for x in items) else Q(items, None, q.span)  # type: ignore[arg-type]
+    if not isinstance(q.data, float):
+        sink.error(span, "a unit applies to numbers only")
+        return None
+    if q.dim is not None and q.dim != DIMLESS:
+        sink.error(span, "unit given twice")
+        return None
+    return Q(q.data * unit.scale, unit.dim, q.span)
+
+
+def fold_expr(e: ast.Expr, consts: Consts, sink: DiagnosticSink) -> Q | None:
+    if isinstance(e, ast.Number):
+        return Q(e.value, None, e.span)
+    if isinstance(e, ast.Bool):
+        return Q(e.value, None, e.span)
+    if isinstance(e, ast.String):
+        return Q(e.value, None, e.span)
+    if isinstance(e, ast.NameRef):
+        if e.name == "pi":
+            return Q(math.pi, None, e.span)
+        if e.name in consts:
+            return Q(consts[e.name].data, consts[e.name].dim, e.span)
+        return Q(Word(e.name), None, e.span)
+    if isinstance(e, ast.ListExpr):
+        items = [fold(x, consts, sink) for x in e.items]
+        return None if any(x is None for x in items) else Q(items, None, e.span)  # type: ignore[arg-type]
+    if isinstance(e, ast.Neg):
+        q = fold_expr(e.operand, consts, sink)
+        return None if q is None else _arith("neg", Q(0.0, q.dim, e.span), q, e.span, sink)
+    if isinstance(e, ast.BinOp):
+        a, b = fold_expr(e.left, consts, sink), fold_expr(e.right, consts, sink)
+        return None if a is None or b is None else _arith(e.op, a, b, e.span, sink)
+    if isinstance(e, ast.Call):
+        return _call(e, consts, sink)
+    raise TypeError(f"unexpected expression {e!r}")  # a bug in orc, not a user error
+
+
+def _arith(op: str, a: Q, b: Q, span: Span, sink: DiagnosticSink) -> Q | None:
+    for x in (a, b):
+        if isinstance(x.data, Word):
+            sink.error(x.span, f"unknown name '{x.data.name}'")
+            return None
+        if not isinstance(x.data, float) or isinstance(x.data, bool):
+            sink.error(x.span, "arithmetic applies to numbers only")
+            return None
+    da, db = a.dim or DIMLESS, b.dim or DIMLESS
+    assert isinstance(a.data, float) and isinstance(b.data, float)
+    if op in ("+", "-", "neg"):
+        if a.dim is not None and b.dim is not None and da != db:
+            sink.error(span, f"cannot add '{format_dim(da)}' and '{format_dim(db)}'")
+            return None
+        value = a.data + b.data if op == "+" else a.data - b.data
+        return Q(value, a.dim if a.dim is not None else b.dim, span)
+    if op == "*":
+        dim = None if a.dim is None and b.dim is None else tuple(x + y for x, y in zip(da, db))
+        return Q(a.data * b.data, dim, span)  # type: ignore[arg-type]
+    if b.data == 0.0:
+        sink.error(span, "division by zero")
+        return None
+    dim = None if a.dim is None and b.dim is None else tuple(x - y for x, y in zip(da, db))
+    return Q(a.data / b.data, dim, span)  # type: ignore[arg-type]
+
+
+def _call(e: ast.Call, consts: Consts, sink: DiagnosticSink) -> Q | None:
+    if e.func not in ("eye", "zeros"):
+        sink.error(e.span, f"unknown function '{e.func}', expected 'eye' or 'zeros'")
+        return None
+    args = [fold(a, consts, sink) for a in e.args]
+    if len(args) != 1 or args[0] is None:
+        if len(args) != 1:
+            sink.error(e.span, f"'{e.func}' takes one argument")
+        return None
+    n = as_int(args[0], sink, low=1, high=64)
+    if n is None:
+        return None
+    if e.func == "zeros":
+        return Q([Q(0.0, None, e.span) for _ in range(n)], None, e.span)
+    rows = [Q([Q(1.0 if i == j else 0.0, None, e.span) for j in range(n)], None, e.span) for i in range(n)]
+    return Q(rows, None, e.span)
+
+
+# ---------------------------------------------------------------- conversions
+def describe(q: Q) -> str:
+    d = q.data
+    if isinstance(d, bool):
+        return "a boolean"
+    if isinstance(d, float):
+        return "a number" if q.dim is None else f"a quantity in '{format_dim(q.dim)}'"
+    if isinstance(d, Word):
+        return f"the name '{d.name}'"
+    if isinstance(d, str):
+        return "a string"
+    return f"a list of {len(d)}"
+
+
+def as_scalar(q: Q, unit: str, sink: DiagnosticSink, what: str = "value") -> float | None:
+    expected = parse_unit_string(unit)
+    if isinstance(q.data, Word):
+        sink.error(q.span, f"unknown name '{q.data.name}'")
+        return None
+    if not isinstance(q.data, float) or isinstance(q.data, bool):
+        sink.error(q.span, f"{what} must be a number, found {describe(q)}")
+        return None
+    if q.dim is not None and q.dim != expected.dim:
+        sink.error(q.span, f"{what} must be in '{format_dim(expected.dim)}', found '{format_dim(q.dim)}'")
+        return None
+    if not math.isfinite(q.data) or abs(q.data) > 1e12:
+        sink.error(q.span, f"{what} is out of range")
+        return None
+    return q.data
+
+
+def as_int(q: Q, sink: DiagnosticSink, low: int = -10**6, high: int = 10**6) -> int | None:
+    x = as_scalar(q, "1", sink)
+    if x is None:
+        return None
+    if x != int(x) or not low <= x <= high:
+        sink.error(q.span, f"expected a whole number from {low} to {high}")
+        return None
+    return int(x)
+
+
+def as_vector(q: Q, unit: str, sink: DiagnosticSink, n: int | None = None,
+              what: str = "value") -> tuple[float, ...] | None:
+    if not isinstance(q.data, list):
+        sink.error(q.span, f"{what} must be a list of numbers, found {describe(q)}")
+        return None
+    if n is not None and len(q.data) != n:
+        sink.error(q.span, f"{what} must have {n} elements, found {len(q.data)}")
+        return None
+    items = [as_scalar(x, unit, sink, what) for x in q.data]
+    return None if any(x is None for x in items) else tuple(items)  # type: ignore[arg-type]
+
+
+def as_matrix(q: Q, unit: str, sink: DiagnosticSink, rows: int, cols: int,
+              what: str = "value") -> tuple[tuple[float, ...], ...] | None:
+    if not isinstance(q.data, list) or len(q.data) != rows:
+        sink.error(q.span, f"{what} must be a {rows}x{cols} matrix, found {describe(q)}")
+        return None
+    out = [as_vector(r, unit, sink, cols, what) for r in q.data]
+    return None if any(r is None for r in out) else tuple(out)  # type: ignore[arg-type]
+
+
+def as_frame(q: Q, sink: DiagnosticSink) -> tuple[tuple[float, ...], ...] | None:
+    """A 3x4 [R | p] frame; R within FRAME_TOLERANCE of a rotation is projected onto SO(3)."""
+    m = as_matrix(q, "1", sink, 3, 4, "frame")
+    if m is None:
+        return None
+    rot = np.array([r[:3] for r in m])
+    if np.max(np.abs(rot.T @ rot - np.eye(3))) > FRAME_TOLERANCE or np.linalg.det(rot) <= 0:
+        sink.error(q.span, "frame rotation is not a rotation matrix (columns not orthonormal "
+                           f"within {FRAME_TOLERANCE}, or determinant not +1)")
+        return None
+    u, _, vt = np.linalg.svd(rot)  # nearest rotation: the printed numbers are rounded
+    proj = u @ vt
+    return tuple(tuple(float(x) for x in proj[i]) + (float(m[i][3]),) for i in range(3))
+
+
+def as_word(q: Q, sink: DiagnosticSink, words: tuple[str, ...], what: str = "value") -> str | None:
+    if not isinstance(q.data, Word):
+        sink.error(q.span, f"{what} must be one of {', '.join(repr(w) for w in words)}, found {describe(q)}")
+        return None
+    if words and q.data.name not in words:
+        sink.error(q.span, f"unknown {what} '{q.data.name}', expected one of {', '.join(repr(w) for w in words)}")
+        return None
+    return q.data.name
+
+
+def as_bool(q: Q, sink: DiagnosticSink, what: str = "value") -> bool | None:
+    if not isinstance(q.data, bool):
+        sink.error(q.span, f"{what} must be true or false, found {describe(q)}")
+        return None
+    return q.data
+
+
+def as_string(q: Q, sink: DiagnosticSink, what: str = "value") -> str | None:
+    if not isinstance(q.data, str):
+        sink.error(q.span, f"{what} must be a string, found {describe(q)}")
+        return None
+    return q.data
