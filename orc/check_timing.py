@@ -52,17 +52,18 @@ def check_timing(blocks: list[ast.TimingBlock], decls: dict[str, ast.ModuleDecl]
     """Timing of every non-plant module: its own entry, else the `default:` entry, else 10 ms."""
     tick, procs = tick_and_processors(blocks, consts, sink) if blocks else (DEFAULT_TICK_US, (DEFAULT_PROCESSOR,))
     entries: dict[str, ast.ModuleTiming] = {}
-    for b in blocks:
+    for b in blocks:  # a later block (a derived task's) overrides an earlier one's entry
+        in_block: dict[str, ast.ModuleTiming] = {}
         for mt in b.modules:
             if mt.module != "default" and mt.module not in decls:
                 sink.error(mt.name_span, f"unknown module '{mt.module}'")
             elif mt.module in decls and decls[mt.module].role == "plant":
                 sink.error(mt.name_span, f"'{mt.module}' is the plant: its step is its 'step' parameter")
-            elif mt.module in entries:
+            elif mt.module in in_block:
                 sink.error(mt.name_span, f"duplicate timing of '{mt.module}'",
-                           sink.note(entries[mt.module].name_span, "first given here"))
+                           sink.note(in_block[mt.module].name_span, "first given here"))
             else:
-                entries[mt.module] = mt
+                in_block[mt.module] = entries[mt.module] = mt
     default = _module_timing(entries.get("default"), None, tick, procs, consts, sink)
     out: dict[str, ir.Timing] = {}
     for name, m in decls.items():

@@ -150,7 +150,11 @@ int main() {
         A.leftCols(nq < 6 ? nq : 6) = J.leftCols(nq < 6 ? nq : 6);
         sink += Robot::det6(A) + M(0, 0) + n(0) + qdd(0);
       }
-      std::printf("news %ld sink %.3g\n", g_news - before, sink);
+      const long models = g_news - before;
+      int* volatile probe = new int(1);  // proves the counter sees allocations: this one must count
+      sink += *probe;
+      delete probe;
+      std::printf("news %ld probe %ld sink %.3g\n", models, g_news - before - models, sink);
     } else if (cmd[0] == 'S') {
       Robot::Vec fv, fc; long steps, every; double h;
       if (!(read_vec(fv) && read_vec(fc) && read_vec(q) && read_vec(qd))) return 2;

@@ -21,7 +21,6 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Union
 
-from ..diagnostics import DiagnosticSink
 from ..source import Span
 from . import ast
 
@@ -248,7 +247,8 @@ class _State:
     scopes: list[dict[str, Ref]] = field(default_factory=list)
 
 
-# the statements' expansion lives in kernel_expand (kept apart to stay readable)
-from .kernel_expand import expand_module  # noqa: E402  (re-export)
+def expand_module(module: ast.Module) -> KProgram:
+    """Kernel program of a module; raises CompileError with every diagnostic found."""
+    from .kernel_expand import expand_module as expand  # the expansion rules live apart
 
-__all__ = ["KProgram", "KStmt", "KTest", "expand_module", "Ref", "ast", "DiagnosticSink"]
+    return expand(module)

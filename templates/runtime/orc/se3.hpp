@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 #include "types.hpp"
 
 namespace orc {
@@ -48,6 +50,14 @@ inline Vec3 orientation_error_dt(const Mat3& R, const Mat3& Rd, const Vec3& wd) 
 /// W(r) of eq. (28) for R_e: d(sin theta u)/dt = W omega_e, W = 1/2 (tr(R_e) I - R_e).
 inline Mat3 w_of(const Mat3& Re) noexcept {
   return 0.5 * (Re.trace() * Mat3::Identity() - Re);
+}
+
+/// Smallest singular value of a square matrix: sqrt of the least eigenvalue of A^T A.
+template <int N>
+inline double sigma_min(const Eigen::Matrix<double, N, N>& A) noexcept {
+  const Eigen::Matrix<double, N, N> AtA = A.transpose() * A;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> es(AtA, Eigen::EigenvaluesOnly);
+  return std::sqrt(std::max(0.0, es.eigenvalues()(0)));
 }
 
 }  // namespace orc

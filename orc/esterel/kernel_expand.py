@@ -1,0 +1,267 @@
+"""Source AST -> kernel: name resolution, derived-statement expansion, static checks.
+
+Synthetic traps (those of await, abort, handlers) are pushed on the same trap stack as the
+user's, so that a user `exit T` inside an `abort` body gets the right depth.
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+from ..diagnostics import CompileError, DiagnosticSink
+from ..source import Span
+from . import ast
+from .kernel import (KAnd, KEmit, KExit, KLoop, KNot, KNothing, KOr, KPause, KProgram, KSig,
+                     KStmt, KTest, PauseInfo, Ref, _State, _TrapEntry, par, present, seq, signal,
+                     suspend, trap)
+
+
+def expand_module(module: ast.Module) -> KProgram:
+    """Kernel program of a module; raises CompileError with every diagnostic found."""
+    sink = DiagnosticSink()
+    ex = _Expander(sink)
+    scope: dict[str, Ref] = {}
+    for d in module.inputs + module.outputs:
+        if d.name in scope:
+            sink.error(d.span, f"signal '{d.name}' is declared twice")
+        scope[d.name] = ("i" if d in module.inputs else "o", d.name)
+    ex.st.scopes.append(scope)
+    body = ex.stmt(module.body)
+    sink.raise_if_errors()
+    return KProgram(module.name, module.input_names, module.output_names, body,
+                    tuple(ex.st.pauses), module.span)
+
+
+class _Expander:
+    def __init__(self, sink: DiagnosticSink):
+        self.sink = sink
+        self.st = _State()
+        self._rules: dict[type, Callable[[ast.Stmt], KStmt]] = {
+            ast.Nothing: lambda s: KNothing(s.span),
+            ast.Pause: lambda s: self.pause(s.span, "pause"),
+            ast.Emit: lambda s: self.emit(s.signal, s.span),
+            ast.Present: self._present,
+            ast.Suspend: self._suspend,
+            ast.Trap: self._trap,
+            ast.Exit: self._exit,
+            ast.Loop: lambda s: self.loop(s.span, self.stmt(s.body)),
+            ast.Seq: lambda s: seq(s.span, [self.stmt(i) for i in s.items]),
+            ast.Par: lambda s: par(s.span, [self.stmt(b) for b in s.branches]),
+            ast.Signal: self._signal,
+            ast.Halt: lambda s: self.halt(s.span, "halt"),
+            ast.Sustain: self._sustain,
+            ast.Await: self._await,
+            ast.Abort: self._abort,
+            ast.LoopEach: lambda s: self.loop(s.span, self.abort_body(s.body, s.delay, s.span)),
+            ast.Every: self._every,
+        }
+
+    def stmt(self, s: ast.Stmt) -> KStmt:
+        return self._rules[type(s)](s)
+
+    # ------------------------------------------------------------------ kernel leaves
+    def pause(self, span: Span, label: str) -> KPause:
+        pid = len(self.st.pauses)
+        self.st.pauses.append(PauseInfo(label, span))
+        return KPause(span, pid, 1 << pid)
+
+    def lookup(self, name: str, span: Span) -> Ref | None:
+        for scope in reversed(self.st.scopes):
+            if name in scope:
+                return scope[name]
+        self.sink.error(span, f"unknown signal '{name}'")
+        return None
+
+    def emit(self, name: str, span: Span) -> KStmt:
+        ref = self.lookup(name, span)
+        if ref is None:
+            return KNothing(span)
+        if ref[0] == "i":
+            self.sink.error(span, f"cannot emit input signal '{name}'")
+        return KEmit(span, ref, name)
+
+    def test(self, e: ast.SigExpr) -> KTest:
+        if isinstance(e, ast.SigRef):
+            ref = self.lookup(e.name, e.span)
+            return KSig(ref if ref is not None else ("i", e.name), e.name)
+        if isinstance(e, ast.SigNot):
+            return KNot(self.test(e.arg))
+        args = tuple(self.test(a) for a in e.args)
+        return KAnd(args) if isinstance(e, ast.SigAnd) else KOr(args)
+
+    def loop(self, span: Span, body: KStmt) -> KStmt:
+        if 0 in body.codes:
+            self.sink.error(span, "instantaneous loop: the body can terminate in the instant it starts")
+        self.st.loops += 1
+        return KLoop(span, body, self.st.loops, body.mask, body.codes - {0})
+
+    def halt(self, span: Span, label: str) -> KStmt:
+        return self.loop(span, self.pause(span, label))
+
+    def exit_depth(self, entry: _TrapEntry) -> int:
+        return len(self.st.traps) - 1 - next(i for i, e in enumerate(self.st.traps) if e is entry)
+
+    def push_trap(self, names: dict[str, Ref | None] | None = None) -> _TrapEntry:
+        entry = _TrapEntry(names or {}, synthetic=names is None)
+        self.st.traps.append(entry)
+        return entry
+
+    # ------------------------------------------------------------------ kernel statements
+    def _present(self, s: ast.Present) -> KStmt:
+        test = self.test(s.test)
+        then = self.stmt(s.then) if s.then is not None else KNothing(s.span)
+        orelse = self.stmt(s.orelse) if s.orelse is not None else KNothing(s.span)
+        return present(s.span, test, then, orelse)
+
+    def _suspend(self, s: ast.Suspend) -> KStmt:
+        if s.delay.count != 1:
+            self.sink.error(s.delay.span, "'suspend' takes a signal expression, not a count")
+        test = self.test(s.delay.test)
+        if not s.delay.immediate:
+            return suspend(s.span, self.stmt(s.body), test)
+        # immediate: the body does not start while S is present: await immediate [not S] first
+        wait = self.await_(ast.Delay(ast.SigNot(s.delay.test, s.delay.span), True, 1, s.delay.span),
+                           s.span, "suspend")
+        return seq(s.span, [wait, suspend(s.span, self.stmt(s.body), test)])
+
+    def _exit(self, s: ast.Exit) -> KStmt:
+        for entry in reversed(self.st.traps):
+            if s.trap in entry.names:
+                k = KExit(s.span, self.exit_depth(entry))
+                flag = entry.names[s.trap]
+                return k if flag is None else seq(s.span, [KEmit(s.span, flag, "%" + s.trap), k])
+        self.sink.error(s.span, f"unknown trap '{s.trap}'")
+        return KNothing(s.span)
+
+    def _signal(self, s: ast.Signal) -> KStmt:
+        refs: dict[str, Ref] = {}
+        for name in s.names:
+            if name in refs:
+                self.sink.error(s.span, f"signal '{name}' is declared twice")
+            self.st.decls += 1
+            refs[name] = ("l", self.st.decls)
+        self.st.scopes.append(refs)
+        body = self.stmt(s.body)
+        self.st.scopes.pop()
+        for name in reversed(s.names):
+            body = signal(s.span, int(refs[name][1]), name, body)  # type: ignore[arg-type]
+        return body
+
+    def _trap(self, s: ast.Trap) -> KStmt:
+        handled: dict[str, ast.Handler] = {}
+        for h in s.handlers:
+            if h.trap not in s.names:
+                self.sink.error(h.span, f"'handle {h.trap}' names no trap of this declaration")
+            elif h.trap in handled:
+                self.sink.error(h.span, f"trap '{h.trap}' is handled twice")
+            handled[h.trap] = h
+        if len(set(s.names)) != len(s.names):
+            self.sink.error(s.span, "a trap name is declared twice")
+        if not handled:
+            entry = self.push_trap({n: None for n in s.names})
+            body = self.stmt(s.body)
+            self.st.traps.remove(entry)
+            return trap(s.span, body)
+        if len(s.names) == 1:
+            return self._trap_handled(s, handled[s.names[0]])
+        return self._trap_concurrent(s, handled)
+
+    def _trap_handled(self, s: ast.Trap, h: ast.Handler) -> KStmt:
+        """trap Skip in [trap T in [p; exit Skip] end; q] end: q runs only after `exit T`."""
+        skip = self.push_trap()
+        inner = self.push_trap({s.names[0]: None})
+        body = self.stmt(s.body)
+        body = seq(s.span, [body, KExit(s.span, self.exit_depth(skip))])
+        self.st.traps.remove(inner)
+        handler = self.stmt(h.body)
+        self.st.traps.remove(skip)
+        return trap(s.span, seq(s.span, [trap(s.span, body), handler]))
+
+    def _trap_concurrent(self, s: ast.Trap, handled: dict[str, ast.Handler]) -> KStmt:
+        """Concurrent traps: each `exit A` emits a flag; every flagged handler runs, in parallel."""
+        flags: dict[str, Ref | None] = {n: None for n in s.names}
+        for name in handled:
+            self.st.decls += 1
+            flags[name] = ("l", self.st.decls)
+        entry = self.push_trap(flags)
+        body = trap(s.span, self.stmt(s.body))
+        self.st.traps.remove(entry)
+        handlers = [present(h.span, KSig(flags[n], "%" + n), self.stmt(h.body), KNothing(h.span))  # type: ignore[arg-type]
+                    for n, h in handled.items()]
+        out = seq(s.span, [body, par(s.span, handlers)])
+        for name in reversed(list(handled)):
+            out = signal(s.span, int(flags[name][1]), "%" + name, out)  # type: ignore[index, arg-type]
+        return out
+
+    # ------------------------------------------------------------------ derived statements
+    def _sustain(self, s: ast.Sustain) -> KStmt:
+        return self.loop(s.span, seq(s.span, [self.emit(s.signal, s.span), self.pause(s.span, f"sustain {s.signal}")]))
+
+    def _await(self, s: ast.Await) -> KStmt:
+        wait = self.await_(s.delay, s.span, "await")
+        return wait if s.body is None else seq(s.span, [wait, self.stmt(s.body)])
+
+    def await_(self, d: ast.Delay, span: Span, what: str) -> KStmt:
+        if d.immediate and d.count != 1:
+            self.sink.error(d.span, "'immediate' cannot be combined with a count")
+        if d.count < 1:
+            self.sink.error(d.span, "a delay count must be at least 1")
+        label = f"{what} {_expr_text(d.test)}"
+        steps = [self._await_once(d, span, label) for _ in range(max(1, d.count))]
+        return seq(span, steps)
+
+    def _await_once(self, d: ast.Delay, span: Span, label: str) -> KStmt:
+        entry = self.push_trap()
+        hit = present(span, self.test(d.test), KExit(span, 0), KNothing(span))
+        pause = self.pause(span, label)
+        body = seq(span, [hit, pause] if d.immediate else [pause, hit])
+        self.st.traps.remove(entry)
+        return trap(span, self.loop(span, body))
+
+    def _every(self, s: ast.Every) -> KStmt:
+        first = self.await_(s.delay, s.span, "every")
+        later = ast.Delay(s.delay.test, False, s.delay.count, s.delay.span)
+        return seq(s.span, [first, self.loop(s.span, self.abort_body(s.body, later, s.span))])
+
+    def abort_body(self, body: ast.Stmt, d: ast.Delay, span: Span) -> KStmt:
+        """`abort [p; halt] when d`: the body of `loop p each d` and of `every`."""
+        return self._abort(ast.Abort(ast.Seq((body, ast.Halt(span)), span), d, False, None, span))
+
+    def _abort(self, s: ast.Abort) -> KStmt:
+        d = s.delay
+        if d.immediate and not s.weak:  # present S [then q] else abort p when S
+            delayed = ast.Abort(s.body, ast.Delay(d.test, False, d.count, d.span), False, s.handler, s.span)
+            then = self.stmt(s.handler) if s.handler is not None else KNothing(s.span)
+            return present(s.span, self.test(d.test), then, self._abort(delayed))
+        done = self.push_trap()
+        abrt = self.push_trap() if s.handler is not None else done
+        flag: Ref | None = None
+        if not s.weak and d.count > 1:  # suspend only at the count-th occurrence
+            self.st.decls += 1
+            flag = ("l", self.st.decls)
+        body = self.stmt(s.body)
+        if not s.weak:
+            body = suspend(s.span, body, KSig(flag, "%abort") if flag else self.test(d.test))
+        branch = seq(s.span, [body, KExit(s.span, self.exit_depth(done))])
+        watch = [self.await_(d, s.span, "weak abort" if s.weak else "abort")]
+        if flag is not None:
+            watch.append(KEmit(s.span, flag, "%abort"))
+        watch.append(KExit(s.span, self.exit_depth(abrt)))
+        out = par(s.span, [branch, seq(s.span, watch)])
+        if s.handler is not None:
+            self.st.traps.remove(abrt)
+            out = seq(s.span, [trap(s.span, out), self.stmt(s.handler)])
+        self.st.traps.remove(done)
+        out = trap(s.span, out)
+        return signal(s.span, int(flag[1]), "%abort", out) if flag else out  # type: ignore[arg-type]
+
+
+def _expr_text(e: ast.SigExpr) -> str:
+    if isinstance(e, ast.SigRef):
+        return e.name
+    if isinstance(e, ast.SigNot):
+        return "not " + _expr_text(e.arg)
+    op = " and " if isinstance(e, ast.SigAnd) else " or "
+    return "[" + op.join(_expr_text(a) for a in e.args) + "]"
+
+
+__all__ = ["expand_module", "CompileError"]
