@@ -28,7 +28,7 @@ def convert(q: Q, spec: ParamSpec, robot: ir.Robot, sink: DiagnosticSink, what: 
     if spec.kind == "scalar":
         return as_scalar(q, spec.unit, sink, what)
     if spec.kind == "int":
-        i = as_int(q, sink, 0, 10**6)
+        i = as_int(q, sink, 0, 10**6, what)
         return None if i is None else float(i)
     if spec.kind == "bool":
         return as_bool(q, sink, what)
@@ -44,7 +44,7 @@ def convert(q: Q, spec: ParamSpec, robot: ir.Robot, sink: DiagnosticSink, what: 
         if not isinstance(q.data, list) or len(q.data) < 2:
             sink.error(q.span, f"{what} must be a list of at least 2 frames")
             return None
-        frames = [as_frame(f, sink) for f in q.data]
+        frames = [as_frame(f, sink, f"{what} frame {i}") for i, f in enumerate(q.data, start=1)]
         return None if any(f is None for f in frames) else tuple(frames)  # type: ignore[arg-type]
     raise ValueError(f"unknown parameter kind {spec.kind}")  # a bug in the library table
 
@@ -158,7 +158,9 @@ def check_action(a: ast.Override, modules: dict[str, ir.Module], robot: ir.Robot
         return None
     param = m.param(a.target.port)
     if param is None:
-        sink.error(a.target.span, f"module '{m.name}' has no parameter '{a.target.port}'")
+        spec = CLASSES.get(m.cls)
+        if spec is None or spec.param(a.target.port) is None:  # else: its value had errors
+            sink.error(a.target.span, f"module '{m.name}' has no parameter '{a.target.port}'")
         return None
     if not param.tunable:
         sink.error(a.target.span, f"parameter '{m.name}.{param.name}' is not tunable: a T1 action cannot change it")

@@ -9,7 +9,15 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from . import ast, ir
-from .check_params import check_action, check_params, port_shape
+from .check_events import (
+    check_duplicate_handlers,
+    check_event_refs,
+    check_exception,
+    collect_events,
+    declared_events,
+    warn_unhandled,
+)
+from .check_params import check_params, port_shape
 from .check_timing import check_timing, tick_and_processors
 from .diagnostics import DiagnosticSink
 from .library import CLASSES, USER
@@ -28,6 +36,7 @@ class TaskEnv:
     tasks: dict[str, ast.TaskDecl]
     consts: Consts
     set_overrides: list[ast.Override] = field(default_factory=list)
+    broken_robots: set[str] = field(default_factory=set)  # declared, but with errors reported
 
 
 def resolve_chain(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> list[ast.TaskDecl] | None:
@@ -40,7 +49,8 @@ def resolve_chain(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> lis
             sink.error(span, f"unknown robot task '{name}'")
             return None
         if base in chain:
-            sink.error(span, f"robot task '{decl.name}' extends itself through '{name}'")
+            cycle = " -> ".join([d.name for d in chain[chain.index(base):]] + [name])
+            sink.error(span, f"robot task '{decl.name}' extends itself: {cycle}")
             return None
         chain.append(base)
     return chain[::-1]
@@ -56,7 +66,8 @@ def _robot_of(chain: list[ast.TaskDecl], env: TaskEnv, sink: DiagnosticSink) -> 
             sink.error(span, f"robot '{name}' differs from the base task's robot '{named[0][0]}'")
     name, span = named[-1]
     if name not in env.robots:
-        sink.error(span, f"unknown robot '{name}'")
+        if name not in env.broken_robots:  # a robot with errors: they are reported already
+            sink.error(span, f"unknown robot '{name}'")
         return None
     return env.robots[name]
 
@@ -70,21 +81,25 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
     if robot is None:
         return None
     items = [item for d in chain for item in d.items]
-    decls = _check_module_decls([i for i in items if isinstance(i, ast.ModuleDecl)], robot, sink)
+    decls, broken = _check_module_decls([i for i in items if isinstance(i, ast.ModuleDecl)], robot, sink)
+    for d in chain:
+        _check_duplicate_overrides([i for i in d.items if isinstance(i, ast.Override)], sink)
     overrides = [i for i in items if isinstance(i, ast.Override)] + env.set_overrides
     blocks = [i for i in items if isinstance(i, ast.TimingBlock)]
-    modules = _build_modules(decls, overrides, blocks, robot, env, sink)
-    connections = tuple(c for c in (check_connection(c, modules, sink)
-                                    for c in items if isinstance(c, ast.ConnectionDecl)) if c)
-    _check_inputs_driven(modules, connections, decls, sink)
-    events = _collect_events(modules, decls, sink)
-    pre = _check_event_refs([i for i in items if isinstance(i, ast.Precondition)], events, sink)
-    post = _check_event_refs([i for i in items if isinstance(i, ast.Postcondition)], events, sink)
-    exceptions = tuple(x for x in (check_exception(e, modules, events, robot, env, sink)
+    modules = _build_modules(decls, broken, overrides, blocks, robot, env, sink)
+    conn_decls = [c for c in items if isinstance(c, ast.ConnectionDecl)]
+    connections = tuple(c for c in (check_connection(c, modules, sink, decls) for c in conn_decls) if c)
+    _check_inputs_driven(modules, connections, {(c.dst.module, c.dst.port) for c in conn_decls}, sink)
+    events = collect_events(modules, decls, sink)
+    silent = declared_events(decls) - set(events)  # declared, but with errors reported
+    pre = check_event_refs([i for i in items if isinstance(i, ast.Precondition)], events, silent, sink)
+    post = check_event_refs([i for i in items if isinstance(i, ast.Postcondition)], events, silent, sink)
+    exceptions = tuple(x for x in (check_exception(e, modules, events, robot, env.tasks, env.consts, sink, silent)
                                    for e in items if isinstance(e, ast.ExceptionDecl)) if x)
-    _check_duplicate_handlers(exceptions, sink)
+    check_duplicate_handlers(exceptions, sink)
     behaviors = [i for i in items if isinstance(i, ast.Behavior)]
-    _warn_unhandled(events, pre, post, exceptions, behaviors, sink)
+    handled = {e.event.name for e in items if isinstance(e, ast.ExceptionDecl)}  # even failed ones
+    warn_unhandled(events, pre + post + tuple(sorted(handled)), behaviors, sink)
     if len(behaviors) > 1:
         sink.error(behaviors[1].span, "a robot task has at most one 'behavior' block")
     tick_us, processors = check_timing_globals(blocks, env, sink)
@@ -99,9 +114,11 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
 
 # ---------------------------------------------------------------- modules
 def _check_module_decls(decls: list[ast.ModuleDecl], robot: ir.Robot,
-                        sink: DiagnosticSink) -> dict[str, ast.ModuleDecl]:
+                        sink: DiagnosticSink) -> tuple[dict[str, ast.ModuleDecl], set[str]]:
+    """Modules by name, and those with a class error (kept unbuilt, so that nothing cascades)."""
     out: dict[str, ast.ModuleDecl] = {}
     plants: list[ast.ModuleDecl] = []
+    broken: set[str] = set()  # declared, but not built: references to them report nothing
     for m in decls:
         if m.name in out:
             sink.error(m.name_span, f"duplicate module '{m.name}'", sink.note(out[m.name].name_span, "first declared here"))
@@ -112,25 +129,33 @@ def _check_module_decls(decls: list[ast.ModuleDecl], robot: ir.Robot,
             if spec is None:
                 sink.error(m.cls_span, f"unknown module class '{m.cls}', expected one of "
                            + ", ".join(sorted(CLASSES)) + " or user \"FILE\"")
+                out[m.name] = m
+                broken.add(m.name)
                 continue
             if spec.role != m.role:
-                sink.error(m.cls_span, f"'{m.cls}' is a {spec.role} class: declare '{m.name}' with '{spec.role}'")
+                article = "an" if spec.role[0] in "aeiou" else "a"
+                sink.error(m.cls_span, f"'{m.cls}' is {article} {spec.role} class: declare "
+                                       f"'{m.name}' with '{spec.role}'")
+                broken.add(m.name)
         if m.role == "plant":
             plants.append(m)
         out[m.name] = m
     for extra in plants[1:]:
         sink.error(extra.name_span, "a robot task has at most one plant",
                    sink.note(plants[0].name_span, "the plant is declared here"))
-    return out
+    return out, broken
 
 
 def check_ports(m: ast.ModuleDecl, robot: ir.Robot, sink: DiagnosticSink) -> tuple[ir.Port, ...]:
     spec = CLASSES.get(m.cls)
     ports: dict[str, ir.Port] = {}
+    seen: dict[str, ast.PortDecl] = {}
     for p in m.ports:
-        if p.name in ports:
-            sink.error(p.name_span, f"duplicate port '{p.name}'")
+        if p.name in seen:
+            sink.error(p.name_span, f"duplicate port '{p.name}'",
+                       sink.note(seen[p.name].name_span, "first declared here"))
             continue
+        seen[p.name] = p
         check_identifier(p.name, p.name_span, "port", sink)
         shape = port_shape(p.type_name, robot)
         if shape is None:
@@ -155,29 +180,38 @@ def check_ports(m: ast.ModuleDecl, robot: ir.Robot, sink: DiagnosticSink) -> tup
 
 
 def _check_emits(m: ast.ModuleDecl, sink: DiagnosticSink) -> tuple[str, ...]:
+    """The events an observer emits; the count is checked on what is written, valid or not."""
     names: list[str] = []
+    written: dict[str, Span] = {}
     for em in m.emits:
         if m.role != "observer":
-            sink.error(em.span, f"only observers declare 'emits'; '{m.name}' signals events through 'out' event ports")
+            sink.error(em.span, f"only observers declare 'emits'; '{m.name}' signals events "
+                                "through 'out' event ports")
             continue
         for name, span in em.events:
-            if name in names:
-                sink.error(span, f"duplicate event '{name}'")
-            elif check_identifier(name, span, "event", sink):
+            if name in written:
+                sink.error(span, f"duplicate event '{name}'", sink.note(written[name], "first named here"))
+                continue
+            written[name] = span
+            if check_identifier(name, span, "event", sink):
                 names.append(name)
     spec = CLASSES.get(m.cls)
-    if spec is not None and spec.role == "observer" and not spec.min_events <= len(names) <= spec.max_events:
-        want = str(spec.min_events) if spec.min_events == spec.max_events else f"{spec.min_events} to {spec.max_events}"
-        sink.error(m.name_span, f"observer '{m.name}' of class '{m.cls}' emits {want} event(s), found {len(names)}")
-    if m.cls == USER and m.role == "observer" and not names:
+    if m.role == "observer" and spec is not None and not spec.min_events <= len(written) <= spec.max_events:
+        want = (str(spec.min_events) if spec.min_events == spec.max_events
+                else f"{spec.min_events} to {spec.max_events}")
+        sink.error(m.name_span, f"observer '{m.name}' of class '{m.cls}' emits {want} event(s), "
+                                f"found {len(written)}")
+    if m.cls == USER and m.role == "observer" and not written:
         sink.error(m.name_span, f"observer '{m.name}' emits no event")
     return tuple(names)
 
 
-def _build_modules(decls: dict[str, ast.ModuleDecl], overrides: list[ast.Override],
+def _build_modules(decls: dict[str, ast.ModuleDecl], broken: set[str], overrides: list[ast.Override],
                    blocks: list[ast.TimingBlock], robot: ir.Robot, env: TaskEnv,
                    sink: DiagnosticSink) -> dict[str, ir.Module]:
     props: dict[str, list[ast.Prop]] = {name: list(m.props) for name, m in decls.items()}
+    for m in decls.values():
+        _check_duplicate_props(m, sink)
     for o in overrides:
         if o.target.module not in decls:
             sink.error(o.target.span, f"unknown module '{o.target.module}'")
@@ -186,7 +220,7 @@ def _build_modules(decls: dict[str, ast.ModuleDecl], overrides: list[ast.Overrid
     timings = check_timing(blocks, decls, env.consts, sink)
     out: dict[str, ir.Module] = {}
     for name, m in decls.items():
-        if m.cls != USER and m.cls not in CLASSES:
+        if name in broken:
             continue
         ports = check_ports(m, robot, sink)
         emits = _check_emits(m, sink)
@@ -195,6 +229,29 @@ def _build_modules(decls: dict[str, ast.ModuleDecl], overrides: list[ast.Overrid
         out[name] = ir.Module(name, m.cls, m.role, ports, params, emits + out_events, m.user_source,
                               timings.get(name) or _plant_timing(params, m), m.span)
     return out
+
+
+def _check_duplicate_props(m: ast.ModuleDecl, sink: DiagnosticSink) -> None:
+    """A parameter is given once in its module's declaration (a derived task may override it)."""
+    seen: dict[str, ast.Prop] = {}
+    for p in m.props:
+        if p.name in seen:
+            sink.error(p.name_span, f"duplicate parameter '{p.name}' of module '{m.name}'",
+                       sink.note(seen[p.name].name_span, "first given here"))
+        else:
+            seen[p.name] = p
+
+
+def _check_duplicate_overrides(overrides: list[ast.Override], sink: DiagnosticSink) -> None:
+    """One robot task sets a parameter once; its derived tasks may set it again."""
+    seen: dict[tuple[str, str], ast.Override] = {}
+    for o in overrides:
+        key = (o.target.module, o.target.port)
+        if key in seen:
+            sink.error(o.target.span, f"duplicate override of '{key[0]}.{key[1]}'",
+                       sink.note(seen[key].target.span, "first given here"))
+        else:
+            seen[key] = o
 
 
 def _plant_timing(params: tuple[ir.Param, ...], m: ast.ModuleDecl) -> ir.Timing:
@@ -209,14 +266,17 @@ def check_timing_globals(blocks: list[ast.TimingBlock], env: TaskEnv,
 
 # ---------------------------------------------------------------- connections
 def _endpoint(e: ast.Endpoint, modules: dict[str, ir.Module], direction: str,
-              sink: DiagnosticSink) -> ir.Port | None:
+              sink: DiagnosticSink, decls: dict[str, ast.ModuleDecl]) -> ir.Port | None:
+    """The port `e` names; silent when its module or port was declared but had errors."""
     m = modules.get(e.module)
     if m is None:
-        sink.error(e.span, f"unknown module '{e.module}'")
+        if e.module not in decls:
+            sink.error(e.span, f"unknown module '{e.module}'")
         return None
     port = m.port(e.port)
     if port is None:
-        sink.error(e.span, f"module '{e.module}' has no port '{e.port}'")
+        if not any(p.name == e.port for p in decls[e.module].ports):
+            sink.error(e.span, f"module '{e.module}' has no port '{e.port}'")
         return None
     if port.direction != direction:
         sink.error(e.span, f"'{e.module}.{e.port}' is an {port.direction}put port; "
@@ -225,10 +285,10 @@ def _endpoint(e: ast.Endpoint, modules: dict[str, ir.Module], direction: str,
     return port
 
 
-def check_connection(c: ast.ConnectionDecl, modules: dict[str, ir.Module],
-                     sink: DiagnosticSink) -> ir.Connection | None:
-    src = _endpoint(c.src, modules, "out", sink)
-    dst = _endpoint(c.dst, modules, "in", sink)
+def check_connection(c: ast.ConnectionDecl, modules: dict[str, ir.Module], sink: DiagnosticSink,
+                     decls: dict[str, ast.ModuleDecl]) -> ir.Connection | None:
+    src = _endpoint(c.src, modules, "out", sink, decls)
+    dst = _endpoint(c.dst, modules, "in", sink, decls)
     if c.sync not in ir.SYNC_KINDS:
         sink.error(c.sync_span, f"unknown synchronisation '{c.sync}', expected one of {SYNC_HELP}")
         return None
@@ -241,18 +301,25 @@ def check_connection(c: ast.ConnectionDecl, modules: dict[str, ir.Module],
     if c.sync == "event" and not is_event:
         sink.error(c.sync_span, "the 'event' synchronisation connects event ports only")
         return None
-    if src.type.shape != dst.type.shape:
-        sink.error(c.span, f"type mismatch: '{c.src.module}.{c.src.port}' is {src.type.kind} "
+    if not _compatible(src.type, dst.type):
+        sink.error(c.span, f"type mismatch: '{c.src.module}.{c.src.port}' is {src.type.kind}"
                            f"{_shape_text(src.type.shape)}, '{c.dst.module}.{c.dst.port}' is "
-                           f"{dst.type.kind} {_shape_text(dst.type.shape)}")
+                           f"{dst.type.kind}{_shape_text(dst.type.shape)}")
         return None
     if not _sync_allowed(c, modules[c.src.module], modules[c.dst.module], sink):
         return None
     return ir.Connection(c.src.module, c.src.port, c.dst.module, c.dst.port, c.sync, c.span)
 
 
+def _compatible(a: ir.PortType, b: ir.PortType) -> bool:
+    """Equal shapes (a jointvec has the robot's joint count); a bool connects only to a bool."""
+    if "bool" in (a.kind, b.kind):
+        return a.kind == b.kind
+    return a.shape == b.shape
+
+
 def _shape_text(shape: tuple[int, ...]) -> str:
-    return "(" + "x".join(str(s) for s in shape) + ")" if shape else "(scalar)"
+    return " (" + "x".join(str(s) for s in shape) + ")" if shape else ""
 
 
 def _sync_allowed(c: ast.ConnectionDecl, w: ir.Module, r: ir.Module, sink: DiagnosticSink) -> bool:
@@ -276,7 +343,8 @@ def _sync_allowed(c: ast.ConnectionDecl, w: ir.Module, r: ir.Module, sink: Diagn
 
 
 def _check_inputs_driven(modules: dict[str, ir.Module], connections: tuple[ir.Connection, ...],
-                         decls: dict[str, ast.ModuleDecl], sink: DiagnosticSink) -> None:
+                         attempted: set[tuple[str, str]], sink: DiagnosticSink) -> None:
+    """Each input driven by one connection; an input whose connection had errors is not reported."""
     drivers: dict[tuple[str, str], ir.Connection] = {}
     for c in connections:
         key = (c.dst_module, c.dst_port)
@@ -288,96 +356,6 @@ def _check_inputs_driven(modules: dict[str, ir.Module], connections: tuple[ir.Co
             drivers[key] = c
     for m in modules.values():
         for p in m.ports:
-            if p.direction == "in" and (m.name, p.name) not in drivers:
+            key = (m.name, p.name)
+            if p.direction == "in" and key not in drivers and key not in attempted:
                 sink.error(p.span, f"input port '{m.name}.{p.name}' is not connected")
-
-
-# ---------------------------------------------------------------- events
-def _collect_events(modules: dict[str, ir.Module], decls: dict[str, ast.ModuleDecl],
-                    sink: DiagnosticSink) -> dict[str, ir.Event]:
-    events: dict[str, ir.Event] = {}
-    idents: dict[str, str] = {}
-    for m in modules.values():
-        for name in m.emits:
-            ident = name.replace(".", "_")
-            span = _emit_span(decls[m.name], name)
-            if ident in idents and idents[ident] != name:
-                sink.error(span, f"event '{name}' clashes with event '{idents[ident]}' (both are '{ident}' in C++)")
-                continue
-            idents[ident] = name
-            prev = events.get(name)
-            emitters = (prev.emitted_by if prev else ()) + (m.name,)
-            events[name] = ir.Event(name, ident, emitters, prev.span if prev else span)
-    return events
-
-
-def _emit_span(m: ast.ModuleDecl, name: str) -> Span:
-    for em in m.emits:
-        for n, span in em.events:
-            if n == name:
-                return span
-    return next((p.name_span for p in m.ports if f"{m.name}.{p.name}" == name), m.name_span)
-
-
-def _check_event_refs(decls: list[ast.Precondition] | list[ast.Postcondition],
-                      events: dict[str, ir.Event], sink: DiagnosticSink) -> tuple[str, ...]:
-    names: list[str] = []
-    for d in decls:
-        for ref in d.events:
-            if ref.name not in events:
-                sink.error(ref.span, f"unknown event '{ref.name}': no observer or event port emits it")
-            elif ref.name not in names:
-                names.append(ref.name)
-    return tuple(names)
-
-
-def check_exception(e: ast.ExceptionDecl, modules: dict[str, ir.Module], events: dict[str, ir.Event],
-                    robot: ir.Robot, env: TaskEnv, sink: DiagnosticSink) -> ir.ExceptionHandler | None:
-    ok = True
-    if e.event.name not in events:
-        sink.error(e.event.span, f"no observer emits event '{e.event.name}'")
-        ok = False
-    if e.kind not in ("T1", "T2", "T3"):
-        sink.error(e.kind_span, f"unknown exception type '{e.kind}', expected 'T1', 'T2' or 'T3'")
-        return None
-    if e.kind == "T1" and not e.actions:
-        sink.error(e.kind_span, "a T1 exception changes at least one parameter: 'exception E : T1 { M.p = v; }'")
-        ok = False
-    if e.kind != "T1" and e.actions:
-        sink.error(e.actions[0].span, f"only T1 exceptions change parameters; {e.kind} does not")
-        ok = False
-    if e.kind == "T2" and e.recovery is None:
-        sink.error(e.kind_span, "a T2 exception names its recovery task: 'exception E : T2 recover TASK;'")
-        ok = False
-    if e.recovery is not None:
-        name, span = e.recovery
-        if e.kind != "T2":
-            sink.error(span, f"only T2 exceptions name a recovery task; {e.kind} does not")
-            ok = False
-        elif name not in env.tasks or env.tasks[name].template:
-            sink.error(span, f"unknown recovery robot task '{name}'")
-            ok = False
-    actions = tuple(a for a in (check_action(a, modules, robot, env.consts, sink) for a in e.actions) if a)
-    if not ok or len(actions) != len(e.actions):
-        return None
-    return ir.ExceptionHandler(e.event.name, e.kind, actions, e.recovery[0] if e.recovery else None, e.span)
-
-
-def _check_duplicate_handlers(exceptions: tuple[ir.ExceptionHandler, ...], sink: DiagnosticSink) -> None:
-    seen: dict[str, ir.ExceptionHandler] = {}
-    for x in exceptions:
-        if x.event in seen:
-            sink.error(x.span, f"event '{x.event}' is already handled by an exception",
-                       sink.note(seen[x.event].span, "first handled here"))
-        else:
-            seen[x.event] = x
-
-
-def _warn_unhandled(events: dict[str, ir.Event], pre: tuple[str, ...], post: tuple[str, ...],
-                    exceptions: tuple[ir.ExceptionHandler, ...], behaviors: list[ast.Behavior],
-                    sink: DiagnosticSink) -> None:
-    handled = set(pre) | set(post) | {x.event for x in exceptions}
-    mentioned = " ".join(repr(b.body) for b in behaviors)
-    for ev in events.values():
-        if ev.name not in handled and f"'{ev.ident}'" not in mentioned:
-            sink.warning(ev.span, f"event '{ev.name}' is emitted but handled nowhere")

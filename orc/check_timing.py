@@ -37,12 +37,16 @@ def tick_and_processors(blocks: list[ast.TimingBlock], consts: Consts,
                 sink.error(b.tick.span, "'tick' must be positive")
             elif t is not None:
                 tick = t
-    procs: list[str] = []
+    procs: list[str] = []  # the union of every block's list (a derived task may repeat its base's)
     for b in blocks:
+        in_block: dict[str, object] = {}
         for name, span in b.processors:
-            if name in procs:
-                sink.error(span, f"duplicate processor '{name}'")
-            elif check_identifier(name, span, "processor", sink):
+            if name in in_block:
+                sink.error(span, f"duplicate processor '{name}'",
+                           sink.note(in_block[name], "first listed here"))  # type: ignore[arg-type]
+                continue
+            in_block[name] = span
+            if name not in procs and check_identifier(name, span, "processor", sink):
                 procs.append(name)
     return tick, tuple(procs) or (DEFAULT_PROCESSOR,)
 
@@ -115,7 +119,7 @@ def _module_timing(mt: ast.ModuleTiming | None, default: ir.Timing | None, tick:
                 processor = word
         else:
             q = fold(a.value, consts, sink)
-            prio = as_int(q, sink, -1000, 1000) if q is not None else None
+            prio = as_int(q, sink, -1000, 1000, what) if q is not None else None
             priority = prio if prio is not None else priority
     if duration > period:
         sink.error(mt.span, f"duration of '{mt.module}' ({duration} us) is longer than its period ({period} us)")

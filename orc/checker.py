@@ -7,7 +7,7 @@ from .check_task import TaskEnv, check_task
 from .diagnostics import DiagnosticSink
 from .names import check_identifier
 from .source import Span
-from .values import Consts, fold
+from .values import BROKEN, Consts, Q, fold
 
 
 def _declare(kind: str, name: str, span: Span, seen: dict[str, tuple[str, Span]],
@@ -29,23 +29,25 @@ def check_program(files: list[ast.File], sink: DiagnosticSink,
         for c in f.consts:
             if _declare("constant", c.name, c.name_span, seen, sink) and check_identifier(c.name, c.name_span, "constant", sink):
                 q = fold(c.value, consts, sink)
-                if q is not None:
-                    consts[c.name] = q
+                consts[c.name] = q if q is not None else Q(BROKEN, None, c.name_span)
     robots: dict[str, ir.Robot] = {}
+    broken: set[str] = set()  # robots with errors: tasks on them report nothing more
     for f in files:
         for r in f.robots:
             if _declare("robot", r.name, r.name_span, seen, sink):
                 robot = check_robot(r, consts, sink)
                 if robot is not None:
                     robots[r.name] = robot
+                else:
+                    broken.add(r.name)
     decls: dict[str, ast.TaskDecl] = {}
     for f in files:
         for t in f.tasks:
             if _declare("robot task", t.name, t.name_span, seen, sink):
                 decls[t.name] = t
-    env = TaskEnv(robots, decls, consts)
+    env = TaskEnv(robots, decls, consts, broken_robots=broken)
     top = files[-1].path if files else ""
-    with_set = TaskEnv(robots, decls, consts, list(set_overrides or ()))
+    with_set = TaskEnv(robots, decls, consts, list(set_overrides or ()), broken)
     tasks = []
     for t in decls.values():
         if not t.template:

@@ -82,8 +82,15 @@ def load(top: str, sink: DiagnosticSink) -> Loaded:
             sink.extend(err.diagnostics)
             done.add(real)
             return
+        used: dict[str, ast.Use] = {}
         for use in file.uses:
             target = os.path.normpath(os.path.join(os.path.dirname(path), use.path))
+            key = os.path.realpath(target)
+            if key in used:
+                sink.error(use.span, f"duplicate import of '{use.path}'",
+                           sink.note(used[key].span, "first imported here"))
+                continue
+            used[key] = use
             visit(target, stack + [real], use.span)
         done.add(real)
         out.files.append(file)

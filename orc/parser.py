@@ -63,28 +63,70 @@ def _found(err: UnexpectedInput, source: SourceFile) -> str:
     return "end of file"
 
 
+def _end_position(err: UnexpectedInput, source: SourceFile) -> tuple[int, int]:
+    """Just after the last token: where the text ended too early (not on trailing blank lines)."""
+    tok = getattr(err, "token", None)
+    if isinstance(tok, Token) and tok.end_line and tok.end_column:
+        return tok.end_line, tok.end_column
+    text = source.text.rstrip()
+    if not text:
+        return 1, 1
+    lines = text.split("\n")
+    return len(lines), len(lines[-1].rstrip("\r")) + 1
+
+
+def _expected(err: UnexpectedInput) -> list[str]:
+    """The terminals that would really be accepted (LALR merges states: `expected` is too wide)."""
+    names: set[str] = set()
+    if isinstance(err, UnexpectedToken) and err.interactive_parser is not None:
+        try:
+            names = set(err.interactive_parser.accepts())
+        except (UnexpectedInput, KeyError, AttributeError):  # fall back to the state's list
+            names = set()
+    if not names:
+        names = set(getattr(err, "expected", None) or getattr(err, "allowed", None) or ())
+    return sorted({_describe(t) for t in names})
+
+
 def syntax_diagnostic(err: UnexpectedInput, source: SourceFile) -> Diagnostic:
     line = getattr(err, "line", None) or 1
     col = getattr(err, "column", None) or 1
-    if isinstance(err, UnexpectedEOF) or (isinstance(err, UnexpectedToken) and err.token.type == "$END"):
-        line = max(1, len(source.lines) if source.text.endswith("\n") is False else len(source.lines) - 1)
-        line = max(1, line)
-        col = len(source.line_text(line)) + 1
+    at_end = isinstance(err, UnexpectedEOF) or (isinstance(err, UnexpectedToken) and err.token.type == "$END")
+    if at_end:
+        line, col = _end_position(err, source)
     width = 1
-    if isinstance(err, UnexpectedToken) and err.token.type != "$END":
-        width = max(1, len(str(err.token)))
-    expected = sorted({_describe(t) for t in (getattr(err, "expected", None) or getattr(err, "allowed", None) or ())})
+    if isinstance(err, UnexpectedToken) and not at_end:
+        width = max(1, len(str(err.token).split("\n")[0]))
+    expected = _expected(err)
     message = f"syntax error: unexpected {_found(err, source)}"
     if expected:
-        shown = expected if len(expected) <= 8 else expected[:8] + ["..."]
+        shown = expected if len(expected) <= 12 else expected[:12] + ["..."]
         message += ", expected " + ", ".join(shown)
     return Diagnostic(Severity.ERROR, Span(source.path, line, col, line, col + width), message)
+
+
+MAX_DEPTH = 200  # tree levels; the shipped specs use about 15
+
+
+def check_depth(tree: Tree[Token], source: SourceFile) -> None:
+    """Reject trees the recursive later stages could not walk, at the first node too deep."""
+    stack: list[tuple[Tree[Token], int]] = [(tree, 1)]
+    while stack:
+        node, depth = stack.pop()
+        if depth > MAX_DEPTH:
+            span = source.span_of(node.meta)
+            span = Span(span.path, span.line, span.col, span.line, span.col + 1)
+            raise CompileError([Diagnostic(Severity.ERROR, span,
+                                           f"input nested too deeply (more than {MAX_DEPTH} levels)")])
+        stack.extend((c, depth + 1) for c in node.children if isinstance(c, Tree))
 
 
 def parse(source: SourceFile, start: str = "start") -> Tree[Token]:
     """Parse `source` from rule `start`; raise CompileError with one syntax diagnostic."""
     try:
-        return _lark().parse(source.text, start=start)
+        tree = _lark().parse(source.text, start=start)
+        check_depth(tree, source)
+        return tree
     except UnexpectedInput as err:
         raise CompileError([syntax_diagnostic(err, source)]) from None
     except RecursionError:

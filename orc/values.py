@@ -23,7 +23,13 @@ class Word:
     name: str
 
 
-Data = Union[float, bool, str, Word, list["Q"]]
+@dataclass(frozen=True, slots=True)
+class Broken:
+    """The value of a constant whose definition had errors: using it reports nothing more."""
+
+
+BROKEN = Broken()
+Data = Union[float, bool, str, Word, Broken, list["Q"]]
 
 
 @dataclass(frozen=True, slots=True)
@@ -34,6 +40,7 @@ class Q:
 
 
 Consts = dict[str, Q]
+MAX_UNIT_POWER = 12
 FRAME_TOLERANCE = 0.05  # max |R^T R - I| entry accepted, then projected onto SO(3)
 
 
@@ -42,7 +49,12 @@ def fold_unit(u: ast.UnitExpr, sink: DiagnosticSink) -> Unit | None:
     for op, factor in u.factors:
         unit = UNITS.get(factor.name)
         if unit is None:
-            sink.error(factor.span, f"unknown unit '{factor.name}'")
+            sink.error(factor.span, f"unknown unit '{factor.name}', expected one of "
+                                    + ", ".join(f"'{u}'" for u in sorted(UNITS)))
+            return None
+        if abs(factor.power) > MAX_UNIT_POWER:
+            sink.error(factor.span, f"unit power {factor.power} is out of range "
+                                    f"(-{MAX_UNIT_POWER} to {MAX_UNIT_POWER})")
             return None
         result = combine(result, power(unit, factor.power), op)
     return result
@@ -64,7 +76,7 @@ def _apply_unit(q: Q, unit: Unit, span: Span, sink: DiagnosticSink) -> Q | None:
         sink.error(span, "a unit applies to numbers only")
         return None
     if q.dim is not None and q.dim != DIMLESS:
-        sink.error(span, "unit given twice")
+        sink.error(span, f"unit given twice: the value is already in '{format_dim(q.dim)}'")
         return None
     return Q(q.data * unit.scale, unit.dim, q.span)
 
@@ -80,6 +92,8 @@ def fold_expr(e: ast.Expr, consts: Consts, sink: DiagnosticSink) -> Q | None:
         if e.name == "pi":
             return Q(math.pi, None, e.span)
         if e.name in consts:
+            if isinstance(consts[e.name].data, Broken):
+                return None
             return Q(consts[e.name].data, consts[e.name].dim, e.span)
         return Q(Word(e.name), None, e.span)
     if isinstance(e, ast.ListExpr):
@@ -171,12 +185,13 @@ def as_scalar(q: Q, unit: str, sink: DiagnosticSink, what: str = "value") -> flo
     return q.data
 
 
-def as_int(q: Q, sink: DiagnosticSink, low: int = -10**6, high: int = 10**6) -> int | None:
-    x = as_scalar(q, "1", sink)
+def as_int(q: Q, sink: DiagnosticSink, low: int = -10**6, high: int = 10**6,
+           what: str = "value") -> int | None:
+    x = as_scalar(q, "1", sink, what)
     if x is None:
         return None
     if x != int(x) or not low <= x <= high:
-        sink.error(q.span, f"expected a whole number from {low} to {high}")
+        sink.error(q.span, f"{what} must be a whole number from {low} to {high}")
         return None
     return int(x)
 
@@ -189,8 +204,25 @@ def as_vector(q: Q, unit: str, sink: DiagnosticSink, n: int | None = None,
     if n is not None and len(q.data) != n:
         sink.error(q.span, f"{what} must have {n} elements, found {len(q.data)}")
         return None
+    if not _same_dim(q, parse_unit_string(unit).dim, sink, what):
+        return None
     items = [as_scalar(x, unit, sink, what) for x in q.data]
     return None if any(x is None for x in items) else tuple(items)  # type: ignore[arg-type]
+
+
+def _leaves(q: Q) -> list[Q]:
+    return [x for item in q.data for x in _leaves(item)] if isinstance(q.data, list) else [q]
+
+
+def _same_dim(q: Q, expected: Dim, sink: DiagnosticSink, what: str) -> bool:
+    """One error for a list whose numbers are in a wrong unit (`[0, 1] rad` for a length)."""
+    wrong = [x for x in _leaves(q) if isinstance(x.data, float) and x.dim is not None
+             and x.dim != expected]
+    if not wrong:
+        return True
+    found = format_dim(wrong[0].dim)  # type: ignore[arg-type]
+    sink.error(q.span, f"{what} must be in '{format_dim(expected)}', found '{found}'")
+    return False
 
 
 def as_matrix(q: Q, unit: str, sink: DiagnosticSink, rows: int, cols: int,
@@ -198,23 +230,41 @@ def as_matrix(q: Q, unit: str, sink: DiagnosticSink, rows: int, cols: int,
     if not isinstance(q.data, list) or len(q.data) != rows:
         sink.error(q.span, f"{what} must be a {rows}x{cols} matrix, found {describe(q)}")
         return None
+    if not _same_dim(q, parse_unit_string(unit).dim, sink, what):
+        return None
     out = [as_vector(r, unit, sink, cols, what) for r in q.data]
     return None if any(r is None for r in out) else tuple(out)  # type: ignore[arg-type]
 
 
-def as_frame(q: Q, sink: DiagnosticSink) -> tuple[tuple[float, ...], ...] | None:
+def as_frame(q: Q, sink: DiagnosticSink, what: str = "frame") -> tuple[tuple[float, ...], ...] | None:
     """A 3x4 [R | p] frame; R within FRAME_TOLERANCE of a rotation is projected onto SO(3)."""
-    m = as_matrix(q, "1", sink, 3, 4, "frame")
+    m = _frame_matrix(q, sink, what)
     if m is None:
         return None
     rot = np.array([r[:3] for r in m])
     if np.max(np.abs(rot.T @ rot - np.eye(3))) > FRAME_TOLERANCE or np.linalg.det(rot) <= 0:
-        sink.error(q.span, "frame rotation is not a rotation matrix (columns not orthonormal "
-                           f"within {FRAME_TOLERANCE}, or determinant not +1)")
+        sink.error(q.span, f"{what}: its rotation is not a rotation matrix (columns not "
+                           f"orthonormal within {FRAME_TOLERANCE}, or determinant not +1)")
         return None
     u, _, vt = np.linalg.svd(rot)  # nearest rotation: the printed numbers are rounded
     proj = u @ vt
     return tuple(tuple(float(x) for x in proj[i]) + (float(m[i][3]),) for i in range(3))
+
+
+def _frame_matrix(q: Q, sink: DiagnosticSink, what: str) -> tuple[tuple[float, ...], ...] | None:
+    """3 rows [r1, r2, r3, p]: rotation entries are numbers, the position a length (bare: m)."""
+    rows = q.data if isinstance(q.data, list) else None
+    if rows is None or len(rows) != 3 or any(not isinstance(r.data, list) or len(r.data) != 4
+                                             for r in rows):
+        sink.error(q.span, f"{what} must be a 3x4 matrix [R | p], found {describe(q)}")
+        return None
+    out = []
+    for r in rows:
+        items = [as_scalar(x, "1" if i < 3 else "m", sink, what) for i, x in enumerate(r.data)]  # type: ignore[union-attr]
+        if any(x is None for x in items):
+            return None
+        out.append(tuple(items))
+    return tuple(out)  # type: ignore[arg-type]
 
 
 def as_word(q: Q, sink: DiagnosticSink, words: tuple[str, ...], what: str = "value") -> str | None:
@@ -222,7 +272,8 @@ def as_word(q: Q, sink: DiagnosticSink, words: tuple[str, ...], what: str = "val
         sink.error(q.span, f"{what} must be one of {', '.join(repr(w) for w in words)}, found {describe(q)}")
         return None
     if words and q.data.name not in words:
-        sink.error(q.span, f"unknown {what} '{q.data.name}', expected one of {', '.join(repr(w) for w in words)}")
+        sink.error(q.span, f"{what} must be one of {', '.join(repr(w) for w in words)}, "
+                           f"found '{q.data.name}'")
         return None
     return q.data.name
 

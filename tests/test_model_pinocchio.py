@@ -7,6 +7,8 @@ forward dynamics (Pinocchio's ABA, armature = rotor inertia) agree to 1e-9 relat
 """
 from __future__ import annotations
 
+import zlib
+
 import numpy as np
 import pytest
 
@@ -17,8 +19,8 @@ except ImportError:  # tests/ imported as a package
 
 pin = pytest.importorskip("pinocchio")
 
-from orc.model import numeric as nm  # noqa: E402
-from orc.model.reference import pinocchio_model  # noqa: E402
+from orc.model import numeric as nm
+from orc.model.reference import pinocchio_model
 
 ROBOTS = ["AID_V5", "AID_V5_TABLE1", "PUMA560", "SCARA_RRPR"]
 COUNT, TOL = 200, 1e-9
@@ -30,7 +32,7 @@ def _pinocchio_reference(name: str):
     model = pinocchio_model(r)
     data = model.createData()
     tool = model.getFrameId("tool")
-    qs, qds, taus = random_states(r, COUNT, seed=hash(name) % 1000)
+    qs, qds, taus = random_states(r, COUNT, seed=zlib.crc32(name.encode()))
     refs = []
     for q, qd, tau in zip(qs, qds, taus):
         pin.forwardKinematics(model, data, q)
@@ -46,8 +48,8 @@ def _pinocchio_reference(name: str):
         fr = nm.friction(r, qd)
         N = pin.nonLinearEffects(model, data, q, qd) + fr
         qdd = pin.aba(model, data, q, qd, tau - fr)
-        refs.append(dict(frames=np.array(frames), J=J.copy(), Jf=[x.copy() for x in Jf],
-                         M=M.copy(), N=N.copy(), qdd=qdd.copy()))
+        refs.append({"frames": np.array(frames), "J": J.copy(), "Jf": [x.copy() for x in Jf],
+                     "M": M.copy(), "N": N.copy(), "qdd": qdd.copy()})
     return (qs, qds, taus), refs
 
 

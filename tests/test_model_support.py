@@ -5,6 +5,7 @@ on stdin, so each robot is compiled once per test session (g++ -O2, one translat
 """
 from __future__ import annotations
 
+import atexit
 import functools
 import shutil
 import subprocess
@@ -171,6 +172,7 @@ int main() {
 """
 
 _BUILD_DIR = Path(tempfile.mkdtemp(prefix="orc-model-tests-"))
+atexit.register(shutil.rmtree, _BUILD_DIR, ignore_errors=True)
 
 
 def generated_header(r: Robot, directory: Path) -> Path:
@@ -194,7 +196,7 @@ def driver(name: str) -> Path:
     cmd = [CXX, *CXXFLAGS, "-isystem", str(eigen_include()), f"-I{work}",
            f'-DORC_ROBOT_HEADER="{header.name}"', f"-DORC_ROBOT=orc::robots::{r.name}",
            str(src), "-o", str(exe)]
-    proc = subprocess.run(cmd, capture_output=True, text=True)
+    proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
     if proc.returncode != 0:
         raise RuntimeError(f"driver build failed for {name}:\n{proc.stderr[-4000:]}")
     return exe
@@ -202,7 +204,7 @@ def driver(name: str) -> Path:
 
 def run_driver(name: str, stdin: str) -> list[list[str]]:
     proc = subprocess.run([str(driver(name))], input=stdin, capture_output=True, text=True,
-                          timeout=600)
+                          timeout=600, check=False)
     assert proc.returncode == 0, proc.stderr
     return [line.split() for line in proc.stdout.splitlines()]
 

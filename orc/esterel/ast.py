@@ -7,7 +7,6 @@ span of the Robot-task declaration that produced it), so later stages can point 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Union
 
 from ..source import Span
 
@@ -21,23 +20,23 @@ class SigRef:
 
 @dataclass(frozen=True, slots=True)
 class SigNot:
-    arg: "SigExpr"
+    arg: SigExpr
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class SigAnd:
-    args: tuple["SigExpr", ...]
+    args: tuple[SigExpr, ...]
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class SigOr:
-    args: tuple["SigExpr", ...]
+    args: tuple[SigExpr, ...]
     span: Span
 
 
-SigExpr = Union[SigRef, SigNot, SigAnd, SigOr]
+SigExpr = SigRef | SigNot | SigAnd | SigOr
 
 
 @dataclass(frozen=True, slots=True)
@@ -70,14 +69,14 @@ class Emit:
 @dataclass(frozen=True, slots=True)
 class Present:
     test: SigExpr
-    then: "Stmt | None"
-    orelse: "Stmt | None"
+    then: Stmt | None
+    orelse: Stmt | None
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Suspend:
-    body: "Stmt"
+    body: Stmt
     delay: Delay
     span: Span
 
@@ -85,14 +84,14 @@ class Suspend:
 @dataclass(frozen=True, slots=True)
 class Handler:
     trap: str
-    body: "Stmt"
+    body: Stmt
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Trap:
     names: tuple[str, ...]
-    body: "Stmt"
+    body: Stmt
     handlers: tuple[Handler, ...]
     span: Span
 
@@ -105,26 +104,26 @@ class Exit:
 
 @dataclass(frozen=True, slots=True)
 class Loop:
-    body: "Stmt"
+    body: Stmt
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Seq:
-    items: tuple["Stmt", ...]
+    items: tuple[Stmt, ...]
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Par:
-    branches: tuple["Stmt", ...]
+    branches: tuple[Stmt, ...]
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Signal:
     names: tuple[str, ...]
-    body: "Stmt"
+    body: Stmt
     span: Span
 
 
@@ -143,22 +142,22 @@ class Sustain:
 @dataclass(frozen=True, slots=True)
 class Await:
     delay: Delay
-    body: "Stmt | None"  # `await S do p end await`
+    body: Stmt | None  # `await S do p end await`
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Abort:
-    body: "Stmt"
+    body: Stmt
     delay: Delay
     weak: bool
-    handler: "Stmt | None"  # `abort p when S do q end abort`: q runs only when aborted
+    handler: Stmt | None  # `abort p when S do q end abort`: q runs only when aborted
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class LoopEach:
-    body: "Stmt"
+    body: Stmt
     delay: Delay
     span: Span
 
@@ -166,12 +165,12 @@ class LoopEach:
 @dataclass(frozen=True, slots=True)
 class Every:
     delay: Delay
-    body: "Stmt"
+    body: Stmt
     span: Span
 
 
-Stmt = Union[Nothing, Pause, Emit, Present, Suspend, Trap, Exit, Loop, Seq, Par, Signal,
-             Halt, Sustain, Await, Abort, LoopEach, Every]
+Stmt = (Nothing | Pause | Emit | Present | Suspend | Trap | Exit | Loop | Seq | Par | Signal
+        | Halt | Sustain | Await | Abort | LoopEach | Every)
 
 
 # --------------------------------------------------------------------------- modules

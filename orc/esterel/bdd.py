@@ -11,7 +11,7 @@ so that automata of different modules (a task and an observer) can be composed.
 """
 from __future__ import annotations
 
-from typing import Iterator
+from collections.abc import Iterator
 
 FALSE = 0
 TRUE = 1

@@ -19,7 +19,6 @@ whose body may return 0 is instantaneous).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Union
 
 from ..source import Span
 from . import ast
@@ -36,20 +35,20 @@ class KSig:
 
 @dataclass(frozen=True, slots=True)
 class KNot:
-    arg: "KTest"
+    arg: KTest
 
 
 @dataclass(frozen=True, slots=True)
 class KAnd:
-    args: tuple["KTest", ...]
+    args: tuple[KTest, ...]
 
 
 @dataclass(frozen=True, slots=True)
 class KOr:
-    args: tuple["KTest", ...]
+    args: tuple[KTest, ...]
 
 
-KTest = Union[KSig, KNot, KAnd, KOr]
+KTest = KSig | KNot | KAnd | KOr
 
 
 # --------------------------------------------------------------------------- statements
@@ -92,8 +91,8 @@ class KExit:
 class KPresent:
     span: Span
     test: KTest
-    then: "KStmt"
-    orelse: "KStmt"
+    then: KStmt
+    orelse: KStmt
     mask: int
     codes: frozenset[int]
 
@@ -101,7 +100,7 @@ class KPresent:
 @dataclass(frozen=True, slots=True)
 class KSuspend:
     span: Span
-    body: "KStmt"
+    body: KStmt
     test: KTest
     mask: int
     codes: frozenset[int]
@@ -111,7 +110,7 @@ class KSuspend:
 @dataclass(frozen=True, slots=True)
 class KSeq:
     span: Span
-    items: tuple["KStmt", ...]
+    items: tuple[KStmt, ...]
     mask: int
     codes: frozenset[int]
 
@@ -119,7 +118,7 @@ class KSeq:
 @dataclass(frozen=True, slots=True)
 class KPar:
     span: Span
-    branches: tuple["KStmt", ...]
+    branches: tuple[KStmt, ...]
     mask: int
     codes: frozenset[int]
     pids: tuple[int, ...]  # pauses killed when a branch exits a trap
@@ -128,7 +127,7 @@ class KPar:
 @dataclass(frozen=True, slots=True)
 class KLoop:
     span: Span
-    body: "KStmt"
+    body: KStmt
     lid: int
     mask: int
     codes: frozenset[int]
@@ -137,7 +136,7 @@ class KLoop:
 @dataclass(frozen=True, slots=True)
 class KTrap:
     span: Span
-    body: "KStmt"
+    body: KStmt
     mask: int
     codes: frozenset[int]
 
@@ -147,12 +146,12 @@ class KSignal:
     span: Span
     decl: int
     name: str
-    body: "KStmt"
+    body: KStmt
     mask: int
     codes: frozenset[int]
 
 
-KStmt = Union[KNothing, KPause, KEmit, KExit, KPresent, KSuspend, KSeq, KPar, KLoop, KTrap, KSignal]
+KStmt = KNothing | KPause | KEmit | KExit | KPresent | KSuspend | KSeq | KPar | KLoop | KTrap | KSignal
 
 
 @dataclass(frozen=True, slots=True)
@@ -230,7 +229,7 @@ def signal(span: Span, decl: int, name: str, body: KStmt) -> KStmt:
     return KSignal(span, decl, name, body, body.mask, body.codes)
 
 
-@dataclass
+@dataclass(eq=False)  # compared by identity: synthetic entries look alike
 class _TrapEntry:
     names: dict[str, Ref | None]  # user names -> flag signal (multi-trap handlers) or None
     synthetic: bool = False

@@ -5,14 +5,36 @@ user's, so that a user `exit T` inside an `abort` body gets the right depth.
 """
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
+from typing import Any
 
 from ..diagnostics import CompileError, DiagnosticSink
 from ..source import Span
 from . import ast
-from .kernel import (KAnd, KEmit, KExit, KLoop, KNot, KNothing, KOr, KPause, KProgram, KSig,
-                     KStmt, KTest, PauseInfo, Ref, _State, _TrapEntry, par, present, seq, signal,
-                     suspend, trap)
+from .kernel import (
+    KAnd,
+    KEmit,
+    KExit,
+    KLoop,
+    KNot,
+    KNothing,
+    KOr,
+    KPause,
+    KProgram,
+    KSig,
+    KStmt,
+    KTest,
+    PauseInfo,
+    Ref,
+    _State,
+    _TrapEntry,
+    par,
+    present,
+    seq,
+    signal,
+    suspend,
+    trap,
+)
 
 
 def expand_module(module: ast.Module) -> KProgram:
@@ -35,7 +57,7 @@ class _Expander:
     def __init__(self, sink: DiagnosticSink):
         self.sink = sink
         self.st = _State()
-        self._rules: dict[type, Callable[[ast.Stmt], KStmt]] = {
+        self._rules: dict[type, Callable[[Any], KStmt]] = {
             ast.Nothing: lambda s: KNothing(s.span),
             ast.Pause: lambda s: self.pause(s.span, "pause"),
             ast.Emit: lambda s: self.emit(s.signal, s.span),
@@ -143,7 +165,7 @@ class _Expander:
         body = self.stmt(s.body)
         self.st.scopes.pop()
         for name in reversed(s.names):
-            body = signal(s.span, int(refs[name][1]), name, body)  # type: ignore[arg-type]
+            body = signal(s.span, _decl(refs[name]), name, body)
         return body
 
     def _trap(self, s: ast.Trap) -> KStmt:
@@ -189,7 +211,7 @@ class _Expander:
                     for n, h in handled.items()]
         out = seq(s.span, [body, par(s.span, handlers)])
         for name in reversed(list(handled)):
-            out = signal(s.span, int(flags[name][1]), "%" + name, out)  # type: ignore[index, arg-type]
+            out = signal(s.span, _decl(flags[name]), "%" + name, out)
         return out
 
     # ------------------------------------------------------------------ derived statements
@@ -252,7 +274,13 @@ class _Expander:
             out = seq(s.span, [trap(s.span, out), self.stmt(s.handler)])
         self.st.traps.remove(done)
         out = trap(s.span, out)
-        return signal(s.span, int(flag[1]), "%abort", out) if flag else out  # type: ignore[arg-type]
+        return signal(s.span, _decl(flag), "%abort", out) if flag else out
+
+
+def _decl(ref: Ref | None) -> int:
+    """The declaration number of a local signal reference."""
+    assert ref is not None and ref[0] == "l" and isinstance(ref[1], int)
+    return ref[1]
 
 
 def _expr_text(e: ast.SigExpr) -> str:
@@ -264,4 +292,4 @@ def _expr_text(e: ast.SigExpr) -> str:
     return "[" + op.join(_expr_text(a) for a in e.args) + "]"
 
 
-__all__ = ["expand_module", "CompileError"]
+__all__ = ["CompileError", "expand_module"]

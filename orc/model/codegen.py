@@ -133,7 +133,9 @@ def _standard_params(j: Joint) -> tuple[float, list[float], np.ndarray]:
 def _crba(b: Block, robot: Robot, loc: list[Local]) -> list[list[Sym]]:
     n = robot.dof
     params = [_standard_params(j) for j in robot.joints]
-    mc, MS, J = [0.0] * n, [None] * n, [None] * n
+    mc: list[float] = [0.0] * n
+    MS: list[Vec3] = [s.vec([0.0] * 3)] * n  # composite first moments, frame i
+    J: list[Mat3] = [s.sym_mat(np.zeros((3, 3)))] * n  # composite inertias about O_i
     mc[-1], MS[-1], J[-1] = params[-1][0], s.vec(params[-1][1]), s.sym_mat(params[-1][2])
     for i in range(n - 2, -1, -1):  # composite of links i..n-1 in frame i (0-based)
         R, P = loc[i + 1].R, loc[i + 1].P

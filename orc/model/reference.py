@@ -51,16 +51,16 @@ def cpp_model_builder(robot: Robot, fn_name: str = "build_model") -> str:
         T = joint_placement(robot, j)
         jm = "JointModelRZ" if j.revolute else "JointModelPZ"
         lines += [f"  R << {_csv(T[:3, :3].ravel())}; p << {_csv(T[:3, 3])};",
-                  f"  parent = m.addJoint(parent, pinocchio::{jm}(), pinocchio::SE3(R, p), "
-                  f"\"{j.name}\");",
+                  (f"  parent = m.addJoint(parent, pinocchio::{jm}(), pinocchio::SE3(R, p), "
+                   f"\"{j.name}\");"),
                   f"  R << {_csv(np.asarray(j.inertia).ravel())}; c << {_csv(j.com)};",
-                  f"  m.appendBodyToJoint(parent, pinocchio::Inertia({j.mass!r}, c, R), "
-                  "pinocchio::SE3::Identity());"]
+                  (f"  m.appendBodyToJoint(parent, pinocchio::Inertia({j.mass!r}, c, R), "
+                   "pinocchio::SE3::Identity());")]
     tool = frame_matrix(robot.tool)
     arm = _csv([j.rotor_inertia for j in robot.joints])
     lines += [f"  R << {_csv(tool[:3, :3].ravel())}; p << {_csv(tool[:3, 3])};",
-              "  m.addFrame(pinocchio::Frame(\"tool\", parent, 0, pinocchio::SE3(R, p), "
-              "pinocchio::OP_FRAME));",
+              ("  m.addFrame(pinocchio::Frame(\"tool\", parent, 0, pinocchio::SE3(R, p), "
+               "pinocchio::OP_FRAME));"),
               f"  m.armature.resize({robot.dof}); m.armature << {arm};",
               f"  m.gravity.linear(Eigen::Vector3d({_csv(robot.gravity)}));",
               "  return m;", "}"]

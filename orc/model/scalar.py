@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Iterable, Sequence
+from typing import Any
 
 SNAP = 1e-12  # |x| below this after folding a pi multiple (cos(pi/2) = 6e-17) is exactly 0
 
@@ -109,7 +110,9 @@ class Block:
         return self.temp(f"{fn}({text(x)})")
 
     def recip(self, x: Sym) -> Sym:
-        return const(1.0 / x.const) if x.known else self.temp(f"1.0 / ({text(x)})")
+        if x.const is not None:
+            return const(1.0 / x.const)
+        return self.temp(f"1.0 / ({text(x)})")
 
     def output(self, target: str, value: Sym) -> None:
         self._lines.append((None, f"{target} = {text(value)};"))
@@ -130,7 +133,7 @@ class Block:
 
 def text(x: Sym) -> str:
     """C++ expression of a symbol."""
-    if x.known:
+    if x.const is not None:
         return num(x.const)
     return x.code if x.coef == 1.0 else _sum_text([(x.coef, (x.code,))], 0.0)
 
@@ -197,5 +200,6 @@ def mm(b: Block, A: Mat3, B: Mat3) -> Mat3:
             for i in range(3)]
 
 
-def sym_mat(entries: Sequence[Sequence[float]]) -> Mat3:
+def sym_mat(entries: Any) -> Mat3:
+    """3x3 of constants from nested sequences or a numpy array."""
     return [[const(entries[i][j]) for j in range(3)] for i in range(3)]

@@ -5,6 +5,9 @@
 // SI units). Toolbox columns map to orc's: alpha -> alpha, A -> d, D -> r, theta offset 0.
 // Centres of mass `r` are in link frame i, inertias about the centre of mass (Ixx Iyy Izz, no
 // products). Link 1 has m = 0 and Izz = 0.35 kg m^2 (AKB report only the inertia about axis 1).
+// Its Ixx, Iyy never enter the joint dynamics of a fixed-base arm (link 1 only turns about z1 and
+// has no products of inertia); orc's checker requires a positive definite tensor, so they are set
+// to 0.175 each, the smallest physical choice (a flat disc: Ixx + Iyy >= Izz).
 // Rotor inertia: reflected motor inertia Jm G^2 from the toolbox's Jm and gear ratios G:
 //   291e-6*62.6111^2 = 1.14076, 409e-6*107.815^2 = 4.75425, 299e-6*53.7063^2 = 0.862426,
 //   35e-6*76.0364^2 = 0.202354, 35e-6*71.923^2 = 0.181052, 35e-6*76.686^2 = 0.205826 kg m^2.
@@ -17,7 +20,7 @@ robot PUMA560 {
     alpha = 0; d = 0 m; theta = 0; r = 0 m;
     range = [-160, 160] deg;
     mass = 0 kg;  com = [0, 0, 0] m;
-    inertia = [[0, 0, 0], [0, 0, 0], [0, 0, 0.35]] kg*m^2;
+    inertia = [[0.175, 0, 0], [0, 0.175, 0], [0, 0, 0.35]] kg*m^2;
     rotor_inertia = 1.14076 kg*m^2;
   }
   joint q2 : revolute {

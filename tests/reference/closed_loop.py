@@ -11,7 +11,8 @@ Discrete timing (orc's default, see docs/readings.md):
   instant) -> read q, qdot (plant state at the instant) -> KIN, DIF -> OBS_BUT (T3: stop)
   -> OBS_SING (|det J| < det_s; an indicator change restarts the lambda ramp at this
   instant) -> y filter (``'tick'``) -> TF (e, lambda, lambda_dot) -> JD, JL, TD -> CO;
-  the new torque is applied from this instant to the next control instant;
+  the new torque, clipped to the robot's torque limits, is applied from this instant to
+  the next control instant (the logged ``tau`` is the applied one);
 * y filter ``'plant'``: the rate limiter runs after every plant step instead (using q at
   the step's end); ``'continuous'``: dy/dt = alpha (q - y) integrated with the plant's RK4;
   ``'off'``: no y term in e (lambda only in JD: damped least squares).
@@ -48,6 +49,7 @@ class Options:
     det_s: float | None = None
     lambda_max: float | None = None
     T_lambda: float | None = None
+    lambda_ramp: str = "hermite"      # hermite (C2 always) | paper (eq. 33 literally)
     plant_us: int = 1000
     ctrl_us: int = 10000
     tg_us: int = 15000
@@ -102,7 +104,7 @@ def simulate(exp: Experiment, opt: Options = Options(), robot: Robot | None = No
     det_s = exp.det_s if opt.det_s is None else opt.det_s
     lmax = exp.lambda_max if opt.lambda_max is None else opt.lambda_max
     T_lam = exp.T_lambda if opt.T_lambda is None else opt.T_lambda
-    sched = ctl.LambdaSchedule(lmax, T_lam)
+    sched = ctl.LambdaSchedule(lmax, T_lam, opt.lambda_ramp)
     use_y = opt.y_filter != "off"
     solve = "cholesky" if opt.jd == "simplified" else "lu"
 
@@ -123,6 +125,8 @@ def simulate(exp: Experiment, opt: Options = Options(), robot: Robot | None = No
     events: list[tuple[float, str]] = []
     end_reason = "done"
     chol_fail = 0
+    sat_count = 0
+    tau_cmd_max = np.zeros(6)
     t_us = 0
     h = opt.plant_us * 1e-6
     Tc = opt.ctrl_us * 1e-6
@@ -172,6 +176,11 @@ def simulate(exp: Experiment, opt: Options = Options(), robot: Robot | None = No
         except np.linalg.LinAlgError:
             chol_fail += 1
             tau = ctl.control_law(M, N, L, e, dedt, qd, opt.k, opt.mu, opt.mu_on, solve="lu")
+        tau_cmd_max = np.maximum(tau_cmd_max, np.abs(tau))
+        tau_sat = robot.saturate(tau)
+        if np.any(tau_sat != tau):
+            sat_count += 1
+        tau = tau_sat
         if prev_tau is not None:
             dtau_max = max(dtau_max, float(np.max(np.abs(tau - prev_tau))))
         prev_tau = tau
@@ -216,6 +225,8 @@ def simulate(exp: Experiment, opt: Options = Options(), robot: Robot | None = No
         t_min_det=float(res.t[int(np.argmin(np.abs(res.det)))]),
         min_abs_det=float(np.min(np.abs(res.det))),
         qd_max=qd_max.tolist(), tau_max=np.max(np.abs(res.tau), axis=0).tolist(),
+        tau_cmd_max=tau_cmd_max.tolist(), sat_count=sat_count,
+        dynamics=robot.dynamics_source,
         qdd_max=qdd_max.tolist(), dtau_max=dtau_max,
         pos_err_max=float(np.max(pe)), pos_err_final=float(pe[-1]),
         ori_err_max=float(np.max(res.ori_err)), ori_err_final=float(res.ori_err[-1]),

@@ -21,31 +21,63 @@ from .trajectory import quintic
 
 
 class LambdaSchedule:
-    """Eq. (33) with the quintic ``xi(s) = 10 s^3 - 15 s^4 + 6 s^5``, ``s = (t - t_k)/T_lambda``.
+    """Eq. (33): on a change of the indicator at ``t_k`` lambda ramps over ``T_lambda`` from
+    its current value ``lambda(t_k)`` to ``lambda_max`` (indicator 1) or 0 (indicator 0).
 
-    On a change of the indicator at ``t_k`` the ramp starts from the current value
-    ``lambda(t_k)`` towards ``lambda_max`` (indicator 1) or 0 (indicator 0)."""
+    ``mode='paper'``: ``lambda = lambda_k + xi(s) (target - lambda_k)``, ``s = (t - t_k) /
+    T_lambda``, ``xi = 10 s^3 - 15 s^4 + 6 s^5``. C2 only when the switch happens with lambda
+    at rest; a switch in the middle of a ramp makes lambda_dot jump (xi'(0) = 0).
+    ``mode='hermite'`` (orc's default): the quintic in s that starts from the current
+    ``(lambda, lambda_dot, lambda_ddot)`` and ends at ``(target, 0, 0)`` -- identical to the
+    paper's when the switch happens at rest, C2 always::
 
-    def __init__(self, lambda_max: float, T_lambda: float):
+        D = target - l0;  v0 = T dl0;  a0 = T^2 ddl0
+        lambda(s) = l0 + v0 s + a0/2 s^2 + (10 D - 6 v0 - 1.5 a0) s^3
+                    + (-15 D + 8 v0 + 1.5 a0) s^4 + (6 D - 3 v0 - 0.5 a0) s^5
+    """
+
+    def __init__(self, lambda_max: float, T_lambda: float, mode: str = "hermite"):
         self.lmax = float(lambda_max)
         self.T = float(T_lambda)
+        self.mode = mode
         self.ind = False
         self.tk = 0.0
-        self.l0 = 0.0
+        self.c = np.zeros(6)  # polynomial in s of the current ramp (lambda = 0 at rest)
+
+    def _eval(self, t: float) -> tuple[float, float, float]:
+        if self.T <= 0.0:
+            return (self.lmax if self.ind else 0.0), 0.0, 0.0
+        s = (t - self.tk) / self.T
+        if s >= 1.0:
+            return float(np.polyval(self.c[::-1], 1.0)), 0.0, 0.0
+        s = max(s, 0.0)
+        c = self.c
+        p = sum(c[m] * s**m for m in range(6))
+        dp = sum(m * c[m] * s ** (m - 1) for m in range(1, 6))
+        ddp = sum(m * (m - 1) * c[m] * s ** (m - 2) for m in range(2, 6))
+        return p, dp / self.T, ddp / self.T**2
 
     def value(self, t: float) -> tuple[float, float]:
-        """``(lambda(t), lambda_dot(t))``."""
-        target = self.lmax if self.ind else 0.0
-        if self.T <= 0.0:
-            return target, 0.0
-        xi, dxi, _ = quintic((t - self.tk) / self.T)
-        return self.l0 + xi * (target - self.l0), dxi / self.T * (target - self.l0)
+        """``(lambda(t), lambda_dot(t))``, lambda clamped to ``[0, lambda_max]`` (a guard for
+        the Hermite ramp; it never activates in the seven experiments beyond rounding)."""
+        p, dp, _ = self._eval(t)
+        if p < 0.0 or p > self.lmax:
+            return min(max(p, 0.0), self.lmax), 0.0
+        return p, dp
 
     def switch(self, t: float, indicator: bool) -> None:
         """Indicator change at ``t`` (no-op if unchanged)."""
         if bool(indicator) == self.ind:
             return
-        self.l0 = self.value(t)[0]
+        l0, dl0, ddl0 = self._eval(t)
+        target = self.lmax if indicator else 0.0
+        D = target - l0
+        if self.mode == "paper":
+            v0 = a0 = 0.0
+        else:
+            v0, a0 = dl0 * self.T, ddl0 * self.T**2
+        self.c = np.array([l0, v0, 0.5 * a0, 10 * D - 6 * v0 - 1.5 * a0,
+                           -15 * D + 8 * v0 + 1.5 * a0, 6 * D - 3 * v0 - 0.5 * a0])
         self.tk = t
         self.ind = bool(indicator)
 

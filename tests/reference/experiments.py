@@ -75,7 +75,7 @@ class Experiment:
 
 
 def experiments(wrist2_split: str = "proportional", elbow_fix: str = "boundary",
-                elbow_params: tuple = (0.015, 0.01, 0.3)) -> dict[str, Experiment]:
+                elbow_params: tuple = (0.015, 0.001, 0.6)) -> dict[str, Experiment]:
     """The seven experiments. ``wrist2_split``: 'equal' (1.5 + 1.5 s) or 'proportional'
     (3 s split in proportion to the rotation angles 90 and 120 deg: 1.286 + 1.714 s).
     ``elbow_params``: (det_s, lambda_max, T_lambda) for the elbow (the paper gives none)."""

@@ -8,8 +8,9 @@ Table 1 that reproduces the initial poses of section 5 (see docs/readings.md):
 The tool frame R6 is DH frame 6 (its origin O6 includes ``r6``).
 
 Dynamics: the paper gives none. ``DEFAULT_DYNAMICS`` is a plausible 1 m-class arm (link
-masses 15, 10, 8, 3, 2, 1 kg, uniform cylinders); :func:`dynamics_from_robot_file` reads the
-project's ``specs/robots/aid_v5.robot`` when it exists and has numbers we can parse.
+masses 15, 10, 8, 3, 2, 1 kg, uniform cylinders, no friction); :func:`read_robot_file` reads
+the project's ``specs/robots/aid_v5.robot`` (masses, inertias, rotor inertias, friction,
+torque limits) with its own small parser, and :class:`Robot` uses it when it exists.
 
 This module is independent of the project's ``orc.model``: it only uses numpy and Pinocchio.
 """
@@ -54,7 +55,7 @@ class Link:
     """Inertial data of one link, expressed in its DH frame."""
     mass: float
     com: tuple[float, float, float]
-    inertia: tuple[float, float, float]  # principal moments at the COM, along the frame axes
+    inertia: object  # 3 principal moments or a 3x3 matrix, at the COM, link-frame axes
 
 
 def _cyl(m: float, radius: float, length: float, axis: int) -> tuple[float, float, float]:
@@ -74,28 +75,52 @@ DEFAULT_DYNAMICS: tuple[Link, ...] = (
 )
 
 
-def dynamics_from_robot_file(path: str | Path = "specs/robots/aid_v5.robot"
-                             ) -> tuple[Link, ...] | None:
-    """Best-effort reader of the project's robot file: returns its link masses, COMs and
-    inertias when it holds six ``mass`` entries (and optionally ``com``/``inertia`` vectors),
-    else ``None``. Unparsed fields fall back to ``DEFAULT_DYNAMICS``."""
+def _num(expr: str) -> float:
+    """Evaluate a robot-file number such as ``-pi/2``, ``3pi/4`` or ``0.26``."""
+    e = re.sub(r"(\d)\s*pi", r"\1*pi", expr.strip())
+    return float(eval(e, {"__builtins__": {}}, {"pi": PI}))  # noqa: S307 (own file, numbers)
+
+
+def read_robot_file(path: str | Path = "specs/robots/aid_v5.robot") -> dict | None:
+    """Read the project's robot file (``joint qN : revolute { ... }`` blocks) with a small
+    independent parser: DH entries, mass, com, inertia (3x3 at the COM, link-frame axes),
+    viscous, coulomb, rotor_inertia, tau_max. Returns ``None`` if the file is missing or
+    does not hold six revolute joints."""
     p = Path(path)
+    if not p.is_absolute():
+        p = Path(__file__).resolve().parents[2] / p
     if not p.exists():
         return None
-    text = p.read_text()
-    masses = [float(m) for m in re.findall(r"\bmass\s*[=:]?\s*([-+0-9.eE]+)", text)]
-    if len(masses) != 6:
+    text = re.sub(r"//[^\n]*", "", p.read_text())
+    blocks = re.findall(r"joint\s+(\w+)\s*:\s*revolute\s*\{(.*?)\}", text, re.S)
+    if len(blocks) != 6:
         return None
-    num = r"([-+0-9.eE]+)"
-    vec = rf"[\[(]\s*{num}\s*,\s*{num}\s*,\s*{num}\s*[\])]"
-    coms = [tuple(float(x) for x in m) for m in re.findall(rf"\bcom\s*[=:]?\s*{vec}", text)]
-    ins = [tuple(float(x) for x in m) for m in re.findall(rf"\binertia\s*[=:]?\s*{vec}", text)]
-    links = []
-    for i in range(6):
-        d = DEFAULT_DYNAMICS[i]
-        links.append(Link(masses[i], coms[i] if len(coms) == 6 else d.com,
-                          ins[i] if len(ins) == 6 else d.inertia))
-    return tuple(links)
+
+    def field_(body: str, key: str, default=None):
+        m = re.search(rf"\b{key}\s*=\s*([^;]+);", body)
+        if not m:
+            return default
+        v = re.sub(r"\b(kg\*m\^2|kg|m/s\^2|N\*m\*s/rad|N\*m|rad|m)\b", "", m.group(1)).strip()
+        if v.startswith("["):
+            return np.array(eval(re.sub(r"(\d)\s*pi", r"\1*pi", v),  # noqa: S307
+                                 {"__builtins__": {}}, {"pi": PI}), float)
+        return _num(v)
+
+    out: dict = {"table": [], "links": [], "viscous": [], "coulomb": [], "rotor": [],
+                 "tau_max": [], "range": [], "path": str(p)}
+    for _, body in blocks:
+        out["table"].append(tuple(field_(body, k, 0.0) for k in ("alpha", "d", "theta", "r")))
+        I = field_(body, "inertia", np.zeros((3, 3)))
+        out["links"].append(Link(field_(body, "mass", 0.0),
+                                 tuple(field_(body, "com", np.zeros(3))), np.asarray(I)))
+        for k, key in (("viscous", "viscous"), ("coulomb", "coulomb"),
+                       ("rotor", "rotor_inertia")):
+            out[k].append(field_(body, key, 0.0))
+        out["tau_max"].append(field_(body, "tau_max", np.inf))
+        out["range"].append(field_(body, "range", np.array([-np.inf, np.inf])))
+    g = re.search(r"gravity\s*=\s*\[([^\]]*)\]", text)
+    out["gravity"] = -float(g.group(1).split(",")[2]) if g else 9.81
+    return out
 
 
 def dh_transform(alpha: float, d: float, theta: float, r: float) -> np.ndarray:
@@ -127,31 +152,60 @@ def det_j_closed_form(q: np.ndarray) -> float:
 
 @dataclass
 class Robot:
-    """Pinocchio model + data of the AID-V5 with convenience kinematics/dynamics calls."""
-    links: tuple[Link, ...] = DEFAULT_DYNAMICS
-    table: tuple = DH_READING
-    gravity: float = 9.81
+    """Pinocchio model + data of the AID-V5 with kinematics/dynamics calls.
+
+    ``Robot()`` uses the project's robot file ``specs/robots/aid_v5.robot`` when it exists
+    (read by :func:`read_robot_file`; its DH entries must equal ``DH_READING``), else
+    ``DEFAULT_DYNAMICS`` without friction. ``Robot(source="default")`` forces the latter.
+    Rotor inertias are Pinocchio's ``armature`` (added to M's diagonal); N includes viscous
+    and Coulomb friction ``fv qd + fc sign(qd)`` (sign(0) = 0)."""
+    source: str = "file"
+    robot_file: str = "specs/robots/aid_v5.robot"
     model: pin.Model = field(init=False)
     data: pin.Data = field(init=False)
     tool: int = field(init=False)
 
     def __post_init__(self) -> None:
+        spec = read_robot_file(self.robot_file) if self.source == "file" else None
+        if spec is not None:
+            tab = spec["table"]
+            if not np.allclose(np.array(tab), np.array(DH_READING), atol=1e-9):
+                raise ValueError(f"{spec['path']}: DH table differs from orc's reading")
+            links = tuple(spec["links"])
+            self.viscous = np.array(spec["viscous"])
+            self.coulomb = np.array(spec["coulomb"])
+            rotor = np.array(spec["rotor"])
+            self.tau_max = np.array(spec["tau_max"])
+            gravity = spec["gravity"]
+            self.dynamics_source = spec["path"]
+        else:
+            links = DEFAULT_DYNAMICS
+            self.viscous = np.zeros(6)
+            self.coulomb = np.zeros(6)
+            rotor = np.zeros(6)
+            self.tau_max = np.full(6, np.inf)
+            gravity = 9.81
+            self.dynamics_source = "DEFAULT_DYNAMICS"
         m = pin.Model()
         m.name = "aid_v5_reference"
         parent = 0
-        for i, ((al, d, off, r), ln) in enumerate(zip(self.table, self.links)):
+        for i, ((al, d, off, r), ln) in enumerate(zip(DH_READING, links)):
             # RotX(al) TransX(d) RotZ(q + off) TransZ(r) = [RotX TransX RotZ(off) TransZ(r)] RotZ(q)
             T = dh_transform(al, d, off, r)
             place = pin.SE3(T[:3, :3].copy(), T[:3, 3].copy())
             jid = m.addJoint(parent, pin.JointModelRZ(), place, f"q{i + 1}",
                              np.array([1e3]), np.array([1e3]),
                              np.array([Q_MIN[i]]), np.array([Q_MAX[i]]))
-            inertia = pin.Inertia(ln.mass, np.array(ln.com), np.diag(ln.inertia))
-            m.appendBodyToJoint(jid, inertia, pin.SE3.Identity())
+            I = np.asarray(ln.inertia, float)
+            I = np.diag(I) if I.shape == (3,) else I
+            m.appendBodyToJoint(jid, pin.Inertia(ln.mass, np.array(ln.com, float), I),
+                                pin.SE3.Identity())
             parent = jid
         self.tool = m.addFrame(pin.Frame("R6", parent, 0, pin.SE3.Identity(),
                                          pin.FrameType.OP_FRAME))
-        m.gravity = pin.Motion(np.array([0.0, 0.0, -self.gravity, 0.0, 0.0, 0.0]))
+        m.gravity = pin.Motion(np.array([0.0, 0.0, -gravity, 0.0, 0.0, 0.0]))
+        m.armature = rotor
+        self.links = links
         self.model = m
         self.data = m.createData()
 
@@ -175,15 +229,23 @@ class Robot:
             m, d, self.tool, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).copy()
 
     # --- dynamics ---------------------------------------------------------------------
+    def friction(self, qd: np.ndarray) -> np.ndarray:
+        """Joint friction ``fv qd + fc sign(qd)``."""
+        return self.viscous * qd + self.coulomb * np.sign(qd)
+
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
-        """Joint-space inertia M(q) (full symmetric)."""
+        """Joint-space inertia M(q) including rotor inertias (full symmetric)."""
         M = pin.crba(self.model, self.data, q)
         return np.triu(M) + np.triu(M, 1).T
 
     def nonlinear(self, q: np.ndarray, qd: np.ndarray) -> np.ndarray:
-        """N(q, qdot) of eq. (2): Coriolis, centrifugal and gravity torques."""
-        return pin.rnea(self.model, self.data, q, qd, np.zeros(6)).copy()
+        """N(q, qdot) of eq. (2): Coriolis, centrifugal, gravity and friction torques."""
+        return pin.rnea(self.model, self.data, q, qd, np.zeros(6)).copy() + self.friction(qd)
+
+    def saturate(self, tau: np.ndarray) -> np.ndarray:
+        """Actuator torque limits of the robot file (none for DEFAULT_DYNAMICS)."""
+        return np.clip(tau, -self.tau_max, self.tau_max)
 
     def forward_dynamics(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        """qddot = M^-1 (tau - N) (ABA)."""
-        return pin.aba(self.model, self.data, q, qd, tau).copy()
+        """qddot = M^-1 (tau - N) (ABA), friction included, ``tau`` as applied."""
+        return pin.aba(self.model, self.data, q, qd, tau - self.friction(qd)).copy()

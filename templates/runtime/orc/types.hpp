@@ -28,6 +28,6 @@ struct Twist {
 /// Status returned by every compute(): 0 ok, > 0 a numerical warning the scheduler counts.
 enum Status : int { kOk = 0, kNotPositive = 1, kNonFinite = 2 };
 
-constexpr double seconds(Micros t_us) noexcept { return static_cast<double>(t_us) * 1e-6; }
+constexpr double seconds(Micros t_us) noexcept { return static_cast<double>(t_us) / 1e6; }
 
 }  // namespace orc

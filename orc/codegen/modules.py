@@ -1,0 +1,175 @@
+"""Per-class template context of a module task: ports, parameters and the class's own constants.
+
+`module_context(task, module, plant_step_us)` returns a plain dict; `m.io[port]` is the C++
+member of each port, `m.p[param]` the member of a tunable parameter or the literal of a fixed
+one, `m.k` what the class template needs beyond that.
+"""
+from __future__ import annotations
+
+from typing import Any, Callable
+
+import numpy as np
+
+from .. import ir
+from ..library import CLASSES, USER
+from . import names
+from .names import CodegenError, dbl
+from .trajectory import segments
+
+CTYPES = {"scalar": "double", "bool": "bool", "event": "bool", "vec3": "orc::Vec3",
+          "vec6": "orc::Vec6", "twist": "orc::Twist", "mat6": "orc::Mat6", "frame": "orc::Frame",
+          "jointvec": "Robot::Vec"}
+ROBOT = "Robot"  # the alias task.cpp declares for the robot model type
+
+
+def _param(m: ir.Module, name: str) -> ir.Param:
+    p = m.param(name)
+    if p is None:  # the checker fills defaults; a missing one is a bug upstream
+        raise ValueError(f"module {m.name}: parameter {name} missing from the IR")
+    return p
+
+
+def _literal(p: ir.Param) -> tuple[str, str]:
+    """(C++ type, literal) of a scalar-like parameter."""
+    if p.kind == "bool":
+        return "bool", names.boolean(bool(p.value))
+    if p.kind in ("scalar", "int"):
+        return "double", dbl(float(p.value))  # type: ignore[arg-type]
+    raise ValueError(f"parameter {p.name} of kind {p.kind} is not scalar")
+
+
+def _common(task: ir.RobotTask, m: ir.Module) -> dict[str, Any]:
+    if m.cls == USER or m.cls not in CLASSES:
+        raise CodegenError(f"module '{m.name}': class '{m.cls}' has no simulator template")
+    spec = CLASSES[m.cls]
+    ports = [(p.name, p.direction, p.kind) for p in spec.ports]
+    io = {n: names.port_member(d, n) for n, d, _ in ports}
+    inputs = [{"port": n, "member": io[n], "ctype": CTYPES[k], "unit": ""}
+              for n, d, k in ports if d == "in"]
+    outputs = [{"port": n, "member": io[n], "ctype": CTYPES[k], "unit": ""}
+               for n, d, k in ports if d == "out"]
+    p: dict[str, str] = {}
+    tunables = []
+    for prm in m.params:
+        if prm.kind not in ("bool", "scalar", "int"):
+            continue
+        ctype, lit = _literal(prm)
+        if prm.tunable:
+            member = names.param_member(prm.name)
+            tunables.append({"member": member, "ctype": ctype, "literal": lit,
+                             "comment": f"{prm.name} ({prm.unit})"})
+            p[prm.name] = member
+        else:
+            p[prm.name] = lit
+    events = [{"index": i, "event": names.event_text(e), "ident": _event_ident(task, e)}
+              for i, e in enumerate(m.emits)]
+    return {"name": m.name, "cls": m.cls, "role": m.role, "doc": spec.doc,
+            "cpp_class": names.module_class(m.name), "var": names.module_var(m.name),
+            "file": names.module_file(m.name), "template": f"modules/{m.cls}.hpp.j2",
+            "period_us": m.timing.period_us, "offset_us": 0, "priority": m.timing.priority,
+            "robot": ROBOT, "io": io, "inputs": inputs, "outputs": outputs, "p": p,
+            "consts": [], "tunables": tunables, "events": events, "ev_member": "ev", "k": {}}
+
+
+def _event_ident(task: ir.RobotTask, name: str) -> str:
+    ev = task.event(name)
+    return names.ident(ev.ident if ev is not None else name, "event identifier")
+
+
+# ------------------------------------------------------------------ class-specific constants
+def _tg(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
+    via = [np.asarray(f, dtype=float) for f in _param(m, "via").value]  # type: ignore[union-attr]
+    dur = [float(x) for x in _param(m, "durations").value]  # type: ignore[union-attr]
+    if len(dur) != len(via) - 1:
+        raise CodegenError(f"module '{m.name}': {len(via)} via frames need {len(via) - 1} "
+                           f"durations, got {len(dur)}")
+    if any(d <= 0 for d in dur):
+        raise CodegenError(f"module '{m.name}': durations must be positive")
+    segs = segments(via, dur, str(_param(m, "interpolation").value), str(_param(m, "path").value))
+    out = [{"t0": dbl(s.t0), "T": dbl(s.T), "r": [dbl(x) for x in s.r],
+            "pc": [[dbl(x) for x in row] for row in s.pc],
+            "A0": [dbl(x) for row in s.A0 for x in row], "u": [dbl(x) for x in s.u],
+            "theta": dbl(s.theta)} for s in segs]
+    return {"nseg": len(segs), "segments": out, "T_total": dbl(sum(dur)), "traj_fn": "trajectory",
+            "T_total_us": int(round(sum(dur) * 1e6))}
+
+
+def _kin(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
+    frame = int(float(_param(m, "frame").value))  # type: ignore[arg-type]
+    n = task.robot.dof
+    if not 0 <= frame <= n:
+        raise CodegenError(f"module '{m.name}': frame must be 0 (tool) or 1..{n}")
+    return {"data": "data", "frame_index": n if frame == 0 else frame - 1, "o4_index": min(3, n - 1)}
+
+
+def _dif(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
+    if task.robot.dof != 6:
+        raise CodegenError(f"module '{m.name}': the SE(3) modules need a 6-joint robot")
+    return {"data": "data", "jac": "jac"}
+
+
+_YMODES = {"tick": "orc::YMode::Tick", "plant": "orc::YMode::Plant",
+           "continuous": "orc::YMode::Continuous", "off": "orc::YMode::Off"}
+
+
+def _tf(task: ir.RobotTask, m: ir.Module, step: int) -> dict[str, Any]:
+    period = m.timing.period_us
+    if period % step:
+        raise CodegenError(f"module '{m.name}': period {period} us is not a multiple of the plant step")
+    return {"sched": "schedule", "filter": "yfilter", "mode": _YMODES[str(_param(m, "y_filter").value)],
+            "substeps": period // step, "dt": dbl(period * 1e-6)}
+
+
+def _model(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
+    return {"model": str(_param(m, "model").value)}
+
+
+def _none(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
+    return {}
+
+
+def _co(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
+    G = [dbl(x) for row in _param(m, "G").value for x in row]  # type: ignore[union-attr]
+    D = [dbl(x) for row in _param(m, "D").value for x in row]  # type: ignore[union-attr]
+    model = str(_param(m, "model").value)
+    pert = float(_param(m, "perturbation").value) if model == "perturbed" else 0.0  # type: ignore[arg-type]
+    return {"data": "data", "M": "M", "N": "N", "G": G, "D": D, "G_fn": "gain_G", "D_fn": "gain_D",
+            "scale": dbl(1.0 + pert)}
+
+
+def _pr(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
+    h = float(_param(m, "step").value)  # type: ignore[arg-type]
+    step_us = int(round(h * 1e6))
+    if step_us <= 0 or abs(step_us * 1e-6 - h) > 1e-12:
+        raise CodegenError(f"plant '{m.name}': step must be a positive whole number of microseconds")
+    return {"plant": "robot", "q0": [dbl(x) for x in _param(m, "q0").value],  # type: ignore[union-attr]
+            "qd0": [dbl(x) for x in _param(m, "qd0").value],  # type: ignore[union-attr]
+            "tau_max": [dbl(j.tau_max) for j in task.robot.joints], "step_us": step_us,
+            "h": dbl(step_us * 1e-6), "rk4": names.boolean(_param(m, "integrator").value == "rk4")}
+
+
+def _prec(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
+    t = float(_param(m, "start_at").value)  # type: ignore[arg-type]
+    return {"fired": "fired", "start_us": int(round(t * 1e6))}
+
+
+def _sing(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
+    return {"inside": "inside", "measure": str(_param(m, "measure").value)}
+
+
+def _but(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
+    return {"inside": "inside", "q_min": [dbl(j.q_min) for j in task.robot.joints],
+            "q_max": [dbl(j.q_max) for j in task.robot.joints]}
+
+
+BUILDERS: dict[str, Callable[[ir.RobotTask, ir.Module, int], dict[str, Any]]] = {
+    "TG_SE3": _tg, "KIN": _kin, "DIF": _dif, "TF_SE3": _tf, "JD_SE3": _model, "JL_SE3": _none,
+    "TD_SE3": _model, "CO_SE3": _co, "AID_PR": _pr, "OBS_PREC": _prec, "OBS_SING": _sing,
+    "OBS_BUT": _but,
+}
+
+
+def module_context(task: ir.RobotTask, m: ir.Module, plant_step_us: int) -> dict[str, Any]:
+    ctx = _common(task, m)
+    ctx["k"] = BUILDERS[m.cls](task, m, plant_step_us)
+    return ctx

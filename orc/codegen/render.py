@@ -1,0 +1,77 @@
+"""Template context -> generated files (text), and writing them only when they change."""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from pathlib import Path
+
+import jinja2
+
+from .. import ir
+from . import atr, context
+
+ROOT = Path(__file__).resolve().parents[2]
+TEMPLATES = ROOT / "templates"
+RUNTIME = TEMPLATES / "runtime" / "orc"
+
+
+def _env() -> jinja2.Environment:
+    return jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)), undefined=jinja2.StrictUndefined,
+                              keep_trailing_newline=True, trim_blocks=False, lstrip_blocks=False,
+                              autoescape=False)
+
+
+def robot_header(robot: ir.Robot, banner: str) -> str:
+    try:
+        from ..model import codegen as model_codegen  # the robot-models helper's generator
+    except ImportError:  # INTERIM: until orc.model.codegen exists everywhere
+        from .standin_model import header
+
+        return header(robot, banner)
+    return model_codegen.generate_header(robot)
+
+
+def generate(task: ir.RobotTask) -> dict[str, str]:
+    """Every file of the generated task, relative path -> content (sorted, deterministic)."""
+    ctx = context.build_context(task)
+    env = _env()
+    files: dict[str, str] = {}
+    for m in ctx["modules"]:
+        files[m["file"]] = env.get_template(m["template"]).render(m=m).rstrip() + "\n"
+    files["task.cpp"] = env.get_template("task/task.cpp.j2").render(**ctx)
+    files["Makefile"] = env.get_template("task/Makefile.j2").render(**ctx)
+    files.update(atr.automaton_files(task, ctx["banner"]))
+    files[ctx["robot"]["header"]] = robot_header(task.robot, ctx["banner"])
+    for h in sorted(os.listdir(RUNTIME)):
+        if h.endswith(".hpp"):
+            files[f"orc/{h}"] = (RUNTIME / h).read_text()
+    files["context.json"] = json.dumps(ctx, indent=1, sort_keys=True) + "\n"
+    return dict(sorted(files.items()))
+
+
+def content_hash(files: dict[str, str], extra: str = "") -> str:
+    h = hashlib.sha256()
+    for name, text in sorted(files.items()):
+        h.update(name.encode() + b"\0" + text.encode() + b"\0")
+    h.update(extra.encode())
+    return h.hexdigest()[:20]
+
+
+def write_tree(files: dict[str, str], out: Path, prune: bool = False) -> list[str]:
+    """Writes files whose content changed; returns their names. prune: delete other files."""
+    changed = []
+    for name, text in files.items():
+        p = out / name
+        if p.exists() and p.read_text() == text:
+            continue
+        p.parent.mkdir(parents=True, exist_ok=True)
+        tmp = p.with_name(p.name + ".tmp")
+        tmp.write_text(text)
+        os.replace(tmp, p)
+        changed.append(name)
+    if prune and out.exists():
+        for p in sorted(out.rglob("*")):
+            if p.is_file() and p.relative_to(out).as_posix() not in files:
+                p.unlink()
+    return changed

@@ -1,0 +1,256 @@
+"""Explicit Mealy automaton of a module: exploration, bisimulation minimisation, text and DOT.
+
+A state is the set of pauses selected at the end of an instant (plus `boot`, before the first
+instant, and `final`, after termination). From each state one symbolic reaction
+(orc.esterel.reaction) gives, as BDDs over the inputs, the condition of each output and of each
+next pause; the input space is then split only by the *next state*, so a state has one
+transition per successor, guarded by a boolean function of the inputs (printed as a sum of
+conjunctions of present/absent inputs), and each output carries its condition inside that
+guard (printed bare when it is emitted on the whole transition). Nothing enumerates input
+valuations, which keeps a Robot-task with 32 independent exceptions small (docs/esterel.md).
+`Automaton.cubes()` expands this into the classic form: one transition per conjunction.
+"""
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass, field
+
+from . import ast
+from .bdd import FALSE, TRUE, Manager
+from .kernel import KProgram, expand_module
+from .reaction import BOOT, react
+
+FINAL = 0  # the pause mask of a terminated program
+
+
+@dataclass(frozen=True, slots=True)
+class Transition:
+    guard: int  # BDD over the inputs
+    target: int  # state index
+    outputs: tuple[tuple[str, int], ...]  # (output, condition within the guard), never false
+
+
+@dataclass(frozen=True, slots=True)
+class State:
+    index: int
+    name: str  # "boot", "final" or "sN"
+    final: bool
+    pauses: tuple[str, ...]  # what the program waits on (a representative's pauses)
+    transitions: tuple[Transition, ...]
+
+
+@dataclass(frozen=True, slots=True)
+class _Raw:
+    key: int  # BOOT or a pause mask
+    edges: tuple[tuple[int, int], ...]  # (guard, target key)
+    outputs: tuple[int, ...]  # condition per output, in declaration order
+
+
+@dataclass(frozen=True, slots=True)
+class Automaton:
+    name: str
+    inputs: tuple[str, ...]
+    outputs: tuple[str, ...]
+    states: tuple[State, ...]  # states[0] is boot
+    states_before_minimisation: int
+    mgr: Manager = field(repr=False, compare=False)
+
+    @property
+    def transition_count(self) -> int:
+        return sum(len(s.transitions) for s in self.states)
+
+    def step(self, state: int, present: frozenset[str] | set[str]) -> tuple[int, tuple[str, ...]]:
+        """One instant from `state` with the inputs in `present`: (next state, outputs sorted)."""
+        st = self.states[state]
+        for t in st.transitions:
+            if self.mgr.eval(t.guard, present):
+                outs = sorted(o for o, c in t.outputs if self.mgr.eval(c, present))
+                return t.target, tuple(outs)
+        return state, ()  # final: nothing happens any more
+
+    def run(self, instants: list[set[str]]) -> list[tuple[str, ...]]:
+        state, out = 0, []
+        for present in instants:
+            state, emitted = self.step(state, present)
+            out.append(emitted)
+        return out
+
+    # ------------------------------------------------------------------ printing
+    def formula(self, f: int, care: int = TRUE, style: str = "text") -> str:
+        """`f` where `care` holds, as a sum of products ("text": `A & !B | C`, "c": C++)."""
+        cover = self.mgr.isop(self.mgr.and_(f, care), self.mgr.or_(f, self.mgr.neg(care)))
+        neg, conj, disj, true, false = ("!", " && ", " || ", "true", "false") if style == "c" \
+            else ("!", " & ", " | ", "true", "false")
+        if not cover:
+            return false
+        cubes = []
+        for cube in cover:
+            lits = [(neg if not pos else "") + _var(self.mgr.names[v], style) for v, pos in sorted(cube)]
+            text = conj.join(lits) if lits else true
+            cubes.append(f"({text})" if style == "c" and len(cover) > 1 and len(lits) > 1 else text)
+        return disj.join(cubes)
+
+    def label(self, t: Transition) -> str:
+        outs = [o if self.mgr.implies(t.guard, c) else f"{o}?({self.formula(c, t.guard)})"
+                for o, c in t.outputs]
+        return self.formula(t.guard) + (" / " + " ".join(outs) if outs else "")
+
+    def to_text(self) -> str:
+        lines = [f"automaton {self.name}", "inputs " + " ".join(self.inputs),
+                 "outputs " + " ".join(self.outputs),
+                 f"states {len(self.states)} ({self.states_before_minimisation} before minimisation)",
+                 f"transitions {self.transition_count}", ""]
+        for s in self.states:
+            lines.append(f"{s.name}:" + (" " + ", ".join(s.pauses) if s.pauses else ""))
+            for t in s.transitions:
+                lines.append(f"  {self.label(t)} -> {self.states[t.target].name}")
+        return "\n".join(lines) + "\n"
+
+    def to_dot(self) -> str:
+        lines = [f'digraph "{self.name}" {{', "  rankdir=LR;", '  node [shape=circle, fontname="monospace"];',
+                 '  edge [fontname="monospace", fontsize=10];', '  start [shape=point];', "  start -> s0;"]
+        for s in self.states:
+            shape = ", shape=doublecircle" if s.final else ""
+            tip = ("\\n".join(s.pauses)).replace('"', "'")
+            lines.append(f'  s{s.index} [label="{s.name}"{shape}, tooltip="{tip}"];')
+        for s in self.states:
+            for t in s.transitions:
+                text = self.label(t).replace('"', "'")
+                lines.append(f'  s{s.index} -> s{t.target} [label="{text}"];')
+        return "\n".join(lines + ["}"]) + "\n"
+
+    def cubes(self) -> list[tuple[int, dict[str, bool], tuple[str, ...], int]]:
+        """Classic Mealy form: (state, conjunction of input literals, outputs, target)."""
+        m = self.mgr
+        out: list[tuple[int, dict[str, bool], tuple[str, ...], int]] = []
+        for s in self.states:
+            for t in s.transitions:
+                regions: list[tuple[int, tuple[str, ...]]] = [(t.guard, ())]
+                for o, c in t.outputs:
+                    regions = [r for g, outs in regions for r in
+                               ((m.and_(g, c), outs + (o,)), (m.diff(g, c), outs)) if r[0] != FALSE]
+                for g, outs in regions:
+                    for cube in m.isop(g, g):
+                        lits = {m.names[v]: pos for v, pos in cube}
+                        out.append((s.index, lits, tuple(sorted(outs)), t.target))
+        return out
+
+
+def _var(name: str, style: str) -> str:
+    return f"in_{name}_" if style == "c" else name
+
+
+# --------------------------------------------------------------------------- construction
+def build(module: ast.Module, mgr: Manager | None = None) -> Automaton:
+    """The minimised automaton of a module; CompileError when it is rejected."""
+    prog = expand_module(module)
+    mgr = mgr or Manager()
+    for name in prog.inputs:  # BDD order = declaration order: canonical printing
+        mgr.var(name)
+    raw = explore(prog, mgr)
+    return minimise(prog, raw, mgr)
+
+
+def explore(prog: KProgram, mgr: Manager) -> dict[int, _Raw]:
+    """Every reachable state, breadth first from boot."""
+    raw: dict[int, _Raw] = {}
+    queue = deque([BOOT])
+    seen = {BOOT}
+    while queue:
+        key = queue.popleft()
+        if key == FINAL:
+            raw[key] = _Raw(key, (), tuple(FALSE for _ in prog.outputs))
+            continue
+        where = "the first instant" if key == BOOT else f"the instant leaving {_describe(prog, key)}"
+        r = react(mgr, prog, key, where)
+        edges = _split(mgr, r.selected)
+        raw[key] = _Raw(key, tuple(edges), tuple(r.outputs[o] for o in prog.outputs))
+        for _, target in edges:
+            if target not in seen:
+                seen.add(target)
+                queue.append(target)
+    return raw
+
+
+def _split(mgr: Manager, selected: dict[int, int]) -> list[tuple[int, int]]:
+    """Partition the input space by the set of next selected pauses."""
+    leaves = [(TRUE, 0)]
+    for pid, f in sorted(selected.items()):
+        nxt = []
+        for g, mask in leaves:
+            for h, mk in ((mgr.and_(g, f), mask | 1 << pid), (mgr.diff(g, f), mask)):
+                if h != FALSE:
+                    nxt.append((h, mk))
+        leaves = nxt
+    return leaves
+
+
+def _describe(prog: KProgram, key: int) -> str:
+    return "the state " + ", ".join(_pause_labels(prog, key))
+
+
+def _pause_labels(prog: KProgram, key: int) -> tuple[str, ...]:
+    if key in (BOOT, FINAL):
+        return ()
+    return tuple(f"{p.label} @{p.span.line}:{p.span.col}"
+                 for i, p in enumerate(prog.pauses) if key >> i & 1)
+
+
+def _classes(mgr: Manager, raw: dict[int, _Raw]) -> dict[int, int]:
+    """Coarsest bisimulation: same outputs, and same guard towards each class of successors."""
+    cls: dict[int, int] = {}
+    ids: dict[object, int] = {}
+    for key, r in raw.items():
+        cls[key] = ids.setdefault((key == FINAL, r.outputs), len(ids))
+    while True:
+        ids = {}
+        nxt: dict[int, int] = {}
+        for key, r in raw.items():
+            towards: dict[int, int] = {}
+            for g, t in r.edges:
+                towards[cls[t]] = mgr.or_(towards.get(cls[t], FALSE), g)
+            sig = (cls[key], frozenset(towards.items()))
+            nxt[key] = ids.setdefault(sig, len(ids))
+        if len(ids) == len(set(cls.values())):
+            return nxt
+        cls = nxt
+
+
+def minimise(prog: KProgram, raw: dict[int, _Raw], mgr: Manager) -> Automaton:
+    cls = _classes(mgr, raw)
+    rep: dict[int, int] = {}
+    for key in raw:  # representative: first explored (breadth-first) member
+        rep.setdefault(cls[key], key)
+    edges: dict[int, list[tuple[int, int]]] = {}
+    for c, key in rep.items():
+        towards: dict[int, int] = {}
+        for g, t in raw[key].edges:
+            towards[cls[t]] = mgr.or_(towards.get(cls[t], FALSE), g)
+        edges[c] = [(g, t) for t, g in towards.items()]
+    return _number(prog, raw, rep, edges, cls[BOOT], mgr)
+
+
+def _number(prog: KProgram, raw: dict[int, _Raw], rep: dict[int, int],
+            edges: dict[int, list[tuple[int, int]]], boot: int, mgr: Manager) -> Automaton:
+    """Canonical numbering: breadth first from boot, transitions ordered by their guard text."""
+    printer = Automaton(prog.name, prog.inputs, prog.outputs, (), len(raw), mgr)
+    for outgoing in edges.values():
+        outgoing.sort(key=lambda e: printer.formula(e[0]))
+    order = [boot]
+    index = {boot: 0}
+    for c in order:
+        for _, t in edges[c]:
+            if t not in index:
+                index[t] = len(order)
+                order.append(t)
+    states = []
+    for c in order:
+        key = rep[c]
+        r = raw[key]
+        trans = tuple(
+            Transition(g, index[t], tuple((o, mgr.and_(f, g)) for o, f in zip(prog.outputs, r.outputs)
+                                          if mgr.and_(f, g) != FALSE))
+            for g, t in edges[c])
+        name = "boot" if index[c] == 0 else ("final" if key == FINAL else f"s{index[c]}")
+        states.append(State(index[c], name, key == FINAL, _pause_labels(prog, key), trans))
+    return Automaton(prog.name, prog.inputs, prog.outputs, tuple(states), len(raw), mgr)

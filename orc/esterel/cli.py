@@ -1,0 +1,103 @@
+"""`orc esterel FILE.strl` and `orc verify SPEC.rt` (argparse definitions live in orc/cli.py)."""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..diagnostics import CompileError, Diagnostic, Severity, render_all, sort_key
+from ..source import SourceFile, Span
+from .automaton import Automaton, build
+from .syntax import parse_module_file
+
+
+def _fail(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> int:
+    print(render_all(sorted(diagnostics, key=sort_key), sources), file=sys.stderr)
+    return 1
+
+
+def _read(path: str) -> SourceFile | None:
+    try:
+        return SourceFile(path, Path(path).read_text(encoding="utf-8"))
+    except (OSError, UnicodeDecodeError) as err:
+        reason = getattr(err, "strerror", None) or str(err)
+        print(f"orc: error: cannot read '{path}': {reason.lower()}", file=sys.stderr)
+        return None
+
+
+def parse_instants(text: str, inputs: tuple[str, ...]) -> tuple[list[set[str]], list[Diagnostic]]:
+    """`"; A B; R"` -> [set(), {A, B}, {R}]: `;` separates instants, the first is the boot one."""
+    instants: list[set[str]] = []
+    errors: list[Diagnostic] = []
+    col = 1
+    for chunk in text.split(";"):
+        names: set[str] = set()
+        pos = 0
+        for word in chunk.replace(",", " ").split(" "):
+            if word and word not in inputs:
+                c = col + chunk.index(word, pos)
+                errors.append(Diagnostic(Severity.ERROR, Span("--inputs", 1, c, 1, c + len(word)),
+                                         f"unknown input '{word}', the module's inputs are "
+                                         + (", ".join(f"'{i}'" for i in inputs) or "none")))
+            elif word:
+                names.add(word)
+            pos += len(word) + 1
+        instants.append(names)
+        col += len(chunk) + 1
+    return instants, errors
+
+
+def trace_lines(a: Automaton, instants: list[set[str]]) -> list[str]:
+    return [f"{n}:" + "".join(f" {o}" for o in outs) for n, outs in enumerate(a.run(instants))]
+
+
+def cmd_esterel(args: argparse.Namespace) -> int:
+    source = _read(args.file)
+    if source is None:
+        return 1
+    sources = {source.path: source}
+    try:
+        modules = parse_module_file(source)
+        automaton = build(modules[0])
+    except CompileError as err:
+        return _fail(err.diagnostics, sources)
+    if args.states:
+        print(automaton.to_text(), end="")
+    if args.dot:
+        print(automaton.to_dot(), end="")
+    if args.inputs or not (args.states or args.dot):
+        instants, errors = parse_instants(args.inputs, automaton.inputs)
+        if errors:
+            inputs_src = SourceFile("--inputs", args.inputs)
+            return _fail(errors, {**sources, "--inputs": inputs_src})
+        print("\n".join(trace_lines(automaton, instants)))
+    return 0
+
+
+def cmd_verify(args: argparse.Namespace) -> int:
+    from .verify import verify_task
+
+    try:
+        from ..pipeline import load_program  # the lead's front end
+    except ImportError:
+        print("orc: error: 'orc verify' needs the Robot-task front end (orc.pipeline)", file=sys.stderr)
+        return 1
+    try:
+        program, sources = load_program(args.file)
+    except CompileError as err:
+        return _fail(err.diagnostics, getattr(err, "sources", None) or {})
+    tasks = [t for t in program.tasks if args.task in (None, t.name)]
+    if not tasks:
+        print(f"orc: error: no robot task '{args.task}' in '{args.file}'" if args.task
+              else f"orc: error: '{args.file}' declares no robot task", file=sys.stderr)
+        return 1
+    ok = True
+    for task in tasks:
+        props = tuple(getattr(task, "properties", ()) or ())
+        try:
+            report = verify_task(task, props)
+        except CompileError as err:
+            return _fail(err.diagnostics, sources)
+        print(report.text(), end="")
+        ok = ok and report.ok
+    return 0 if ok else 1

@@ -1,0 +1,1 @@
+"""Building and running generated Robot-task simulators: build cache, runs, traces, plots."""

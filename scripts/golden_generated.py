@@ -1,0 +1,26 @@
+"""Rewrites generated/<experiment>[_untreated]/: the output of `orc compile` for the seven
+experiments, with the treatment and without (--set SING.det_s=0). Review with `git diff`."""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
+
+from orc.codegen.render import write_tree  # noqa: E402
+from sim_runs import EXPERIMENTS, VARIANTS, files  # noqa: E402
+
+
+def main() -> int:
+    for exp in EXPERIMENTS:
+        for suffix in VARIANTS:
+            out = ROOT / "generated" / f"{exp}{suffix}"
+            changed = write_tree(files(exp, suffix), out, prune=True)
+            print(f"generated/{exp}{suffix}: {len(changed)} file(s) changed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

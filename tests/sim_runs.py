@@ -1,0 +1,49 @@
+"""Shared by the codegen/sim tests and the golden scripts: the experiments, their generated
+files and their runs, each computed once per process (builds are cached on disk anyway)."""
+from __future__ import annotations
+
+import functools
+import json
+import os
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+EXPERIMENTS = ("shoulder_1", "shoulder_2", "shoulder_3", "wrist_1", "wrist_2", "wrist_3", "elbow")
+VARIANTS = {"": [], "_untreated": ["SING.det_s=0"]}  # golden dir suffix -> --set overrides
+# Untreated runs are chaotic after the singular instant (paper-notes): their trace goldens
+# compare rows up to this time only (s).
+UNTREATED_GOLDEN_T = 1.0
+TRACE_RTOL, TRACE_ATOL = 1e-6, 1e-7  # trace goldens (same compiler; cross-compiler drift larger)
+
+
+def spec(exp: str) -> str:
+    return f"specs/{exp}.rt"
+
+
+@functools.lru_cache(maxsize=None)
+def files(exp: str, suffix: str = "") -> dict[str, str]:
+    from orc.codegen.render import generate
+    from orc.sim.cli import load_task
+
+    cwd = os.getcwd()
+    os.chdir(ROOT)  # spec paths (banners) relative to the repository
+    try:
+        return generate(load_task(spec(exp), VARIANTS[suffix], None))
+    finally:
+        os.chdir(cwd)
+
+
+@functools.lru_cache(maxsize=None)
+def run(exp: str, suffix: str = "", out_root: str = "") -> Path:
+    """Builds (cached) and runs; returns the run directory (trace.csv, summary.json, aux.csv)."""
+    from orc.sim.build import build
+    from orc.sim.run import simulate
+
+    out = Path(out_root or (ROOT / "build" / "test-runs")) / f"{exp}{suffix}"
+    binary, _ = build(files(exp, suffix))
+    simulate(binary, out, quiet=True, aux=True)
+    return out
+
+
+def summary(exp: str, suffix: str = "") -> dict:
+    return json.loads((run(exp, suffix) / "summary.json").read_text())

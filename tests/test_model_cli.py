@@ -1,0 +1,65 @@
+"""`orc model`: text and --json output, exit codes (the handler evaluates the IR in numpy)."""
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from orc.cli import main
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+@pytest.fixture(autouse=True)
+def _in_root():
+    cwd = os.getcwd()
+    os.chdir(ROOT)
+    yield
+    os.chdir(cwd)
+
+
+def test_json_document(capsys):
+    q = [0.3, -0.7, 1.1, 0.2, 0.9, -0.4]
+    assert main(["model", "specs/robots/aid_v5.robot", "--q", ",".join(map(str, q)),
+                 "--qd", "0.1,0,0,0,0,0", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert set(doc) == {"frames", "J", "detJ", "M", "N"}
+    assert np.array(doc["frames"]).shape == (7, 4, 4)
+    assert np.array(doc["J"]).shape == (6, 6)
+    assert np.array(doc["M"]).shape == (6, 6) and len(doc["N"]) == 6
+    # closed form of the adopted reading (tests/test_model_paper.py): -d3 r4 (...) s3 s5
+    d3, r4 = 0.26, 0.40
+    det = -d3 * r4 * (r4 * math.sin(q[1] + q[2]) + d3 * math.sin(q[1])) * math.sin(q[2]) \
+        * math.sin(q[4])
+    assert math.isclose(doc["detJ"], det, rel_tol=1e-12)
+    # O6 = O4 + r6 z6 (frames are row-major 4x4 world poses; the tool is frame 6 here)
+    T4, T6 = np.array(doc["frames"][3]), np.array(doc["frames"][5])
+    assert np.allclose(T6[:3, 3], T4[:3, 3] + 0.13 * T6[:3, 2])
+    assert np.allclose(doc["frames"][6], doc["frames"][5])
+
+
+def test_non_square_jacobian_has_null_det(capsys):
+    assert main(["model", "specs/robots/scara_rrpr.robot", "--q", "0,0,0.1,0", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["detJ"] is None and np.array(doc["J"]).shape == (6, 4)
+
+
+def test_text_output(capsys):
+    assert main(["model", "specs/robots/puma560.robot", "--q", "0,0,0,0,0,0"]) == 0
+    out = capsys.readouterr().out
+    for word in ("evaluated in numpy", "frame 6", "tool", "det J", "M(q)", "N(q, qd)"):
+        assert word in out
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--q", "0,1"], "has 6 joints, got 2"),
+    (["--q", "0,0,0,0,0,x"], "comma-separated numbers"),
+    (["--q", "0,0,0,0,0,0", "--robot", "NOPE"], "no robot 'NOPE'"),
+])
+def test_user_errors_exit_1(capsys, argv, message):
+    assert main(["model", "specs/robots/aid_v5.robot", *argv]) == 1
+    assert message in capsys.readouterr().err
