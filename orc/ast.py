@@ -234,7 +234,13 @@ class Behavior:
     span: Span
 
 
-TaskItem = (ModuleDecl | ConnectionDecl | Override | Precondition | Postcondition | ExceptionDecl
+@dataclass(frozen=True, slots=True)
+class PropertyDecl:
+    module: object  # orc.esterel AST Module: an observer emitting `violation`
+    span: Span
+
+
+TaskItem = (PropertyDecl | ModuleDecl | ConnectionDecl | Override | Precondition | Postcondition | ExceptionDecl
             | TimingBlock | Behavior)
 
 

@@ -109,7 +109,8 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
         decl.name, robot, tuple(modules.values()), connections,
         tuple(sorted(events.values(), key=lambda e: e.name)), pre, exceptions, post, processors,
         tick_us, behaviors[0].body if behaviors else None,
-        behaviors[0].mode if behaviors else "parallel", decl.span, decl.span.path)
+        behaviors[0].mode if behaviors else "parallel", decl.span, decl.span.path,
+        tuple(p.module for p in items if isinstance(p, ast.PropertyDecl)))
 
 
 # ---------------------------------------------------------------- modules

@@ -195,6 +195,7 @@ class RobotTask:
     behavior_mode: str  # "parallel" (composed with the generated ATR) | "replace"
     span: Span
     source_path: str  # the spec as given on the command line (relative), for banners
+    properties: tuple[object, ...] = ()  # orc.esterel AST Modules checked by `orc verify`
 
     def module(self, name: str) -> Module | None:
         return next((m for m in self.modules if m.name == name), None)

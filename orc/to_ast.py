@@ -198,6 +198,11 @@ class _ToAst(Transformer[Token, Any]):
             mode, c = c[0][1], c[1:]
         return ast.Behavior(mode, _esterel_body(c[0], self.src), self._span(meta))
 
+    def property_decl(self, meta: Any, c: list[Any]) -> ast.PropertyDecl:
+        from .esterel.syntax import to_esterel_module
+
+        return ast.PropertyDecl(to_esterel_module(c[0], self.src), self._span(meta))
+
     def task_decl(self, meta: Any, c: list[Any]) -> ast.TaskDecl:
         template = bool(c) and isinstance(c[0], tuple) and c[0][0] == "template"
         rest = c[1:] if template else c

@@ -16,7 +16,6 @@ Sections: kin, poles, traj, law, y, wrist, elbow, search, final.
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 import time
 from dataclasses import replace
@@ -27,13 +26,20 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from tests.reference import (  # noqa: E402
-    DH_LITERAL, DH_READING, Options, Robot, Trajectory, experiments, fk_dh, frames, simulate,
+from tests.reference import (
+    DH_LITERAL,
+    DH_READING,
+    Options,
+    Robot,
+    Trajectory,
+    experiments,
+    fk_dh,
+    frames,
+    simulate,
+    so3,
 )
-from tests.reference import so3  # noqa: E402
-from tests.reference.closed_loop import untreated  # noqa: E402
-from tests.reference.control import LambdaSchedule  # noqa: E402
-from tests.reference.robot import det_j_closed_form  # noqa: E402
+from tests.reference.closed_loop import untreated
+from tests.reference.robot import det_j_closed_form
 
 ROBOT = Robot()
 DEFAULT = Options(y_filter="plant")  # orc's recommended readings (see docs/readings.md)
@@ -115,7 +121,7 @@ def sec_kin():
             T = fk_dh(q0, tab)
             out += [fmt(1000 * np.linalg.norm(T[:3, 3] - F[:, 3]), 1),
                     fmt(so3.angle(T[:3, :3] @ Rp.T), 4)]
-        x, R, J, o4 = ROBOT.kinematics(q0)
+        _x, _R, J, _o4 = ROBOT.kinematics(q0)
         out += [fmt(np.linalg.det(J), 5), fmt(det_j_closed_form(q0), 5), fmt(e.det_s, 3)]
         rows.append(out)
     return ("### K. FK(q0) against the printed Rd_init\n\n" + table(
@@ -254,18 +260,18 @@ def sec_elbow():
 
 
 SEARCH = {
-    "shoulder_2": [dict(), dict(scheme="coordinates"), dict(y_filter="off"),
-                   dict(scheme="coordinates", y_filter="off"), dict(lambda_max=0.01),
-                   dict(lambda_max=0.0003), dict(mu=40.0), dict(T_lambda=0.3),
-                   dict(det_s=0.01), dict(tg_hold=False), dict(extra_time=0.5)],
-    "shoulder_3": [dict(), dict(lambda_max=0.001), dict(lambda_max=0.0003),
-                   dict(lambda_max=0.001, mu=40.0), dict(scheme="stop", lambda_max=0.0003),
-                   dict(scheme="coordinates"), dict(y_filter="off"),
-                   dict(y_filter="off", lambda_max=0.001), dict(extra_time=0.5)],
-    "wrist_2": [dict(), dict(scheme="coordinates"), dict(y_filter="off"),
-                dict(lambda_max=0.02), dict(lambda_max=0.05), dict(mu=40.0)],
-    "wrist_3": [dict(), dict(y_filter="off"), dict(lambda_max=0.009), dict(lambda_max=0.02),
-                dict(lambda_max=0.02, mu=40.0), dict(scheme="coordinates")],
+    "shoulder_2": [{}, {"scheme": "coordinates"}, {"y_filter": "off"},
+                   {"scheme": "coordinates", "y_filter": "off"}, {"lambda_max": 0.01},
+                   {"lambda_max": 0.0003}, {"mu": 40.0}, {"T_lambda": 0.3},
+                   {"det_s": 0.01}, {"tg_hold": False}, {"extra_time": 0.5}],
+    "shoulder_3": [{}, {"lambda_max": 0.001}, {"lambda_max": 0.0003},
+                   {"lambda_max": 0.001, "mu": 40.0}, {"scheme": "stop", "lambda_max": 0.0003},
+                   {"scheme": "coordinates"}, {"y_filter": "off"},
+                   {"y_filter": "off", "lambda_max": 0.001}, {"extra_time": 0.5}],
+    "wrist_2": [{}, {"scheme": "coordinates"}, {"y_filter": "off"},
+                {"lambda_max": 0.02}, {"lambda_max": 0.05}, {"mu": 40.0}],
+    "wrist_3": [{}, {"y_filter": "off"}, {"lambda_max": 0.009}, {"lambda_max": 0.02},
+                {"lambda_max": 0.02, "mu": 40.0}, {"scheme": "coordinates"}],
 }
 
 
@@ -297,8 +303,8 @@ def sec_final():
     return ("### F. orc default readings, paper parameters, all seven experiments\n\n"
             + table(HEAD_FULL, rows) + "\n\n" + table(
                 ["experiment", "treated meets targets", "untreated/treated max qdot",
-                 "untreated/treated max tau", "untreated end", "untreated excessive (>=2x or "
-                 "limit)"], cmp_rows))
+                 "untreated/treated max tau", "untreated end", ("untreated excessive (>=2x or "
+                 "limit)")], cmp_rows))
 
 
 SECTIONS = {"kin": sec_kin, "poles": sec_poles, "traj": sec_traj, "law": sec_law,

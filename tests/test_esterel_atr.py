@@ -141,3 +141,10 @@ def test_replace_behavior_is_used_instead_of_the_atr():
 def test_task_without_exceptions_or_postconditions_runs_forever():
     got = run(make_task(pre=(), t1=(), t2=(), t3=(), post=()), "start; ; ")
     assert got == ["Activate", "", ""]
+
+
+def test_start_listed_as_precondition_is_waited_for_once():
+    task = make_task(pre=("start", "init_ok"))
+    text = print_module(generate_atr(task))
+    assert text.count("await immediate start") == 1
+    assert run(task, "start; init_ok") == ["", "Activate"]

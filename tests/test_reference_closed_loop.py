@@ -10,9 +10,9 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from tests.reference import Options, Robot, experiments, simulate  # noqa: E402
-from tests.reference.closed_loop import untreated  # noqa: E402
-from tests.reference.robot import fk_dh  # noqa: E402
+from tests.reference import Options, Robot, experiments, simulate
+from tests.reference.closed_loop import untreated
+from tests.reference.robot import fk_dh
 
 ROBOT = Robot()
 EXP = experiments()

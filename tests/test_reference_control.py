@@ -8,11 +8,11 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from tests.reference import control as ctl  # noqa: E402
-from tests.reference import so3  # noqa: E402
-from tests.reference.robot import Robot  # noqa: E402
-from tests.reference.trajectory import Trajectory  # noqa: E402
-from tests.reference.experiments import experiments, frames  # noqa: E402
+from tests.reference import control as ctl
+from tests.reference import so3
+from tests.reference.experiments import experiments, frames
+from tests.reference.robot import Robot
+from tests.reference.trajectory import Trajectory
 
 RNG = np.random.default_rng(4)
 ROBOT = Robot()
@@ -47,8 +47,8 @@ def test_lambda_schedule_hermite_is_c2_bounded_and_from_current_value():
 
 
 def test_lambda_schedule_paper_breaks_c1_at_mid_ramp_switch():
-    ts, lam = _ramp("paper")
-    i = int(round(0.6 / 1e-3))
+    _ts, lam = _ramp("paper")
+    i = round(0.6 / 1e-3)
     assert lam[i - 1, 1] > 0.05 and abs(lam[i, 1]) < 1e-3     # lambda_dot jumps to 0
 
 

@@ -9,12 +9,19 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from tests.reference import so3  # noqa: E402
-from tests.reference.experiments import (  # noqa: E402
-    ELBOW_INT2_PRINTED, elbow_int2, experiments, frames,
+from tests.reference import so3
+from tests.reference.experiments import (
+    ELBOW_INT2_PRINTED,
+    elbow_int2,
+    experiments,
+    frames,
 )
-from tests.reference.robot import (  # noqa: E402
-    DH_LITERAL, DH_READING, Robot, det_j_closed_form, fk_dh,
+from tests.reference.robot import (
+    DH_LITERAL,
+    DH_READING,
+    Robot,
+    det_j_closed_form,
+    fk_dh,
 )
 
 RNG = np.random.default_rng(1)
@@ -24,7 +31,7 @@ ROBOT = Robot(source="default")
 def test_pinocchio_fk_equals_dh_chain():
     for _ in range(20):
         q = RNG.uniform(-2, 2, 6)
-        x, R, J, o4 = ROBOT.kinematics(q)
+        x, R, _J, o4 = ROBOT.kinematics(q)
         T = fk_dh(q)
         assert np.allclose(x, T[:3, 3], atol=1e-12)
         assert np.allclose(R, T[:3, :3], atol=1e-12)
@@ -39,7 +46,7 @@ def test_jacobian_by_finite_differences():
     h = 1e-6
     for _ in range(5):
         q = RNG.uniform(-2, 2, 6)
-        x, R, J, _ = ROBOT.kinematics(q)
+        _x, _R, J, _ = ROBOT.kinematics(q)
         for k in range(6):
             dq = np.zeros(6)
             dq[k] = h

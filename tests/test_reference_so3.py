@@ -7,7 +7,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from tests.reference import so3  # noqa: E402
+from tests.reference import so3
 
 RNG = np.random.default_rng(2)
 

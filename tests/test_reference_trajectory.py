@@ -8,10 +8,14 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from tests.reference import so3  # noqa: E402
-from tests.reference.experiments import experiments, frames  # noqa: E402
-from tests.reference.trajectory import (  # noqa: E402
-    ScalarSpline, Trajectory, poly_eval, quintic, via_spline,
+from tests.reference import so3
+from tests.reference.experiments import experiments, frames
+from tests.reference.trajectory import (
+    ScalarSpline,
+    Trajectory,
+    poly_eval,
+    quintic,
+    via_spline,
 )
 
 RNG = np.random.default_rng(3)
@@ -20,7 +24,7 @@ RNG = np.random.default_rng(3)
 def test_quintic_c2_by_finite_differences():
     h = 1e-5
     for s in np.linspace(0.01, 0.99, 25):
-        x, dx, ddx = quintic(s)
+        _x, dx, ddx = quintic(s)
         assert (quintic(s + h)[0] - quintic(s - h)[0]) / (2 * h) == pytest.approx(dx, abs=1e-6)
         assert (quintic(s + h)[1] - quintic(s - h)[1]) / (2 * h) == pytest.approx(ddx, abs=1e-5)
     assert quintic(0.0) == (0.0, 0.0, 0.0) and quintic(1.0) == (1.0, 0.0, 0.0)

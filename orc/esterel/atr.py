@@ -75,7 +75,8 @@ def _idents(task: RobotTask) -> dict[str, str]:
 def _atr_body(task: RobotTask, idents: dict[str, str], by_kind: dict[str, list]) -> ast.Stmt:
     span = task.span
     steps: list[ast.Stmt] = [_await(START, span)]
-    pres = [_await(idents[p], span) for p in task.preconditions]
+    # a pre-condition that is the start event itself is already waited for
+    pres = [_await(idents[p], span) for p in task.preconditions if idents[p] != START]
     if pres:
         steps.append(pres[0] if len(pres) == 1 else ast.Par(tuple(pres), span))
     steps.append(ast.Emit("Activate", span))

@@ -62,6 +62,11 @@ def to_esterel_ast(tree: Tree[Token], source: SourceFile) -> ast.Stmt:
     return _Converter(source).stmt(tree)
 
 
+def to_esterel_module(tree: Tree[Token], source: SourceFile) -> ast.Module:
+    """An `es_module` subtree (a Robot-task `property`) -> ast.Module."""
+    return _Converter(source).module(tree)
+
+
 def _trees(node: Tree[Token], name: str | None = None) -> list[Tree[Token]]:
     return [c for c in node.children if isinstance(c, Tree) and (name is None or c.data == name)]
 

@@ -16,7 +16,23 @@ from .robot import DEFAULT_DYNAMICS, DH_LITERAL, DH_READING, Q_MAX, Q_MIN, Robot
 from .trajectory import ScalarSpline, Trajectory, quintic, via_spline
 
 __all__ = [
-    "Options", "Result", "simulate", "untreated", "Experiment", "elbow_int2", "experiments",
-    "frames", "DEFAULT_DYNAMICS", "DH_LITERAL", "DH_READING", "Q_MAX", "Q_MIN", "Robot",
-    "fk_dh", "ScalarSpline", "Trajectory", "quintic", "via_spline",
+    "DEFAULT_DYNAMICS",
+    "DH_LITERAL",
+    "DH_READING",
+    "Q_MAX",
+    "Q_MIN",
+    "Experiment",
+    "Options",
+    "Result",
+    "Robot",
+    "ScalarSpline",
+    "Trajectory",
+    "elbow_int2",
+    "experiments",
+    "fk_dh",
+    "frames",
+    "quintic",
+    "simulate",
+    "untreated",
+    "via_spline",
 ]

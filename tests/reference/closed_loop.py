@@ -112,7 +112,7 @@ def simulate(exp: Experiment, opt: Options = Options(), robot: Robot | None = No
     qd = np.zeros(6)
     y = q.copy()
     dy = np.zeros(6)
-    T_end_us = int(round((traj.T + opt.extra_time) * 1e6))
+    T_end_us = round((traj.T + opt.extra_time) * 1e6)
     tg = traj(0.0)
     tau = np.zeros(6)
     logs: dict[str, list] = {k: [] for k in (
@@ -219,21 +219,21 @@ def simulate(exp: Experiment, opt: Options = Options(), robot: Robot | None = No
             break
     res = Result(**{k: np.array(v) for k, v in logs.items()})
     pe = res.pos_err
-    res.summary = dict(
-        experiment=exp.name, det_s=det_s, lambda_max=lmax, T_lambda=T_lam,
-        t_detect=t_detect, t_exit=t_exit, t_detect_paper=exp.t_detect_paper,
-        t_min_det=float(res.t[int(np.argmin(np.abs(res.det)))]),
-        min_abs_det=float(np.min(np.abs(res.det))),
-        qd_max=qd_max.tolist(), tau_max=np.max(np.abs(res.tau), axis=0).tolist(),
-        tau_cmd_max=tau_cmd_max.tolist(), sat_count=sat_count,
-        dynamics=robot.dynamics_source,
-        qdd_max=qdd_max.tolist(), dtau_max=dtau_max,
-        pos_err_max=float(np.max(pe)), pos_err_final=float(pe[-1]),
-        ori_err_max=float(np.max(res.ori_err)), ori_err_final=float(res.ori_err[-1]),
-        joint_limit=end_reason.startswith("joint_limit"), end_reason=end_reason,
-        t_end=float(res.t[-1]), chol_fail=chol_fail, events=events,
-        min_margin=float(np.min(np.minimum(res.q - Q_MIN, Q_MAX - res.q))),
-    )
+    res.summary = {
+        "experiment": exp.name, "det_s": det_s, "lambda_max": lmax, "T_lambda": T_lam,
+        "t_detect": t_detect, "t_exit": t_exit, "t_detect_paper": exp.t_detect_paper,
+        "t_min_det": float(res.t[int(np.argmin(np.abs(res.det)))]),
+        "min_abs_det": float(np.min(np.abs(res.det))),
+        "qd_max": qd_max.tolist(), "tau_max": np.max(np.abs(res.tau), axis=0).tolist(),
+        "tau_cmd_max": tau_cmd_max.tolist(), "sat_count": sat_count,
+        "dynamics": robot.dynamics_source,
+        "qdd_max": qdd_max.tolist(), "dtau_max": dtau_max,
+        "pos_err_max": float(np.max(pe)), "pos_err_final": float(pe[-1]),
+        "ori_err_max": float(np.max(res.ori_err)), "ori_err_final": float(res.ori_err[-1]),
+        "joint_limit": end_reason.startswith("joint_limit"), "end_reason": end_reason,
+        "t_end": float(res.t[-1]), "chol_fail": chol_fail, "events": events,
+        "min_margin": float(np.min(np.minimum(res.q - Q_MIN, Q_MAX - res.q))),
+    }
     return res
 
 

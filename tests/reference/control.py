@@ -17,7 +17,6 @@ from __future__ import annotations
 import numpy as np
 
 from . import so3
-from .trajectory import quintic
 
 
 class LambdaSchedule:

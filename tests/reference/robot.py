@@ -78,7 +78,7 @@ DEFAULT_DYNAMICS: tuple[Link, ...] = (
 def _num(expr: str) -> float:
     """Evaluate a robot-file number such as ``-pi/2``, ``3pi/4`` or ``0.26``."""
     e = re.sub(r"(\d)\s*pi", r"\1*pi", expr.strip())
-    return float(eval(e, {"__builtins__": {}}, {"pi": PI}))  # noqa: S307 (own file, numbers)
+    return float(eval(e, {"__builtins__": {}}, {"pi": PI}))
 
 
 def read_robot_file(path: str | Path = "specs/robots/aid_v5.robot") -> dict | None:
@@ -92,7 +92,7 @@ def read_robot_file(path: str | Path = "specs/robots/aid_v5.robot") -> dict | No
     if not p.exists():
         return None
     text = re.sub(r"//[^\n]*", "", p.read_text())
-    blocks = re.findall(r"joint\s+(\w+)\s*:\s*revolute\s*\{(.*?)\}", text, re.S)
+    blocks = re.findall(r"joint\s+(\w+)\s*:\s*revolute\s*\{(.*?)\}", text, re.DOTALL)
     if len(blocks) != 6:
         return None
 
@@ -102,7 +102,7 @@ def read_robot_file(path: str | Path = "specs/robots/aid_v5.robot") -> dict | No
             return default
         v = re.sub(r"\b(kg\*m\^2|kg|m/s\^2|N\*m\*s/rad|N\*m|rad|m)\b", "", m.group(1)).strip()
         if v.startswith("["):
-            return np.array(eval(re.sub(r"(\d)\s*pi", r"\1*pi", v),  # noqa: S307
+            return np.array(eval(re.sub(r"(\d)\s*pi", r"\1*pi", v),
                                  {"__builtins__": {}}, {"pi": PI}), float)
         return _num(v)
 

@@ -212,7 +212,7 @@ class Trajectory:
         else:
             pv = np.array([c(tc) for c in self.cp])
             rv = np.array([c(tc) for c in self.cr])
-            phi, dphi, ddphi = rv[:, 0], rv[:, 1], rv[:, 2]
+            phi, dphi, _ddphi = rv[:, 0], rv[:, 1], rv[:, 2]
             R = self.A[0] @ so3.exp(phi)
             Jr = so3.right_jacobian(phi)
             w = R @ (Jr @ dphi)

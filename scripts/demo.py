@@ -1,0 +1,54 @@
+"""`make demo`: shoulder trajectory 2 of RR-2654 with and without the singularity treatment.
+
+Compiles specs/shoulder_2.rt (and the same with --set SING.det_s=0), builds and runs both,
+prints the comparison and writes the paper's figures as PNG under runs/demo/.
+"""
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from orc.codegen.render import generate, write_tree  # noqa: E402
+from orc.sim.build import build  # noqa: E402
+from orc.sim.cli import load_task  # noqa: E402
+from orc.sim.plots import write_comparison  # noqa: E402
+from orc.sim.run import simulate, summary_table  # noqa: E402
+from orc.sim.trace import read_trace  # noqa: E402
+
+SPEC = "specs/shoulder_2.rt"
+OUT = Path("runs/demo")
+
+
+def run(label: str, sets: list[str]) -> dict:
+    files = generate(load_task(SPEC, sets, None))
+    write_tree(files, Path("generated") / "shoulder_2" if not sets else OUT / "generated_untreated")
+    binary, cached = build(files)
+    print(f"[{label}] {'reusing' if cached else 'built'} {binary}")
+    s = simulate(binary, OUT / label, quiet=True)
+    print(summary_table(s))
+    return s
+
+
+def main() -> int:
+    treated = run("treated", [])
+    untreated = run("untreated", ["SING.det_s=0"])
+    print("\nshoulder 2, treated vs untreated (paper: detected at 0.6 s, peak |qdot1| ~2 rad/s "
+          "treated; 'excessive' torques and velocities on axes 1, 4, 6 untreated)")
+    print(f"  {'':28s}{'treated':>12s}{'untreated':>12s}")
+    for j in (1, 4, 6):
+        print(f"  max |qdot{j}| (rad/s)         {treated['max_qd'][j - 1]:12.2f}{untreated['max_qd'][j - 1]:12.2f}")
+        print(f"  max |tau{j}| (N m)            {treated['max_tau'][j - 1]:12.2f}{untreated['max_tau'][j - 1]:12.2f}")
+    print(f"  max O6 error (mm)            {1e3 * treated['max_pos_err']:12.1f}{1e3 * untreated['max_pos_err']:12.1f}")
+    print(f"  end                          {treated['end_reason']:>12s}{untreated['end_reason']:>12s}")
+    runs = [("treated", read_trace(OUT / "treated" / "trace.csv")),
+            ("untreated", read_trace(OUT / "untreated" / "trace.csv"))]
+    for p in write_comparison(runs, OUT, "shoulder 2"):
+        print(f"wrote {p}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
