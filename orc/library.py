@@ -85,7 +85,7 @@ CLASSES: dict[str, ClassSpec] = {
              _A("T_lambda", "scalar", "s", default=0.1, tunable=True),
              _A("v_max", "scalar", "rad", default=0.0015, tunable=True),
              _A("singular", "bool", default=False, tunable=True),
-             _A("y_filter", "word", default="tick", words=("tick", "plant", "continuous", "off"))),
+             _A("y_filter", "word", default="plant", words=("tick", "plant", "continuous", "off"))),
             doc="task function eq. (27) with lambda(t) eq. (33) and y(t) eq. (13)"),
         ClassSpec(
             "JD_SE3", "module",
