@@ -8,17 +8,27 @@ from .diagnostics import DiagnosticSink
 from .source import Span
 from .values import Consts
 
+# Signals of the ATR generated from a task (orc.esterel.atr, docs/esterel.md): no event may be one.
+ATR_SIGNALS = frozenset({"Activate", "GoodEnd", "KillRT", "SafeStop", "ATR_END"})
+ATR_PREFIXES = ("T1_", "T2_", "T3_")
+
 
 def collect_events(modules: dict[str, ir.Module], decls: dict[str, ast.ModuleDecl],
-                    sink: DiagnosticSink) -> dict[str, ir.Event]:
+                   sink: DiagnosticSink) -> dict[str, ir.Event]:
+    """Events by name; an event several observers emit is one event with several emitters."""
     events: dict[str, ir.Event] = {}
     idents: dict[str, str] = {}
     for m in modules.values():
         for name in m.emits:
             ident = name.replace(".", "_")
             span = _emit_span(decls[m.name], name)
+            if ident in ATR_SIGNALS or ident.startswith(ATR_PREFIXES):
+                sink.error(span, f"event '{name}' clashes with the signal '{ident}' of the generated "
+                                 "ATR (docs/esterel.md)")
+                continue
             if ident in idents and idents[ident] != name:
-                sink.error(span, f"event '{name}' clashes with event '{idents[ident]}' (both are '{ident}' in C++)")
+                sink.error(span, f"event '{name}' clashes with event '{idents[ident]}' (both are "
+                                 f"'{ident}' in C++ and Esterel)")
                 continue
             idents[ident] = name
             prev = events.get(name)

@@ -8,8 +8,20 @@ from .diagnostics import DiagnosticSink
 from .library import CLASSES, USER, ParamSpec
 from .names import check_identifier
 from .units import format_dim
-from .values import (Consts, Q, Word, as_bool, as_frame, as_int, as_matrix, as_scalar, as_string,
-                     as_vector, as_word, fold)
+from .values import (
+    Consts,
+    Q,
+    Word,
+    as_bool,
+    as_frame,
+    as_int,
+    as_matrix,
+    as_scalar,
+    as_string,
+    as_vector,
+    as_word,
+    fold,
+)
 
 
 def port_shape(kind: str, robot: ir.Robot) -> tuple[int, ...] | None:
@@ -45,7 +57,7 @@ def convert(q: Q, spec: ParamSpec, robot: ir.Robot, sink: DiagnosticSink, what: 
             sink.error(q.span, f"{what} must be a list of at least 2 frames")
             return None
         frames = [as_frame(f, sink, f"{what} frame {i}") for i, f in enumerate(q.data, start=1)]
-        return None if any(f is None for f in frames) else tuple(frames)  # type: ignore[arg-type]
+        return None if any(f is None for f in frames) else tuple(frames)  # type: ignore[return-value]
     raise ValueError(f"unknown parameter kind {spec.kind}")  # a bug in the library table
 
 
@@ -57,7 +69,7 @@ def _convert_vector(q: Q, spec: ParamSpec, robot: ir.Robot, sink: DiagnosticSink
         sink.error(q.span, f"{what} must be a list of {robot.dof} values (one per joint of '{robot.name}')")
         return None
     items = [as_scalar(x, u, sink, what) for x, u in zip(q.data, _joint_units(spec.unit, robot))]
-    return None if any(x is None for x in items) else tuple(items)  # type: ignore[arg-type]
+    return None if any(x is None for x in items) else tuple(items)  # type: ignore[return-value]
 
 
 def _convert_matrix(q: Q, spec: ParamSpec, sink: DiagnosticSink, what: str) -> ir.Value | None:
@@ -139,7 +151,7 @@ def _check_cross(m: ast.ModuleDecl, params: list[ir.Param], sink: DiagnosticSink
         if len(durations) != len(via) - 1:  # type: ignore[arg-type]
             sink.error(by["durations"].span, f"'{m.name}.durations' must give one duration per segment: "
                        f"{len(via) - 1} for {len(via)} frames, found {len(durations)}")  # type: ignore[arg-type]
-        elif any(d <= 0 for d in durations):  # type: ignore[union-attr]
+        elif any(d <= 0 for d in durations):  # type: ignore[union-attr, operator]
             sink.error(by["durations"].span, f"'{m.name}.durations' must be positive")
     for name in ("T_lambda", "step"):
         if name in by and float(by[name].value) <= 0:  # type: ignore[arg-type]
@@ -158,8 +170,8 @@ def check_action(a: ast.Override, modules: dict[str, ir.Module], robot: ir.Robot
         return None
     param = m.param(a.target.port)
     if param is None:
-        spec = CLASSES.get(m.cls)
-        if spec is None or spec.param(a.target.port) is None:  # else: its value had errors
+        cls_spec = CLASSES.get(m.cls)
+        if cls_spec is None or cls_spec.param(a.target.port) is None:  # else: its value had errors
             sink.error(a.target.span, f"module '{m.name}' has no parameter '{a.target.port}'")
         return None
     if not param.tunable:

@@ -91,7 +91,8 @@ def check_joint(j: ast.JointDecl, index: int, consts: Consts, sink: DiagnosticSi
 
 def _validated_joint(j: ast.JointDecl, index: int, v: dict[str, object], props: dict[str, ast.Prop],
                      sink: DiagnosticSink) -> ir.Joint | None:
-    lo, hi = v["range"]  # type: ignore[misc]
+    rng: tuple[float, float] = v["range"]  # type: ignore[assignment]
+    lo, hi = rng
     ok = True
     if not lo < hi:
         sink.error(props["range"].value.span, f"empty joint range [{lo:g}, {hi:g}]: the lower bound must be below the upper")

@@ -48,6 +48,9 @@ def check_program(files: list[ast.File], sink: DiagnosticSink,
     env = TaskEnv(robots, decls, consts, broken_robots=broken)
     top = files[-1].path if files else ""
     with_set = TaskEnv(robots, decls, consts, list(set_overrides or ()), broken)
+    if set_overrides and not any(not t.template and t.span.path == top for t in decls.values()):
+        sink.error(set_overrides[0].span, f"'--set' applies to the robot tasks of '{top}', "
+                                          "and it declares none")
     tasks = []
     for t in decls.values():
         if not t.template:

@@ -55,45 +55,56 @@ def read_source(path: str, sink: DiagnosticSink, span: Span | None) -> SourceFil
     return SourceFile(path, text)
 
 
-def load(top: str, sink: DiagnosticSink) -> Loaded:
-    """Parse `top` and its imports; syntax errors of every file are collected."""
-    out = Loaded()
-    root = project_root(top)
-    done: set[str] = set()
+class _Loader:
+    """Depth-first over the `use` graph; `stack` holds the files being read (for cycles)."""
 
-    def visit(path: str, stack: list[str], span: Span | None) -> None:
+    def __init__(self, top: str, sink: DiagnosticSink):
+        self.out = Loaded()
+        self.root = project_root(top)
+        self.sink = sink
+        self.done: set[str] = set()
+
+    def visit(self, path: str, stack: list[str], span: Span | None) -> None:
         real = os.path.realpath(path)
         if real in stack:
-            cycle = " -> ".join([os.path.basename(p) for p in stack[stack.index(real):]] + [os.path.basename(real)])
-            sink.error(span or Span(path, 1, 1, 1, 2), f"import cycle: {cycle}")
+            names = [os.path.basename(p) for p in stack[stack.index(real):]] + [os.path.basename(real)]
+            self.sink.error(span or Span(path, 1, 1, 1, 2), f"import cycle: {' -> '.join(names)}")
             return
-        if real in done:
+        if real in self.done:
             return
-        if span is not None and os.path.commonpath([root, real]) != root:
-            sink.error(span, f"'{path}' is outside the project root '{os.path.relpath(root)}'")
+        if span is not None and os.path.commonpath([self.root, real]) != self.root:
+            self.sink.error(span, f"'{path}' is outside the project root '{os.path.relpath(self.root)}'")
             return
-        src = read_source(path, sink, span)
+        src = read_source(path, self.sink, span)
         if src is None:
             return
-        out.sources[path] = src
+        self.out.sources[path] = src
         try:
             file = to_ast(parse(src), src)
         except CompileError as err:
-            sink.extend(err.diagnostics)
-            done.add(real)
+            self.sink.extend(err.diagnostics)
+            self.done.add(real)
             return
+        self.visit_uses(file, path, stack + [real])
+        self.done.add(real)
+        self.out.files.append(file)
+
+    def visit_uses(self, file: ast.File, path: str, stack: list[str]) -> None:
+        """Each `use` once per file, relative to the importing file."""
         used: dict[str, ast.Use] = {}
         for use in file.uses:
             target = os.path.normpath(os.path.join(os.path.dirname(path), use.path))
             key = os.path.realpath(target)
             if key in used:
-                sink.error(use.span, f"duplicate import of '{use.path}'",
-                           sink.note(used[key].span, "first imported here"))
+                self.sink.error(use.span, f"duplicate import of '{use.path}'",
+                                self.sink.note(used[key].span, "first imported here"))
                 continue
             used[key] = use
-            visit(target, stack + [real], use.span)
-        done.add(real)
-        out.files.append(file)
+            self.visit(target, stack, use.span)
 
-    visit(top, [], None)
-    return out
+
+def load(top: str, sink: DiagnosticSink) -> Loaded:
+    """Parse `top` and its imports (dependencies first); syntax errors of every file are collected."""
+    loader = _Loader(top, sink)
+    loader.visit(top, [], None)
+    return loader.out

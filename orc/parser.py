@@ -40,7 +40,7 @@ def _lark() -> Lark:
 def _describe(name: str) -> str:
     if name in _TOKEN_NAMES:
         return _TOKEN_NAMES[name]
-    if name.startswith("__ANON") or name.startswith("ES_"):
+    if name.startswith(("__ANON", "ES_")):
         return name.lower()
     try:
         pattern = _lark().get_terminal(name).pattern

@@ -52,7 +52,7 @@ class _ToAst(Transformer[Token, Any]):
     def call(self, meta: Any, c: list[Any]) -> ast.Call:
         return ast.Call(_str(c[0]), tuple(c[1:]), self._span(meta))
 
-    def list(self, meta: Any, c: list[Any]) -> ast.ListExpr:
+    def list_expr(self, meta: Any, c: list[Any]) -> ast.ListExpr:
         return ast.ListExpr(tuple(c), self._span(meta))
 
     def _bin(self, op: str, meta: Any, c: list[Any]) -> ast.BinOp:

@@ -5,8 +5,8 @@ dimension so that an angle given in metres is caught, while a bare number is alw
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
 import math
+from dataclasses import dataclass
 
 BASES = ("m", "kg", "s", "rad")
 Dim = tuple[int, int, int, int]
@@ -59,7 +59,8 @@ def parse_unit_string(text: str) -> Unit:
     for ch in text + "*":
         if ch in "*/":
             name, _, exp = token.partition("^")
-            result = combine(result, UNITS[name], op, int(exp) if exp else 1)
+            unit = Unit(1.0, DIMLESS) if name == "1" else UNITS[name]  # "1/s"
+            result = combine(result, unit, op, int(exp) if exp else 1)
             op, token = ch, ""
         else:
             token += ch

@@ -24,12 +24,12 @@ class Word:
 
 
 @dataclass(frozen=True, slots=True)
-class Broken:
+class Broken(Word):
     """The value of a constant whose definition had errors: using it reports nothing more."""
 
 
-BROKEN = Broken()
-Data = Union[float, bool, str, Word, Broken, list["Q"]]
+BROKEN = Broken("")
+Data = Union[float, bool, str, Word, list["Q"]]
 
 
 @dataclass(frozen=True, slots=True)
@@ -258,13 +258,15 @@ def _frame_matrix(q: Q, sink: DiagnosticSink, what: str) -> tuple[tuple[float, .
                                              for r in rows):
         sink.error(q.span, f"{what} must be a 3x4 matrix [R | p], found {describe(q)}")
         return None
-    out = []
+    out: list[tuple[float, ...]] = []
     for r in rows:
-        items = [as_scalar(x, "1" if i < 3 else "m", sink, what) for i, x in enumerate(r.data)]  # type: ignore[union-attr]
-        if any(x is None for x in items):
+        entries = r.data if isinstance(r.data, list) else []
+        items = [as_scalar(x, "1" if i < 3 else "m", sink, what) for i, x in enumerate(entries)]
+        values = [x for x in items if x is not None]
+        if len(values) != len(items):
             return None
-        out.append(tuple(items))
-    return tuple(out)  # type: ignore[arg-type]
+        out.append(tuple(values))
+    return tuple(out)
 
 
 def as_word(q: Q, sink: DiagnosticSink, words: tuple[str, ...], what: str = "value") -> str | None:

@@ -24,7 +24,7 @@ OUT = Path("runs/demo")
 
 def run(label: str, sets: list[str]) -> dict:
     files = generate(load_task(SPEC, sets, None))
-    write_tree(files, Path("generated") / "shoulder_2" if not sets else OUT / "generated_untreated")
+    write_tree(files, OUT / f"generated_{label}")  # the goldens under generated/ stay untouched
     binary, cached = build(files)
     print(f"[{label}] {'reusing' if cached else 'built'} {binary}")
     s = simulate(binary, OUT / label, quiet=True)
@@ -42,7 +42,7 @@ def main() -> int:
         print(f"  max |qdot{j}| (rad/s)         {treated['max_qd'][j - 1]:12.2f}{untreated['max_qd'][j - 1]:12.2f}")
         print(f"  max |tau{j}| (N m)            {treated['max_tau'][j - 1]:12.2f}{untreated['max_tau'][j - 1]:12.2f}")
     print(f"  max O6 error (mm)            {1e3 * treated['max_pos_err']:12.1f}{1e3 * untreated['max_pos_err']:12.1f}")
-    print(f"  end                          {treated['end_reason']:>12s}{untreated['end_reason']:>12s}")
+    print(f"  end                          {treated['end_reason']:>12s}  {untreated['end_reason']}")
     runs = [("treated", read_trace(OUT / "treated" / "trace.csv")),
             ("untreated", read_trace(OUT / "untreated" / "trace.csv"))]
     for p in write_comparison(runs, OUT, "shoulder 2"):

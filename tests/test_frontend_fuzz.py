@@ -27,7 +27,7 @@ ROOT = Path(__file__).resolve().parent.parent
 SOURCES = sorted(str(p.relative_to(ROOT)) for p in (ROOT / "specs").rglob("*")
                  if p.suffix in (".rt", ".robot"))
 TOKEN = re.compile(r"\s+|[A-Za-z_][A-Za-z0-9_]*|\d+(?:\.\d*)?(?:[eE][+-]?\d+)?|\"[^\"\n]*\"|//[^\n]*|.",
-                   re.S)
+                   re.DOTALL)
 HEADER = re.compile(r"^[^:]+:\d+:\d+: (error|warning|note): ")
 GUTTER = re.compile(r"^ +(\d+ )?\| ")
 SUMMARY = re.compile(r"^\d+ errors? generated\.$")
@@ -144,6 +144,6 @@ def test_mutants_as_real_subprocesses(tmp_path: Path, kind: str) -> None:
                "bytes": text[:100] + b"\xff\xfe\x00" + text[100:]}[kind]
     target.write_bytes(mutated)
     proc = subprocess.run([sys.executable, "-m", "orc", "check", "specs/shoulder_2.rt"],
-                          cwd=tmp_path, capture_output=True, text=True, timeout=60)
+                          cwd=tmp_path, capture_output=True, text=True, timeout=60, check=False)
     assert proc.returncode == 1
     assert_well_formed(proc.returncode, proc.stderr)
