@@ -7,6 +7,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+from typing import NoReturn
 
 from . import __version__
 
@@ -23,10 +24,15 @@ HANDLERS: dict[str, tuple[str, str]] = {
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # usage errors exit 2, like argparse, without traceback
+    def error(self, message: str) -> NoReturn:  # usage errors exit 2, like argparse, without traceback
         self.print_usage(sys.stderr)
         print(f"orc: error: {message}", file=sys.stderr)
         raise SystemExit(2)
+
+
+def _root(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--root", metavar="DIR",
+                   help="project root: no `use` reads outside it (default: the current directory)")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -36,6 +42,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     c = sub.add_parser("check", help="parse and check .rt files")
     c.add_argument("files", nargs="+", metavar="FILE")
+    _root(c)
 
     d = sub.add_parser("dump", help="print one pipeline stage as canonical text")
     d.add_argument("--stage", required=True,
@@ -43,6 +50,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--task", help="robot task to dump (default: every task)")
     d.add_argument("--set", action="append", default=[], metavar="MODULE.PARAM=VALUE")
     d.add_argument("file", metavar="FILE")
+    _root(d)
 
     for name, helptext in (("compile", "generate the C++ of a robot task"),
                            ("run", "compile, build and simulate a robot task")):
@@ -51,6 +59,7 @@ def build_parser() -> argparse.ArgumentParser:
         r.add_argument("-o", "--output", metavar="DIR")
         r.add_argument("--task", help="robot task to build (default: the file's only task)")
         r.add_argument("--set", action="append", default=[], metavar="MODULE.PARAM=VALUE")
+        _root(r)
         if name == "run":
             r.add_argument("--quiet", action="store_true", help="no progress, no summary table")
             r.add_argument("--plots", action="store_true", help="also write PNG plots")
@@ -71,6 +80,7 @@ def build_parser() -> argparse.ArgumentParser:
     v = sub.add_parser("verify", help="check safety properties on a robot task's automaton")
     v.add_argument("file", metavar="SPEC")
     v.add_argument("--task")
+    _root(v)
     return p
 
 
@@ -86,6 +96,9 @@ def main(argv: list[str] | None = None) -> int:
         return int(handler(args))
     except KeyboardInterrupt:
         return 130
+    except BrokenPipeError:  # `orc dump ... | head`: the reader left; not an error of ours
+        sys.stderr.close()
+        return 0
 
 
 if __name__ == "__main__":

@@ -2,7 +2,8 @@
 
 Imports resolve relative to the importing file; a file is read once however often it is used;
 cycles and missing files are errors at the `use`. Nothing outside the project root is read:
-the root is the current directory when the top file lies inside it, else the top file's folder.
+the root is `--root DIR` when given, else the current directory when the top file lies inside it,
+else the top file's folder. The file named on the command line is always read.
 """
 from __future__ import annotations
 
@@ -24,7 +25,10 @@ class Loaded:
     sources: dict[str, SourceFile] = field(default_factory=dict)
 
 
-def project_root(top: str) -> str:
+def project_root(top: str, root: str | None = None) -> str:
+    """`--root DIR` when given; else the current directory when `top` lies inside it; else its folder."""
+    if root is not None:
+        return os.path.realpath(root)
     here = os.path.realpath(os.getcwd())
     top_real = os.path.realpath(top)
     if os.path.commonpath([here, top_real]) == here:
@@ -58,9 +62,9 @@ def read_source(path: str, sink: DiagnosticSink, span: Span | None) -> SourceFil
 class _Loader:
     """Depth-first over the `use` graph; `stack` holds the files being read (for cycles)."""
 
-    def __init__(self, top: str, sink: DiagnosticSink):
+    def __init__(self, top: str, sink: DiagnosticSink, root: str | None = None):
         self.out = Loaded()
-        self.root = project_root(top)
+        self.root = project_root(top, root)
         self.sink = sink
         self.done: set[str] = set()
 
@@ -103,8 +107,8 @@ class _Loader:
             self.visit(target, stack, use.span)
 
 
-def load(top: str, sink: DiagnosticSink) -> Loaded:
+def load(top: str, sink: DiagnosticSink, root: str | None = None) -> Loaded:
     """Parse `top` and its imports (dependencies first); syntax errors of every file are collected."""
-    loader = _Loader(top, sink)
+    loader = _Loader(top, sink, root)
     loader.visit(top, [], None)
     return loader.out

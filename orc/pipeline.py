@@ -52,18 +52,19 @@ def _dedupe(items: list[Diagnostic]) -> list[Diagnostic]:
     return out
 
 
-def load_ast(path: str) -> tuple[Loaded, list[Diagnostic]]:
+def load_ast(path: str, root: str | None = None) -> tuple[Loaded, list[Diagnostic]]:
     sink = DiagnosticSink()
-    loaded = load(path, sink)
+    loaded = load(path, sink, root)
     return loaded, _dedupe(sink.items)
 
 
-def load_program(path: str, overrides: Sequence[str] = ()) -> tuple[ir.Program, dict[str, SourceFile]]:
+def load_program(path: str, overrides: Sequence[str] = (),
+                 root: str | None = None) -> tuple[ir.Program, dict[str, SourceFile]]:
     """Parse and check `path` and its imports; raise CompileError (with warnings too) on errors.
 
     Warnings of a successful check are available from `check_file`.
     """
-    program, sources, diagnostics = check_file(path, overrides)
+    program, sources, diagnostics = check_file(path, overrides, root)
     if any(d.severity is Severity.ERROR for d in diagnostics):
         err = CompileError(diagnostics)
         err.sources = sources  # type: ignore[attr-defined]
@@ -71,14 +72,18 @@ def load_program(path: str, overrides: Sequence[str] = ()) -> tuple[ir.Program, 
     return program, sources
 
 
-def check_file(path: str, overrides: Sequence[str] = ()) -> tuple[ir.Program, dict[str, SourceFile], list[Diagnostic]]:
-    sink = DiagnosticSink()
-    loaded = load(path, sink)
-    sets = [parse_set(text, i, sink, loaded.sources) for i, text in enumerate(overrides, start=1)]
-    if sink.has_errors:
-        return ir.Program((), ()), loaded.sources, _dedupe(sink.items)
-    program = check_program(loaded.files, sink, [s for s in sets if s is not None])
-    return program, loaded.sources, _dedupe(sink.items)
+def check_file(path: str, overrides: Sequence[str] = (),
+               root: str | None = None) -> tuple[ir.Program, dict[str, SourceFile], list[Diagnostic]]:
+    """Load, then check with every well-formed `--set`: a malformed one does not hide spec errors."""
+    load_sink = DiagnosticSink()
+    loaded = load(path, load_sink, root)
+    set_sink = DiagnosticSink()
+    sets = [parse_set(text, i, set_sink, loaded.sources) for i, text in enumerate(overrides, start=1)]
+    if load_sink.has_errors:
+        return ir.Program((), ()), loaded.sources, _dedupe(load_sink.items + set_sink.items)
+    check_sink = DiagnosticSink()
+    program = check_program(loaded.files, check_sink, [s for s in sets if s is not None])
+    return program, loaded.sources, _dedupe(load_sink.items + set_sink.items + check_sink.items)
 
 
 def print_diagnostics(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> None:
@@ -93,7 +98,7 @@ def print_diagnostics(diagnostics: list[Diagnostic], sources: dict[str, SourceFi
 def cmd_check(args: argparse.Namespace) -> int:
     status = 0
     for path in args.files:
-        program, sources, diagnostics = check_file(path)
+        program, sources, diagnostics = check_file(path, (), args.root)
         print_diagnostics(diagnostics, sources)
         if any(d.severity is Severity.ERROR for d in diagnostics):
             status = 1
@@ -110,7 +115,7 @@ def select_tasks(program: ir.Program, name: str | None) -> tuple[ir.RobotTask, .
 def cmd_dump(args: argparse.Namespace) -> int:
     if args.stage in ("tokens", "tree", "ast"):
         return _dump_syntax(args)
-    program, sources, diagnostics = check_file(args.file, args.set)
+    program, sources, diagnostics = check_file(args.file, args.set, args.root)
     if any(d.severity is Severity.ERROR for d in diagnostics):
         print_diagnostics(diagnostics, sources)
         return 1
@@ -129,7 +134,7 @@ def cmd_dump(args: argparse.Namespace) -> int:
 def _dump_syntax(args: argparse.Namespace) -> int:
     sink = DiagnosticSink()
     if args.stage == "ast":
-        loaded, diagnostics = load_ast(args.file)
+        loaded, diagnostics = load_ast(args.file, args.root)
         if diagnostics:
             print_diagnostics(diagnostics, loaded.sources)
         if any(d.severity is Severity.ERROR for d in diagnostics):

@@ -83,7 +83,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
         print("orc: error: 'orc verify' needs the Robot-task front end (orc.pipeline)", file=sys.stderr)
         return 1
     try:
-        program, sources = load_program(args.file)
+        program, sources = load_program(args.file, (), args.root)
     except CompileError as err:
         return _fail(err.diagnostics, getattr(err, "sources", None) or {})
     tasks = [t for t in program.tasks if args.task in (None, t.name)]
