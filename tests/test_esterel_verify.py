@@ -93,7 +93,7 @@ def test_observer_reading_unknown_signal_is_a_diagnostic():
 def test_cmd_verify_prints_report_and_exit_code(monkeypatch, capsys):
     good, bad = make_task(name="Good"), make_task(name="Bad", extra=("forgotten",))
     fake = types.ModuleType("orc.pipeline")
-    fake.load_program = lambda path: (ir.Program((), (good, bad)), {})  # type: ignore[attr-defined]
+    fake.load_program = lambda path, overrides=(), root=None: (ir.Program((), (good, bad)), {})  # type: ignore[attr-defined]
     monkeypatch.setitem(sys.modules, "orc.pipeline", fake)
     from orc.cli import main
 
