@@ -34,27 +34,27 @@ class NameRef:
 @dataclass(frozen=True, slots=True)
 class BinOp:
     op: str  # + - * /
-    left: "Expr"
-    right: "Expr"
+    left: Expr
+    right: Expr
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Neg:
-    operand: "Expr"
+    operand: Expr
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class ListExpr:
-    items: tuple["Value", ...]
+    items: tuple[Value, ...]
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Call:
     func: str
-    args: tuple["Value", ...]
+    args: tuple[Value, ...]
     span: Span
 
 
@@ -73,7 +73,7 @@ class UnitExpr:
 
 @dataclass(frozen=True, slots=True)
 class Value:
-    expr: "Expr"
+    expr: Expr
     unit: UnitExpr | None
     span: Span
 

@@ -21,7 +21,7 @@ class Diagnostic:
     severity: Severity
     span: Span
     message: str
-    notes: tuple["Diagnostic", ...] = ()
+    notes: tuple[Diagnostic, ...] = ()
 
 
 class CompileError(Exception):

@@ -88,7 +88,7 @@ def test_generated_cpp_matches_pinocchio(case):
     r = robot(name)
     n = r.dof
     err: dict[str, float] = {}
-    for out, ref, q in zip(cpp_eval(name, qs, qds, taus), refs, qs):
+    for out, ref in zip(cpp_eval(name, qs, qds, taus), refs):
         frames = np.array([np.vstack([np.column_stack([R.reshape(3, 3), p]), [0, 0, 0, 1]])
                            for R, p in zip(out["R"], out["p"])])
         cur = {
