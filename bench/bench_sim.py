@@ -14,10 +14,11 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
+from sim_runs import EXPERIMENTS, files  # noqa: E402
+
 from orc.model.reference import cpp_model_builder  # noqa: E402
 from orc.sim.build import build, toolchain  # noqa: E402
 from orc.sim.run import simulate  # noqa: E402
-from sim_runs import EXPERIMENTS, files  # noqa: E402
 
 REPEAT = 5
 PREFIX = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix"

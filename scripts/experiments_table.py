@@ -13,9 +13,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from orc.codegen.render import generate  # noqa: E402
 from orc.sim.build import build  # noqa: E402
 from orc.sim.cli import load_task  # noqa: E402
-from orc.codegen.render import generate  # noqa: E402
 from orc.sim.run import simulate  # noqa: E402
 
 EXPERIMENTS = ("shoulder_1", "shoulder_2", "shoulder_3", "wrist_1", "wrist_2", "wrist_3", "elbow")

@@ -9,8 +9,9 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "tests"))
 
-from orc.codegen.render import write_tree  # noqa: E402
 from sim_runs import EXPERIMENTS, VARIANTS, files  # noqa: E402
+
+from orc.codegen.render import write_tree  # noqa: E402
 
 
 def main() -> int:

@@ -20,7 +20,7 @@ def spec(exp: str) -> str:
     return f"specs/{exp}.rt"
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def files(exp: str, suffix: str = "") -> dict[str, str]:
     from orc.codegen.render import generate
     from orc.sim.cli import load_task
@@ -33,7 +33,7 @@ def files(exp: str, suffix: str = "") -> dict[str, str]:
         os.chdir(cwd)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def run(exp: str, suffix: str = "", out_root: str = "") -> Path:
     """Builds (cached) and runs; returns the run directory (trace.csv, summary.json, aux.csv)."""
     from orc.sim.build import build

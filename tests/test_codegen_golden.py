@@ -5,7 +5,6 @@ import difflib
 import json
 
 import pytest
-
 from sim_runs import EXPERIMENTS, ROOT, VARIANTS, files
 
 CASES = [(e, s) for e in EXPERIMENTS for s in VARIANTS]

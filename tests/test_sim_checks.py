@@ -7,11 +7,11 @@ import json
 
 import numpy as np
 import pytest
+from sim_runs import ROOT, files, run
 
-from orc.model.loading import load_robot
 from orc.model import numeric
+from orc.model.loading import load_robot
 from orc.sim.trace import read_trace
-from sim_runs import ROOT, run
 
 pin = pytest.importorskip("pinocchio")
 from orc.model.reference import pinocchio_model  # noqa: E402
@@ -101,9 +101,13 @@ def test_lambda_is_bounded_and_c2(trace) -> None:
 
 def test_y_velocity_bound_of_eq15_holds(trace) -> None:
     _, tr, _, aux = trace
+    exp = trace[0]
+    tf = next(m for m in json.loads(files(exp)["context.json"])["modules"] if m["cls"] == "TF_SE3")
+    per_release = tf["k"]["substeps"] if tf["k"]["mode"] == "orc::YMode::Plant" else 1
     y = np.array([aux[f"y{j}"] for j in range(1, 7)]).T
     steps = np.linalg.norm(np.diff(y, axis=0), axis=1)
-    assert steps.max() <= 0.0015 * (1 + 1e-9)  # v_max per TF period (tick reading)
+    # eq. (15): |dy/dt| <= v_max per filter step (0.0015 rad per 10 ms tick, or per 1 ms step)
+    assert steps.max() <= 0.0015 * per_release * (1 + 1e-9)
     q = np.array([tr[f"q{j}"] for j in range(1, 7)]).T
     assert np.allclose(y[0], q[0])  # y(0) = q(0)
 

@@ -9,10 +9,10 @@ import sys
 from pathlib import Path
 
 import pytest
+from sim_runs import ROOT, files
 
 from orc.sim.build import build, toolchain
 from orc.sim.run import RunError, simulate
-from sim_runs import ROOT, files
 
 PY = sys.executable
 

@@ -11,8 +11,8 @@ struct MT_TF {
   double out_dlambda{};  // out dlambda
   Robot::Vec out_y{};  // out y
   Robot::Vec out_dy{};  // out dy
-  double p_T_lambda = 0.7000000000000001;  // tunable: T_lambda (s)
-  double p_lambda_max = 0.05;  // tunable: lambda_max (1)
+  double p_T_lambda = 0.6;  // tunable: T_lambda (s)
+  double p_lambda_max = 0.001;  // tunable: lambda_max (1)
   bool p_singular = false;  // tunable: singular (1)
   double p_v_max = 0.0015;  // tunable: v_max (rad)
   orc::LambdaSchedule schedule{};
@@ -20,7 +20,7 @@ struct MT_TF {
 
   int compute(orc::Micros t_us, orc::Micros) noexcept {
     const orc::Jet lam = schedule.update(p_singular, p_lambda_max, p_T_lambda, t_us);
-    const Robot::Vec& y = yfilter.step(in_q, p_v_max, orc::YMode::Tick, 10, 0.01);
+    const Robot::Vec& y = yfilter.step(in_q, p_v_max, orc::YMode::Plant, 10, 0.01);
     const orc::Vec6 err = orc::frame_error(in_x, in_Rd);
     orc::task_function<Robot::nq>(in_J, err, lam.x, in_q, y, out_e);
     out_lambda = lam.x;

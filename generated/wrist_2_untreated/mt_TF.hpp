@@ -20,7 +20,7 @@ struct MT_TF {
 
   int compute(orc::Micros t_us, orc::Micros) noexcept {
     const orc::Jet lam = schedule.update(p_singular, p_lambda_max, p_T_lambda, t_us);
-    const Robot::Vec& y = yfilter.step(in_q, p_v_max, orc::YMode::Tick, 10, 0.01);
+    const Robot::Vec& y = yfilter.step(in_q, p_v_max, orc::YMode::Plant, 10, 0.01);
     const orc::Vec6 err = orc::frame_error(in_x, in_Rd);
     orc::task_function<Robot::nq>(in_J, err, lam.x, in_q, y, out_e);
     out_lambda = lam.x;

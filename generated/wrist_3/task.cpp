@@ -310,7 +310,7 @@ int main(int argc, char** argv) {
       const auto& qd = S.m_PR.out_qd;
       if (braking) {
         orc::brake_torque<Robot>(q, qd, 50.0, 0.01, brake_data, tau_brake);
-        if (qd.cwiseAbs().maxCoeff() < 0.001) ended = true;
+        if (qd.cwiseAbs().maxCoeff() < 0.02) ended = true;
       }
       const orc::Frame& x = S.m_KIN.out_x;
       const orc::Frame& xd = S.m_TG.out_Rd;

@@ -21,7 +21,7 @@ RUNTIME_HEADERS = ("types.hpp", "se3.hpp", "poly.hpp", "chol.hpp", "trajectory.h
 TRACE_COLUMNS_FIXED = ("x6 y6 z6 xd6 yd6 zd6 r11 r12 r13 r21 r22 r23 r31 r32 r33 x4 y4 z4 "
                        "detJ sigma_min lambda e_norm pos_err ori_err state events").split()
 BRAKE_DECEL = 50.0  # rad/s^2, T3 brake deceleration bound per joint
-REST_SPEED = 1e-3  # rad/s, the robot is at rest below this speed on every joint
+REST_SPEED = 0.02  # rad/s, at rest below this speed on every joint (Coulomb chatter below)
 DIVERGE_SPEED = 1e3  # rad/s, a run above this joint speed is reported as diverged
 T_MARGIN = 2.0  # s, time limit beyond the trajectory's end
 

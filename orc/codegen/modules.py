@@ -6,7 +6,8 @@ one, `m.k` what the class template needs beyond that.
 """
 from __future__ import annotations
 
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -27,6 +28,17 @@ def _param(m: ir.Module, name: str) -> ir.Param:
     if p is None:  # the checker fills defaults; a missing one is a bug upstream
         raise ValueError(f"module {m.name}: parameter {name} missing from the IR")
     return p
+
+
+def _floats(m: ir.Module, name: str) -> list[float]:
+    """A vector parameter (or the rows of a matrix, flattened) as floats."""
+    v: Any = _param(m, name).value
+    return [float(x) for row in v for x in (row if isinstance(row, tuple) else (row,))]
+
+
+def _scalar(m: ir.Module, name: str) -> float:
+    v: Any = _param(m, name).value
+    return float(v)
 
 
 def _literal(p: ir.Param) -> tuple[str, str]:
@@ -78,8 +90,9 @@ def _event_ident(task: ir.RobotTask, name: str) -> str:
 
 # ------------------------------------------------------------------ class-specific constants
 def _tg(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
-    via = [np.asarray(f, dtype=float) for f in _param(m, "via").value]  # type: ignore[union-attr]
-    dur = [float(x) for x in _param(m, "durations").value]  # type: ignore[union-attr]
+    frames: Any = _param(m, "via").value
+    via = [np.asarray(f, dtype=float) for f in frames]
+    dur = _floats(m, "durations")
     if len(dur) != len(via) - 1:
         raise CodegenError(f"module '{m.name}': {len(via)} via frames need {len(via) - 1} "
                            f"durations, got {len(dur)}")
@@ -95,7 +108,7 @@ def _tg(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
 
 
 def _kin(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
-    frame = int(float(_param(m, "frame").value))  # type: ignore[arg-type]
+    frame = int(_scalar(m, "frame"))
     n = task.robot.dof
     if not 0 <= frame <= n:
         raise CodegenError(f"module '{m.name}': frame must be 0 (tool) or 1..{n}")
@@ -129,27 +142,27 @@ def _none(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
 
 
 def _co(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
-    G = [dbl(x) for row in _param(m, "G").value for x in row]  # type: ignore[union-attr]
-    D = [dbl(x) for row in _param(m, "D").value for x in row]  # type: ignore[union-attr]
+    G = [dbl(x) for x in _floats(m, "G")]
+    D = [dbl(x) for x in _floats(m, "D")]
     model = str(_param(m, "model").value)
-    pert = float(_param(m, "perturbation").value) if model == "perturbed" else 0.0  # type: ignore[arg-type]
+    pert = _scalar(m, "perturbation") if model == "perturbed" else 0.0
     return {"data": "data", "M": "M", "N": "N", "G": G, "D": D, "G_fn": "gain_G", "D_fn": "gain_D",
             "scale": dbl(1.0 + pert)}
 
 
 def _pr(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
-    h = float(_param(m, "step").value)  # type: ignore[arg-type]
+    h = _scalar(m, "step")
     step_us = int(round(h * 1e6))
     if step_us <= 0 or abs(step_us * 1e-6 - h) > 1e-12:
         raise CodegenError(f"plant '{m.name}': step must be a positive whole number of microseconds")
-    return {"plant": "robot", "q0": [dbl(x) for x in _param(m, "q0").value],  # type: ignore[union-attr]
-            "qd0": [dbl(x) for x in _param(m, "qd0").value],  # type: ignore[union-attr]
+    return {"plant": "robot", "q0": [dbl(x) for x in _floats(m, "q0")],
+            "qd0": [dbl(x) for x in _floats(m, "qd0")],
             "tau_max": [dbl(j.tau_max) for j in task.robot.joints], "step_us": step_us,
             "h": dbl(step_us * 1e-6), "rk4": names.boolean(_param(m, "integrator").value == "rk4")}
 
 
 def _prec(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
-    t = float(_param(m, "start_at").value)  # type: ignore[arg-type]
+    t = _scalar(m, "start_at")
     return {"fired": "fired", "start_us": int(round(t * 1e6))}
 
 

@@ -22,13 +22,10 @@ def _env() -> jinja2.Environment:
                               autoescape=False)
 
 
-def robot_header(robot: ir.Robot, banner: str) -> str:
-    try:
-        from ..model import codegen as model_codegen  # the robot-models helper's generator
-    except ImportError:  # INTERIM: until orc.model.codegen exists everywhere
-        from .standin_model import header
+def robot_header(robot: ir.Robot) -> str:
+    """The robot's unrolled model header (orc.model.codegen; its own banner names the robot file)."""
+    from ..model import codegen as model_codegen
 
-        return header(robot, banner)
     return model_codegen.generate_header(robot)
 
 
@@ -42,7 +39,7 @@ def generate(task: ir.RobotTask) -> dict[str, str]:
     files["task.cpp"] = env.get_template("task/task.cpp.j2").render(**ctx)
     files["Makefile"] = env.get_template("task/Makefile.j2").render(**ctx)
     files.update(atr.automaton_files(task, ctx["banner"]))
-    files[ctx["robot"]["header"]] = robot_header(task.robot, ctx["banner"])
+    files[ctx["robot"]["header"]] = robot_header(task.robot)
     for h in sorted(os.listdir(RUNTIME)):
         if h.endswith(".hpp"):
             files[f"orc/{h}"] = (RUNTIME / h).read_text()

@@ -114,14 +114,14 @@ inline void aux_row(CsvWriter& w, double t, const V& y, double dlambda, const V&
 }
 
 /// T3 brake: joint accelerations opposing the velocity, bounded by decel (rad/s^2) and by what
-/// stops the joint within one control period h (s); tau = M qdd + N (N*m).
+/// stops the joint within two control periods h (s); tau = M qdd + N (N*m).
 template <class Robot>
 inline void brake_torque(const typename Robot::Vec& q, const typename Robot::Vec& qd,
                          double decel, double h, typename Robot::Data& d,
                          typename Robot::Vec& tau) noexcept {
   typename Robot::Vec qdd;
   for (int i = 0; i < Robot::nq; ++i) {
-    const double a = -qd(i) / h;
+    const double a = -qd(i) / (2.0 * h);
     qdd(i) = a > decel ? decel : (a < -decel ? -decel : a);
   }
   typename Robot::Mat M;
