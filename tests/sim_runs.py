@@ -47,3 +47,22 @@ def run(exp: str, suffix: str = "", out_root: str = "") -> Path:
 
 def summary(exp: str, suffix: str = "") -> dict:
     return json.loads((run(exp, suffix) / "summary.json").read_text())
+
+
+def run_with(exp: str, sets: list[str]) -> dict:
+    """A run with extra `--set` overrides (not cached across processes beyond the build cache)."""
+    from orc.codegen.render import generate
+    from orc.sim.build import build
+    from orc.sim.cli import load_task
+    from orc.sim.run import simulate
+
+    cwd = os.getcwd()
+    os.chdir(ROOT)
+    try:
+        task = load_task(spec(exp), sets, None)
+    finally:
+        os.chdir(cwd)
+    binary, _ = build(generate(task))
+    out = ROOT / "build" / "test-runs" / (exp + "_" + "_".join(s.replace("=", "-").replace(".", "_") for s in sets))
+    simulate(binary, out, quiet=True)
+    return json.loads((out / "summary.json").read_text())
