@@ -49,8 +49,10 @@ def summary(exp: str, suffix: str = "") -> dict:
     return json.loads((run(exp, suffix) / "summary.json").read_text())
 
 
-def run_with(exp: str, sets: list[str]) -> dict:
-    """A run with extra `--set` overrides (not cached across processes beyond the build cache)."""
+@functools.cache
+def run_variant(exp: str, sets: tuple[str, ...]) -> Path:
+    """Builds (cached) and runs `exp` with extra `--set` overrides; returns the run directory
+    (trace.csv, summary.json, aux.csv), each variant computed once per process."""
     from orc.codegen.render import generate
     from orc.sim.build import build
     from orc.sim.cli import load_task
@@ -59,10 +61,15 @@ def run_with(exp: str, sets: list[str]) -> dict:
     cwd = os.getcwd()
     os.chdir(ROOT)
     try:
-        task = load_task(spec(exp), sets, None)
+        task = load_task(spec(exp), list(sets), None)
     finally:
         os.chdir(cwd)
     binary, _ = build(generate(task))
     out = ROOT / "build" / "test-runs" / (exp + "_" + "_".join(s.replace("=", "-").replace(".", "_") for s in sets))
-    simulate(binary, out, quiet=True)
-    return json.loads((out / "summary.json").read_text())
+    simulate(binary, out, quiet=True, aux=True)
+    return out
+
+
+def run_with(exp: str, sets: list[str]) -> dict:
+    """The summary of a run with extra `--set` overrides."""
+    return json.loads((run_variant(exp, tuple(sets)) / "summary.json").read_text())

@@ -11,10 +11,8 @@ from __future__ import annotations
 
 import re
 import sys
-from pathlib import Path
 
 import pytest
-
 from sim_runs import EXPERIMENTS, ROOT, summary
 
 sys.path.insert(0, str(ROOT / "scripts"))

@@ -336,7 +336,8 @@ int main(int argc, char** argv) {
       w.str(S.atr.state_name());
       w.str(events.c_str());
       w.end_row();
-      if (aux) orc::aux_row<Robot::nq>(S.aux, orc::seconds(t), S.m_TF.out_y, S.m_TF.out_dlambda, S.m_TF.out_e);
+      if (aux) orc::aux_row<Robot::nq>(S.aux, orc::seconds(t), S.m_TF.out_y, S.m_TF.out_dlambda, S.m_TF.out_e,
+                                                  S.m_TF.out_dy, S.m_TD.out_dedt, S.m_JD.out_dedq, S.m_CO.out_Gamma);
       if (!q.allFinite() || !qd.allFinite() || qd.cwiseAbs().maxCoeff() > 1000.0) {
         end_reason = "diverged";
         ended = true;

@@ -98,14 +98,17 @@ def build_context(task: ir.RobotTask) -> dict[str, Any]:
     steps = [{"name": m.name, "var": mods[m.name]["var"], "period_us": m.timing.period_us,
               "offset_us": 0, "copies": _copies(task, m), "events": _events(task, m, mods[m.name], detect)}
              for m in _order(task, plant.name)]
-    kin, dif, tf, tg, co = (mods[_first(task, c).name] for c in ("KIN", "DIF", "TF_SE3", "TG_SE3", "CO_SE3"))
+    kin, dif, tf, tg, co, jd, td = (mods[_first(task, c).name] for c in
+                                    ("KIN", "DIF", "TF_SE3", "TG_SE3", "CO_SE3", "JD_SE3", "TD_SE3"))
+    models = sorted({mc["k"]["model_header"] for mc in mods.values()
+                     if mc["cls"] == "CO_SE3" and mc["k"]["model_header"]})
     pv = mods[plant.name]
     ref = lambda mc, port: f"S.{mc['var']}.{mc['io'][port]}"  # noqa: E731
     return {
         "banner": banner(task), "spec": task.source_path, "task": task.name,
         "robot": {"name": task.robot.name, "header": task.robot.name.lower() + ".hpp",
                   "cpp": f"orc::robots::{names.ident(task.robot.name, 'robot name')}",
-                  "alias": "Robot", "nq": task.robot.dof},
+                  "alias": "Robot", "nq": task.robot.dof, "models": models},
         "runtime": list(RUNTIME_HEADERS), "binary": "task", "base_tick_us": base,
         "t_max_us": tg["k"]["T_total_us"] + int(T_MARGIN * 1e6),
         "modules": [mods[m.name] for m in task.modules], "steps": steps,
@@ -121,7 +124,8 @@ def build_context(task: ir.RobotTask) -> dict[str, Any]:
         "trace": {"columns": trace_columns(task.robot.dof), "x": ref(kin, "x"), "xd": ref(tg, "Rd"),
                   "o4": ref(kin, "o4"), "detJ": ref(dif, "detJ"), "sigma_min": ref(dif, "sigma_min"),
                   "lambda": ref(tf, "lambda"), "e_norm": ref(tf, "e") + ".norm()", "e": ref(tf, "e"),
-                  "y": ref(tf, "y"), "dlambda": ref(tf, "dlambda")},
+                  "y": ref(tf, "y"), "dlambda": ref(tf, "dlambda"), "dy": ref(tf, "dy"),
+                  "dedt": ref(td, "dedt"), "dedq": ref(jd, "dedq"), "gamma": ref(co, "Gamma")},
         "detect_event": detect,
     }
 

@@ -15,6 +15,7 @@ from .. import ir
 from ..library import CLASSES, USER
 from . import names
 from .names import CodegenError, dbl
+from .perturb import factors, perturbed_robot
 from .trajectory import segments
 
 CTYPES = {"scalar": "double", "bool": "bool", "event": "bool", "vec3": "orc::Vec3",
@@ -144,10 +145,15 @@ def _none(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
 def _co(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:
     G = [dbl(x) for x in _floats(m, "G")]
     D = [dbl(x) for x in _floats(m, "D")]
-    model = str(_param(m, "model").value)
-    pert = _scalar(m, "perturbation") if model == "perturbed" else 0.0
-    return {"data": "data", "M": "M", "N": "N", "G": G, "D": D, "G_fn": "gain_G", "D_fn": "gain_D",
-            "scale": dbl(1.0 + pert)}
+    k: dict[str, Any] = {"data": "data", "M": "M", "N": "N", "G": G, "D": D, "G_fn": "gain_G",
+                         "D_fn": "gain_D", "model": ROBOT, "model_header": None, "factors": []}
+    if str(_param(m, "model").value) == "perturbed":  # orc/codegen/perturb.py
+        p = _scalar(m, "perturbation")
+        pr = perturbed_robot(task.robot, p)
+        k.update(model=f"orc::robots::{names.ident(pr.name, 'robot name')}",
+                 model_header=pr.name.lower() + ".hpp",
+                 factors=[dbl(c) for c in factors(task.robot.dof, p)], perturbation=dbl(p))
+    return k
 
 
 def _pr(task: ir.RobotTask, m: ir.Module, _step: int) -> dict[str, Any]:

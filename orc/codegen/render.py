@@ -10,6 +10,7 @@ import jinja2
 
 from .. import ir
 from . import atr, context
+from .perturb import perturbed_robot
 
 ROOT = Path(__file__).resolve().parents[2]
 TEMPLATES = ROOT / "templates"
@@ -40,6 +41,10 @@ def generate(task: ir.RobotTask) -> dict[str, str]:
     files["Makefile"] = env.get_template("task/Makefile.j2").render(**ctx)
     files.update(atr.automaton_files(task, ctx["banner"]))
     files[ctx["robot"]["header"]] = robot_header(task.robot)
+    for m in ctx["modules"]:  # CO_SE3 model = perturbed: the controller's own model
+        if m["cls"] == "CO_SE3" and m["k"]["model_header"]:
+            files[m["k"]["model_header"]] = robot_header(
+                perturbed_robot(task.robot, float(m["k"]["perturbation"])))
     for h in sorted(os.listdir(RUNTIME)):
         if h.endswith(".hpp"):
             files[f"orc/{h}"] = (RUNTIME / h).read_text()

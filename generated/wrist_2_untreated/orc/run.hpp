@@ -87,29 +87,43 @@ inline bool write_summary(const char* path, const SummaryInfo& s, const RunStats
   return std::fclose(f) == 0 && ok;
 }
 
-/// Auxiliary trace for the tests (--aux): y (rad), dlambda (1/s), e (components).
+/// Auxiliary trace for the tests (--aux), one row per control instant: y (rad), dlambda (1/s),
+/// e (TF), dy (rad/s, TF), dedt (TD), dedq row-major (JD: dedq11 dedq12 ...), gamma (CO's
+/// command before saturation, N*m).
 template <int N>
 inline void aux_header(CsvWriter& w) noexcept {
-  char name[16];
+  char name[40];
+  const char* vecs[5] = {"y", "e", "dy", "dedt", "gamma"};
   w.str("t");
-  for (int i = 0; i < N; ++i) {
-    std::snprintf(name, sizeof name, "y%d", i + 1);
-    w.str(name);
-  }
-  w.str("dlambda");
-  for (int i = 0; i < N; ++i) {
-    std::snprintf(name, sizeof name, "e%d", i + 1);
-    w.str(name);
+  for (int v = 0; v < 5; ++v) {
+    if (v == 1) w.str("dlambda");
+    for (int i = 0; i < N; ++i) {
+      std::snprintf(name, sizeof name, "%s%d", vecs[v], i + 1);
+      w.str(name);
+    }
+    if (v == 3) {
+      for (int i = 0; i < N; ++i)
+        for (int j = 0; j < N; ++j) {
+          std::snprintf(name, sizeof name, "dedq%d%d", i + 1, j + 1);
+          w.str(name);
+        }
+    }
   }
   w.end_row();
 }
 
-template <int N, class V>
-inline void aux_row(CsvWriter& w, double t, const V& y, double dlambda, const V& e) noexcept {
+template <int N, class V, class M>
+inline void aux_row(CsvWriter& w, double t, const V& y, double dlambda, const V& e, const V& dy,
+                    const V& dedt, const M& dedq, const V& gamma) noexcept {
   w.num(t);
   for (int i = 0; i < N; ++i) w.num(y(i));
   w.num(dlambda);
   for (int i = 0; i < N; ++i) w.num(e(i));
+  for (int i = 0; i < N; ++i) w.num(dy(i));
+  for (int i = 0; i < N; ++i) w.num(dedt(i));
+  for (int i = 0; i < N; ++i)
+    for (int j = 0; j < N; ++j) w.num(dedq(i, j));
+  for (int i = 0; i < N; ++i) w.num(gamma(i));
   w.end_row();
 }
 
