@@ -130,8 +130,9 @@ def findings(det, thr, common, own_thr, own) -> list[str]:
                f"the two measures are not proportional across experiments.")
     for e in own:
         a, b = det[e], own[e]
-        out.append(f"{e} own threshold: exit {fmt(exit_time(a))} (det) vs {fmt(exit_time(b))} s "
-                   f"(sigma); max O6 error {mm(a.summary['max_pos_err'])} vs "
+        ea, eb = exit_time(a), exit_time(b)
+        out.append(f"{e} own threshold: exit {'never' if ea is None else f'{ea:.2f} s'} (det) vs "
+                   f"{'never' if eb is None else f'{eb:.2f} s'} (sigma); max O6 error {mm(a.summary['max_pos_err'])} vs "
                    f"{mm(b.summary['max_pos_err'])} mm; final {mm(a.summary['final_pos_err'])} vs "
                    f"{mm(b.summary['final_pos_err'])} mm.")
     return out

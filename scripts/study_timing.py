@@ -138,6 +138,17 @@ def table(runs) -> str:
     return md_table(head, rows) + "\n"
 
 
+def breakaway(r: Run, joint: int, speed: float = 0.02) -> float | None:
+    """First control instant after Activate with |qdot_joint| above `speed` (rad/s)."""
+    for t, v in zip(r.trace["t"], r.trace[f"qd{joint}"]):
+        if abs(v) > speed:
+            return t
+    return None
+
+
+FRICTION_CHECK = ("shoulder_1", 5)  # (experiment, joint): the stuck-joint artefact
+
+
 def findings(runs) -> list[str]:
     out = []
     for exp in EXPS:
@@ -156,6 +167,12 @@ def findings(runs) -> list[str]:
                                f"{mm(true_error(runs[(exp, co, co)], ref)[0])} mm "
                                f"({runs[(exp, co, co)].summary['end_reason']})"
                                for co, tg in VARIANTS if co == tg) + ".")
+    exp, j = FRICTION_CHECK
+    out.append(f"{exp}, joint {j} (starts from rest): first instant with |qdot{j}| > 0.02 rad/s, and "
+               "max R6 error: " + ", ".join(
+                   f"C{co}/T{tg}: {fmt(breakaway(runs[(exp, co, tg)], j))} s, "
+                   f"{1e3 * runs[(exp, co, tg)].summary['max_ori_err']:.1f} mrad"
+                   for co, tg in VARIANTS) + ".")
     return out
 
 
@@ -166,23 +183,25 @@ def plot(runs) -> None:
     import matplotlib.pyplot as plt
     import numpy as np
 
-    fig, axes = plt.subplots(1, 3, figsize=(11.0, 3.4))
+    fig, axes = plt.subplots(1, 3, figsize=(11.0, 3.5), sharey=True)
     labels = [f"C{co}/T{tg}" for co, tg in VARIANTS]
     x = np.arange(len(VARIANTS))
     w = 0.8 / len(EXPS)
     for k, exp in enumerate(EXPS):
         ref = true_reference(runs, exp)
         rs = [runs[(exp, co, tg)] for co, tg in VARIANTS]
-        vals = ([1e3 * true_error(r, ref)[0] for r in rs], [1e3 * true_error(r, ref)[1] for r in rs],
+        p = runs[(exp, *PAPER_VARIANT)]
+        pv = (true_error(p, ref)[0], true_error(p, ref)[1], p.peak_qd)
+        vals = ([true_error(r, ref)[0] for r in rs], [true_error(r, ref)[1] for r in rs],
                 [r.peak_qd for r in rs])
-        for ax, v in zip(axes, vals):
-            ax.bar(x + (k - (len(EXPS) - 1) / 2) * w, v, w, label=exp)
-    for ax, yl in zip(axes, ("max O6 error, true ref (mm)", "final O6 error, true ref (mm)",
-                             "peak |qdot| (rad/s)")):
-        ax.set_xticks(x, labels, fontsize=7)
-        ax.set_ylabel(yl, fontsize=8)
-        ax.set_yscale("log")
-        ax.grid(True, axis="y", which="both", alpha=0.3)
+        for ax, v, v0 in zip(axes, vals, pv):
+            ax.bar(x + (k - (len(EXPS) - 1) / 2) * w, [100 * (a / v0 - 1) for a in v], w, label=exp)
+    for ax, yl in zip(axes, ("max O6 error, true ref", "final O6 error, true ref", "peak |qdot|")):
+        ax.set_xticks(x, labels, fontsize=7, rotation=30)
+        ax.set_title(yl, fontsize=9)
+        ax.axhline(0, color="k", lw=0.6)
+        ax.grid(True, axis="y", alpha=0.3)
+    axes[0].set_ylabel("change against C10/T15 (%)")
     axes[0].legend(fontsize=7)
     fig.suptitle("timing variants: C = control period (ms), T = TG period (ms); paper: C10/T15",
                  fontsize=10)

@@ -54,15 +54,19 @@ def test_untreated_is_excessive(exp: str) -> None:
     assert u["end_reason"].startswith("T3") or max(qd_ratio, tau_ratio) >= 2.0
 
 
-def test_shoulder_2_alternative_reading_meets_the_targets() -> None:
-    """docs/experiments.md: per-coordinate splines without the y filter meet 2 cm / 5 mm."""
+@pytest.mark.parametrize("exp, sets, doc_text", [
+    ("shoulder_2", ["TG.path=coordinates"], "`--set TG.path=coordinates` alone"),
+    ("wrist_2", ["CO.k=30", "CO.mu=5"], "`--set CO.k=30 --set CO.mu=5`"),
+])
+def test_documented_settings_meet_the_targets(exp: str, sets: list[str], doc_text: str) -> None:
+    """docs/experiments.md (from docs/targets.md): settings that meet what the paper's miss."""
     from sim_runs import run_with
 
-    s = run_with("shoulder_2", ["TG.path=coordinates", "TF.y_filter=off"])
+    s = run_with(exp, sets)
     assert s["end_reason"] == "good_end"
     assert s["max_pos_err"] < MAX_ERR and s["final_pos_err"] < FINAL_ERR
     assert max(s["max_qd"]) < MAX_QD
-    assert "`path = coordinates` with `y_filter = off`" in DOC
+    assert doc_text in DOC
 
 
 def test_docs_table_is_the_scripts_output_for_these_runs() -> None:

@@ -132,12 +132,17 @@ def simulate(exp: Experiment, opt: Options = Options(), robot: Robot | None = No
     Tc = opt.ctrl_us * 1e-6
     prev_tau = None
     dtau_max = 0.0
+    last_release = -1
     while True:
         t = t_us * 1e-6
         # ---- control instant --------------------------------------------------------
         if opt.tg_hold:
-            if t_us % opt.tg_us == 0:
-                tg = traj(t)
+            # TG's output is the one of its last release at or before this instant: releases
+            # at multiples of 15 ms fall between 10 ms control instants, so test the release
+            # index, not `t_us % tg_us == 0` (which only holds every 30 ms here)
+            release = t_us // opt.tg_us
+            if release != last_release:
+                tg, last_release = traj(release * opt.tg_us * 1e-6), release
         else:
             tg = traj(t)
         x, R, J, o4 = robot.kinematics(q)
