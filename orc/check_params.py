@@ -122,7 +122,7 @@ def check_params(m: ast.ModuleDecl, props: list[ast.Prop], robot: ir.Robot, cons
             check_identifier(name, p.name_span, "parameter", sink)
             inferred = _infer_user_param(q, sink, what) if q is not None else None
             if inferred is not None:
-                out.append(ir.Param(name, inferred[0], inferred[1], inferred[2], True, p.span))
+                out.append(ir.Param(name, inferred[0], inferred[1], inferred[2], True, p.value.span))
             continue
         ps = spec.param(name)
         if ps is None:
@@ -131,7 +131,7 @@ def check_params(m: ast.ModuleDecl, props: list[ast.Prop], robot: ir.Robot, cons
             continue
         value = convert(q, ps, robot, sink, what) if q is not None else None
         if value is not None:
-            out.append(ir.Param(name, ps.kind, value, ps.unit, ps.tunable, p.span))
+            out.append(ir.Param(name, ps.kind, value, ps.unit, ps.tunable, p.value.span))
     if spec is not None:
         for ps in spec.params:
             if ps.name not in last:
@@ -156,9 +156,15 @@ def _check_cross(m: ast.ModuleDecl, params: list[ir.Param], sink: DiagnosticSink
     for name in ("T_lambda", "step"):
         if name in by and float(by[name].value) <= 0:  # type: ignore[arg-type]
             sink.error(by[name].span, f"'{m.name}.{name}' must be positive")
-    for name in ("lambda_max", "v_max", "det_s", "margin", "eps", "k", "mu", "perturbation", "start_at"):
+    for name in ("lambda_max", "v_max", "det_s", "margin", "eps", "k", "mu", "start_at"):
         if name in by and float(by[name].value) < 0:  # type: ignore[arg-type]
             sink.error(by[name].span, f"'{m.name}.{name}' must not be negative")
+    if m.cls == "CO_SE3" and "perturbation" in by:  # a relative scaling of the model: 1 +- p > 0
+        p = by["perturbation"]
+        if not -1.0 < float(p.value) < 1.0:  # type: ignore[arg-type]
+            sink.error(p.span, f"'{m.name}.perturbation' must lie strictly between -1 and 1")
+        elif float(p.value) != 0.0 and by["model"].value != "perturbed":  # type: ignore[arg-type]
+            sink.warning(p.span, f"'{m.name}.perturbation' has no effect unless '{m.name}.model' is 'perturbed'")
 
 
 def check_action(a: ast.Override, modules: dict[str, ir.Module], robot: ir.Robot, consts: Consts,
