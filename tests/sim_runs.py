@@ -16,6 +16,22 @@ UNTREATED_GOLDEN_T = 1.0
 TRACE_RTOL, TRACE_ATOL = 1e-6, 1e-7  # trace goldens (same compiler; cross-compiler drift larger)
 
 
+def golden_view(tree: dict[str, str]) -> dict[str, str]:
+    """The part of `orc compile`'s output kept as golden under generated/<exp>/: the copies of
+    the static runtime (templates/runtime/orc/) and of the robot header (golden already under
+    generated/robots/) are left out when they are byte-identical to their source, so that
+    fourteen variants do not store fourteen copies; a copy that differs stays in, and fails."""
+    runtime = ROOT / "templates" / "runtime"
+    robots = ROOT / "generated" / "robots"
+    out = {}
+    for name, text in tree.items():
+        source = runtime / name if name.startswith("orc/") else robots / name
+        if "/" not in name.removeprefix("orc/") and source.is_file() and source.read_text() == text:
+            continue
+        out[name] = text
+    return out
+
+
 def spec(exp: str) -> str:
     return f"specs/{exp}.rt"
 

@@ -5,7 +5,7 @@ import difflib
 import json
 
 import pytest
-from sim_runs import EXPERIMENTS, ROOT, VARIANTS, files
+from sim_runs import EXPERIMENTS, ROOT, VARIANTS, files, golden_view
 
 CASES = [(e, s) for e in EXPERIMENTS for s in VARIANTS]
 
@@ -13,7 +13,7 @@ CASES = [(e, s) for e in EXPERIMENTS for s in VARIANTS]
 @pytest.mark.parametrize("exp,suffix", CASES, ids=[f"{e}{s}" for e, s in CASES])
 def test_generated_code_matches_golden(exp: str, suffix: str) -> None:
     gold = ROOT / "generated" / f"{exp}{suffix}"
-    new = files(exp, suffix)
+    new = golden_view(files(exp, suffix))
     old = {p.relative_to(gold).as_posix(): p.read_text() for p in gold.rglob("*") if p.is_file()} \
         if gold.exists() else {}
     problems = []
@@ -26,6 +26,15 @@ def test_generated_code_matches_golden(exp: str, suffix: str) -> None:
                                         f"golden/{name}", f"new/{name}", lineterm="", n=2)
             problems.append("\n".join(list(diff)[:60]))
     assert not problems, "\n".join(problems) + "\nrun `make golden` and review git diff"
+
+
+def test_compile_output_carries_the_runtime_and_robot_header_verbatim() -> None:
+    """What golden_view leaves out is really in the output, byte for byte (buildable as is)."""
+    tree = files("shoulder_2")
+    runtime = sorted(p.name for p in (ROOT / "templates" / "runtime" / "orc").glob("*.hpp"))
+    assert runtime and all(f"orc/{n}" in tree for n in runtime)
+    assert tree["aid_v5.hpp"] == (ROOT / "generated" / "robots" / "aid_v5.hpp").read_text()
+    assert set(tree) - set(golden_view(tree)) == {f"orc/{n}" for n in runtime} | {"aid_v5.hpp"}
 
 
 def test_generated_text_has_banner_and_no_absolute_paths() -> None:
