@@ -4,6 +4,7 @@ the CLI that does I/O; every stage it calls is a pure function of its inputs.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Sequence
 
@@ -11,7 +12,7 @@ from . import ast, ir
 from .checker import check_program
 from .diagnostics import CompileError, Diagnostic, DiagnosticSink, Severity, render, sort_key
 from .dump import dump
-from .loader import Loaded, load
+from .loader import Loaded, load, project_root
 from .parser import parse
 from .source import SourceFile, Span
 from .to_ast import value_to_ast
@@ -83,7 +84,20 @@ def check_file(path: str, overrides: Sequence[str] = (),
         return ir.Program((), ()), loaded.sources, _dedupe(load_sink.items + set_sink.items)
     check_sink = DiagnosticSink()
     program = check_program(loaded.files, check_sink, [s for s in sets if s is not None])
+    _check_user_bodies(program, project_root(path, root), check_sink)
     return program, loaded.sources, _dedupe(load_sink.items + set_sink.items + check_sink.items)
+
+
+def _check_user_bodies(program: ir.Program, root: str, sink: DiagnosticSink) -> None:
+    """A user module's C++ body is read like a `use`d file: only from inside the project root."""
+    for task in program.tasks:
+        for m in task.modules:
+            if m.user_source is None:
+                continue
+            body = os.path.realpath(os.path.join(os.path.dirname(m.span.path), m.user_source))
+            if os.path.commonpath([root, body]) != root:
+                sink.error(m.span, f"the body '{m.user_source}' of user module '{m.name}' is outside "
+                                   f"the project root '{os.path.relpath(root)}'")
 
 
 def print_diagnostics(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> None:

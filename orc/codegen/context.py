@@ -73,7 +73,9 @@ def _copies(task: ir.RobotTask, dst: ir.Module) -> list[str]:
 def _events(task: ir.RobotTask, m: ir.Module, mc: dict[str, Any], detect: str | None) -> list[dict]:
     out = []
     for e in mc["events"]:
-        out.append({"cond": f"S.{mc['var']}.{mc['ev_member']}[{e['index']}]", "ident": e["ident"],
+        cond = (f"S.{mc['var']}.{e['member']}" if "member" in e  # a user observer's flag
+                else f"S.{mc['var']}.{mc['ev_member']}[{e['index']}]")
+        out.append({"cond": cond, "ident": e["ident"],
                     "name": e["event"], "detect": e["event"] == detect})
     for ev in task.events:
         port = ev.name.split(".", 1)[1] if ev.name.startswith(m.name + ".") else None

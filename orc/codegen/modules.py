@@ -6,6 +6,8 @@ one, `m.k` what the class template needs beyond that.
 """
 from __future__ import annotations
 
+import os
+import re
 from collections.abc import Callable
 from typing import Any
 
@@ -52,7 +54,9 @@ def _literal(p: ir.Param) -> tuple[str, str]:
 
 
 def _common(task: ir.RobotTask, m: ir.Module) -> dict[str, Any]:
-    if m.cls == USER or m.cls not in CLASSES:
+    if m.cls == USER:
+        return _user_common(task, m)
+    if m.cls not in CLASSES:
         raise CodegenError(f"module '{m.name}': class '{m.cls}' has no simulator template")
     spec = CLASSES[m.cls]
     ports = [(p.name, p.direction, p.kind) for p in spec.ports]
@@ -82,6 +86,99 @@ def _common(task: ir.RobotTask, m: ir.Module) -> dict[str, Any]:
             "period_us": m.timing.period_us, "offset_us": 0, "priority": m.timing.priority,
             "robot": ROBOT, "io": io, "inputs": inputs, "outputs": outputs, "p": p,
             "consts": [], "tunables": tunables, "events": events, "ev_member": "ev", "k": {}}
+
+
+# ------------------------------------------------------------------ user modules
+# A user module's body (docs/simulation.md, "User modules") is pasted inside the struct orc
+# generates: `#include "user/<file>"` in the struct's body, after the ports, parameters and event
+# flags. Python reads the file as text (never runs it) and copies it into the output tree.
+_BODY_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*\.(hpp|h|hh|hxx|inc)$")
+_WORD_TEXT = re.compile(r"^[A-Za-z0-9_ ./+:-]*$")
+USER_BODY_BYTES = 1 << 20  # 1 MiB
+
+
+def user_body_path(m: ir.Module) -> str:
+    """The body file as a path relative to the working directory (the spec's directory + FILE)."""
+    return os.path.normpath(os.path.join(os.path.dirname(m.span.path), m.user_source or ""))
+
+
+def user_body(m: ir.Module) -> tuple[str, str]:
+    """(path in the generated tree, text) of a user module's body; CodegenError when unreadable."""
+    src = m.user_source or ""
+    base = os.path.basename(src)
+    if not _BODY_NAME.match(base):
+        raise CodegenError(f"module '{m.name}': body file '{src}' must be named like NAME.hpp "
+                           "(letters, digits, '_', '.', '-'; suffix .hpp, .h, .hh, .hxx or .inc)")
+    path = user_body_path(m)
+    try:
+        if os.path.getsize(path) > USER_BODY_BYTES:
+            raise CodegenError(f"module '{m.name}': body file '{path}' is larger than 1 MiB")
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except FileNotFoundError:
+        raise CodegenError(f"module '{m.name}': cannot read its body '{path}': no such file") from None
+    except IsADirectoryError:
+        raise CodegenError(f"module '{m.name}': cannot read its body '{path}': is a directory") from None
+    except UnicodeDecodeError:
+        raise CodegenError(f"module '{m.name}': cannot read its body '{path}': not a UTF-8 text file") from None
+    except OSError as err:
+        raise CodegenError(f"module '{m.name}': cannot read its body '{path}': "
+                           f"{err.strerror or type(err).__name__}") from None
+    if "\0" in text:
+        raise CodegenError(f"module '{m.name}': cannot read its body '{path}': not a text file")
+    return "user/" + base, text if text.endswith("\n") else text + "\n"
+
+
+def _user_param(m: ir.Module, prm: ir.Param) -> dict[str, Any]:
+    member = names.param_member(prm.name)
+    comment = f"{prm.name} ({prm.unit})"
+    if prm.kind in ("bool", "scalar", "int"):
+        ctype, lit = _literal(prm)
+        return {"member": member, "ctype": ctype, "literal": lit, "comment": comment}
+    if prm.kind == "vector":
+        xs = [dbl(x) for x in _floats(m, prm.name)]
+        ctype = f"Eigen::Matrix<double, {len(xs)}, 1>"
+        return {"member": member, "ctype": ctype,
+                "literal": f"({ctype}() << {', '.join(xs)}).finished()", "comment": comment}
+    if prm.kind in ("word", "string"):  # read-only text: a T1 action cannot assign it
+        text = str(prm.value)
+        if not _WORD_TEXT.match(text):
+            raise CodegenError(f"module '{m.name}': parameter '{prm.name}' = '{text}' cannot appear in "
+                               "the generated code (letters, digits, space and _ . / + : - only)")
+        return {"member": member, "ctype": "const char*", "literal": f'"{text}"', "comment": comment,
+                "const": True}
+    raise CodegenError(f"module '{m.name}': parameter '{prm.name}' of kind {prm.kind} is not "
+                       "supported in a user module")
+
+
+def _user_common(task: ir.RobotTask, m: ir.Module) -> dict[str, Any]:
+    body, _ = user_body(m)
+    io = {p.name: names.port_member(p.direction, p.name) for p in m.ports}
+    inputs = [{"port": p.name, "member": io[p.name], "ctype": CTYPES[p.type.kind], "unit": ""}
+              for p in m.ports if p.direction == "in"]
+    outputs = [{"port": p.name, "member": io[p.name], "ctype": CTYPES[p.type.kind], "unit": ""}
+               for p in m.ports if p.direction == "out"]
+    tunables: list[dict[str, Any]] = []
+    consts: list[dict[str, Any]] = []
+    p: dict[str, str] = {}
+    for prm in m.params:
+        d = _user_param(m, prm)
+        (consts if d.pop("const", False) else tunables).append(d)
+        p[prm.name] = d["member"]
+    own = {f"{m.name}.{q.name}" for q in m.ports if q.type.kind == "event" and q.direction == "out"}
+    events = [{"index": i, "event": names.event_text(e), "ident": _event_ident(task, e),
+               "member": "ev_" + names.ident(e, "event name")}
+              for i, e in enumerate(x for x in m.emits if x not in own)]
+    clears = [e["member"] for e in events] + [io[q.name] for q in m.ports
+                                              if q.type.kind == "event" and q.direction == "out"]
+    return {"name": m.name, "cls": m.cls, "role": m.role,
+            "doc": f"user {m.role}, body {body}",
+            "cpp_class": names.module_class(m.name), "var": names.module_var(m.name),
+            "file": names.module_file(m.name), "template": "modules/USER.hpp.j2",
+            "period_us": m.timing.period_us, "offset_us": 0, "priority": m.timing.priority,
+            "robot": ROBOT, "io": io, "inputs": inputs, "outputs": outputs, "p": p,
+            "consts": consts, "tunables": tunables, "events": events, "ev_member": "ev",
+            "k": {"body": body, "clears": clears, "t_act": "t_act_us"}}
 
 
 def _event_ident(task: ir.RobotTask, name: str) -> str:
@@ -190,5 +287,6 @@ BUILDERS: dict[str, Callable[[ir.RobotTask, ir.Module, int], dict[str, Any]]] = 
 
 def module_context(task: ir.RobotTask, m: ir.Module, plant_step_us: int) -> dict[str, Any]:
     ctx = _common(task, m)
-    ctx["k"] = BUILDERS[m.cls](task, m, plant_step_us)
+    if m.cls != USER:
+        ctx["k"] = BUILDERS[m.cls](task, m, plant_step_us)
     return ctx

@@ -9,7 +9,10 @@ from pathlib import Path
 import jinja2
 
 from .. import ir
+from ..library import USER
 from . import atr, context
+from .modules import user_body
+from .names import CodegenError
 from .perturb import perturbed_robot
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -45,6 +48,13 @@ def generate(task: ir.RobotTask) -> dict[str, str]:
         if m["cls"] == "CO_SE3" and m["k"]["model_header"]:
             files[m["k"]["model_header"]] = robot_header(
                 perturbed_robot(task.robot, float(m["k"]["perturbation"])))
+    for um in task.modules:  # user modules: their bodies, copied as read (orc never runs them)
+        if um.cls == USER:
+            name, text = user_body(um)
+            if files.get(name, text) != text:
+                raise CodegenError(f"module '{um.name}': two different body files are named "
+                                   f"'{name.removeprefix('user/')}'; rename one")
+            files[name] = text
     for h in sorted(os.listdir(RUNTIME)):
         if h.endswith(".hpp"):
             files[f"orc/{h}"] = (RUNTIME / h).read_text()
