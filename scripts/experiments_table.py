@@ -18,7 +18,9 @@ from orc.sim.build import build  # noqa: E402
 from orc.sim.cli import load_task  # noqa: E402
 from orc.sim.run import simulate  # noqa: E402
 
-EXPERIMENTS = ("shoulder_1", "shoulder_2", "shoulder_3", "wrist_1", "wrist_2", "wrist_3", "elbow")
+sys.path.insert(0, str(ROOT / "tests"))
+from sim_runs import EXPERIMENTS  # noqa: E402  (the one list of the seven experiments)
+
 # The paper's reported figures (section 5): detection time (s), smooth/excessive wording.
 PAPER = {
     "shoulder_1": ("1.4", "smooth, no added error"), "shoulder_2": ("0.6", "peak qd1 ~2 rad/s, smooth; excessive without"),

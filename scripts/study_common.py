@@ -7,6 +7,7 @@ study's generated block of docs/studies.md; numbers are never typed by hand.
 """
 from __future__ import annotations
 
+import argparse
 import csv
 import json
 import math
@@ -26,7 +27,8 @@ PNG_DIR = ROOT / "docs" / "studies"
 # --reuse: take the results of a previous run with the same command from runs/studies (no orc
 # call; for replotting or reformatting while the tree or the cache is in flux)
 REUSE = False
-EXPERIMENTS = ("shoulder_1", "shoulder_2", "shoulder_3", "wrist_1", "wrist_2", "wrist_3", "elbow")
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+from sim_runs import EXPERIMENTS  # noqa: E402, F401  (re-exported: the one list of the seven experiments)
 
 
 # ---------------------------------------------------------------------------------------
@@ -201,3 +203,27 @@ def save_png(fig: Any, name: str, dpi: int = 80) -> Path:
 
 def mm(x: float) -> str:
     return fmt(1e3 * x, 1)
+
+
+def study_args(doc: str | None, extra: Any = None) -> argparse.Namespace:
+    """The options every study script takes; `extra(parser)` adds its own. Sets REUSE."""
+    global REUSE
+    ap = argparse.ArgumentParser(description=(doc or "").split("\n")[0])
+    if extra is not None:
+        extra(ap)
+    ap.add_argument("--write-docs", action="store_true")
+    ap.add_argument("--no-plots", action="store_true")
+    ap.add_argument("--reuse", action="store_true",
+                    help="reuse the results in runs/studies of the same commands (no orc run)")
+    args = ap.parse_args()
+    REUSE = args.reuse
+    return args
+
+
+def publish(args: argparse.Namespace, block: str, text: str, plot: Any) -> None:
+    """Print a study's text, plot it unless --no-plots, refresh its docs block on --write-docs."""
+    print(text)
+    if not args.no_plots:
+        plot()
+    if args.write_docs:
+        write_docs_block(block, text)

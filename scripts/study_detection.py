@@ -17,7 +17,6 @@ Runs: 7 (cached: the specs as written) + 7 + 7 = 21.
 """
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -33,7 +32,6 @@ from study_common import (  # noqa: E402
     mm,
     orc_run,
     save_png,
-    write_docs_block,
 )
 
 STUDY = "detection"
@@ -165,21 +163,11 @@ def plot(det, thr, own_thr) -> None:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--write-docs", action="store_true")
-    ap.add_argument("--no-plots", action="store_true")
-    ap.add_argument("--reuse", action="store_true",
-                    help="reuse the results in runs/studies of the same commands (no orc run)")
-    args = ap.parse_args()
-    study_common.REUSE = args.reuse
+    args = study_common.study_args(__doc__)
     res = run_all()
     text = ("_Printed by `scripts/study_detection.py`._\n\n" + table(*res) + "\n"
             + "\n".join(f"- {line}" for line in findings(*res)) + "\n")
-    print(text)
-    if not args.no_plots:
-        plot(res[0], res[1], res[3])
-    if args.write_docs:
-        write_docs_block("detection", text)
+    study_common.publish(args, "detection", text, lambda: plot(res[0], res[1], res[3]))
     return 0
 
 

@@ -15,13 +15,12 @@ which the table checks against the cached exact run: 3 more, cached after the fi
 """
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import study_common  # noqa: E402
-from study_common import Run, fmt, md_table, mm, orc_run, save_png, write_docs_block  # noqa: E402
+from study_common import Run, fmt, md_table, mm, orc_run, save_png  # noqa: E402
 
 STUDY = "robustness"
 PERTURBATIONS = (0.0, 0.1, 0.2, 0.3, 0.5)
@@ -112,22 +111,12 @@ def plot(pert: dict[tuple[str, float], Run]) -> None:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--write-docs", action="store_true")
-    ap.add_argument("--no-plots", action="store_true")
-    ap.add_argument("--reuse", action="store_true",
-                    help="reuse the results in runs/studies of the same commands (no orc run)")
-    args = ap.parse_args()
-    study_common.REUSE = args.reuse
+    args = study_common.study_args(__doc__)
     exact, pert = run_all()
     text = ("_Printed by `scripts/study_robustness.py`._\n\nPerturbation in use: " + definition()
             + ".\n\n" + table(exact, pert) + "\n"
             + "\n".join(f"- {line}" for line in findings(pert)) + "\n")
-    print(text)
-    if not args.no_plots:
-        plot(pert)
-    if args.write_docs:
-        write_docs_block("robustness", text)
+    study_common.publish(args, "robustness", text, lambda: plot(pert))
     return 0
 
 

@@ -15,7 +15,6 @@ Runs: 1 + 5 x 3 per experiment, + 1 when the paper's lambda_max is off the grid 
 """
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -31,7 +30,6 @@ from study_common import (  # noqa: E402
     orc_run,
     pareto_front,
     save_png,
-    write_docs_block,
 )
 
 STUDY = "singularity"
@@ -211,25 +209,15 @@ def plot(exp: str, runs: list[tuple[float, float, Run]]) -> None:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--exp", action="append", choices=sorted(PAPER), help="default: all three")
-    ap.add_argument("--write-docs", action="store_true")
-    ap.add_argument("--no-plots", action="store_true")
-    ap.add_argument("--reuse", action="store_true",
-                    help="reuse the results in runs/studies of the same commands (no orc run)")
-    args = ap.parse_args()
-    study_common.REUSE = args.reuse
+    args = study_common.study_args(__doc__, lambda ap: ap.add_argument(
+        "--exp", action="append", choices=sorted(PAPER), help="default: all three"))
     exps = args.exp or list(PAPER)
     for exp in exps:
         runs = run_exp(exp)
         body = [f"#### {exp}", "", f"_Printed by `scripts/study_singularity.py --exp {exp}`._", "",
                 table(exp, runs), ""] + [f"- {line}" for line in findings(exp, runs)]
         text = "\n".join(body) + "\n"
-        print(text)
-        if not args.no_plots:
-            plot(exp, runs)
-        if args.write_docs:
-            write_docs_block(f"singularity_{exp}", text)
+        study_common.publish(args, f"singularity_{exp}", text, lambda e=exp, r=runs: plot(e, r))
     return 0
 
 

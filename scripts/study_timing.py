@@ -22,7 +22,6 @@ Runs: 4 experiments x 7 variants = 28 (4 of them the experiment specs, usually c
 """
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
@@ -37,7 +36,6 @@ from study_common import (  # noqa: E402
     mm,
     orc_run,
     save_png,
-    write_docs_block,
 )
 
 STUDY = "timing"
@@ -211,25 +209,15 @@ def plot(runs) -> None:
 
 
 def main() -> int:
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--write-specs", action="store_true", help="(re)write specs/studies/timing_*.rt")
-    ap.add_argument("--write-docs", action="store_true")
-    ap.add_argument("--no-plots", action="store_true")
-    ap.add_argument("--reuse", action="store_true",
-                    help="reuse the results in runs/studies of the same commands (no orc run)")
-    args = ap.parse_args()
-    study_common.REUSE = args.reuse
+    args = study_common.study_args(__doc__, lambda ap: ap.add_argument(
+        "--write-specs", action="store_true", help="(re)write specs/studies/timing_*.rt"))
     if args.write_specs:
         write_specs()
         return 0
     runs = run_all()
     text = ("_Printed by `scripts/study_timing.py`._\n\n" + table(runs) + "\n"
             + "\n".join(f"- {line}" for line in findings(runs)) + "\n")
-    print(text)
-    if not args.no_plots:
-        plot(runs)
-    if args.write_docs:
-        write_docs_block("timing", text)
+    study_common.publish(args, "timing", text, lambda: plot(runs))
     return 0
 
 
