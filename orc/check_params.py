@@ -5,7 +5,7 @@ import numpy as np
 
 from . import ast, ir
 from .diagnostics import DiagnosticSink
-from .library import CLASSES, USER, ParamSpec
+from .classes import CLASSES, USER, ParamSpec
 from .names import check_identifier
 from .units import format_dim
 from .values import (
@@ -84,12 +84,6 @@ def _convert_matrix(q: Q, spec: ParamSpec, sink: DiagnosticSink, what: str) -> i
     return m
 
 
-def _default(spec: ParamSpec, robot: ir.Robot) -> ir.Value:
-    if spec.default == "zeros":
-        return tuple(0.0 for _ in range(robot.dof))
-    return spec.default  # type: ignore[return-value]
-
-
 def _infer_user_param(q: Q, sink: DiagnosticSink, what: str) -> tuple[str, ir.Value, str] | None:
     """A user module's parameter: its kind follows its value; numbers must be SI-consistent."""
     if isinstance(q.data, bool):
@@ -138,33 +132,23 @@ def check_params(m: ast.ModuleDecl, props: list[ast.Prop], robot: ir.Robot, cons
                 if ps.default is None:
                     sink.error(m.name_span, f"module '{m.name}' lacks the required parameter '{ps.name}' of '{m.cls}'")
                 else:
-                    out.append(ir.Param(ps.name, ps.kind, _default(ps, robot), ps.unit, ps.tunable, m.span))
+                    out.append(ir.Param(ps.name, ps.kind, ps.default_for(robot), ps.unit, ps.tunable, m.span))
         _check_cross(m, out, sink)
     return tuple(sorted(out, key=lambda x: x.name))
 
 
 def _check_cross(m: ast.ModuleDecl, params: list[ir.Param], sink: DiagnosticSink) -> None:
-    """Constraints between the parameters of one class."""
-    by = {p.name: p for p in params}
-    if m.cls == "TG_SE3" and "via" in by and "durations" in by:
-        via, durations = by["via"].value, by["durations"].value
-        if len(durations) != len(via) - 1:  # type: ignore[arg-type]
-            sink.error(by["durations"].span, f"'{m.name}.durations' must give one duration per segment: "
-                       f"{len(via) - 1} for {len(via)} frames, found {len(durations)}")  # type: ignore[arg-type]
-        elif any(d <= 0 for d in durations):  # type: ignore[union-attr, operator]
-            sink.error(by["durations"].span, f"'{m.name}.durations' must be positive")
-    for name in ("T_lambda", "step"):
-        if name in by and float(by[name].value) <= 0:  # type: ignore[arg-type]
-            sink.error(by[name].span, f"'{m.name}.{name}' must be positive")
-    for name in ("lambda_max", "v_max", "det_s", "margin", "eps", "k", "mu", "start_at"):
-        if name in by and float(by[name].value) < 0:  # type: ignore[arg-type]
-            sink.error(by[name].span, f"'{m.name}.{name}' must not be negative")
-    if m.cls == "CO_SE3" and "perturbation" in by:  # a relative scaling of the model: 1 +- p > 0
-        p = by["perturbation"]
-        if not -1.0 < float(p.value) < 1.0:  # type: ignore[arg-type]
-            sink.error(p.span, f"'{m.name}.perturbation' must lie strictly between -1 and 1")
-        elif float(p.value) != 0.0 and by["model"].value != "perturbed":  # type: ignore[arg-type]
-            sink.warning(p.span, f"'{m.name}.perturbation' has no effect unless '{m.name}.model' is 'perturbed'")
+    """The bounds the class table declares (constraints between parameters live in the units)."""
+    spec = CLASSES[m.cls]
+    for p in params:
+        ps = spec.param(p.name)
+        if ps is None or not ps.bound or p.kind not in ("scalar", "vector"):
+            continue
+        values = p.value if isinstance(p.value, tuple) else (p.value,)
+        if ps.bound == "positive" and any(float(v) <= 0 for v in values):  # type: ignore[arg-type]
+            sink.error(p.span, f"'{m.name}.{p.name}' must be positive")
+        elif ps.bound == "nonnegative" and any(float(v) < 0 for v in values):  # type: ignore[arg-type]
+            sink.error(p.span, f"'{m.name}.{p.name}' must not be negative")
 
 
 def check_action(a: ast.Override, modules: dict[str, ir.Module], robot: ir.Robot, consts: Consts,

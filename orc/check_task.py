@@ -20,7 +20,7 @@ from .check_events import (
 from .check_params import check_params, port_shape
 from .check_timing import check_timing, tick_and_processors
 from .diagnostics import DiagnosticSink
-from .library import CLASSES, USER
+from .classes import CLASSES, USER, unit_of
 from .names import check_identifier
 from .source import Span
 from .values import Consts
@@ -105,12 +105,14 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
     tick_us, processors = check_timing_globals(blocks, env, sink)
     if sink.has_errors:
         return None
-    return ir.RobotTask(
+    task = ir.RobotTask(
         decl.name, robot, tuple(modules.values()), connections,
         tuple(sorted(events.values(), key=lambda e: e.name)), pre, exceptions, post, processors,
         tick_us, behaviors[0].body if behaviors else None,
         behaviors[0].mode if behaviors else "parallel", decl.span, decl.span.path,
         tuple(p.module for p in items if isinstance(p, ast.PropertyDecl)))
+    _check_runnable(decl, task, sink)
+    return None if sink.has_errors else task
 
 
 # ---------------------------------------------------------------- modules
@@ -229,7 +231,28 @@ def _build_modules(decls: dict[str, ast.ModuleDecl], broken: set[str], overrides
         out_events = tuple(f"{name}.{p.name}" for p in ports if p.type.kind == "event" and p.direction == "out")
         out[name] = ir.Module(name, m.cls, m.role, ports, params, emits + out_events, m.user_source,
                               timings.get(name) or _plant_timing(params, m), m.span)
+        unit_of(m.cls).check(out[name], robot, sink)  # the class's own constraints
     return out
+
+
+def _check_runnable(decl: ast.TaskDecl, task: ir.RobotTask, sink: DiagnosticSink) -> None:
+    """What the simulator needs of any task: one library plant, periods on the plant's grid."""
+    plant = next((m for m in task.modules if m.role == "plant"), None)
+    if plant is None:
+        sink.error(decl.name_span, f"robot task '{task.name}' has no plant: declare the simulated robot "
+                                   "with 'plant NAME : CLASS { ... }'")
+        return
+    if unit_of(plant.cls).plant is None:
+        sink.error(plant.span, f"plant '{plant.name}' must be of a library plant class ("
+                   + ", ".join(sorted(c for c, u in CLASSES.items() if u.plant)) + ")")
+        return
+    step = plant.timing.period_us
+    for m in task.modules:
+        if m.timing.period_us % step:
+            sink.error(m.timing.span, f"the period of '{m.name}' ({m.timing.period_us} us) is not a "
+                                      f"multiple of the plant step ({step} us)")
+    for cls in sorted({m.cls for m in task.modules}):
+        unit_of(cls).check_task(task, sink)
 
 
 def _check_duplicate_props(m: ast.ModuleDecl, sink: DiagnosticSink) -> None:

@@ -10,6 +10,7 @@ from collections.abc import Sequence
 
 from . import ast, ir
 from .checker import check_program
+from .classes.user import check_body
 from .diagnostics import CompileError, Diagnostic, DiagnosticSink, Severity, render, sort_key
 from .dump import dump
 from .loader import Loaded, load, project_root
@@ -98,6 +99,8 @@ def _check_user_bodies(program: ir.Program, root: str, sink: DiagnosticSink) -> 
             if os.path.commonpath([root, body]) != root:
                 sink.error(m.span, f"the body '{m.user_source}' of user module '{m.name}' is outside "
                                    f"the project root '{os.path.relpath(root)}'")
+            else:
+                check_body(m, sink)
 
 
 def print_diagnostics(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> None:

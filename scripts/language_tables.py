@@ -1,7 +1,7 @@
 """The reference tables of docs/language.md, generated from the code that enforces them.
 
 Tables: units (orc.units), joint properties (orc.check_robot), port types (orc.ir), and every
-library class with its ports and parameters (orc.library). They sit in docs/language.md between
+library class with its ports and parameters (orc/classes). They sit in docs/language.md between
 the BEGIN/END markers below; tests/test_frontend_docs.py fails when they are out of date.
 
     python scripts/language_tables.py          # print the tables
@@ -18,7 +18,7 @@ sys.path.insert(0, str(ROOT))
 
 from orc import ir
 from orc.check_robot import _PRISMATIC_UNITS, JOINT_PROPS, ROBOT_PROPS
-from orc.library import CLASSES, ClassSpec, ParamSpec
+from orc.classes import CLASSES, ClassUnit as ClassSpec, ParamSpec
 from orc.units import UNITS, format_dim
 
 DOC = ROOT / "docs" / "language.md"
@@ -32,6 +32,8 @@ SHAPES = {"scalar": "1", "bool": "1 (true/false)", "event": "(a discrete event)"
 def _value(x: object) -> str:
     if x is None:
         return "**required**"
+    if callable(x):  # a per-joint default (orc/classes/base.py per_joint)
+        return str(x.__doc__)
     if isinstance(x, bool):
         return "true" if x else "false"
     if isinstance(x, float):

@@ -17,7 +17,7 @@ Targets (issue 4, treated runs): run ends normally (no blow-up, no joint limit),
 
 Reference mapping of orc's options: `TG.path = coordinates` in orc splines the position
 coordinates only, the attitude still follows eq. (32) with the scalar path parameter
-(orc/codegen/trajectory.py). The reference's own `coordinates` scheme also splines the
+(orc/classes/tg_se3/trajectory.py). The reference's own `coordinates` scheme also splines the
 rotation vector, which is a different trajectory for the wrist experiments; this script
 uses a reference trajectory that does what orc does (`OrcCoordTrajectory`).
 """

@@ -67,6 +67,8 @@ def test_set_overrides_come_last(project: Path) -> None:
 
 
 def test_a_behavior_test_handles_an_event_port_by_its_identifier(project: Path) -> None:
+    for body in ("u.hpp", "w.hpp"):  # user bodies are read by the checker
+        (project / "specs" / body).write_text("int compute(orc::Micros) noexcept { return orc::kOk; }\n")
     path = write(project, "t.rt", VALID + (
         '  module U : user "u.hpp" { out done: event; }\n'
         '  observer W : user "w.hpp" { in q: jointvec; emits slow, fast; }\n'

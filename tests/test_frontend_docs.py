@@ -6,7 +6,7 @@ import re
 from pathlib import Path
 
 from orc.check_robot import JOINT_PROPS
-from orc.library import CLASSES
+from orc.classes import CLASSES
 from orc.units import UNITS
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -70,3 +70,21 @@ def dbl(x: float) -> str:
 
 def boolean(b: bool) -> str:
     return "true" if b else "false"
+
+
+def comment_text(text: str) -> str:
+    """Text for a `//` or `#` comment: no line break or control character survives."""
+    return "".join(c if c.isprintable() else f"\\x{ord(c):02x}" for c in text)
+
+
+def c_string(text: str) -> str:
+    """A C string literal holding `text` (octal escapes: never a trigraph or a hex run-on)."""
+    out = []
+    for c in text:
+        if c in '"\\?':
+            out.append("\\" + c)
+        elif " " <= c <= "~":
+            out.append(c)
+        else:
+            out.extend(f"\\{b:03o}" for b in c.encode("utf-8"))
+    return '"' + "".join(out) + '"'

@@ -8,22 +8,21 @@ from pathlib import Path
 
 import jinja2
 
-from .. import ir
-from ..library import USER
+from .. import classes, ir
 from . import atr, context
-from .modules import user_body
-from .names import CodegenError
-from .perturb import perturbed_robot
+from .model import TaskContext, to_json
 
 ROOT = Path(__file__).resolve().parents[2]
 TEMPLATES = ROOT / "templates"
 RUNTIME = TEMPLATES / "runtime" / "orc"
+CLASS_DIR = Path(classes.__file__).resolve().parent
 
 
 def _env() -> jinja2.Environment:
-    return jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)), undefined=jinja2.StrictUndefined,
-                              keep_trailing_newline=True, trim_blocks=False, lstrip_blocks=False,
-                              autoescape=False)
+    loader = jinja2.ChoiceLoader([jinja2.FileSystemLoader(str(TEMPLATES)),
+                                  jinja2.PrefixLoader({"classes": jinja2.FileSystemLoader(str(CLASS_DIR))})])
+    return jinja2.Environment(loader=loader, undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
+                              trim_blocks=False, lstrip_blocks=False, autoescape=False)
 
 
 def robot_header(robot: ir.Robot) -> str:
@@ -33,33 +32,41 @@ def robot_header(robot: ir.Robot) -> str:
     return model_codegen.generate_header(robot)
 
 
-def generate(task: ir.RobotTask) -> dict[str, str]:
-    """Every file of the generated task, relative path -> content (sorted, deterministic)."""
-    ctx = context.build_context(task)
+def trace_description(task: ir.RobotTask, ctx: TaskContext) -> str:
+    """trace.json: the units of the trace and probe columns, the metrics and the joints."""
+    joints = [{"name": j.name, "type": "revolute" if j.revolute else "prismatic",
+               "unit": "rad" if j.revolute else "m"} for j in task.robot.joints]
+    data = {"columns": [{"name": c.name, "unit": c.unit} for c in ctx.columns]
+            + [{"name": "state", "unit": ""}, {"name": "events", "unit": ""}],
+            "probes": [{"name": c.name, "unit": c.unit} for c in ctx.probes],
+            "metrics": [{"key": m.key, "kind": m.kind, "unit": m.unit, "label": m.label}
+                        for m in ctx.metrics],
+            "events": ctx.event_names, "joints": joints}
+    return json.dumps(data, indent=1) + "\n"
+
+
+def render_files(task: ir.RobotTask, ctx: TaskContext) -> dict[str, str]:
+    """Every file of the generated task from its context, relative path -> content (sorted)."""
     env = _env()
     files: dict[str, str] = {}
-    for m in ctx["modules"]:
-        files[m["file"]] = env.get_template(m["template"]).render(m=m).rstrip() + "\n"
-    files["task.cpp"] = env.get_template("task/task.cpp.j2").render(**ctx)
-    files["Makefile"] = env.get_template("task/Makefile.j2").render(**ctx)
-    files.update(atr.automaton_files(task, ctx["banner"]))
-    files[ctx["robot"]["header"]] = robot_header(task.robot)
-    for m in ctx["modules"]:  # CO_SE3 model = perturbed: the controller's own model
-        if m["cls"] == "CO_SE3" and m["k"]["model_header"]:
-            files[m["k"]["model_header"]] = robot_header(
-                perturbed_robot(task.robot, float(m["k"]["perturbation"])))
-    for um in task.modules:  # user modules: their bodies, copied as read (orc never runs them)
-        if um.cls == USER:
-            name, text = user_body(um)
-            if files.get(name, text) != text:
-                raise CodegenError(f"module '{um.name}': two different body files are named "
-                                   f"'{name.removeprefix('user/')}'; rename one")
-            files[name] = text
+    for m in ctx.modules:
+        files[m.file] = env.get_template(m.template).render(m=m).rstrip() + "\n"
+    files["task.cpp"] = env.get_template("task/task.cpp.j2").render(**vars(ctx))
+    files["Makefile"] = env.get_template("task/Makefile.j2").render(**vars(ctx))
+    files.update(atr.automaton_files(task, ctx.banner))
+    files[ctx.robot["header"]] = robot_header(task.robot)
+    files.update(ctx.extra_files)
     for h in sorted(os.listdir(RUNTIME)):
         if h.endswith(".hpp"):
             files[f"orc/{h}"] = (RUNTIME / h).read_text()
-    files["context.json"] = json.dumps(ctx, indent=1, sort_keys=True) + "\n"
+    files["context.json"] = to_json(ctx)
+    files["trace.json"] = trace_description(task, ctx)
     return dict(sorted(files.items()))
+
+
+def generate(task: ir.RobotTask) -> dict[str, str]:
+    """Every file of the generated task, relative path -> content (sorted, deterministic)."""
+    return render_files(task, context.build_context(task))
 
 
 def content_hash(files: dict[str, str], extra: str = "") -> str:

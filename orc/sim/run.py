@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import subprocess
 from pathlib import Path
 from typing import Any
@@ -28,6 +29,9 @@ def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False) ->
             raise RunError(f"the simulator exited with status {proc.returncode}"
                            + (f": {proc.stderr.strip()}" if proc.stderr else ""))
         data = json.loads(summary.read_text())
+        described = binary.parent / "trace.json"  # the columns' units, written by the generator
+        if described.is_file():
+            shutil.copyfile(described, out / "trace.json")
         os.replace(trace, out / "trace.csv")
         os.replace(summary, out / "summary.json")
         return data
@@ -37,16 +41,47 @@ def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False) ->
                 p.unlink()
 
 
-def summary_table(s: dict[str, Any], sim_s: float | None = None) -> str:
+_RUN_KEYS = ("spec", "task", "end_reason", "t_end", "warnings", "allocations_in_loop", "sim_wall_s")
+
+
+def _scaled(value: float | None, unit: str) -> str:
+    """A metric for reading: mm and mrad for small lengths and angles, else SI."""
+    if value is None:
+        return "none"
+    if unit in ("m", "rad") and abs(value) < 1.0:
+        return f"{1e3 * value:.2f} m{unit}"
+    return f"{value:.4g} {unit}" if unit not in ("", "1") else f"{value:.4g}"
+
+
+def _joint_rows(s: dict[str, Any], joints: list[dict[str, str]]) -> list[str]:
     n = len(s["max_qd"])
-    det = "none" if s.get("t_detect") is None else f"{s['t_detect']:.3f} s"
-    rows = [f"{s['task']} ({s['spec']}): {s['end_reason']} at t = {s['t_end']:.3f} s",
-            f"  singular region detected    {det}",
-            "  joint                       " + "".join(f"{i + 1:>9d}" for i in range(n)),
-            "  max |qdot| (rad/s)          " + "".join(f"{v:9.3f}" for v in s["max_qd"]),
-            "  max |torque| (N m)          " + "".join(f"{v:9.2f}" for v in s["max_tau"]),
-            f"  O6 error max / final (mm)   {1e3 * s['max_pos_err']:.2f} / {1e3 * s['final_pos_err']:.2f}",
-            f"  R6 error max / final (mrad) {1e3 * s['max_ori_err']:.2f} / {1e3 * s['final_ori_err']:.2f}"]
+    units = [j["unit"] for j in joints] if len(joints) == n else ["rad"] * n
+    speed = ["rad/s" if u == "rad" else "m/s" for u in units]
+    force = ["N m" if u == "rad" else "N" for u in units]
+    return ["  joint                       " + "".join(f"{i + 1:>9d}" for i in range(n)),
+            "  max |qdot|                  " + "".join(f"{v:9.3f}" for v in s["max_qd"])
+            + "   " + " ".join(sorted(set(speed))),
+            "  max |torque|                " + "".join(f"{v:9.2f}" for v in s["max_tau"])
+            + "   " + " ".join(sorted(set(force))),
+            "  joint units                 " + "".join(f"{u:>9}" for u in units)]
+
+
+def summary_table(s: dict[str, Any], described: dict[str, Any] | None = None) -> str:
+    """The printed summary: end, per-joint peaks, the metrics the task's classes contribute,
+    the first instant of every event. `described`: the run's trace.json (units, labels)."""
+    d = described or {"metrics": [{"key": k, "kind": "first_event" if k.startswith("t_") else "",
+                                   "unit": "s" if k.startswith("t_") else "1", "label": ""}
+                                  for k, v in s.items() if k not in _RUN_KEYS and not isinstance(v, (dict, list, str))]}
+    rows = [f"{s['task']} ({s['spec']}): {s['end_reason']} at t = {s['t_end']:.3f} s"]
+    rows += _joint_rows(s, d.get("joints", []))
+    for m in d.get("metrics", []):
+        if m["key"] in ("max_qd", "max_tau") or m["key"] not in s:
+            continue
+        value = s[m["key"]]
+        shown = _scaled(value, "s") if m["kind"] == "first_event" else _scaled(value, m["unit"])
+        rows.append(f"  {m['label'] or m['key']:<28}{shown}")
+    for name, t in (s.get("events") or {}).items():
+        rows.append(f"  event {name:<22}{'never' if t is None else f'first at {t:.3f} s'}")
     wall = s.get("sim_wall_s") or 0.0
     speed = f" ({s['t_end'] / wall:.0f} simulated s per wall s)" if wall > 0 else ""
     rows.append(f"  simulation loop             {wall * 1e3:.2f} ms{speed}")

@@ -1,6 +1,7 @@
-// orc runtime: run statistics, summary.json, the auxiliary test trace and the T3 brake.
+// orc runtime: summary metrics, summary.json, trace headers and the T3 brake.
 #pragma once
 #include <cmath>
+#include <array>
 #include <cstdio>
 
 #include "csv.hpp"
@@ -8,38 +9,37 @@
 
 namespace orc {
 
-/// Peaks over the active part of the run (control instants after activation).
-template <int N>
-struct RunStats {
-  Micros t_detect_us = -1;  // first entry into the singular region, -1 if none
-  double max_qd[N] = {};    // rad/s
-  double max_tau[N] = {};   // N*m
-  double max_pos_err = 0.0, max_ori_err = 0.0;      // m, rad
-  double final_pos_err = 0.0, final_ori_err = 0.0;  // m, rad (last control instant)
-  long rows = 0;
+enum class MetricKind { MaxAbs, Final };
 
-  template <class V>
-  void add(Micros, const V& qd, const V& tau, double pos_err, double ori_err) noexcept {
-    for (int i = 0; i < N; ++i) {
-      max_qd[i] = std::fmax(max_qd[i], std::fabs(qd(i)));
-      max_tau[i] = std::fmax(max_tau[i], std::fabs(tau(i)));
+/// Summary metrics over the active part of the run: NA accumulators (one per column a metric
+/// reads) for NM metrics, fixed size. MaxAbs keeps the largest |value| (from 0), Final the last.
+template <int NA, int NM>
+struct MetricTable {
+  std::array<double, (NA > 0 ? NA : 1)> values{};
+  std::array<int, (NA > 0 ? NA : 1)> column{};
+  std::array<MetricKind, (NA > 0 ? NA : 1)> kind{};
+  std::array<int, (NM > 0 ? NM : 1)> offset{}, size{};
+  int accumulators = 0, metrics = 0;
+
+  template <class... Cols>
+  void add(MetricKind k, Cols... cols) noexcept {
+    offset[metrics] = accumulators;
+    size[metrics++] = static_cast<int>(sizeof...(cols));
+    for (int c : {static_cast<int>(cols)...}) {
+      column[accumulators] = c;
+      kind[accumulators++] = k;
     }
-    max_pos_err = std::fmax(max_pos_err, pos_err);
-    max_ori_err = std::fmax(max_ori_err, ori_err);
-    final_pos_err = pos_err;
-    final_ori_err = ori_err;
-    ++rows;
   }
-};
-
-struct SummaryInfo {
-  const char* spec;
-  const char* task;
-  const char* end_reason;
-  double t_end;   // s
-  double wall;    // s, simulation loop only
-  int warnings;   // compute() statuses other than kOk
-  long allocations = -1;  // heap allocations inside the loop (ORC_COUNT_ALLOC builds), else -1
+  void skip() noexcept {
+    offset[metrics] = accumulators;
+    size[metrics++] = 0;
+  }
+  void update(const double* row) noexcept {
+    for (int i = 0; i < accumulators; ++i) {
+      const double v = row[column[i]];
+      values[i] = kind[i] == MetricKind::MaxAbs ? std::fmax(values[i], std::fabs(v)) : v;
+    }
+  }
 };
 
 inline void json_num(std::FILE* f, double v) {
@@ -47,96 +47,104 @@ inline void json_num(std::FILE* f, double v) {
   else std::fputs("null", f);
 }
 
-template <int N>
-inline void json_array(std::FILE* f, const double (&a)[N]) {
-  std::fputc('[', f);
-  for (int i = 0; i < N; ++i) {
-    if (i) std::fputs(", ", f);
-    json_num(f, a[i]);
+/// summary.json, one flat object with one nested level (keys documented in docs/simulation.md).
+/// Keys and `raw` values come from the generator already escaped; `str` values are orc's own.
+class JsonWriter {
+ public:
+  JsonWriter() = default;
+  JsonWriter(const JsonWriter&) = delete;
+  JsonWriter& operator=(const JsonWriter&) = delete;
+  ~JsonWriter() {
+    if (f_ != nullptr) std::fclose(f_);
   }
-  std::fputc(']', f);
-}
-
-/// summary.json (keys documented in docs/simulation.md).
-template <int N>
-inline bool write_summary(const char* path, const SummaryInfo& s, const RunStats<N>& st) {
-  std::FILE* f = std::fopen(path, "w");
-  if (f == nullptr) return false;
-  std::fprintf(f, "{\n  \"spec\": \"%s\",\n  \"task\": \"%s\",\n  \"end_reason\": \"%s\",\n", s.spec,
-               s.task, s.end_reason);
-  std::fputs("  \"t_end\": ", f);
-  json_num(f, s.t_end);
-  std::fputs(",\n  \"t_detect\": ", f);
-  json_num(f, st.t_detect_us < 0 ? NAN : seconds(st.t_detect_us));
-  std::fputs(",\n  \"max_qd\": ", f);
-  json_array(f, st.max_qd);
-  std::fputs(",\n  \"max_tau\": ", f);
-  json_array(f, st.max_tau);
-  const double v[4] = {st.max_pos_err, st.max_ori_err, st.final_pos_err, st.final_ori_err};
-  const char* k[4] = {"max_pos_err", "max_ori_err", "final_pos_err", "final_ori_err"};
-  for (int i = 0; i < 4; ++i) {
-    std::fprintf(f, ",\n  \"%s\": ", k[i]);
-    json_num(f, v[i]);
+  bool open(const char* path) noexcept {
+    f_ = std::fopen(path, "w");
+    if (f_ != nullptr) std::fputc('{', f_);
+    return f_ != nullptr;
   }
-  std::fprintf(f, ",\n  \"warnings\": %d", s.warnings);
-  if (s.allocations >= 0) std::fprintf(f, ",\n  \"allocations_in_loop\": %ld", s.allocations);
-  std::fputs(",\n  \"sim_wall_s\": ", f);
-  json_num(f, s.wall);
-  std::fputs("\n}\n", f);
-  const bool ok = std::ferror(f) == 0;
-  return std::fclose(f) == 0 && ok;
-}
+  void raw(const char* key, const char* escaped) noexcept {
+    this->key(key);
+    std::fprintf(f_, "\"%s\"", escaped);
+  }
+  void str(const char* key, const char* value) noexcept { raw(key, value); }
+  void num(const char* key, double v) noexcept {
+    this->key(key);
+    json_num(f_, v);
+  }
+  void integer(const char* key, long v) noexcept {
+    this->key(key);
+    std::fprintf(f_, "%ld", v);
+  }
+  void nums(const char* key, const double* v, int n) noexcept {
+    this->key(key);
+    std::fputc('[', f_);
+    for (int i = 0; i < n; ++i) {
+      if (i) std::fputs(", ", f_);
+      json_num(f_, v[i]);
+    }
+    std::fputc(']', f_);
+  }
+  /// An instant in s, or null when it never happened (t_us < 0).
+  void time(const char* key, Micros t_us) noexcept {
+    if (t_us < 0) {
+      this->key(key);
+      std::fputs("null", f_);
+    } else {
+      num(key, seconds(t_us));
+    }
+  }
+  void begin(const char* key) noexcept {
+    this->key(key);
+    std::fputc('{', f_);
+    depth_ = 2;
+    first_ = true;
+  }
+  void end() noexcept {
+    std::fputs(first_ ? "}" : "\n  }", f_);
+    depth_ = 1;
+    first_ = false;
+  }
+  bool close() noexcept {
+    std::fputs("\n}\n", f_);
+    const bool ok = std::ferror(f_) == 0;
+    const bool closed = std::fclose(f_) == 0;
+    f_ = nullptr;
+    return ok && closed;
+  }
 
-/// Auxiliary trace for the tests (--aux), one row per control instant: y (rad), dlambda (1/s),
-/// e (TF), dy (rad/s, TF), dedt (TD), dedq row-major (JD: dedq11 dedq12 ...), gamma (CO's
-/// command before saturation, N*m).
-template <int N>
-inline void aux_header(CsvWriter& w) noexcept {
-  char name[40];
-  const char* vecs[5] = {"y", "e", "dy", "dedt", "gamma"};
-  w.str("t");
-  for (int v = 0; v < 5; ++v) {
-    if (v == 1) w.str("dlambda");
-    for (int i = 0; i < N; ++i) {
-      std::snprintf(name, sizeof name, "%s%d", vecs[v], i + 1);
-      w.str(name);
-    }
-    if (v == 3) {
-      for (int i = 0; i < N; ++i)
-        for (int j = 0; j < N; ++j) {
-          std::snprintf(name, sizeof name, "dedq%d%d", i + 1, j + 1);
-          w.str(name);
-        }
-    }
+ private:
+  void key(const char* k) noexcept {
+    std::fputs(first_ ? "\n" : ",\n", f_);
+    std::fputs(depth_ == 1 ? "  " : "    ", f_);
+    std::fprintf(f_, "\"%s\": ", k);
+    first_ = false;
+  }
+  std::FILE* f_ = nullptr;
+  int depth_ = 1;
+  bool first_ = true;
+};
+
+/// A header row: the names, then (main trace) the text columns state and events.
+inline void write_names(CsvWriter& w, const char* const* names, int n, bool text_columns) noexcept {
+  for (int i = 0; i < n; ++i) w.str(names[i]);
+  if (text_columns) {
+    w.str("state");
+    w.str("events");
   }
   w.end_row();
 }
 
-template <int N, class V, class M>
-inline void aux_row(CsvWriter& w, double t, const V& y, double dlambda, const V& e, const V& dy,
-                    const V& dedt, const M& dedq, const V& gamma) noexcept {
-  w.num(t);
-  for (int i = 0; i < N; ++i) w.num(y(i));
-  w.num(dlambda);
-  for (int i = 0; i < N; ++i) w.num(e(i));
-  for (int i = 0; i < N; ++i) w.num(dy(i));
-  for (int i = 0; i < N; ++i) w.num(dedt(i));
-  for (int i = 0; i < N; ++i)
-    for (int j = 0; j < N; ++j) w.num(dedq(i, j));
-  for (int i = 0; i < N; ++i) w.num(gamma(i));
-  w.end_row();
-}
-
-/// T3 brake: joint accelerations opposing the velocity, bounded by decel (rad/s^2) and by what
-/// stops the joint within two control periods h (s); tau = M qdd + N (N*m).
+/// T3 brake: joint accelerations opposing the velocity, bounded by decel[i] (rad/s^2, m/s^2
+/// for prismatic joints) and by what stops the joint within two command periods h (s);
+/// tau = M qdd + N (N*m, N).
 template <class Robot>
 inline void brake_torque(const typename Robot::Vec& q, const typename Robot::Vec& qd,
-                         double decel, double h, typename Robot::Data& d,
-                         typename Robot::Vec& tau) noexcept {
+                         const std::array<double, Robot::nq>& decel, double h,
+                         typename Robot::Data& d, typename Robot::Vec& tau) noexcept {
   typename Robot::Vec qdd;
   for (int i = 0; i < Robot::nq; ++i) {
     const double a = -qd(i) / (2.0 * h);
-    qdd(i) = a > decel ? decel : (a < -decel ? -decel : a);
+    qdd(i) = a > decel[i] ? decel[i] : (a < -decel[i] ? -decel[i] : a);
   }
   typename Robot::Mat M;
   typename Robot::Vec n;

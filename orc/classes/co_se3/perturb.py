@@ -21,8 +21,8 @@ from __future__ import annotations
 
 from dataclasses import replace
 
-from .. import ir
-from .names import CodegenError
+from ... import ir
+from ...codegen.names import CodegenError
 
 SUFFIX = "_perturbed"
 

@@ -1,0 +1,171 @@
+"""The contract of a module class: everything about a class is declared once, in its unit.
+
+A class unit (`orc/classes/<name>/__init__.py`, with its template beside it) says what the class
+is (ports, parameters with kinds, units, defaults, bounds and tunability, the events it may
+emit), what the checker must verify beyond the table (`check`, with spans), what its template
+needs (`build`: the class's own constants), and what it adds to a run (`contribute`: trace
+columns, summary metrics, extra generated files, the end of the motion it commands). Generic
+code (checker, context builder, task template, summary) only loops over these declarations.
+"""
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from .. import ir
+
+if TYPE_CHECKING:
+    from ..codegen.model import ModuleContext
+    from ..diagnostics import DiagnosticSink
+
+
+@dataclass(frozen=True, slots=True)
+class PortSpec:
+    name: str
+    direction: str  # "in" | "out"
+    kind: str  # an ir.PORT_SHAPES entry
+    required: bool = True
+
+
+Default = Any  # a value, "zeros" (a joint vector of zeros), or a function of the robot
+
+
+@dataclass(frozen=True, slots=True)
+class ParamSpec:
+    name: str
+    kind: str  # "scalar" | "bool" | "word" | "string" | "vector" | "matrix" | "frames" | "int"
+    unit: str = "1"  # SI unit; in a joint vector "rad" reads "m" for prismatic joints
+    default: Default = None  # None: required
+    tunable: bool = False  # changed by T1 actions (and, later, at run time)
+    words: tuple[str, ...] = ()  # allowed values of a "word" parameter
+    size: str = ""  # "dof": one value per joint; "6": 6; "6x6"; "" any
+    bound: str = ""  # "" | "positive" | "nonnegative" (scalars and every element of a vector)
+
+    def default_for(self, robot: ir.Robot) -> ir.Value:
+        if callable(self.default):
+            return self.default(robot)
+        if self.default == "zeros":
+            return tuple(0.0 for _ in range(robot.dof))
+        return self.default  # type: ignore[no-any-return]
+
+
+def per_joint(revolute: float, prismatic: float) -> Callable[[ir.Robot], ir.Value]:
+    """A joint-vector default in each joint's unit (rad-based for revolute, m-based for prismatic)."""
+    def default(robot: ir.Robot) -> ir.Value:
+        return tuple(revolute if j.revolute else prismatic for j in robot.joints)
+    default.__doc__ = f"{revolute:g} per revolute joint, {prismatic:g} per prismatic joint"
+    return default
+
+
+# ------------------------------------------------------------------ what a class adds to a run
+COLUMN_GROUPS = ("pose", "point", "measure", "task", "error", "other")
+"""Contributed trace columns are ordered by group, then by module declaration order: the pose
+and its reference, points of interest, singularity measures, task quantities, errors, rest."""
+
+
+@dataclass(frozen=True, slots=True)
+class Column:
+    name: str  # header text (letters, digits, '_' and '.')
+    expr: str  # C++ expression of type double, evaluated at trace instants
+    unit: str  # SI unit ("1" dimensionless)
+    group: str = "other"  # a COLUMN_GROUPS entry
+
+
+@dataclass(frozen=True, slots=True)
+class Metric:
+    """A summary.json entry computed over the active part of the run.
+
+    kind "max_abs": the largest |column| (a list when several columns are given);
+    "final": the column's value at the last trace instant; "first_event": the first instant
+    (s) the named event occurred, null if never.
+    """
+
+    key: str
+    kind: str
+    columns: tuple[str, ...] = ()
+    event: str = ""
+    unit: str = "1"
+    label: str = ""  # for the printed summary
+
+
+@dataclass(frozen=True, slots=True)
+class Contribution:
+    columns: tuple[Column, ...] = ()
+    metrics: tuple[Metric, ...] = ()
+    files: tuple[tuple[str, str], ...] = ()  # extra generated files: (relative path, text)
+    includes: tuple[str, ...] = ()  # headers task.cpp includes (e.g. a second robot model)
+    motion_end_us: int | None = None  # when the motion this class commands ends (time limit)
+
+
+@dataclass(frozen=True, slots=True)
+class PlantInterface:
+    """What the generic scheduler needs to know of a plant class: its ports by role."""
+
+    command: str  # input port holding the command (torques / forces)
+    position: str  # output port: joint positions
+    velocity: str  # output port: joint velocities
+
+
+def _no_check(m: ir.Module, robot: ir.Robot, sink: DiagnosticSink) -> None:
+    return None
+
+
+def _no_task_check(task: ir.RobotTask, sink: DiagnosticSink) -> None:
+    return None
+
+
+def _no_build(task: ir.RobotTask, m: ir.Module, mc: ModuleContext) -> dict[str, Any]:
+    return {}
+
+
+def _no_contribution(task: ir.RobotTask, m: ir.Module, mc: ModuleContext) -> Contribution:
+    return Contribution()
+
+
+@dataclass(frozen=True)
+class ClassUnit:
+    name: str
+    role: str  # "module" | "observer" | "plant"
+    ports: tuple[PortSpec, ...]
+    params: tuple[ParamSpec, ...]
+    doc: str
+    template: str  # file name beside the unit's __init__.py
+    runtime: tuple[str, ...] = ()  # headers of templates/runtime/orc/ the template uses
+    min_events: int = 0  # observers: how many events `emits` must name
+    max_events: int = 0
+    check: Callable[[ir.Module, ir.Robot, DiagnosticSink], None] = _no_check
+    check_task: Callable[[ir.RobotTask, DiagnosticSink], None] = _no_task_check  # once per task
+    build: Callable[[ir.RobotTask, ir.Module, ModuleContext], dict[str, Any]] = _no_build
+    contribute: Callable[[ir.RobotTask, ir.Module, ModuleContext], Contribution] = _no_contribution
+    plant: PlantInterface | None = None  # plant classes only
+    # user modules: rewrite the generic member context (ports and parameters from the spec)
+    adapt: Callable[[ir.RobotTask, ir.Module, ModuleContext], ModuleContext] | None = None
+    ports_from_spec: bool = False
+    folder: Path = field(default=Path("."))  # set by the registry
+
+    def port(self, name: str) -> PortSpec | None:
+        return next((p for p in self.ports if p.name == name), None)
+
+    def param(self, name: str) -> ParamSpec | None:
+        return next((p for p in self.params if p.name == name), None)
+
+
+# ------------------------------------------------------------------ helpers for units
+def param_value(m: ir.Module, name: str) -> Any:
+    p = m.param(name)
+    if p is None:  # the checker fills defaults: a missing one is a bug upstream
+        raise ValueError(f"module {m.name}: parameter {name} missing from the IR")
+    return p.value
+
+
+def floats(m: ir.Module, name: str) -> list[float]:
+    """A vector parameter (or the rows of a matrix, flattened) as floats."""
+    v = param_value(m, name)
+    return [float(x) for row in v for x in (row if isinstance(row, tuple) else (row,))]
+
+
+def ref(mc: ModuleContext, port: str) -> str:
+    """The C++ expression of a port of this module instance in the scheduler's state `S`."""
+    return f"S.{mc.var}.{mc.io[port]}"

@@ -1,0 +1,68 @@
+"""CO_SE3: the computed-torque control law of eq. (4), with the exact or a perturbed model."""
+from __future__ import annotations
+
+from typing import Any
+
+from ... import ir
+from ...codegen import names
+from ...codegen.names import dbl
+from ..base import ClassUnit, Contribution, ParamSpec, PortSpec, floats, param_value
+from ..dif import check_six_joints
+from .perturb import factors, perturbed_robot
+
+I6 = tuple(tuple(1.0 if i == j else 0.0 for j in range(6)) for i in range(6))
+
+
+def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
+    check_six_joints(m, robot, sink)
+    p, model = m.param("perturbation"), m.param("model")
+    if p is None or model is None:
+        return
+    if not -1.0 < float(p.value) < 1.0:  # type: ignore[arg-type]  # a relative scaling: 1 +- p > 0
+        sink.error(p.span, f"'{m.name}.perturbation' must lie strictly between -1 and 1")
+    elif float(p.value) != 0.0 and model.value != "perturbed":  # type: ignore[arg-type]
+        sink.warning(p.span, f"'{m.name}.perturbation' has no effect unless '{m.name}.model' is 'perturbed'")
+
+
+def _perturbed(task: ir.RobotTask, m: ir.Module) -> ir.Robot | None:
+    if str(param_value(m, "model")) != "perturbed":
+        return None
+    return perturbed_robot(task.robot, float(param_value(m, "perturbation")))
+
+
+def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
+    k: dict[str, Any] = {"data": "data", "M": "M", "N": "N", "G": [dbl(x) for x in floats(m, "G")],
+                         "D": [dbl(x) for x in floats(m, "D")], "G_fn": "gain_G", "D_fn": "gain_D",
+                         "model": mc.robot, "model_header": None, "factors": []}
+    pr = _perturbed(task, m)
+    if pr is not None:  # perturb.py: the controller's own model, a second generated header
+        p = float(param_value(m, "perturbation"))
+        k.update(model=f"orc::robots::{names.ident(pr.name, 'robot name')}",
+                 model_header=pr.name.lower() + ".hpp",
+                 factors=[dbl(c) for c in factors(task.robot.dof, p)], perturbation=dbl(p))
+    return k
+
+
+def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
+    pr = _perturbed(task, m)
+    if pr is None:
+        return Contribution()
+    from ...model.codegen import generate_header
+
+    header = pr.name.lower() + ".hpp"
+    return Contribution(files=((header, generate_header(pr)),), includes=(header,))
+
+
+UNIT = ClassUnit(
+    "CO_SE3", "module",
+    (PortSpec("e", "in", "vec6"), PortSpec("dedq", "in", "mat6"), PortSpec("L", "in", "mat6"),
+     PortSpec("dedt", "in", "vec6"), PortSpec("q", "in", "jointvec"), PortSpec("qd", "in", "jointvec"),
+     PortSpec("Gamma", "out", "jointvec")),
+    (ParamSpec("k", "scalar", default=15.0, tunable=True, bound="nonnegative"),
+     ParamSpec("mu", "scalar", default=17.0, tunable=True, bound="nonnegative"),
+     ParamSpec("G", "matrix", default=I6, size="6x6"), ParamSpec("D", "matrix", default=I6, size="6x6"),
+     ParamSpec("model", "word", default="exact", words=("exact", "perturbed")),
+     ParamSpec("perturbation", "scalar", default=0.0)),
+    "computed-torque control law, eq. (4)",
+    "CO_SE3.hpp.j2", runtime=("chol.hpp", "control.hpp"), check=_check, build=_build,
+    contribute=_contribute)

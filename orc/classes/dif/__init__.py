@@ -1,0 +1,32 @@
+"""DIF: the differential model, base-frame Jacobian of the tool frame, det J and sigma_min."""
+from __future__ import annotations
+
+from typing import Any
+
+from ... import ir
+from ..base import ClassUnit, Column, Contribution, PortSpec, ref
+
+
+def check_six_joints(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
+    """The SE(3) classes use square 6x6 Jacobians: a 6-joint robot."""
+    if robot.dof != 6:
+        sink.error(m.span, f"module '{m.name}' of class '{m.cls}' needs a 6-joint robot "
+                           f"(its Jacobian is 6x6); '{robot.name}' has {robot.dof} joints")
+
+
+def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
+    return {"data": "data", "jac": "jac"}
+
+
+def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
+    return Contribution(columns=(Column("detJ", ref(mc, "detJ"), "1", "measure"),
+                                 Column("sigma_min", ref(mc, "sigma_min"), "1", "measure")))
+
+
+UNIT = ClassUnit(
+    "DIF", "module",
+    (PortSpec("q", "in", "jointvec"), PortSpec("J", "out", "mat6"),
+     PortSpec("detJ", "out", "scalar", False), PortSpec("sigma_min", "out", "scalar", False)),
+    (),
+    "differential model: base-frame Jacobian of the tool frame",
+    "DIF.hpp.j2", runtime=("se3.hpp",), check=check_six_joints, build=_build, contribute=_contribute)

@@ -1,0 +1,12 @@
+"""JL_SE3: the inverse of the task Jacobian, as its Cholesky factor (never an explicit inverse)."""
+from __future__ import annotations
+
+from ..base import ClassUnit, PortSpec
+from ..dif import check_six_joints
+
+UNIT = ClassUnit(
+    "JL_SE3", "module",
+    (PortSpec("dedq", "in", "mat6"), PortSpec("L", "out", "mat6")),
+    (),
+    "inverse of the task Jacobian, as its Cholesky factor (never an explicit inverse)",
+    "JL_SE3.hpp.j2", runtime=("chol.hpp",), check=check_six_joints)

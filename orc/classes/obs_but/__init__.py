@@ -1,0 +1,21 @@
+"""OBS_BUT: the joint limits of the robot file, a joint within `margin` of its range."""
+from __future__ import annotations
+
+from typing import Any
+
+from ... import ir
+from ...codegen.names import dbl
+from ..base import ClassUnit, ParamSpec, PortSpec
+
+
+def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
+    return {"inside": "inside", "q_min": [dbl(j.q_min) for j in task.robot.joints],
+            "q_max": [dbl(j.q_max) for j in task.robot.joints]}
+
+
+UNIT = ClassUnit(
+    "OBS_BUT", "observer",
+    (PortSpec("q", "in", "jointvec"),),
+    (ParamSpec("margin", "scalar", "rad", default=0.001, bound="nonnegative"),),
+    "joint limits: a joint within `margin` of its range",
+    "OBS_BUT.hpp.j2", min_events=1, max_events=1, build=_build)

@@ -1,0 +1,30 @@
+"""OBS_SING: the singular region, |det J| < det_s (or sigma_min < det_s); entering, leaving.
+
+Its first event's first instant is the run's detection time (summary `t_detect`).
+"""
+from __future__ import annotations
+
+from typing import Any
+
+from ... import ir
+from ..base import ClassUnit, Contribution, Metric, ParamSpec, PortSpec, param_value
+from ..dif import check_six_joints
+
+
+def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
+    return {"inside": "inside", "measure": str(param_value(m, "measure"))}
+
+
+def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
+    return Contribution(metrics=(Metric("t_detect", "first_event", event=m.emits[0], unit="s",
+                                        label="singular region detected"),))
+
+
+UNIT = ClassUnit(
+    "OBS_SING", "observer",
+    (PortSpec("J", "in", "mat6"),),
+    (ParamSpec("measure", "word", default="det", words=("det", "sigma_min")),
+     ParamSpec("det_s", "scalar", default=0.0, tunable=True, bound="nonnegative")),
+    "singular region: |det J| < det_s (or sigma_min < det_s); enter, leave",
+    "OBS_SING.hpp.j2", runtime=("se3.hpp",), min_events=1, max_events=2,
+    check=check_six_joints, build=_build, contribute=_contribute)

@@ -1,0 +1,50 @@
+"""TG_SE3: the reference trajectory in SE(3), eq. (32), through via frames (trajectory.py)."""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ... import ir
+from ...codegen.names import dbl
+from ..base import ClassUnit, Contribution, ParamSpec, PortSpec, floats, param_value
+from .trajectory import segments
+
+
+def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
+    via, durations = m.param("via"), m.param("durations")
+    if via is None or durations is None:
+        return
+    n_via, dur = len(via.value), list(durations.value)  # type: ignore[arg-type]
+    if len(dur) != n_via - 1:
+        sink.error(durations.span, f"'{m.name}.durations' must give one duration per segment: "
+                   f"{n_via - 1} for {n_via} frames, found {len(dur)}")
+    elif any(d <= 0 for d in dur):
+        sink.error(durations.span, f"'{m.name}.durations' must be positive")
+
+
+def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
+    via = [np.asarray(f, dtype=float) for f in param_value(m, "via")]
+    dur = floats(m, "durations")
+    segs = segments(via, dur, str(param_value(m, "interpolation")), str(param_value(m, "path")))
+    out = [{"t0": dbl(s.t0), "T": dbl(s.T), "r": [dbl(x) for x in s.r],
+            "pc": [[dbl(x) for x in row] for row in s.pc],
+            "A0": [dbl(x) for row in s.A0 for x in row], "u": [dbl(x) for x in s.u],
+            "theta": dbl(s.theta)} for s in segs]
+    return {"nseg": len(segs), "segments": out, "T_total": dbl(sum(dur)), "traj_fn": "trajectory"}
+
+
+def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
+    return Contribution(motion_end_us=int(round(sum(floats(m, "durations")) * 1e6)))
+
+
+UNIT = ClassUnit(
+    "TG_SE3", "module",
+    (PortSpec("Rd", "out", "frame"), PortSpec("dRd", "out", "twist"),
+     PortSpec("ddRd", "out", "twist", False), PortSpec("done", "out", "event", False)),
+    (ParamSpec("via", "frames"), ParamSpec("durations", "vector", "s"),
+     ParamSpec("interpolation", "word", default="auto", words=("auto", "quintic", "spline44", "spline434")),
+     ParamSpec("path", "word", default="scalar", words=("scalar", "coordinates"))),
+    "reference trajectory in SE(3), eq. (32), through via frames",
+    "TG_SE3.hpp.j2", runtime=("se3.hpp", "poly.hpp", "trajectory.hpp"),
+    check=_check, build=_build, contribute=_contribute)
