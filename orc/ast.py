@@ -195,6 +195,14 @@ class Postcondition:
 
 
 @dataclass(frozen=True, slots=True)
+class TraceDecl:
+    """`trace M.p, ...;`: ports added to the trace as columns."""
+
+    ports: tuple[Endpoint, ...]
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
 class ExceptionDecl:
     event: EventRef
     kind: str  # as written: T1 | T2 | T3
@@ -241,7 +249,7 @@ class PropertyDecl:
 
 
 TaskItem = (PropertyDecl | ModuleDecl | ConnectionDecl | Override | Precondition | Postcondition | ExceptionDecl
-            | TimingBlock | Behavior)
+            | TimingBlock | Behavior | TraceDecl)
 
 
 @dataclass(frozen=True, slots=True)

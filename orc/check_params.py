@@ -4,8 +4,8 @@ from __future__ import annotations
 import numpy as np
 
 from . import ast, ir
-from .diagnostics import DiagnosticSink
 from .classes import CLASSES, USER, ParamSpec
+from .diagnostics import DiagnosticSink
 from .names import check_identifier
 from .units import format_dim
 from .values import (
@@ -166,6 +166,10 @@ def check_action(a: ast.Override, modules: dict[str, ir.Module], robot: ir.Robot
         return None
     if not param.tunable:
         sink.error(a.target.span, f"parameter '{m.name}.{param.name}' is not tunable: a T1 action cannot change it")
+        return None
+    if param.kind not in ("scalar", "int", "bool"):  # what the generated code assigns at run time
+        sink.error(a.target.span, f"parameter '{m.name}.{param.name}' is a {param.kind}: a T1 action "
+                                  "sets numbers and booleans only")
         return None
     q = fold(a.value, consts, sink)
     if q is None:

@@ -31,6 +31,7 @@ JOINT_PROPS: dict[str, _Prop] = {
 _PRISMATIC_UNITS = {"range": "m", "viscous": "N*s/m", "coulomb": "N", "tau_max": "N",
                     "rotor_inertia": "kg"}
 ROBOT_PROPS = ("base", "tool", "gravity")
+MAX_JOINTS = 12
 ZERO3 = ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0))
 
 
@@ -140,6 +141,10 @@ def check_robot(r: ast.RobotDecl, consts: Consts, sink: DiagnosticSink) -> ir.Ro
         ok = ok and gravity is not None
     if not r.joints:
         sink.error(r.name_span, f"robot '{r.name}' has no joint")
+        return None
+    if len(r.joints) > MAX_JOINTS:  # the unrolled models grow with the square of the joint count
+        sink.error(r.joints[MAX_JOINTS].name_span, f"robot '{r.name}' has {len(r.joints)} joints; "
+                                                   f"orc simulates robots of 1 to {MAX_JOINTS} joints")
         return None
     joints = []
     seen: dict[str, ast.JointDecl] = {}

@@ -6,6 +6,7 @@ timing, connections, events and their handling, behavior.
 """
 from __future__ import annotations
 
+import difflib
 from dataclasses import dataclass, field
 
 from . import ast, ir
@@ -19,8 +20,8 @@ from .check_events import (
 )
 from .check_params import check_params, port_shape
 from .check_timing import check_timing, tick_and_processors
-from .diagnostics import DiagnosticSink
 from .classes import CLASSES, USER, unit_of
+from .diagnostics import DiagnosticSink
 from .names import check_identifier
 from .source import Span
 from .values import Consts
@@ -110,7 +111,8 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
         tuple(sorted(events.values(), key=lambda e: e.name)), pre, exceptions, post, processors,
         tick_us, behaviors[0].body if behaviors else None,
         behaviors[0].mode if behaviors else "parallel", decl.span, decl.span.path,
-        tuple(p.module for p in items if isinstance(p, ast.PropertyDecl)))
+        tuple(p.module for p in items if isinstance(p, ast.PropertyDecl)),
+        _check_trace([i for i in items if isinstance(i, ast.TraceDecl)], modules, sink))
     _check_runnable(decl, task, sink)
     return None if sink.has_errors else task
 
@@ -130,8 +132,10 @@ def _check_module_decls(decls: list[ast.ModuleDecl], robot: ir.Robot,
         if m.cls != USER:
             spec = CLASSES.get(m.cls)
             if spec is None:
-                sink.error(m.cls_span, f"unknown module class '{m.cls}', expected one of "
-                           + ", ".join(sorted(CLASSES)) + " or user \"FILE\"")
+                close = difflib.get_close_matches(m.cls, list(CLASSES), n=1, cutoff=0.6)
+                hint = f"did you mean '{close[0]}'? " if close else ""
+                sink.error(m.cls_span, f"unknown module class '{m.cls}': {hint}(library classes: "
+                                       "docs/language.md, or user \"FILE\")")
                 out[m.name] = m
                 broken.add(m.name)
                 continue
@@ -233,6 +237,25 @@ def _build_modules(decls: dict[str, ast.ModuleDecl], broken: set[str], overrides
                               timings.get(name) or _plant_timing(params, m), m.span)
         unit_of(m.cls).check(out[name], robot, sink)  # the class's own constraints
     return out
+
+
+def _check_trace(decls: list[ast.TraceDecl], modules: dict[str, ir.Module],
+                 sink: DiagnosticSink) -> tuple[ir.TracePort, ...]:
+    """`trace M.p;`: M is a module of the task and p one of its declared ports, each once."""
+    out: dict[tuple[str, str], ir.TracePort] = {}
+    for d in decls:
+        for e in d.ports:
+            m = modules.get(e.module)
+            if m is None:
+                sink.error(e.span, f"unknown module '{e.module}'")
+            elif m.port(e.port) is None:
+                sink.error(e.span, f"module '{e.module}' has no declared port '{e.port}'")
+            elif (e.module, e.port) in out:
+                sink.error(e.span, f"'{e.module}.{e.port}' is traced already",
+                           sink.note(out[(e.module, e.port)].span, "first traced here"))
+            else:
+                out[(e.module, e.port)] = ir.TracePort(e.module, e.port, e.span)
+    return tuple(out.values())
 
 
 def _check_runnable(decl: ast.TaskDecl, task: ir.RobotTask, sink: DiagnosticSink) -> None:

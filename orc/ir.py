@@ -121,7 +121,7 @@ class Module:
     """A module task: an algorithmic module, an observer or the plant."""
 
     name: str
-    cls: str  # library class (TG_SE3, ...) or "USER"
+    cls: str  # a library class (orc/classes) or "USER"
     role: str  # "module" | "observer" | "plant"
     ports: tuple[Port, ...]
     params: tuple[Param, ...]
@@ -180,6 +180,15 @@ class ExceptionHandler:
 
 
 @dataclass(frozen=True, slots=True)
+class TracePort:
+    """A port a `trace` declaration adds to the trace (columns named after it)."""
+
+    module: str
+    port: str
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
 class RobotTask:
     name: str
     robot: Robot
@@ -196,6 +205,7 @@ class RobotTask:
     span: Span
     source_path: str  # the spec as given on the command line (relative), for banners
     properties: tuple[object, ...] = ()  # orc.esterel AST Modules checked by `orc verify`
+    trace: tuple[TracePort, ...] = ()  # `trace` declarations, in order
 
     def module(self, name: str) -> Module | None:
         return next((m for m in self.modules if m.name == name), None)

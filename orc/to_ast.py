@@ -159,6 +159,9 @@ class _ToAst(Transformer[Token, Any]):
     def postcondition(self, meta: Any, c: list[Any]) -> ast.Postcondition:
         return ast.Postcondition(tuple(c), self._span(meta))
 
+    def trace_decl(self, meta: Any, c: list[Any]) -> ast.TraceDecl:
+        return ast.TraceDecl(tuple(c), self._span(meta))
+
     def actions(self, meta: Any, c: list[Any]) -> tuple[str, Any]:
         return ("actions", tuple(c))
 

@@ -15,7 +15,7 @@ from orc.codegen.render import generate, write_tree  # noqa: E402
 from orc.sim.build import build  # noqa: E402
 from orc.sim.cli import load_task  # noqa: E402
 from orc.sim.plots import write_comparison  # noqa: E402
-from orc.sim.run import simulate, summary_table  # noqa: E402
+from orc.sim.run import read_description, simulate, summary_table  # noqa: E402
 from orc.sim.trace import read_trace  # noqa: E402
 
 SPEC = "specs/shoulder_2.rt"
@@ -28,7 +28,7 @@ def run(label: str, sets: list[str]) -> dict:
     binary, cached = build(files)
     print(f"[{label}] {'reusing' if cached else 'built'} {binary}")
     s = simulate(binary, OUT / label, quiet=True)
-    print(summary_table(s))
+    print(summary_table(s, read_description(OUT / label)))
     return s
 
 

@@ -18,7 +18,8 @@ sys.path.insert(0, str(ROOT))
 
 from orc import ir
 from orc.check_robot import _PRISMATIC_UNITS, JOINT_PROPS, ROBOT_PROPS
-from orc.classes import CLASSES, ClassUnit as ClassSpec, ParamSpec
+from orc.classes import CLASSES, ParamSpec
+from orc.classes import ClassUnit as ClassSpec
 from orc.units import UNITS, format_dim
 
 DOC = ROOT / "docs" / "language.md"

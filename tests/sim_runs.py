@@ -23,9 +23,13 @@ def golden_view(tree: dict[str, str]) -> dict[str, str]:
     fourteen variants do not store fourteen copies; a copy that differs stays in, and fails."""
     runtime = ROOT / "templates" / "runtime"
     robots = ROOT / "generated" / "robots"
+    local = {p.name: p for p in (ROOT / "orc" / "classes").glob("*/*.hpp")}  # a class's own headers
     out = {}
     for name, text in tree.items():
-        source = runtime / name if name.startswith("orc/") else robots / name
+        source = robots / name
+        if name.startswith("orc/"):
+            base = name.removeprefix("orc/")
+            source = local[base] if base in local else runtime / name
         if "/" not in name.removeprefix("orc/") and source.is_file() and source.read_text() == text:
             continue
         out[name] = text

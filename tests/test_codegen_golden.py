@@ -7,6 +7,8 @@ import json
 import pytest
 from sim_runs import EXPERIMENTS, ROOT, VARIANTS, files, golden_view
 
+from orc.classes import CLASSES
+
 CASES = [(e, s) for e in EXPERIMENTS for s in VARIANTS]
 
 
@@ -32,7 +34,10 @@ def test_compile_output_carries_the_runtime_and_robot_header_verbatim() -> None:
     """What golden_view leaves out is really in the output, byte for byte (buildable as is)."""
     tree = files("shoulder_2")
     runtime = sorted(p.name for p in (ROOT / "templates" / "runtime" / "orc").glob("*.hpp"))
-    assert runtime and all(f"orc/{n}" in tree for n in runtime)
+    used = {u.folder for u in CLASSES.values() if any(f"({u.name})" in text for text in tree.values())}
+    own = sorted(p.name for d in used for p in d.glob("*.hpp"))  # the task's classes' own headers
+    runtime += own
+    assert own and runtime and all(f"orc/{n}" in tree for n in runtime)
     assert tree["aid_v5.hpp"] == (ROOT / "generated" / "robots" / "aid_v5.hpp").read_text()
     assert set(tree) - set(golden_view(tree)) == {f"orc/{n}" for n in runtime} | {"aid_v5.hpp"}
 

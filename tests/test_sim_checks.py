@@ -95,7 +95,7 @@ def test_lambda_is_bounded_and_c2(trace) -> None:
     d2 = np.diff(lam, 2) / h**2
     jumps = np.abs(np.diff(d2))
     assert jumps.max() < 0.2 * max(np.abs(d2).max(), 1e-12)  # second derivative continuous
-    dl = aux["dlambda"]
+    dl = aux["TF.dlambda"]
     assert np.allclose(np.gradient(lam, h)[2:-2], dl[2:-2], atol=0.05 * max(np.abs(dl).max(), 1e-12))
 
 
@@ -104,7 +104,7 @@ def test_y_velocity_bound_of_eq15_holds(trace) -> None:
     exp = trace[0]
     tf = next(m for m in json.loads(files(exp)["context.json"])["modules"] if m["cls"] == "TF_SE3")
     per_release = tf["k"]["substeps"] if tf["k"]["mode"] == "orc::YMode::Plant" else 1
-    y = np.array([aux[f"y{j}"] for j in range(1, 7)]).T
+    y = np.array([aux[f"TF.y{j}"] for j in range(1, 7)]).T
     steps = np.linalg.norm(np.diff(y, axis=0), axis=1)
     # eq. (15): |dy/dt| <= v_max per filter step (0.0015 rad per 10 ms tick, or per 1 ms step)
     assert steps.max() <= 0.0015 * per_release * (1 + 1e-9)

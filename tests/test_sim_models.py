@@ -42,7 +42,7 @@ def _vec(tr, name: str, i: int, n: int = 6) -> np.ndarray:
 
 
 def _mat(aux, i: int) -> np.ndarray:
-    return np.array([[aux[f"dedq{a}{b}"][i] for b in range(1, 7)] for a in range(1, 7)])
+    return np.array([[aux[f"JD.dedq{a}{b}"][i] for b in range(1, 7)] for a in range(1, 7)])
 
 
 def _traj(exp: str) -> Trajectory:
@@ -116,7 +116,7 @@ def test_full_td_is_the_time_derivative_of_the_task_function() -> None:
     extra = 0.0
     for i in idx:
         t, q = tr["t"][i], _vec(tr, "q", i)
-        y, y_prev = _vec(aux, "y", i), _vec(aux, "y", i - 1)
+        y, y_prev = _vec(aux, "TF.y", i), _vec(aux, "TF.y", i - 1)
         J = ROBOT.kinematics(q)[2]
         t0 = _t_tg(t)
         a, b = traj(t0 + delta), traj(t0 - delta)
@@ -126,7 +126,7 @@ def test_full_td_is_the_time_derivative_of_the_task_function() -> None:
         dlam = (_lambda(TD_EXP, sw, t + delta) - _lambda(TD_EXP, sw, t - delta)) / (2 * delta)
         dy = (y - y_prev) / h  # the filter's rate over the last period
         expected = J.T @ deps + dlam * (q - y) - lam * dy
-        got = _vec(aux, "dedt", i)
+        got = _vec(aux, "TD.dedt", i)
         assert np.abs(got - expected).max() <= 1e-6 * (1 + np.abs(expected).max()), (t, got, expected)
         extra = max(extra, float(np.abs(dlam * (q - y) - lam * dy).max()))
     assert extra > 1e-3  # the last two terms of eq. (30) are exercised, not zero
@@ -143,7 +143,7 @@ def test_full_jd_is_eq25_with_w_of_eq28() -> None:
     dq = 1e-6
     for t in (0.2, 0.8, 1.2, 1.6, 2.4):
         i = int(round(t / CO_H))
-        q, y, lam = _vec(tr, "q", i), _vec(aux, "y", i), tr["lambda"][i]
+        q, y, lam = _vec(tr, "q", i), _vec(aux, "TF.y", i), tr["lambda"][i]
         tg = traj(_t_tg(t))
         x, R, J, _ = ROBOT.kinematics(q)
         S = np.zeros((3, 6))  # d sin(theta)u / dq by central differences of eq. (29)
@@ -199,8 +199,8 @@ def test_perturbed_model_is_pinocchio_with_the_documented_scaling() -> None:
     worst, moved = 0.0, 0.0
     for i in range(0, len(tr["t"]), 5):
         q, qd = _vec(tr, "q", i), _vec(tr, "qd", i)
-        e, dedt, H = _vec(aux, "e", i), _vec(aux, "dedt", i), _mat(aux, i)
-        gamma = _vec(aux, "gamma", i)
+        e, dedt, H = _vec(aux, "TF.e", i), _vec(aux, "TD.dedt", i), _mat(aux, i)
+        gamma = _vec(aux, "CO.Gamma", i)
         expect = ctl.control_law(rp.mass_matrix(q), rp.nonlinear(q, qd), H, e, dedt, qd, k, mu)
         exact = ctl.control_law(ROBOT.mass_matrix(q), ROBOT.nonlinear(q, qd), H, e, dedt, qd, k, mu)
         scale = 1.0 + np.abs(expect).max()

@@ -71,7 +71,7 @@ def test_controller_of_each_instant_equals_the_reference_kernels() -> None:
             if abs(ts - t) < 1e-9:
                 sched.switch(t, ind)
         lam, _ = sched.value(t)
-        q, qd, y = _vec(tr, "q", i), _vec(tr, "qd", i), _vec(aux, "y", i)
+        q, qd, y = _vec(tr, "q", i), _vec(tr, "qd", i), _vec(aux, "TF.y", i)
         x, R, J, _ = rb.kinematics(q)
         ref = tg(t)
         e = ctl.task_function(J, ctl.task_error(x, R, ref.p, ref.R), lam, q, y)
@@ -79,11 +79,11 @@ def test_controller_of_each_instant_equals_the_reference_kernels() -> None:
         dedt = ctl.task_time_derivative(J, R, ref.R, ref.v, ref.w)
         gamma = ctl.control_law(rb.mass_matrix(q), rb.nonlinear(q, qd), L, e, dedt, qd, 15.0, 17.0)
         worst["lambda"] = max(worst["lambda"], abs(tr["lambda"][i] - lam))
-        worst["e"] = max(worst["e"], float(np.abs(_vec(aux, "e", i) - e).max()))
+        worst["e"] = max(worst["e"], float(np.abs(_vec(aux, "TF.e", i) - e).max()))
         worst["e_norm"] = max(worst["e_norm"], abs(tr["e_norm"][i] - np.linalg.norm(e)))
-        worst["gamma"] = max(worst["gamma"], float(np.abs(_vec(aux, "gamma", i) - gamma).max()
+        worst["gamma"] = max(worst["gamma"], float(np.abs(_vec(aux, "CO.Gamma", i) - gamma).max()
                                                    / (1 + np.abs(gamma).max())))
-        assert np.allclose(_vec(tr, "tau", i), rb.saturate(_vec(aux, "gamma", i)), atol=1e-12)
+        assert np.allclose(_vec(tr, "tau", i), rb.saturate(_vec(aux, "CO.Gamma", i)), atol=1e-12)
     assert tr["lambda"].max() == pytest.approx(E.lambda_max)  # the ramp is exercised
     assert worst["lambda"] < 1e-15 and worst["e"] < 1e-12 and worst["e_norm"] < 1e-12, worst
     assert worst["gamma"] < 1e-9, worst

@@ -10,7 +10,6 @@ import subprocess
 
 from sim_runs import ROOT, files
 
-from orc.codegen.render import RUNTIME
 from orc.sim.build import toolchain
 
 SOURCE = ROOT / "tests" / "test_sim_runtime_kernels.cpp"
@@ -20,13 +19,17 @@ TG_OF = ("shoulder_1", "shoulder_2", "shoulder_3", "wrist_2")  # quintic, 4-4, 4
 def test_runtime_kernels_in_cpp(tmp_path) -> None:
     for exp in TG_OF:  # the generated TG module (its coefficients come from orc.codegen)
         (tmp_path / f"tg_{exp}.hpp").write_text(files(exp)["mt_TG.hpp"])
+    for name, text in files("shoulder_2").items():  # the runtime as a generated tree holds it
+        if name.startswith("orc/"):
+            (tmp_path / name).parent.mkdir(exist_ok=True)
+            (tmp_path / name).write_text(text)
     tc = toolchain()
     flags = [f for f in shlex.split(tc.cxxflags) if f != "-O2"] + ["-O1"]
     for w in ("-Wall", "-Wextra", "-Werror"):
         if w not in flags:
             flags.append(w)
     exe = tmp_path / "kernels"
-    cmd = [tc.cxx, "-std=c++17", *flags, f"-I{RUNTIME.parent}", f"-I{tmp_path}", "-isystem", tc.eigen,
+    cmd = [tc.cxx, "-std=c++17", *flags, f"-I{tmp_path}", "-isystem", tc.eigen,
            str(SOURCE), "-o", str(exe), *shlex.split(tc.ldflags)]
     build = subprocess.run(cmd, capture_output=True, text=True)
     assert build.returncode == 0, build.stdout + build.stderr

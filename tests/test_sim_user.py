@@ -96,5 +96,6 @@ def test_unreadable_body_is_a_clean_error(tmp_path: Path, body: str) -> None:
     r = subprocess.run([sys.executable, "-m", "orc", "compile", SPEC, "--task", TASK, "-o", str(tmp_path / "g")],
                        cwd=tmp_path, capture_output=True, text=True)
     assert r.returncode == 1 and "Traceback" not in r.stderr, r.stderr
-    assert "orc: error: module 'GUARD': cannot read its body 'specs/examples/tracking_guard.hpp'" in r.stderr
+    assert ("specs/examples/tracking_guard.rt:10:3: error: module 'GUARD': cannot read its body "
+            "'specs/examples/tracking_guard.hpp'") in r.stderr  # found by the checker, with a span
     assert not (tmp_path / "g").exists()

@@ -6,6 +6,7 @@ struct MT_PR {
   Robot::Vec out_q{};  // out q
   Robot::Vec out_qd{};  // out qd
   orc::Plant<Robot> robot{};
+  Robot::Data brake_data{};
 
   void init() noexcept {
     robot.configure({ 150.0, 150.0, 80.0, 20.0, 20.0, 10.0 });
@@ -17,8 +18,28 @@ struct MT_PR {
     out_q = robot.q;
     out_qd = robot.qd;
   }
-  /// Saturated torque the robot receives for the held command (N*m).
+  /// Saturated torque the robot receives for the held command (N*m, N for prismatic joints).
   Robot::Vec applied(const Robot::Vec& cmd) const noexcept { return robot.saturate(cmd); }
   /// Advances one step of 1000 us with the applied torque held.
   void advance(const Robot::Vec& tau) noexcept { robot.step(tau, 0.001, true); }
+  /// Safe stop: the brake command for a command period h (s), per-joint deceleration bounds.
+  void brake(double h, Robot::Vec& tau) noexcept {
+    static constexpr std::array<double, Robot::nq> decel{ 50.0, 50.0, 50.0, 50.0, 50.0, 50.0 };  // rad/s^2 or m/s^2
+    orc::brake_torque<Robot>(robot.q, robot.qd, decel, h, brake_data, tau);
+  }
+  /// Every joint slower than its rest speed.
+  bool at_rest() const noexcept {
+    static constexpr std::array<double, Robot::nq> rest{ 0.02, 0.02, 0.02, 0.02, 0.02, 0.02 };  // rad/s or m/s
+    for (int i = 0; i < Robot::nq; ++i)
+      if (!(std::fabs(robot.qd(i)) < rest[i])) return false;
+    return true;
+  }
+  /// A non-finite state, or a joint faster than its divergence speed.
+  bool diverged() const noexcept {
+    static constexpr std::array<double, Robot::nq> lim{ 1000.0, 1000.0, 1000.0, 1000.0, 1000.0, 1000.0 };  // rad/s or m/s
+    if (!robot.q.allFinite() || !robot.qd.allFinite()) return true;
+    for (int i = 0; i < Robot::nq; ++i)
+      if (std::fabs(robot.qd(i)) > lim[i]) return true;
+    return false;
+  }
 };

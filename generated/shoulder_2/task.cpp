@@ -3,7 +3,8 @@
 // Logical time t is integer microseconds; base tick 1000 us. Per instant: sample
 // the plant, run the released module tasks in data-flow order (async/async ports read the
 // latest value), let the automaton react to the instant's events, apply its outputs, write the
-// trace row at control instants, then advance the plant to the next instant (torques held).
+// trace row at trace instants (every 10000 us), then advance the plant to the
+// next instant (torques held).
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -11,18 +12,18 @@
 #include <unistd.h>
 
 #include "aid_v5.hpp"
-#include "orc/types.hpp"
-#include "orc/se3.hpp"
-#include "orc/poly.hpp"
 #include "orc/chol.hpp"
-#include "orc/trajectory.hpp"
-#include "orc/lambda.hpp"
-#include "orc/filters.hpp"
 #include "orc/control.hpp"
-#include "orc/plant.hpp"
 #include "orc/csv.hpp"
-#include "orc/sched.hpp"
+#include "orc/filters.hpp"
+#include "orc/lambda.hpp"
+#include "orc/plant.hpp"
+#include "orc/poly.hpp"
 #include "orc/run.hpp"
+#include "orc/sched.hpp"
+#include "orc/se3.hpp"
+#include "orc/trajectory.hpp"
+#include "orc/types.hpp"
 #include "atr.hpp"
 
 #ifdef ORC_COUNT_ALLOC
@@ -57,6 +58,11 @@ using Robot = orc::robots::AID_V5;
 
 #include "mt_LIM.hpp"
 
+constexpr int kColumns = 43;
+constexpr int kProbes = 195;
+constexpr int kEvents = 6;
+using MetricTable = orc::MetricTable<16, 7>;
+
 struct Sim {
   MT_TG m_TG{};
   MT_KIN m_KIN{};
@@ -73,58 +79,534 @@ struct Sim {
   ATR_Shoulder2 atr{};
   orc::CsvWriter trace{};
   orc::CsvWriter aux{};
-  orc::RunStats<Robot::nq> stats{};
 };
 
 Sim g_sim;
 
-void write_header(orc::CsvWriter& w) noexcept {
-  w.str("t");
-  w.str("q1");
-  w.str("q2");
-  w.str("q3");
-  w.str("q4");
-  w.str("q5");
-  w.str("q6");
-  w.str("qd1");
-  w.str("qd2");
-  w.str("qd3");
-  w.str("qd4");
-  w.str("qd5");
-  w.str("qd6");
-  w.str("tau1");
-  w.str("tau2");
-  w.str("tau3");
-  w.str("tau4");
-  w.str("tau5");
-  w.str("tau6");
-  w.str("x6");
-  w.str("y6");
-  w.str("z6");
-  w.str("xd6");
-  w.str("yd6");
-  w.str("zd6");
-  w.str("r11");
-  w.str("r12");
-  w.str("r13");
-  w.str("r21");
-  w.str("r22");
-  w.str("r23");
-  w.str("r31");
-  w.str("r32");
-  w.str("r33");
-  w.str("x4");
-  w.str("y4");
-  w.str("z4");
-  w.str("detJ");
-  w.str("sigma_min");
-  w.str("lambda");
-  w.str("e_norm");
-  w.str("pos_err");
-  w.str("ori_err");
-  w.str("state");
-  w.str("events");
+const char* const kColumnNames[kColumns] = {
+  "t",
+  "q1",
+  "q2",
+  "q3",
+  "q4",
+  "q5",
+  "q6",
+  "qd1",
+  "qd2",
+  "qd3",
+  "qd4",
+  "qd5",
+  "qd6",
+  "tau1",
+  "tau2",
+  "tau3",
+  "tau4",
+  "tau5",
+  "tau6",
+  "x6",
+  "y6",
+  "z6",
+  "xd6",
+  "yd6",
+  "zd6",
+  "r11",
+  "r12",
+  "r13",
+  "r21",
+  "r22",
+  "r23",
+  "r31",
+  "r32",
+  "r33",
+  "x4",
+  "y4",
+  "z4",
+  "detJ",
+  "sigma_min",
+  "lambda",
+  "e_norm",
+  "pos_err",
+  "ori_err",
+};
+const char* const kProbeNames[kProbes] = {
+  "t",
+  "TG.Rd.x",
+  "TG.Rd.y",
+  "TG.Rd.z",
+  "TG.Rd.r11",
+  "TG.Rd.r12",
+  "TG.Rd.r13",
+  "TG.Rd.r21",
+  "TG.Rd.r22",
+  "TG.Rd.r23",
+  "TG.Rd.r31",
+  "TG.Rd.r32",
+  "TG.Rd.r33",
+  "TG.dRd1",
+  "TG.dRd2",
+  "TG.dRd3",
+  "TG.dRd4",
+  "TG.dRd5",
+  "TG.dRd6",
+  "TG.ddRd1",
+  "TG.ddRd2",
+  "TG.ddRd3",
+  "TG.ddRd4",
+  "TG.ddRd5",
+  "TG.ddRd6",
+  "TG.done",
+  "KIN.x.x",
+  "KIN.x.y",
+  "KIN.x.z",
+  "KIN.x.r11",
+  "KIN.x.r12",
+  "KIN.x.r13",
+  "KIN.x.r21",
+  "KIN.x.r22",
+  "KIN.x.r23",
+  "KIN.x.r31",
+  "KIN.x.r32",
+  "KIN.x.r33",
+  "KIN.o41",
+  "KIN.o42",
+  "KIN.o43",
+  "DIF.J11",
+  "DIF.J12",
+  "DIF.J13",
+  "DIF.J14",
+  "DIF.J15",
+  "DIF.J16",
+  "DIF.J21",
+  "DIF.J22",
+  "DIF.J23",
+  "DIF.J24",
+  "DIF.J25",
+  "DIF.J26",
+  "DIF.J31",
+  "DIF.J32",
+  "DIF.J33",
+  "DIF.J34",
+  "DIF.J35",
+  "DIF.J36",
+  "DIF.J41",
+  "DIF.J42",
+  "DIF.J43",
+  "DIF.J44",
+  "DIF.J45",
+  "DIF.J46",
+  "DIF.J51",
+  "DIF.J52",
+  "DIF.J53",
+  "DIF.J54",
+  "DIF.J55",
+  "DIF.J56",
+  "DIF.J61",
+  "DIF.J62",
+  "DIF.J63",
+  "DIF.J64",
+  "DIF.J65",
+  "DIF.J66",
+  "DIF.detJ",
+  "DIF.sigma_min",
+  "TF.e1",
+  "TF.e2",
+  "TF.e3",
+  "TF.e4",
+  "TF.e5",
+  "TF.e6",
+  "TF.lambda",
+  "TF.dlambda",
+  "TF.y1",
+  "TF.y2",
+  "TF.y3",
+  "TF.y4",
+  "TF.y5",
+  "TF.y6",
+  "TF.dy1",
+  "TF.dy2",
+  "TF.dy3",
+  "TF.dy4",
+  "TF.dy5",
+  "TF.dy6",
+  "JD.dedq11",
+  "JD.dedq12",
+  "JD.dedq13",
+  "JD.dedq14",
+  "JD.dedq15",
+  "JD.dedq16",
+  "JD.dedq21",
+  "JD.dedq22",
+  "JD.dedq23",
+  "JD.dedq24",
+  "JD.dedq25",
+  "JD.dedq26",
+  "JD.dedq31",
+  "JD.dedq32",
+  "JD.dedq33",
+  "JD.dedq34",
+  "JD.dedq35",
+  "JD.dedq36",
+  "JD.dedq41",
+  "JD.dedq42",
+  "JD.dedq43",
+  "JD.dedq44",
+  "JD.dedq45",
+  "JD.dedq46",
+  "JD.dedq51",
+  "JD.dedq52",
+  "JD.dedq53",
+  "JD.dedq54",
+  "JD.dedq55",
+  "JD.dedq56",
+  "JD.dedq61",
+  "JD.dedq62",
+  "JD.dedq63",
+  "JD.dedq64",
+  "JD.dedq65",
+  "JD.dedq66",
+  "JL.L11",
+  "JL.L12",
+  "JL.L13",
+  "JL.L14",
+  "JL.L15",
+  "JL.L16",
+  "JL.L21",
+  "JL.L22",
+  "JL.L23",
+  "JL.L24",
+  "JL.L25",
+  "JL.L26",
+  "JL.L31",
+  "JL.L32",
+  "JL.L33",
+  "JL.L34",
+  "JL.L35",
+  "JL.L36",
+  "JL.L41",
+  "JL.L42",
+  "JL.L43",
+  "JL.L44",
+  "JL.L45",
+  "JL.L46",
+  "JL.L51",
+  "JL.L52",
+  "JL.L53",
+  "JL.L54",
+  "JL.L55",
+  "JL.L56",
+  "JL.L61",
+  "JL.L62",
+  "JL.L63",
+  "JL.L64",
+  "JL.L65",
+  "JL.L66",
+  "TD.dedt1",
+  "TD.dedt2",
+  "TD.dedt3",
+  "TD.dedt4",
+  "TD.dedt5",
+  "TD.dedt6",
+  "CO.Gamma1",
+  "CO.Gamma2",
+  "CO.Gamma3",
+  "CO.Gamma4",
+  "CO.Gamma5",
+  "CO.Gamma6",
+  "PR.q1",
+  "PR.q2",
+  "PR.q3",
+  "PR.q4",
+  "PR.q5",
+  "PR.q6",
+  "PR.qd1",
+  "PR.qd2",
+  "PR.qd3",
+  "PR.qd4",
+  "PR.qd5",
+  "PR.qd6",
+};
+const char* const kEventNames[kEvents] = {
+  "TG.done",
+  "start",
+  "init_ok",
+  "sing_in",
+  "sing_out",
+  "joint_lim",
+};
+
+/// Values of the trace row at instant t (in the order of kColumnNames).
+void trace_row(orc::Micros t, const Robot::Vec& tau_applied, std::array<double, kColumns>& row) noexcept {
+  auto& S = g_sim;
+  row[0] = orc::seconds(t);
+  row[1] = S.m_PR.out_q(0);
+  row[2] = S.m_PR.out_q(1);
+  row[3] = S.m_PR.out_q(2);
+  row[4] = S.m_PR.out_q(3);
+  row[5] = S.m_PR.out_q(4);
+  row[6] = S.m_PR.out_q(5);
+  row[7] = S.m_PR.out_qd(0);
+  row[8] = S.m_PR.out_qd(1);
+  row[9] = S.m_PR.out_qd(2);
+  row[10] = S.m_PR.out_qd(3);
+  row[11] = S.m_PR.out_qd(4);
+  row[12] = S.m_PR.out_qd(5);
+  row[13] = tau_applied(0);
+  row[14] = tau_applied(1);
+  row[15] = tau_applied(2);
+  row[16] = tau_applied(3);
+  row[17] = tau_applied(4);
+  row[18] = tau_applied(5);
+  row[19] = S.m_TF.in_x.p(0);
+  row[20] = S.m_TF.in_x.p(1);
+  row[21] = S.m_TF.in_x.p(2);
+  row[22] = S.m_TF.in_Rd.p(0);
+  row[23] = S.m_TF.in_Rd.p(1);
+  row[24] = S.m_TF.in_Rd.p(2);
+  row[25] = S.m_TF.in_x.R(0, 0);
+  row[26] = S.m_TF.in_x.R(0, 1);
+  row[27] = S.m_TF.in_x.R(0, 2);
+  row[28] = S.m_TF.in_x.R(1, 0);
+  row[29] = S.m_TF.in_x.R(1, 1);
+  row[30] = S.m_TF.in_x.R(1, 2);
+  row[31] = S.m_TF.in_x.R(2, 0);
+  row[32] = S.m_TF.in_x.R(2, 1);
+  row[33] = S.m_TF.in_x.R(2, 2);
+  row[34] = S.m_KIN.out_o4(0);
+  row[35] = S.m_KIN.out_o4(1);
+  row[36] = S.m_KIN.out_o4(2);
+  row[37] = S.m_DIF.out_detJ;
+  row[38] = S.m_DIF.out_sigma_min;
+  row[39] = S.m_TF.out_lambda;
+  row[40] = S.m_TF.out_e.norm();
+  row[41] = (S.m_TF.in_x.p - S.m_TF.in_Rd.p).norm();
+  row[42] = orc::rotation_angle(S.m_TF.in_x.R * S.m_TF.in_Rd.R.transpose());
+}
+
+/// The probe trace (--aux): every output port of every module.
+void probe_row(orc::Micros t, orc::CsvWriter& w) noexcept {
+  auto& S = g_sim;
+  w.num(orc::seconds(t));
+  w.num(S.m_TG.out_Rd.p(0));
+  w.num(S.m_TG.out_Rd.p(1));
+  w.num(S.m_TG.out_Rd.p(2));
+  w.num(S.m_TG.out_Rd.R(0, 0));
+  w.num(S.m_TG.out_Rd.R(0, 1));
+  w.num(S.m_TG.out_Rd.R(0, 2));
+  w.num(S.m_TG.out_Rd.R(1, 0));
+  w.num(S.m_TG.out_Rd.R(1, 1));
+  w.num(S.m_TG.out_Rd.R(1, 2));
+  w.num(S.m_TG.out_Rd.R(2, 0));
+  w.num(S.m_TG.out_Rd.R(2, 1));
+  w.num(S.m_TG.out_Rd.R(2, 2));
+  w.num(S.m_TG.out_dRd.v(0));
+  w.num(S.m_TG.out_dRd.v(1));
+  w.num(S.m_TG.out_dRd.v(2));
+  w.num(S.m_TG.out_dRd.w(0));
+  w.num(S.m_TG.out_dRd.w(1));
+  w.num(S.m_TG.out_dRd.w(2));
+  w.num(S.m_TG.out_ddRd.v(0));
+  w.num(S.m_TG.out_ddRd.v(1));
+  w.num(S.m_TG.out_ddRd.v(2));
+  w.num(S.m_TG.out_ddRd.w(0));
+  w.num(S.m_TG.out_ddRd.w(1));
+  w.num(S.m_TG.out_ddRd.w(2));
+  w.num((S.m_TG.out_done ? 1.0 : 0.0));
+  w.num(S.m_KIN.out_x.p(0));
+  w.num(S.m_KIN.out_x.p(1));
+  w.num(S.m_KIN.out_x.p(2));
+  w.num(S.m_KIN.out_x.R(0, 0));
+  w.num(S.m_KIN.out_x.R(0, 1));
+  w.num(S.m_KIN.out_x.R(0, 2));
+  w.num(S.m_KIN.out_x.R(1, 0));
+  w.num(S.m_KIN.out_x.R(1, 1));
+  w.num(S.m_KIN.out_x.R(1, 2));
+  w.num(S.m_KIN.out_x.R(2, 0));
+  w.num(S.m_KIN.out_x.R(2, 1));
+  w.num(S.m_KIN.out_x.R(2, 2));
+  w.num(S.m_KIN.out_o4(0));
+  w.num(S.m_KIN.out_o4(1));
+  w.num(S.m_KIN.out_o4(2));
+  w.num(S.m_DIF.out_J(0, 0));
+  w.num(S.m_DIF.out_J(0, 1));
+  w.num(S.m_DIF.out_J(0, 2));
+  w.num(S.m_DIF.out_J(0, 3));
+  w.num(S.m_DIF.out_J(0, 4));
+  w.num(S.m_DIF.out_J(0, 5));
+  w.num(S.m_DIF.out_J(1, 0));
+  w.num(S.m_DIF.out_J(1, 1));
+  w.num(S.m_DIF.out_J(1, 2));
+  w.num(S.m_DIF.out_J(1, 3));
+  w.num(S.m_DIF.out_J(1, 4));
+  w.num(S.m_DIF.out_J(1, 5));
+  w.num(S.m_DIF.out_J(2, 0));
+  w.num(S.m_DIF.out_J(2, 1));
+  w.num(S.m_DIF.out_J(2, 2));
+  w.num(S.m_DIF.out_J(2, 3));
+  w.num(S.m_DIF.out_J(2, 4));
+  w.num(S.m_DIF.out_J(2, 5));
+  w.num(S.m_DIF.out_J(3, 0));
+  w.num(S.m_DIF.out_J(3, 1));
+  w.num(S.m_DIF.out_J(3, 2));
+  w.num(S.m_DIF.out_J(3, 3));
+  w.num(S.m_DIF.out_J(3, 4));
+  w.num(S.m_DIF.out_J(3, 5));
+  w.num(S.m_DIF.out_J(4, 0));
+  w.num(S.m_DIF.out_J(4, 1));
+  w.num(S.m_DIF.out_J(4, 2));
+  w.num(S.m_DIF.out_J(4, 3));
+  w.num(S.m_DIF.out_J(4, 4));
+  w.num(S.m_DIF.out_J(4, 5));
+  w.num(S.m_DIF.out_J(5, 0));
+  w.num(S.m_DIF.out_J(5, 1));
+  w.num(S.m_DIF.out_J(5, 2));
+  w.num(S.m_DIF.out_J(5, 3));
+  w.num(S.m_DIF.out_J(5, 4));
+  w.num(S.m_DIF.out_J(5, 5));
+  w.num(S.m_DIF.out_detJ);
+  w.num(S.m_DIF.out_sigma_min);
+  w.num(S.m_TF.out_e(0));
+  w.num(S.m_TF.out_e(1));
+  w.num(S.m_TF.out_e(2));
+  w.num(S.m_TF.out_e(3));
+  w.num(S.m_TF.out_e(4));
+  w.num(S.m_TF.out_e(5));
+  w.num(S.m_TF.out_lambda);
+  w.num(S.m_TF.out_dlambda);
+  w.num(S.m_TF.out_y(0));
+  w.num(S.m_TF.out_y(1));
+  w.num(S.m_TF.out_y(2));
+  w.num(S.m_TF.out_y(3));
+  w.num(S.m_TF.out_y(4));
+  w.num(S.m_TF.out_y(5));
+  w.num(S.m_TF.out_dy(0));
+  w.num(S.m_TF.out_dy(1));
+  w.num(S.m_TF.out_dy(2));
+  w.num(S.m_TF.out_dy(3));
+  w.num(S.m_TF.out_dy(4));
+  w.num(S.m_TF.out_dy(5));
+  w.num(S.m_JD.out_dedq(0, 0));
+  w.num(S.m_JD.out_dedq(0, 1));
+  w.num(S.m_JD.out_dedq(0, 2));
+  w.num(S.m_JD.out_dedq(0, 3));
+  w.num(S.m_JD.out_dedq(0, 4));
+  w.num(S.m_JD.out_dedq(0, 5));
+  w.num(S.m_JD.out_dedq(1, 0));
+  w.num(S.m_JD.out_dedq(1, 1));
+  w.num(S.m_JD.out_dedq(1, 2));
+  w.num(S.m_JD.out_dedq(1, 3));
+  w.num(S.m_JD.out_dedq(1, 4));
+  w.num(S.m_JD.out_dedq(1, 5));
+  w.num(S.m_JD.out_dedq(2, 0));
+  w.num(S.m_JD.out_dedq(2, 1));
+  w.num(S.m_JD.out_dedq(2, 2));
+  w.num(S.m_JD.out_dedq(2, 3));
+  w.num(S.m_JD.out_dedq(2, 4));
+  w.num(S.m_JD.out_dedq(2, 5));
+  w.num(S.m_JD.out_dedq(3, 0));
+  w.num(S.m_JD.out_dedq(3, 1));
+  w.num(S.m_JD.out_dedq(3, 2));
+  w.num(S.m_JD.out_dedq(3, 3));
+  w.num(S.m_JD.out_dedq(3, 4));
+  w.num(S.m_JD.out_dedq(3, 5));
+  w.num(S.m_JD.out_dedq(4, 0));
+  w.num(S.m_JD.out_dedq(4, 1));
+  w.num(S.m_JD.out_dedq(4, 2));
+  w.num(S.m_JD.out_dedq(4, 3));
+  w.num(S.m_JD.out_dedq(4, 4));
+  w.num(S.m_JD.out_dedq(4, 5));
+  w.num(S.m_JD.out_dedq(5, 0));
+  w.num(S.m_JD.out_dedq(5, 1));
+  w.num(S.m_JD.out_dedq(5, 2));
+  w.num(S.m_JD.out_dedq(5, 3));
+  w.num(S.m_JD.out_dedq(5, 4));
+  w.num(S.m_JD.out_dedq(5, 5));
+  w.num(S.m_JL.out_L(0, 0));
+  w.num(S.m_JL.out_L(0, 1));
+  w.num(S.m_JL.out_L(0, 2));
+  w.num(S.m_JL.out_L(0, 3));
+  w.num(S.m_JL.out_L(0, 4));
+  w.num(S.m_JL.out_L(0, 5));
+  w.num(S.m_JL.out_L(1, 0));
+  w.num(S.m_JL.out_L(1, 1));
+  w.num(S.m_JL.out_L(1, 2));
+  w.num(S.m_JL.out_L(1, 3));
+  w.num(S.m_JL.out_L(1, 4));
+  w.num(S.m_JL.out_L(1, 5));
+  w.num(S.m_JL.out_L(2, 0));
+  w.num(S.m_JL.out_L(2, 1));
+  w.num(S.m_JL.out_L(2, 2));
+  w.num(S.m_JL.out_L(2, 3));
+  w.num(S.m_JL.out_L(2, 4));
+  w.num(S.m_JL.out_L(2, 5));
+  w.num(S.m_JL.out_L(3, 0));
+  w.num(S.m_JL.out_L(3, 1));
+  w.num(S.m_JL.out_L(3, 2));
+  w.num(S.m_JL.out_L(3, 3));
+  w.num(S.m_JL.out_L(3, 4));
+  w.num(S.m_JL.out_L(3, 5));
+  w.num(S.m_JL.out_L(4, 0));
+  w.num(S.m_JL.out_L(4, 1));
+  w.num(S.m_JL.out_L(4, 2));
+  w.num(S.m_JL.out_L(4, 3));
+  w.num(S.m_JL.out_L(4, 4));
+  w.num(S.m_JL.out_L(4, 5));
+  w.num(S.m_JL.out_L(5, 0));
+  w.num(S.m_JL.out_L(5, 1));
+  w.num(S.m_JL.out_L(5, 2));
+  w.num(S.m_JL.out_L(5, 3));
+  w.num(S.m_JL.out_L(5, 4));
+  w.num(S.m_JL.out_L(5, 5));
+  w.num(S.m_TD.out_dedt(0));
+  w.num(S.m_TD.out_dedt(1));
+  w.num(S.m_TD.out_dedt(2));
+  w.num(S.m_TD.out_dedt(3));
+  w.num(S.m_TD.out_dedt(4));
+  w.num(S.m_TD.out_dedt(5));
+  w.num(S.m_CO.out_Gamma(0));
+  w.num(S.m_CO.out_Gamma(1));
+  w.num(S.m_CO.out_Gamma(2));
+  w.num(S.m_CO.out_Gamma(3));
+  w.num(S.m_CO.out_Gamma(4));
+  w.num(S.m_CO.out_Gamma(5));
+  w.num(S.m_PR.out_q(0));
+  w.num(S.m_PR.out_q(1));
+  w.num(S.m_PR.out_q(2));
+  w.num(S.m_PR.out_q(3));
+  w.num(S.m_PR.out_q(4));
+  w.num(S.m_PR.out_q(5));
+  w.num(S.m_PR.out_qd(0));
+  w.num(S.m_PR.out_qd(1));
+  w.num(S.m_PR.out_qd(2));
+  w.num(S.m_PR.out_qd(3));
+  w.num(S.m_PR.out_qd(4));
+  w.num(S.m_PR.out_qd(5));
   w.end_row();
+}
+
+/// summary.json: run facts, per-joint peaks, class metrics, first instant of every event.
+bool write_summary(const char* path, const char* end_reason, double t_end, double wall, int warnings,
+                   long allocations, const MetricTable& mt,
+                   const std::array<orc::Micros, kEvents + 1>& first) noexcept {
+  orc::JsonWriter j;
+  if (!j.open(path)) return false;
+  j.raw("spec", "specs/shoulder_2.rt");
+  j.raw("task", "Shoulder2");
+  j.str("end_reason", end_reason);
+  j.num("t_end", t_end);
+  j.nums("max_qd", mt.values.data() + mt.offset[0], mt.size[0]);
+  j.nums("max_tau", mt.values.data() + mt.offset[1], mt.size[1]);
+  j.num("max_pos_err", mt.values[mt.offset[2]]);
+  j.num("max_ori_err", mt.values[mt.offset[3]]);
+  j.num("final_pos_err", mt.values[mt.offset[4]]);
+  j.num("final_ori_err", mt.values[mt.offset[5]]);
+  j.time("t_detect", first[3]);
+  j.begin("events");
+  for (int i = 0; i < kEvents; ++i) j.time(kEventNames[i], first[i]);
+  j.end();
+  j.integer("warnings", warnings);
+  if (allocations >= 0) j.integer("allocations_in_loop", allocations);
+  j.num("sim_wall_s", wall);
+  return j.close();
 }
 
 }  // namespace
@@ -140,13 +622,23 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "orc: error: cannot write '%s'\n", args.trace);
     return 3;
   }
-  write_header(S.trace);
+  orc::write_names(S.trace, kColumnNames, kColumns, true);
   const bool aux = args.aux != nullptr && S.aux.open(args.aux);
-  if (aux) orc::aux_header<Robot::nq>(S.aux);
+  if (aux) orc::write_names(S.aux, kProbeNames, kProbes, false);
   orc::EventList events;
-  Robot::Vec tau_applied = Robot::Vec::Zero();  // N*m
-  Robot::Vec tau_brake = Robot::Vec::Zero();    // N*m
-  Robot::Data brake_data{};
+  std::array<orc::Micros, kEvents + 1> first_us;  // first instant of each event (us), -1: never
+  first_us.fill(-1);
+  std::array<double, kColumns> row{};
+  MetricTable metrics{};
+  metrics.add(orc::MetricKind::MaxAbs, 7, 8, 9, 10, 11, 12);  // max_qd
+  metrics.add(orc::MetricKind::MaxAbs, 13, 14, 15, 16, 17, 18);  // max_tau
+  metrics.add(orc::MetricKind::MaxAbs, 41);  // max_pos_err
+  metrics.add(orc::MetricKind::MaxAbs, 42);  // max_ori_err
+  metrics.add(orc::MetricKind::Final, 41);  // final_pos_err
+  metrics.add(orc::MetricKind::Final, 42);  // final_ori_err
+  metrics.skip();  // t_detect: an event's first instant
+  Robot::Vec tau_applied = Robot::Vec::Zero();  // N*m (N for prismatic joints)
+  Robot::Vec tau_brake = Robot::Vec::Zero();    // N*m (N)
   bool active = false, braking = false, ended = false;
   orc::Micros t_act = -1;           // activation instant (us), -1 before
   const char* end_reason = "time_limit";
@@ -166,10 +658,12 @@ int main(int argc, char** argv) {
       if (S.m_TG.ev[0]) {
         S.atr.input_TG_done();
         events.add("TG.done");
+        if (first_us[0] < 0) first_us[0] = t;
       }
       if (S.m_TG.out_done) {
         S.atr.input_TG_done();
         events.add("TG.done");
+        if (first_us[0] < 0) first_us[0] = t;
       }
       reacted = true;
     }
@@ -233,10 +727,12 @@ int main(int argc, char** argv) {
       if (S.m_PREC.ev[0]) {
         S.atr.input_start();
         events.add("start");
+        if (first_us[1] < 0) first_us[1] = t;
       }
       if (S.m_PREC.ev[1]) {
         S.atr.input_init_ok();
         events.add("init_ok");
+        if (first_us[2] < 0) first_us[2] = t;
       }
       reacted = true;
     }
@@ -246,11 +742,12 @@ int main(int argc, char** argv) {
       if (S.m_SING.ev[0]) {
         S.atr.input_sing_in();
         events.add("sing_in");
-        if (S.stats.t_detect_us < 0) S.stats.t_detect_us = t;
+        if (first_us[3] < 0) first_us[3] = t;
       }
       if (S.m_SING.ev[1]) {
         S.atr.input_sing_out();
         events.add("sing_out");
+        if (first_us[4] < 0) first_us[4] = t;
       }
       reacted = true;
     }
@@ -260,6 +757,7 @@ int main(int argc, char** argv) {
       if (S.m_LIM.ev[0]) {
         S.atr.input_joint_lim();
         events.add("joint_lim");
+        if (first_us[5] < 0) first_us[5] = t;
       }
       reacted = true;
     }
@@ -305,40 +803,20 @@ int main(int argc, char** argv) {
       const Robot::Vec& cmd = braking ? tau_brake : S.m_PR.in_Gamma;
       tau_applied = active ? S.m_PR.applied(cmd) : Robot::Vec::Zero();
     }
-    if (orc::released(t, 10000, 0)) {  // control instant
-      const auto& q = S.m_PR.out_q;
-      const auto& qd = S.m_PR.out_qd;
+    if (orc::released(t, 10000, 0)) {  // trace instant: the command's period
       if (braking) {
-        orc::brake_torque<Robot>(q, qd, 50.0, 0.01, brake_data, tau_brake);
-        if (qd.cwiseAbs().maxCoeff() < 0.02) ended = true;
+        S.m_PR.brake(0.01, tau_brake);
+        if (S.m_PR.at_rest()) ended = true;
       }
-      const orc::Frame& x = S.m_KIN.out_x;
-      const orc::Frame& xd = S.m_TG.out_Rd;
-      const double pos_err = (x.p - xd.p).norm();                     // m
-      const double ori_err = orc::rotation_angle(x.R * xd.R.transpose());  // rad
-      if (active) S.stats.add(t, qd, tau_applied, pos_err, ori_err);
+      trace_row(t, tau_applied, row);
+      if (active) metrics.update(row.data());
       auto& w = S.trace;
-      w.num(orc::seconds(t));
-      for (int i = 0; i < Robot::nq; ++i) w.num(q(i));
-      for (int i = 0; i < Robot::nq; ++i) w.num(qd(i));
-      for (int i = 0; i < Robot::nq; ++i) w.num(tau_applied(i));
-      for (int i = 0; i < 3; ++i) w.num(x.p(i));
-      for (int i = 0; i < 3; ++i) w.num(xd.p(i));
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j) w.num(x.R(i, j));
-      for (int i = 0; i < 3; ++i) w.num(S.m_KIN.out_o4(i));
-      w.num(S.m_DIF.out_detJ);
-      w.num(S.m_DIF.out_sigma_min);
-      w.num(S.m_TF.out_lambda);
-      w.num(S.m_TF.out_e.norm());
-      w.num(pos_err);
-      w.num(ori_err);
+      for (int i = 0; i < kColumns; ++i) w.num(row[i]);
       w.str(S.atr.state_name());
       w.str(events.c_str());
       w.end_row();
-      if (aux) orc::aux_row<Robot::nq>(S.aux, orc::seconds(t), S.m_TF.out_y, S.m_TF.out_dlambda, S.m_TF.out_e,
-                                                  S.m_TF.out_dy, S.m_TD.out_dedt, S.m_JD.out_dedq, S.m_CO.out_Gamma);
-      if (!q.allFinite() || !qd.allFinite() || qd.cwiseAbs().maxCoeff() > 1000.0) {
+      if (aux) probe_row(t, S.aux);
+      if (S.m_PR.diverged()) {
         end_reason = "diverged";
         ended = true;
       }
@@ -351,16 +829,16 @@ int main(int argc, char** argv) {
   }
 #ifdef ORC_COUNT_ALLOC
   orc::alloc_counting() = false;
+  const long allocations = static_cast<long>(orc::alloc_count());
+#else
+  const long allocations = -1;
 #endif
   const double wall = clock.seconds();
   if (!args.quiet) std::fprintf(stderr, "\r  t = %6.2f s, done\n", orc::seconds(t - 1000));
   const bool trace_ok = S.trace.close();
   if (aux) S.aux.close();
-  orc::SummaryInfo info{"specs/shoulder_2.rt", "Shoulder2", end_reason, orc::seconds(t - 1000), wall, warnings};
-#ifdef ORC_COUNT_ALLOC
-  info.allocations = static_cast<long>(orc::alloc_count());
-#endif
-  if (!trace_ok || !orc::write_summary(args.summary, info, S.stats)) {
+  if (!trace_ok || !write_summary(args.summary, end_reason, orc::seconds(t - 1000), wall, warnings,
+                                  allocations, metrics, first_us)) {
     std::fprintf(stderr, "orc: error: cannot write the trace or '%s'\n", args.summary);
     return 3;
   }

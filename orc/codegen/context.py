@@ -26,7 +26,7 @@ from .model import (
     to_json,
 )
 from .modules import module_context
-from .probes import probe_columns
+from .probes import port_columns, probe_columns
 
 BASE_RUNTIME = ("types.hpp", "csv.hpp", "sched.hpp", "run.hpp")
 MOTION_MARGIN_US = 2_000_000  # the run's time limit: 2 s after the end of the commanded motion
@@ -109,6 +109,17 @@ def _contributed_columns(task: ir.RobotTask, contribs: dict[str, Contribution]) 
     return out
 
 
+def _declared_columns(task: ir.RobotTask, mods: dict[str, ModuleContext]) -> list[Column]:
+    """The ports a `trace` declaration names, after the contributed columns."""
+    out = []
+    for tp in task.trace:
+        module = task.module(tp.module)
+        port = module.port(tp.port) if module is not None else None
+        assert port is not None  # checked
+        out += [Column(c.name, c.expr, c.unit) for c in port_columns(task, mods[tp.module], tp.port, port.type.kind)]
+    return out
+
+
 def _metrics(task: ir.RobotTask, columns: list[Column], contribs: dict[str, Contribution],
              events: list[str]) -> list[MetricContext]:
     index = {c.name: i for i, c in enumerate(columns)}
@@ -168,7 +179,7 @@ def build_context(task: ir.RobotTask) -> TaskContext:
                   _event_hooks(task, m, mods[m.name], event_index))
              for m in _order(task, plant_ir.name)]
     plant = _plant(task, mods, base)
-    columns = _plant_columns(task, plant) + _contributed_columns(task, contribs)
+    columns = _plant_columns(task, plant) + _contributed_columns(task, contribs) + _declared_columns(task, mods)
     ends = [c.motion_end_us for c in contribs.values() if c.motion_end_us is not None]
     trace_period = _command_period(task, plant_ir)
     extra = {name: body for c in contribs.values() for name, body in c.files}

@@ -45,6 +45,18 @@ def trace_description(task: ir.RobotTask, ctx: TaskContext) -> str:
     return json.dumps(data, indent=1) + "\n"
 
 
+def runtime_files(task: ir.RobotTask) -> dict[str, str]:
+    """The shared runtime (templates/runtime/orc/) and the headers of the task's classes that
+    live in their units, all as `orc/<header>`."""
+    out = {f"orc/{h}": (RUNTIME / h).read_text() for h in sorted(os.listdir(RUNTIME)) if h.endswith(".hpp")}
+    for cls in sorted({m.cls for m in task.modules}):
+        unit = classes.unit_of(cls)
+        for h in unit.runtime:
+            if (unit.folder / h).is_file():
+                out[f"orc/{h}"] = (unit.folder / h).read_text()
+    return out
+
+
 def render_files(task: ir.RobotTask, ctx: TaskContext) -> dict[str, str]:
     """Every file of the generated task from its context, relative path -> content (sorted)."""
     env = _env()
@@ -56,9 +68,7 @@ def render_files(task: ir.RobotTask, ctx: TaskContext) -> dict[str, str]:
     files.update(atr.automaton_files(task, ctx.banner))
     files[ctx.robot["header"]] = robot_header(task.robot)
     files.update(ctx.extra_files)
-    for h in sorted(os.listdir(RUNTIME)):
-        if h.endswith(".hpp"):
-            files[f"orc/{h}"] = (RUNTIME / h).read_text()
+    files.update(runtime_files(task))
     files["context.json"] = to_json(ctx)
     files["trace.json"] = trace_description(task, ctx)
     return dict(sorted(files.items()))

@@ -56,7 +56,7 @@ def cmd_compile(args: argparse.Namespace) -> int:
 
 def cmd_run(args: argparse.Namespace) -> int:
     from .build import BuildError, build
-    from .run import RunError, simulate, summary_table
+    from .run import RunError, read_description, simulate, summary_table
 
     files = _generate(args)
     if isinstance(files, int):
@@ -74,7 +74,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     except RunError as err:
         return _error(f"{err}; previous results in {out} left as they were")
     if not args.quiet:
-        print(summary_table(summary))
+        print(summary_table(summary, read_description(out)))
         print(f"orc: wrote {out / 'trace.csv'} and {out / 'summary.json'}")
     if getattr(args, "plots", False):
         from .plots import write_plots

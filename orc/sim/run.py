@@ -41,6 +41,12 @@ def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False) ->
                 p.unlink()
 
 
+def read_description(out: Path) -> dict[str, Any] | None:
+    """The run's trace.json (column units, metric labels, joints), if it has one."""
+    p = out / "trace.json"
+    return json.loads(p.read_text()) if p.is_file() else None
+
+
 _RUN_KEYS = ("spec", "task", "end_reason", "t_end", "warnings", "allocations_in_loop", "sim_wall_s")
 
 

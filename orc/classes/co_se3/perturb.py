@@ -13,7 +13,7 @@ robot's. The mass matrix and the non-linear torques being linear in these parame
 
     M_hat(q) = sum_i c_i M_i(q) + diag(c_i Ia_i),  N_hat(q, qd) = sum_i c_i N_i(q, qd) + c_i f_i(qd)
 
-with M_i, N_i the contributions of link i. The plant (AID_PR) keeps the true parameters. The
+with M_i, N_i the contributions of link i. The plant keeps the true parameters. The
 perturbed model is generated like the true one (orc.model.codegen), as a second header, so it
 is deterministic and costs the same as the exact model.
 """
@@ -22,7 +22,6 @@ from __future__ import annotations
 from dataclasses import replace
 
 from ... import ir
-from ...codegen.names import CodegenError
 
 SUFFIX = "_perturbed"
 
@@ -34,7 +33,7 @@ def factors(n: int, p: float) -> list[float]:
 
 def perturbed_robot(robot: ir.Robot, p: float) -> ir.Robot:
     if not -1.0 < p < 1.0:
-        raise CodegenError(f"CO_SE3 perturbation must lie in (-1, 1) (every link keeps a positive "
+        raise ValueError(f"the perturbation must lie in (-1, 1) (every link keeps a positive "
                            f"mass), got {p}")
     joints = []
     for j, c in zip(robot.joints, factors(len(robot.joints), p)):

@@ -19,8 +19,8 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
 
 
 def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
-    return Contribution(columns=(Column("detJ", ref(mc, "detJ"), "1", "measure"),
-                                 Column("sigma_min", ref(mc, "sigma_min"), "1", "measure")))
+    return Contribution(columns=tuple(Column(port, ref(mc, port), "1", "measure")
+                                      for port in ("detJ", "sigma_min") if m.port(port) is not None))
 
 
 UNIT = ClassUnit(

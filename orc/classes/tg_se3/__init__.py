@@ -15,7 +15,7 @@ def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
     via, durations = m.param("via"), m.param("durations")
     if via is None or durations is None:
         return
-    n_via, dur = len(via.value), list(durations.value)  # type: ignore[arg-type]
+    n_via, dur = len(via.value), [float(d) for d in durations.value]  # type: ignore[arg-type, union-attr]
     if len(dur) != n_via - 1:
         sink.error(durations.span, f"'{m.name}.durations' must give one duration per segment: "
                    f"{n_via - 1} for {n_via} frames, found {len(dur)}")

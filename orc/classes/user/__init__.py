@@ -15,7 +15,7 @@ from typing import Any
 from ... import ir
 from ...codegen import names
 from ...codegen.model import ModuleContext, ModuleEvent, ParamMember
-from ...codegen.names import dbl
+from ...codegen.names import CodegenError, dbl
 from ..base import ClassUnit, Contribution, floats
 
 _BODY_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*\.(hpp|h|hh|hxx|inc)$")
@@ -23,7 +23,7 @@ _WORD_TEXT = re.compile(r"^[A-Za-z0-9_ ./+:-]*$")
 USER_BODY_BYTES = 1 << 20  # 1 MiB
 
 
-class BodyError(Exception):
+class BodyError(CodegenError):
     """A user body that cannot be read or named (reported by the checker)."""
 
 

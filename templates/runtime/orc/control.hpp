@@ -1,4 +1,5 @@
-// orc runtime: the numeric kernels of TF_SE3, JD_SE3, TD_SE3 and CO_SE3 (section 2.3).
+// orc runtime: the numeric kernels of the SE(3) classes, section 2.3: the task function, its
+// Jacobian and time derivative, the control law.
 // Task space is SE(3) (6 rows); the joint space has N = 6 joints (J square).
 #pragma once
 #include "chol.hpp"
@@ -33,8 +34,8 @@ inline void task_jacobian_simplified(const Eigen::Matrix<double, 6, N>& J, doubl
 }
 
 /// Fuller model, eq. (25) with eq. (28): J^T diag(I, W_s) J + lambda I, W_s the symmetric part
-/// of W(r_e) (second-order kinematic terms of eq. (25) neglected; symmetric so that JL_SE3 can
-/// factor it).
+/// of W(r_e) (second-order kinematic terms of eq. (25) neglected; symmetric so that the
+/// Cholesky factorisation applies).
 template <int N>
 inline void task_jacobian_full(const Eigen::Matrix<double, 6, N>& J, const Frame& x,
                                const Frame& xd, double lambda,
