@@ -32,8 +32,9 @@ def port_shape(kind: str, robot: ir.Robot) -> tuple[int, ...] | None:
 
 
 def _joint_units(unit: str, robot: ir.Robot) -> list[str]:
-    """Per-joint units of a joint vector: 'rad' becomes 'm' for prismatic joints."""
-    return [unit if j.revolute else unit.replace("rad", "m") for j in robot.joints]
+    """Per-joint units of a joint vector, written for a revolute joint: on a prismatic joint
+    'rad' becomes 'm' and a torque 'N*m' a force 'N' (a gain in N*m/rad reads N/m)."""
+    return [unit if j.revolute else unit.replace("N*m", "N").replace("rad", "m") for j in robot.joints]
 
 
 def convert(q: Q, spec: ParamSpec, robot: ir.Robot, sink: DiagnosticSink, what: str) -> ir.Value | None:
@@ -52,6 +53,8 @@ def convert(q: Q, spec: ParamSpec, robot: ir.Robot, sink: DiagnosticSink, what: 
         return _convert_vector(q, spec, robot, sink, what)
     if spec.kind == "matrix":
         return _convert_matrix(q, spec, sink, what)
+    if spec.kind == "configs":
+        return _convert_configs(q, spec, robot, sink, what)
     if spec.kind == "frames":
         if not isinstance(q.data, list) or len(q.data) < 2:
             sink.error(q.span, f"{what} must be a list of at least 2 frames")
@@ -70,6 +73,18 @@ def _convert_vector(q: Q, spec: ParamSpec, robot: ir.Robot, sink: DiagnosticSink
         return None
     items = [as_scalar(x, u, sink, what) for x, u in zip(q.data, _joint_units(spec.unit, robot))]
     return None if any(x is None for x in items) else tuple(items)  # type: ignore[return-value]
+
+
+def _convert_configs(q: Q, spec: ParamSpec, robot: ir.Robot, sink: DiagnosticSink,
+                     what: str) -> ir.Value | None:
+    """A list (possibly empty) of joint configurations, each one value per joint in its unit."""
+    if not isinstance(q.data, list):
+        sink.error(q.span, f"{what} must be a list of joint configurations, found a single value")
+        return None
+    row_spec = ParamSpec(spec.name, "vector", spec.unit, size="dof")
+    rows = [_convert_vector(r, row_spec, robot, sink, f"{what} configuration {i}")
+            for i, r in enumerate(q.data, start=1)]
+    return None if any(r is None for r in rows) else tuple(rows)  # type: ignore[return-value]
 
 
 def _convert_matrix(q: Q, spec: ParamSpec, sink: DiagnosticSink, what: str) -> ir.Value | None:

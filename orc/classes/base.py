@@ -36,6 +36,7 @@ Default = Any  # a value, "zeros" (a joint vector of zeros), or a function of th
 class ParamSpec:
     name: str
     kind: str  # "scalar" | "bool" | "word" | "string" | "vector" | "matrix" | "frames" | "int"
+    #             | "configs" (a list of joint configurations, each one value per joint)
     unit: str = "1"  # SI unit; in a joint vector "rad" reads "m" for prismatic joints
     default: Default = None  # None: required
     tunable: bool = False  # changed by T1 actions (and, later, at run time)
@@ -169,3 +170,15 @@ def floats(m: ir.Module, name: str) -> list[float]:
 def ref(mc: ModuleContext, port: str) -> str:
     """The C++ expression of a port of this module instance in the scheduler's state `S`."""
     return f"S.{mc.var}.{mc.io[port]}"
+
+
+def joint_unit(joint: ir.Joint, unit: str) -> str:
+    """A per-joint unit written for a revolute joint, read for this joint: on a prismatic joint
+    'rad' becomes 'm' and a torque 'N*m' a force 'N' (as the checker reads `size="dof"` vectors)."""
+    return unit if joint.revolute else unit.replace("N*m", "N").replace("rad", "m")
+
+
+def joint_columns(robot: ir.Robot, prefix: str, expr: str, unit: str, group: str) -> tuple[Column, ...]:
+    """One trace column per joint, `prefix1..N`; `expr` has `{i}` for the 0-based joint index."""
+    return tuple(Column(f"{prefix}{i + 1}", expr.format(i=i), joint_unit(j, unit), group)
+                 for i, j in enumerate(robot.joints))

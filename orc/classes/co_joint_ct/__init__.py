@@ -1,0 +1,34 @@
+"""CO_JOINT_CT: joint-space computed torque with the robot's own model,
+tau = M(q) (ddqr + Kd (dqr - qd) + Kp (qr - q)) + N(q, qd).
+
+With the exact model and a continuous command the closed loop is e'' + Kd e' + Kp e = 0 per
+joint (e = qr - q); gains per joint in 1/s^2 and 1/s, for both joint types (they scale an
+acceleration). Kp = w^2, Kd = 2 w: critically damped at w rad/s.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+from ... import ir
+from ...codegen.names import dbl
+from ..base import ClassUnit, ParamSpec, PortSpec, floats
+
+
+def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
+    return {"Kp": [dbl(x) for x in floats(m, "Kp")], "Kd": [dbl(x) for x in floats(m, "Kd")],
+            "kKp": "kKp", "kKd": "kKd", "data": "data", "M": "M", "N": "N", "a": "a"}
+
+
+def _uniform(value: float) -> Any:
+    return lambda robot: tuple(value for _ in robot.joints)
+
+
+UNIT = ClassUnit(
+    "CO_JOINT_CT", "module",
+    (PortSpec("q", "in", "jointvec"), PortSpec("qd", "in", "jointvec"),
+     PortSpec("qr", "in", "jointvec"), PortSpec("dqr", "in", "jointvec"),
+     PortSpec("ddqr", "in", "jointvec"), PortSpec("Gamma", "out", "jointvec")),
+    (ParamSpec("Kp", "vector", "1/s^2", default=_uniform(100.0), size="dof", bound="nonnegative"),
+     ParamSpec("Kd", "vector", "1/s", default=_uniform(20.0), size="dof", bound="nonnegative")),
+    "joint computed torque: M(q) (ddqr + Kd (dqr - qd) + Kp (qr - q)) + N(q, qd)",
+    "CO_JOINT_CT.hpp.j2", build=_build)

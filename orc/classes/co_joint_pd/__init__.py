@@ -1,0 +1,29 @@
+"""CO_JOINT_PD: joint PD plus gravity compensation, tau = Kp (qr - q) + Kd (dqr - qd) + g(q).
+
+g(q) = N(q, 0) of the robot model (Coriolis and viscous friction vanish at qd = 0 and the
+Coulomb term is sign(0) = 0): the torque that holds the robot still at q. Gains per joint, in
+N*m/rad and N*m*s/rad (N/m and N*s/m on a prismatic joint).
+"""
+from __future__ import annotations
+
+from typing import Any
+
+from ... import ir
+from ...codegen.names import dbl
+from ..base import ClassUnit, ParamSpec, PortSpec, floats, per_joint
+
+
+def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
+    return {"Kp": [dbl(x) for x in floats(m, "Kp")], "Kd": [dbl(x) for x in floats(m, "Kd")],
+            "kKp": "kKp", "kKd": "kKd", "data": "data", "g": "g"}
+
+
+UNIT = ClassUnit(
+    "CO_JOINT_PD", "module",
+    (PortSpec("q", "in", "jointvec"), PortSpec("qd", "in", "jointvec"),
+     PortSpec("qr", "in", "jointvec"), PortSpec("dqr", "in", "jointvec"),
+     PortSpec("Gamma", "out", "jointvec")),
+    (ParamSpec("Kp", "vector", "N*m/rad", default=per_joint(100.0, 1000.0), size="dof", bound="nonnegative"),
+     ParamSpec("Kd", "vector", "N*m*s/rad", default=per_joint(20.0, 200.0), size="dof", bound="nonnegative")),
+    "joint PD plus gravity compensation: Kp (qr - q) + Kd (dqr - qd) + g(q)",
+    "CO_JOINT_PD.hpp.j2", build=_build)

@@ -1,0 +1,43 @@
+"""OBS_LIMITS: joint-range and joint-speed bounds for any robot, each joint in its own unit.
+
+Event 0 (`limit`) on entering the region where some joint i is within margin_i of its range
+[q_min_i, q_max_i] of the robot file; event 1 (`speed`, when declared) on entering the region
+where some |qd_i| > qd_max_i. Margins in rad (m for a prismatic joint), speeds in rad/s (m/s).
+"""
+from __future__ import annotations
+
+from typing import Any
+
+from ... import ir
+from ...codegen.names import dbl
+from ..base import ClassUnit, ParamSpec, PortSpec, floats, per_joint
+
+
+def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
+    margin = m.param("margin")
+    if margin is not None:
+        for j, x in zip(robot.joints, margin.value):  # type: ignore[arg-type]
+            if 2.0 * float(x) >= j.q_max - j.q_min:  # the whole range would be "at the limit"
+                sink.error(margin.span, f"'{m.name}.margin' of joint '{j.name}' must be less than "
+                                        f"half its range ({(j.q_max - j.q_min) / 2:g})")
+                break
+    if len(m.emits) == 2 and m.port("qd") is None:
+        sink.error(m.span, f"observer '{m.name}' emits a speed event (its second) but has no "
+                           f"'in qd: jointvec' port")
+
+
+def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
+    joints = task.robot.joints
+    return {"lo": [dbl(j.q_min + x) for j, x in zip(joints, floats(m, "margin"))],
+            "hi": [dbl(j.q_max - x) for j, x in zip(joints, floats(m, "margin"))],
+            "vmax": [dbl(x) for x in floats(m, "qd_max")], "speed": len(m.emits) > 1,
+            "klo": "kLo", "khi": "kHi", "kv": "kVmax", "in_lim": "at_limit", "in_speed": "too_fast"}
+
+
+UNIT = ClassUnit(
+    "OBS_LIMITS", "observer",
+    (PortSpec("q", "in", "jointvec"), PortSpec("qd", "in", "jointvec", False)),
+    (ParamSpec("margin", "vector", "rad", default=per_joint(0.01, 0.001), size="dof", bound="nonnegative"),
+     ParamSpec("qd_max", "vector", "rad/s", default=per_joint(3.0, 0.5), size="dof", bound="positive")),
+    "joint range and speed bounds: a joint within `margin` of its range; a joint faster than `qd_max`",
+    "OBS_LIMITS.hpp.j2", min_events=1, max_events=2, check=_check, build=_build)

@@ -1,0 +1,78 @@
+"""TG_JOINT: a joint-space reference, rest-to-rest quintics through via configurations, or a hold.
+
+`mode = quintic`: starting from the configuration measured at activation q_a, segment k goes
+from p_{k-1} (p_0 = q_a) to the via configuration p_k in durations[k] seconds,
+    qr = p_{k-1} + (p_k - p_{k-1}) s(tau),  tau = (t - t_{k-1}) / T_k,  s = 10 tau^3 - 15 tau^4 + 6 tau^5,
+at rest at every via point (s' = s'' = 0 at tau = 0 and 1); after the last segment qr = p_n and
+`done` is raised. `mode = hold`: qr = q_a, dqr = ddqr = 0, never done. t is the time since
+activation (s); the robot is held still before it, so q_a is the last q read before it.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+from ... import ir
+from ...codegen.names import dbl
+from ..base import ClassUnit, Contribution, Metric, ParamSpec, PortSpec, joint_columns, param_value, ref
+
+
+def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
+    via, durations, mode = m.param("via"), m.param("durations"), m.param("mode")
+    if via is None or durations is None or mode is None:
+        return
+    n_via, dur = len(via.value), list(durations.value)  # type: ignore[arg-type]
+    if mode.value == "hold":
+        if n_via or dur:
+            sink.warning(via.span if n_via else durations.span,
+                         f"'{m.name}.via' and '{m.name}.durations' have no effect when '{m.name}.mode' is 'hold'")
+        return
+    if n_via == 0:
+        sink.error(via.span, f"'{m.name}.via' must give at least one configuration when '{m.name}.mode' is 'quintic'")
+    elif len(dur) != n_via:
+        sink.error(durations.span, f"'{m.name}.durations' must give one duration per via configuration "
+                                   f"(the first segment starts at the configuration at activation): "
+                                   f"{n_via}, found {len(dur)}")
+
+
+def _segments(m: ir.Module) -> tuple[list[list[float]], list[float]]:
+    if param_value(m, "mode") == "hold":
+        return [], []
+    via = [[float(x) for x in row] for row in param_value(m, "via")]
+    return via, [float(d) for d in param_value(m, "durations")]
+
+
+def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
+    via, dur = _segments(m)
+    t0 = [sum(dur[:k]) for k in range(len(dur))]
+    return {"nseg": len(dur), "via": [[dbl(x) for x in row] for row in via],
+            "t0": [dbl(x) for x in t0], "T": [dbl(x) for x in dur], "T_total": dbl(sum(dur)),
+            "start": "start", "via_fn": "via", "seg_fn": "segment",
+            "kvia": "kVia", "kt0": "kT0", "kT": "kT", "ktotal": "kTotal"}
+
+
+def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
+    robot = task.robot
+    qr, dqr, q = ref(mc, "qr"), ref(mc, "dqr"), ref(mc, "q")
+    cols = joint_columns(robot, "qr", qr + "({i})", "rad", "task")
+    cols += joint_columns(robot, "dqr", dqr + "({i})", "rad/s", "task")
+    # q as TG read it at its last release (the plant's q when TG runs at the control period)
+    err = joint_columns(robot, "eq", f"{qr}({{i}}) - {q}({{i}})", "rad", "error")
+    names = tuple(c.name for c in err)
+    metrics = (Metric("max_joint_err", "max_abs", names, unit="joint", label="max |qr - q|"),
+               Metric("final_joint_err", "final", names, unit="joint", label="final qr - q"))
+    _, dur = _segments(m)
+    end = int(round(sum(dur) * 1e6)) if dur else None
+    return Contribution(columns=cols + err, metrics=metrics, motion_end_us=end)
+
+
+UNIT = ClassUnit(
+    "TG_JOINT", "module",
+    (PortSpec("q", "in", "jointvec"), PortSpec("qr", "out", "jointvec"),
+     PortSpec("dqr", "out", "jointvec"), PortSpec("ddqr", "out", "jointvec", False),
+     PortSpec("done", "out", "event", False)),
+    (ParamSpec("via", "configs", "rad", default=(), size="dof"),
+     ParamSpec("durations", "vector", "s", default=(), bound="positive"),
+     ParamSpec("mode", "word", default="quintic", words=("quintic", "hold"))),
+    "joint-space reference: rest-to-rest quintics from the configuration at activation through "
+    "via configurations, or a hold of it",
+    "TG_JOINT.hpp.j2", check=_check, build=_build, contribute=_contribute)
