@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import json
 import sys
 from pathlib import Path
 
@@ -74,7 +75,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     except RunError as err:
         return _error(f"{err}; previous results in {out} left as they were")
     if not args.quiet:
-        print(summary_table(summary))
+        described = out / "trace.json"  # units follow the joint types (prismatic: m, m/s, N)
+        print(summary_table(summary, json.loads(described.read_text()) if described.is_file() else None))
         print(f"orc: wrote {out / 'trace.csv'} and {out / 'summary.json'}")
     if getattr(args, "plots", False):
         from .plots import write_plots

@@ -44,10 +44,13 @@ def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False) ->
 _RUN_KEYS = ("spec", "task", "end_reason", "t_end", "warnings", "allocations_in_loop", "sim_wall_s")
 
 
-def _scaled(value: float | None, unit: str) -> str:
-    """A metric for reading: mm and mrad for small lengths and angles, else SI."""
+def _scaled(value: float | list[float] | None, unit: str) -> str:
+    """A metric for reading: mm and mrad for small lengths and angles, else SI; a per-joint
+    metric (a list, unit "joint": each joint's own unit) as its values."""
     if value is None:
         return "none"
+    if isinstance(value, list):
+        return " ".join(f"{v:.4g}" for v in value) + ("" if unit in ("", "1", "joint") else f" {unit}")
     if unit in ("m", "rad") and abs(value) < 1.0:
         return f"{1e3 * value:.2f} m{unit}"
     return f"{value:.4g} {unit}" if unit not in ("", "1") else f"{value:.4g}"
