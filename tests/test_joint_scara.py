@@ -1,0 +1,89 @@
+"""The joint-space move of the SCARA (specs/examples/scara_joint_move.rt): TG_JOINT quintics,
+CO_JOINT_CT with the exact model, a prismatic joint 3 (m). Checked against the quintic's
+closed form written here from the spec's numbers, not against the code's own output."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+try:
+    from joint_runs import described, quintic, run, summary, table
+except ImportError:  # tests/ imported as a package
+    from tests.joint_runs import described, quintic, run, summary, table
+
+SPEC = "specs/examples/scara_joint_move.rt"
+Q0 = np.array([0.3, 0.5, 0.05, 0.0])  # PR.q0: rad, rad, m, rad
+VIA = np.array([[1.2, -0.4, 0.15, 1.0], [0.6, 0.9, 0.08, -0.5]])
+DUR = (2.0, 1.5)  # s
+
+
+@pytest.fixture(scope="module")
+def out():
+    return run(SPEC)
+
+
+def test_good_end_at_the_end_of_the_motion(out):
+    s = summary(out)
+    assert s["end_reason"] == "good_end"
+    assert s["t_end"] == pytest.approx(sum(DUR), abs=1e-9)
+    assert s["events"]["start"] == 0
+    assert all(s["events"][e] is None for e in ("joint_lim", "too_fast", "track_err"))
+    assert s["warnings"] == 0
+
+
+def test_final_configuration_reached(out):
+    tr = table(out / "trace.csv")
+    q_end = np.array([tr[f"q{i}"][-1] for i in range(1, 5)])
+    # CT with the exact model: the error at the end is what the last rest leaves (Coulomb
+    # friction flipping sign within a 1 ms step near zero speed), far below 1e-3 rad / 1 mm
+    assert np.max(np.abs(q_end - VIA[-1])) < 1e-4, q_end - VIA[-1]
+
+
+def test_reference_is_the_quintic(out):
+    """qr, dqr against the closed form: segment k from via k-1 (q0 for k = 0) in DUR[k] s."""
+    tr = table(out / "trace.csv")
+    t = tr["t"]
+    starts = [Q0, VIA[0]]
+    for k, (a, b, T) in enumerate(zip(starts, VIA, DUR)):
+        t0 = sum(DUR[:k])
+        sel = (t >= t0) & (t < t0 + T)
+        q, qd, _ = quintic(a, b, t[sel] - t0, T)
+        for i in range(4):
+            assert np.max(np.abs(tr[f"qr{i + 1}"][sel] - q[:, i])) < 1e-12
+            assert np.max(np.abs(tr[f"dqr{i + 1}"][sel] - qd[:, i])) < 1e-12
+
+
+def test_peak_velocity_is_the_quintic_peak(out):
+    """Per segment and joint, max |qd| = 15/8 |dq| / T within 1 % (measured velocity)."""
+    tr = table(out / "trace.csv")
+    t = tr["t"]
+    starts = [Q0, VIA[0]]
+    ratios = []
+    for k, (a, b, T) in enumerate(zip(starts, VIA, DUR)):
+        t0 = sum(DUR[:k])
+        sel = (t >= t0) & (t <= t0 + T)
+        for i in range(4):
+            peak = 15.0 / 8.0 * abs(b[i] - a[i]) / T
+            ratios.append(np.max(np.abs(tr[f"qd{i + 1}"][sel])) / peak)
+    print("peak |qd| / (15/8 |dq| / T) per segment and joint:", np.round(ratios, 6))
+    assert np.all(np.abs(np.array(ratios) - 1.0) < 0.01), ratios
+
+
+def test_units_follow_the_joint_types(out):
+    units = {c["name"]: c["unit"] for c in described(out)["columns"]}
+    for name, rev, pri in (("q", "rad", "m"), ("qd", "rad/s", "m/s"), ("tau", "N*m", "N"),
+                           ("qr", "rad", "m"), ("dqr", "rad/s", "m/s"), ("eq", "rad", "m")):
+        assert [units[f"{name}{i}"] for i in range(1, 5)] == [rev, rev, pri, rev], name
+    joints = described(out)["joints"]
+    assert [j["unit"] for j in joints] == ["rad", "rad", "m", "rad"]
+    metrics = {m["key"]: m["unit"] for m in described(out)["metrics"]}
+    assert metrics["max_qd"] == metrics["max_tau"] == metrics["max_joint_err"] == "joint"
+
+
+def test_joint_error_metrics_match_the_trace(out):
+    tr, s = table(out / "trace.csv"), summary(out)
+    active = tr["t"] >= 0.0
+    for i in range(4):
+        err = tr[f"qr{i + 1}"] - tr[f"q{i + 1}"]
+        assert s["max_joint_err"][i] == pytest.approx(np.max(np.abs(err[active])), abs=1e-15)
+        assert s["final_joint_err"][i] == pytest.approx(err[-1], abs=1e-15)
