@@ -77,7 +77,9 @@ def _param_kind(p: ParamSpec) -> str:
     kind = p.kind
     if p.words:
         kind += ": " + " \\| ".join(f"`{w}`" for w in p.words)
-    if p.size == "dof":
+    if p.kind == "configs":
+        kind = "joint configurations (a list of lists, one value per joint)"
+    elif p.size == "dof":
         kind += " (one per joint)"
     elif p.size:
         kind += f" ({p.size})"

@@ -20,7 +20,11 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
 
 
 def _uniform(value: float) -> Any:
-    return lambda robot: tuple(value for _ in robot.joints)
+    """The same gain on every joint (gains in 1/s^2 and 1/s do not depend on the joint type)."""
+    def default(robot: ir.Robot) -> ir.Value:
+        return tuple(value for _ in robot.joints)
+    default.__doc__ = f"{value:g} per joint"
+    return default
 
 
 UNIT = ClassUnit(

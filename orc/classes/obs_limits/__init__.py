@@ -17,7 +17,7 @@ def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
     margin = m.param("margin")
     if margin is not None:
         for j, x in zip(robot.joints, margin.value):  # type: ignore[arg-type]
-            if 2.0 * float(x) >= j.q_max - j.q_min:  # the whole range would be "at the limit"
+            if 2.0 * float(x) >= j.q_max - j.q_min:  # type: ignore[arg-type]  # all range "at the limit"
                 sink.error(margin.span, f"'{m.name}.margin' of joint '{j.name}' must be less than "
                                         f"half its range ({(j.q_max - j.q_min) / 2:g})")
                 break

@@ -13,7 +13,16 @@ from typing import Any
 
 from ... import ir
 from ...codegen.names import dbl
-from ..base import ClassUnit, Contribution, Metric, ParamSpec, PortSpec, joint_columns, param_value, ref
+from ..base import (
+    ClassUnit,
+    Contribution,
+    Metric,
+    ParamSpec,
+    PortSpec,
+    joint_columns,
+    param_value,
+    ref,
+)
 
 
 def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
