@@ -87,3 +87,45 @@ def test_joint_error_metrics_match_the_trace(out):
         err = tr[f"qr{i + 1}"] - tr[f"q{i + 1}"]
         assert s["max_joint_err"][i] == pytest.approx(np.max(np.abs(err[active])), abs=1e-15)
         assert s["final_joint_err"][i] == pytest.approx(err[-1], abs=1e-15)
+
+
+def _tool_errors(tr) -> tuple[np.ndarray, np.ndarray]:
+    """|p(q) - p(qr)| (m) and angle(R(q) R(qr)^T) (rad) of the tool, from Pinocchio's FK."""
+    pin = pytest.importorskip("pinocchio")
+    from orc.model.loading import load_robot
+    from orc.model.reference import pinocchio_model
+
+    model = pinocchio_model(load_robot("specs/robots/scara_rrpr.robot"))
+    data, tool = model.createData(), model.getFrameId("tool")
+
+    def pose(q):
+        pin.forwardKinematics(model, data, q)
+        pin.updateFramePlacements(model, data)
+        return data.oMf[tool].translation.copy(), data.oMf[tool].rotation.copy()
+
+    pos, ori = [], []
+    for k in range(len(tr["t"])):
+        p, R = pose(np.array([tr[f"q{i}"][k] for i in range(1, 5)]))
+        pr, Rr = pose(np.array([tr[f"qr{i}"][k] for i in range(1, 5)]))
+        pos.append(np.linalg.norm(p - pr))
+        ori.append(np.arccos(np.clip((np.trace(R @ Rr.T) - 1) / 2, -1, 1)))
+    return np.array(pos), np.array(ori)
+
+
+def test_track_bound_stops_the_move_and_the_brake_respects_the_prismatic_bound():
+    """TRACK at 2 mm: raised at its first release (10 ms grid) where the tool's error, from
+    Pinocchio on the logged q and qr, exceeds 2 mm; then T3: brake to rest, |qdd3| <= 5 m/s^2
+    (AID_PR's default brake_decel on a prismatic joint), 50 rad/s^2 on the others."""
+    out = run(SPEC, ("TRACK.max_pos_err=2 mm",))
+    s, tr = summary(out), table(out / "trace.csv")
+    assert s["end_reason"] == "T3:track_err"
+    base = table(run(SPEC) / "trace.csv")
+    pos, ori = _tool_errors(base)
+    release = np.isclose(np.round(base["t"] / 0.01) * 0.01, base["t"], atol=1e-9)
+    first = base["t"][np.nonzero(release & ((pos > 2e-3) | (ori > 0.05)))[0][0]]
+    assert s["events"]["track_err"] == pytest.approx(first, abs=1e-9)
+    braking = tr["t"] > first
+    for i, bound in zip(range(1, 5), (50.0, 50.0, 5.0, 50.0)):
+        qdd = np.diff(tr[f"qd{i}"][braking]) / 1e-3
+        assert np.max(np.abs(qdd)) <= bound * (1 + 1e-6), i
+    assert abs(tr["qd3"][-1]) < 0.002 and max(abs(tr[f"qd{i}"][-1]) for i in (1, 2, 4)) < 0.02
