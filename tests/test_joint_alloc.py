@@ -1,0 +1,23 @@
+"""The joint-space classes allocate nothing in the control loop (operator new counted, as in
+tests/test_sim_cli.py): the SCARA move (TG_JOINT, CO_JOINT_CT, OBS_LIMITS with its speed event,
+OBS_TRACK) and the PUMA PD (CO_JOINT_PD)."""
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.mark.parametrize("spec", ["specs/examples/scara_joint_move.rt", "specs/examples/puma560_joint_pd.rt"])
+def test_no_heap_allocation_in_the_loop(spec: str, tmp_path: Path, monkeypatch) -> None:
+    from orc.codegen.render import generate
+    from orc.sim.build import build, toolchain
+    from orc.sim.cli import load_task
+    from orc.sim.run import simulate
+
+    monkeypatch.chdir(ROOT)
+    binary, _ = build(generate(load_task(spec, [], None)), toolchain("-DORC_COUNT_ALLOC"))
+    s = simulate(binary, tmp_path, quiet=True)
+    assert s["allocations_in_loop"] == 0
