@@ -92,7 +92,7 @@ def test_errors_do_not_cascade(project: Path) -> None:
         "  observer VEL : OBS_VEL { in qd: jointvec; emits too_fast; }\n"
         "  PR.qd -> VEL.qd : async/async; exception too_fast : T3; TF.singular = 3;\n}\n"))
     _, diagnostics = check(path)
-    assert [d.message.split(",")[0] for d in diagnostics if d.severity is Severity.ERROR] == [
+    assert [d.message.split(":")[0].split(",")[0] for d in diagnostics if d.severity is Severity.ERROR] == [
         "unknown module class 'OBS_VEL'", "'TF.singular' must be true or false"]
 
 

@@ -65,7 +65,9 @@ struct AID_V5 {
     std::array<Eigen::Vector3d, nq + 1> p;
   };
 
+  // The casts below: a small robot's folded model may not read every argument.
   static void forward_kinematics(const Vec& q, Data& d) noexcept {
+    static_cast<void>(q);
     const double t0 = std::cos(q(0));
     const double t1 = std::sin(q(0));
     const double t2 = std::cos(q(1));
@@ -199,6 +201,7 @@ struct AID_V5 {
   }
 
   static void jacobian(const Data& d, Jac& J) noexcept {
+    static_cast<void>(d);
     J(0, 0) = -d.p[6](1);
     J(1, 0) = d.p[6](0);
     J(2, 0) = 0.0;
@@ -265,6 +268,7 @@ struct AID_V5 {
   }
 
   static void jacobian_frame(const Data& d, int frame, Jac& J) noexcept {
+    static_cast<void>(d);
     switch (frame) {
       case 1: {
         J(0, 0) = 0.0;
@@ -578,6 +582,7 @@ struct AID_V5 {
 
   static void mass_matrix(const Vec& q, Data& d, Mat& M) noexcept {
     static_cast<void>(d);
+    static_cast<void>(q);
     const double t2 = std::cos(q(1));
     const double t3 = std::sin(q(1));
     const double t4 = std::cos(q(2));
@@ -707,6 +712,7 @@ struct AID_V5 {
 
   static void nonlinear_effects(const Vec& q, const Vec& qd, Data& d, Vec& n) noexcept {
     static_cast<void>(d);
+    static_cast<void>(q);
     const double t2 = std::cos(q(1));
     const double t3 = std::sin(q(1));
     const double t4 = std::cos(q(2));
@@ -868,6 +874,7 @@ struct AID_V5 {
   static void forward_dynamics(const Vec& q, const Vec& qd, const Vec& tau, Data& d,
                                Vec& qdd) noexcept {
     static_cast<void>(d);
+    static_cast<void>(q);
     const double t2 = std::cos(q(1));
     const double t3 = std::sin(q(1));
     const double t4 = std::cos(q(2));

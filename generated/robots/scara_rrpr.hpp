@@ -61,7 +61,9 @@ struct SCARA_RRPR {
     std::array<Eigen::Vector3d, nq + 1> p;
   };
 
+  // The casts below: a small robot's folded model may not read every argument.
   static void forward_kinematics(const Vec& q, Data& d) noexcept {
+    static_cast<void>(q);
     const double t0 = std::cos(q(0));
     const double t1 = std::sin(q(0));
     const double t2 = std::cos(q(1));
@@ -148,6 +150,7 @@ struct SCARA_RRPR {
   }
 
   static void jacobian(const Data& d, Jac& J) noexcept {
+    static_cast<void>(d);
     J(0, 0) = -d.p[4](1);
     J(1, 0) = d.p[4](0);
     J(2, 0) = 0.0;
@@ -179,6 +182,7 @@ struct SCARA_RRPR {
   }
 
   static void jacobian_frame(const Data& d, int frame, Jac& J) noexcept {
+    static_cast<void>(d);
     switch (frame) {
       case 1: {
         J(0, 0) = 0.0;
@@ -322,6 +326,7 @@ struct SCARA_RRPR {
 
   static void mass_matrix(const Vec& q, Data& d, Mat& M) noexcept {
     static_cast<void>(d);
+    static_cast<void>(q);
     const double t2 = std::cos(q(1));
     const double t4 = q(2) + 0.05;
     const double t10 = t4 * t4 + 0.09;
@@ -350,6 +355,7 @@ struct SCARA_RRPR {
 
   static void nonlinear_effects(const Vec& q, const Vec& qd, Data& d, Vec& n) noexcept {
     static_cast<void>(d);
+    static_cast<void>(q);
     const double t2 = std::cos(q(1));
     const double t3 = std::sin(q(1));
     const double t5 = std::cos(q(3));
@@ -390,6 +396,7 @@ struct SCARA_RRPR {
   static void forward_dynamics(const Vec& q, const Vec& qd, const Vec& tau, Data& d,
                                Vec& qdd) noexcept {
     static_cast<void>(d);
+    static_cast<void>(q);
     const double t2 = std::cos(q(1));
     const double t3 = std::sin(q(1));
     const double t4 = q(2) + 0.05;

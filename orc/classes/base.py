@@ -80,7 +80,8 @@ class Metric:
 
     kind "max_abs": the largest |column| (a list when several columns are given);
     "final": the column's value at the last trace instant; "first_event": the first instant
-    (s) the named event occurred, null if never.
+    (s) the named event occurred, null if never. Unit "joint": one value per joint (a list),
+    each in its joint's unit.
     """
 
     key: str

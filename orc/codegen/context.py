@@ -14,6 +14,7 @@ import math
 
 from .. import ir
 from ..classes import COLUMN_GROUPS, Column, Contribution, Metric, unit_of
+from ..classes.base import joint_unit
 from . import atr, names
 from .model import (
     EventHook,
@@ -83,16 +84,12 @@ def _event_names(task: ir.RobotTask) -> list[str]:
     return out
 
 
-def _joint_unit(j: ir.Joint, rad_unit: str) -> str:
-    return rad_unit if j.revolute else rad_unit.replace("rad", "m").replace("N*m", "N")
-
-
 def _plant_columns(task: ir.RobotTask, plant: PlantContext) -> list[Column]:
     joints = task.robot.joints
     cols = [Column("t", "orc::seconds(t)", "s")]
-    cols += [Column(f"q{i + 1}", f"S.{plant.var}.{plant.q}({i})", _joint_unit(j, "rad")) for i, j in enumerate(joints)]
-    cols += [Column(f"qd{i + 1}", f"S.{plant.var}.{plant.qd}({i})", _joint_unit(j, "rad/s")) for i, j in enumerate(joints)]
-    cols += [Column(f"tau{i + 1}", f"tau_applied({i})", _joint_unit(j, "N*m")) for i, j in enumerate(joints)]
+    cols += [Column(f"q{i + 1}", f"S.{plant.var}.{plant.q}({i})", joint_unit(j, "rad")) for i, j in enumerate(joints)]
+    cols += [Column(f"qd{i + 1}", f"S.{plant.var}.{plant.qd}({i})", joint_unit(j, "rad/s")) for i, j in enumerate(joints)]
+    cols += [Column(f"tau{i + 1}", f"tau_applied({i})", joint_unit(j, "N*m")) for i, j in enumerate(joints)]
     return cols
 
 
@@ -124,18 +121,17 @@ def _metrics(task: ir.RobotTask, columns: list[Column], contribs: dict[str, Cont
              events: list[str]) -> list[MetricContext]:
     index = {c.name: i for i, c in enumerate(columns)}
     n = task.robot.dof
-    generic = [Metric("max_qd", "max_abs", tuple(f"qd{i + 1}" for i in range(n)), label="max |qdot|"),
-               Metric("max_tau", "max_abs", tuple(f"tau{i + 1}" for i in range(n)), label="max |torque|")]
+    generic = [Metric("max_qd", "max_abs", tuple(f"qd{i + 1}" for i in range(n)), unit="joint", label="max |qdot|"),
+               Metric("max_tau", "max_abs", tuple(f"tau{i + 1}" for i in range(n)), unit="joint",
+                      label="max |torque|")]
     out = []
     for met in generic + [x for m in task.modules for x in contribs[m.name].metrics]:
         if met.kind == "first_event":
             slots = [events.index(met.event)]
         else:
             slots = [index[c] for c in met.columns]
-        unit = met.unit if met.columns[:1] != ("qd1",) and met.columns[:1] != ("tau1",) else "joint"
         out.append(MetricContext(names.ident(met.key, "metric"), met.kind, slots,
-                                 len(met.columns) > 1 or met.key in ("max_qd", "max_tau"), unit,
-                                 met.label))
+                                 len(met.columns) > 1 or met.unit == "joint", met.unit, met.label))
     return out
 
 

@@ -39,7 +39,7 @@ def plot_det_lambda(runs: Runs, path: Path, title: str) -> Path:
 
 
 def plot_axes(runs: Runs, path: Path, title: str, axes: tuple[int, ...] = (1, 4, 6)) -> Path:
-    fig, grid = plt.subplots(2, len(axes), figsize=(4 * len(axes), 5.5), sharex=True)
+    fig, grid = plt.subplots(2, len(axes), figsize=(4 * len(axes), 5.5), sharex=True, squeeze=False)
     for c, j in enumerate(axes):
         for label, tr in runs:
             grid[0, c].plot(tr["t"], tr[f"tau{j}"], label=label)
@@ -83,9 +83,21 @@ def write_plots(trace: Path, out: Path, name: str) -> list[Path]:
     return write_comparison(runs, out, name)
 
 
+def _axes(tr: dict[str, np.ndarray], wanted: tuple[int, ...]) -> tuple[int, ...]:
+    """The wanted axes the trace has, else its first three joints."""
+    have = tuple(j for j in wanted if f"qd{j}" in tr)
+    return have or tuple(j for j in (1, 2, 3) if f"qd{j}" in tr)
+
+
 def write_comparison(runs: Runs, out: Path, name: str, axes: tuple[int, ...] = (1, 4, 6)) -> list[Path]:
+    """The figures whose columns the traces have (a joint-space task has no O6 or det J)."""
     out.mkdir(parents=True, exist_ok=True)
-    return [plot_det_lambda(runs, out / "det_lambda.png", f"{name}: det J and lambda"),
-            plot_axes(runs, out / "axes.png", f"{name}: torques and joint velocities", axes),
-            plot_o6(runs, out / "o6.png", f"{name}: O6 reference and actual"),
-            plot_o4(runs, out / "o4.png", f"{name}: O4 x and y")]
+    tr = runs[0][1]
+    paths = [plot_axes(runs, out / "axes.png", f"{name}: torques and joint velocities", _axes(tr, axes))]
+    if {"detJ", "lambda"} <= tr.keys():
+        paths.insert(0, plot_det_lambda(runs, out / "det_lambda.png", f"{name}: det J and lambda"))
+    if {"x6", "xd6"} <= tr.keys():
+        paths.append(plot_o6(runs, out / "o6.png", f"{name}: O6 reference and actual"))
+    if {"x4", "y4"} <= tr.keys():
+        paths.append(plot_o4(runs, out / "o4.png", f"{name}: O4 x and y"))
+    return paths
