@@ -25,7 +25,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from orc.model.codegen import generate_header, header_name, write_if_changed
+from orc.files import write_if_changed
+from orc.model.codegen import generate_header, header_name
 from orc.model.loading import load_robot
 from orc.model.reference import cpp_model_builder
 

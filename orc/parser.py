@@ -2,15 +2,15 @@
 from __future__ import annotations
 
 import functools
-from pathlib import Path
 
 from lark import Lark, Token, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
 
+from . import resources
 from .diagnostics import CompileError, Diagnostic, Severity
 from .source import SourceFile, Span
 
-GRAMMAR_DIR = Path(__file__).resolve().parent.parent / "grammar"
+GRAMMAR_FILES = ("common.lark", "orc.lark", "esterel.lark")  # the Robot-task language
 START_RULES = ("start", "set_value", "es_module_file")
 
 # How terminals are named in "expected ..." messages.
@@ -24,17 +24,20 @@ _TOKEN_NAMES = {
 }
 
 
-def grammar_text() -> str:
-    parts = [(GRAMMAR_DIR / "common.lark").read_text(), (GRAMMAR_DIR / "orc.lark").read_text()]
-    esterel = GRAMMAR_DIR / "esterel.lark"
-    parts.append(esterel.read_text() if esterel.exists() else 'es_stmt: "nothing"\nes_module_file: "module"\n')
-    return "\n".join(parts)
-
-
 @functools.cache
+def lark_parser(files: tuple[str, ...], start: tuple[str, ...]) -> Lark:
+    """The LALR parser of the grammar files of grammar/ (concatenated), built once per process.
+
+    The one place a Lark is configured: the Robot-task front end and the standalone Esterel
+    parser (orc/esterel/syntax.py) compile their grammars alike.
+    """
+    text = "\n".join((resources.GRAMMAR / name).read_text() for name in files)
+    return Lark(text, parser="lalr", lexer="contextual", propagate_positions=True,
+                maybe_placeholders=False, start=list(start))
+
+
 def _lark() -> Lark:
-    return Lark(grammar_text(), parser="lalr", lexer="contextual", propagate_positions=True,
-                maybe_placeholders=False, start=list(START_RULES))
+    return lark_parser(GRAMMAR_FILES, START_RULES)
 
 
 def _describe(name: str) -> str:

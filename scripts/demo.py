@@ -11,7 +11,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from orc.codegen.render import generate, write_tree  # noqa: E402
+from orc.codegen.render import generate  # noqa: E402
+from orc.files import write_tree  # noqa: E402
 from orc.sim.build import build  # noqa: E402
 from orc.sim.cli import load_task  # noqa: E402
 from orc.sim.plots import write_comparison  # noqa: E402

@@ -12,7 +12,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 from sim_runs import EXPERIMENTS, VARIANTS, files, golden_view  # noqa: E402
 
-from orc.codegen.render import write_tree  # noqa: E402
+from orc.files import write_tree  # noqa: E402
 
 
 def main() -> int:

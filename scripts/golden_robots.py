@@ -12,7 +12,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from orc.model.codegen import generate_header, header_name, write_if_changed
+from orc.files import write_if_changed
+from orc.model.codegen import generate_header, header_name
 from orc.model.loading import load_robots
 
 SPECS = "specs/robots"

@@ -11,7 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from orc.model.codegen import generate_header, header_name, write_if_changed
+from orc.files import write_if_changed
+from orc.model.codegen import generate_header, header_name
 from orc.model.loading import load_robots
 
 ROOT = Path(__file__).resolve().parent.parent

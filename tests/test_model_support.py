@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
+from orc.files import write_if_changed
 from orc.ir import Robot
 from orc.model import codegen
 from orc.model.loading import load_robot
@@ -177,7 +178,7 @@ atexit.register(shutil.rmtree, _BUILD_DIR, ignore_errors=True)
 
 def generated_header(r: Robot, directory: Path) -> Path:
     path = directory / codegen.header_name(r)
-    codegen.write_if_changed(path, codegen.generate_header(r))
+    write_if_changed(path, codegen.generate_header(r))
     return path
 
 

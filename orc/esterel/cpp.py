@@ -6,22 +6,10 @@ last transition of a state is the `else` branch because a state's guards partiti
 """
 from __future__ import annotations
 
-import functools
-from pathlib import Path
 from typing import Any
 
-import jinja2
-
+from .. import templating
 from .automaton import Automaton
-
-TEMPLATES = Path(__file__).resolve().parent.parent.parent / "templates"
-
-
-@functools.cache
-def _env() -> jinja2.Environment:
-    return jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATES)),
-                              undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
-                              autoescape=False)
 
 
 def context(a: Automaton, class_name: str, banner: str) -> dict[str, Any]:
@@ -45,4 +33,4 @@ def context(a: Automaton, class_name: str, banner: str) -> dict[str, Any]:
 
 def emit_automaton(automaton: Automaton, class_name: str, banner: str) -> str:
     """A self-contained C++17 header holding class `class_name`."""
-    return _env().get_template("esterel/automaton.hpp.j2").render(context(automaton, class_name, banner))
+    return templating.environment().get_template("esterel/automaton.hpp.j2").render(context(automaton, class_name, banner))

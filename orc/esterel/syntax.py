@@ -1,48 +1,32 @@
 """Esterel v5 text -> orc.esterel.ast, through grammar/esterel.lark.
 
-`parse_module_file` parses a standalone `.strl` file with its own lark instance (common.lark +
-esterel.lark, compiled exactly as orc/parser.py compiles the full grammar) so that it works
-without the Robot-task front end. `to_esterel_ast` converts an `es_stmt` subtree produced by
+`parse_module_file` parses a standalone `.strl` file with its own grammar (common.lark +
+esterel.lark, built by the same factory as the full grammar, orc.parser.lark_parser) so that
+Robot-task keywords are not reserved in it. `to_esterel_ast` converts an `es_stmt` subtree produced by
 either parser: the rule names are the same.
 """
 from __future__ import annotations
 
-import functools
 from collections.abc import Callable
-from pathlib import Path
 from typing import Any
 
-from lark import Lark, Token, Tree
+from lark import Token, Tree
 from lark.exceptions import UnexpectedInput
 
-from ..diagnostics import CompileError, Diagnostic, Severity
+from ..diagnostics import CompileError
+from ..parser import lark_parser, syntax_diagnostic
 from ..source import SourceFile, Span
 from . import ast
 
-GRAMMAR_DIR = Path(__file__).resolve().parent.parent.parent / "grammar"
-
-
-@functools.cache
-def _lark() -> Lark:
-    text = (GRAMMAR_DIR / "common.lark").read_text() + "\n" + (GRAMMAR_DIR / "esterel.lark").read_text()
-    return Lark(text, parser="lalr", lexer="contextual", propagate_positions=True,
-                maybe_placeholders=False, start=["es_module_file", "es_stmt"])
-
-
-def _syntax_error(err: UnexpectedInput, source: SourceFile) -> Diagnostic:
-    try:  # the lead's parser words "expected ..." lists; reuse it when it is there
-        from ..parser import syntax_diagnostic
-    except ImportError:
-        line, col = getattr(err, "line", 1) or 1, getattr(err, "column", 1) or 1
-        return Diagnostic(Severity.ERROR, Span.point(source.path, line, col), "syntax error")
-    return syntax_diagnostic(err, source)
+GRAMMAR_FILES = ("common.lark", "esterel.lark")
+START_RULES = ("es_module_file", "es_stmt")
 
 
 def parse_text(source: SourceFile, start: str) -> Tree[Token]:
     try:
-        return _lark().parse(source.text, start=start)
+        return lark_parser(GRAMMAR_FILES, START_RULES).parse(source.text, start=start)
     except UnexpectedInput as err:
-        raise CompileError([_syntax_error(err, source)]) from None
+        raise CompileError([syntax_diagnostic(err, source)]) from None
 
 
 def parse_module_file(source: SourceFile) -> list[ast.Module]:

@@ -16,16 +16,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
-import jinja2
 import numpy as np
 
+from .. import templating
 from ..ir import Joint, Robot
 from . import scalar as s
 from .scalar import Block, Mat3, Sym, Vec3
-
-TEMPLATE_DIR = Path(__file__).resolve().parent.parent.parent / "templates" / "robot"
 
 
 @dataclass(frozen=True)
@@ -301,10 +298,7 @@ def generate_header(robot: Robot) -> str:
         "forward_dynamics": gen_forward_dynamics(robot),
     }
     cases = [(f, gen_jacobian(robot, frames, f - 1)) for f in range(1, n + 1)]
-    env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATE_DIR)),
-                             keep_trailing_newline=True, trim_blocks=True, lstrip_blocks=True,
-                             undefined=jinja2.StrictUndefined)
-    return env.get_template("robot.hpp.j2").render(
+    return templating.environment(trim=True).get_template("robot/robot.hpp.j2").render(
         robot=robot, source=robot.source_path, nq=n, struct=robot.name,
         guard=f"ORC_ROBOTS_{robot.name.upper()}_HPP",
         q_min=", ".join(s.num(j.q_min) for j in robot.joints),
@@ -315,12 +309,3 @@ def generate_header(robot: Robot) -> str:
         folded=folded_terms(robot),
         ops={k: s.op_count(v) for k, v in bodies.items()},
         bodies=bodies, frame_cases=cases)
-
-
-def write_if_changed(path: Path, text: str) -> bool:
-    """Write only when the content differs (keeps mtimes and rebuilds quiet). True if written."""
-    if path.exists() and path.read_text() == text:
-        return False
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(text)
-    return True

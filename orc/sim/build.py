@@ -13,7 +13,8 @@ import sysconfig
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..codegen.render import content_hash, write_tree
+from ..codegen.render import content_hash
+from ..files import write_tree
 
 
 class BuildError(Exception):
