@@ -4,19 +4,26 @@ Imports resolve relative to the importing file; a file is read once however ofte
 cycles and missing files are errors at the `use`. Nothing outside the project root is read:
 the root is `--root DIR` when given, else the current directory when the top file lies inside it,
 else the top file's folder. The file named on the command line is always read.
+
+`orc:LIB/PATH` names a file of orc's own library LIB (orc.resources.LIBRARIES: `orc:robots/...`),
+wherever orc is installed. Those are orc's files, so the project root does not restrict them,
+but PATH must stay inside LIB. A library file keeps its `orc:` name in diagnostics and banners,
+and its own relative `use`s stay in the library.
 """
 from __future__ import annotations
 
 import os
+import posixpath
 from dataclasses import dataclass, field
 
-from . import ast
+from . import ast, resources
 from .diagnostics import CompileError, DiagnosticSink
 from .parser import parse
 from .source import SourceFile, Span
 from .to_ast import to_ast
 
 MAX_FILE_BYTES = 4 * 1024 * 1024
+LIBRARY_PREFIX = "orc:"
 
 
 @dataclass
@@ -36,27 +43,64 @@ def project_root(top: str, root: str | None = None) -> str:
     return os.path.dirname(top_real)
 
 
-def read_source(path: str, sink: DiagnosticSink, span: Span | None) -> SourceFile | None:
-    where = span or Span(path, 1, 1, 1, 2)
+class LibraryError(Exception):
+    """An `orc:` name that is not a file of orc's library (the message says why)."""
+
+
+def library_file(name: str) -> tuple[str, str]:
+    """(canonical `orc:` name, real path) of a library file; LibraryError when it is not one."""
+    lib, _, rel = name[len(LIBRARY_PREFIX):].partition("/")
+    if lib not in resources.LIBRARIES:
+        known = ", ".join(f"'{LIBRARY_PREFIX}{k}/...'" for k in resources.LIBRARIES)
+        raise LibraryError(f"'{name}' is not in orc's library (known: {known})")
+    rel = posixpath.normpath(rel) if rel else "."
+    top = os.path.realpath(resources.LIBRARIES[lib])
+    real = os.path.realpath(os.path.join(top, rel))
+    if rel.startswith("../") or rel == ".." or posixpath.isabs(rel) or os.path.commonpath([top, real]) != top:
+        raise LibraryError(f"'{name}' leaves orc's library '{LIBRARY_PREFIX}{lib}/'")
+    return f"{LIBRARY_PREFIX}{lib}" + ("" if rel == "." else f"/{rel}"), real
+
+
+def resolve(name: str) -> tuple[str, str]:
+    """(name shown, real path) of a file named in a `use` or on the command line."""
+    if name.startswith(LIBRARY_PREFIX):
+        return library_file(name)
+    return name, os.path.realpath(name)
+
+
+def _target(importer: str, used: str) -> str:
+    """The name a `use` in file `importer` refers to: relative to the importer's folder."""
+    if used.startswith(LIBRARY_PREFIX):
+        return used
+    if importer.startswith(LIBRARY_PREFIX):  # `..` kept: library_file judges it
+        return posixpath.join(posixpath.dirname(importer), used)
+    return os.path.normpath(os.path.join(os.path.dirname(importer), used))
+
+
+def read_source(path: str, sink: DiagnosticSink, span: Span | None,
+                name: str | None = None) -> SourceFile | None:
+    """The text of file `path`, called `name` (default: `path`) in diagnostics and spans."""
+    shown = name or path
+    where = span or Span(shown, 1, 1, 1, 2)
     try:
         if os.path.getsize(path) > MAX_FILE_BYTES:
-            sink.error(where, f"cannot read '{path}': larger than {MAX_FILE_BYTES // (1024 * 1024)} MiB")
+            sink.error(where, f"cannot read '{shown}': larger than {MAX_FILE_BYTES // (1024 * 1024)} MiB")
             return None
         with open(path, encoding="utf-8") as f:
             text = f.read()
     except FileNotFoundError:
-        sink.error(where, f"cannot read '{path}': no such file")
+        sink.error(where, f"cannot read '{shown}': no such file")
         return None
     except IsADirectoryError:
-        sink.error(where, f"cannot read '{path}': is a directory")
+        sink.error(where, f"cannot read '{shown}': is a directory")
         return None
     except (OSError, UnicodeDecodeError) as err:
-        sink.error(where, f"cannot read '{path}': {type(err).__name__}")
+        sink.error(where, f"cannot read '{shown}': {type(err).__name__}")
         return None
     if "\x00" in text:
-        sink.error(where, f"cannot read '{path}': not a text file")
+        sink.error(where, f"cannot read '{shown}': not a text file")
         return None
-    return SourceFile(path, text)
+    return SourceFile(shown, text)
 
 
 class _Loader:
@@ -68,28 +112,33 @@ class _Loader:
         self.sink = sink
         self.done: set[str] = set()
 
-    def visit(self, path: str, stack: list[str], span: Span | None) -> None:
-        real = os.path.realpath(path)
+    def visit(self, name: str, stack: list[str], span: Span | None) -> None:
+        try:
+            name, real = resolve(name)
+        except LibraryError as err:
+            self.sink.error(span or Span(name, 1, 1, 1, 2), str(err))
+            return
         if real in stack:
             names = [os.path.basename(p) for p in stack[stack.index(real):]] + [os.path.basename(real)]
-            self.sink.error(span or Span(path, 1, 1, 1, 2), f"import cycle: {' -> '.join(names)}")
+            self.sink.error(span or Span(name, 1, 1, 1, 2), f"import cycle: {' -> '.join(names)}")
             return
         if real in self.done:
             return
-        if span is not None and os.path.commonpath([self.root, real]) != self.root:
-            self.sink.error(span, f"'{path}' is outside the project root '{os.path.relpath(self.root)}'")
+        outside = os.path.commonpath([self.root, real]) != self.root
+        if span is not None and outside and not name.startswith(LIBRARY_PREFIX):
+            self.sink.error(span, f"'{name}' is outside the project root '{os.path.relpath(self.root)}'")
             return
-        src = read_source(path, self.sink, span)
+        src = read_source(real, self.sink, span, name)
         if src is None:
             return
-        self.out.sources[path] = src
+        self.out.sources[name] = src
         try:
             file = to_ast(parse(src), src)
         except CompileError as err:
             self.sink.extend(err.diagnostics)
             self.done.add(real)
             return
-        self.visit_uses(file, path, stack + [real])
+        self.visit_uses(file, name, stack + [real])
         self.done.add(real)
         self.out.files.append(file)
 
@@ -97,8 +146,11 @@ class _Loader:
         """Each `use` once per file, relative to the importing file."""
         used: dict[str, ast.Use] = {}
         for use in file.uses:
-            target = os.path.normpath(os.path.join(os.path.dirname(path), use.path))
-            key = os.path.realpath(target)
+            target = _target(path, use.path)
+            try:
+                key = resolve(target)[1]
+            except LibraryError:  # reported when visited
+                key = target
             if key in used:
                 self.sink.error(use.span, f"duplicate import of '{use.path}'",
                                 self.sink.note(used[key].span, "first imported here"))

@@ -51,7 +51,7 @@ def test_the_diagnostic_examples_quote_real_messages() -> None:
                         for p in (ROOT / "tests" / "diagnostics").glob("*.stderr"))
     doc = " ".join(DOC.read_text(encoding="utf-8").split())
     quoted = ["lacks the required port 'out x: frame' of 'KIN'", "is not tunable",
-              "import cycle: ", "is outside the project root '.'", "event 'TG_done' clashes with event 'TG.done'",
+              "import cycle: ", "is outside the project root '.'", "leaves orc's library 'orc:robots/'", "event 'TG_done' clashes with event 'TG.done'",
               "input port 'C.qd' is not connected", "input 'C.q' is already driven by 'P.q'",
               "'period' of 'TF' must be in 's', found 'm'", "unknown processor 'gpu0'",
               "no observer emits event 'collision'", "duplicate name 'Arm'", "module 'emit' is an Esterel keyword"]
