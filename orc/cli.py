@@ -1,26 +1,14 @@
 """Command line: argument parsing and exit codes only (0 ok, 1 user error, 2 usage error).
 
-Each command's work lives elsewhere; handlers are imported lazily so `orc --help` stays fast.
+Each command's work lives elsewhere: orc/commands.py names the handler of each command.
 """
 from __future__ import annotations
 
 import argparse
-import importlib
 import sys
 from typing import NoReturn
 
 from . import __version__
-
-# command -> (module, function); each function takes the argparse Namespace and returns an exit code
-HANDLERS: dict[str, tuple[str, str]] = {
-    "check": ("orc.pipeline", "cmd_check"),
-    "dump": ("orc.pipeline", "cmd_dump"),
-    "compile": ("orc.sim.cli", "cmd_compile"),
-    "run": ("orc.sim.cli", "cmd_run"),
-    "model": ("orc.model.cli", "cmd_model"),
-    "esterel": ("orc.esterel.cli", "cmd_esterel"),
-    "verify": ("orc.esterel.cli", "cmd_verify"),
-}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -90,10 +78,12 @@ def main(argv: list[str] | None = None) -> int:
     if not args.command:
         parser.print_help()
         return 2
-    module, func = HANDLERS[args.command]
-    handler = getattr(importlib.import_module(module), func)
+    # Loaded once the arguments are parsed: the handlers import the whole compiler (lark, numpy,
+    # jinja2: about 0.25 s), which `orc --help` and usage errors do without.
+    from .commands import HANDLERS
+
     try:
-        return int(handler(args))
+        return HANDLERS[args.command](args)
     except KeyboardInterrupt:
         return 130
     except BrokenPipeError:  # `orc dump ... | head`: the reader left; not an error of ours

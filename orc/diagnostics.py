@@ -25,11 +25,16 @@ class Diagnostic:
 
 
 class CompileError(Exception):
-    """Raised by a pipeline stage that reported errors; carries what was collected."""
+    """Raised by a pipeline stage that reported errors; carries what was collected.
 
-    def __init__(self, diagnostics: list[Diagnostic]):
+    `sources` holds the files read (path -> SourceFile) when the raiser had them, so that the
+    diagnostics can be rendered with their source lines (`render_all(err.diagnostics, err.sources)`).
+    """
+
+    def __init__(self, diagnostics: list[Diagnostic], sources: dict[str, SourceFile] | None = None):
         super().__init__(f"{len(diagnostics)} diagnostic(s)")
         self.diagnostics = diagnostics
+        self.sources: dict[str, SourceFile] = dict(sources or {})
 
 
 @dataclass

@@ -67,9 +67,7 @@ def load_program(path: str, overrides: Sequence[str] = (),
     """
     program, sources, diagnostics = check_file(path, overrides, root)
     if any(d.severity is Severity.ERROR for d in diagnostics):
-        err = CompileError(diagnostics)
-        err.sources = sources  # type: ignore[attr-defined]
-        raise err
+        raise CompileError(diagnostics, sources)
     return program, sources
 
 

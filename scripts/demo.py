@@ -11,10 +11,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from orc.codegen.render import generate  # noqa: E402
+from orc.compiler import compile_file  # noqa: E402
 from orc.files import write_tree  # noqa: E402
 from orc.sim.build import build  # noqa: E402
-from orc.sim.cli import load_task  # noqa: E402
 from orc.sim.plots import write_comparison  # noqa: E402
 from orc.sim.run import simulate, summary_table  # noqa: E402
 from orc.sim.trace import read_trace  # noqa: E402
@@ -24,7 +23,7 @@ OUT = Path("runs/demo")
 
 
 def run(label: str, sets: list[str]) -> dict:
-    files = generate(load_task(SPEC, sets, None))
+    files = compile_file(SPEC, sets).files
     write_tree(files, OUT / f"generated_{label}")  # the goldens under generated/ stay untouched
     binary, cached = build(files)
     print(f"[{label}] {'reusing' if cached else 'built'} {binary}")

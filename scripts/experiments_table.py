@@ -13,9 +13,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from orc.codegen.render import generate  # noqa: E402
+from orc.compiler import compile_file  # noqa: E402
 from orc.sim.build import build  # noqa: E402
-from orc.sim.cli import load_task  # noqa: E402
 from orc.sim.run import simulate  # noqa: E402
 
 sys.path.insert(0, str(ROOT / "tests"))
@@ -32,8 +31,7 @@ PAPER = {
 
 def run(exp: str, treated: bool, out: Path) -> dict:
     sets = [] if treated else ["SING.det_s=0"]
-    task = load_task(str(ROOT / "specs" / f"{exp}.rt"), sets, None)
-    binary, _ = build(generate(task))
+    binary, _ = build(compile_file(str(ROOT / "specs" / f"{exp}.rt"), sets).files)
     return simulate(binary, out / exp / ("treated" if treated else "untreated"), quiet=True)
 
 

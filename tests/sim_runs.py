@@ -38,13 +38,12 @@ def spec(exp: str) -> str:
 
 @functools.cache
 def files(exp: str, suffix: str = "") -> dict[str, str]:
-    from orc.codegen.render import generate
-    from orc.sim.cli import load_task
+    from orc.compiler import compile_file
 
     cwd = os.getcwd()
     os.chdir(ROOT)  # spec paths (banners) relative to the repository
     try:
-        return generate(load_task(spec(exp), VARIANTS[suffix], None))
+        return compile_file(spec(exp), VARIANTS[suffix]).files
     finally:
         os.chdir(cwd)
 
@@ -69,18 +68,17 @@ def summary(exp: str, suffix: str = "") -> dict:
 def run_variant(exp: str, sets: tuple[str, ...]) -> Path:
     """Builds (cached) and runs `exp` with extra `--set` overrides; returns the run directory
     (trace.csv, summary.json, aux.csv), each variant computed once per process."""
-    from orc.codegen.render import generate
+    from orc.compiler import compile_file
     from orc.sim.build import build
-    from orc.sim.cli import load_task
     from orc.sim.run import simulate
 
     cwd = os.getcwd()
     os.chdir(ROOT)
     try:
-        task = load_task(spec(exp), list(sets), None)
+        files = compile_file(spec(exp), sets).files
     finally:
         os.chdir(cwd)
-    binary, _ = build(generate(task))
+    binary, _ = build(files)
     out = ROOT / "build" / "test-runs" / (exp + "_" + "_".join(s.replace("=", "-").replace(".", "_") for s in sets))
     simulate(binary, out, quiet=True, aux=True)
     return out

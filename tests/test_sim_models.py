@@ -212,13 +212,12 @@ def test_perturbed_model_is_pinocchio_with_the_documented_scaling() -> None:
 
 
 def test_perturbed_model_header_is_generated_and_deterministic() -> None:
-    from orc.codegen.render import generate
-    from orc.sim.cli import load_task
+    from orc.compiler import compile_file
 
     cwd = os.getcwd()
     os.chdir(ROOT)
     try:
-        a, b = (generate(load_task("specs/shoulder_2.rt", list(CO_SETS), None)) for _ in range(2))
+        a, b = (compile_file("specs/shoulder_2.rt", CO_SETS).files for _ in range(2))
     finally:
         os.chdir(cwd)
     assert a == b and "aid_v5_perturbed.hpp" in a

@@ -99,15 +99,14 @@ def no_coulomb():
     text, n = re.subn(r"coulomb = [0-9.]+ N\*m", "coulomb = 0 N*m", rf.read_text())
     assert n == 6
     rf.write_text(text)
-    from orc.codegen.render import generate
+    from orc.compiler import compile_file
     from orc.sim.build import build
-    from orc.sim.cli import load_task
     from orc.sim.run import simulate as orc_simulate
 
     cwd = os.getcwd()
     os.chdir(root)
     try:
-        files = generate(load_task(f"specs/{EXP}.rt", [], None))
+        files = compile_file(f"specs/{EXP}.rt").files
     finally:
         os.chdir(cwd)
     binary, _ = build(files)

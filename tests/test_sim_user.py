@@ -19,13 +19,12 @@ LOW = 0.05  # reached during shoulder 2 (max ||e|| about 0.2); the default 1.0 i
 
 
 def _files(sets: tuple[str, ...]) -> dict[str, str]:
-    from orc.codegen.render import generate
-    from orc.sim.cli import load_task
+    from orc.compiler import compile_file
 
     cwd = os.getcwd()
     os.chdir(ROOT)
     try:
-        return generate(load_task(SPEC, list(sets), TASK))
+        return compile_file(SPEC, sets, TASK).files
     finally:
         os.chdir(cwd)
 

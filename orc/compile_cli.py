@@ -1,0 +1,46 @@
+"""`orc compile`, and the step `orc compile` and `orc run` share: user errors become
+diagnostics or `orc: error: ...` lines and exit status 1, never tracebacks."""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from .codegen.names import CodegenError
+from .compiler import Compilation, TaskChoiceError, compile_file
+from .diagnostics import CompileError
+from .files import write_tree
+from .pipeline import print_diagnostics
+
+
+def error(msg: str) -> int:
+    print(f"orc: error: {msg}", file=sys.stderr)
+    return 1
+
+
+def compile_args(args: argparse.Namespace) -> Compilation | int:
+    """The compilation of `args.file` (with --set, --task, --root); its warnings printed.
+
+    An exit status instead when it failed, its diagnostics or error printed.
+    """
+    if not Path(args.file).is_file():
+        return error(f"cannot read '{args.file}'")
+    try:
+        compiled = compile_file(args.file, args.set, args.task, args.root)
+    except CompileError as err:
+        print_diagnostics(err.diagnostics, err.sources)
+        return 1
+    except (TaskChoiceError, CodegenError) as err:
+        return error(str(err))
+    print_diagnostics(list(compiled.warnings), compiled.sources)
+    return compiled
+
+
+def cmd_compile(args: argparse.Namespace) -> int:
+    compiled = compile_args(args)
+    if isinstance(compiled, int):
+        return compiled
+    out = Path(args.output or Path("generated") / Path(args.file).stem)
+    changed = write_tree(compiled.files, out)
+    print(f"orc: {len(compiled.files)} files in {out} ({len(changed)} changed)")
+    return 0

@@ -1,0 +1,77 @@
+"""One way through the compiler: a Robot-task file in, the value of every stage out.
+
+`compile_file` is what `orc compile` and `orc run`, the tests and the scripts call. The stages
+(README, "The pipeline"): load and check (orc.pipeline) -> the task's ATR as an Esterel module
+(orc.esterel.atr) -> its automaton (orc.esterel.automaton) -> the template context
+(orc.codegen.context) -> the generated files (orc.codegen.render). Commands that stop earlier
+(`orc check`, `orc dump`, `orc verify`) call the stage they need.
+"""
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from . import ir
+from .codegen.context import build_context
+from .codegen.render import generate
+from .diagnostics import CompileError, Diagnostic, Severity
+from .esterel import ast as esterel_ast
+from .esterel.atr import generate_atr
+from .esterel.automaton import Automaton
+from .esterel.automaton import build as build_automaton
+from .pipeline import check_file
+from .source import SourceFile
+
+
+class TaskChoiceError(Exception):
+    """The file declares no robot task to compile, or several and none was chosen."""
+
+
+@dataclass(frozen=True)
+class Compilation:
+    """Every stage's value for one robot task."""
+
+    program: ir.Program  # the checked program: every robot and task of the file and its imports
+    task: ir.RobotTask  # the task compiled
+    esterel: esterel_ast.Module  # its ATR (with its `behavior` block)
+    automaton: Automaton  # the minimised automaton of `esterel`
+    context: dict[str, Any]  # the template context (`orc dump --stage context`)
+    files: dict[str, str]  # the generated files, relative path -> text
+    warnings: tuple[Diagnostic, ...]  # what the checker warned about (no errors: they raise)
+    sources: dict[str, SourceFile]  # every file read, to render the warnings with
+
+
+def compile_file(path: str, overrides: Sequence[str] = (), task: str | None = None,
+                 root: str | None = None) -> Compilation:
+    """Compile robot task `task` (default: the file's only one) of `path`.
+
+    overrides: `MODULE.PARAM=VALUE` texts, as `--set` takes them. root: the project root
+    (orc/loader.py). Raises CompileError (with `.sources`) when the program has errors,
+    TaskChoiceError when there is no task to choose, CodegenError when the generator rejects
+    the task.
+    """
+    program, sources, diagnostics = check_file(path, overrides, root)
+    if any(d.severity is Severity.ERROR for d in diagnostics):
+        raise CompileError(diagnostics, sources)
+    chosen = choose_task(program, path, task)
+    try:
+        esterel = generate_atr(chosen)
+        automaton = build_automaton(esterel)
+    except CompileError as err:  # the stages after the checker do not know the sources
+        raise CompileError(err.diagnostics, sources) from None
+    return Compilation(program, chosen, esterel, automaton, build_context(chosen), generate(chosen),
+                       tuple(diagnostics), sources)
+
+
+def choose_task(program: ir.Program, path: str, name: str | None) -> ir.RobotTask:
+    """Task `name` of the program, or its only task when `name` is None."""
+    tasks = [t for t in program.tasks if name is None or t.name == name]
+    if not tasks:
+        raise TaskChoiceError(f"no robot task '{name}' in '{path}'" if name
+                              else f"'{path}' declares no robot task")
+    if len(tasks) > 1:
+        names = ", ".join(t.name for t in tasks)
+        raise TaskChoiceError(f"'{path}' declares {len(tasks)} robot tasks ({names}); "
+                              "choose one with --task")
+    return tasks[0]
