@@ -17,7 +17,8 @@ from dataclasses import dataclass, field
 
 from . import ast
 from .bdd import FALSE, TRUE, Manager
-from .kernel import KProgram, expand_module
+from .kernel import KProgram
+from .kernel_expand import expand_module
 from .reaction import BOOT, react
 
 FINAL = 0  # the pause mask of a terminated program

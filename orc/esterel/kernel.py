@@ -1,16 +1,9 @@
-"""The pure Esterel kernel, and the expansion of derived statements into it.
+"""The pure Esterel kernel: its statements, with the constructors that compute their summaries.
 
 Kernel: nothing, pause, emit, present, suspend, seq, loop, par, trap, exit, signal (the notes'
-list). Derived statements expand as in Berry's primer (see `docs/esterel.md`):
-  halt = loop pause; sustain S = loop emit S; pause
-  await S = trap W in loop pause; present S then exit W end end      (delayed)
-  await immediate S = trap W in loop present S then exit W end; pause end
-  abort p when S = trap T in [suspend p when S; exit T] || [await S; exit T]   (strong)
-  weak abort p when S = trap T in [p; exit T] || [await S; exit T]
-  abort p when immediate S = present S else abort p when S
-  loop p each S = loop abort [p; halt] when S;  every S do p = await S; loop p each S
-Names are resolved here (signals to module or local declarations, traps to a depth), and the
-static checks run here: unknown names, emitting an input, instantaneous loops.
+list). The derived statements of the source AST are expanded into it, with names resolved and
+the static checks made, by orc/esterel/kernel_expand.py (which depends on this module, never
+the other way); orc/esterel/reaction.py runs kernel programs.
 
 Every node carries `mask` (the bit set of the pause ids below it: a node is active in a state
 iff mask & state) and `codes` (completion codes it may return in the instant it starts; a loop
@@ -18,10 +11,9 @@ whose body may return 0 is instantaneous).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from ..source import Span
-from . import ast
 
 Ref = tuple[str, object]  # ("i", name) input, ("o", name) output, ("l", decl_id) local
 
@@ -229,25 +221,3 @@ def signal(span: Span, decl: int, name: str, body: KStmt) -> KStmt:
     return KSignal(span, decl, name, body, body.mask, body.codes)
 
 
-@dataclass(eq=False)  # compared by identity: synthetic entries look alike
-class _TrapEntry:
-    names: dict[str, Ref | None]  # user names -> flag signal (multi-trap handlers) or None
-    synthetic: bool = False
-
-
-@dataclass
-class _State:
-    """Mutable expansion state: counters, the trap stack, signal scopes."""
-
-    pauses: list[PauseInfo] = field(default_factory=list)
-    loops: int = 0
-    decls: int = 0
-    traps: list[_TrapEntry] = field(default_factory=list)
-    scopes: list[dict[str, Ref]] = field(default_factory=list)
-
-
-def expand_module(module: ast.Module) -> KProgram:
-    """Kernel program of a module; raises CompileError with every diagnostic found."""
-    from .kernel_expand import expand_module as expand  # the expansion rules live apart
-
-    return expand(module)

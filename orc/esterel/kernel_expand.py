@@ -1,11 +1,23 @@
 """Source AST -> kernel: name resolution, derived-statement expansion, static checks.
 
+Derived statements expand as in Berry's primer (see `docs/esterel.md`):
+  halt = loop pause; sustain S = loop emit S; pause
+  await S = trap W in loop pause; present S then exit W end end      (delayed)
+  await immediate S = trap W in loop present S then exit W end; pause end
+  abort p when S = trap T in [suspend p when S; exit T] || [await S; exit T]   (strong)
+  weak abort p when S = trap T in [p; exit T] || [await S; exit T]
+  abort p when immediate S = present S else abort p when S
+  loop p each S = loop abort [p; halt] when S;  every S do p = await S; loop p each S
+Names are resolved here (signals to module or local declarations, traps to a depth), and the
+static checks run here: unknown names, emitting an input, instantaneous loops.
+
 Synthetic traps (those of await, abort, handlers) are pushed on the same trap stack as the
 user's, so that a user `exit T` inside an `abort` body gets the right depth.
 """
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass, field
 from typing import Any
 
 from ..diagnostics import CompileError, DiagnosticSink
@@ -26,8 +38,6 @@ from .kernel import (
     KTest,
     PauseInfo,
     Ref,
-    _State,
-    _TrapEntry,
     par,
     present,
     seq,
@@ -35,6 +45,23 @@ from .kernel import (
     suspend,
     trap,
 )
+
+
+@dataclass(eq=False)  # compared by identity: synthetic entries look alike
+class _TrapEntry:
+    names: dict[str, Ref | None]  # user names -> flag signal (multi-trap handlers) or None
+    synthetic: bool = False
+
+
+@dataclass
+class _State:
+    """Mutable expansion state: counters, the trap stack, signal scopes."""
+
+    pauses: list[PauseInfo] = field(default_factory=list)
+    loops: int = 0
+    decls: int = 0
+    traps: list[_TrapEntry] = field(default_factory=list)
+    scopes: list[dict[str, Ref]] = field(default_factory=list)
 
 
 def expand_module(module: ast.Module) -> KProgram:
