@@ -3,6 +3,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .esterel import ast as es
 from .source import Span
 
 
@@ -230,13 +231,13 @@ class TimingBlock:
 @dataclass(frozen=True, slots=True)
 class Behavior:
     mode: str  # parallel | replace
-    body: object  # orc.esterel AST of the statement
+    body: es.Stmt
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class PropertyDecl:
-    module: object  # orc.esterel AST Module: an observer emitting `violation`
+    module: es.Module  # an observer emitting `violation`
     span: Span
 
 

@@ -8,19 +8,16 @@ from __future__ import annotations
 
 import dataclasses
 
-from lark import Token, Tree
+from .esterel import ast as es
 
 
-def signals_tested(body: object) -> frozenset[str]:
-    """Names tested by the Esterel statement `body` (orc.esterel.ast, or a raw lark tree)."""
-    if isinstance(body, Tree):
-        return frozenset(_tested_in_tree(body))
+def signals_tested(body: es.Stmt) -> frozenset[str]:
+    """Names tested by the Esterel statement `body`."""
     return frozenset(_tested(body))
 
 
 def _tested(node: object) -> set[str]:
-    from .esterel import ast as es  # the Esterel front end is another package: import lazily
-
+    """Walks any node of the Esterel AST generically: a new statement kind needs no case here."""
     if isinstance(node, es.SigRef):
         return {node.name}
     if isinstance(node, es.Signal):
@@ -30,12 +27,3 @@ def _tested(node: object) -> set[str]:
     if dataclasses.is_dataclass(node) and not isinstance(node, type):
         return set().union(*(_tested(getattr(node, f.name)) for f in dataclasses.fields(node)))
     return set()
-
-
-def _tested_in_tree(tree: Tree[Token]) -> set[str]:
-    """Fallback when orc.esterel is absent: every name under an `es_sig` node (no shadowing)."""
-    out: set[str] = set()
-    for sub in tree.iter_subtrees():
-        if sub.data == "es_sig":
-            out.update(str(t) for t in sub.children if isinstance(t, Token) and t.type == "NAME")
-    return out

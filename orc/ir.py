@@ -12,6 +12,7 @@ import math
 from dataclasses import dataclass
 from typing import Union
 
+from .esterel import ast as es
 from .source import Span
 
 Frame = tuple[tuple[float, float, float, float], ...]  # 3 rows of 4: [R | p]
@@ -191,11 +192,11 @@ class RobotTask:
     postconditions: tuple[str, ...]  # event names, any one ends the task normally
     processors: tuple[str, ...]
     base_tick_us: int  # every period is an integer multiple of it
-    behavior: object | None  # orc.esterel AST of the `behavior` block, when present
+    behavior: es.Stmt | None  # the `behavior` block, when present
     behavior_mode: str  # "parallel" (composed with the generated ATR) | "replace"
     span: Span
     source_path: str  # the spec as given on the command line (relative), for banners
-    properties: tuple[object, ...] = ()  # orc.esterel AST Modules checked by `orc verify`
+    properties: tuple[es.Module, ...] = ()  # observers checked by `orc verify`
 
     def module(self, name: str) -> Module | None:
         return next((m for m in self.modules if m.name == name), None)

@@ -12,9 +12,10 @@ from . import ast, ir
 from .checker import check_program
 from .diagnostics import CompileError, Diagnostic, DiagnosticSink, Severity, render, sort_key
 from .dump import dump
-from .loader import Loaded, load, project_root
-from .parser import parse
+from .loader import Loaded, load, project_root, read_source
+from .parser import _lark, parse
 from .source import SourceFile, Span
+from .stages import dump_later_stage
 from .to_ast import value_to_ast
 
 
@@ -138,8 +139,6 @@ def cmd_dump(args: argparse.Namespace) -> int:
     if args.stage == "ir":
         sys.stdout.write(dump(ir.Program(program.robots, tasks), spans=False))
         return 0
-    from .stages import dump_later_stage
-
     return dump_later_stage(args.stage, program, tasks)
 
 
@@ -154,8 +153,6 @@ def _dump_syntax(args: argparse.Namespace) -> int:
         for f in loaded.files:
             sys.stdout.write(dump(f))
         return 0
-    from .loader import read_source
-
     src = read_source(args.file, sink, None)
     if src is None:
         print_diagnostics(sink.items, {})
@@ -168,8 +165,6 @@ def _dump_syntax(args: argparse.Namespace) -> int:
     if args.stage == "tree":
         sys.stdout.write(tree.pretty())
     else:
-        from .parser import _lark
-
         for tok in _lark().lex(src.text, dont_ignore=False):
             sys.stdout.write(f"{tok.line}:{tok.column} {tok.type} {tok!r}\n")
     return 0

@@ -4,18 +4,16 @@ from __future__ import annotations
 import sys
 
 from . import ir
+from .codegen import context
+from .esterel import atr, automaton, printer
 
 
 def dump_later_stage(stage: str, program: ir.Program, tasks: tuple[ir.RobotTask, ...]) -> int:
     for task in tasks:
         if stage in ("esterel", "automaton"):
-            from .esterel import atr, automaton, printer
-
             module = atr.generate_atr(task)
             text = printer.print_module(module) if stage == "esterel" else automaton.build(module).to_text()
         else:
-            from .codegen import context
-
             text = context.dump_context(task)
         sys.stdout.write(text if text.endswith("\n") else text + "\n")
     return 0

@@ -6,6 +6,7 @@ from typing import Any
 from lark import Token, Transformer, Tree, v_args
 
 from . import ast
+from .esterel.syntax import to_esterel_ast, to_esterel_module
 from .source import SourceFile, Span
 
 
@@ -196,11 +197,9 @@ class _ToAst(Transformer[Token, Any]):
         mode = "parallel"
         if c and isinstance(c[0], tuple) and c[0][0] == "mode":
             mode, c = c[0][1], c[1:]
-        return ast.Behavior(mode, _esterel_body(c[0], self.src), self._span(meta))
+        return ast.Behavior(mode, to_esterel_ast(c[0], self.src), self._span(meta))
 
     def property_decl(self, meta: Any, c: list[Any]) -> ast.PropertyDecl:
-        from .esterel.syntax import to_esterel_module
-
         return ast.PropertyDecl(to_esterel_module(c[0], self.src), self._span(meta))
 
     def task_decl(self, meta: Any, c: list[Any]) -> ast.TaskDecl:
@@ -244,15 +243,6 @@ class _ToAst(Transformer[Token, Any]):
             tuple(x for x in c if isinstance(x, ast.RobotDecl)),
             tuple(x for x in c if isinstance(x, ast.TaskDecl)),
             Span(self.src.path, 1, 1, 1, 1))
-
-
-def _esterel_body(tree: Any, source: SourceFile) -> object:
-    """Hand a `behavior` block's statement to the Esterel front end (orc.esterel.syntax)."""
-    try:
-        from .esterel.syntax import to_esterel_ast
-    except ImportError:  # the Esterel package is optional for the front end: keep the raw tree
-        return tree
-    return to_esterel_ast(tree, source)
 
 
 def to_ast(tree: Tree[Token], source: SourceFile) -> ast.File:

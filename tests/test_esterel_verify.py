@@ -6,9 +6,6 @@ running state, and a second with the T3 event is the shortest way to a T3 withou
 """
 from __future__ import annotations
 
-import sys
-import types
-
 import pytest
 from test_esterel_atr import make_task
 
@@ -92,9 +89,9 @@ def test_observer_reading_unknown_signal_is_a_diagnostic():
 
 def test_cmd_verify_prints_report_and_exit_code(monkeypatch, capsys):
     good, bad = make_task(name="Good"), make_task(name="Bad", extra=("forgotten",))
-    fake = types.ModuleType("orc.pipeline")
-    fake.load_program = lambda path, overrides=(), root=None: (ir.Program((), (good, bad)), {})  # type: ignore[attr-defined]
-    monkeypatch.setitem(sys.modules, "orc.pipeline", fake)
+    # the front end is imported statically by orc.esterel.cli: replace its loader there
+    monkeypatch.setattr("orc.esterel.cli.load_program",
+                        lambda path, overrides=(), root=None: (ir.Program((), (good, bad)), {}))
     from orc.cli import main
 
     assert main(["verify", "spec.rt", "--task", "Good"]) == 0

@@ -8,6 +8,10 @@ from __future__ import annotations
 from typing import Any
 
 from .. import ir
+from ..esterel import atr as e_atr
+from ..esterel import automaton as e_aut
+from ..esterel import cpp as e_cpp
+from ..esterel import printer as e_pr
 from . import names
 
 
@@ -51,11 +55,6 @@ def _value(v: object) -> str:
 
 def automaton_files(task: ir.RobotTask, banner: str) -> dict[str, str]:
     """atr.hpp (C++ class), atr.strl (Esterel) and atr.txt (states) from orc.esterel."""
-    from ..esterel import atr as e_atr
-    from ..esterel import automaton as e_aut
-    from ..esterel import cpp as e_cpp
-    from ..esterel import printer as e_pr
-
     module = e_atr.generate_atr(task)
     aut = e_aut.build(module)
     return {"atr.hpp": e_cpp.emit_automaton(aut, names.task_class(task.name), banner.removeprefix("// ")),

@@ -49,11 +49,6 @@ def generate_atr(task: RobotTask) -> ast.Module:
     inputs = [START] + [e.ident for e in task.events if e.ident != START]
     body: ast.Stmt = _atr_body(task, idents, by_kind)
     if task.behavior is not None:
-        if not isinstance(task.behavior, (ast.Nothing, ast.Pause, ast.Emit, ast.Present, ast.Suspend,
-                                          ast.Trap, ast.Exit, ast.Loop, ast.Seq, ast.Par, ast.Signal,
-                                          ast.Halt, ast.Sustain, ast.Await, ast.Abort, ast.LoopEach,
-                                          ast.Every)):
-            raise TypeError("RobotTask.behavior must be an orc.esterel.ast statement")
         extra = [n for n in sorted(_free_emits(task.behavior)) if n not in inputs and n not in outputs]
         outputs += extra
         body = task.behavior if task.behavior_mode == "replace" else _compose(body, task.behavior, span)

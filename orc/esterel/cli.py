@@ -6,9 +6,11 @@ import sys
 from pathlib import Path
 
 from ..diagnostics import CompileError, Diagnostic, Severity, render_all, sort_key
+from ..pipeline import load_program
 from ..source import SourceFile, Span
 from .automaton import Automaton, build
 from .syntax import parse_module_file
+from .verify import verify_task
 
 
 def _fail(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> int:
@@ -75,17 +77,10 @@ def cmd_esterel(args: argparse.Namespace) -> int:
 
 
 def cmd_verify(args: argparse.Namespace) -> int:
-    from .verify import verify_task
-
-    try:
-        from ..pipeline import load_program  # the lead's front end
-    except ImportError:
-        print("orc: error: 'orc verify' needs the Robot-task front end (orc.pipeline)", file=sys.stderr)
-        return 1
     try:
         program, sources = load_program(args.file, (), args.root)
     except CompileError as err:
-        return _fail(err.diagnostics, getattr(err, "sources", None) or {})
+        return _fail(err.diagnostics, err.sources)
     tasks = [t for t in program.tasks if args.task in (None, t.name)]
     if not tasks:
         print(f"orc: error: no robot task '{args.task}' in '{args.file}'" if args.task
@@ -93,7 +88,7 @@ def cmd_verify(args: argparse.Namespace) -> int:
         return 1
     ok = True
     for task in tasks:
-        props = tuple(getattr(task, "properties", ()) or ())
+        props = task.properties
         try:
             report = verify_task(task, props)
         except CompileError as err:

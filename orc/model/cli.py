@@ -13,14 +13,13 @@ import sys
 
 import numpy as np
 
+from ..diagnostics import Severity
 from ..ir import Robot
+from ..pipeline import check_file, print_diagnostics
 from . import numeric
 
 
 def cmd_model(args: argparse.Namespace) -> int:
-    from ..diagnostics import Severity
-    from ..pipeline import check_file, print_diagnostics
-
     program, sources, diagnostics = check_file(args.file)
     print_diagnostics(diagnostics, sources)
     if any(d.severity is Severity.ERROR for d in diagnostics):

@@ -6,12 +6,11 @@ so the model tools see exactly the IR the rest of orc sees.
 from __future__ import annotations
 
 from ..ir import Robot
+from ..pipeline import load_program
 
 
 def load_robots(path: str) -> tuple[Robot, ...]:
     """Every robot declared in `path` (raises orc.diagnostics.CompileError on user errors)."""
-    from ..pipeline import load_program
-
     program, _sources = load_program(path)
     return tuple(program.robots)
 
