@@ -17,16 +17,15 @@ ROOT = Path(__file__).resolve().parents[1]
 def run(spec: str, sets: tuple[str, ...] = (), task: str | None = None, root: str = "") -> Path:
     """Generates, builds and runs `spec` (relative to `root`, default the repository); returns
     the run directory (trace.csv, summary.json, trace.json, aux.csv)."""
-    from orc.codegen.render import generate
+    from orc.compiler import compile_file
     from orc.sim.build import build
-    from orc.sim.cli import load_task
     from orc.sim.run import simulate
 
     base = Path(root) if root else ROOT
     cwd = os.getcwd()
     os.chdir(base)  # spec paths in banners and summaries relative to the project root
     try:
-        files = generate(load_task(spec, list(sets), task))
+        files = compile_file(spec, list(sets), task).files
     finally:
         os.chdir(cwd)
     binary, _ = build(files)

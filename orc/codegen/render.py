@@ -8,21 +8,20 @@ from pathlib import Path
 
 import jinja2
 
-from .. import classes, ir
+from .. import classes, ir, resources, templating
+from ..files import write_tree
 from . import atr, context
 from .model import TaskContext, to_json
 
-ROOT = Path(__file__).resolve().parents[2]
-TEMPLATES = ROOT / "templates"
+__all__ = ["content_hash", "generate", "render_files", "runtime_files", "write_tree"]
+
+TEMPLATES = resources.TEMPLATES
 RUNTIME = TEMPLATES / "runtime" / "orc"
-CLASS_DIR = Path(classes.__file__).resolve().parent
+CLASS_DIR = Path(classes.__file__).resolve().parent  # class templates: "classes/<unit>/<file>"
 
 
 def _env() -> jinja2.Environment:
-    loader = jinja2.ChoiceLoader([jinja2.FileSystemLoader(str(TEMPLATES)),
-                                  jinja2.PrefixLoader({"classes": jinja2.FileSystemLoader(str(CLASS_DIR))})])
-    return jinja2.Environment(loader=loader, undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
-                              trim_blocks=False, lstrip_blocks=False, autoescape=False)
+    return templating.environment(CLASS_DIR.parent)
 
 
 def robot_header(robot: ir.Robot) -> str:
@@ -57,15 +56,17 @@ def runtime_files(task: ir.RobotTask) -> dict[str, str]:
     return out
 
 
-def render_files(task: ir.RobotTask, ctx: TaskContext) -> dict[str, str]:
-    """Every file of the generated task from its context, relative path -> content (sorted)."""
+def render_files(task: ir.RobotTask, ctx: TaskContext,
+                 automaton: dict[str, str] | None = None) -> dict[str, str]:
+    """Every file of the generated task from its context, relative path -> content (sorted).
+    automaton: the ATR files (atr.automaton_files) when the caller has them already."""
     env = _env()
     files: dict[str, str] = {}
     for m in ctx.modules:
         files[m.file] = env.get_template(m.template).render(m=m).rstrip() + "\n"
     files["task.cpp"] = env.get_template("task/task.cpp.j2").render(**vars(ctx))
     files["Makefile"] = env.get_template("task/Makefile.j2").render(**vars(ctx))
-    files.update(atr.automaton_files(task, ctx.banner))
+    files.update(automaton if automaton is not None else atr.automaton_files(task, ctx.banner))
     files[ctx.robot["header"]] = robot_header(task.robot)
     files.update(ctx.extra_files)
     files.update(runtime_files(task))
@@ -85,22 +86,3 @@ def content_hash(files: dict[str, str], extra: str = "") -> str:
         h.update(name.encode() + b"\0" + text.encode() + b"\0")
     h.update(extra.encode())
     return h.hexdigest()[:20]
-
-
-def write_tree(files: dict[str, str], out: Path, prune: bool = False) -> list[str]:
-    """Writes files whose content changed; returns their names. prune: delete other files."""
-    changed = []
-    for name, text in files.items():
-        p = out / name
-        if p.exists() and p.read_text() == text:
-            continue
-        p.parent.mkdir(parents=True, exist_ok=True)
-        tmp = p.with_name(p.name + ".tmp")
-        tmp.write_text(text)
-        os.replace(tmp, p)
-        changed.append(name)
-    if prune and out.exists():
-        for p in sorted(out.rglob("*")):
-            if p.is_file() and p.relative_to(out).as_posix() not in files:
-                p.unlink()
-    return changed
