@@ -45,7 +45,7 @@ def test_compile_file_holds_every_stage_of_the_golden_task() -> None:
     assert c.esterel == orc.generate_atr(c.task)
     assert printer.print_module(c.esterel).startswith("module Shoulder2")
     assert c.automaton.to_text() == orc.build_automaton(c.esterel).to_text()
-    assert c.context["task"] == "Shoulder2"
+    assert c.context.task_name == "Shoulder2" and c.context.steps  # the typed context
     assert c.files["task.cpp"] == (ROOT / "generated" / "shoulder_2" / "task.cpp").read_text()
     assert c.warnings == () and "specs/shoulder_2.rt" in c.sources
 
