@@ -359,8 +359,9 @@ def check_connection(c: ast.ConnectionDecl, modules: dict[str, ir.Module], sink:
 
 
 def _compatible(a: ir.PortType, b: ir.PortType) -> bool:
-    """Equal shapes (a jointvec has the robot's joint count); a bool connects only to a bool."""
-    if "bool" in (a.kind, b.kind):
+    """Equal shapes (a jointvec has the robot's joint count, so it meets a vec6 on a 6-joint
+    robot); a bool connects only to a bool, a twist (its v and w apart) only to a twist."""
+    if "bool" in (a.kind, b.kind) or "twist" in (a.kind, b.kind):
         return a.kind == b.kind
     return a.shape == b.shape
 

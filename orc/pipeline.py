@@ -10,6 +10,8 @@ from collections.abc import Sequence
 
 from . import ast, ir
 from .checker import check_program
+from .esterel.atr import generate_atr
+from .esterel.automaton import build as build_automaton
 from .classes.user import check_body
 from .diagnostics import CompileError, Diagnostic, DiagnosticSink, Severity, render, sort_key
 from .dump import dump
@@ -85,7 +87,21 @@ def check_file(path: str, overrides: Sequence[str] = (),
     check_sink = DiagnosticSink()
     program = check_program(loaded.files, check_sink, [s for s in sets if s is not None])
     _check_user_bodies(program, project_root(path, root), check_sink)
+    _check_behaviors(program, check_sink)
     return program, loaded.sources, _dedupe(load_sink.items + set_sink.items + check_sink.items)
+
+
+def _check_behaviors(program: ir.Program, sink: DiagnosticSink) -> None:
+    """A `behavior` block is Esterel: its errors (an instantaneous loop, an unknown signal, a
+    non-constructive program) are found by building the task's automaton, here at check time
+    so that what checks also compiles. Tasks without one get the generated ATR, always valid."""
+    for task in program.tasks:
+        if task.behavior is None:
+            continue
+        try:
+            build_automaton(generate_atr(task))
+        except CompileError as err:
+            sink.extend(err.diagnostics)
 
 
 def _check_user_bodies(program: ir.Program, root: str, sink: DiagnosticSink) -> None:

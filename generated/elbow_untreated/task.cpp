@@ -640,7 +640,7 @@ int main(int argc, char** argv) {
   Robot::Vec tau_applied = Robot::Vec::Zero();  // N*m (N for prismatic joints)
   Robot::Vec tau_brake = Robot::Vec::Zero();    // N*m (N)
   bool active = false, braking = false, ended = false;
-  orc::Micros t_act = -1;           // activation instant (us), -1 before
+  [[maybe_unused]] orc::Micros t_act = -1;  // activation instant (us), -1 before (read by modules)
   const char* end_reason = "time_limit";
   int warnings = 0;
   orc::WallClock clock;
