@@ -10,11 +10,11 @@ from collections.abc import Sequence
 
 from . import ast, ir
 from .checker import check_program
-from .esterel.atr import generate_atr
-from .esterel.automaton import build as build_automaton
 from .classes.user import check_body
 from .diagnostics import CompileError, Diagnostic, DiagnosticSink, Severity, render, sort_key
 from .dump import dump
+from .esterel.atr import generate_atr
+from .esterel.automaton import build as build_automaton
 from .loader import Loaded, load, project_root, read_source
 from .parser import _lark, parse
 from .source import SourceFile, Span
