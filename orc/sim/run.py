@@ -13,8 +13,11 @@ class RunError(Exception):
     """The simulator failed; the previous trace and summary were left in place."""
 
 
-def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False) -> dict[str, Any]:
-    """Runs `binary`, writes out/trace.csv and out/summary.json atomically, returns the summary."""
+def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False,
+             t_max: float | None = None) -> dict[str, Any]:
+    """Runs `binary`, writes out/trace.csv and out/summary.json atomically, returns the summary.
+
+    `t_max` (s): end the run at this simulated time if the task's own limit is later."""
     out.mkdir(parents=True, exist_ok=True)
     tag = f".tmp-{os.getpid()}"
     trace, summary = out / ("trace.csv" + tag), out / ("summary.json" + tag)
@@ -23,6 +26,8 @@ def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False) ->
         cmd += ["--aux", str(out / "aux.csv")]
     if quiet:
         cmd.append("--quiet")
+    if t_max is not None:
+        cmd += ["--t-max", repr(float(t_max))]
     try:
         proc = subprocess.run(cmd, stderr=subprocess.PIPE if quiet else None, text=True)
         if proc.returncode != 0:

@@ -3,7 +3,9 @@
 // measured only around the simulation loop (summary.json: sim_wall_s).
 #pragma once
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 
 #include "types.hpp"
@@ -48,12 +50,14 @@ class EventList {
   std::size_t len_ = 0;
 };
 
-/// Command line of a generated simulator: --trace F --summary F [--aux F] [--quiet].
+/// Command line of a generated simulator: --trace F --summary F [--aux F] [--quiet]
+/// [--t-max SECONDS] (an earlier time limit than the task's own; end reason `time_limit`).
 struct SimArgs {
   const char* trace = "trace.csv";
   const char* summary = "summary.json";
   const char* aux = nullptr;
   bool quiet = false;
+  Micros t_max_us = -1;  // -1: the task's own limit only
   bool parse(int argc, char** argv) noexcept {
     for (int i = 1; i < argc; ++i) {
       const bool has = i + 1 < argc;
@@ -61,11 +65,21 @@ struct SimArgs {
       else if (!std::strcmp(argv[i], "--summary") && has) summary = argv[++i];
       else if (!std::strcmp(argv[i], "--aux") && has) aux = argv[++i];
       else if (!std::strcmp(argv[i], "--quiet")) quiet = true;
+      else if (!std::strcmp(argv[i], "--t-max") && has && seconds_arg(argv[++i], t_max_us)) continue;
       else {
-        std::fprintf(stderr, "usage: %s [--trace F] [--summary F] [--aux F] [--quiet]\n", argv[0]);
+        std::fprintf(stderr, "usage: %s [--trace F] [--summary F] [--aux F] [--quiet] [--t-max S]\n", argv[0]);
         return false;
       }
     }
+    return true;
+  }
+
+ private:
+  static bool seconds_arg(const char* text, Micros& out) noexcept {
+    char* end = nullptr;
+    const double s = std::strtod(text, &end);
+    if (end == text || *end != '\0' || !(s >= 0.0) || s > 1e9) return false;
+    out = static_cast<Micros>(std::llround(s * 1e6));
     return true;
   }
 };
