@@ -1,0 +1,285 @@
+"""Check implies compile (issue 8, item 2): every Robot-task `orc check` accepts compiles with
+-Wall -Wextra -Werror and runs.
+
+Random tasks come from tests/gen_tasks.py, driven by the class registry (orc.classes.CLASSES)
+and the robot files of specs/robots/. Two properties, both deterministic (hypothesis with
+`derandomize=True`, no example database):
+
+* every generated spec the checker accepts goes through codegen (`orc.codegen.render.generate`)
+  without an exception (cheap: many examples); the generator's acceptance rate stays above 50 %;
+* every accepted spec of a smaller sample is built (`orc.sim.build.build`, -O0 by default, always
+  with -Wall -Wextra -Werror) and run for 0.2 s of simulated time (`simulate(..., t_max=0.2)`):
+  exit 0, summary.json with a documented end reason, a trace with rows.
+
+The counts (generated, rejected by check, generated C++, compiled, ran) are printed in pytest's
+terminal summary. Environment: ORC_PROPERTY_TASKS (compiled tasks, default 6),
+ORC_PROPERTY_CHECKS (checked specs, default 120), ORC_PROPERTY_CXXFLAGS (default
+"-O0 -Wall -Wextra -Werror"; -Wall -Wextra -Werror are always added), ORC_PROPERTY_SHRINK=1
+(let hypothesis shrink a failing compiled example: minutes), ORC_PROPERTY_KNOWN_BUGS=1 (also
+generate the triggers of KNOWN_BUGS). `make property` runs this file with a larger budget.
+
+KNOWN_BUGS: compiler bugs this test found, each with its minimal spec. The generator avoids
+their triggers (so that the property keeps guarding everything else) and
+`test_known_bug_reproduces` is an xfail(strict) per bug: once a bug is fixed, that test
+XPASSes, which fails the run until the entry is removed from KNOWN_BUGS.
+"""
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import os
+import time
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+import gen_tasks as g
+import pytest
+from hypothesis import HealthCheck, Phase, assume, given, settings
+from hypothesis import strategies as st
+
+N_TASKS = int(os.environ.get("ORC_PROPERTY_TASKS", "6"))
+N_CHECKS = int(os.environ.get("ORC_PROPERTY_CHECKS", "120"))
+WERROR = "-Wall -Wextra -Werror"
+CXXFLAGS = os.environ.get("ORC_PROPERTY_CXXFLAGS", "-O0 " + WERROR)
+SHRINK = os.environ.get("ORC_PROPERTY_SHRINK") == "1"
+T_RUN = 0.2  # s of simulated time
+
+_ROBOT_HEAD = ('use "robots/puma560.robot";\n\nrobot_task Main on PUMA560 {\n'
+               "  plant PR : AID_PR { in Gamma: jointvec; out q: jointvec; out qd: jointvec;"
+               " q0 = [0, -1.57, 1.57, 0, -1.57, 0]; }\n")
+KNOWN_BUGS: dict[str, tuple[str, str, dict[str, str]]] = {
+    # key (Builder.avoid): (what goes wrong, minimal spec, its body files)
+    "twist-vector": (
+        "a twist output connected to a vec6/jointvec input (same size 6: check_task._compatible "
+        "accepts it) generates `Vec = Twist` in task.cpp, which does not compile",
+        _ROBOT_HEAD + '  module U : user "u.hpp" { out w: twist; }\n'
+        "  U.w -> PR.Gamma : async/async;\n}\n",
+        {"u.hpp": "int compute(orc::Micros) noexcept {\n  out_w = orc::Twist{};\n  return orc::kOk;\n}\n"}),
+    "user-t1-nonnumeric": (
+        "a T1 action on a vector, word or string parameter of a user module is accepted (user "
+        "parameters are all tunable, check_params.check_params) and codegen raises CodegenError "
+        "(codegen/atr.py _value: 'cannot assign at run time')",
+        _ROBOT_HEAD + '  module U : user "u.hpp" { out g: jointvec; limits = [1, 2, 3]; }\n'
+        "  observer P : OBS_PREC { emits start; }\n"
+        "  U.g -> PR.Gamma : async/async;\n"
+        "  exception start : T1 { U.limits = [3, 2, 1]; }\n}\n",
+        {"u.hpp": "int compute(orc::Micros) noexcept {\n  out_g.setZero();\n  return orc::kOk;\n}\n"}),
+    "plant-only": (
+        "a task whose only module is the plant (its output drives its own command) checks; "
+        "task.cpp then sets `t_act` without reading it (no module step): "
+        "-Werror=unused-but-set-variable",
+        _ROBOT_HEAD + "  PR.qd -> PR.Gamma : async/async;\n}\n", {}),
+    "behavior-unchecked": (
+        "a `behavior` block is only parsed by `orc check`; its Esterel errors (instantaneous "
+        "loop, unknown signal or trap, emitting an input, 'immediate' with a count, a count on "
+        "'suspend', a non-constructive local signal) surface in codegen as CompileError",
+        _ROBOT_HEAD + '  module U : user "u.hpp" { out g: jointvec; }\n'
+        "  observer P : OBS_PREC { emits start; }\n"
+        "  U.g -> PR.Gamma : async/async;\n"
+        "  behavior { loop emit note end }\n}\n",
+        {"u.hpp": "int compute(orc::Micros) noexcept {\n  out_g.setZero();\n  return orc::kOk;\n}\n"}),
+}
+AVOID = frozenset() if os.environ.get("ORC_PROPERTY_KNOWN_BUGS") == "1" else frozenset(KNOWN_BUGS)
+
+STATS: Counter[str] = Counter()
+CLASS_USE: Counter[str] = Counter()
+REJECTIONS: Counter[str] = Counter()
+FEATURES: Counter[str] = Counter()
+BUILD_S: list[float] = []
+
+
+class _Report:
+    """Prints the counts in pytest's terminal summary (shown with -q too)."""
+
+    def pytest_terminal_summary(self, terminalreporter: Any) -> None:
+        if not STATS:
+            return
+        tr = terminalreporter
+        tr.section("check implies compile (tests/test_check_compile_property.py)")
+        for line in report_lines():
+            tr.write_line(line)
+
+
+def report_lines() -> list[str]:
+    s = STATS
+    lines = [f"checked specs: generated {s['gen_checked']}, rejected by check {s['rej_checked']} "
+             f"({_pct(s['rej_checked'], s['gen_checked'])}), C++ generated {s['codegen']}",
+             f"compiled specs: generated {s['gen_built']}, rejected by check {s['rej_built']}, "
+             f"compiled {s['compiled']} ({s['cached']} from the build cache), ran {s['ran']} "
+             f"({T_RUN} s each, {s['activated']} activated; CXXFLAGS '{CXXFLAGS}')"]
+    if BUILD_S:
+        lines.append(f"build time: {sum(BUILD_S):.0f} s for {len(BUILD_S)} builds "
+                     f"(max {max(BUILD_S):.1f} s)")
+    if s["ran"]:
+        lines.append("end reasons: " + ", ".join(f"{k} {v}" for k, v in sorted(
+            (k.removeprefix("end:"), v) for k, v in s.items() if k.startswith("end:"))))
+    lines.append("classes (instances in accepted specs): "
+                 + ", ".join(f"{k} {v}" for k, v in sorted(CLASS_USE.items())))
+    lines.append("features: " + ", ".join(f"{k} {v}" for k, v in sorted(FEATURES.items())))
+    for msg, n in REJECTIONS.most_common(5):
+        lines.append(f"rejected {n}x: {msg}")
+    skipped = [f"{cls} on {rf} ({g.class_probe(rf, cls).split(': ', 2)[-1]})"
+               for rf in sorted(g.robots()) for cls in sorted(g.CLASSES)
+               if g.CLASSES[cls].role != "plant" and g.class_probe(rf, cls)]
+    if skipped:
+        lines.append(f"classes left out by their probe: {len(skipped)}: " + "; ".join(skipped[:3])
+                     + (" ..." if len(skipped) > 3 else ""))
+    if AVOID:
+        lines.append("known bugs avoided by the generator: " + ", ".join(sorted(AVOID)))
+    return lines
+
+
+def _pct(a: int, b: int) -> str:
+    return f"{100 * a / b:.0f} %" if b else "-"
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _reporter(request: pytest.FixtureRequest) -> None:
+    pm = request.config.pluginmanager
+    if not pm.has_plugin("orc-property-report"):
+        pm.register(_Report(), "orc-property-report")
+
+
+@st.composite
+def generated(draw: st.DrawFn) -> g.Generated:
+    return g.generate(g.HypothesisChooser(draw), avoid=AVOID)
+
+
+def _record(gen: g.Generated, task: Any, errors: list[str], prefix: str) -> None:
+    STATS["gen_" + prefix] += 1
+    if task is None:
+        STATS["rej_" + prefix] += 1
+        REJECTIONS[errors[0].split(": ", 1)[-1] if errors else "no task"] += 1
+        return
+    for m in task.modules:
+        CLASS_USE[m.cls] += 1
+    for f in gen.features:
+        FEATURES[f] += 1
+
+
+def _codegen(gen: g.Generated, task: Any, folder: Path) -> dict[str, str]:
+    from orc.codegen.render import generate
+
+    with g.inside(folder):
+        try:
+            return generate(task)
+        except Exception as err:  # any exception for a checked spec is a compiler bug
+            pytest.fail(f"codegen raised {type(err).__name__}: {err}\nfor the checked spec:\n"
+                        + gen.listing(), pytrace=False)
+
+
+# ---------------------------------------------------------------- checked -> generated
+def test_checked_specs_generate_code(tmp_path_factory: pytest.TempPathFactory) -> None:
+    folder = tmp_path_factory.mktemp("prop-check") / "w"
+
+    @settings(max_examples=N_CHECKS, deadline=None, derandomize=True, database=None,
+              suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+    @given(generated())
+    def prop(gen: g.Generated) -> None:
+        task, errors = g.check(gen, folder)
+        _record(gen, task, errors, "checked")
+        if task is not None:
+            _codegen(gen, task, folder)
+            STATS["codegen"] += 1
+
+    prop()
+    n, rejected = STATS["gen_checked"], STATS["rej_checked"]
+    assert n and rejected / n < 0.5, "\n".join(report_lines())
+
+
+def test_every_class_is_generated() -> None:
+    """Each library class passes its probe on some robot (else the generator never uses it)."""
+    orphans = [cls for cls in g.CLASSES
+               if all(g.class_probe(rf, cls) for rf in g.robots()) and g.CLASSES[cls].role != "plant"]
+    assert not orphans, {cls: g.class_probe(sorted(g.robots())[0], cls) for cls in orphans}
+
+
+# ---------------------------------------------------------------- checked -> compiled -> ran
+def _toolchain() -> Any:
+    from orc.sim.build import toolchain
+
+    flags = CXXFLAGS if WERROR in CXXFLAGS else f"{CXXFLAGS} {WERROR}"
+    return dataclasses.replace(toolchain(), cxxflags=flags)
+
+
+def _build_and_run(gen: g.Generated, files: dict[str, str], out: Path) -> dict[str, Any]:
+    from orc.sim.build import BuildError, build
+    from orc.sim.run import RunError, simulate
+
+    t0 = time.monotonic()
+    try:
+        binary, cached = build(files, _toolchain())
+    except BuildError as err:
+        pytest.fail(f"a checked spec does not compile:\n{err}\n\nthe spec:\n{gen.listing()}", pytrace=False)
+    STATS["compiled"] += 1
+    if cached:
+        STATS["cached"] += 1
+    else:
+        BUILD_S.append(time.monotonic() - t0)
+    try:
+        summary = simulate(binary, out, quiet=True, t_max=T_RUN)
+    except RunError as err:
+        pytest.fail(f"a checked spec does not run: {err}\n\nthe spec:\n{gen.listing()}", pytrace=False)
+    return summary
+
+
+def _check_run(gen: g.Generated, summary: dict[str, Any], out: Path) -> None:
+    reason = summary.get("end_reason", "")
+    where = f"\n\nthe spec:\n{gen.listing()}"
+    assert reason in g.END_REASONS or reason.startswith(("T2:", "T3:")), f"end_reason {reason!r}{where}"
+    assert 0 <= summary["t_end"] <= T_RUN + 1e-9, f"t_end {summary['t_end']}{where}"
+    assert json.loads((out / "summary.json").read_text()) == summary
+    with open(out / "trace.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    assert len(rows) >= 2, f"the trace has no rows{where}"
+    assert rows[0][0] == "t" and rows[0][-2:] == ["state", "events"], rows[0]
+    assert all(len(r) == len(rows[0]) for r in rows[1:]), f"ragged trace{where}"
+    STATS["ran"] += 1
+    if any("Activate" in r[-1].split() for r in rows[1:]):
+        STATS["activated"] += 1
+    STATS["end:" + (reason.split(":")[0] if ":" in reason else reason)] += 1
+
+
+def test_checked_specs_compile_and_run(tmp_path_factory: pytest.TempPathFactory) -> None:
+    root = tmp_path_factory.mktemp("prop-build")
+    phases = (Phase.explicit, Phase.generate) + ((Phase.shrink,) if SHRINK else ())
+
+    @settings(max_examples=N_TASKS, deadline=None, derandomize=True, database=None, phases=phases,
+              suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
+                                     HealthCheck.filter_too_much])
+    @given(generated())
+    def prop(gen: g.Generated) -> None:
+        task, errors = g.check(gen, root / "w")
+        _record(gen, task, errors, "built")
+        assume(task is not None)
+        files = _codegen(gen, task, root / "w")
+        out = root / "run"
+        summary = _build_and_run(gen, files, out)
+        _check_run(gen, summary, out)
+
+    prop()
+    assert STATS["ran"] >= min(N_TASKS, 1), "\n".join(report_lines())
+
+
+# ---------------------------------------------------------------- the bugs found
+@pytest.mark.parametrize("key", sorted(KNOWN_BUGS))
+@pytest.mark.xfail(strict=True, reason="a known compiler bug (KNOWN_BUGS); remove the entry once fixed")
+def test_known_bug_reproduces(key: str, tmp_path: Path) -> None:
+    """The minimal spec of each known bug is rejected by check, or compiles and runs: either
+    way the bug is gone (today neither holds, hence xfail)."""
+    why, text, bodies = KNOWN_BUGS[key]
+    gen = g.Generated(text, bodies, "puma560.robot", [], [key])
+    task, errors = g.check(gen, tmp_path / "w")
+    if task is None:  # fixed in the checker: a diagnostic with a span
+        return
+    from orc.codegen.render import generate
+    from orc.sim.build import build
+    from orc.sim.run import simulate
+
+    with g.inside(tmp_path / "w"):
+        files = generate(task)
+    binary, _ = build(files, _toolchain())
+    summary = simulate(binary, tmp_path / "run", quiet=True, t_max=T_RUN)
+    assert summary["end_reason"]
