@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: all setup demo test golden bench lint typecheck clean
+.PHONY: all setup demo test property golden bench lint typecheck clean
 
 all: test
 
@@ -23,6 +23,14 @@ demo: $(STAMP)
 ## Every test (what .ci/run calls).
 test: $(STAMP)
 	$(PY) -m pytest
+
+## The check-implies-compile property test with a larger budget (tasks compiled and run;
+## PROPERTY_TASKS=N, PROPERTY_CHECKS=N to change it; about 15 s per compiled task on 2 cores).
+PROPERTY_TASKS  ?= 40
+PROPERTY_CHECKS ?= 1000
+property: $(STAMP)
+	ORC_PROPERTY_TASKS=$(PROPERTY_TASKS) ORC_PROPERTY_CHECKS=$(PROPERTY_CHECKS) \
+	  $(PY) -m pytest tests/test_check_compile_property.py
 
 ## Rewrite every golden file (generated C++, diagnostics, traces); review with `git diff`.
 golden: $(STAMP)
