@@ -169,6 +169,7 @@ class Inst:
     period_us: int = 0
     entry: str = ""  # its timing entry (attributes), "" when it takes the default
     source: bool = False  # a user module added to drive an input
+    starter: bool = False  # a user observer added to emit `start` early
 
     @property
     def cls(self) -> str:
@@ -305,8 +306,14 @@ class Builder:
         if ps.kind == "string":
             return '"' + c.pick(("a", "label", "x y")) + '"'
         if ps.kind == "matrix":
-            rows, cols = (int(x) for x in ps.size.split("x"))
-            if rows == cols and c.chance(0.5):
+            dims = [robot.dof if x == "dof" else int(x) if x.isdigit() else c.integer(2, 3)
+                    for x in (ps.size or "dof x dof").replace(" ", "").split("x")]
+            rows, cols = dims[0], dims[-1]
+            if rows != cols:  # rows of configurations (joint-space points), else zeros
+                q_like = cols == robot.dof and "rad" in ps.unit
+                return "[" + ", ".join("[" + ", ".join(num(x) for x in (self.displaced() if q_like else [0.0] * cols))
+                                       + "]" for _ in range(rows)) + "]"
+            if c.chance(0.5):
                 if c.chance(0.5):
                     return f"eye({rows})"
                 diag = [round(c.real(0.5, 2.0), 3) for _ in range(rows)]
@@ -319,26 +326,29 @@ class Builder:
             n = frames_count or 2
             poses = []
             for k in range(n):
-                q = list(self.q_init)
-                if k:
-                    for i, j in enumerate(robot.joints):
-                        w = j.q_max - j.q_min
-                        q[i] = min(max(q[i] + c.real(-0.05, 0.05) * w, j.q_min + 0.05 * w), j.q_max - 0.05 * w)
-                T = tool_pose(robot, q)
+                T = tool_pose(robot, self.displaced() if k else self.q_init)
                 poses.append("[" + ", ".join("[" + ", ".join(num(T[r, k2]) for k2 in range(4)) + "]"
                                              for r in range(3)) + "]")
             return "[" + ", ".join(poses) + "]"
         if ps.kind == "vector":
-            return self.vector_text(ps, default, frames_count)
+            return self.vector_text(ps, inst, default, frames_count)
         raise ValueError(f"no value rule for parameter kind '{ps.kind}' ({inst.cls}.{ps.name})")
 
-    def vector_text(self, ps: ParamSpec, default: Any, frames_count: int | None) -> str:
+    def displaced(self) -> list[float]:
+        """A configuration near the initial one, inside the joint ranges."""
+        q = []
+        for x, j in zip(self.q_init, self.robot.joints):
+            w = j.q_max - j.q_min
+            q.append(round(min(max(x + self.c.real(-0.05, 0.05) * w, j.q_min + 0.05 * w), j.q_max - 0.05 * w), 4))
+        return q
+
+    def vector_text(self, ps: ParamSpec, inst: Inst, default: Any, frames_count: int | None) -> str:
         c, robot = self.c, self.robot
         if ps.size == "dof":
             units = [self.joint_unit(ps.unit, j) for j in robot.joints]
             if default is None:
-                if "rad" in ps.unit and "/" not in ps.unit:
-                    xs = list(self.q_init)
+                if "rad" in ps.unit and "/" not in ps.unit:  # a configuration
+                    xs = list(self.q_init) if inst.role == "plant" or c.chance(0.3) else self.displaced()
                 else:
                     xs = [round(c.real(0.1, 1.0), 3) for _ in robot.joints]
             else:
@@ -391,7 +401,9 @@ class Builder:
         out = []
         taken = {e for i in self.insts for e in i.emits}
         for k in range(n):
-            if "start" not in taken and "start" not in out and self.c.chance(0.6):
+            if inst.starter and k == 0:
+                out.append("start")
+            elif "start" not in taken and "start" not in out and self.c.chance(0.6):
                 out.append("start")
             elif taken - set(out) and self.c.chance(0.1):  # several observers, one event
                 out.append(self.c.pick(sorted(taken - set(out))))
@@ -399,10 +411,10 @@ class Builder:
                 out.append(f"{inst.name.lower()}_{k + 1}")
         return out
 
-    def add_user(self, role: str, source_kind: str | None = None) -> Inst:
+    def add_user(self, role: str, source_kind: str | None = None, starter: bool = False) -> Inst:
         c = self.c
         prefix = "S" if source_kind else ("U" if role == "module" else "W")
-        inst = Inst(self.fresh(prefix), role, None, source=source_kind is not None)
+        inst = Inst(self.fresh(prefix), role, None, source=source_kind is not None, starter=starter)
         names = list(PORT_NAMES)
         if source_kind:
             inst.ports.append(Port(names.pop(0), "out", source_kind))
@@ -480,7 +492,7 @@ class Builder:
                 continue
             if default_us is None or c.chance(0.7):
                 i.period_us = self.step_us * c.pick(PERIOD_FACTORS) if c.chance(0.8) else 10_000
-                if c.chance(0.02):  # off the plant's grid: the checker must reject it
+                if c.chance(0.01):  # off the plant's grid: the checker must reject it
                     i.period_us += self.step_us // 2
                     self.features.append("edge:period")
                 attrs = [f"period {self.time_text(i.period_us)}"]
@@ -521,7 +533,7 @@ class Builder:
                 kinds.append("async/sync")
             if plant or r.period_us == w.period_us:
                 kinds.append("sync/sync")
-            if c.chance(0.03):  # any kind, allowed or not: the checker decides
+            if c.chance(0.015):  # any kind, allowed or not: the checker decides
                 self.features.append("edge:sync")
                 out.append((s, sp, d, dp, c.pick(("async/sync", "sync/sync"))))
             else:
@@ -559,7 +571,10 @@ class Builder:
         pre, post, lines, rescue = [], [], [], False
         tun = self.tunables()
         for e in names:
-            what = c.pick(("none", "T1", "T3", "pre", "post", "T2"))
+            # `start` (awaited by every ATR) mostly starts the task; other events are handled by
+            # weight: preconditions last (an event that never comes keeps the task waiting)
+            what = c.pick(("none", "pre", "T1") if e == "start" else
+                          ("none", "T1", "post", "T3", "none", "T1", "post", "T2", "pre"))
             if what == "T1" and tun:
                 acts = []
                 for i, p, k in c.subset(tun, 2) or [c.pick(tun)]:
@@ -662,7 +677,8 @@ class Builder:
         measure = {"scalar": "std::abs({m})", "vec3": "{m}.norm()", "vec6": "{m}.norm()",
                    "mat6": "{m}.norm()", "jointvec": "{m}.norm()", "frame": "{m}.p.norm()",
                    "twist": "({m}.v.norm() + {m}.w.norm())"}
-        at_us = (i.period_us or 1000) * self.c.integer(1, 30)
+        period = i.period_us or 1000
+        at_us = period * (self.c.integer(0, 2) if i.starter else self.c.integer(1, max(1, 150_000 // period)))
         lines = [f"// Body of the user {i.role} {i.name} (generated by tests/gen_tasks.py).",
                  "int compute(orc::Micros t_us) noexcept {"]
         jin = next((p for p in i.ports if p.direction == "in" and p.kind == "jointvec"), None)
@@ -674,14 +690,14 @@ class Builder:
                 lines.append(f"  {m} = t_us >= {at_us};")
             elif p.kind == "jointvec" and jin is not None and "gain" in i.user_params:
                 lines.append(f"  {m} = -0.1 * p_gain * in_{jin.name};")
-            else:
-                lines.append("  " + zero[p.kind].format(m=m))
+            else:  # a kind added after this table: value-initialised
+                lines.append("  " + zero.get(p.kind, "{m} = decltype({m}){{}};").format(m=m))
         for k, e in enumerate(i.emits):
             data = [p for p in i.ports if p.direction == "in" and p.kind in measure]
             flags = [p for p in i.ports if p.direction == "in" and p.kind in ("bool", "event")]
-            if data and k == 0:
+            if data and k == 0 and not i.starter:
                 cond = measure[data[0].kind].format(m="in_" + data[0].name) + " > p_threshold"
-            elif flags and k == 0:
+            elif flags and k == 0 and not i.starter:
                 cond = "in_" + flags[0].name
             else:
                 cond = f"t_us >= {at_us * (k + 1)}"
@@ -735,6 +751,10 @@ class Builder:
         if self.forced is None:
             for _ in range(c.integer(0, 2)):
                 self.add_user(c.pick(("module", "observer")))
+            if not any("start" in i.emits for i in self.insts) and not c.chance(0.2):
+                starter = self.add_user("observer", starter=True)  # the ATR's `start`, early
+                self.features.append("starter")
+                assert starter.emits[0] == "start"
         self.features += [f"robot:{self.robot.name}", f"step:{self.step_us}us"]
         # the plant's command first, so that it is driven by a controller-like module
         plant_iface = plant.unit.plant if plant.unit else None

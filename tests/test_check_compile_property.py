@@ -244,6 +244,7 @@ def _check_run(gen: g.Generated, summary: dict[str, Any], out: Path) -> None:
 
 def test_checked_specs_compile_and_run(tmp_path_factory: pytest.TempPathFactory) -> None:
     root = tmp_path_factory.mktemp("prop-build")
+    seen: set[str] = set()  # hypothesis may draw one task twice: compile distinct tasks only
     phases = (Phase.explicit, Phase.generate) + ((Phase.shrink,) if SHRINK else ())
 
     @settings(max_examples=N_TASKS, deadline=None, derandomize=True, database=None, phases=phases,
@@ -251,6 +252,8 @@ def test_checked_specs_compile_and_run(tmp_path_factory: pytest.TempPathFactory)
                                      HealthCheck.filter_too_much])
     @given(generated())
     def prop(gen: g.Generated) -> None:
+        assume(gen.listing() not in seen)
+        seen.add(gen.listing())
         task, errors = g.check(gen, root / "w")
         _record(gen, task, errors, "built")
         assume(task is not None)
