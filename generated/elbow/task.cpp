@@ -822,7 +822,7 @@ int main(int argc, char** argv) {
       }
       if (!args.quiet && t % 500000 == 0) std::fprintf(stderr, "\r  t = %6.2f s", orc::seconds(t));
     }
-    if (t >= 5750000) ended = true;
+    if (t >= 5750000 || (args.t_max_us >= 0 && t >= args.t_max_us)) ended = true;
     if (!ended && active) {
       for (int k = 0; k < 1; ++k) S.m_PR.advance(tau_applied);
     }
