@@ -58,6 +58,7 @@ using Robot = orc::robots::AID_V5;
 
 #include "mt_LIM.hpp"
 
+constexpr const char* kTimeLimit = "time_limit";  // the end reason until another one is set
 constexpr int kColumns = 43;
 constexpr int kProbes = 195;
 constexpr int kEvents = 6;
@@ -641,7 +642,7 @@ int main(int argc, char** argv) {
   Robot::Vec tau_brake = Robot::Vec::Zero();    // N*m (N)
   bool active = false, braking = false, ended = false;
   [[maybe_unused]] orc::Micros t_act = -1;  // activation instant (us), -1 before (read by modules)
-  const char* end_reason = "time_limit";
+  const char* end_reason = kTimeLimit;
   int warnings = 0;
   orc::WallClock clock;
   clock.start();
@@ -793,7 +794,7 @@ int main(int argc, char** argv) {
       if (S.atr.output_KillRT()) {
         events.add("KillRT");
         if (!braking) {
-          if (std::strcmp(end_reason, "time_limit") == 0) end_reason = "killed";
+          if (end_reason == kTimeLimit) end_reason = "killed";  // a pointer: no string compare
           ended = true;
         }
       }

@@ -34,7 +34,7 @@ def outputs(task: ir.RobotTask) -> list[dict[str, Any]]:
     out.append({"name": "SafeStop", "stmts": ["braking = true;"]})
     out.append({"name": "GoodEnd", "stmts": ['end_reason = "good_end";', "ended = true;"]})
     out.append({"name": "KillRT", "stmts": [
-        'if (!braking) {', '  if (std::strcmp(end_reason, "time_limit") == 0) end_reason = "killed";',
+        'if (!braking) {', '  if (end_reason == kTimeLimit) end_reason = "killed";  // a pointer: no string compare',
         '  ended = true;', '}']})
     return out
 

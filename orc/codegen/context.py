@@ -93,17 +93,26 @@ def _plant_columns(task: ir.RobotTask, plant: PlantContext) -> list[Column]:
     return cols
 
 
-def _contributed_columns(task: ir.RobotTask, contribs: dict[str, Contribution]) -> list[Column]:
-    """Grouped (COLUMN_GROUPS), then in declaration order; a name taken twice gets its module's."""
+def _contributed_columns(task: ir.RobotTask, contribs: dict[str, Contribution]
+                         ) -> tuple[list[Column], dict[tuple[str, str], str]]:
+    """Grouped (COLUMN_GROUPS), then in declaration order; a name taken twice gets its module's
+    (`TF2.pos_err`). Also: (module, name the class gave) -> the column's name."""
     tagged = [(COLUMN_GROUPS.index(c.group), i, m.name, c) for i, m in enumerate(task.modules)
               for c in contribs[m.name].columns]
     out: list[Column] = []
-    taken = {"t", "state", "events"}
+    renamed: dict[tuple[str, str], str] = {}
+    taken = {"t", "state", "events"} | {c.name for c in _plant_names(task)}
     for _, _, module, c in sorted(tagged, key=lambda x: (x[0], x[1])):
         name = c.name if c.name not in taken else f"{module}.{c.name}"
         taken.add(name)
+        renamed[(module, c.name)] = name
         out.append(Column(names.event_text(name), c.expr, c.unit, c.group))
-    return out
+    return out, renamed
+
+
+def _plant_names(task: ir.RobotTask) -> list[Column]:
+    n = task.robot.dof
+    return [Column(f"{p}{i + 1}", "", "") for p in ("q", "qd", "tau") for i in range(n)]
 
 
 def _declared_columns(task: ir.RobotTask, mods: dict[str, ModuleContext]) -> list[Column]:
@@ -118,19 +127,25 @@ def _declared_columns(task: ir.RobotTask, mods: dict[str, ModuleContext]) -> lis
 
 
 def _metrics(task: ir.RobotTask, columns: list[Column], contribs: dict[str, Contribution],
-             events: list[str]) -> list[MetricContext]:
+             renamed: dict[tuple[str, str], str], events: list[str]) -> list[MetricContext]:
+    """Per-joint peaks, then each module's metrics over its own columns; a key taken twice
+    gets its module's name (`B.t_detect`)."""
     index = {c.name: i for i, c in enumerate(columns)}
     n = task.robot.dof
     generic = [Metric("max_qd", "max_abs", tuple(f"qd{i + 1}" for i in range(n)), unit="joint", label="max |qdot|"),
                Metric("max_tau", "max_abs", tuple(f"tau{i + 1}" for i in range(n)), unit="joint",
                       label="max |torque|")]
-    out = []
-    for met in generic + [x for m in task.modules for x in contribs[m.name].metrics]:
+    owned = [("", met) for met in generic] + [(m.name, met) for m in task.modules for met in contribs[m.name].metrics]
+    out: list[MetricContext] = []
+    keys: set[str] = set()
+    for module, met in owned:
         if met.kind == "first_event":
             slots = [events.index(met.event)]
         else:
-            slots = [index[c] for c in met.columns]
-        out.append(MetricContext(names.ident(met.key, "metric"), met.kind, slots,
+            slots = [index[renamed.get((module, c), c)] for c in met.columns]
+        key = met.key if met.key not in keys else f"{module}.{met.key}"
+        keys.add(key)
+        out.append(MetricContext(names.event_text(key), met.kind, slots,
                                  len(met.columns) > 1 or met.unit == "joint", met.unit, met.label))
     return out
 
@@ -175,7 +190,8 @@ def build_context(task: ir.RobotTask) -> TaskContext:
                   _event_hooks(task, m, mods[m.name], event_index))
              for m in _order(task, plant_ir.name)]
     plant = _plant(task, mods, base)
-    columns = _plant_columns(task, plant) + _contributed_columns(task, contribs) + _declared_columns(task, mods)
+    contributed, renamed = _contributed_columns(task, contribs)
+    columns = _plant_columns(task, plant) + contributed + _declared_columns(task, mods)
     ends = [c.motion_end_us for c in contribs.values() if c.motion_end_us is not None]
     trace_period = _command_period(task, plant_ir)
     extra = {name: body for c in contribs.values() for name, body in c.files}
@@ -195,7 +211,7 @@ def build_context(task: ir.RobotTask) -> TaskContext:
         sim={"state_type": "Sim", "state": "g_sim", "trace": "trace", "aux": "aux"},
         columns=[TraceColumn(c.name, c.expr, c.unit) for c in columns],
         probes=probe_columns(task, mods),
-        metrics=_metrics(task, columns, contribs, events), event_names=events, extra_files=extra)
+        metrics=_metrics(task, columns, contribs, renamed, events), event_names=events, extra_files=extra)
 
 
 def dump_context(task: ir.RobotTask) -> str:
