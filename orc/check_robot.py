@@ -159,5 +159,32 @@ def check_robot(r: ast.RobotDecl, consts: Consts, sink: DiagnosticSink) -> ir.Ro
         joints.append(joint)
     if not ok:
         return None
-    return ir.Robot(r.name, tuple(joints), frames["base"], frames["tool"], gravity,  # type: ignore[arg-type]
-                    r.span, r.span.path)
+    robot = ir.Robot(r.name, tuple(joints), frames["base"], frames["tool"], gravity,  # type: ignore[arg-type]
+                     r.span, r.span.path)
+    return robot if _mass_matrix_regular(robot, r, sink) else None
+
+
+def _mass_matrix_regular(robot: ir.Robot, r: ast.RobotDecl, sink: DiagnosticSink) -> bool:
+    """M(q) must be invertible for forward dynamics: a joint that moves no inertia at all (a
+    point mass on its axis, no rotor inertia) makes it singular for every q. Sampled at three
+    configurations inside the ranges; singular at all of them is an error at that joint."""
+    from .model.numeric import mass_matrix
+
+    rng = np.random.default_rng(0)  # deterministic samples
+    lo = np.array([j.q_min for j in robot.joints])
+    hi = np.array([j.q_max for j in robot.joints])
+    lo, hi = np.where(np.isfinite(lo), lo, -np.pi), np.where(np.isfinite(hi), hi, np.pi)
+    worst = np.inf
+    weak = 0
+    for _ in range(3):
+        M = mass_matrix(robot, lo + (hi - lo) * rng.random(robot.dof))
+        diag_scale = max(float(np.max(np.abs(np.diag(M)))), 1e-300)
+        w, v = np.linalg.eigh(M)
+        if w[0] / diag_scale < worst:
+            worst, weak = w[0] / diag_scale, int(np.argmax(np.abs(v[:, 0])))
+    if worst > 1e-12:
+        return True
+    sink.error(r.joints[weak].name_span, f"robot '{robot.name}': its mass matrix is singular: joint "
+                                         f"'{robot.joints[weak].name}' moves no inertia (give it a "
+                                         "rotor_inertia, or a link with mass off its axis or an inertia)")
+    return False

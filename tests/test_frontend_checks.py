@@ -120,7 +120,7 @@ def test_nesting_deeper_than_the_limit_is_a_diagnostic() -> None:
 
 def test_imports_stay_inside_the_project_root(project: Path, tmp_path_factory: pytest.TempPathFactory) -> None:
     outside = tmp_path_factory.mktemp("elsewhere")
-    (outside / "x.robot").write_text("robot X { joint a : revolute { range = [-1, 1]; } }\n")
+    (outside / "x.robot").write_text("robot X { joint a : revolute { range = [-1, 1]; rotor_inertia = 0.01 kg*m^2; } }\n")
     rel = os.path.relpath(outside / "x.robot", project / "specs")
     (project / "specs" / "t.rt").write_text(f'use "{rel}";\n')
     path = "specs/t.rt"
