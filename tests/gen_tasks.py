@@ -408,7 +408,7 @@ class Builder:
             elif taken - set(out) and self.c.chance(0.1):  # several observers, one event
                 out.append(self.c.pick(sorted(taken - set(out))))
             else:
-                out.append(f"{inst.name.lower()}_{k + 1}")
+                out.append(f"ev_{inst.name.lower()}_{k + 1}")
         return out
 
     def add_user(self, role: str, source_kind: str | None = None, starter: bool = False) -> Inst:
@@ -584,7 +584,7 @@ class Builder:
             elif what == "T3":
                 lines.append(f"exception {e} : T3;")
                 self.features.append("T3")
-            elif what == "T2":
+            elif what == "T2" and not (len(e) <= 6 and "t2-strcmp" in self.avoid):
                 target = MAIN_TASK if c.chance(0.3) else RESCUE_TASK
                 rescue = rescue or target == RESCUE_TASK
                 lines.append(f"exception {e} : T2 recover {target};")

@@ -7,14 +7,15 @@ and the robot files of specs/robots/. Two properties, both deterministic (hypoth
 
 * every generated spec the checker accepts goes through codegen (`orc.codegen.render.generate`)
   without an exception (cheap: many examples); the generator's acceptance rate stays above 50 %;
-* every accepted spec of a smaller sample is built (`orc.sim.build.build`, -O0 by default, always
-  with -Wall -Wextra -Werror) and run for 0.2 s of simulated time (`simulate(..., t_max=0.2)`):
+* every accepted spec of a smaller sample is built (`orc.sim.build.build`, -O2 by default as
+  orc builds, always with -Wall -Wextra -Werror) and run for 0.2 s of simulated time (`simulate(..., t_max=0.2)`):
   exit 0, summary.json with a documented end reason, a trace with rows.
 
 The counts (generated, rejected by check, generated C++, compiled, ran) are printed in pytest's
 terminal summary. Environment: ORC_PROPERTY_TASKS (compiled tasks, default 6),
 ORC_PROPERTY_CHECKS (checked specs, default 120), ORC_PROPERTY_CXXFLAGS (default
-"-O0 -Wall -Wextra -Werror"; -Wall -Wextra -Werror are always added), ORC_PROPERTY_SHRINK=1
+"-O2 -Wall -Wextra -Werror"; -Wall -Wextra -Werror are always added; -O0 builds faster but
+misses the warnings of the optimiser), ORC_PROPERTY_SHRINK=1
 (let hypothesis shrink a failing compiled example: minutes), ORC_PROPERTY_KNOWN_BUGS=1 (also
 generate the triggers of KNOWN_BUGS). `make property` runs this file with a larger budget.
 
@@ -42,22 +43,31 @@ from hypothesis import strategies as st
 N_TASKS = int(os.environ.get("ORC_PROPERTY_TASKS", "6"))
 N_CHECKS = int(os.environ.get("ORC_PROPERTY_CHECKS", "120"))
 WERROR = "-Wall -Wextra -Werror"
-CXXFLAGS = os.environ.get("ORC_PROPERTY_CXXFLAGS", "-O0 " + WERROR)
+# -O2, orc's default: some warnings (-Wstring-compare, -Wmaybe-uninitialized) need the optimiser
+CXXFLAGS = os.environ.get("ORC_PROPERTY_CXXFLAGS", "-O2 " + WERROR)
 SHRINK = os.environ.get("ORC_PROPERTY_SHRINK") == "1"
 T_RUN = 0.2  # s of simulated time
 
 _ROBOT_HEAD = ('use "robots/puma560.robot";\n\nrobot_task Main on PUMA560 {\n'
                "  plant PR : AID_PR { in Gamma: jointvec; out q: jointvec; out qd: jointvec;"
                " q0 = [0, -1.57, 1.57, 0, -1.57, 0]; }\n")
-KNOWN_BUGS: dict[str, tuple[str, str, dict[str, str]]] = {
-    # key (Builder.avoid): (what goes wrong, minimal spec, its body files)
-    "twist-vector": (
+@dataclasses.dataclass(frozen=True)
+class Bug:
+    why: str  # what goes wrong, where
+    spec: str  # the minimal spec (task.rt, next to a copy of specs/robots/)
+    bodies: dict[str, str]  # its user bodies
+    cxxflags: str = ""  # the flags that show it, when -O0 does not
+
+
+KNOWN_BUGS: dict[str, Bug] = {
+    # key (Builder.avoid: the generator does not produce the trigger): the bug
+    "twist-vector": Bug(
         "a twist output connected to a vec6/jointvec input (same size 6: check_task._compatible "
         "accepts it) generates `Vec = Twist` in task.cpp, which does not compile",
         _ROBOT_HEAD + '  module U : user "u.hpp" { out w: twist; }\n'
         "  U.w -> PR.Gamma : async/async;\n}\n",
         {"u.hpp": "int compute(orc::Micros) noexcept {\n  out_w = orc::Twist{};\n  return orc::kOk;\n}\n"}),
-    "user-t1-nonnumeric": (
+    "user-t1-nonnumeric": Bug(
         "a T1 action on a vector, word or string parameter of a user module is accepted (user "
         "parameters are all tunable, check_params.check_params) and codegen raises CodegenError "
         "(codegen/atr.py _value: 'cannot assign at run time')",
@@ -66,12 +76,12 @@ KNOWN_BUGS: dict[str, tuple[str, str, dict[str, str]]] = {
         "  U.g -> PR.Gamma : async/async;\n"
         "  exception start : T1 { U.limits = [3, 2, 1]; }\n}\n",
         {"u.hpp": "int compute(orc::Micros) noexcept {\n  out_g.setZero();\n  return orc::kOk;\n}\n"}),
-    "plant-only": (
+    "plant-only": Bug(
         "a task whose only module is the plant (its output drives its own command) checks; "
         "task.cpp then sets `t_act` without reading it (no module step): "
         "-Werror=unused-but-set-variable",
         _ROBOT_HEAD + "  PR.qd -> PR.Gamma : async/async;\n}\n", {}),
-    "behavior-unchecked": (
+    "behavior-unchecked": Bug(
         "a `behavior` block is only parsed by `orc check`; its Esterel errors (instantaneous "
         "loop, unknown signal or trap, emitting an input, 'immediate' with a count, a count on "
         "'suspend', a non-constructive local signal) surface in codegen as CompileError",
@@ -80,6 +90,83 @@ KNOWN_BUGS: dict[str, tuple[str, str, dict[str, str]]] = {
         "  U.g -> PR.Gamma : async/async;\n"
         "  behavior { loop emit note end }\n}\n",
         {"u.hpp": "int compute(orc::Micros) noexcept {\n  out_g.setZero();\n  return orc::kOk;\n}\n"}),
+    "t2-strcmp": Bug(
+        "with a T2 exception on an event of at most 6 characters, GCC -O2 proves that the KillRT "
+        "code of codegen/atr.py, `std::strcmp(end_reason, \"time_limit\")` after `end_reason = "
+        "\"T2:<event>\"`, is always nonzero: -Werror=string-compare (-O0 builds; depends on "
+        "inlining, so the spec below is the smallest found, by deletion, from a generated one)",
+        'use "robots/puma560.robot";\n'
+        "robot_task Main on PUMA560 {\n"
+        "  plant AID1 : AID_PR {\n"
+        "    in Gamma: jointvec;\n"
+        "    out q: jointvec;\n"
+        "    out qd: jointvec;\n"
+        "    q0 = [-0.0028, 0.4156, 0.049, -0.2312, -0.2865, -0.4939];\n"
+        "  }\n"
+        "  module KIN1 : KIN {\n"
+        "    in q: jointvec;\n"
+        "    out x: frame;\n"
+        "  }\n"
+        "  observer OBS1 : OBS_SING {\n"
+        "    in J: mat6;\n"
+        "    emits obs1_1;\n"
+        "  }\n"
+        "  module TF1 : TF_SE3 {\n"
+        "    in x: frame;\n"
+        "    in Rd: frame;\n"
+        "    in J: mat6;\n"
+        "    in q: jointvec;\n"
+        "    out e: vec6;\n"
+        "    out dlambda: scalar;\n"
+        "  }\n"
+        "  module TD1 : TD_SE3 {\n"
+        "    in J: mat6;\n"
+        "    in x: frame;\n"
+        "    in Rd: frame;\n"
+        "    in dRd: twist;\n"
+        "    in lambda: scalar;\n"
+        "    in y: jointvec;\n"
+        "    out dedt: vec6;\n"
+        "  }\n"
+        "  module JD1 : JD_SE3 {\n"
+        "    in J: mat6;\n"
+        "    in lambda: scalar;\n"
+        "    out dedq: mat6;\n"
+        "  }\n"
+        '  module S1 : user "s1.hpp" {\n'
+        "    out a: twist;\n"
+        "  }\n"
+        "  module TG1 : TG_SE3 {\n"
+        "    out Rd: frame;\n"
+        "    out dRd: twist;\n"
+        "    out done: event;\n"
+        "    via = [[[0.7475203906, 0.6382273504, -0.1840628015, 0.03471281403], [-0.6570819181, 0.7510768842, -0.06424069516, -0.008515485539], [0.09724514678, 0.1689655682, 0.9808129374, 0.5900781483]], [[0.8785818092, 0.471178907, 0.07800283407, 0.1115794088], [-0.4728043193, 0.8811632697, 0.002714361326, 0.01576689338], [-0.06745428252, -0.03926486535, 0.9969494421, 0.6217414239]], [[0.4778803404, 0.878352746, -0.01126204935, 0.0788026095], [-0.8751352428, 0.4749430221, -0.09256042609, -0.03106398893], [-0.07595187268, 0.05408862423, 0.9956433768, 0.5931290363]]];\n"
+        "    durations = [0.246, 0.301];\n"
+        "  }\n"
+        '  module S3 : user "s3.hpp" {\n'
+        "    out a: mat6;\n"
+        "  }\n"
+        "  TD1.dedt -> AID1.Gamma : async/async;\n"
+        "  TD1.dedt -> KIN1.q : async/async;\n"
+        "  JD1.dedq -> OBS1.J : async/async;\n"
+        "  KIN1.x -> TF1.x : async/async;\n"
+        "  KIN1.x -> TF1.Rd : async/async;\n"
+        "  JD1.dedq -> TF1.J : async/async;\n"
+        "  TD1.dedt -> TF1.q : async/async;\n"
+        "  JD1.dedq -> TD1.J : async/async;\n"
+        "  KIN1.x -> TD1.x : async/async;\n"
+        "  KIN1.x -> TD1.Rd : async/async;\n"
+        "  S1.a -> TD1.dRd : async/async;\n"
+        "  TF1.dlambda -> TD1.lambda : async/async;\n"
+        "  TF1.e -> TD1.y : async/async;\n"
+        "  S3.a -> JD1.J : async/async;\n"
+        "  TF1.dlambda -> JD1.lambda : async/async;\n"
+        "  exception obs1_1 : T2 recover Main;\n"
+        "  postcondition TG1.done;\n"
+        "}\n",
+        {"s1.hpp": 'int compute(orc::Micros) noexcept {\n  out_a = orc::Twist{};\n  return orc::kOk;\n}\n',
+         "s3.hpp": 'int compute(orc::Micros) noexcept {\n  out_a.setZero();\n  return orc::kOk;\n}\n'},
+        cxxflags="-O2"),
 }
 AVOID = frozenset() if os.environ.get("ORC_PROPERTY_KNOWN_BUGS") == "1" else frozenset(KNOWN_BUGS)
 
@@ -197,10 +284,11 @@ def test_every_class_is_generated() -> None:
 
 
 # ---------------------------------------------------------------- checked -> compiled -> ran
-def _toolchain() -> Any:
+def _toolchain(cxxflags: str | None = None) -> Any:
     from orc.sim.build import toolchain
 
-    flags = CXXFLAGS if WERROR in CXXFLAGS else f"{CXXFLAGS} {WERROR}"
+    flags = cxxflags or CXXFLAGS
+    flags = flags if WERROR in flags else f"{flags} {WERROR}"
     return dataclasses.replace(toolchain(), cxxflags=flags)
 
 
@@ -244,7 +332,7 @@ def _check_run(gen: g.Generated, summary: dict[str, Any], out: Path) -> None:
 
 def test_checked_specs_compile_and_run(tmp_path_factory: pytest.TempPathFactory) -> None:
     root = tmp_path_factory.mktemp("prop-build")
-    seen: set[str] = set()  # hypothesis may draw one task twice: compile distinct tasks only
+    passed: set[str] = set()  # hypothesis may draw one task twice: count distinct tasks only
     phases = (Phase.explicit, Phase.generate) + ((Phase.shrink,) if SHRINK else ())
 
     @settings(max_examples=N_TASKS, deadline=None, derandomize=True, database=None, phases=phases,
@@ -252,8 +340,7 @@ def test_checked_specs_compile_and_run(tmp_path_factory: pytest.TempPathFactory)
                                      HealthCheck.filter_too_much])
     @given(generated())
     def prop(gen: g.Generated) -> None:
-        assume(gen.listing() not in seen)
-        seen.add(gen.listing())
+        assume(gen.listing() not in passed)  # (a failing case is replayed: it is not in `passed`)
         task, errors = g.check(gen, root / "w")
         _record(gen, task, errors, "built")
         assume(task is not None)
@@ -261,6 +348,7 @@ def test_checked_specs_compile_and_run(tmp_path_factory: pytest.TempPathFactory)
         out = root / "run"
         summary = _build_and_run(gen, files, out)
         _check_run(gen, summary, out)
+        passed.add(gen.listing())
 
     prop()
     assert STATS["ran"] >= min(N_TASKS, 1), "\n".join(report_lines())
@@ -272,8 +360,8 @@ def test_checked_specs_compile_and_run(tmp_path_factory: pytest.TempPathFactory)
 def test_known_bug_reproduces(key: str, tmp_path: Path) -> None:
     """The minimal spec of each known bug is rejected by check, or compiles and runs: either
     way the bug is gone (today neither holds, hence xfail)."""
-    why, text, bodies = KNOWN_BUGS[key]
-    gen = g.Generated(text, bodies, "puma560.robot", [], [key])
+    bug = KNOWN_BUGS[key]
+    gen = g.Generated(bug.spec, bug.bodies, "puma560.robot", [], [key])
     task, errors = g.check(gen, tmp_path / "w")
     if task is None:  # fixed in the checker: a diagnostic with a span
         return
@@ -283,6 +371,6 @@ def test_known_bug_reproduces(key: str, tmp_path: Path) -> None:
 
     with g.inside(tmp_path / "w"):
         files = generate(task)
-    binary, _ = build(files, _toolchain())
+    binary, _ = build(files, _toolchain(bug.cxxflags or None))
     summary = simulate(binary, tmp_path / "run", quiet=True, t_max=T_RUN)
     assert summary["end_reason"]
