@@ -447,6 +447,8 @@ class Builder:
     def producers(self, kind: str) -> list[tuple[str, str]]:
         """(class, port) of the library classes that can produce `kind` on this robot."""
         ok = compatible_classes(self.robot_file)
+        if "duplicate-metrics" in self.avoid:  # one instance per library class
+            ok = ok - {i.unit.name for i in self.insts if i.unit is not None}
         return [(cls, ps.name) for cls in sorted(ok) if CLASSES[cls].role != "plant"
                 for ps in CLASSES[cls].ports if ps.direction == "out" and shapes_fit(ps.kind, kind, self.robot, self.avoid)]
 

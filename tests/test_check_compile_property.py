@@ -167,6 +167,19 @@ KNOWN_BUGS: dict[str, Bug] = {
         {"s1.hpp": 'int compute(orc::Micros) noexcept {\n  out_a = orc::Twist{};\n  return orc::kOk;\n}\n',
          "s3.hpp": 'int compute(orc::Micros) noexcept {\n  out_a.setZero();\n  return orc::kOk;\n}\n'},
         cxxflags="-O2"),
+    "duplicate-metrics": Bug(
+        "two instances of a class that contributes summary metrics (two OBS_SING: t_detect; two "
+        "TF_SE3: max_pos_err ...) write the key twice into summary.json; and a metric names its "
+        "column by the class's name (`pos_err`), so the second instance's metric reads the first "
+        "one's column (codegen/context.py: _contributed_columns renames the column to "
+        "'TF2.pos_err', _metrics does not)",
+        _ROBOT_HEAD + '  module U : user "u.hpp" { out g: jointvec; }\n'
+        "  module D : DIF { in q: jointvec; out J: mat6; }\n"
+        "  observer A : OBS_SING { in J: mat6; emits sa; }\n"
+        "  observer B : OBS_SING { in J: mat6; emits sb; }\n"
+        "  PR.q -> D.q : async/async;\n  D.J -> A.J : async/async;\n  D.J -> B.J : async/async;\n"
+        "  U.g -> PR.Gamma : async/async;\n  exception sa : T3;\n  exception sb : T3;\n}\n",
+        {"u.hpp": "int compute(orc::Micros) noexcept {\n  out_g.setZero();\n  return orc::kOk;\n}\n"}),
 }
 AVOID = frozenset() if os.environ.get("ORC_PROPERTY_KNOWN_BUGS") == "1" else frozenset(KNOWN_BUGS)
 
@@ -313,12 +326,22 @@ def _build_and_run(gen: g.Generated, files: dict[str, str], out: Path) -> dict[s
     return summary
 
 
+def _strict_json(text: str) -> Any:
+    """json.loads that rejects a key given twice in one object (json.loads keeps the last)."""
+    def pairs(items: list[tuple[str, Any]]) -> dict[str, Any]:
+        keys = [k for k, _ in items]
+        dup = sorted({k for k in keys if keys.count(k) > 1})
+        assert not dup, f"summary.json gives {dup} twice"
+        return dict(items)
+    return json.loads(text, object_pairs_hook=pairs)
+
+
 def _check_run(gen: g.Generated, summary: dict[str, Any], out: Path) -> None:
     reason = summary.get("end_reason", "")
     where = f"\n\nthe spec:\n{gen.listing()}"
     assert reason in g.END_REASONS or reason.startswith(("T2:", "T3:")), f"end_reason {reason!r}{where}"
     assert 0 <= summary["t_end"] <= T_RUN + 1e-9, f"t_end {summary['t_end']}{where}"
-    assert json.loads((out / "summary.json").read_text()) == summary
+    assert _strict_json((out / "summary.json").read_text()) == summary, f"summary.json{where}"
     with open(out / "trace.csv", newline="") as f:
         rows = list(csv.reader(f))
     assert len(rows) >= 2, f"the trace has no rows{where}"
@@ -373,4 +396,4 @@ def test_known_bug_reproduces(key: str, tmp_path: Path) -> None:
         files = generate(task)
     binary, _ = build(files, _toolchain(bug.cxxflags or None))
     summary = simulate(binary, tmp_path / "run", quiet=True, t_max=T_RUN)
-    assert summary["end_reason"]
+    _check_run(gen, summary, tmp_path / "run")
