@@ -129,6 +129,56 @@ def robots() -> dict[str, ir.Robot]:
     return out
 
 
+GENERATED_ROBOTS: dict[str, tuple[ir.Robot, str]] = {}  # file name -> (robot, its text)
+
+
+def robot_of(robot_file: str) -> ir.Robot:
+    return GENERATED_ROBOTS[robot_file][0] if robot_file in GENERATED_ROBOTS else robots()[robot_file]
+
+
+def robot_text(c: Chooser, avoid: frozenset[str] = frozenset()) -> str:
+    """A random serial robot: 1 to 12 joints, revolute and prismatic mixed, modified DH; every
+    link has an inertia (KNOWN_BUGS robot-singular-mass). Avoiding robot-constant-model: 2 joints
+    at least, offsets and centres of mass away from zero (a model that depends on q)."""
+    safe = "robot-constant-model" in avoid
+    dof = c.integer(2 if safe else 1, 12)
+    lo_d, lo_com = (0.05, 0.02) if safe else (0.0, 0.0)
+    lines = [f"robot GEN{dof} {{", "  gravity = [0, 0, -9.81] m/s^2;"]
+    for i in range(dof):
+        prismatic = c.chance(0.25)
+        alpha = c.pick(("0", "pi/2", "-pi/2"))
+        lines += [f"  joint q{i + 1} : {'prismatic' if prismatic else 'revolute'} {{",
+                  f"    alpha = {alpha}; d = {num(round(c.real(lo_d, 0.3), 3))} m; theta = 0; "
+                  f"r = {num(round(c.real(0.0, 0.2), 3))} m;",
+                  "    range = " + ("[-0.2, 0.3];" if prismatic else f"[{num(-round(c.real(1.0, 3.0), 2))}, "
+                                                                       f"{num(round(c.real(1.0, 3.0), 2))}];"),
+                  f"    mass = {num(round(c.real(0.5, 5.0), 2))} kg; com = [{num(round(c.real(lo_com, 0.1), 3))}, 0, 0] m;",
+                  "    inertia = [0.01, 0.012, 0.015, 0, 0, 0] kg*m^2;",
+                  f"    viscous = {num(round(c.real(0.0, 2.0), 2))};"
+                  f" tau_max = {num(round(c.real(20.0, 200.0)))};" + (" rotor_inertia = 0.05;" if c.chance(0.5) else ""),
+                  "  }"]
+    lines.append("}")
+    return "\n".join(lines) + "\n"
+
+
+def generated_robot(text: str) -> str:
+    """Registers a generated robot file (checked once); returns its file name."""
+    import hashlib
+    import tempfile
+
+    from orc.pipeline import check_file
+
+    name = "gen_" + hashlib.sha256(text.encode()).hexdigest()[:10] + ".robot"
+    if name not in GENERATED_ROBOTS:
+        with tempfile.TemporaryDirectory(prefix="orc-robot-") as tmp:
+            path = Path(tmp) / name
+            path.write_text(text)
+            program, _, diags = check_file(str(path), root=tmp)
+        assert program.robots, f"a generated robot does not check: {[d.message for d in diags]}\n{text}"
+        GENERATED_ROBOTS[name] = (program.robots[0], text)
+    return name
+
+
 def tool_pose(robot: ir.Robot, q: Sequence[float]) -> np.ndarray:
     from orc.model.numeric import forward_kinematics
 
@@ -197,12 +247,16 @@ class Generated:
         for path in ROBOTS_DIR.glob("*.robot"):
             shutil.copyfile(path, folder / "robots" / path.name)
         (folder / SPEC_NAME).write_text(self.text, encoding="utf-8")
+        if self.robot_file in GENERATED_ROBOTS:
+            (folder / "robots" / self.robot_file).write_text(GENERATED_ROBOTS[self.robot_file][1])
         for name, text in self.files.items():
             (folder / name).write_text(text, encoding="utf-8")
         return folder / SPEC_NAME
 
     def listing(self) -> str:
         out = [f"---- {SPEC_NAME}", self.text]
+        if self.robot_file in GENERATED_ROBOTS:
+            out += [f"---- robots/{self.robot_file}", GENERATED_ROBOTS[self.robot_file][1]]
         for name, text in self.files.items():
             out += [f"---- {name}", text]
         return "\n".join(out)
@@ -224,7 +278,7 @@ class Builder:
                  max_library: int = 4, max_instances: int = 14, avoid: frozenset[str] = frozenset()) -> None:
         self.c = c
         self.robot_file = robot_file
-        self.robot = robots()[robot_file]
+        self.robot = robot_of(robot_file)
         self.forced = library
         self.max_library = max_library
         self.max_instances = max_instances
@@ -821,7 +875,8 @@ class Builder:
 
 def generate(c: Chooser, avoid: frozenset[str] = frozenset(), robot_file: str | None = None,
              library: Sequence[str] | None = None) -> Generated:
-    robot_file = robot_file or c.pick(sorted(robots()))
+    if robot_file is None:
+        robot_file = generated_robot(robot_text(c, avoid)) if c.chance(0.2) else c.pick(sorted(robots()))
     return Builder(c, robot_file, library, avoid=avoid).build()
 
 

@@ -180,6 +180,26 @@ KNOWN_BUGS: dict[str, Bug] = {
         "  PR.q -> D.q : async/async;\n  D.J -> A.J : async/async;\n  D.J -> B.J : async/async;\n"
         "  U.g -> PR.Gamma : async/async;\n  exception sa : T3;\n  exception sb : T3;\n}\n",
         {"u.hpp": "int compute(orc::Micros) noexcept {\n  out_g.setZero();\n  return orc::kOk;\n}\n"}),
+    "robot-constant-model": Bug(
+        "a robot whose Jacobian or mass matrix does not depend on q (one joint; two parallel "
+        "joints with centres of mass on the axes) gets a model header (orc/model/codegen.py) "
+        "whose functions leave `q` or `d` unused: -Werror=unused-parameter (jacobian, "
+        "jacobian_frame, mass_matrix)",
+        'use "robots/one.robot";\n\nrobot_task Main on ONE {\n'
+        "  plant PR : AID_PR { in Gamma: jointvec; out q: jointvec; out qd: jointvec; q0 = [0]; }\n"
+        '  module U : user "u.hpp" { out g: jointvec; }\n  U.g -> PR.Gamma : async/async;\n}\n',
+        {"u.hpp": "int compute(orc::Micros) noexcept {\n  out_g.setZero();\n  return orc::kOk;\n}\n",
+         "robots/one.robot": "robot ONE {\n  joint q1 : revolute {\n    range = [-2, 2];  mass = 1 kg;\n"
+                             "    inertia = [0.01, 0.01, 0.01, 0, 0, 0];\n  }\n}\n"}),
+    "robot-singular-mass": Bug(
+        "a robot whose mass matrix is singular (a revolute joint moving a point mass on its axis, "
+        "no rotor inertia) checks; codegen of its model header raises ZeroDivisionError "
+        "(orc/model/codegen.py _cholesky_solve, via orc/model/scalar.py recip): a traceback",
+        'use "robots/one.robot";\n\nrobot_task Main on ONE {\n'
+        "  plant PR : AID_PR { in Gamma: jointvec; out q: jointvec; out qd: jointvec; q0 = [0]; }\n"
+        '  module U : user "u.hpp" { out g: jointvec; }\n  U.g -> PR.Gamma : async/async;\n}\n',
+        {"u.hpp": "int compute(orc::Micros) noexcept {\n  out_g.setZero();\n  return orc::kOk;\n}\n",
+         "robots/one.robot": "robot ONE {\n  joint q1 : revolute {\n    range = [-2, 2];  mass = 1 kg;\n  }\n}\n"}),
 }
 AVOID = frozenset() if os.environ.get("ORC_PROPERTY_KNOWN_BUGS") == "1" else frozenset(KNOWN_BUGS)
 
