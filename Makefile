@@ -25,7 +25,7 @@ test: $(STAMP)
 	$(PY) -m pytest
 
 ## The check-implies-compile property test with a larger budget (tasks compiled and run;
-## PROPERTY_TASKS=N, PROPERTY_CHECKS=N to change it; about 15 s per compiled task on 2 cores).
+## PROPERTY_TASKS=N, PROPERTY_CHECKS=N to change it; about 11 min on 2 cores: 12 s per build).
 PROPERTY_TASKS  ?= 40
 PROPERTY_CHECKS ?= 1000
 property: $(STAMP)
