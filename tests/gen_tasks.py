@@ -18,7 +18,8 @@ parameter kind (`param_text`), never per class:
   initial configuration and at small joint displacements from it;
 * int: the default or 0..dof; word: one of the words; bool: either; string: a short word.
 
-A task is: one robot file, one plant of a registry plant class, a random subset of library
+A task is: one robot file (of specs/robots/, or one time in five a generated robot of 1 to 12
+joints, revolute and prismatic, `robot_text`), one plant of a registry plant class, a random subset of library
 modules and observers (those that pass `class_probe` on that robot), 0 to 2 user modules or
 observers (C++ bodies written next to the spec: outputs set to zero, events raised on a
 condition), every input connected from a type-compatible output (adding a library producer or a
