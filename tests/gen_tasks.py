@@ -139,7 +139,7 @@ def robot_of(robot_file: str) -> ir.Robot:
 
 def robot_text(c: Chooser, avoid: frozenset[str] = frozenset()) -> str:
     """A random serial robot: 1 to 12 joints, revolute and prismatic mixed, modified DH; every
-    link has an inertia (KNOWN_BUGS robot-singular-mass). Avoiding robot-constant-model: 2 joints
+    link has an inertia (FIXED_BUGS robot-singular-mass: now a check error). Avoiding robot-constant-model: 2 joints
     at least, offsets and centres of mass away from zero (a model that depends on q)."""
     safe = "robot-constant-model" in avoid
     dof = c.integer(2 if safe else 1, 12)
@@ -265,8 +265,8 @@ class Generated:
 
 def shapes_fit(a: str, b: str, robot: ir.Robot, avoid: frozenset[str] = frozenset()) -> bool:
     """The checker's type rule (check_task._compatible) on port kinds."""
-    if "twist-vector" in avoid and "twist" in (a, b) and a != b:
-        return False
+    if "twist" in (a, b):  # a twist meets only a twist (once the twist-vector bug)
+        return a == b
     if "event" in (a, b):
         return a == b
     if "bool" in (a, b):
@@ -283,7 +283,7 @@ class Builder:
         self.forced = library
         self.max_library = max_library
         self.max_instances = max_instances
-        self.avoid = avoid  # KNOWN_BUGS keys whose trigger the generator must not produce
+        self.avoid = avoid  # FIXED_BUGS keys whose trigger the generator must not produce (its RULES)
         self.insts: list[Inst] = []
         self.conns: list[tuple[str, str, str, str, str]] = []  # src, port, dst, port, sync
         self.files: dict[str, str] = {}
@@ -387,6 +387,9 @@ class Builder:
             return "[" + ", ".join(poses) + "]"
         if ps.kind == "vector":
             return self.vector_text(ps, inst, default, frames_count)
+        if ps.kind == "configs":  # joint configurations (via points): frames_count - 1 of them
+            rows = [self.displaced() for _ in range((frames_count or 2) - 1)]
+            return "[" + ", ".join("[" + ", ".join(num(x) for x in q) + "]" for q in rows) + "]"
         raise ValueError(f"no value rule for parameter kind '{ps.kind}' ({inst.cls}.{ps.name})")
 
     def displaced(self) -> list[float]:
@@ -431,11 +434,12 @@ class Builder:
     def library_params(self, inst: Inst) -> None:
         unit = inst.unit
         assert unit is not None
-        frames = [p for p in unit.params if p.kind == "frames"]
+        frames = [p for p in unit.params if p.kind in ("frames", "configs")]
         frames_count = self.c.integer(2, 4) if frames else None
-        for ps in sorted(unit.params, key=lambda p: p.kind != "frames"):
+        for ps in sorted(unit.params, key=lambda p: p.kind not in ("frames", "configs")):
             plant_step = inst.role == "plant" and ps.name == PLANT_STEP_PARAM
-            if ps.default is None or plant_step or self.c.chance(0.35):
+            tied = bool(frames) and (ps.kind == "configs" or (ps.kind == "vector" and not ps.size))
+            if ps.default is None or plant_step or tied or self.c.chance(0.35):
                 inst.params[ps.name] = self.param_text(ps, inst, frames_count)
 
     # -------------------------------------------------------- instances
@@ -606,7 +610,7 @@ class Builder:
                 out += [(i, ps.name, ps.kind) for ps in i.unit.params if ps.tunable]
             else:
                 for name, kind in i.user_params.items():
-                    if kind in ("scalar", "bool") or "user-t1-nonnumeric" not in self.avoid:
+                    if kind in ("scalar", "bool"):  # T1 sets numbers and booleans (user-t1-nonnumeric)
                         out.append((i, name, kind))
         return out
 
@@ -843,8 +847,9 @@ class Builder:
                     if i.role == "plant" and name == PLANT_STEP_PARAM:
                         continue
                     value = self.param_text(ps, i, len(i.params[name].split("], [[")) if ps.kind == "frames" else None)
-                    if ps.kind == "vector" and ps.size not in ("dof", "6") and not ps.size.isdigit():
-                        continue  # its length is tied to another parameter (frames)
+                    if ps.kind == "configs" or (ps.kind == "vector" and ps.size not in ("dof", "6")
+                                                and not ps.size.isdigit()):
+                        continue  # its length is tied to another parameter (frames, configs)
                 else:
                     value = self.t1_value(i, name, i.user_params[name])
                 derived.append(f"  {i.name}.{name} = {value};")

@@ -16,13 +16,14 @@ terminal summary. Environment: ORC_PROPERTY_TASKS (compiled tasks, default 6),
 ORC_PROPERTY_CHECKS (checked specs, default 120), ORC_PROPERTY_CXXFLAGS (default
 "-O2 -Wall -Wextra -Werror"; -Wall -Wextra -Werror are always added; -O0 builds faster but
 misses the warnings of the optimiser), ORC_PROPERTY_SHRINK=1
-(let hypothesis shrink a failing compiled example: minutes), ORC_PROPERTY_KNOWN_BUGS=1 (also
-generate the triggers of KNOWN_BUGS). `make property` runs this file with a larger budget.
+(let hypothesis shrink a failing compiled example: minutes). `make property` runs this file
+with a larger budget.
 
-KNOWN_BUGS: compiler bugs this test found, each with its minimal spec. The generator avoids
-their triggers (so that the property keeps guarding everything else) and
-`test_known_bug_reproduces` is an xfail(strict) per bug: once a bug is fixed, that test
-XPASSes, which fails the run until the entry is removed from KNOWN_BUGS.
+FIXED_BUGS: the compiler bugs this test found, each with its minimal spec, all fixed: each is
+now rejected by `orc check` with a diagnostic, or compiles and runs (`test_fixed_bug_stays_fixed`).
+Two of them became rules of the language (a twist meets only a twist; a T1 action sets numbers
+and booleans only): the generator follows those rules, so that its tasks stay valid; the
+other triggers it produces freely. A new bug found goes into FIXED_BUGS with its fix.
 """
 from __future__ import annotations
 
@@ -59,7 +60,7 @@ class Bug:
     cxxflags: str = ""  # the flags that show it, when -O0 does not
 
 
-KNOWN_BUGS: dict[str, Bug] = {
+FIXED_BUGS: dict[str, Bug] = {
     # key (Builder.avoid: the generator does not produce the trigger): the bug
     "twist-vector": Bug(
         "a twist output connected to a vec6/jointvec input (same size 6: check_task._compatible "
@@ -201,7 +202,7 @@ KNOWN_BUGS: dict[str, Bug] = {
         {"u.hpp": "int compute(orc::Micros) noexcept {\n  out_g.setZero();\n  return orc::kOk;\n}\n",
          "robots/one.robot": "robot ONE {\n  joint q1 : revolute {\n    range = [-2, 2];  mass = 1 kg;\n  }\n}\n"}),
 }
-AVOID = frozenset() if os.environ.get("ORC_PROPERTY_KNOWN_BUGS") == "1" else frozenset(KNOWN_BUGS)
+AVOID: frozenset[str] = frozenset()  # the RULES are in the generator (gen_tasks.shapes_fit, tunables)
 
 STATS: Counter[str] = Counter()
 CLASS_USE: Counter[str] = Counter()
@@ -398,15 +399,15 @@ def test_checked_specs_compile_and_run(tmp_path_factory: pytest.TempPathFactory)
 
 
 # ---------------------------------------------------------------- the bugs found
-@pytest.mark.parametrize("key", sorted(KNOWN_BUGS))
-@pytest.mark.xfail(strict=True, reason="a known compiler bug (KNOWN_BUGS); remove the entry once fixed")
-def test_known_bug_reproduces(key: str, tmp_path: Path) -> None:
-    """The minimal spec of each known bug is rejected by check, or compiles and runs: either
-    way the bug is gone (today neither holds, hence xfail)."""
-    bug = KNOWN_BUGS[key]
+@pytest.mark.parametrize("key", sorted(FIXED_BUGS))
+def test_fixed_bug_stays_fixed(key: str, tmp_path: Path) -> None:
+    """The minimal spec of each bug found is rejected by check with a diagnostic that has a
+    span, or compiles and runs."""
+    bug = FIXED_BUGS[key]
     gen = g.Generated(bug.spec, bug.bodies, "puma560.robot", [], [key])
     task, errors = g.check(gen, tmp_path / "w")
     if task is None:  # fixed in the checker: a diagnostic with a span
+        assert errors, "rejected without a diagnostic"
         return
     from orc.codegen.render import generate
     from orc.sim.build import build

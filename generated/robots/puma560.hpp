@@ -754,6 +754,7 @@ struct PUMA560 {
   static void nonlinear_effects(const Vec& q, const Vec& qd, Data& d, Vec& n) noexcept {
     static_cast<void>(d);
     static_cast<void>(q);
+    static_cast<void>(qd);
     const double t2 = std::cos(q(1));
     const double t3 = std::sin(q(1));
     const double t4 = std::cos(q(2));
@@ -938,6 +939,7 @@ struct PUMA560 {
                                Vec& qdd) noexcept {
     static_cast<void>(d);
     static_cast<void>(q);
+    static_cast<void>(qd);
     const double t2 = std::cos(q(1));
     const double t3 = std::sin(q(1));
     const double t4 = std::cos(q(2));

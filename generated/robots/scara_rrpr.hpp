@@ -356,6 +356,7 @@ struct SCARA_RRPR {
   static void nonlinear_effects(const Vec& q, const Vec& qd, Data& d, Vec& n) noexcept {
     static_cast<void>(d);
     static_cast<void>(q);
+    static_cast<void>(qd);
     const double t2 = std::cos(q(1));
     const double t3 = std::sin(q(1));
     const double t5 = std::cos(q(3));
@@ -397,6 +398,7 @@ struct SCARA_RRPR {
                                Vec& qdd) noexcept {
     static_cast<void>(d);
     static_cast<void>(q);
+    static_cast<void>(qd);
     const double t2 = std::cos(q(1));
     const double t3 = std::sin(q(1));
     const double t4 = q(2) + 0.05;
