@@ -132,7 +132,7 @@ def build() -> Path:
         write_if_changed(BUILD / header_name(robot), generate_header(robot))
         includes.append(f'#include "{header_name(robot)}"')
         builders.append(cpp_model_builder(robot, f"build_{robot.name.lower()}"))
-        calls.append(f'  bench<orc::robots::{robot.name}>("{robot.name}", '
+        calls.append(f'  bench<orc::robots::robot_{robot.name}>("{robot.name}", '
                      f"build_{robot.name.lower()}());")
     src = HARNESS.replace("@INCLUDES@", "\n".join(includes) + "\n" + "".join(builders))
     src = src.replace("@CALLS@", "\n".join(calls))

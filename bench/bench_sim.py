@@ -91,9 +91,9 @@ def pinocchio_files(exp: str) -> dict[str, str]:
 
     f = dict(files(exp))
     robot = load_robot(str(ROOT / "specs/robots/aid_v5.robot"))
-    header = next(n for n in f if n == robot.name.lower() + ".hpp")
+    header = next(n for n in f if n == "robot_" + robot.name.lower() + ".hpp")
     js = robot.joints
-    f[header] = (ADAPTER.replace("@NAME@", robot.name).replace("@NQ@", str(robot.dof))
+    f[header] = (ADAPTER.replace("@NAME@", "robot_" + robot.name).replace("@NQ@", str(robot.dof))
                  .replace("@BUILDER@", cpp_model_builder(robot))
                  .replace("@VISC@", ", ".join(repr(j.viscous) for j in js))
                  .replace("@COUL@", ", ".join(repr(j.coulomb) for j in js)))

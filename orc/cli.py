@@ -8,13 +8,13 @@ import argparse
 import sys
 from typing import NoReturn
 
-from . import __version__
+from . import __version__, terminal
 
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:  # usage errors exit 2, like argparse, without traceback
         self.print_usage(sys.stderr)
-        print(f"orc: error: {message}", file=sys.stderr)
+        terminal.error(message)
         raise SystemExit(2)
 
 
@@ -73,6 +73,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    terminal.guard()  # no escape code from a spec reaches the terminal (orc/terminal.py)
     parser = build_parser()
     args = parser.parse_args(argv)
     if not args.command:

@@ -3,9 +3,9 @@ diagnostics or `orc: error: ...` lines and exit status 1, never tracebacks."""
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
+from . import terminal
 from .codegen.names import CodegenError
 from .compiler import Compilation, TaskChoiceError, compile_file
 from .diagnostics import CompileError
@@ -14,8 +14,7 @@ from .pipeline import print_diagnostics
 
 
 def error(msg: str) -> int:
-    print(f"orc: error: {msg}", file=sys.stderr)
-    return 1
+    return terminal.error(msg)
 
 
 def compile_args(args: argparse.Namespace) -> Compilation | int:

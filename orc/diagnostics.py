@@ -8,6 +8,7 @@ import enum
 from dataclasses import dataclass, field
 
 from .source import SourceFile, Span
+from .terminal import field as term
 
 
 class Severity(enum.Enum):
@@ -71,16 +72,18 @@ def sort_key(d: Diagnostic) -> tuple[str, int, int]:
 
 def render(d: Diagnostic, sources: dict[str, SourceFile]) -> str:
     """`path:line:col: severity: message`, then the source line and a caret under the span."""
-    out = [f"{d.span}: {d.severity.value}: {d.message}"]
+    out = [f"{term(str(d.span))}: {d.severity.value}: {term(d.message)}"]
     src = sources.get(d.span.path)
     if src is not None and d.span.line >= 1:
         text = src.line_text(d.span.line).expandtabs(1)
         if d.span.line <= len(src.lines):
             width = (d.span.end_col - d.span.col) if d.span.end_line == d.span.line else len(text) - d.span.col + 1
             width = max(1, width)
+            before = term(text[:d.span.col - 1])  # escapes widen the text: the caret follows
+            under = term(text[d.span.col - 1:d.span.col - 1 + width])
             gutter = f"{d.span.line:5d} | "
-            out.append(gutter + text)
-            out.append(" " * (len(gutter) - 2) + "| " + " " * (d.span.col - 1) + "^" * width)
+            out.append(gutter + term(text))
+            out.append(" " * (len(gutter) - 2) + "| " + " " * len(before) + "^" * max(1, len(under)))
     for n in d.notes:
         out.append(render(n, sources))
     return "\n".join(out)

@@ -8,7 +8,7 @@ import os
 import sys
 from collections.abc import Sequence
 
-from . import ast, ir
+from . import ast, ir, terminal
 from .checker import check_program
 from .classes.user import check_body
 from .diagnostics import CompileError, Diagnostic, DiagnosticSink, Severity, render, sort_key
@@ -153,7 +153,7 @@ def cmd_dump(args: argparse.Namespace) -> int:
         return 1
     tasks = select_tasks(program, args.task)
     if tasks is None:
-        print(f"orc: error: no robot task '{args.task}' in '{args.file}'", file=sys.stderr)
+        terminal.error(f"no robot task '{args.task}' in '{args.file}'")
         return 1
     if args.stage == "ir":
         sys.stdout.write(dump(ir.Program(program.robots, tasks), spans=False))

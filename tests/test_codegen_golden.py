@@ -38,8 +38,8 @@ def test_compile_output_carries_the_runtime_and_robot_header_verbatim() -> None:
     own = sorted(p.name for d in used for p in d.glob("*.hpp"))  # the task's classes' own headers
     runtime += own
     assert own and runtime and all(f"orc/{n}" in tree for n in runtime)
-    assert tree["aid_v5.hpp"] == (ROOT / "generated" / "robots" / "aid_v5.hpp").read_text()
-    assert set(tree) - set(golden_view(tree)) == {f"orc/{n}" for n in runtime} | {"aid_v5.hpp"}
+    assert tree["robot_aid_v5.hpp"] == (ROOT / "generated" / "robots" / "robot_aid_v5.hpp").read_text()
+    assert set(tree) - set(golden_view(tree)) == {f"orc/{n}" for n in runtime} | {"robot_aid_v5.hpp"}
 
 
 def test_generated_text_has_banner_and_no_absolute_paths() -> None:

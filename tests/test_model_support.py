@@ -195,7 +195,7 @@ def driver(name: str) -> Path:
     src.write_text(DRIVER)
     exe = work / "driver"
     cmd = [CXX, *CXXFLAGS, "-isystem", str(eigen_include()), f"-I{work}",
-           f'-DORC_ROBOT_HEADER="{header.name}"', f"-DORC_ROBOT=orc::robots::{r.name}",
+           f'-DORC_ROBOT_HEADER="{header.name}"', f"-DORC_ROBOT=orc::robots::robot_{r.name}",
            str(src), "-o", str(exe)]
     proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
     if proc.returncode != 0:

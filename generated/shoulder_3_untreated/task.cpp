@@ -11,7 +11,7 @@
 #include <cstring>
 #include <unistd.h>
 
-#include "aid_v5.hpp"
+#include "robot_aid_v5.hpp"
 #include "orc/chol.hpp"
 #include "orc/control.hpp"
 #include "orc/csv.hpp"
@@ -32,7 +32,7 @@
 
 namespace {
 
-using Robot = orc::robots::AID_V5;
+using Robot = orc::robots::robot_AID_V5;
 
 #include "mt_TG.hpp"
 

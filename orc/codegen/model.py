@@ -111,6 +111,7 @@ class MetricContext:
 @dataclass
 class TaskContext:
     banner: str
+    make_banner: str  # the banner as a Makefile comment
     spec: str  # C string literal of the spec path (escaped)
     task: str  # C string literal of the task name
     task_name: str  # the task's name (a validated identifier), for comments

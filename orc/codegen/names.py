@@ -6,6 +6,7 @@ prefixed identifiers (`m_TG`, `in_q`, `p_det_s`) or inside validated string lite
 """
 from __future__ import annotations
 
+import json
 import math
 import re
 
@@ -55,6 +56,18 @@ def task_class(name: str) -> str:
     return "ATR_" + ident(name, "robot task name")
 
 
+def robot_struct(name: str) -> str:
+    """The robot model's struct in namespace orc::robots: prefixed, so that no robot name meets
+    a C macro (`errno`, `EOF`) or a name of orc's."""
+    return "robot_" + ident(name, "robot name")
+
+
+def robot_header(name: str) -> str:
+    """The robot model's header file: prefixed, so that it never replaces one of orc's own files
+    (`atr.hpp`, `task.cpp`, the `mt_*.hpp` of the modules)."""
+    return "robot_" + ident(name, "robot name").lower() + ".hpp"
+
+
 def dbl(x: float) -> str:
     """A C++ double literal that round-trips (repr), infinities spelled out."""
     x = float(x)
@@ -72,9 +85,35 @@ def boolean(b: bool) -> str:
     return "true" if b else "false"
 
 
+# ---------------------------------------------------------------- sinks: one function each
+# Text from a spec (paths, names) reaches a generated file only through the function of its sink.
+
 def comment_text(text: str) -> str:
-    """Text for a `//` or `#` comment: no line break or control character survives."""
-    return "".join(c if c.isprintable() else f"\\x{ord(c):02x}" for c in text)
+    """Text for a one-line comment: no line break, control character or backslash survives
+    (each becomes `\\xNN`, so the text cannot end the comment or splice the next line)."""
+    return "".join(c if c.isprintable() and c != "\\" else f"\\x{ord(c):02x}" for c in text)
+
+
+def cpp_comment(text: str) -> str:
+    """Text inside a C++ `//` comment (no line splice, no line break)."""
+    return comment_text(text)
+
+
+def make_comment(text: str) -> str:
+    """Text inside a Makefile `#` comment: no line break, no backslash continuation; `$` kept
+    (make does not expand comments)."""
+    return comment_text(text)
+
+
+def json_string(text: str) -> str:
+    """A JSON string literal (ASCII only: every other character as a \\u escape)."""
+    return json.dumps(text, ensure_ascii=True)
+
+
+def json_in_c_string(text: str) -> str:
+    """A C string literal whose content is the JSON string literal of `text` without its quotes
+    (what the generated summary writer prints between quotes)."""
+    return c_string(json_string(text)[1:-1])
 
 
 def c_string(text: str) -> str:

@@ -5,6 +5,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from .. import terminal
 from ..diagnostics import CompileError, Diagnostic, Severity, render_all, sort_key
 from ..pipeline import load_program
 from ..source import SourceFile, Span
@@ -23,7 +24,7 @@ def _read(path: str) -> SourceFile | None:
         return SourceFile(path, Path(path).read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError) as err:
         reason = getattr(err, "strerror", None) or str(err)
-        print(f"orc: error: cannot read '{path}': {reason.lower()}", file=sys.stderr)
+        terminal.error(f"cannot read '{path}': {reason.lower()}")
         return None
 
 
@@ -83,9 +84,8 @@ def cmd_verify(args: argparse.Namespace) -> int:
         return _fail(err.diagnostics, err.sources)
     tasks = [t for t in program.tasks if args.task in (None, t.name)]
     if not tasks:
-        print(f"orc: error: no robot task '{args.task}' in '{args.file}'" if args.task
-              else f"orc: error: '{args.file}' declares no robot task", file=sys.stderr)
-        return 1
+        return terminal.error(f"no robot task '{args.task}' in '{args.file}'" if args.task
+                              else f"'{args.file}' declares no robot task")
     ok = True
     for task in tasks:
         props = task.properties

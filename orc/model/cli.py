@@ -13,6 +13,7 @@ import sys
 
 import numpy as np
 
+from .. import terminal
 from ..diagnostics import Severity
 from ..ir import Robot
 from ..pipeline import check_file, print_diagnostics
@@ -31,7 +32,7 @@ def cmd_model(args: argparse.Namespace) -> int:
         q = _values(args.q, robot, "--q")
         qd = _values(args.qd, robot, "--qd") if args.qd else np.zeros(robot.dof)
     except ValueError as err:
-        print(f"orc: error: {err}", file=sys.stderr)
+        terminal.error(str(err))
         return 1
     ev = numeric.evaluate(robot, q, qd)
     sys.stdout.write(_json(ev) if args.json else _text(robot, q, qd, ev))
@@ -43,13 +44,12 @@ def _select(robots: tuple[Robot, ...], name: str | None, path: str) -> Robot | N
         found = [r for r in robots if r.name == name]
         if not found:
             have = ", ".join(r.name for r in robots) or "none"
-            print(f"orc: error: no robot '{name}' in '{path}' (declared: {have})", file=sys.stderr)
+            terminal.error(f"no robot '{name}' in '{path}' (declared: {have})")
             return None
         return found[0]
     if len(robots) != 1:
         have = ", ".join(r.name for r in robots) or "none"
-        print(f"orc: error: '{path}' declares {len(robots)} robots ({have}); choose one with "
-              "--robot", file=sys.stderr)
+        terminal.error(f"'{path}' declares {len(robots)} robots ({have}); choose one with --robot")
         return None
     return robots[0]
 

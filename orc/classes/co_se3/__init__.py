@@ -37,8 +37,8 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
     pr = _perturbed(task, m)
     if pr is not None:  # perturb.py: the controller's own model, a second generated header
         p = float(param_value(m, "perturbation"))
-        k.update(model=f"orc::robots::{names.ident(pr.name, 'robot name')}",
-                 model_header=pr.name.lower() + ".hpp",
+        k.update(model=f"orc::robots::{names.robot_struct(pr.name)}",
+                 model_header=names.robot_header(pr.name),
                  factors=[dbl(c) for c in factors(task.robot.dof, p)], perturbation=dbl(p))
     return k
 
@@ -49,7 +49,7 @@ def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
         return Contribution()
     from ...model.codegen import generate_header
 
-    header = pr.name.lower() + ".hpp"
+    header = names.robot_header(pr.name)
     return Contribution(files=((header, generate_header(pr)),), includes=(header,))
 
 

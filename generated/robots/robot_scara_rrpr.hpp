@@ -5,7 +5,7 @@
 //   T_{i-1,i} = RotX(alpha) TransX(d) RotZ(theta) TransZ(r), revolute theta = q + offset,
 //   prismatic r = q + offset. SI units: m, rad, kg, N, N*m, s.
 //
-// API: struct orc::robots::SCARA_RRPR, every function static, noexcept, without heap allocation.
+// API: struct orc::robots::robot_SCARA_RRPR, every function static, noexcept, without heap allocation.
 //   nq; Vec (nq), Mat (nq x nq), Jac (6 x nq); q_min, q_max, tau_max (inf: no limit), sigma
 //   (0 revolute, 1 prismatic), joint_names.
 //   Data: R[i-1], p[i-1] = frame i (1..nq) in the world frame (base applied); R[nq], p[nq] = tool.
@@ -44,7 +44,7 @@
 
 namespace orc::robots {
 
-struct SCARA_RRPR {
+struct robot_SCARA_RRPR {
   static constexpr int nq = 4;
   using Vec = Eigen::Matrix<double, nq, 1>;
   using Mat = Eigen::Matrix<double, nq, nq>;
