@@ -87,6 +87,9 @@ def main(argv: list[str] | None = None) -> int:
         return HANDLERS[args.command](args)
     except KeyboardInterrupt:
         return 130
+    except RecursionError:  # the parsers bound nesting (parser.check_depth); this is the last net
+        return terminal.error("the input nests too deeply for orc (Python's recursion limit); "
+                              "split it into smaller modules or expressions")
     except BrokenPipeError:  # `orc dump ... | head`: the reader left; not an error of ours
         sys.stderr.close()
         return 0

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 
 from . import ast, resources
 from .diagnostics import CompileError, DiagnosticSink
+from .files import ReadError, read_text_file
 from .parser import parse
 from .source import SourceFile, Span
 from .to_ast import to_ast
@@ -83,19 +84,9 @@ def read_source(path: str, sink: DiagnosticSink, span: Span | None,
     shown = name or path
     where = span or Span(shown, 1, 1, 1, 2)
     try:
-        if os.path.getsize(path) > MAX_FILE_BYTES:
-            sink.error(where, f"cannot read '{shown}': larger than {MAX_FILE_BYTES // (1024 * 1024)} MiB")
-            return None
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
-    except FileNotFoundError:
-        sink.error(where, f"cannot read '{shown}': no such file")
-        return None
-    except IsADirectoryError:
-        sink.error(where, f"cannot read '{shown}': is a directory")
-        return None
-    except (OSError, UnicodeDecodeError) as err:
-        sink.error(where, f"cannot read '{shown}': {type(err).__name__}")
+        text = read_text_file(path, MAX_FILE_BYTES)
+    except ReadError as err:
+        sink.error(where, f"cannot read '{shown}': {err}")
         return None
     if "\x00" in text:
         sink.error(where, f"cannot read '{shown}': not a text file")

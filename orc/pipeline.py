@@ -95,9 +95,7 @@ def _check_behaviors(program: ir.Program, sink: DiagnosticSink) -> None:
     """A `behavior` block is Esterel: its errors (an instantaneous loop, an unknown signal, a
     non-constructive program) are found by building the task's automaton, here at check time
     so that what checks also compiles. Tasks without one get the generated ATR, always valid."""
-    for task in program.tasks:
-        if task.behavior is None:
-            continue
+    for task in program.tasks:  # the generated ATR too: its size is bounded (automaton.Limits)
         try:
             build_automaton(generate_atr(task))
         except CompileError as err:

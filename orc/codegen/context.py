@@ -9,6 +9,7 @@ the module that drives the plant's command (the control instants).
 """
 from __future__ import annotations
 
+import heapq
 import math
 
 from .. import ir
@@ -47,15 +48,32 @@ def _order(task: ir.RobotTask, plant: str) -> list[ir.Module]:
     for c in task.connections:
         if c.src_module in deps and c.dst_module in deps and c.src_module != c.dst_module:
             deps[c.dst_module].add(c.src_module)
+    users: dict[str, list[str]] = {m.name: [] for m in mods}
+    for name, ds in deps.items():
+        for d in ds:
+            users[d].append(name)
+    waiting = {name: len(ds) for name, ds in deps.items()}
+    key = {m.name: (-m.timing.priority, index[m.name]) for m in mods}
+    ready = [key[n] for n, k in waiting.items() if k == 0]
+    heapq.heapify(ready)
     done: list[ir.Module] = []
-    left = list(mods)
-    while left:
-        ready = [m for m in left if not deps[m.name] - {d.name for d in done}]
-        if not ready:  # a cycle: async ports read the previous value, keep declaration order
-            ready = [left[0]]
-        nxt = min(ready, key=lambda m: (-m.timing.priority, index[m.name]))
+    placed: set[str] = set()
+    first_left = 0  # declaration order: the first module not placed is at or after it
+    while len(done) < len(mods):
+        if ready:
+            nxt = mods[heapq.heappop(ready)[1]]
+        else:  # a cycle: async ports read the previous value, keep declaration order
+            while mods[first_left].name in placed:
+                first_left += 1
+            nxt = mods[first_left]
+        if nxt.name in placed:
+            continue
         done.append(nxt)
-        left.remove(nxt)
+        placed.add(nxt.name)
+        for u in users[nxt.name]:
+            waiting[u] -= 1
+            if waiting[u] == 0 and u not in placed:
+                heapq.heappush(ready, key[u])
     return done
 
 

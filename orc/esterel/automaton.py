@@ -12,9 +12,13 @@ valuations, which keeps a Robot-task with 32 independent exceptions small (docs/
 """
 from __future__ import annotations
 
+import os
+import time
 from collections import deque
 from dataclasses import dataclass, field
 
+from ..diagnostics import CompileError, Diagnostic, Severity
+from ..source import Span
 from . import ast
 from .bdd import FALSE, TRUE, Manager
 from .kernel import KProgram
@@ -153,18 +157,26 @@ def build(module: ast.Module, mgr: Manager | None = None) -> Automaton:
 
 
 def explore(prog: KProgram, mgr: Manager) -> dict[int, _Raw]:
-    """Every reachable state, breadth first from boot."""
+    """Every reachable state, breadth first from boot; CompileError beyond the limits."""
     raw: dict[int, _Raw] = {}
     queue = deque([BOOT])
     seen = {BOOT}
+    limits, edges_seen, start = Limits.current(), 0, time.monotonic()
     while queue:
+        limits.check(prog, len(seen), edges_seen, time.monotonic() - start,
+                     queue[0] if queue[0] not in (BOOT, FINAL) else 0)
         key = queue.popleft()
         if key == FINAL:
             raw[key] = _Raw(key, (), tuple(FALSE for _ in prog.outputs))
             continue
         where = "the first instant" if key == BOOT else f"the instant leaving {_describe(prog, key)}"
         r = react(mgr, prog, key, where)
-        edges = _split(mgr, r.selected)
+        edges = _split(mgr, r.selected, limits.transitions - edges_seen)
+        if edges is None:  # one state alone has too many successors
+            mask = sum(1 << pid for pid in r.selected)  # the pauses that may be selected next
+            limits.check(prog, len(seen), limits.transitions + 1, 0.0, mask)
+            raise AssertionError("unreachable")
+        edges_seen += len(edges)
         raw[key] = _Raw(key, tuple(edges), tuple(r.outputs[o] for o in prog.outputs))
         for _, target in edges:
             if target not in seen:
@@ -173,8 +185,46 @@ def explore(prog: KProgram, mgr: Manager) -> dict[int, _Raw]:
     return raw
 
 
-def _split(mgr: Manager, selected: dict[int, int]) -> list[tuple[int, int]]:
-    """Partition the input space by the set of next selected pauses."""
+@dataclass(frozen=True)
+class Limits:
+    """What one automaton may cost (environment: ORC_MAX_STATES, ORC_MAX_TRANSITIONS,
+    ORC_MAX_AUTOMATON_SECONDS). Beyond any of them the construction stops with a diagnostic."""
+
+    states: int = 20_000
+    transitions: int = 100_000
+    seconds: float = 60.0
+
+    @staticmethod
+    def current() -> Limits:
+        env = os.environ.get
+        return Limits(int(env("ORC_MAX_STATES", 20_000)), int(env("ORC_MAX_TRANSITIONS", 100_000)),
+                      float(env("ORC_MAX_AUTOMATON_SECONDS", 60.0)))
+
+    def check(self, prog: KProgram, states: int, transitions: int, seconds: float, mask: int) -> None:
+        """Raise past a limit; `mask`: the pauses of the state at hand (named in notes)."""
+        over = (f"more than {self.states} states" if states > self.states
+                else f"more than {self.transitions} transitions" if transitions > self.transitions
+                else f"more than {self.seconds:g} s of construction" if seconds > self.seconds else None)
+        if over is None:
+            return
+        waiting = [p for i, p in enumerate(prog.pauses) if mask >> i & 1]
+        by_span: dict[Span, list[str]] = {}
+        for p in waiting:
+            by_span.setdefault(p.span, []).append(p.label)
+        notes = tuple(Diagnostic(Severity.NOTE, span, "waiting here: " + ", ".join(labels[:8])
+                                 + (f", ... ({len(labels)} in all)" if len(labels) > 8 else ""))
+                      for span, labels in list(by_span.items())[:6])
+        raise CompileError([Diagnostic(
+            Severity.ERROR, prog.span,
+            f"the automaton of '{prog.name}' grows past the limit ({over}; {states} states and "
+            f"{transitions} transitions so far); its states multiply where parallel branches wait "
+            f"independently (k awaits in parallel: 2^k states, 3^k transitions)"
+            + (f", here {len(waiting)} pauses at once" if waiting else "")
+            + ": wait in sequence, combine the signals into one event, or split the task", notes)])
+
+
+def _split(mgr: Manager, selected: dict[int, int], cap: int) -> list[tuple[int, int]] | None:
+    """Partition the input space by the set of next selected pauses (None past `cap` parts)."""
     leaves = [(TRUE, 0)]
     for pid, f in sorted(selected.items()):
         nxt = []
@@ -182,6 +232,8 @@ def _split(mgr: Manager, selected: dict[int, int]) -> list[tuple[int, int]]:
             for h, mk in ((mgr.and_(g, f), mask | 1 << pid), (mgr.diff(g, f), mask)):
                 if h != FALSE:
                     nxt.append((h, mk))
+        if len(nxt) > cap:
+            return None
         leaves = nxt
     return leaves
 

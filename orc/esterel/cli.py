@@ -3,10 +3,11 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 from .. import terminal
 from ..diagnostics import CompileError, Diagnostic, Severity, render_all, sort_key
+from ..files import ReadError, read_text_file
+from ..loader import MAX_FILE_BYTES
 from ..pipeline import load_program
 from ..source import SourceFile, Span
 from .automaton import Automaton, build
@@ -21,10 +22,9 @@ def _fail(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> int:
 
 def _read(path: str) -> SourceFile | None:
     try:
-        return SourceFile(path, Path(path).read_text(encoding="utf-8"))
-    except (OSError, UnicodeDecodeError) as err:
-        reason = getattr(err, "strerror", None) or str(err)
-        terminal.error(f"cannot read '{path}': {reason.lower()}")
+        return SourceFile(path, read_text_file(path, MAX_FILE_BYTES))
+    except ReadError as err:
+        terminal.error(f"cannot read '{path}': {err}")
         return None
 
 

@@ -46,6 +46,8 @@ from .kernel import (
     trap,
 )
 
+MAX_COUNT = 1000  # `await N S`: unrolled into N pauses (about 4 s of construction at 1000)
+
 
 @dataclass(eq=False)  # compared by identity: synthetic entries look alike
 class _TrapEntry:
@@ -202,7 +204,8 @@ class _Expander:
                 self.sink.error(h.span, f"'handle {h.trap}' names no trap of this declaration")
             elif h.trap in handled:
                 self.sink.error(h.span, f"trap '{h.trap}' is handled twice")
-            handled[h.trap] = h
+            else:
+                handled[h.trap] = h
         if len(set(s.names)) != len(s.names):
             self.sink.error(s.span, "a trap name is declared twice")
         if not handled:
@@ -254,6 +257,11 @@ class _Expander:
             self.sink.error(d.span, "'immediate' cannot be combined with a count")
         if d.count < 1:
             self.sink.error(d.span, "a delay count must be at least 1")
+        if d.count > MAX_COUNT:
+            self.sink.error(d.span, f"a delay count of at most {MAX_COUNT} is supported (here {d.count}): "
+                                    "the automaton unrolls a count into as many states; count in a "
+                                    "module instead (an observer emitting one event every N)")
+            return KNothing(span)
         label = f"{what} {_expr_text(d.test)}"
         steps = [self._await_once(d, span, label) for _ in range(max(1, d.count))]
         return seq(span, steps)

@@ -14,7 +14,7 @@ from lark import Token, Tree
 from lark.exceptions import UnexpectedInput
 
 from ..diagnostics import CompileError
-from ..parser import lark_parser, syntax_diagnostic
+from ..parser import check_depth, lark_parser, syntax_diagnostic
 from ..source import SourceFile, Span
 from . import ast
 
@@ -24,9 +24,11 @@ START_RULES = ("es_module_file", "es_stmt")
 
 def parse_text(source: SourceFile, start: str) -> Tree[Token]:
     try:
-        return lark_parser(GRAMMAR_FILES, START_RULES).parse(source.text, start=start)
+        tree = lark_parser(GRAMMAR_FILES, START_RULES).parse(source.text, start=start)
     except UnexpectedInput as err:
         raise CompileError([syntax_diagnostic(err, source)]) from None
+    check_depth(tree, source)  # the later stages walk the tree recursively
+    return tree
 
 
 def parse_module_file(source: SourceFile) -> list[ast.Module]:

@@ -16,6 +16,7 @@ from ... import ir
 from ...codegen import names
 from ...codegen.model import ModuleContext, ModuleEvent, ParamMember
 from ...codegen.names import CodegenError, dbl
+from ...files import ReadError, read_text_file
 from ..base import ClassUnit, Contribution, floats
 
 _BODY_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*\.(hpp|h|hh|hxx|inc)$")
@@ -34,18 +35,9 @@ def body_path(m: ir.Module) -> str:
 
 def _read(path: str) -> str:
     try:
-        if os.path.getsize(path) > USER_BODY_BYTES:
-            raise BodyError(f"body file '{path}' is larger than 1 MiB")
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
-    except FileNotFoundError:
-        raise BodyError(f"cannot read its body '{path}': no such file") from None
-    except IsADirectoryError:
-        raise BodyError(f"cannot read its body '{path}': is a directory") from None
-    except UnicodeDecodeError:
-        raise BodyError(f"cannot read its body '{path}': not a UTF-8 text file") from None
-    except OSError as err:
-        raise BodyError(f"cannot read its body '{path}': {err.strerror or type(err).__name__}") from None
+        text = read_text_file(path, USER_BODY_BYTES)
+    except ReadError as err:
+        raise BodyError(f"cannot read its body '{path}': {err}") from None
     if "\0" in text:
         raise BodyError(f"cannot read its body '{path}': not a text file")
     return text if text.endswith("\n") else text + "\n"
@@ -104,7 +96,7 @@ def _param(m: ir.Module, prm: ir.Param) -> tuple[ParamMember, bool]:
         xs = [dbl(x) for x in floats(m, prm.name)]
         ctype = f"Eigen::Matrix<double, {len(xs)}, 1>"
         return ParamMember(member, ctype, f"({ctype}() << {', '.join(xs)}).finished()", comment), False
-    return ParamMember(member, "const char*", f'"{prm.value}"', comment), True  # checked by _check
+    return ParamMember(member, "const char*", names.c_string(str(prm.value)), comment), True  # checked by _check
 
 
 def adapt(task: ir.RobotTask, m: ir.Module, mc: ModuleContext) -> ModuleContext:
@@ -117,7 +109,7 @@ def adapt(task: ir.RobotTask, m: ir.Module, mc: ModuleContext) -> ModuleContext:
     own = {f"{m.name}.{q.name}" for q in m.ports if q.type.kind == "event" and q.direction == "out"}
     mc.events = [ModuleEvent(i, e.event, e.ident, "ev_" + names.ident(e.event, "event name"))
                  for i, e in enumerate(e for e in mc.events if e.event not in own)]
-    mc.doc = f"user {m.role}, body {user_body(m)[0]}"
+    mc.doc = names.cpp_comment(f"user {m.role}, body {user_body(m)[0]}")
     return mc
 
 
