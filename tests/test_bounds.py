@@ -1,0 +1,102 @@
+"""Bounded work (issue 10, item 2), front end and automaton: every case ends quickly with a
+diagnostic (exit 1), never a traceback, a hang or unbounded memory."""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from sim_runs import ROOT
+
+PY = sys.executable
+
+
+def orc(*args: str, cwd: Path, timeout: float = 60) -> tuple[subprocess.CompletedProcess, float]:
+    start = time.monotonic()
+    r = subprocess.run([PY, "-m", "orc", *args], cwd=cwd, capture_output=True, text=True, timeout=timeout)
+    return r, time.monotonic() - start
+
+
+def _module(body: str, inputs: str = "S") -> str:
+    return f"module M:\ninput {inputs};\noutput O;\n{body}\nend module\n"
+
+
+def _failed(r: subprocess.CompletedProcess, *needles: str) -> None:
+    assert r.returncode == 1, r.stderr
+    assert "Traceback" not in r.stderr
+    for n in needles:
+        assert n in r.stderr, r.stderr
+
+
+def test_twenty_parallel_awaits_stop_at_the_transition_limit(tmp_path: Path) -> None:
+    n = 20
+    body = "[ " + " || ".join(f"await S{i}" for i in range(n)) + " ];\nemit O"
+    (tmp_path / "par.strl").write_text(_module(body, ", ".join(f"S{i}" for i in range(n))))
+    r, took = orc("esterel", "par.strl", "--inputs", "S0", cwd=tmp_path)
+    _failed(r, "par.strl:1:1: error: the automaton of 'M' grows past the limit",
+            "more than 100000 transitions", "note: waiting here: await S0")
+    assert took < 30
+
+
+@pytest.mark.parametrize("count", ["99999999999999999999", "5000"])
+def test_a_huge_delay_count_is_refused_at_once(tmp_path: Path, count: str) -> None:
+    (tmp_path / "c.strl").write_text(_module(f"await {count} S;\nemit O"))
+    r, took = orc("esterel", "c.strl", "--inputs", "S", cwd=tmp_path)
+    _failed(r, "c.strl:4:7: error: a delay count of at most 1000 is supported")
+    assert took < 10
+
+
+def test_deep_nesting_is_a_diagnostic(tmp_path: Path) -> None:
+    (tmp_path / "n.strl").write_text(_module("[" * 200 + "emit O" + "]" * 200))
+    r, _ = orc("esterel", "n.strl", "--inputs", "S", cwd=tmp_path)
+    _failed(r, "error: input nested too deeply")
+
+
+def test_handling_an_undeclared_trap_is_a_diagnostic(tmp_path: Path) -> None:
+    (tmp_path / "t.strl").write_text(_module("trap T in exit T handle U do emit O end"))
+    r, _ = orc("esterel", "t.strl", "--inputs", "S", cwd=tmp_path)
+    _failed(r, "t.strl:4:18: error: 'handle U' names no trap of this declaration")
+
+
+@pytest.mark.parametrize("cmd", [["check"], ["esterel"], ["model", "--q", "0"], ["compile"]])
+def test_only_regular_files_are_read(tmp_path: Path, cmd: list[str]) -> None:
+    os.mkfifo(tmp_path / "fifo.rt")
+    for target in ("fifo.rt", "/dev/zero"):
+        r, took = orc(cmd[0], target, *cmd[1:], cwd=tmp_path, timeout=20)
+        _failed(r, f"cannot read '{target}'")
+        assert took < 10
+
+
+def test_a_use_or_a_user_body_that_is_a_pipe_is_a_diagnostic(tmp_path: Path) -> None:
+    os.mkfifo(tmp_path / "pipe.robot")
+    os.mkfifo(tmp_path / "body.hpp")
+    (tmp_path / "a.rt").write_text('use "pipe.robot";\n')
+    r, _ = orc("check", "a.rt", cwd=tmp_path, timeout=20)
+    _failed(r, "a.rt:1:1: error: cannot read 'pipe.robot': not a regular file")
+    spec = (ROOT / "specs/examples/tracking_guard.rt").read_text()
+    (tmp_path / "g.rt").write_text(spec.replace('"../', f'"{ROOT}/specs/').replace('user "tracking_guard.hpp"', 'user "body.hpp"'))
+    r, _ = orc("check", "g.rt", "--root", "/", cwd=tmp_path, timeout=20)
+    _failed(r, "cannot read its body 'body.hpp': not a regular file")
+
+
+def test_sixteen_preconditions_fail_at_check_time(tmp_path: Path) -> None:
+    """`orc check` passed at once while `orc compile` ran for minutes: check builds the ATR."""
+    evs = ", ".join(f"p{i}" for i in range(16))
+    text = (ROOT / "specs/common/se3_tracking.rt").read_text()
+    text = text.replace('"../robots/', f'"{ROOT}/specs/robots/').replace("template robot_task SE3Tracking", "robot_task Big")
+    text = text.replace("  observer SING : OBS_SING {", f'  observer U : user "u.hpp" {{ in e: vec6; emits {evs}; }}\n'
+                        "  observer SING : OBS_SING {")
+    text = text.replace("precondition start, init_ok;", f"precondition start, init_ok, {evs};")
+    text = text.replace("  TF.e -> PREC.e : async/async;", "  TF.e -> PREC.e : async/async;\n  TF.e -> U.e : async/async;")
+    s2 = (ROOT / "specs/shoulder_2.rt").read_text()  # its constants and settings, in place
+    consts = "\n".join(line for line in s2.splitlines() if line.startswith("const "))
+    settings = s2[s2.index("{", s2.index("robot_task")) + 1:s2.rindex("}")]
+    text = text.replace("robot_task Big on AID_V5 {", consts + "\nrobot_task Big on AID_V5 {\n" + settings)
+    (tmp_path / "big.rt").write_text(text)
+    (tmp_path / "u.hpp").write_text("int compute(orc::Micros) noexcept { return orc::kOk; }\n")
+    r, took = orc("check", "big.rt", "--root", "/", cwd=tmp_path)
+    _failed(r, "error: the automaton of 'Big' grows past the limit", "waiting here: await start")
+    assert took < 30
