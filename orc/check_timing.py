@@ -5,6 +5,7 @@ Times become integer microseconds here; everything downstream counts logical tim
 from __future__ import annotations
 
 from . import ast, ir
+from .check_bounds import MAX_TIME_US
 from .diagnostics import DiagnosticSink
 from .names import check_identifier
 from .values import Consts, as_int, as_scalar, as_word, fold
@@ -21,6 +22,9 @@ def _us(v: ast.Value, consts: Consts, sink: DiagnosticSink, what: str) -> int | 
     if seconds is None:
         return None
     us = seconds * 1e6
+    if not abs(us) <= MAX_TIME_US:  # also NaN
+        sink.error(v.span, f"{what} is beyond the range of logical time (int64 microseconds)")
+        return None
     if abs(us - round(us)) > 1e-6 * max(1.0, abs(us)):
         sink.error(v.span, f"{what} is not a whole number of microseconds")
         return None

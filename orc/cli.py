@@ -47,6 +47,8 @@ def build_parser() -> argparse.ArgumentParser:
         r.add_argument("-o", "--output", metavar="DIR")
         r.add_argument("--task", help="robot task to build (default: the file's only task)")
         r.add_argument("--set", action="append", default=[], metavar="MODULE.PARAM=VALUE")
+        r.add_argument("--horizon", metavar="DURATION",
+                       help="the longest simulated run allowed, e.g. '3 h' (default 2 h)")
         _root(r)
         if name == "run":
             r.add_argument("--quiet", action="store_true", help="no progress, no summary table")

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 from . import terminal
+from .check_bounds import parse_duration
 from .codegen.names import CodegenError
 from .compiler import Compilation, TaskChoiceError, compile_file
 from .diagnostics import CompileError
@@ -25,7 +26,11 @@ def compile_args(args: argparse.Namespace) -> Compilation | int:
     if not Path(args.file).is_file():
         return error(f"cannot read '{args.file}'")
     try:
-        compiled = compile_file(args.file, args.set, args.task, args.root)
+        horizon = parse_duration(args.horizon) if getattr(args, "horizon", None) else None
+    except ValueError as err:
+        return error(f"--horizon: {err}")
+    try:
+        compiled = compile_file(args.file, args.set, args.task, args.root, horizon)
     except CompileError as err:
         print_diagnostics(err.diagnostics, err.sources)
         return 1

@@ -44,15 +44,15 @@ class Compilation:
 
 
 def compile_file(path: str, overrides: Sequence[str] = (), task: str | None = None,
-                 root: str | None = None) -> Compilation:
+                 root: str | None = None, horizon_us: int | None = None) -> Compilation:
     """Compile robot task `task` (default: the file's only one) of `path`.
 
     overrides: `MODULE.PARAM=VALUE` texts, as `--set` takes them. root: the project root
-    (orc/loader.py). Raises CompileError (with `.sources`) when the program has errors,
+    (orc/loader.py). horizon_us: the longest run allowed (orc/check_bounds.py). Raises CompileError (with `.sources`) when the program has errors,
     TaskChoiceError when there is no task to choose, CodegenError when the generator rejects
     the task.
     """
-    program, sources, diagnostics = check_file(path, overrides, root)
+    program, sources, diagnostics = check_file(path, overrides, root, horizon_us)
     if any(d.severity is Severity.ERROR for d in diagnostics):
         raise CompileError(diagnostics, sources)
     chosen = choose_task(program, path, task)

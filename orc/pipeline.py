@@ -9,6 +9,7 @@ import sys
 from collections.abc import Sequence
 
 from . import ast, ir, terminal
+from .check_bounds import check_horizon
 from .checker import check_program
 from .classes.user import check_body
 from .diagnostics import CompileError, Diagnostic, DiagnosticSink, Severity, render, sort_key
@@ -75,9 +76,10 @@ def load_program(path: str, overrides: Sequence[str] = (),
     return program, sources
 
 
-def check_file(path: str, overrides: Sequence[str] = (),
-               root: str | None = None) -> tuple[ir.Program, dict[str, SourceFile], list[Diagnostic]]:
-    """Load, then check with every well-formed `--set`: a malformed one does not hide spec errors."""
+def check_file(path: str, overrides: Sequence[str] = (), root: str | None = None,
+               horizon_us: int | None = None) -> tuple[ir.Program, dict[str, SourceFile], list[Diagnostic]]:
+    """Load, then check with every well-formed `--set`: a malformed one does not hide spec errors.
+    horizon_us: the longest run allowed (orc/check_bounds.py; default 2 h)."""
     load_sink = DiagnosticSink()
     loaded = load(path, load_sink, root)
     set_sink = DiagnosticSink()
@@ -88,6 +90,8 @@ def check_file(path: str, overrides: Sequence[str] = (),
     program = check_program(loaded.files, check_sink, [s for s in sets if s is not None])
     _check_user_bodies(program, project_root(path, root), check_sink)
     _check_behaviors(program, check_sink)
+    for task in program.tasks:
+        check_horizon(task, check_sink, horizon_us)
     return program, loaded.sources, _dedupe(load_sink.items + set_sink.items + check_sink.items)
 
 

@@ -100,3 +100,46 @@ def test_sixteen_preconditions_fail_at_check_time(tmp_path: Path) -> None:
     r, took = orc("check", "big.rt", "--root", "/", cwd=tmp_path)
     _failed(r, "error: the automaton of 'Big' grows past the limit", "waiting here: await start")
     assert took < 30
+
+
+# ---------------------------------------------------------------- the run: horizon, time, trace
+def test_a_run_beyond_the_horizon_is_refused_at_check_time_with_its_span(tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "summary.json").write_text("previous")
+    for durations, total in (("[1e9 s, 1e9 s]", "2e+09 s"), ("[1e12 s, 1e12 s]", "2e+12 s")):
+        r, took = orc("run", "specs/wrist_2.rt", "--set", f"TG.durations={durations}", "-o", str(out), cwd=ROOT)
+        _failed(r, f"--set[1]:1:14: error: 'TG.durations' add up to {total}", "horizon of 7200 s")
+        assert took < 10 and (out / "summary.json").read_text() == "previous"
+    spec = (ROOT / "specs/wrist_2.rt").read_text().replace('use "common/', f'use "{ROOT}/specs/common/')
+    (tmp_path / "long.rt").write_text(spec.replace("TG.durations = [3 * 90 / 210 s, 3 * 120 / 210 s];",
+                                                   "TG.durations = [7200 s, 1 s];"))
+    r, _ = orc("check", "long.rt", "--root", "/", cwd=tmp_path)
+    _failed(r, "long.rt:15:18: error: 'TG.durations' add up to 7201 s")
+
+
+def test_horizon_option_widens_or_narrows_the_bound(tmp_path: Path) -> None:
+    longer = ["--set", "TG.durations=[4000 s, 1 s]"]
+    r, _ = orc("compile", "specs/wrist_2.rt", *longer, "--horizon", "3 h", "-o", str(tmp_path / "g"), cwd=ROOT)
+    assert r.returncode == 0, r.stderr
+    r, _ = orc("compile", "specs/wrist_2.rt", "--horizon", "4 s", "-o", str(tmp_path / "g"), cwd=ROOT)
+    _failed(r, "error: 'TG.durations' add up to 3 s", "horizon of 4 s")
+    for bad in ("3 parsecs", "1e30 h", "-1 s", "\u0661\u0665 s"):
+        r, _ = orc("compile", "specs/wrist_2.rt", "--horizon", bad, cwd=ROOT)
+        _failed(r, "orc: error: --horizon:")
+
+
+def test_time_values_beyond_int64_microseconds_are_diagnostics(tmp_path: Path) -> None:
+    for period in ("1e15 s", "1e300 s"):
+        (tmp_path / "t.rt").write_text(f'use "{ROOT}/specs/shoulder_2.rt";\n'
+                                       f"robot_task X extends SE3Tracking {{ timing {{ CO: period {period}; }} }}\n")
+        r, _ = orc("check", "t.rt", "--root", "/", cwd=tmp_path)
+        _failed(r, "t.rt:2:56: error: 'period' of 'CO'")
+
+
+def test_a_trace_past_its_size_limit_is_refused_before_the_build(tmp_path: Path) -> None:
+    start = time.monotonic()
+    r = subprocess.run([PY, "-m", "orc", "run", "specs/wrist_2.rt", "-o", str(tmp_path / "r")], cwd=ROOT,
+                       capture_output=True, text=True, env={**os.environ, "ORC_MAX_TRACE_BYTES": "100000"})
+    _failed(r, "orc: error: the trace of this run could take 1 MB (501 rows of 43 numbers, to t = 5 s)")
+    assert time.monotonic() - start < 10 and not (tmp_path / "r").exists()

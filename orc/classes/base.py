@@ -142,6 +142,7 @@ class ClassUnit:
     build: Callable[[ir.RobotTask, ir.Module, ModuleContext], dict[str, Any]] = _no_build
     contribute: Callable[[ir.RobotTask, ir.Module, ModuleContext], Contribution] = _no_contribution
     plant: PlantInterface | None = None  # plant classes only
+    motion: str | None = None  # a vector parameter (s): the commanded motion lasts its sum
     # user modules: rewrite the generic member context (ports and parameters from the spec)
     adapt: Callable[[ir.RobotTask, ir.Module, ModuleContext], ModuleContext] | None = None
     ports_from_spec: bool = False

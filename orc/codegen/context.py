@@ -13,6 +13,7 @@ import heapq
 import math
 
 from .. import ir
+from ..check_bounds import MOTION_MARGIN_US
 from ..classes import COLUMN_GROUPS, Column, Contribution, Metric, unit_of
 from ..classes.base import joint_unit
 from . import atr, names
@@ -30,7 +31,6 @@ from .modules import module_context
 from .probes import port_columns, probe_columns
 
 BASE_RUNTIME = ("types.hpp", "csv.hpp", "sched.hpp", "run.hpp")
-MOTION_MARGIN_US = 2_000_000  # the run's time limit: 2 s after the end of the commanded motion
 
 
 def banner(task: ir.RobotTask) -> str:

@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 from ..compile_cli import compile_args, error
+from .bounds import trace_too_large
 from .build import BuildError, build
 from .run import RunError, read_description, simulate, summary_table
 
@@ -18,6 +19,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     if isinstance(compiled, int):
         return compiled
     out = Path(args.output or Path("runs") / Path(args.file).stem)
+    too_large = trace_too_large(compiled.context)
+    if too_large:
+        return error(too_large)
     try:
         binary, cached = build(compiled.files)
     except BuildError as err:

@@ -84,4 +84,4 @@ UNIT = ClassUnit(
      ParamSpec("mode", "word", default="quintic", words=("quintic", "hold"))),
     "joint-space reference: rest-to-rest quintics from the configuration at activation through "
     "via configurations, or a hold of it",
-    "TG_JOINT.hpp.j2", check=_check, build=_build, contribute=_contribute)
+    "TG_JOINT.hpp.j2", check=_check, build=_build, contribute=_contribute, motion="durations")

@@ -47,4 +47,4 @@ UNIT = ClassUnit(
      ParamSpec("path", "word", default="scalar", words=("scalar", "coordinates"))),
     "reference trajectory in SE(3), eq. (32), through via frames",
     "TG_SE3.hpp.j2", runtime=("se3.hpp", "poly.hpp", "trajectory.hpp"),
-    check=_check, build=_build, contribute=_contribute)
+    check=_check, build=_build, contribute=_contribute, motion="durations")

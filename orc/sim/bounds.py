@@ -1,0 +1,42 @@
+"""The size of a run's trace, bounded before anything is built or run (issue 10, item 2).
+
+The trace has one row per control instant up to the run's time limit; a row holds at most
+25 characters per number (`%.17g` of a negative double with a 3-digit exponent, and a comma),
+the longest state name and every event and automaton output name. That upper bound must stay
+under `ORC_MAX_TRACE_BYTES` (default 4 GiB): beyond it `orc run` stops with an error naming the
+rows and columns, before the build.
+"""
+from __future__ import annotations
+
+import os
+
+from ..codegen.model import TaskContext
+
+DEFAULT_MAX_TRACE_BYTES = 4 * 1024**3
+NUMBER_CHARS = 25
+
+
+def trace_bound(ctx: TaskContext) -> tuple[int, int, int]:
+    """(bytes at most, rows, numeric columns) of the trace of a run to its time limit."""
+    rows = ctx.t_max_us // ctx.trace_period_us + 1
+    text = sum(len(e) + 1 for e in ctx.event_names) + sum(len(o["name"]) + 1 for o in ctx.atr["outputs"])
+    row = len(ctx.columns) * NUMBER_CHARS + 64 + text  # 64: the state's name
+    return rows * row, rows, len(ctx.columns)
+
+
+def max_trace_bytes() -> int:
+    try:
+        return int(os.environ.get("ORC_MAX_TRACE_BYTES", DEFAULT_MAX_TRACE_BYTES))
+    except ValueError:
+        return DEFAULT_MAX_TRACE_BYTES
+
+
+def trace_too_large(ctx: TaskContext) -> str | None:
+    """The error message when the trace could exceed the limit, else None."""
+    size, rows, cols = trace_bound(ctx)
+    limit = max_trace_bytes()
+    if size <= limit:
+        return None
+    return (f"the trace of this run could take {size / 1e6:.0f} MB ({rows} rows of {cols} numbers, "
+            f"to t = {ctx.t_max_us / 1e6:g} s), more than the limit of {limit / 1e6:.0f} MB "
+            "(ORC_MAX_TRACE_BYTES); shorten the run or lengthen the command's period")
