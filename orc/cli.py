@@ -5,6 +5,7 @@ Each command's work lives elsewhere: orc/commands.py names the handler of each c
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 from typing import NoReturn
 
@@ -74,8 +75,14 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _exit_on_signal(signum: int, _frame: object) -> NoReturn:
+    raise SystemExit(128 + signum)
+
+
 def main(argv: list[str] | None = None) -> int:
     terminal.guard()  # no escape code from a spec reaches the terminal (orc/terminal.py)
+    for sig in (signal.SIGTERM, signal.SIGHUP):  # as Ctrl-C: `finally` blocks clean up, children die
+        signal.signal(sig, _exit_on_signal)
     parser = build_parser()
     args = parser.parse_args(argv)
     if not args.command:

@@ -45,6 +45,9 @@ def cmd_compile(args: argparse.Namespace) -> int:
     if isinstance(compiled, int):
         return compiled
     out = Path(args.output or Path("generated") / Path(args.file).stem)
-    changed = write_tree(compiled.files, out)
+    try:
+        changed = write_tree(compiled.files, out)
+    except OSError as err:
+        return error(f"cannot write the generated files in '{out}': {err.strerror or err}")
     print(f"orc: {len(compiled.files)} files in {out} ({len(changed)} changed)")
     return 0

@@ -1,20 +1,28 @@
 """Building a generated task: a cache keyed by a hash of the generated code and the toolchain.
 
 Cache layout: $ORC_CACHE_DIR (default build/cache under the current directory) / <key> / with
-the sources and the `task` binary. A build happens in <key>.tmp-<pid> and is renamed into place
-only when it succeeded, so a failed build never leaves a half-written entry.
+the sources, the `task` binary and `manifest.json` (orc/sim/cache.py: an entry is verified
+before it is reused, and rebuilt when it fails). A build happens in <key>.tmp-<pid> and is
+renamed into place only when it succeeded, so a failed or interrupted build never leaves a
+half-written entry; make runs in its own process group and dies with orc (orc/sim/proc.py).
 """
 from __future__ import annotations
 
 import os
 import shutil
 import subprocess
+import sys
 import sysconfig
 from dataclasses import dataclass
 from pathlib import Path
 
+from .. import terminal
 from ..codegen.render import content_hash
 from ..files import write_tree
+from . import cache
+from . import proc as proc_mod
+
+LAYOUT = "\ncache layout 2: manifest.json"  # in the key: entries of another layout never meet
 
 
 class BuildError(Exception):
@@ -57,23 +65,39 @@ def cache_root() -> Path:
 def build(files: dict[str, str], tc: Toolchain | None = None) -> tuple[Path, bool]:
     """(path of the binary, True when it was reused from the cache)."""
     tc = tc or toolchain()
-    key = content_hash(files, tc.describe())
-    final = cache_root() / key
-    binary = final / "task"
-    if binary.is_file():
-        return binary, True
-    tmp = cache_root() / f"{key}.tmp-{os.getpid()}"
-    shutil.rmtree(tmp, ignore_errors=True)
-    write_tree(files, tmp)
-    cmd = ["make", "-s", f"CXX={tc.cxx}", f"CXXFLAGS={tc.cxxflags}", f"LDFLAGS={tc.ldflags}",
-           f"EIGEN_INC={tc.eigen}"]
-    proc = subprocess.run(cmd, cwd=tmp, capture_output=True, text=True)
-    if proc.returncode != 0:
-        shutil.rmtree(tmp, ignore_errors=True)
-        lines = (proc.stdout + proc.stderr).strip().splitlines()
-        raise BuildError("\n".join(lines[:40]) + ("\n..." if len(lines) > 40 else ""))
+    key = content_hash(files, tc.describe() + LAYOUT)
+    root = cache_root()
+    if root.exists() and not root.is_dir():
+        raise BuildError(f"the build cache '{root}' is not a directory (ORC_CACHE_DIR)")
+    final = root / key
+    why = cache.problem(final, key)
+    if why is None:
+        return final / "task", True
+    if why != "missing":
+        print(terminal.field(f"orc: warning: cache entry {final} refused: {why}; rebuilding"), file=sys.stderr)
+        cache.discard(final)
+    proc_mod.clean_stale(root)  # the temporary folders of builds killed with SIGKILL
+    _make(files, tc, key, root / f"{key}.tmp-{os.getpid()}", final)
+    return final / "task", False
+
+
+def _make(files: dict[str, str], tc: Toolchain, key: str, tmp: Path, final: Path) -> None:
+    """Build in `tmp`, then rename it to `final`; `tmp` never outlives this call."""
     try:
-        os.replace(tmp, final)
-    except OSError:  # another process won the race: use its build
         shutil.rmtree(tmp, ignore_errors=True)
-    return binary, False
+        write_tree(files, tmp)
+        cmd = ["make", "-s", f"CXX={tc.cxx}", f"CXXFLAGS={tc.cxxflags}", f"LDFLAGS={tc.ldflags}",
+               f"EIGEN_INC={tc.eigen}"]
+        proc = proc_mod.run(cmd, cwd=tmp, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        if proc.returncode != 0:
+            lines = (proc.stdout + proc.stderr).strip().splitlines()
+            raise BuildError("\n".join(lines[:40]) + ("\n..." if len(lines) > 40 else ""))
+        cache.write_manifest(tmp, key, files)
+        try:
+            os.replace(tmp, final)
+        except OSError:  # another process won the race: use its build
+            pass
+    except OSError as err:
+        raise BuildError(f"cannot build in '{tmp}': {err.strerror or err}") from None
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)

@@ -33,6 +33,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         summary = simulate(binary, out, quiet=args.quiet)
     except RunError as err:
         return error(f"{err}; previous results in {out} left as they were")
+    except OSError as err:  # the output folder: a file, read-only, a trace.csv that is a folder
+        return error(f"cannot write the results in '{out}': {err.strerror or err}")
     if not args.quiet:
         print(summary_table(summary, read_description(out)))
         print(f"orc: wrote {out / 'trace.csv'} and {out / 'summary.json'}")

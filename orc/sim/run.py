@@ -3,10 +3,12 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import subprocess
 from pathlib import Path
 from typing import Any
+
+from . import proc as proc_mod
+from .commit import commit
 
 
 class RunError(Exception):
@@ -19,6 +21,7 @@ def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False,
 
     `t_max` (s): end the run at this simulated time if the task's own limit is later."""
     out.mkdir(parents=True, exist_ok=True)
+    proc_mod.clean_stale(out)  # the temporary files of a run killed with SIGKILL
     tag = f".tmp-{os.getpid()}"
     trace, summary = out / ("trace.csv" + tag), out / ("summary.json" + tag)
     cmd = [str(binary.resolve()), "--trace", str(trace), "--summary", str(summary)]
@@ -29,17 +32,12 @@ def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False,
     if t_max is not None:
         cmd += ["--t-max", repr(float(t_max))]
     try:
-        proc = subprocess.run(cmd, stderr=subprocess.PIPE if quiet else None, text=True)
+        proc = proc_mod.run(cmd, stderr=subprocess.PIPE if quiet else None, text=True)
         if proc.returncode != 0:
             raise RunError(f"the simulator exited with status {proc.returncode}"
                            + (f": {proc.stderr.strip()}" if proc.stderr else ""))
-        data = json.loads(summary.read_text())
-        described = binary.parent / "trace.json"  # the columns' units, written by the generator
-        if described.is_file():
-            shutil.copyfile(described, out / "trace.json")
-        os.replace(trace, out / "trace.csv")
-        os.replace(summary, out / "summary.json")
-        return data
+        # trace.json: the columns' units, written by the generator beside the binary
+        return commit(out, trace, summary, binary.parent / "trace.json")
     finally:
         for p in (trace, summary):
             if p.exists():
@@ -52,7 +50,8 @@ def read_description(out: Path) -> dict[str, Any] | None:
     return json.loads(p.read_text()) if p.is_file() else None
 
 
-_RUN_KEYS = ("spec", "task", "end_reason", "t_end", "warnings", "allocations_in_loop", "sim_wall_s")
+_RUN_KEYS = ("spec", "task", "end_reason", "t_end", "warnings", "allocations_in_loop", "sim_wall_s",
+             "trace_sha256", "trace_bytes")
 
 
 def _scaled(value: float | list[float] | None, unit: str) -> str:
