@@ -2,6 +2,8 @@
 from __future__ import annotations
 
 import functools
+import math
+import re
 
 from lark import Lark, Token, Tree
 from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput, UnexpectedToken
@@ -124,11 +126,26 @@ def check_depth(tree: Tree[Token], source: SourceFile) -> None:
         stack.extend((c, depth + 1) for c in node.children if isinstance(c, Tree))
 
 
+def check_numbers(tree: Tree[Token], source: SourceFile) -> None:
+    """Reject a number that a double cannot hold: `1e-400` (it would read as 0), `1e400`."""
+    bad = []
+    for tok in tree.scan_values(lambda v: isinstance(v, Token) and v.type == "NUMBER"):
+        x = float(tok)
+        mantissa = re.split("[eE]", str(tok))[0]
+        if math.isinf(x) or (x == 0.0 and re.search("[1-9]", mantissa)):
+            what = "too large" if math.isinf(x) else "too small (it would read as 0)"
+            span = source.span_of(tok)
+            bad.append(Diagnostic(Severity.ERROR, span, f"number '{tok}' is {what} for a double"))
+    if bad:
+        raise CompileError(bad)
+
+
 def parse(source: SourceFile, start: str = "start") -> Tree[Token]:
     """Parse `source` from rule `start`; raise CompileError with one syntax diagnostic."""
     try:
         tree = _lark().parse(source.text, start=start)
         check_depth(tree, source)
+        check_numbers(tree, source)
         return tree
     except UnexpectedInput as err:
         raise CompileError([syntax_diagnostic(err, source)]) from None

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
+import re
 import sys
 
 import numpy as np
@@ -54,11 +56,19 @@ def _select(robots: tuple[Robot, ...], name: str | None, path: str) -> Robot | N
     return robots[0]
 
 
+_NUMBER = re.compile(r"^[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?$", re.ASCII)
+
+
 def _values(text: str, robot: Robot, flag: str) -> np.ndarray:
-    try:
-        vals = [float(x) for x in text.replace(" ", "").split(",") if x != ""]
-    except ValueError:
-        raise ValueError(f"{flag}: expected comma-separated numbers, got '{text}'") from None
+    items = [x.strip() for x in text.split(",")]
+    if items and items[-1] == "":
+        items.pop()  # a trailing comma
+    vals = []
+    for x in items:  # ASCII decimal numbers only: `1 2` is not 12, `١٥` is not 15
+        v = float(x) if _NUMBER.match(x) else math.nan
+        if not math.isfinite(v) or (v == 0.0 and re.search("[1-9]", re.split("[eE]", x)[0])):
+            raise ValueError(f"{flag}: expected comma-separated finite numbers, got '{x}' in '{text}'")
+        vals.append(v)
     if len(vals) != robot.dof:
         raise ValueError(f"{flag}: robot {robot.name} has {robot.dof} joints, got {len(vals)} "
                          "values")
@@ -73,7 +83,18 @@ def _json(ev: numeric.Evaluation) -> str:
         "M": ev.M.tolist(),
         "N": ev.N.tolist(),
     }
-    return json.dumps(doc) + "\n"
+    return json.dumps(_finite(doc), allow_nan=False) + "\n"
+
+
+def _finite(x: object) -> object:
+    """NaN and infinities as null: JSON has no spelling for them."""
+    if isinstance(x, float):
+        return x if math.isfinite(x) else None
+    if isinstance(x, list):
+        return [_finite(v) for v in x]
+    if isinstance(x, dict):
+        return {k: _finite(v) for k, v in x.items()}
+    return x
 
 
 def _fmt_rows(A: np.ndarray, indent: str = "  ") -> list[str]:

@@ -60,10 +60,15 @@ def _scaled(value: float | list[float] | None, unit: str) -> str:
     if value is None:
         return "none"
     if isinstance(value, list):
-        return " ".join(f"{v:.4g}" for v in value) + ("" if unit in ("", "1", "joint") else f" {unit}")
+        return " ".join(f"{v:.4g}" if isinstance(v, (int, float)) else "nan" for v in value) + ("" if unit in ("", "1", "joint") else f" {unit}")
     if unit in ("m", "rad") and abs(value) < 1.0:
         return f"{1e3 * value:.2f} m{unit}"
     return f"{value:.4g} {unit}" if unit not in ("", "1") else f"{value:.4g}"
+
+
+def _cell(v: float | None, digits: int) -> str:
+    """A per-joint value; null in the summary (a non-finite value: a diverged run) as `nan`."""
+    return f"{v:9.{digits}f}" if isinstance(v, (int, float)) else f"{'nan':>9}"
 
 
 def _joint_rows(s: dict[str, Any], joints: list[dict[str, str]]) -> list[str]:
@@ -72,9 +77,9 @@ def _joint_rows(s: dict[str, Any], joints: list[dict[str, str]]) -> list[str]:
     speed = ["rad/s" if u == "rad" else "m/s" for u in units]
     force = ["N m" if u == "rad" else "N" for u in units]
     return ["  joint                       " + "".join(f"{i + 1:>9d}" for i in range(n)),
-            "  max |qdot|                  " + "".join(f"{v:9.3f}" for v in s["max_qd"])
+            "  max |qdot|                  " + "".join(_cell(v, 3) for v in s["max_qd"])
             + "   " + " ".join(sorted(set(speed))),
-            "  max |torque|                " + "".join(f"{v:9.2f}" for v in s["max_tau"])
+            "  max |torque|                " + "".join(_cell(v, 2) for v in s["max_tau"])
             + "   " + " ".join(sorted(set(force))),
             "  joint units                 " + "".join(f"{u:>9}" for u in units)]
 
@@ -85,7 +90,8 @@ def summary_table(s: dict[str, Any], described: dict[str, Any] | None = None) ->
     d = described or {"metrics": [{"key": k, "kind": "first_event" if k.startswith("t_") else "",
                                    "unit": "s" if k.startswith("t_") else "1", "label": ""}
                                   for k, v in s.items() if k not in _RUN_KEYS and not isinstance(v, (dict, list, str))]}
-    rows = [f"{s['task']} ({s['spec']}): {s['end_reason']} at t = {s['t_end']:.3f} s"]
+    t_end = s["t_end"] if isinstance(s.get("t_end"), (int, float)) else float("nan")
+    rows = [f"{s['task']} ({s['spec']}): {s['end_reason']} at t = {t_end:.3f} s"]
     rows += _joint_rows(s, d.get("joints", []))
     for m in d.get("metrics", []):
         if m["key"] in ("max_qd", "max_tau") or m["key"] not in s:
@@ -96,6 +102,6 @@ def summary_table(s: dict[str, Any], described: dict[str, Any] | None = None) ->
     for name, t in (s.get("events") or {}).items():
         rows.append(f"  event {name:<22}{'never' if t is None else f'first at {t:.3f} s'}")
     wall = s.get("sim_wall_s") or 0.0
-    speed = f" ({s['t_end'] / wall:.0f} simulated s per wall s)" if wall > 0 else ""
+    speed = f" ({t_end / wall:.0f} simulated s per wall s)" if wall > 0 else ""
     rows.append(f"  simulation loop             {wall * 1e3:.2f} ms{speed}")
     return "\n".join(rows)
