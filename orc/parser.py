@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import functools
-import math
 import re
 
 from lark import Lark, Token, Tree
@@ -127,15 +126,15 @@ def check_depth(tree: Tree[Token], source: SourceFile) -> None:
 
 
 def check_numbers(tree: Tree[Token], source: SourceFile) -> None:
-    """Reject a number that a double cannot hold: `1e-400` (it would read as 0), `1e400`."""
+    """Reject a number that underflows a double: `1e-400` would read as 0 (one that overflows
+    reads as infinity, which the value checks report as out of range)."""
     bad = []
     for tok in tree.scan_values(lambda v: isinstance(v, Token) and v.type == "NUMBER"):
         x = float(tok)
         mantissa = re.split("[eE]", str(tok))[0]
-        if math.isinf(x) or (x == 0.0 and re.search("[1-9]", mantissa)):
-            what = "too large" if math.isinf(x) else "too small (it would read as 0)"
-            span = source.span_of(tok)
-            bad.append(Diagnostic(Severity.ERROR, span, f"number '{tok}' is {what} for a double"))
+        if x == 0.0 and re.search("[1-9]", mantissa):
+            bad.append(Diagnostic(Severity.ERROR, source.span_of(tok),
+                                  f"number '{tok}' is too small for a double (it would read as 0)"))
     if bad:
         raise CompileError(bad)
 

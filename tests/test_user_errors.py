@@ -21,8 +21,8 @@ def orc(*args: str) -> subprocess.CompletedProcess:
 
 @pytest.mark.parametrize("value, message", [
     ("\u0661\u0665", "--set[1]:1:6: error: syntax error"),
-    ("1e-400", "--set[1]:1:6: error: number '1e-400' is too small (it would read as 0) for a double"),
-    ("1e400", "--set[1]:1:6: error: number '1e400' is too large for a double"),
+    ("1e-400", "--set[1]:1:6: error: number '1e-400' is too small for a double (it would read as 0)"),
+    ("1e400", "--set[1]:1:6: error: 'CO.k' is out of range"),
 ])
 def test_set_numbers_are_ascii_and_representable(value: str, message: str) -> None:
     r = orc("dump", "--stage", "ir", "specs/wrist_2.rt", "--set", f"CO.k={value}")
