@@ -33,7 +33,7 @@ def test_set_numbers_are_ascii_and_representable(value: str, message: str) -> No
                                "inf,0,0,0,0,0"])
 def test_model_reads_only_finite_ascii_numbers(q: str) -> None:
     r = orc("model", "specs/robots/aid_v5.robot", "--q", q, "--json")
-    assert r.returncode == 1 and r.stderr.startswith("orc: error: --q: expected comma-separated finite numbers")
+    assert r.returncode == 1 and r.stderr.startswith("orc: error: --q: expected comma-separated numbers (finite, ASCII digits)")
     assert r.stdout == ""
 
 

@@ -67,7 +67,7 @@ def _values(text: str, robot: Robot, flag: str) -> np.ndarray:
     for x in items:  # ASCII decimal numbers only: `1 2` is not 12, `١٥` is not 15
         v = float(x) if _NUMBER.match(x) else math.nan
         if not math.isfinite(v) or (v == 0.0 and re.search("[1-9]", re.split("[eE]", x)[0])):
-            raise ValueError(f"{flag}: expected comma-separated finite numbers, got '{x}' in '{text}'")
+            raise ValueError(f"{flag}: expected comma-separated numbers (finite, ASCII digits), got '{x}' in '{text}'")
         vals.append(v)
     if len(vals) != robot.dof:
         raise ValueError(f"{flag}: robot {robot.name} has {robot.dof} joints, got {len(vals)} "
