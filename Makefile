@@ -1,17 +1,17 @@
-# orc: every target sets up what it needs from nothing (a venv and `pip install -e .[test]`).
+# orc: every target sets up what it needs from nothing (a venv and `pip install -e .[test,fuzz]`).
 PYTHON ?= python3
 VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: all setup demo test property golden bench lint typecheck clean
+.PHONY: all setup demo test property fuzz soak golden bench lint typecheck clean
 
 all: test
 
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[test]'
+	$(PY) -m pip install -q -e '.[test,fuzz]'
 	touch $(STAMP)
 
 setup: $(STAMP)
@@ -31,6 +31,16 @@ PROPERTY_CHECKS ?= 1000
 property: $(STAMP)
 	ORC_PROPERTY_TASKS=$(PROPERTY_TASKS) ORC_PROPERTY_CHECKS=$(PROPERTY_CHECKS) \
 	  $(PY) -m pytest tests/test_check_compile_property.py
+
+## Coverage-guided fuzzing of the front end (atheris) for FUZZ_SECONDS (`make test`: 20 s);
+## a crash becomes an input in tests/fuzz/regressions/.
+FUZZ_SECONDS ?= 600
+fuzz: $(STAMP)
+	ORC_FUZZ_SECONDS=$(FUZZ_SECONDS) $(PY) -m pytest tests/test_fuzz.py
+
+## The soak run alone (one hour of simulated time; also part of `make test`).
+soak: $(STAMP)
+	$(PY) -m pytest tests/test_soak.py
 
 ## Rewrite every golden file (generated C++, diagnostics, traces); review with `git diff`.
 golden: $(STAMP)
