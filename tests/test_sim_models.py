@@ -220,7 +220,7 @@ def test_perturbed_model_header_is_generated_and_deterministic() -> None:
         a, b = (compile_file("specs/shoulder_2.rt", CO_SETS).files for _ in range(2))
     finally:
         os.chdir(cwd)
-    assert a == b and "aid_v5_perturbed.hpp" in a
-    assert "struct AID_V5_perturbed" in a["aid_v5_perturbed.hpp"]
-    assert "AID_V5_perturbed::mass_matrix" in a["mt_CO.hpp"]
+    assert a == b and "robot_aid_v5_perturbed.hpp" in a
+    assert "struct robot_AID_V5_perturbed" in a["robot_aid_v5_perturbed.hpp"]
+    assert "robot_AID_V5_perturbed::mass_matrix" in a["mt_CO.hpp"]
     assert "1.2, 0.8, 1.2, 0.8, 1.2, 0.8" in a["mt_CO.hpp"]
