@@ -33,7 +33,8 @@ class CompileError(Exception):
     """
 
     def __init__(self, diagnostics: list[Diagnostic], sources: dict[str, SourceFile] | None = None):
-        super().__init__(f"{len(diagnostics)} diagnostic(s)")
+        first = f": {diagnostics[0].span}: {diagnostics[0].message}" if diagnostics else ""
+        super().__init__(f"{len(diagnostics)} diagnostic(s){first}")
         self.diagnostics = diagnostics
         self.sources: dict[str, SourceFile] = dict(sources or {})
 

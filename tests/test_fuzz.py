@@ -19,12 +19,14 @@ SEEDS = [ROOT / "specs", ROOT / "tests" / "diagnostics", ROOT / "tests" / "ester
 
 
 @pytest.mark.parametrize("path", REGRESSIONS, ids=[p.name for p in REGRESSIONS])
-def test_regression_inputs_give_diagnostics(path: Path) -> None:
+def test_regression_inputs_give_diagnostics(path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     sys.path.insert(0, str(TARGET.parent))
     try:
         import fuzz_frontend
     finally:
         sys.path.pop(0)
+    for name, value in fuzz_frontend.SMALL_LIMITS.items():
+        monkeypatch.setenv(name, value)
     fuzz_frontend.run_one(path.read_bytes())
 
 

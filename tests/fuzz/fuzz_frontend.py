@@ -18,9 +18,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 # small automata: the limits themselves are tested elsewhere; here they keep each input fast
-os.environ.setdefault("ORC_MAX_STATES", "300")
-os.environ.setdefault("ORC_MAX_TRANSITIONS", "3000")
-os.environ.setdefault("ORC_MAX_AUTOMATON_SECONDS", "2")
+# (set in the fuzzing process only: an import for the replay must not change the test run's)
+SMALL_LIMITS = {"ORC_MAX_STATES": "300", "ORC_MAX_TRANSITIONS": "3000", "ORC_MAX_AUTOMATON_SECONDS": "2"}
 _WORK = Path(tempfile.mkdtemp(prefix="orc-fuzz-"))
 shutil.copytree(ROOT / "specs", _WORK / "specs")
 _SPEC = _WORK / "specs" / "fuzz.rt"
@@ -77,6 +76,7 @@ def run_one(data: bytes) -> None:
 def main() -> None:
     import atheris
 
+    os.environ.update(SMALL_LIMITS)
     with atheris.instrument_imports(include=["orc"]):
         _imports()
     atheris.Setup(sys.argv, run_one)
