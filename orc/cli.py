@@ -5,16 +5,17 @@ Each command's work lives elsewhere: orc/commands.py names the handler of each c
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 from typing import NoReturn
 
-from . import __version__
+from . import __version__, terminal
 
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:  # usage errors exit 2, like argparse, without traceback
         self.print_usage(sys.stderr)
-        print(f"orc: error: {message}", file=sys.stderr)
+        terminal.error(message)
         raise SystemExit(2)
 
 
@@ -47,6 +48,8 @@ def build_parser() -> argparse.ArgumentParser:
         r.add_argument("-o", "--output", metavar="DIR")
         r.add_argument("--task", help="robot task to build (default: the file's only task)")
         r.add_argument("--set", action="append", default=[], metavar="MODULE.PARAM=VALUE")
+        r.add_argument("--horizon", metavar="DURATION",
+                       help="the longest simulated run allowed, e.g. '3 h' (default 2 h)")
         _root(r)
         if name == "run":
             r.add_argument("--quiet", action="store_true", help="no progress, no summary table")
@@ -72,7 +75,14 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _exit_on_signal(signum: int, _frame: object) -> NoReturn:
+    raise SystemExit(128 + signum)
+
+
 def main(argv: list[str] | None = None) -> int:
+    terminal.guard()  # no escape code from a spec reaches the terminal (orc/terminal.py)
+    for sig in (signal.SIGTERM, signal.SIGHUP):  # as Ctrl-C: `finally` blocks clean up, children die
+        signal.signal(sig, _exit_on_signal)
     parser = build_parser()
     args = parser.parse_args(argv)
     if not args.command:
@@ -86,6 +96,9 @@ def main(argv: list[str] | None = None) -> int:
         return HANDLERS[args.command](args)
     except KeyboardInterrupt:
         return 130
+    except RecursionError:  # the parsers bound nesting (parser.check_depth); this is the last net
+        return terminal.error("the input nests too deeply for orc (Python's recursion limit); "
+                              "split it into smaller modules or expressions")
     except BrokenPipeError:  # `orc dump ... | head`: the reader left; not an error of ours
         sys.stderr.close()
         return 0

@@ -3,9 +3,10 @@ diagnostics or `orc: error: ...` lines and exit status 1, never tracebacks."""
 from __future__ import annotations
 
 import argparse
-import sys
 from pathlib import Path
 
+from . import terminal
+from .check_bounds import parse_duration
 from .codegen.names import CodegenError
 from .compiler import Compilation, TaskChoiceError, compile_file
 from .diagnostics import CompileError
@@ -14,8 +15,7 @@ from .pipeline import print_diagnostics
 
 
 def error(msg: str) -> int:
-    print(f"orc: error: {msg}", file=sys.stderr)
-    return 1
+    return terminal.error(msg)
 
 
 def compile_args(args: argparse.Namespace) -> Compilation | int:
@@ -26,7 +26,11 @@ def compile_args(args: argparse.Namespace) -> Compilation | int:
     if not Path(args.file).is_file():
         return error(f"cannot read '{args.file}'")
     try:
-        compiled = compile_file(args.file, args.set, args.task, args.root)
+        horizon = parse_duration(args.horizon) if getattr(args, "horizon", None) else None
+    except ValueError as err:
+        return error(f"--horizon: {err}")
+    try:
+        compiled = compile_file(args.file, args.set, args.task, args.root, horizon)
     except CompileError as err:
         print_diagnostics(err.diagnostics, err.sources)
         return 1
@@ -41,6 +45,9 @@ def cmd_compile(args: argparse.Namespace) -> int:
     if isinstance(compiled, int):
         return compiled
     out = Path(args.output or Path("generated") / Path(args.file).stem)
-    changed = write_tree(compiled.files, out)
+    try:
+        changed = write_tree(compiled.files, out)
+    except OSError as err:
+        return error(f"cannot write the generated files in '{out}': {err.strerror or err}")
     print(f"orc: {len(compiled.files)} files in {out} ({len(changed)} changed)")
     return 0

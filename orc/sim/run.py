@@ -3,10 +3,12 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import subprocess
 from pathlib import Path
 from typing import Any
+
+from . import proc as proc_mod
+from .commit import commit
 
 
 class RunError(Exception):
@@ -19,6 +21,7 @@ def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False,
 
     `t_max` (s): end the run at this simulated time if the task's own limit is later."""
     out.mkdir(parents=True, exist_ok=True)
+    proc_mod.clean_stale(out)  # the temporary files of a run killed with SIGKILL
     tag = f".tmp-{os.getpid()}"
     trace, summary = out / ("trace.csv" + tag), out / ("summary.json" + tag)
     cmd = [str(binary.resolve()), "--trace", str(trace), "--summary", str(summary)]
@@ -29,17 +32,12 @@ def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False,
     if t_max is not None:
         cmd += ["--t-max", repr(float(t_max))]
     try:
-        proc = subprocess.run(cmd, stderr=subprocess.PIPE if quiet else None, text=True)
+        proc = proc_mod.run(cmd, stderr=subprocess.PIPE if quiet else None, text=True)
         if proc.returncode != 0:
             raise RunError(f"the simulator exited with status {proc.returncode}"
                            + (f": {proc.stderr.strip()}" if proc.stderr else ""))
-        data = json.loads(summary.read_text())
-        described = binary.parent / "trace.json"  # the columns' units, written by the generator
-        if described.is_file():
-            shutil.copyfile(described, out / "trace.json")
-        os.replace(trace, out / "trace.csv")
-        os.replace(summary, out / "summary.json")
-        return data
+        # trace.json: the columns' units, written by the generator beside the binary
+        return commit(out, trace, summary, binary.parent / "trace.json")
     finally:
         for p in (trace, summary):
             if p.exists():
@@ -52,7 +50,8 @@ def read_description(out: Path) -> dict[str, Any] | None:
     return json.loads(p.read_text()) if p.is_file() else None
 
 
-_RUN_KEYS = ("spec", "task", "end_reason", "t_end", "warnings", "allocations_in_loop", "sim_wall_s")
+_RUN_KEYS = ("spec", "task", "end_reason", "t_end", "warnings", "allocations_in_loop", "sim_wall_s",
+             "trace_sha256", "trace_bytes")
 
 
 def _scaled(value: float | list[float] | None, unit: str) -> str:
@@ -61,10 +60,15 @@ def _scaled(value: float | list[float] | None, unit: str) -> str:
     if value is None:
         return "none"
     if isinstance(value, list):
-        return " ".join(f"{v:.4g}" for v in value) + ("" if unit in ("", "1", "joint") else f" {unit}")
+        return " ".join(f"{v:.4g}" if isinstance(v, (int, float)) else "nan" for v in value) + ("" if unit in ("", "1", "joint") else f" {unit}")
     if unit in ("m", "rad") and abs(value) < 1.0:
         return f"{1e3 * value:.2f} m{unit}"
     return f"{value:.4g} {unit}" if unit not in ("", "1") else f"{value:.4g}"
+
+
+def _cell(v: float | None, digits: int) -> str:
+    """A per-joint value; null in the summary (a non-finite value: a diverged run) as `nan`."""
+    return f"{v:9.{digits}f}" if isinstance(v, (int, float)) else f"{'nan':>9}"
 
 
 def _joint_rows(s: dict[str, Any], joints: list[dict[str, str]]) -> list[str]:
@@ -73,9 +77,9 @@ def _joint_rows(s: dict[str, Any], joints: list[dict[str, str]]) -> list[str]:
     speed = ["rad/s" if u == "rad" else "m/s" for u in units]
     force = ["N m" if u == "rad" else "N" for u in units]
     return ["  joint                       " + "".join(f"{i + 1:>9d}" for i in range(n)),
-            "  max |qdot|                  " + "".join(f"{v:9.3f}" for v in s["max_qd"])
+            "  max |qdot|                  " + "".join(_cell(v, 3) for v in s["max_qd"])
             + "   " + " ".join(sorted(set(speed))),
-            "  max |torque|                " + "".join(f"{v:9.2f}" for v in s["max_tau"])
+            "  max |torque|                " + "".join(_cell(v, 2) for v in s["max_tau"])
             + "   " + " ".join(sorted(set(force))),
             "  joint units                 " + "".join(f"{u:>9}" for u in units)]
 
@@ -86,7 +90,8 @@ def summary_table(s: dict[str, Any], described: dict[str, Any] | None = None) ->
     d = described or {"metrics": [{"key": k, "kind": "first_event" if k.startswith("t_") else "",
                                    "unit": "s" if k.startswith("t_") else "1", "label": ""}
                                   for k, v in s.items() if k not in _RUN_KEYS and not isinstance(v, (dict, list, str))]}
-    rows = [f"{s['task']} ({s['spec']}): {s['end_reason']} at t = {s['t_end']:.3f} s"]
+    t_end = s["t_end"] if isinstance(s.get("t_end"), (int, float)) else float("nan")
+    rows = [f"{s['task']} ({s['spec']}): {s['end_reason']} at t = {t_end:.3f} s"]
     rows += _joint_rows(s, d.get("joints", []))
     for m in d.get("metrics", []):
         if m["key"] in ("max_qd", "max_tau") or m["key"] not in s:
@@ -97,6 +102,6 @@ def summary_table(s: dict[str, Any], described: dict[str, Any] | None = None) ->
     for name, t in (s.get("events") or {}).items():
         rows.append(f"  event {name:<22}{'never' if t is None else f'first at {t:.3f} s'}")
     wall = s.get("sim_wall_s") or 0.0
-    speed = f" ({s['t_end'] / wall:.0f} simulated s per wall s)" if wall > 0 else ""
+    speed = f" ({t_end / wall:.0f} simulated s per wall s)" if wall > 0 else ""
     rows.append(f"  simulation loop             {wall * 1e3:.2f} ms{speed}")
     return "\n".join(rows)
