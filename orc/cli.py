@@ -51,6 +51,9 @@ def build_parser() -> argparse.ArgumentParser:
         if name == "run":
             r.add_argument("--quiet", action="store_true", help="no progress, no summary table")
             r.add_argument("--plots", action="store_true", help="also write PNG plots")
+            r.add_argument("--fail-on", metavar="KINDS",
+                           help="exit 7 when a handled exception of these kinds fired, e.g. T3,T2 "
+                                "(default: handled exceptions exit 0)")
 
     m = sub.add_parser("model", help="evaluate a robot's models at a configuration")
     m.add_argument("file", metavar="ROBOTFILE")

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 from . import ir
 from .codegen.atr import automaton_files
@@ -69,6 +70,9 @@ def compile_file(path: str, overrides: Sequence[str] = (), task: str | None = No
 def choose_task(program: ir.Program, path: str, name: str | None) -> ir.RobotTask:
     """Task `name` of the program, or its only task when `name` is None."""
     tasks = [t for t in program.tasks if name is None or t.name == name]
+    own = [t for t in tasks if _same_file(t.span.path, path)]
+    if name is None and len(own) == 1:  # the one task the file itself declares, not its `use`s'
+        return own[0]
     if not tasks:
         raise TaskChoiceError(f"no robot task '{name}' in '{path}'" if name
                               else f"'{path}' declares no robot task")
@@ -77,3 +81,10 @@ def choose_task(program: ir.Program, path: str, name: str | None) -> ir.RobotTas
         raise TaskChoiceError(f"'{path}' declares {len(tasks)} robot tasks ({names}); "
                               "choose one with --task")
     return tasks[0]
+
+
+def _same_file(a: str, b: str) -> bool:
+    try:
+        return Path(a).resolve() == Path(b).resolve()
+    except OSError:
+        return a == b

@@ -68,8 +68,10 @@ def test_errors_carry_their_sources() -> None:
 def test_no_task_and_several_tasks_are_clear_errors() -> None:
     with pytest.raises(orc.TaskChoiceError, match="'specs/robots/aid_v5.robot' declares no robot task"):
         orc.compile_file("specs/robots/aid_v5.robot")
-    with pytest.raises(orc.TaskChoiceError, match=r"declares 2 robot tasks \(.*\); choose one"):
-        orc.compile_file("specs/examples/tracking_guard.rt")
+    with pytest.raises(orc.TaskChoiceError, match=r"declares 3 robot tasks \(.*\); choose one"):
+        orc.compile_file("tests/specs/two_tasks.rt")  # two of its own, one of the file it uses
+    # a file `use`-ing a file with tasks compiles the one task it declares (issue 9, item 5)
+    assert orc.compile_file("specs/examples/tracking_guard.rt").task.name == "TrackingGuard"
     with pytest.raises(orc.TaskChoiceError, match="no robot task 'Nope' in"):
         orc.compile_file("specs/shoulder_2.rt", task="Nope")
     assert orc.compile_file("specs/examples/tracking_guard.rt", task="TrackingGuard").task.name == "TrackingGuard"

@@ -59,6 +59,7 @@ using Robot = orc::robots::AID_V5;
 #include "mt_LIM.hpp"
 
 constexpr const char* kTimeLimit = "time_limit";  // the end reason until another one is set
+constexpr const char* kNotStarted = "precondition_not_met";  // time limit before Activate
 constexpr int kColumns = 43;
 constexpr int kProbes = 195;
 constexpr int kEvents = 6;
@@ -585,8 +586,8 @@ void probe_row(orc::Micros t, orc::CsvWriter& w) noexcept {
 }
 
 /// summary.json: run facts, per-joint peaks, class metrics, first instant of every event.
-bool write_summary(const char* path, const char* end_reason, double t_end, double wall, int warnings,
-                   long allocations, const MetricTable& mt,
+bool write_summary(const char* path, const char* end_reason, double t_end, orc::Micros t_event,
+                   const char* end_by, double wall, int warnings, long allocations, const MetricTable& mt,
                    const std::array<orc::Micros, kEvents + 1>& first) noexcept {
   orc::JsonWriter j;
   if (!j.open(path)) return false;
@@ -594,6 +595,8 @@ bool write_summary(const char* path, const char* end_reason, double t_end, doubl
   j.raw("task", "Shoulder1");
   j.str("end_reason", end_reason);
   j.num("t_end", t_end);
+  j.time("t_event", t_event);  // the instant the ending event fired (T2, T3, GoodEnd), else null
+  j.str("end_by", end_by);     // the module(s) emitting that event, else ""
   j.nums("max_qd", mt.values.data() + mt.offset[0], mt.size[0]);
   j.nums("max_tau", mt.values.data() + mt.offset[1], mt.size[1]);
   j.num("max_pos_err", mt.values[mt.offset[2]]);
@@ -603,6 +606,10 @@ bool write_summary(const char* path, const char* end_reason, double t_end, doubl
   j.time("t_detect", first[3]);
   j.begin("events");
   for (int i = 0; i < kEvents; ++i) j.time(kEventNames[i], first[i]);
+  j.end();
+  j.begin("preconditions");  // the first instant of each pre-condition event, null: never
+  j.time("start", first[1]);
+  j.time("init_ok", first[2]);
   j.end();
   j.integer("warnings", warnings);
   if (allocations >= 0) j.integer("allocations_in_loop", allocations);
@@ -643,6 +650,8 @@ int main(int argc, char** argv) {
   bool active = false, braking = false, ended = false;
   [[maybe_unused]] orc::Micros t_act = -1;  // activation instant (us), -1 before (read by modules)
   const char* end_reason = kTimeLimit;
+  orc::Micros t_event = -1;  // us, the instant of the event that ended the run
+  const char* end_by = "";
   int warnings = 0;
   orc::WallClock clock;
   clock.start();
@@ -781,6 +790,8 @@ int main(int argc, char** argv) {
         events.add("T3_joint_lim");
         end_reason = "T3:joint_lim";
         braking = true;
+        t_event = t;
+        end_by = "LIM";
       }
       if (S.atr.output_SafeStop()) {
         events.add("SafeStop");
@@ -790,6 +801,8 @@ int main(int argc, char** argv) {
         events.add("GoodEnd");
         end_reason = "good_end";
         ended = true;
+        t_event = t;
+        end_by = "TG";
       }
       if (S.atr.output_KillRT()) {
         events.add("KillRT");
@@ -804,8 +817,10 @@ int main(int argc, char** argv) {
       const Robot::Vec& cmd = braking ? tau_brake : S.m_PR.in_Gamma;
       tau_applied = active ? S.m_PR.applied(cmd) : Robot::Vec::Zero();
     }
-    if (orc::released(t, 10000, 0)) {  // trace instant: the command's period
-      if (braking) {
+    const bool trace_instant = orc::released(t, 10000, 0);
+    if (t >= 5000000 || (args.t_max_us >= 0 && t >= args.t_max_us)) ended = true;
+    if (trace_instant || ended) {  // trace instant (the command's period), or the last instant
+      if (braking && trace_instant) {
         S.m_PR.brake(0.01, tau_brake);
         if (S.m_PR.at_rest()) ended = true;
       }
@@ -823,7 +838,6 @@ int main(int argc, char** argv) {
       }
       if (!args.quiet && t % 500000 == 0) std::fprintf(stderr, "\r  t = %6.2f s", orc::seconds(t));
     }
-    if (t >= 5000000 || (args.t_max_us >= 0 && t >= args.t_max_us)) ended = true;
     if (!ended && active) {
       for (int k = 0; k < 1; ++k) S.m_PR.advance(tau_applied);
     }
@@ -838,8 +852,9 @@ int main(int argc, char** argv) {
   if (!args.quiet) std::fprintf(stderr, "\r  t = %6.2f s, done\n", orc::seconds(t - 1000));
   const bool trace_ok = S.trace.close();
   if (aux) S.aux.close();
-  if (!trace_ok || !write_summary(args.summary, end_reason, orc::seconds(t - 1000), wall, warnings,
-                                  allocations, metrics, first_us)) {
+  if (end_reason == kTimeLimit && !active) end_reason = kNotStarted;  // pointers: no string compare
+  if (!trace_ok || !write_summary(args.summary, end_reason, orc::seconds(t - 1000), t_event, end_by,
+                                  wall, warnings, allocations, metrics, first_us)) {
     std::fprintf(stderr, "orc: error: cannot write the trace or '%s'\n", args.summary);
     return 3;
   }

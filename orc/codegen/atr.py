@@ -26,17 +26,27 @@ def outputs(task: ir.RobotTask) -> list[dict[str, Any]]:
                      f"{_value(a.value)};" for a in h.actions]
             out.append({"name": f"T1_{ident}", "stmts": stmts})
         elif h.kind == "T2":
-            out.append({"name": f"T2_{ident}",
-                        "stmts": [f'end_reason = "T2:{text}";', "ended = true;"]})
+            out.append({"name": f"T2_{ident}", "stmts": [f'end_reason = "T2:{text}";', "ended = true;",
+                                                          *_fired(task, (h.event,))]})
         else:
-            out.append({"name": f"T3_{ident}",
-                        "stmts": [f'end_reason = "T3:{text}";', "braking = true;"]})
+            out.append({"name": f"T3_{ident}", "stmts": [f'end_reason = "T3:{text}";', "braking = true;",
+                                                          *_fired(task, (h.event,))]})
     out.append({"name": "SafeStop", "stmts": ["braking = true;"]})
-    out.append({"name": "GoodEnd", "stmts": ['end_reason = "good_end";', "ended = true;"]})
+    out.append({"name": "GoodEnd", "stmts": ['end_reason = "good_end";', "ended = true;",
+                                             *_fired(task, task.postconditions)]})
     out.append({"name": "KillRT", "stmts": [
         'if (!braking) {', '  if (end_reason == kTimeLimit) end_reason = "killed";  // a pointer: no string compare',
         '  ended = true;', '}']})
     return out
+
+
+def _fired(task: ir.RobotTask, events: tuple[str, ...]) -> list[str]:
+    """Statements recording the instant an ending event fired and the modules that emit it."""
+    by: list[str] = []
+    for e in events:
+        ev = task.event(e)
+        by += [m for m in (ev.emitted_by if ev is not None else ()) if m not in by]
+    return ["t_event = t;", f'end_by = "{" ".join(names.event_text(m) for m in by)}";']
 
 
 def _ident(task: ir.RobotTask, event: str) -> str:

@@ -211,7 +211,10 @@ def build_context(task: ir.RobotTask) -> TaskContext:
         sim={"state_type": "Sim", "state": "g_sim", "trace": "trace", "aux": "aux"},
         columns=[TraceColumn(c.name, c.expr, c.unit) for c in columns],
         probes=probe_columns(task, mods),
-        metrics=_metrics(task, columns, contribs, renamed, events), event_names=events, extra_files=extra)
+        metrics=_metrics(task, columns, contribs, renamed, events), event_names=events,
+        preconditions=[{"name": names.event_text(e), "index": event_index[names.event_text(e)]}
+                       for e in task.preconditions],
+        extra_files=extra)
 
 
 def dump_context(task: ir.RobotTask) -> str:

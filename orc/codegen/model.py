@@ -131,6 +131,7 @@ class TaskContext:
     probes: list[TraceColumn]  # --aux: every output port
     metrics: list[MetricContext]
     event_names: list[str]
+    preconditions: list[dict[str, Any]]  # {name, index}: a pre-condition event, its first-instant slot
     extra_files: dict[str, str] = field(default_factory=dict)
 
 

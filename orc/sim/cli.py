@@ -10,10 +10,16 @@ from pathlib import Path
 
 from ..compile_cli import compile_args, error
 from .build import BuildError, build
+from .outcome import EXIT_BUILD, FailOnError, end_line, exit_code, parse_fail_on
 from .run import RunError, read_description, simulate, summary_table
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    try:
+        fail_on = parse_fail_on(getattr(args, "fail_on", None))
+    except FailOnError as err:
+        print(f"orc: error: {err}", file=sys.stderr)
+        return 2
     compiled = compile_args(args)
     if isinstance(compiled, int):
         return compiled
@@ -22,7 +28,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         binary, cached = build(compiled.files)
     except BuildError as err:
         print(str(err), file=sys.stderr)
-        return error(f"the generated code of '{args.file}' did not build (output above)")
+        error(f"the generated code of '{args.file}' did not build (output above)")
+        return EXIT_BUILD
     if not args.quiet:
         print(f"orc: {'reusing' if cached else 'built'} {binary}", file=sys.stderr)
     try:
@@ -37,4 +44,8 @@ def cmd_run(args: argparse.Namespace) -> int:
 
         for p in write_plots(out / "trace.csv", out, summary.get("task", "")):
             print(f"orc: wrote {p}")
-    return 0
+    t1 = frozenset(h.event for h in compiled.task.exceptions if h.kind == "T1")
+    code = exit_code(summary, fail_on, t1)
+    if code:
+        print(f"orc: the run failed (exit {code}): {end_line(summary)}", file=sys.stderr)
+    return code

@@ -8,6 +8,8 @@ import subprocess
 from pathlib import Path
 from typing import Any
 
+from .outcome import end_line
+
 
 class RunError(Exception):
     """The simulator failed; the previous trace and summary were left in place."""
@@ -52,7 +54,7 @@ def read_description(out: Path) -> dict[str, Any] | None:
     return json.loads(p.read_text()) if p.is_file() else None
 
 
-_RUN_KEYS = ("spec", "task", "end_reason", "t_end", "warnings", "allocations_in_loop", "sim_wall_s")
+_RUN_KEYS = ("spec", "task", "end_reason", "t_end", "t_event", "end_by", "warnings", "allocations_in_loop", "sim_wall_s")
 
 
 def _scaled(value: float | list[float] | None, unit: str) -> str:
@@ -86,7 +88,7 @@ def summary_table(s: dict[str, Any], described: dict[str, Any] | None = None) ->
     d = described or {"metrics": [{"key": k, "kind": "first_event" if k.startswith("t_") else "",
                                    "unit": "s" if k.startswith("t_") else "1", "label": ""}
                                   for k, v in s.items() if k not in _RUN_KEYS and not isinstance(v, (dict, list, str))]}
-    rows = [f"{s['task']} ({s['spec']}): {s['end_reason']} at t = {s['t_end']:.3f} s"]
+    rows = [end_line(s)]
     rows += _joint_rows(s, d.get("joints", []))
     for m in d.get("metrics", []):
         if m["key"] in ("max_qd", "max_tau") or m["key"] not in s:

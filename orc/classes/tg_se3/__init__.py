@@ -8,6 +8,7 @@ import numpy as np
 from ... import ir
 from ...codegen.names import dbl
 from ..base import ClassUnit, Contribution, ParamSpec, PortSpec, floats, param_value
+from .start import check_start
 from .trajectory import segments
 
 
@@ -47,4 +48,4 @@ UNIT = ClassUnit(
      ParamSpec("path", "word", default="scalar", words=("scalar", "coordinates"))),
     "reference trajectory in SE(3), eq. (32), through via frames",
     "TG_SE3.hpp.j2", runtime=("se3.hpp", "poly.hpp", "trajectory.hpp"),
-    check=_check, build=_build, contribute=_contribute)
+    check=_check, check_task=check_start, build=_build, contribute=_contribute)

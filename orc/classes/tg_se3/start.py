@@ -1,0 +1,75 @@
+"""TG_SE3 at check time: does the robot start where the trajectory starts?
+
+The pre-condition observer of an SE(3) task waits for ||e(q0, 0)|| < eps, e the task function
+of eq. (27) at t = 0 (lambda = 0): the position error and sin(theta) u of the attitude error.
+When FK(q0) is farther than that from the first via frame the run can never start; `orc check`
+says so, with both poses (issue 9, item 1).
+"""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from ... import ir
+from ...model.numeric import forward_kinematics
+
+
+def _tracked_frame(task: ir.RobotTask, tg: ir.Module) -> int:
+    """The index (numeric.forward_kinematics) of the frame compared with TG's Rd: the `frame`
+    parameter (0: the tool) of the module whose frame output meets Rd in the same module."""
+    users = {c.dst_module for c in task.connections if c.src_module == tg.name and c.src_port == "Rd"}
+    for c in task.connections:
+        src = task.module(c.src_module)
+        port = src.port(c.src_port) if src is not None else None
+        if (c.dst_module in users and c.src_module != tg.name and src is not None
+                and port is not None and port.type.kind == "frame"):
+            p = src.param("frame")
+            frame = int(p.value) if p is not None else 0  # type: ignore[arg-type]
+            return -1 if frame == 0 else frame - 1
+    return -1
+
+
+def _eps(task: ir.RobotTask) -> tuple[str, float, str] | None:
+    """(observer, eps, event) of an observer emitting a pre-condition event and reading `eps`."""
+    for m in task.modules:
+        p = m.param("eps")
+        events = [e for e in m.emits if e in task.preconditions]
+        if m.role == "observer" and p is not None and events:
+            return m.name, float(p.value), events[-1]  # type: ignore[arg-type]
+    return None
+
+
+def start_error(T: np.ndarray, via0: np.ndarray) -> float:
+    """||e|| at t = 0: position error and sin(theta) u = vex(R Rd^T) (eq. 29)."""
+    A = T[:3, :3] @ via0[:3, :3].T
+    w = 0.5 * np.array([A[2, 1] - A[1, 2], A[0, 2] - A[2, 0], A[1, 0] - A[0, 1]])
+    return float(np.sqrt(np.sum((T[:3, 3] - via0[:3, 3]) ** 2) + w @ w))
+
+
+def pose_text(T: np.ndarray) -> str:
+    """A frame as the language writes it: [[r11, r12, r13, px], ...] (m)."""
+    return "[" + ", ".join("[" + ", ".join(f"{x:.4g}" for x in row) + "]" for row in T[:3, :4]) + "]"
+
+
+def check_start(task: ir.RobotTask, sink: Any) -> None:
+    plant = next((m for m in task.modules if m.role == "plant"), None)
+    q0 = plant.param("q0") if plant is not None else None
+    guard = _eps(task)
+    if q0 is None or guard is None:
+        return
+    observer, eps, event = guard
+    for tg in (m for m in task.modules if m.cls == "TG_SE3"):
+        via = tg.param("via")
+        if via is None or not via.value:
+            continue
+        v0 = np.eye(4)
+        v0[:3, :] = np.asarray(via.value[0], dtype=float)  # type: ignore[index]
+        T = forward_kinematics(task.robot, np.asarray(q0.value, dtype=float))[_tracked_frame(task, tg)]
+        err = start_error(T, v0)
+        if err >= eps:
+            sink.warning(via.span, f"the robot does not start on '{tg.name}.via[0]': ||e(q0, 0)|| = "
+                         f"{err:.4g} > '{observer}.eps' = {eps:g}, so the pre-condition '{event}' never "
+                         f"holds and the run will not start; FK(q0) = {pose_text(T)}, "
+                         f"via[0] = {pose_text(v0)}",
+                         sink.note(q0.span, "q0 is set here"))

@@ -1,0 +1,72 @@
+"""How a run ended, for people and for scripts: the printed end line and the exit code of `orc run`.
+
+Exit codes (docs/simulation.md, "Exit codes"): 0 the task ended as designed (`good_end`,
+`killed`, or a T1/T2/T3 exception the spec handles), 1 user error, 2 usage error, then the
+EXIT_* codes below. `--fail-on T3,T2` makes handled exceptions of those kinds fail (a T1 when its
+event fired at least once).
+"""
+from __future__ import annotations
+
+from typing import Any
+
+EXIT_OK = 0
+EXIT_BUILD = 3  # the generated code did not build
+EXIT_DIVERGED = 4  # the simulation diverged
+EXIT_NOT_STARTED = 5  # the pre-conditions never held: the task never started
+EXIT_TIME_LIMIT = 6  # the run reached its time limit
+EXIT_FAIL_ON = 7  # a handled exception listed in `--fail-on`
+
+_BY_REASON = {"diverged": EXIT_DIVERGED, "precondition_not_met": EXIT_NOT_STARTED,
+              "time_limit": EXIT_TIME_LIMIT}
+FAIL_ON_KINDS = ("T1", "T2", "T3")
+
+
+class FailOnError(ValueError):
+    """A `--fail-on` list naming something else than T1, T2, T3."""
+
+
+def parse_fail_on(text: str | None) -> frozenset[str]:
+    """`--fail-on T3,T2` -> {"T3", "T2"}."""
+    if not text:
+        return frozenset()
+    kinds = [k.strip() for k in text.split(",") if k.strip()]
+    bad = [k for k in kinds if k not in FAIL_ON_KINDS]
+    if bad or not kinds:
+        raise FailOnError(f"--fail-on takes a comma-separated list of T1, T2, T3, found '{text}'")
+    return frozenset(kinds)
+
+
+def exit_code(summary: dict[str, Any], fail_on: frozenset[str] = frozenset(),
+              t1_events: frozenset[str] = frozenset()) -> int:
+    """The exit code of `orc run` for a finished run; `t1_events`: the events T1 handlers read."""
+    reason = str(summary.get("end_reason", ""))
+    if reason in _BY_REASON:
+        return _BY_REASON[reason]
+    kind = reason.split(":", 1)[0]
+    if kind in ("T2", "T3") and kind in fail_on:
+        return EXIT_FAIL_ON
+    fired = {name for name, t in (summary.get("events") or {}).items() if t is not None}
+    if "T1" in fail_on and fired & t1_events:
+        return EXIT_FAIL_ON
+    return EXIT_OK
+
+
+def missing_preconditions(summary: dict[str, Any]) -> list[str]:
+    """The pre-condition events that never fired."""
+    return [name for name, t in (summary.get("preconditions") or {}).items() if t is None]
+
+
+def end_line(s: dict[str, Any]) -> str:
+    """`Task (spec): T3:joint_lim at t = 1.234 s (emitted by LIM; at rest at t = 1.302 s)`."""
+    head = f"{s['task']} ({s['spec']}): {s['end_reason']}"
+    if s["end_reason"] == "precondition_not_met":
+        missing = ", ".join(missing_preconditions(s)) or "none"
+        return (f"{head} at t = {s['t_end']:.3f} s: the task never started; pre-condition events "
+                f"never emitted: {missing}")
+    t_event = s.get("t_event")
+    if t_event is None:
+        return f"{head} at t = {s['t_end']:.3f} s"
+    by = f" (emitted by {s['end_by']})" if s.get("end_by") else ""
+    if abs(float(t_event) - float(s["t_end"])) < 5e-7:
+        return f"{head} at t = {t_event:.3f} s{by}"
+    return f"{head} at t = {t_event:.3f} s{by}; run ended at t = {s['t_end']:.3f} s"

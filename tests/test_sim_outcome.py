@@ -1,0 +1,104 @@
+"""How a run ends (issue 9, items 1 and 2): a run that never starts says so, the ending event's
+instant and emitter, a last trace row at the end instant, and the exit codes of `orc run`."""
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from sim_runs import ROOT
+
+from orc import compile_file
+from orc.sim.build import build
+from orc.sim.outcome import (
+    EXIT_DIVERGED,
+    EXIT_FAIL_ON,
+    EXIT_NOT_STARTED,
+    EXIT_OK,
+    EXIT_TIME_LIMIT,
+    FailOnError,
+    end_line,
+    exit_code,
+    parse_fail_on,
+)
+from orc.sim.run import simulate
+
+OFF = "tests/diagnostics/precondition_start_far.rt"  # Shoulder 2 with q0 0.9 rad off on joint 1
+
+
+def _orc(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "orc", *args], cwd=ROOT, capture_output=True, text=True)
+
+
+def _rows(out: Path) -> list[dict[str, str]]:
+    with open(out / "trace.csv", newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def test_a_spec_using_a_file_with_tasks_compiles_its_own_task_without_task() -> None:
+    assert compile_file(str(ROOT / OFF)).task.name == "Shoulder2Off"
+
+
+def test_a_run_that_never_starts_ends_precondition_not_met_and_exits_5(tmp_path: Path) -> None:
+    r = _orc("run", OFF, "-o", str(tmp_path))
+    assert r.returncode == EXIT_NOT_STARTED, r.stderr
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["end_reason"] == "precondition_not_met"
+    assert s["preconditions"] == {"start": 0.0, "init_ok": None}
+    assert "pre-condition events never emitted: init_ok" in r.stdout
+    assert "the run failed (exit 5)" in r.stderr
+
+
+def test_the_trace_keeps_a_row_at_the_end_instant(tmp_path: Path) -> None:
+    binary, _ = build(compile_file(str(ROOT / OFF)).files)
+    s = simulate(binary, tmp_path, quiet=True, t_max=0.105)  # not a control instant (10 ms)
+    rows = _rows(tmp_path)
+    assert s["t_end"] == pytest.approx(0.105)
+    assert float(rows[-1]["t"]) == pytest.approx(0.105) and float(rows[-2]["t"]) == pytest.approx(0.1)
+
+
+def test_good_end_gives_the_instant_and_the_emitter(tmp_path: Path) -> None:
+    binary, _ = build(compile_file(str(ROOT / "specs/shoulder_2.rt")).files)
+    s = simulate(binary, tmp_path, quiet=True)
+    assert s["end_reason"] == "good_end" and s["t_event"] == pytest.approx(3.0) and s["end_by"] == "TG"
+    assert exit_code(s) == EXIT_OK
+
+
+def _summary(reason: str, t_event: float | None = None, t_end: float = 2.0, **extra: object) -> dict:
+    return {"task": "T", "spec": "t.rt", "end_reason": reason, "t_end": t_end, "t_event": t_event,
+            "end_by": "LIM" if t_event is not None else "", **extra}
+
+
+@pytest.mark.parametrize("reason, code", [
+    ("good_end", EXIT_OK), ("killed", EXIT_OK), ("T3:joint_lim", EXIT_OK), ("T2:fault", EXIT_OK),
+    ("diverged", EXIT_DIVERGED), ("precondition_not_met", EXIT_NOT_STARTED),
+    ("time_limit", EXIT_TIME_LIMIT)])
+def test_exit_codes_by_end_reason(reason: str, code: int) -> None:
+    assert exit_code(_summary(reason)) == code
+
+
+def test_fail_on_makes_handled_exceptions_fail() -> None:
+    assert parse_fail_on("T3,T2") == {"T3", "T2"}
+    assert exit_code(_summary("T3:joint_lim"), parse_fail_on("T3")) == EXIT_FAIL_ON
+    assert exit_code(_summary("T3:joint_lim"), parse_fail_on("T2")) == EXIT_OK
+    fired = _summary("good_end", events={"sing_in": 0.6, "joint_lim": None})
+    assert exit_code(fired, parse_fail_on("T1"), frozenset({"sing_in"})) == EXIT_FAIL_ON
+    assert exit_code(fired, parse_fail_on("T1"), frozenset({"joint_lim"})) == EXIT_OK
+    with pytest.raises(FailOnError):
+        parse_fail_on("T4")
+
+
+def test_a_bad_fail_on_is_a_usage_error() -> None:
+    r = _orc("run", "specs/shoulder_2.rt", "--fail-on", "T3,fatal")
+    assert r.returncode == 2 and r.stderr.startswith("orc: error: --fail-on") and "Traceback" not in r.stderr
+
+
+def test_the_end_line_gives_the_event_instant_and_the_end_of_braking() -> None:
+    line = end_line(_summary("T3:joint_lim", t_event=1.234, t_end=1.302))
+    assert line == "T (t.rt): T3:joint_lim at t = 1.234 s (emitted by LIM); run ended at t = 1.302 s"
+    assert end_line(_summary("time_limit")) == "T (t.rt): time_limit at t = 2.000 s"
+
+
