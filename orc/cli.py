@@ -72,6 +72,11 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("file", metavar="SPEC")
     v.add_argument("--task")
     _root(v)
+
+    k = sub.add_parser("cache", help="the build cache: where it is and how big, or empty it",
+                       epilog="example: orc cache info")
+    k.add_argument("action", choices=("info", "clean"),
+                   help="info: folder, entries, size; clean: remove every entry")
     return p
 
 

@@ -8,6 +8,7 @@ from .compile_cli import cmd_compile
 from .esterel.cli import cmd_esterel, cmd_verify
 from .model.cli import cmd_model
 from .pipeline import cmd_check, cmd_dump
+from .sim.cache import cmd_cache
 from .sim.cli import cmd_run
 
 HANDLERS: dict[str, Callable[[argparse.Namespace], int]] = {
@@ -18,4 +19,5 @@ HANDLERS: dict[str, Callable[[argparse.Namespace], int]] = {
     "model": cmd_model,
     "esterel": cmd_esterel,
     "verify": cmd_verify,
+    "cache": cmd_cache,
 }

@@ -102,3 +102,22 @@ def test_the_end_line_gives_the_event_instant_and_the_end_of_braking() -> None:
     assert end_line(_summary("time_limit")) == "T (t.rt): time_limit at t = 2.000 s"
 
 
+
+
+def test_the_cache_lives_in_the_users_cache_folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from orc.cli import main
+    from orc.sim.cache import cache_root
+
+    monkeypatch.delenv("ORC_CACHE_DIR", raising=False)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert cache_root() == tmp_path / "xdg" / "orc"
+    monkeypatch.delenv("XDG_CACHE_HOME")
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    assert cache_root() == tmp_path / "home" / ".cache" / "orc"
+    monkeypatch.setenv("ORC_CACHE_DIR", str(tmp_path / "c"))
+    (tmp_path / "c" / "0123456789abcdef0123").mkdir(parents=True)
+    (tmp_path / "c" / "0123456789abcdef0123" / "task").write_bytes(b"x" * 1000)
+    (tmp_path / "c" / "notes").mkdir()  # not an entry: left alone
+    assert main(["cache", "info"]) == 0
+    assert main(["cache", "clean"]) == 0
+    assert sorted(p.name for p in (tmp_path / "c").iterdir()) == ["notes"]

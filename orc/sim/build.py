@@ -1,6 +1,7 @@
 """Building a generated task: a cache keyed by a hash of the generated code and the toolchain.
 
-Cache layout: $ORC_CACHE_DIR (default build/cache under the current directory) / <key> / with
+Cache layout: orc/sim/cache.py cache_root() ($ORC_CACHE_DIR, else $XDG_CACHE_HOME/orc, else
+~/.cache/orc) / <key> / with
 the sources and the `task` binary. A build happens in <key>.tmp-<pid> and is renamed into place
 only when it succeeded, so a failed build never leaves a half-written entry.
 """
@@ -15,6 +16,7 @@ from pathlib import Path
 
 from ..codegen.render import content_hash
 from ..files import write_tree
+from .cache import cache_root
 
 
 class BuildError(Exception):
@@ -48,10 +50,6 @@ def toolchain(extra_cxxflags: str = "", ldflags: str | None = None) -> Toolchain
     flags = os.environ.get("CXXFLAGS", "-O2 -Wall -Wextra -Werror")
     return Toolchain(os.environ.get("CXX", "g++"), (flags + " " + extra_cxxflags).strip(),
                      os.environ.get("LDFLAGS", "") if ldflags is None else ldflags, eigen_include())
-
-
-def cache_root() -> Path:
-    return Path(os.environ.get("ORC_CACHE_DIR", "build/cache"))
 
 
 def build(files: dict[str, str], tc: Toolchain | None = None) -> tuple[Path, bool]:
