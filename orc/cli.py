@@ -57,7 +57,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     m = sub.add_parser("model", help="evaluate a robot's models at a configuration")
     m.add_argument("file", metavar="ROBOTFILE")
-    m.add_argument("--q", required=True, help="joint positions, comma separated (SI)")
+    m.add_argument("--q", required=True,
+                   help="joint positions, comma separated, rad or m (also pi, -pi/2, 90deg; may start with -)")
     m.add_argument("--qd", help="joint velocities, comma separated (SI)")
     m.add_argument("--robot", help="robot name when the file declares several")
     m.add_argument("--json", action="store_true")
@@ -80,9 +81,23 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+VALUE_OPTIONS = ("--q", "--qd")  # their value may start with '-': `--q -0.1,0,...`
+
+
+def _join_values(argv: list[str]) -> list[str]:
+    """`--q -0.1,0` -> `--q=-0.1,0`, which argparse would otherwise read as an option."""
+    out: list[str] = []
+    for a in argv:
+        if out and out[-1] in VALUE_OPTIONS and a.startswith("-") and a[1:2] in "0123456789.p":
+            out[-1] = f"{out[-1]}={a}"
+        else:
+            out.append(a)
+    return out
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(_join_values(sys.argv[1:] if argv is None else argv))
     if not args.command:
         parser.print_help()
         return 2

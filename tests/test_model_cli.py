@@ -27,7 +27,7 @@ def test_json_document(capsys):
     assert main(["model", "specs/robots/aid_v5.robot", "--q", ",".join(map(str, q)),
                  "--qd", "0.1,0,0,0,0,0", "--json"]) == 0
     doc = json.loads(capsys.readouterr().out)
-    assert set(doc) == {"frames", "J", "detJ", "M", "N"}
+    assert set(doc) == {"frames", "J", "detJ", "sigma_min", "manipulability", "M", "N"}
     assert np.array(doc["frames"]).shape == (7, 4, 4)
     assert np.array(doc["J"]).shape == (6, 6)
     assert np.array(doc["M"]).shape == (6, 6) and len(doc["N"]) == 6
@@ -63,3 +63,31 @@ def test_text_output(capsys):
 def test_user_errors_exit_1(capsys, argv, message):
     assert main(["model", "specs/robots/aid_v5.robot", *argv]) == 1
     assert message in capsys.readouterr().err
+
+
+def test_q_takes_negative_first_values_pi_and_degrees(capsys: pytest.CaptureFixture[str]) -> None:
+    """Issue 9, item 3: `--q -0.1,...` is a value, not an option; pi and deg are read."""
+    assert main(["model", "specs/robots/puma560.robot", "--q", "-0.1,0,0,0,0,0", "--json"]) == 0
+    neg = json.loads(capsys.readouterr().out)
+    assert main(["model", "specs/robots/puma560.robot", "--q", "-5.729578deg,pi/2,-pi,0.5pi,0,0", "--json"]) == 0
+    mixed = json.loads(capsys.readouterr().out)
+    assert main(["model", "specs/robots/puma560.robot", "--q", "-0.1,1.5707963267948966,-3.141592653589793,"
+                 "1.5707963267948966,0,0", "--json"]) == 0
+    plain = json.loads(capsys.readouterr().out)
+    assert neg["frames"] != plain["frames"]
+    np.testing.assert_allclose(mixed["frames"], plain["frames"], atol=1e-7)
+    assert main(["model", "specs/robots/puma560.robot", "--q", "-0.1,x,0,0,0,0"]) == 1
+
+
+def test_model_warns_outside_the_ranges_and_prints_sigma_min_and_manipulability(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    q = [0.3, -0.4, 0.2, 0.5, -0.6, 0.1]
+    assert main(["model", "specs/robots/puma560.robot", "--q", ",".join(map(str, q)), "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    sv = np.linalg.svd(np.array(doc["J"]), compute_uv=False)
+    assert doc["sigma_min"] == pytest.approx(sv.min()) and doc["manipulability"] == pytest.approx(np.prod(sv))
+    assert main(["model", "specs/robots/puma560.robot", "--q", "0,0,0,0,0,0"]) == 0
+    out = capsys.readouterr()
+    assert "sigma_min = " in out.out and "manipulability" in out.out and "warning" not in out.err
+    assert main(["model", "specs/robots/puma560.robot", "--q", "12,0,0,0,0,0"]) == 0
+    assert "orc: warning: q1 = 12 is outside the range of joint" in capsys.readouterr().err
