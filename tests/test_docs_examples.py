@@ -66,3 +66,31 @@ def test_every_quoted_diagnostic_output_is_a_golden() -> None:
     assert quoted
     for q in quoted:
         assert q in goldens, q
+
+
+SIM_DOC = ROOT / "docs" / "simulation.md"
+
+
+def _user_module_files() -> dict[str, str]:
+    """The `// file: NAME` blocks of docs/simulation.md, "User modules"."""
+    text = SIM_DOC.read_text(encoding="utf-8")
+    section = text[text.index("## User modules"):text.index("## Scheduler")]
+    out = {}
+    for m in re.finditer(r"^```[a-z]*\n// file: ([A-Za-z0-9_.]+)[^\n]*\n(.*?)^```", section, re.DOTALL | re.MULTILINE):
+        out[m.group(1)] = m.group(0).split("\n", 1)[1].rsplit("```", 1)[0]
+    return out
+
+
+def test_the_user_module_examples_compile_and_run(tmp_path: Path) -> None:
+    """Issue 9, item 4: the worked controller and observer build as written (-Werror) and run."""
+    from orc import compile_file
+    from orc.sim.build import build
+    from orc.sim.run import simulate
+
+    files = _user_module_files()
+    assert set(files) == {"arm.rt", "pd.hpp", "far.hpp"}
+    for name, body in files.items():
+        (tmp_path / name).write_text(body, encoding="utf-8")
+    binary, _ = build(compile_file(str(tmp_path / "arm.rt")).files)
+    s = simulate(binary, tmp_path / "run", quiet=True, t_max=0.5)
+    assert s["end_reason"] in ("time_limit", "T3:too_far") and s["warnings"] == 0
