@@ -3,7 +3,8 @@
 Imports resolve relative to the importing file; a file is read once however often it is used;
 cycles and missing files are errors at the `use`. Nothing outside the project root is read:
 the root is `--root DIR` when given, else the current directory when the top file lies inside it,
-else the top file's folder. The file named on the command line is always read.
+else the top file's folder, widened to the nearest folder above the top file that holds a
+`.orc-project` file or a `robots/` folder. The file named on the command line is always read.
 
 `orc:LIB/PATH` names a file of orc's own library LIB (orc.resources.LIBRARIES: `orc:robots/...`),
 wherever orc is installed. Those are orc's files, so the project root does not restrict them,
@@ -32,15 +33,37 @@ class Loaded:
     sources: dict[str, SourceFile] = field(default_factory=dict)
 
 
+PROJECT_MARKER = ".orc-project"  # a file marking a project's root folder (docs/language.md)
+ROBOT_LIBRARY = "robots"  # a folder of robot files: its parent is a project's root
+
+
 def project_root(top: str, root: str | None = None) -> str:
-    """`--root DIR` when given; else the current directory when `top` lies inside it; else its folder."""
+    """`--root DIR` when given; else the current directory when `top` lies inside it, else its
+    folder -- widened to the nearest folder above `top` holding a `.orc-project` file or a
+    `robots/` folder, when that one contains the first (so a spec in a subfolder reaches the
+    project's robots)."""
     if root is not None:
         return os.path.realpath(root)
     here = os.path.realpath(os.getcwd())
     top_real = os.path.realpath(top)
-    if os.path.commonpath([here, top_real]) == here:
-        return here
-    return os.path.dirname(top_real)
+    base = here if os.path.commonpath([here, top_real]) == here else os.path.dirname(top_real)
+    marked = _marked_folder(os.path.dirname(top_real))
+    if marked is not None and marked != base and os.path.commonpath([marked, base]) == marked:
+        return marked
+    return base
+
+
+def _marked_folder(start: str) -> str | None:
+    """The nearest folder from `start` up holding the project marker or a robot library; the
+    search stops at a repository's top folder (holding `.git`) and at the filesystem's root."""
+    d = start
+    while True:
+        if os.path.isfile(os.path.join(d, PROJECT_MARKER)) or os.path.isdir(os.path.join(d, ROBOT_LIBRARY)):
+            return d
+        parent = os.path.dirname(d)
+        if parent == d or os.path.exists(os.path.join(d, ".git")):
+            return None
+        d = parent
 
 
 class LibraryError(Exception):

@@ -135,3 +135,31 @@ def test_the_root_is_the_top_files_folder_when_run_from_elsewhere(project: Path)
     os.chdir(project / "specs" / "robots")
     _, diagnostics = check("../shoulder_2.rt")  # outside the current directory: root is specs/
     assert diagnostics == []
+
+
+def test_a_spec_in_a_subfolder_finds_the_project_root_by_its_robots_or_marker(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Issue 9, item 5: run from the spec's own folder, `use "../../robots/..."` resolves."""
+    for marker in ("robots", ".orc-project"):
+        proj = tmp_path / ("p_" + marker.strip("."))
+        (proj / "lib").mkdir(parents=True)
+        (proj / "lib" / "x.robot").write_text("robot X { joint a : revolute { range = [-1, 1]; } }\n")
+        if marker == "robots":
+            (proj / "robots").mkdir()
+            (proj / "robots" / "x.robot").write_text("robot X { joint a : revolute { range = [-1, 1]; } }\n")
+            used = "../../robots/x.robot"
+        else:
+            (proj / ".orc-project").write_text("")
+            used = "../../lib/x.robot"
+        (proj / "tasks" / "arm").mkdir(parents=True)
+        (proj / "tasks" / "arm" / "t.rt").write_text(f'use "{used}";\n')
+        monkeypatch.chdir(proj / "tasks" / "arm")
+        _, diagnostics = check("t.rt")
+        assert diagnostics == [], marker
+    bare = tmp_path / "bare" / "sub"  # no marker up to the filesystem root: the root stays here
+    bare.mkdir(parents=True)
+    (tmp_path / "bare" / "x.robot").write_text("robot X { joint a : revolute { range = [-1, 1]; } }\n")
+    (bare / "t.rt").write_text('use "../x.robot";\n')
+    monkeypatch.chdir(bare)
+    _, diagnostics = check("t.rt")
+    assert any("is outside the project root" in m for m in messages(diagnostics))
