@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import argparse
 import sys
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from . import __version__
 
@@ -18,66 +18,103 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(2)
 
 
+FILE_HELP = "the spec ('-': the standard input; its `use`s are relative to the current directory)"
+SET_HELP = "override a parameter at build time, e.g. SING.det_s=0 (repeatable; default: none)"
+
+
 def _root(p: argparse.ArgumentParser) -> None:
     p.add_argument("--root", metavar="DIR",
-                   help="project root: no `use` reads outside it (default: the current directory)")
+                   help="project root: no `use` reads outside it (default: the current directory, "
+                        "widened to the folder holding robots/ or .orc-project)")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="orc", description="orc: Robot-task compiler (ORCCAD rebuilt)")
-    p.add_argument("--version", action="version", version=f"orc {__version__}")
-    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+def _command(sub: Any, name: str, helptext: str, example: str) -> argparse.ArgumentParser:
+    return sub.add_parser(name, help=helptext, description=helptext, epilog=f"example:\n  {example}",
+                          formatter_class=argparse.RawDescriptionHelpFormatter)
 
-    c = sub.add_parser("check", help="parse and check .rt files")
-    c.add_argument("files", nargs="+", metavar="FILE")
+
+def _check_dump(sub: Any) -> None:
+    c = _command(sub, "check", "parse and check .rt files", "orc check specs/shoulder_2.rt")
+    c.add_argument("files", nargs="+", metavar="FILE", help="specs or robot files ('-': the standard input)")
     _root(c)
-
-    d = sub.add_parser("dump", help="print one pipeline stage as canonical text")
-    d.add_argument("--stage", required=True,
+    d = _command(sub, "dump", "print one pipeline stage as canonical text",
+                 "orc dump --stage ir specs/wrist_2.rt --set SING.det_s=0")
+    d.add_argument("--stage", required=True, help="the stage to print (required)",
                    choices=["tokens", "tree", "ast", "ir", "esterel", "automaton", "context"])
     d.add_argument("--task", help="robot task to dump (default: every task)")
-    d.add_argument("--set", action="append", default=[], metavar="MODULE.PARAM=VALUE")
-    d.add_argument("file", metavar="FILE")
+    d.add_argument("--set", action="append", default=[], metavar="MODULE.PARAM=VALUE", help=SET_HELP)
+    d.add_argument("file", metavar="FILE", help=FILE_HELP)
     _root(d)
 
-    for name, helptext in (("compile", "generate the C++ of a robot task"),
-                           ("run", "compile, build and simulate a robot task")):
-        r = sub.add_parser(name, help=helptext)
-        r.add_argument("file", metavar="SPEC")
-        r.add_argument("-o", "--output", metavar="DIR")
-        r.add_argument("--task", help="robot task to build (default: the file's only task)")
-        r.add_argument("--set", action="append", default=[], metavar="MODULE.PARAM=VALUE")
+
+def _compile_run(sub: Any) -> None:
+    for name, helptext, out, example in (
+            ("compile", "generate the C++ of a robot task", "generated/<spec name>",
+             "orc compile specs/shoulder_2.rt -o /tmp/s2"),
+            ("run", "compile, build (cached) and simulate a robot task", "runs/<spec name>",
+             "orc run specs/wrist_2.rt --set SING.det_s=0 --fail-on T3")):
+        r = _command(sub, name, helptext, example)
+        r.add_argument("file", metavar="SPEC", help=FILE_HELP)
+        r.add_argument("-o", "--output", metavar="DIR", help=f"output folder (default: {out})")
+        r.add_argument("--task", help="robot task to build (default: the one task the file declares)")
+        r.add_argument("--set", action="append", default=[], metavar="MODULE.PARAM=VALUE", help=SET_HELP)
         _root(r)
         if name == "run":
-            r.add_argument("--quiet", action="store_true", help="no progress, no summary table")
-            r.add_argument("--plots", action="store_true", help="also write PNG plots")
+            r.add_argument("--quiet", action="store_true", help="no progress, no summary table (default: off)")
+            r.add_argument("--plots", action="store_true", help="also write PNG plots (default: off)")
             r.add_argument("--fail-on", metavar="KINDS",
                            help="exit 7 when a handled exception of these kinds fired, e.g. T3,T2 "
                                 "(default: handled exceptions exit 0)")
 
-    m = sub.add_parser("model", help="evaluate a robot's models at a configuration")
-    m.add_argument("file", metavar="ROBOTFILE")
+
+def _model_esterel(sub: Any) -> None:
+    m = _command(sub, "model", "evaluate a robot's models at a configuration",
+                 "orc model orc:robots/puma560.robot --q -0.1,pi/4,0,0,90deg,0")
+    m.add_argument("file", metavar="ROBOTFILE", help="a robot file, or orc:robots/NAME.robot")
     m.add_argument("--q", required=True,
                    help="joint positions, comma separated, rad or m (also pi, -pi/2, 90deg; may start with -)")
-    m.add_argument("--qd", help="joint velocities, comma separated (SI)")
-    m.add_argument("--robot", help="robot name when the file declares several")
-    m.add_argument("--json", action="store_true")
+    m.add_argument("--qd", help="joint velocities, comma separated, rad/s or m/s (default: zeros)")
+    m.add_argument("--robot", help="robot name when the file declares several (default: its only robot)")
+    m.add_argument("--json", action="store_true", help="one JSON object instead of text (default: text)")
+    e = _command(sub, "esterel", "run a standalone Esterel v5 module on instants",
+                 "printf '\\nA B\\nR\\n' | orc esterel tests/esterel/abro.strl")
+    e.add_argument("file", metavar="FILE.strl", help="an Esterel v5 module ('-': the standard input)")
+    e.add_argument("--inputs", help='instants separated by ";", e.g. "; A B; R" (default: read the '
+                                    "standard input, one instant per line)")
+    e.add_argument("--states", action="store_true", help="print the automaton (default: off)")
+    e.add_argument("--dot", action="store_true", help="print the automaton as Graphviz DOT (default: off)")
 
-    e = sub.add_parser("esterel", help="run a standalone Esterel v5 module on instants")
-    e.add_argument("file", metavar="FILE.strl")
-    e.add_argument("--inputs", default="", help='instants separated by ";", e.g. "; A B; R"')
-    e.add_argument("--states", action="store_true", help="print the automaton")
-    e.add_argument("--dot", action="store_true", help="print the automaton as Graphviz DOT")
 
-    v = sub.add_parser("verify", help="check safety properties on a robot task's automaton")
-    v.add_argument("file", metavar="SPEC")
-    v.add_argument("--task")
+def _verify_cache(sub: Any) -> None:
+    v = _command(sub, "verify", "check safety properties on a robot task's automaton",
+                 "orc verify specs/shoulder_2.rt --set SING.det_s=0")
+    v.add_argument("file", metavar="SPEC", help=FILE_HELP)
+    v.add_argument("--task", help="robot task to verify (default: every task)")
+    v.add_argument("--set", action="append", default=[], metavar="MODULE.PARAM=VALUE", help=SET_HELP)
     _root(v)
-
-    k = sub.add_parser("cache", help="the build cache: where it is and how big, or empty it",
-                       epilog="example: orc cache info")
+    k = _command(sub, "cache", "the build cache: where it is and how big, or empty it", "orc cache info")
     k.add_argument("action", choices=("info", "clean"),
                    help="info: folder, entries, size; clean: remove every entry")
+
+
+class _Version(argparse.Action):
+    """`--version`: orc's version, and the C++ compiler and Eigen a build would use."""
+
+    def __call__(self, parser: argparse.ArgumentParser, *_: Any) -> None:
+        from .toolinfo import version_text  # runs the compiler: only when asked
+
+        print(version_text(__version__))
+        parser.exit()
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="orc", description="orc: Robot-task compiler (ORCCAD rebuilt). Colours: none "
+                                        "(NO_COLOR is honoured trivially).")
+    p.add_argument("--version", action=_Version, nargs=0, help="print the version, the C++ compiler "
+                                                                "and Eigen, and exit")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for add in (_check_dump, _compile_run, _model_esterel, _verify_cache):
+        add(sub)
     return p
 
 

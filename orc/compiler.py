@@ -84,6 +84,8 @@ def choose_task(program: ir.Program, path: str, name: str | None) -> ir.RobotTas
 
 
 def _same_file(a: str, b: str) -> bool:
+    if b == "-":  # the standard input (orc/loader.py)
+        return a == "<stdin>"
     try:
         return Path(a).resolve() == Path(b).resolve()
     except OSError:

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import os
 import posixpath
+import sys
 from dataclasses import dataclass, field
 
 from . import ast, resources
@@ -126,6 +127,25 @@ def read_source(path: str, sink: DiagnosticSink, span: Span | None,
     return SourceFile(shown, text)
 
 
+STDIN = "-"  # a FILE argument meaning the standard input
+STDIN_NAME = "<stdin>"  # its name in diagnostics; its `use`s are relative to the current directory
+
+
+def read_stdin(sink: DiagnosticSink) -> SourceFile | None:
+    """The standard input as the top file (UTF-8 text, at most MAX_FILE_BYTES)."""
+    where = Span(STDIN_NAME, 1, 1, 1, 2)
+    try:
+        data = sys.stdin.buffer.read(MAX_FILE_BYTES + 1)
+        text = data.decode("utf-8")
+    except (OSError, UnicodeDecodeError, AttributeError) as err:
+        sink.error(where, f"cannot read the standard input: {type(err).__name__}")
+        return None
+    if len(data) > MAX_FILE_BYTES or "\x00" in text:
+        sink.error(where, "cannot read the standard input: larger than 4 MiB or not a text file")
+        return None
+    return SourceFile(STDIN_NAME, text)
+
+
 class _Loader:
     """Depth-first over the `use` graph; `stack` holds the files being read (for cycles)."""
 
@@ -136,6 +156,10 @@ class _Loader:
         self.done: set[str] = set()
 
     def visit(self, name: str, stack: list[str], span: Span | None) -> None:
+        if name == STDIN and span is None:  # `orc check -`: the top file from stdin
+            self._read(STDIN_NAME, os.path.join(os.getcwd(), STDIN_NAME), stack,
+                       read_stdin(self.sink))
+            return
         try:
             name, real = resolve(name)
         except LibraryError as err:
@@ -151,7 +175,9 @@ class _Loader:
         if span is not None and outside and not name.startswith(LIBRARY_PREFIX):
             self.sink.error(span, f"'{name}' is outside the project root '{os.path.relpath(self.root)}'")
             return
-        src = read_source(real, self.sink, span, name)
+        self._read(name, real, stack, read_source(real, self.sink, span, name))
+
+    def _read(self, name: str, real: str, stack: list[str], src: SourceFile | None) -> None:
         if src is None:
             return
         self.out.sources[name] = src

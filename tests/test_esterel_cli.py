@@ -66,3 +66,17 @@ def test_python_dash_m_orc_entry_point():
                           "; A B; A; R; A; B; A B R; A B"], capture_output=True, text=True, timeout=120, check=False)
     assert got.returncode == 0, got.stderr
     assert got.stdout.splitlines() == ["0:", "1: O", "2:", "3:", "4:", "5: O", "6:", "7: O"]
+
+
+def test_instants_from_stdin_one_per_line() -> None:
+    """Issue 9, item 6: without --inputs the instants come from the standard input."""
+    proc = subprocess.run([sys.executable, "-m", "orc", "esterel", ABRO], input="\nA B\nA\nR\n",
+                          capture_output=True, text=True, timeout=120, check=False)
+    assert proc.returncode == 0 and proc.stdout == "0:\n1: O\n2:\n3:\n", proc.stderr
+    bad = subprocess.run([sys.executable, "-m", "orc", "esterel", ABRO], input="\nA X\n",
+                         capture_output=True, text=True, timeout=120, check=False)
+    assert bad.returncode == 1 and bad.stderr.startswith("<stdin>:2:3: error: unknown input 'X'"), bad.stderr
+    module = Path(ABRO).read_text()
+    piped = subprocess.run([sys.executable, "-m", "orc", "esterel", "-", "--inputs", "; A B"], input=module,
+                           capture_output=True, text=True, timeout=120, check=False)
+    assert piped.returncode == 0 and piped.stdout == "0:\n1: O\n", piped.stderr

@@ -139,7 +139,9 @@ def test_check_continues_with_the_next_file() -> None:
 
 def test_version_and_help() -> None:
     proc = orc_process("--version")
-    assert proc.returncode == 0 and proc.stdout.strip() == f"orc {__version__}"
+    lines = proc.stdout.splitlines()  # issue 9, item 6: the compiler and Eigen a build uses
+    assert proc.returncode == 0 and lines[0] == f"orc {__version__}"
+    assert lines[1].startswith("C++ compiler: ") and lines[2].startswith("Eigen: 3.")
     proc = orc_process("--help")
     assert proc.returncode == 0
     for command in ("check", "dump"):
@@ -152,3 +154,36 @@ def test_set_on_a_file_without_robot_tasks_is_an_error() -> None:
     code, _, err = orc("dump", "--stage", "ir", "specs/common/se3_tracking.rt", "--set", "SING.det_s=0")
     assert code == 1
     assert "'--set' applies to the robot tasks of 'specs/common/se3_tracking.rt', and it declares none" in err
+
+
+def test_every_option_has_a_help_line_and_every_command_an_example() -> None:
+    """Issue 9, item 6: `--help` of every command documents each option and ends with an example."""
+    import argparse
+
+    from orc.cli import build_parser
+
+    sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    for name, parser in sub.choices.items():
+        for action in parser._actions:
+            if not isinstance(action, argparse._HelpAction):
+                assert action.help, (name, action.dest)
+                if action.option_strings and not action.required and action.nargs != 0:
+                    assert "default" in action.help or action.choices, (name, action.dest)
+        text = parser.format_help().rstrip()
+        assert text.rsplit("\n", 2)[-2:][0] == "example:" and f"orc {name}" in text.rsplit("\n", 1)[-1], name
+
+
+def test_a_dash_reads_the_spec_from_stdin() -> None:
+    text = (ROOT / "specs" / "shoulder_2.rt").read_text().replace('use "common/', 'use "specs/common/')
+    proc = subprocess.run([sys.executable, "-m", "orc", "dump", "--stage", "ir", "-"], cwd=ROOT, input=text,
+                          capture_output=True, text=True, timeout=120, check=False)
+    assert proc.returncode == 0, proc.stderr
+    assert "Shoulder2" in proc.stdout
+    bad = subprocess.run([sys.executable, "-m", "orc", "check", "-"], cwd=ROOT, input="robot R {\n",
+                         capture_output=True, text=True, timeout=120, check=False)
+    assert bad.returncode == 1 and bad.stderr.startswith("<stdin>:1:10: error: syntax error"), bad.stderr
+
+
+def test_verify_takes_set() -> None:
+    code, _, err = orc("verify", "specs/shoulder_2.rt", "--set", "SING.det_z=0")
+    assert code == 1 and "--set[1]:1:1: error:" in err

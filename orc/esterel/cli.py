@@ -19,6 +19,12 @@ def _fail(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> int:
 
 
 def _read(path: str) -> SourceFile | None:
+    if path == "-":  # the standard input
+        try:
+            return SourceFile("<stdin>", sys.stdin.read())
+        except (OSError, UnicodeDecodeError) as err:
+            print(f"orc: error: cannot read the standard input: {type(err).__name__}", file=sys.stderr)
+            return None
     try:
         return SourceFile(path, Path(path).read_text(encoding="utf-8"))
     except (OSError, UnicodeDecodeError) as err:
@@ -67,18 +73,43 @@ def cmd_esterel(args: argparse.Namespace) -> int:
         print(automaton.to_text(), end="")
     if args.dot:
         print(automaton.to_dot(), end="")
-    if args.inputs or not (args.states or args.dot):
+    if args.inputs is not None:
         instants, errors = parse_instants(args.inputs, automaton.inputs)
         if errors:
             inputs_src = SourceFile("--inputs", args.inputs)
             return _fail(errors, {**sources, "--inputs": inputs_src})
         print("\n".join(trace_lines(automaton, instants)))
+    elif not (args.states or args.dot):
+        return _run_stdin(automaton, sources, args.file == "-")
+    return 0
+
+
+def _run_stdin(automaton: Automaton, sources: dict[str, SourceFile], module_from_stdin: bool) -> int:
+    """Instants from the standard input, one per line (the first line is the boot instant)."""
+    if module_from_stdin:
+        print("orc: error: the module was read from the standard input: give the instants with "
+              "--inputs", file=sys.stderr)
+        return 2
+    text = sys.stdin.read()
+    lines = text.split("\n")
+    if lines and lines[-1] == "":
+        lines.pop()
+    instants: list[set[str]] = []
+    errors: list[Diagnostic] = []
+    for n, line in enumerate(lines, start=1):
+        got, errs = parse_instants(line.replace(";", " "), automaton.inputs)
+        instants += got
+        errors += [Diagnostic(e.severity, Span("<stdin>", n, e.span.col, n, e.span.end_col), e.message)
+                   for e in errs]
+    if errors:
+        return _fail(errors, {**sources, "<stdin>": SourceFile("<stdin>", text)})
+    print("\n".join(trace_lines(automaton, instants)))
     return 0
 
 
 def cmd_verify(args: argparse.Namespace) -> int:
     try:
-        program, sources = load_program(args.file, (), args.root)
+        program, sources = load_program(args.file, tuple(getattr(args, "set", ())), args.root)
     except CompileError as err:
         return _fail(err.diagnostics, err.sources)
     tasks = [t for t in program.tasks if args.task in (None, t.name)]
