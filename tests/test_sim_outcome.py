@@ -121,3 +121,14 @@ def test_the_cache_lives_in_the_users_cache_folder(tmp_path: Path, monkeypatch: 
     assert main(["cache", "info"]) == 0
     assert main(["cache", "clean"]) == 0
     assert sorted(p.name for p in (tmp_path / "c").iterdir()) == ["notes"]
+
+
+def test_troubleshooting_covers_every_end_and_quotes_real_lines() -> None:
+    doc = (ROOT / "docs" / "troubleshooting.md").read_text(encoding="utf-8")
+    for reason in ("good_end", "T3:", "T2:", "killed", "diverged", "precondition_not_met", "time_limit"):
+        assert f"**`{reason}" in doc, reason
+    not_met = _summary("precondition_not_met", t_end=5.0, preconditions={"start": 0.0, "init_ok": None})
+    assert end_line(not_met).split(": ", 1)[1] in doc
+    t3 = end_line(_summary("T3:joint_lim", t_event=1.234, t_end=1.302)).split(": ", 1)[1]
+    assert t3 in doc
+    assert "the robot does not start on 'TG.via[0]'" in (ROOT / OFF.replace(".rt", ".stderr")).read_text()
