@@ -132,3 +132,16 @@ def test_troubleshooting_covers_every_end_and_quotes_real_lines() -> None:
     t3 = end_line(_summary("T3:joint_lim", t_event=1.234, t_end=1.302)).split(": ", 1)[1]
     assert t3 in doc
     assert "the robot does not start on 'TG.via[0]'" in (ROOT / OFF.replace(".rt", ".stderr")).read_text()
+
+
+def test_the_joints_at_a_bound_at_the_event_instant() -> None:
+    """Issue 9, item 2: for a joint limit, which joint and which bound (from the robot's ranges)."""
+    from orc.sim.outcome import joints_at_bounds
+
+    robot = compile_file(str(ROOT / "specs/shoulder_2.rt")).task.robot
+    j2 = robot.joints[1]
+    trace = {"t": [0.99, 1.0, 1.01], **{f"q{i}": [0.0, 0.0, 0.0] for i in range(1, 7)}}
+    trace["q2"] = [0.0, j2.q_max - 0.0005, j2.q_max + 0.001]
+    lines = joints_at_bounds(trace, robot.joints, 0.995)  # the first row at or after the event
+    assert lines == [f"q2 = {j2.q_max - 0.0005:.5g} rad at its upper bound {j2.q_max:.5g} rad (joint {j2.name})"]
+    assert joints_at_bounds(trace, robot.joints, 0.98) == []

@@ -7,11 +7,13 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import Any
 
 from ..compile_cli import compile_args, error
 from .build import BuildError, build
-from .outcome import EXIT_BUILD, FailOnError, end_line, exit_code, parse_fail_on
+from .outcome import EXIT_BUILD, FailOnError, end_line, exit_code, joints_at_bounds, parse_fail_on
 from .run import RunError, read_description, simulate, summary_table
+from .trace import read_trace
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -38,6 +40,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         return error(f"{err}; previous results in {out} left as they were")
     if not args.quiet:
         print(summary_table(summary, read_description(out)))
+        for line in _bounds(summary, compiled.task.robot.joints, out):
+            print(f"  at the event: {line}")
         print(f"orc: wrote {out / 'trace.csv'} and {out / 'summary.json'}")
     if getattr(args, "plots", False):
         from .plots import write_plots  # matplotlib: about 0.3 s to import, only for plots
@@ -49,3 +53,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     if code:
         print(f"orc: the run failed (exit {code}): {end_line(summary)}", file=sys.stderr)
     return code
+
+
+def _bounds(summary: dict[str, Any], joints: Any, out: Path) -> list[str]:
+    """For an exception's end: the joints at a bound of their range at the event instant."""
+    if summary.get("t_event") is None or not str(summary["end_reason"]).startswith(("T2:", "T3:")):
+        return []
+    return joints_at_bounds(read_trace(out / "trace.csv"), joints, float(summary["t_event"]))

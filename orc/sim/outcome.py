@@ -7,6 +7,7 @@ event fired at least once).
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
 EXIT_OK = 0
@@ -70,3 +71,24 @@ def end_line(s: dict[str, Any]) -> str:
     if abs(float(t_event) - float(s["t_end"])) < 5e-7:
         return f"{head} at t = {t_event:.3f} s{by}"
     return f"{head} at t = {t_event:.3f} s{by}; run ended at t = {s['t_end']:.3f} s"
+
+
+BOUND_TOLERANCE = 0.01  # rad or m: a joint this close to an end of its range is "at a bound"
+
+
+def joints_at_bounds(trace: dict[str, Any], joints: Sequence[Any], t_event: float) -> list[str]:
+    """The joints at an end of their range (robot file `range`) at the first trace row at or
+    after `t_event`: `q2 = 1.5705 at its upper bound 1.5708`, in each joint's unit."""
+    t = trace["t"]
+    after = [k for k, tk in enumerate(t) if tk >= t_event - 5e-7]
+    if not after:
+        return []
+    k = after[0]
+    out = []
+    for i, j in enumerate(joints, start=1):
+        q = float(trace[f"q{i}"][k])
+        unit = "rad" if j.revolute else "m"
+        for name, bound in (("lower", j.q_min), ("upper", j.q_max)):
+            if abs(q - bound) <= BOUND_TOLERANCE or (q < bound if name == "lower" else q > bound):
+                out.append(f"q{i} = {q:.5g} {unit} at its {name} bound {bound:.5g} {unit} (joint {j.name})")
+    return out
