@@ -9,6 +9,8 @@ from __future__ import annotations
 import difflib
 from dataclasses import dataclass, field
 
+import numpy as np
+
 from . import ast, ir
 from .check_events import (
     check_duplicate_handlers,
@@ -22,6 +24,8 @@ from .check_params import check_params, port_shape
 from .check_timing import check_timing, tick_and_processors
 from .classes import CLASSES, USER, unit_of
 from .diagnostics import DiagnosticSink
+from .frame_values import START, frame_q
+from .model.numeric import forward_kinematics
 from .names import check_identifier
 from .source import Span
 from .values import Consts
@@ -118,6 +122,18 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
 
 
 # ---------------------------------------------------------------- modules
+def with_start(plant: ir.Module, robot: ir.Robot, consts: Consts) -> Consts:
+    """The task's values plus `start`: the tool frame at the plant's initial configuration (a
+    constant of the same name wins)."""
+    iface = unit_of(plant.cls).plant
+    q0 = plant.param(iface.initial) if iface is not None and iface.initial else None
+    if q0 is None or START in consts:
+        return consts
+    T = forward_kinematics(robot, np.asarray(q0.value, dtype=float))[-1]
+    return {**consts, START: frame_q(T, q0.span)}
+
+
+
 def _check_module_decls(decls: list[ast.ModuleDecl], robot: ir.Robot,
                         sink: DiagnosticSink) -> tuple[dict[str, ast.ModuleDecl], set[str]]:
     """Modules by name, and those with a class error (kept unbuilt, so that nothing cascades)."""
@@ -225,18 +241,21 @@ def _build_modules(decls: dict[str, ast.ModuleDecl], broken: set[str], overrides
             continue
         props[o.target.module].append(ast.Prop(o.target.port, o.value, o.span, o.target.span))
     timings = check_timing(blocks, decls, env.consts, sink)
-    out: dict[str, ir.Module] = {}
-    for name, m in decls.items():
+    built: dict[str, ir.Module] = {}
+    consts = env.consts
+    for name, m in sorted(decls.items(), key=lambda kv: kv[1].role != "plant"):  # the plant first
         if name in broken:
             continue
         ports = check_ports(m, robot, sink)
         emits = _check_emits(m, sink)
-        params = check_params(m, props[name], robot, env.consts, sink)
+        params = check_params(m, props[name], robot, consts, sink)
         out_events = tuple(f"{name}.{p.name}" for p in ports if p.type.kind == "event" and p.direction == "out")
-        out[name] = ir.Module(name, m.cls, m.role, ports, params, emits + out_events, m.user_source,
-                              timings.get(name) or _plant_timing(params, m), m.span)
-        unit_of(m.cls).check(out[name], robot, sink)  # the class's own constraints
-    return out
+        built[name] = ir.Module(name, m.cls, m.role, ports, params, emits + out_events, m.user_source,
+                                timings.get(name) or _plant_timing(params, m), m.span)
+        unit_of(m.cls).check(built[name], robot, sink)  # the class's own constraints
+        if m.role == "plant":
+            consts = with_start(built[name], robot, env.consts)
+    return {name: built[name] for name in decls if name in built}  # declaration order
 
 
 def _check_trace(decls: list[ast.TraceDecl], modules: dict[str, ir.Module],

@@ -111,6 +111,14 @@ def fold_expr(e: ast.Expr, consts: Consts, sink: DiagnosticSink) -> Q | None:
 
 
 def _arith(op: str, a: Q, b: Q, span: Span, sink: DiagnosticSink) -> Q | None:
+    if op == "*" and (isinstance(a.data, list) or isinstance(b.data, list)):
+        from .frame_values import is_frame, not_a_frame, product
+
+        if is_frame(a) and is_frame(b):
+            return product(a, b, span, sink)
+        if is_frame(a) or is_frame(b):
+            not_a_frame(b if is_frame(a) else a, sink)
+            return None
     for x in (a, b):
         if isinstance(x.data, Word):
             sink.error(x.span, f"unknown name '{x.data.name}'")
@@ -137,10 +145,15 @@ def _arith(op: str, a: Q, b: Q, span: Span, sink: DiagnosticSink) -> Q | None:
 
 
 def _call(e: ast.Call, consts: Consts, sink: DiagnosticSink) -> Q | None:
-    if e.func not in ("eye", "zeros"):
-        sink.error(e.span, f"unknown function '{e.func}', expected 'eye' or 'zeros'")
+    from .frame_values import FRAME_FUNCTIONS, call
+
+    if e.func not in ("eye", "zeros") + FRAME_FUNCTIONS:
+        sink.error(e.span, f"unknown function '{e.func}', expected 'eye', 'zeros', "
+                           + ", ".join(f"'{f}'" for f in FRAME_FUNCTIONS))
         return None
     args = [fold(a, consts, sink) for a in e.args]
+    if e.func in FRAME_FUNCTIONS:
+        return None if any(a is None for a in args) else call(e.func, args, e.span, sink)  # type: ignore[arg-type]
     if len(args) != 1 or args[0] is None:
         if len(args) != 1:
             sink.error(e.span, f"'{e.func}' takes one argument")

@@ -144,3 +144,40 @@ def test_a_frame_position_may_carry_a_length_unit() -> None:
     assert q is not None
     f = as_frame(q, sink)
     assert f is not None and (f[0][3], f[2][3]) == pytest.approx((0.1, 0.2))
+
+
+def test_via_frames_relative_to_the_start_pose() -> None:
+    """Issue 9, item 3: `start` is FK(q0) of the tool; translate/rotz and `*` compose frames."""
+    import math
+
+    import numpy as np
+
+    from orc.model.numeric import forward_kinematics
+    from orc.pipeline import check_file
+
+    program, _, diagnostics = check_file("tests/specs/relative_via.rt")
+    assert [d.message for d in diagnostics] == []  # no "does not start on TG.via[0]" warning
+    task = next(t for t in program.tasks if t.name == "Relative")
+    plant = next(m for m in task.modules if m.role == "plant")
+    T0 = forward_kinematics(task.robot, np.asarray(plant.param("q0").value))[-1]
+    via = [np.vstack([np.asarray(f), [0, 0, 0, 1]]) for f in next(m for m in task.modules if m.name == "TG").param("via").value]
+    down = np.eye(4)
+    down[2, 3] = -0.05
+    side = np.eye(4)
+    side[0, 3], side[2, 3] = 0.05, -0.05
+    c, s = math.cos(math.radians(10)), math.sin(math.radians(10))
+    rz = np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
+    np.testing.assert_allclose(via[0], T0, atol=1e-9)
+    np.testing.assert_allclose(via[1], T0 @ down, atol=1e-9)
+    np.testing.assert_allclose(via[2], T0 @ side @ rz, atol=1e-9)
+
+
+def test_frame_values_report_their_misuse() -> None:
+    from orc.pipeline import check_file
+
+    for value, message in (("[start, start * 2]", "'*' of a frame needs a frame on both sides"),
+                           ("[start, translate(0, 0)]", "'translate' takes 3 arguments"),
+                           ("[start, rotz(1 m)]", "argument of 'rotz'"),
+                           ("[start, translate(0, 0, 1 s)]", "argument of 'translate'")):
+        _, _, diagnostics = check_file("specs/shoulder_2.rt", [f"TG.via={value}"])
+        assert any(message in d.message for d in diagnostics), (value, [d.message for d in diagnostics])

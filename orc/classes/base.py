@@ -108,6 +108,7 @@ class PlantInterface:
     command: str  # input port holding the command (torques / forces)
     position: str  # output port: joint positions
     velocity: str  # output port: joint velocities
+    initial: str = ""  # parameter: the initial configuration (the `start` pose of values is FK of it)
 
 
 def _no_check(m: ir.Module, robot: ir.Robot, sink: DiagnosticSink) -> None:

@@ -48,4 +48,4 @@ UNIT = ClassUnit(
      ParamSpec("diverge_speed", "vector", "rad/s", default=per_joint(1e3, 1e2), size="dof", bound="positive")),
     "the simulated robot: forward dynamics integrated between control instants",
     "AID_PR.hpp.j2", runtime=("plant.hpp",), check=_check, build=_build,
-    plant=PlantInterface(command="Gamma", position="q", velocity="qd"))
+    plant=PlantInterface(command="Gamma", position="q", velocity="qd", initial="q0"))

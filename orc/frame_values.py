@@ -1,0 +1,78 @@
+"""Frames as values: `translate(x, y, z)`, `rotx/roty/rotz(angle)`, the product `A * B` of two
+frames, and `start` (the tool frame at the plant's initial configuration, FK(q0)), so that via
+frames can be written relative to the start pose (docs/language.md, "Values").
+
+Every result is an ordinary folded value (3 rows [r1, r2, r3, p], p in m), checked and printed
+(`orc dump --stage ir`) like a frame written by hand.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .diagnostics import DiagnosticSink
+from .source import Span
+from .units import UNITS
+from .values import Q, Word, _frame_matrix, as_scalar, describe
+
+FRAME_FUNCTIONS = ("translate", "rotx", "roty", "rotz")
+START = "start"  # the name of the start pose in a task's values (orc/check_task.py)
+
+
+def frame_q(T: np.ndarray, span: Span) -> Q:
+    """A 3x4 (or 4x4) matrix as a folded frame value (rotation bare, position in m)."""
+    length = UNITS["m"].dim
+    rows = [Q([Q(float(T[i][j]), None, span) for j in range(3)] + [Q(float(T[i][3]), length, span)], None, span)
+            for i in range(3)]
+    return Q(rows, None, span)
+
+
+def is_frame(q: Q) -> bool:
+    return (isinstance(q.data, list) and len(q.data) == 3
+            and all(isinstance(r.data, list) and len(r.data) == 4 for r in q.data))
+
+
+def _matrix(q: Q, sink: DiagnosticSink, what: str) -> np.ndarray | None:
+    m = _frame_matrix(q, sink, what)
+    if m is None:
+        return None
+    T = np.eye(4)
+    T[:3, :] = np.asarray(m)
+    return T
+
+
+def product(a: Q, b: Q, span: Span, sink: DiagnosticSink) -> Q | None:
+    """A * B of two frames: B expressed in A (the pose of B's frame in A's reference)."""
+    A, B = _matrix(a, sink, "the left operand of '*'"), _matrix(b, sink, "the right operand of '*'")
+    return None if A is None or B is None else frame_q(A @ B, span)
+
+
+def call(func: str, args: list[Q], span: Span, sink: DiagnosticSink) -> Q | None:
+    """`translate(x, y, z)` (lengths, bare: m) or `rotx(a)` / `roty(a)` / `rotz(a)` (angles)."""
+    want = 3 if func == "translate" else 1
+    if len(args) != want:
+        sink.error(span, f"'{func}' takes {want} argument{'s' if want > 1 else ''}")
+        return None
+    if any(isinstance(a.data, Word) for a in args):
+        word = next(a for a in args if isinstance(a.data, Word))
+        sink.error(word.span, f"unknown name '{word.data.name}'")  # type: ignore[union-attr]
+        return None
+    T = np.eye(4)
+    if func == "translate":
+        p = [as_scalar(a, "m", sink, f"argument of '{func}'") for a in args]
+        if any(x is None for x in p):
+            return None
+        T[:3, 3] = p
+        return frame_q(T, span)
+    angle = as_scalar(args[0], "rad", sink, f"argument of '{func}'")
+    if angle is None:
+        return None
+    c, s = math.cos(angle), math.sin(angle)
+    i, j = {"rotx": (1, 2), "roty": (2, 0), "rotz": (0, 1)}[func]
+    T[i, i], T[i, j], T[j, i], T[j, j] = c, -s, s, c
+    return frame_q(T, span)
+
+
+def not_a_frame(q: Q, sink: DiagnosticSink) -> None:
+    sink.error(q.span, f"'*' of a frame needs a frame on both sides, found {describe(q)}")
