@@ -38,9 +38,19 @@ def cmd_run(args: argparse.Namespace) -> int:
         summary = simulate(binary, out, quiet=args.quiet)
     except RunError as err:
         return error(f"{err}; previous results in {out} left as they were")
+    _report(args, summary, compiled.task, out)
+    t1 = frozenset(h.event for h in compiled.task.exceptions if h.kind == "T1")
+    code = exit_code(summary, fail_on, t1)
+    if code:
+        print(f"orc: the run failed (exit {code}): {end_line(summary)}", file=sys.stderr)
+    return code
+
+
+def _report(args: argparse.Namespace, summary: dict[str, Any], task: Any, out: Path) -> None:
+    """The printed summary (unless --quiet) and the plots (--plots)."""
     if not args.quiet:
         print(summary_table(summary, read_description(out)))
-        for line in _bounds(summary, compiled.task.robot.joints, out):
+        for line in _bounds(summary, task.robot.joints, out):
             print(f"  at the event: {line}")
         print(f"orc: wrote {out / 'trace.csv'} and {out / 'summary.json'}")
     if getattr(args, "plots", False):
@@ -48,11 +58,6 @@ def cmd_run(args: argparse.Namespace) -> int:
 
         for p in write_plots(out / "trace.csv", out, summary.get("task", "")):
             print(f"orc: wrote {p}")
-    t1 = frozenset(h.event for h in compiled.task.exceptions if h.kind == "T1")
-    code = exit_code(summary, fail_on, t1)
-    if code:
-        print(f"orc: the run failed (exit {code}): {end_line(summary)}", file=sys.stderr)
-    return code
 
 
 def _bounds(summary: dict[str, Any], joints: Any, out: Path) -> list[str]:
