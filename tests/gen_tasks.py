@@ -60,7 +60,7 @@ STEPS_US = (1000, 500, 2000, 250)
 PERIOD_FACTORS = (10, 1, 2, 5, 20, 3, 15)
 USER_KINDS = ("jointvec", "scalar", "vec3", "vec6", "mat6", "frame", "twist", "bool", "event")
 PORT_NAMES = ("a", "b", "c", "u", "v", "w", "val", "meas", "cmd", "ref")
-END_REASONS = ("good_end", "killed", "diverged", "time_limit")  # and T2:<event>, T3:<event>
+END_REASONS = ("good_end", "killed", "diverged", "time_limit", "precondition_not_met")  # and T2:, T3:
 
 T = TypeVar("T")
 
