@@ -69,7 +69,7 @@ def test_failed_build_is_reported_without_traceback(tmp_path: Path) -> None:
            "ORC_CACHE_DIR": str(tmp_path / "cache")}
     r = subprocess.run([PY, "-m", "orc", "run", "specs/shoulder_1.rt", "-o", str(tmp_path / "r")],
                        cwd=ROOT, capture_output=True, text=True, env=env)
-    assert r.returncode == 1 and "did not build" in r.stderr and "Traceback" not in r.stderr
+    assert r.returncode == 3 and "did not build" in r.stderr and "Traceback" not in r.stderr  # EXIT_BUILD
     assert not (tmp_path / "r" / "summary.json").exists()
 
 
