@@ -13,6 +13,11 @@ from .files import write_tree
 from .pipeline import print_diagnostics
 
 
+def spec_stem(file: str) -> str:
+    """The default output folder's name for a spec: its stem; `stdin` for `-`."""
+    return "stdin" if file == "-" else Path(file).stem
+
+
 def error(msg: str) -> int:
     print(f"orc: error: {msg}", file=sys.stderr)
     return 1
@@ -23,7 +28,7 @@ def compile_args(args: argparse.Namespace) -> Compilation | int:
 
     An exit status instead when it failed, its diagnostics or error printed.
     """
-    if not Path(args.file).is_file():
+    if args.file != "-" and not Path(args.file).is_file():  # '-': the standard input
         return error(f"cannot read '{args.file}'")
     try:
         compiled = compile_file(args.file, args.set, args.task, args.root)
@@ -40,7 +45,7 @@ def cmd_compile(args: argparse.Namespace) -> int:
     compiled = compile_args(args)
     if isinstance(compiled, int):
         return compiled
-    out = Path(args.output or Path("generated") / Path(args.file).stem)
+    out = Path(args.output or Path("generated") / spec_stem(args.file))
     changed = write_tree(compiled.files, out)
     print(f"orc: {len(compiled.files)} files in {out} ({len(changed)} changed)")
     return 0

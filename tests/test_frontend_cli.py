@@ -187,3 +187,11 @@ def test_a_dash_reads_the_spec_from_stdin() -> None:
 def test_verify_takes_set() -> None:
     code, _, err = orc("verify", "specs/shoulder_2.rt", "--set", "SING.det_z=0")
     assert code == 1 and "--set[1]:1:1: error:" in err
+
+
+def test_compile_from_stdin_writes_generated_stdin(tmp_path: Path) -> None:
+    text = (ROOT / "specs" / "shoulder_2.rt").read_text().replace('use "common/', f'use "{ROOT}/specs/common/')
+    proc = subprocess.run([sys.executable, "-m", "orc", "compile", "-", "--root", str(ROOT)], cwd=tmp_path, input=text,
+                          capture_output=True, text=True, timeout=120, check=False)
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "generated" / "stdin" / "task.cpp").is_file()

@@ -9,7 +9,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from ..compile_cli import compile_args, error
+from ..compile_cli import compile_args, error, spec_stem
 from .build import BuildError, build
 from .outcome import EXIT_BUILD, FailOnError, end_line, exit_code, joints_at_bounds, parse_fail_on
 from .run import RunError, read_description, simulate, summary_table
@@ -25,7 +25,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     compiled = compile_args(args)
     if isinstance(compiled, int):
         return compiled
-    out = Path(args.output or Path("runs") / Path(args.file).stem)
+    out = Path(args.output or Path("runs") / spec_stem(args.file))
     try:
         binary, cached = build(compiled.files)
     except BuildError as err:
