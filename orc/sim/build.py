@@ -1,10 +1,10 @@
 """Building a generated task: a cache keyed by a hash of the generated code and the toolchain.
 
-Cache layout: $ORC_CACHE_DIR (default build/cache under the current directory) / <key> / with
-the sources, the `task` binary and `manifest.json` (orc/sim/cache.py: an entry is verified
-before it is reused, and rebuilt when it fails). A build happens in <key>.tmp-<pid> and is
-renamed into place only when it succeeded, so a failed or interrupted build never leaves a
-half-written entry; make runs in its own process group and dies with orc (orc/sim/proc.py).
+Cache layout: orc/sim/cache.py cache_root() ($ORC_CACHE_DIR, else $XDG_CACHE_HOME/orc, else
+~/.cache/orc) / <key> / with the sources, the `task` binary and `manifest.json` (an entry is
+verified before it is reused, and rebuilt when it fails). A build happens in <key>.tmp-<pid>
+and is renamed into place only when it succeeded, so a failed or interrupted build never leaves
+a half-written entry; make runs in its own process group and dies with orc (orc/sim/proc.py).
 """
 from __future__ import annotations
 
@@ -21,6 +21,7 @@ from ..codegen.render import content_hash
 from ..files import write_tree
 from . import cache
 from . import proc as proc_mod
+from .cache import cache_root
 
 LAYOUT = "\ncache layout 2: manifest.json"  # in the key: entries of another layout never meet
 
@@ -56,10 +57,6 @@ def toolchain(extra_cxxflags: str = "", ldflags: str | None = None) -> Toolchain
     flags = os.environ.get("CXXFLAGS", "-O2 -Wall -Wextra -Werror")
     return Toolchain(os.environ.get("CXX", "g++"), (flags + " " + extra_cxxflags).strip(),
                      os.environ.get("LDFLAGS", "") if ldflags is None else ldflags, eigen_include())
-
-
-def cache_root() -> Path:
-    return Path(os.environ.get("ORC_CACHE_DIR", "build/cache"))
 
 
 def build(files: dict[str, str], tc: Toolchain | None = None) -> tuple[Path, bool]:

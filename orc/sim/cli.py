@@ -7,18 +7,26 @@ from __future__ import annotations
 import argparse
 import sys
 from pathlib import Path
+from typing import Any
 
-from ..compile_cli import compile_args, error
+from ..compile_cli import compile_args, error, spec_stem
 from .bounds import trace_too_large
 from .build import BuildError, build
+from .outcome import EXIT_BUILD, FailOnError, end_line, exit_code, joints_at_bounds, parse_fail_on
 from .run import RunError, read_description, simulate, summary_table
+from .trace import read_trace
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    try:
+        fail_on = parse_fail_on(getattr(args, "fail_on", None))
+    except FailOnError as err:
+        print(f"orc: error: {err}", file=sys.stderr)
+        return 2
     compiled = compile_args(args)
     if isinstance(compiled, int):
         return compiled
-    out = Path(args.output or Path("runs") / Path(args.file).stem)
+    out = Path(args.output or Path("runs") / spec_stem(args.file))
     too_large = trace_too_large(compiled.context)
     if too_large:
         return error(too_large)
@@ -26,7 +34,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         binary, cached = build(compiled.files)
     except BuildError as err:
         print(str(err), file=sys.stderr)
-        return error(f"the generated code of '{args.file}' did not build (output above)")
+        error(f"the generated code of '{args.file}' did not build (output above)")
+        return EXIT_BUILD
     if not args.quiet:
         print(f"orc: {'reusing' if cached else 'built'} {binary}", file=sys.stderr)
     try:
@@ -35,12 +44,30 @@ def cmd_run(args: argparse.Namespace) -> int:
         return error(f"{err}; previous results in {out} left as they were")
     except OSError as err:  # the output folder: a file, read-only, a trace.csv that is a folder
         return error(f"cannot write the results in '{out}': {err.strerror or err}")
+    _report(args, summary, compiled.task, out)
+    t1 = frozenset(h.event for h in compiled.task.exceptions if h.kind == "T1")
+    code = exit_code(summary, fail_on, t1)
+    if code:
+        print(f"orc: the run failed (exit {code}): {end_line(summary)}", file=sys.stderr)
+    return code
+
+
+def _report(args: argparse.Namespace, summary: dict[str, Any], task: Any, out: Path) -> None:
+    """The printed summary (unless --quiet) and the plots (--plots)."""
     if not args.quiet:
         print(summary_table(summary, read_description(out)))
+        for line in _bounds(summary, task.robot.joints, out):
+            print(f"  at the event: {line}")
         print(f"orc: wrote {out / 'trace.csv'} and {out / 'summary.json'}")
     if getattr(args, "plots", False):
         from .plots import write_plots  # matplotlib: about 0.3 s to import, only for plots
 
         for p in write_plots(out / "trace.csv", out, summary.get("task", "")):
             print(f"orc: wrote {p}")
-    return 0
+
+
+def _bounds(summary: dict[str, Any], joints: Any, out: Path) -> list[str]:
+    """For an exception's end: the joints at a bound of their range at the event instant."""
+    if summary.get("t_event") is None or not str(summary["end_reason"]).startswith(("T2:", "T3:")):
+        return []
+    return joints_at_bounds(read_trace(out / "trace.csv"), joints, float(summary["t_event"]))

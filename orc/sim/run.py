@@ -9,6 +9,7 @@ from typing import Any
 
 from . import proc as proc_mod
 from .commit import commit
+from .outcome import end_line
 
 
 class RunError(Exception):
@@ -50,8 +51,8 @@ def read_description(out: Path) -> dict[str, Any] | None:
     return json.loads(p.read_text()) if p.is_file() else None
 
 
-_RUN_KEYS = ("spec", "task", "end_reason", "t_end", "warnings", "allocations_in_loop", "sim_wall_s",
-             "trace_sha256", "trace_bytes")
+_RUN_KEYS = ("spec", "task", "end_reason", "t_end", "t_event", "end_by", "warnings", "allocations_in_loop",
+             "sim_wall_s", "trace_sha256", "trace_bytes")
 
 
 def _scaled(value: float | list[float] | None, unit: str) -> str:
@@ -90,8 +91,7 @@ def summary_table(s: dict[str, Any], described: dict[str, Any] | None = None) ->
     d = described or {"metrics": [{"key": k, "kind": "first_event" if k.startswith("t_") else "",
                                    "unit": "s" if k.startswith("t_") else "1", "label": ""}
                                   for k, v in s.items() if k not in _RUN_KEYS and not isinstance(v, (dict, list, str))]}
-    t_end = s["t_end"] if isinstance(s.get("t_end"), (int, float)) else float("nan")
-    rows = [f"{s['task']} ({s['spec']}): {s['end_reason']} at t = {t_end:.3f} s"]
+    rows = [end_line(s)]
     rows += _joint_rows(s, d.get("joints", []))
     for m in d.get("metrics", []):
         if m["key"] in ("max_qd", "max_tau") or m["key"] not in s:
@@ -102,6 +102,7 @@ def summary_table(s: dict[str, Any], described: dict[str, Any] | None = None) ->
     for name, t in (s.get("events") or {}).items():
         rows.append(f"  event {name:<22}{'never' if t is None else f'first at {t:.3f} s'}")
     wall = s.get("sim_wall_s") or 0.0
-    speed = f" ({t_end / wall:.0f} simulated s per wall s)" if wall > 0 else ""
+    t_end = s["t_end"] if isinstance(s.get("t_end"), (int, float)) else float("nan")  # null: diverged
+    speed = f" ({t_end / wall:.0f} simulated s per wall s)" if wall > 0 and t_end == t_end else ""
     rows.append(f"  simulation loop             {wall * 1e3:.2f} ms{speed}")
     return "\n".join(rows)
