@@ -56,7 +56,7 @@ public:
                 state_ = 3;  // final
             }
             break;
-        case 1:  // s1: pause @101:3; pause @102:3; await joint_lim @103:3; await TG_done @15:1
+        case 1:  // s1: pause @101:3; pause @102:3; await joint_lim @103:3; await TG_done @24:1
             if (!in_TG_done_ && !in_joint_lim_) {
                 out_T1_sing_in_ = in_sing_in_;
                 out_T1_sing_out_ = in_sing_out_;
@@ -71,7 +71,7 @@ public:
                 state_ = 3;  // final
             }
             break;
-        case 2:  // s2: await init_ok @15:1
+        case 2:  // s2: await init_ok @24:1
             if (!in_TG_done_ && in_init_ok_ && !in_joint_lim_) {
                 out_Activate_ = true;
                 out_T1_sing_in_ = in_sing_in_;
