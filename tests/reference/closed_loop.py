@@ -58,6 +58,10 @@ class Options:
     stop_on_limit: bool = True
     blowup_qd: float = 1e3
     extra_time: float = 0.0           # simulate this long after T (reference at rest)
+    # orc's TF_SE3 posture option: on [posture_window) the y filter is fed q + w (posture - q)
+    posture: tuple = (0.0,) * 6
+    posture_weight: tuple = (0.0,) * 6
+    posture_window: tuple = (0.0, 0.0)
 
 
 @dataclass
@@ -94,6 +98,15 @@ def _rk4(robot: Robot, q, qd, tau, h, y=None, v_max=0.0):
     qdn = qd + h / 6.0 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
     yn = None if y is None else y + h / 6.0 * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2])
     return qn, qdn, yn, k1[1]
+
+
+def _y_input(opt: Options, q: np.ndarray, t: float) -> np.ndarray:
+    """The y filter's input: q, or q + w (posture - q) inside the posture window."""
+    t0, t1 = opt.posture_window
+    if not t0 - 1e-9 <= t < t1 - 1e-9:
+        return q
+    w = np.asarray(opt.posture_weight, float)
+    return q + w * (np.asarray(opt.posture, float) - q)
 
 
 def simulate(exp: Experiment, opt: Options = Options(), robot: Robot | None = None,
@@ -159,8 +172,9 @@ def simulate(exp: Experiment, opt: Options = Options(), robot: Robot | None = No
             if not inside and t_exit is None and t_detect is not None:
                 t_exit = t
         lam, dlam = sched.value(t)
+        y_in = _y_input(opt, q, t)
         if opt.y_filter == "tick":
-            y_new = ctl.y_rate_limit(y, q, opt.v_max)
+            y_new = ctl.y_rate_limit(y, y_in, opt.v_max)
             dy = (y_new - y) / Tc
             y = y_new
         elif opt.y_filter == "continuous":
@@ -209,7 +223,7 @@ def simulate(exp: Experiment, opt: Options = Options(), robot: Robot | None = No
             if yc is not None:
                 y = yc
             if opt.y_filter == "plant":
-                y_new = ctl.y_rate_limit(y, q, opt.v_max)
+                y_new = ctl.y_rate_limit(y, _y_input(opt, q, t), opt.v_max)
                 dy = (y_new - y) / h
                 y = y_new
             qdd_max = np.maximum(qdd_max, np.abs(qdd))

@@ -1,5 +1,12 @@
 """TF_SE3: the task function eq. (27), with lambda(t) of eq. (33) and the y filter of eq. (13).
 
+Option (issue 14, 'staying on, tracked'): a posture for the regularising term. Between
+`posture_from` and `posture_until` the y filter is fed `q + w (posture - q)` (w = `posture_weight`,
+per joint in [0, 1]) instead of q, so that lambda (q - y) draws the weighted joints toward the
+posture at the filter's rate while lambda > 0. On a singular set the task leaves a joint
+direction free (q1 on the z1 axis; a q4/q6 combination at q5 = 0): the posture uses it to
+prepare the exit the trajectory will ask for. Default: all weights 0, the paper's law as is.
+
 It also contributes the tracked pose and its reference (its inputs x and Rd) to the trace,
 with the position and orientation errors between them.
 """
@@ -9,7 +16,17 @@ from typing import Any
 
 from ... import ir
 from ...codegen.names import dbl
-from ..base import ClassUnit, Column, Contribution, Metric, ParamSpec, PortSpec, param_value, ref
+from ..base import (
+    ClassUnit,
+    Column,
+    Contribution,
+    Metric,
+    ParamSpec,
+    PortSpec,
+    floats,
+    param_value,
+    ref,
+)
 from ..dif import check_six_joints
 
 _YMODES = {"tick": "orc::YMode::Tick", "plant": "orc::YMode::Plant",
@@ -21,10 +38,34 @@ def plant_step_us(task: ir.RobotTask) -> int:
     return plant.timing.period_us
 
 
+def _posture_on(m: ir.Module) -> bool:
+    return any(w > 0.0 for w in floats(m, "posture_weight"))
+
+
+def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
+    check_six_joints(m, robot, sink)
+    w = m.param("posture_weight")
+    if w is None or not any(float(x) > 0.0 for x in w.value):  # type: ignore[union-attr]
+        return
+    if any(float(x) > 1.0 for x in w.value):  # type: ignore[union-attr]
+        sink.error(w.span, f"'{m.name}.posture_weight' must lie in [0, 1] for every joint")
+    t0, t1 = (float(param_value(m, n)) for n in ("posture_from", "posture_until"))
+    if t1 <= t0:
+        sink.error(w.span, f"'{m.name}.posture_until' ({t1:g} s) must be after posture_from ({t0:g} s)")
+    if str(param_value(m, "y_filter")) == "off":
+        sink.error(w.span, f"'{m.name}.posture_weight' needs the y filter: y_filter = off ignores it")
+
+
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
     period = m.timing.period_us
-    return {"sched": "schedule", "filter": "yfilter", "mode": _YMODES[str(param_value(m, "y_filter"))],
-            "substeps": period // plant_step_us(task), "dt": dbl(period * 1e-6)}
+    out = {"sched": "schedule", "filter": "yfilter", "mode": _YMODES[str(param_value(m, "y_filter"))],
+           "substeps": period // plant_step_us(task), "dt": dbl(period * 1e-6), "posture": _posture_on(m)}
+    if out["posture"]:
+        out.update(kpost="kPosture", kw="kPostureWeight", input="y_input",
+                   post=[dbl(x) for x in floats(m, "posture")], w=[dbl(x) for x in floats(m, "posture_weight")],
+                   from_us=round(float(param_value(m, "posture_from")) * 1e6),
+                   until_us=round(float(param_value(m, "posture_until")) * 1e6))
+    return out
 
 
 def _pose_columns(x: str, xd: str) -> tuple[Column, ...]:
@@ -58,7 +99,11 @@ UNIT = ClassUnit(
      ParamSpec("T_lambda", "scalar", "s", default=0.1, tunable=True, bound="positive"),
      ParamSpec("v_max", "scalar", "rad", default=0.0015, tunable=True, bound="nonnegative"),
      ParamSpec("singular", "bool", default=False, tunable=True),
-     ParamSpec("y_filter", "word", default="plant", words=("tick", "plant", "continuous", "off"))),
+     ParamSpec("y_filter", "word", default="plant", words=("tick", "plant", "continuous", "off")),
+     ParamSpec("posture", "vector", "rad", default="zeros", size="dof"),
+     ParamSpec("posture_weight", "vector", "1", default="zeros", size="dof", bound="nonnegative"),
+     ParamSpec("posture_from", "scalar", "s", default=0.0, bound="nonnegative"),
+     ParamSpec("posture_until", "scalar", "s", default=0.0, bound="nonnegative")),
     "task function eq. (27) with lambda(t) eq. (33) and y(t) eq. (13)",
     "TF_SE3.hpp.j2", runtime=("se3.hpp", "control.hpp", "lambda.hpp", "filters.hpp"),
-    check=check_six_joints, build=_build, contribute=_contribute)
+    check=_check, build=_build, contribute=_contribute)
