@@ -24,13 +24,22 @@ DOC = ROOT / "docs" / "experiments.md"
 BEGIN, END = "<!-- BEGIN claims (scripts/claims_table.py) -->", "<!-- END claims -->"
 # Alternative readings (docs/readings.md) run for the treated claims: name -> --set overrides.
 COORDINATES = ("TG.path=coordinates",)
+# Not a reading of the paper: orc's TF_SE3 posture option with lambda_max = 0.003 (docs/targets.md,
+# "Staying on, tracked"; the same --set lists as tests/test_staying_on.py).
+POSTURE_S3 = ("TF.posture=[1.5708, 0, 0, 0, 0, 0] rad", "TF.posture_weight=[1, 0, 0, 0, 0, 0]",
+              "TF.posture_from=1.5 s", "TF.posture_until=3 s", "TF.v_max=0.003 rad",
+              "TF.lambda_max=0.003", "CO.mu=30")
+POSTURE_W3 = ("TF.posture=[0, 0, 0, 1.5708, 0, 0] rad", "TF.posture_weight=[0, 0, 0, 1, 0, 0]",
+              "TF.posture_from=1.5 s", "TF.posture_until=2.25 s", "TF.lambda_max=0.003")
 ALTERNATIVES: dict[str, dict[str, tuple[str, ...]]] = {
     "shoulder_1": {},
     "shoulder_2": {"path=coordinates": COORDINATES, "y_filter=off": ("TF.y_filter=off",)},
-    "shoulder_3": {"path=coordinates": COORDINATES, "y_filter=off": ("TF.y_filter=off",)},
+    "shoulder_3": {"path=coordinates": COORDINATES, "y_filter=off": ("TF.y_filter=off",),
+                   "orc posture option": POSTURE_S3},
     "wrist_1": {"path=coordinates": COORDINATES},
     "wrist_2": {"path=coordinates": COORDINATES},
-    "wrist_3": {"path=coordinates": COORDINATES, "y_filter=off": ("TF.y_filter=off",)},
+    "wrist_3": {"path=coordinates": COORDINATES, "y_filter=off": ("TF.y_filter=off",),
+                "orc posture option": POSTURE_W3},
     "elbow": {"Rd_int2 sign": ("TG.via=[Rd_init, Rd_int1, Rd_int2_sign, Rd_fin]",),
               "path=coordinates": COORDINATES},
 }

@@ -26,7 +26,7 @@ EXPECTED = {
     "s2.lambda": "holds", "s2.point_A": "holds", "s2.qd1": "fails", "s2.qd4": "fails",
     "s2.feasible": "holds", "s2.smooth": "path=coordinates",
     "s3.u_excessive": "holds", "s3.detect": "holds", "s3.lambda": "holds", "s3.on_z1": "holds",
-    "s3.z_up": "holds", "s3.feasible": "holds", "s3.satisfactory": "fails",
+    "s3.z_up": "holds", "s3.feasible": "holds", "s3.satisfactory": "orc posture option",
     "w1.q5": "holds", "w1.smooth": "holds",
     "w2.u_axes": "holds", "w2.detect": "holds", "w2.lambda": "holds", "w2.feasible": "holds",
     "w3.u_axes": "holds", "w3.detect": "holds", "w3.lambda": "holds", "w3.detJ": "holds",

@@ -4,20 +4,20 @@ docs/targets.md that track shoulder 3 and wrist 3 below 2 cm with joint velociti
 measured on these runs)."""
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import pytest
+from reference.claims import CLAIMS, Run, Runs
 from sim_runs import ROOT, run_variant
 
 from orc.diagnostics import Severity
 from orc.pipeline import check_file
-from reference.claims import CLAIMS, Run, Runs
 
-SHOULDER_3 = ("TF.posture=[1.5708, 0, 0, 0, 0, 0] rad", "TF.posture_weight=[1, 0, 0, 0, 0, 0]",
-              "TF.posture_from=1.5 s", "TF.posture_until=3 s", "TF.v_max=0.003 rad",
-              "TF.lambda_max=0.003", "CO.mu=30")
-WRIST_3 = ("TF.posture=[0, 0, 0, 1.5708, 0, 0] rad", "TF.posture_weight=[0, 0, 0, 1, 0, 0]",
-           "TF.posture_from=1.5 s", "TF.posture_until=2.25 s", "TF.lambda_max=0.003")
+sys.path.insert(0, str(ROOT / "scripts"))
+from claims_table import POSTURE_S3 as SHOULDER_3  # noqa: E402
+from claims_table import POSTURE_W3 as WRIST_3  # noqa: E402
+
 STAYS_ON = {"shoulder_3": ("s3.on_z1", "s3.z_up", "s3.detect"), "wrist_3": ("w3.detJ", "w3.q5", "w3.detect")}
 
 
