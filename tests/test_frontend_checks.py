@@ -143,10 +143,10 @@ def test_a_spec_in_a_subfolder_finds_the_project_root_by_its_robots_or_marker(
     for marker in ("robots", ".orc-project"):
         proj = tmp_path / ("p_" + marker.strip("."))
         (proj / "lib").mkdir(parents=True)
-        (proj / "lib" / "x.robot").write_text("robot X { joint a : revolute { range = [-1, 1]; } }\n")
+        (proj / "lib" / "x.robot").write_text("robot X { joint a : revolute { range = [-1, 1]; rotor_inertia = 0.01 kg*m^2; } }\n")
         if marker == "robots":
             (proj / "robots").mkdir()
-            (proj / "robots" / "x.robot").write_text("robot X { joint a : revolute { range = [-1, 1]; } }\n")
+            (proj / "robots" / "x.robot").write_text("robot X { joint a : revolute { range = [-1, 1]; rotor_inertia = 0.01 kg*m^2; } }\n")
             used = "../../robots/x.robot"
         else:
             (proj / ".orc-project").write_text("")
@@ -158,7 +158,7 @@ def test_a_spec_in_a_subfolder_finds_the_project_root_by_its_robots_or_marker(
         assert diagnostics == [], marker
     bare = tmp_path / "bare" / "sub"  # no marker up to the filesystem root: the root stays here
     bare.mkdir(parents=True)
-    (tmp_path / "bare" / "x.robot").write_text("robot X { joint a : revolute { range = [-1, 1]; } }\n")
+    (tmp_path / "bare" / "x.robot").write_text("robot X { joint a : revolute { range = [-1, 1]; rotor_inertia = 0.01 kg*m^2; } }\n")
     (bare / "t.rt").write_text('use "../x.robot";\n')
     monkeypatch.chdir(bare)
     _, diagnostics = check("t.rt")

@@ -69,7 +69,10 @@ def _orc_simulating(binary: Path, out: Path) -> subprocess.Popen:
             "import orc.commands as c; "
             f"c.HANDLERS['run'] = lambda a: r.simulate(Path({str(binary)!r}), Path({str(out)!r})) and 0; "
             "sys.exit(main(['run', 'x']))")
-    return subprocess.Popen([PY, "-c", code], cwd=ROOT)
+    # SIGINT at its default: a test run started in the background (`make test &`) inherits it
+    # ignored, and Python then never raises KeyboardInterrupt
+    return subprocess.Popen([PY, "-c", code], cwd=ROOT,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
 
 
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT, signal.SIGKILL])

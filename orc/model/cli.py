@@ -100,8 +100,8 @@ def _values(text: str, robot: Robot, flag: str) -> np.ndarray:
     try:
         vals = [_value(x) for x in items]  # `1 2` is not 12
     except ValueError as err:
-        raise ValueError(f"{flag}: expected comma-separated numbers (finite, ASCII digits; or pi, "
-                         f"-pi/2, 90deg), got '{err}' in '{text}'") from None
+        raise ValueError(f"{flag}: expected comma-separated numbers (finite, ASCII digits), or pi, "
+                         f"-pi/2, 90deg; got '{err}' in '{text}'") from None
     if len(vals) != robot.dof:
         raise ValueError(f"{flag}: robot {robot.name} has {robot.dof} joints, got {len(vals)} "
                          "values")
