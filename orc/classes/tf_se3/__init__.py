@@ -45,9 +45,9 @@ def _posture_on(m: ir.Module) -> bool:
 def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
     check_six_joints(m, robot, sink)
     w = m.param("posture_weight")
-    if w is None or not any(float(x) > 0.0 for x in w.value):  # type: ignore[union-attr]
+    if w is None or not any(float(x) > 0.0 for x in w.value):  # type: ignore[union-attr, arg-type]
         return
-    if any(float(x) > 1.0 for x in w.value):  # type: ignore[union-attr]
+    if any(float(x) > 1.0 for x in w.value):  # type: ignore[union-attr, arg-type]
         sink.error(w.span, f"'{m.name}.posture_weight' must lie in [0, 1] for every joint")
     t0, t1 = (float(param_value(m, n)) for n in ("posture_from", "posture_until"))
     if t1 <= t0:
