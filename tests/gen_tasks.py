@@ -412,7 +412,8 @@ class Builder:
             else:
                 xs = [float(x) for x in default]
                 if all(x == 0 for x in xs) and ps.bound != "positive" and c.chance(0.3):
-                    xs = [round(c.real(-0.05, 0.05), 4) for _ in xs]
+                    lo = 0.0 if ps.bound == "nonnegative" else -0.05  # the declared bound holds
+                    xs = [round(c.real(lo, 0.05), 4) for _ in xs]
                 elif c.chance(0.4):
                     f = c.real(0.5, 2.0)
                     xs = [x * f for x in xs]
