@@ -22,6 +22,7 @@ critically damped). The error is first order in h: ten times larger at 10 ms.
 """
 from __future__ import annotations
 
+import os
 import re
 
 import numpy as np
@@ -44,7 +45,9 @@ COPY = ROOT / "build" / "joint-specs"  # the examples beside a Coulomb-free robo
 def _write(path, text: str) -> None:
     path.parent.mkdir(parents=True, exist_ok=True)
     if not path.is_file() or path.read_text() != text:
-        path.write_text(text)
+        tmp = path.with_name(f"{path.name}.tmp-{os.getpid()}")
+        tmp.write_text(text)
+        os.replace(tmp, path)  # whole: a reader never sees half a file
 
 
 def _coulomb_free_copy() -> str:
@@ -73,12 +76,13 @@ def drift():
     from orc.model.loading import load_robot
     from orc.model.reference import pinocchio_model
 
+    runs = runs_cache()  # writes the Coulomb-free copy first (a fresh clone has no build/ yet)
     robot = load_robot(str(COPY / "robots" / "aid_v5.robot"))
     model = pinocchio_model(robot)
     data = model.createData()
     fv = np.array([j.viscous for j in robot.joints])
     assert all(j.coulomb == 0 for j in robot.joints)
-    tr = table(runs_cache()[1e-3] / "trace.csv")
+    tr = table(runs[1e-3] / "trace.csv")
     q = np.stack([tr[f"q{i}"] for i in range(1, 7)], 1)
     qd = np.stack([tr[f"qd{i}"] for i in range(1, 7)], 1)
     _, _, qdd = quintic(Q0, VIA, tr["t"], T)
