@@ -4,7 +4,8 @@ A class unit (`orc/classes/<name>/__init__.py`, with its template beside it) say
 is (ports, parameters with kinds, units, defaults, bounds and tunability, the events it may
 emit), what the checker must verify beyond the table (`check`, with spans), what its template
 needs (`build`: the class's own constants), and what it adds to a run (`contribute`: trace
-columns, summary metrics, extra generated files, the end of the motion it commands). Generic
+columns, summary metrics, extra generated files; `motion` names the parameter whose sum ends the
+motion it commands, orc/check_bounds.py). Generic
 code (checker, context builder, task template, summary) only loops over these declarations.
 """
 from __future__ import annotations
@@ -98,7 +99,6 @@ class Contribution:
     metrics: tuple[Metric, ...] = ()
     files: tuple[tuple[str, str], ...] = ()  # extra generated files: (relative path, text)
     includes: tuple[str, ...] = ()  # headers task.cpp includes (e.g. a second robot model)
-    motion_end_us: int | None = None  # when the motion this class commands ends (time limit)
 
 
 @dataclass(frozen=True, slots=True)

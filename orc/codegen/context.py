@@ -13,7 +13,7 @@ import heapq
 import math
 
 from .. import ir
-from ..check_bounds import MOTION_MARGIN_US
+from ..check_bounds import run_end_us
 from ..classes import COLUMN_GROUPS, Column, Contribution, Metric, unit_of
 from ..classes.base import joint_unit
 from . import atr, names
@@ -213,7 +213,6 @@ def build_context(task: ir.RobotTask) -> TaskContext:
     plant = _plant(task, mods, base)
     contributed, renamed = _contributed_columns(task, contribs)
     columns = _plant_columns(task, plant) + contributed + _declared_columns(task, mods)
-    ends = [c.motion_end_us for c in contribs.values() if c.motion_end_us is not None]
     trace_period = _command_period(task, plant_ir)
     extra = {name: body for c in contribs.values() for name, body in c.files}
     return TaskContext(
@@ -224,7 +223,7 @@ def build_context(task: ir.RobotTask) -> TaskContext:
                "alias": "Robot", "nq": task.robot.dof},
         runtime=_runtime(task),
         includes=sorted({h for c in contribs.values() for h in c.includes}),
-        binary="task", base_tick_us=base, t_max_us=max(ends, default=0) + MOTION_MARGIN_US,
+        binary="task", base_tick_us=base, t_max_us=int(round(run_end_us(task)[0])),
         trace_period_us=trace_period, brake_h=names.dbl(trace_period * 1e-6),
         modules=[mods[m.name] for m in task.modules], steps=steps, plant=plant,
         atr={"cls": names.task_class(task.name), "var": "atr", "header": "atr.hpp",

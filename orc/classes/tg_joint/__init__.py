@@ -69,9 +69,7 @@ def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
     names = tuple(c.name for c in err)
     metrics = (Metric("max_joint_err", "max_abs", names, unit="joint", label="max |qr - q|"),
                Metric("final_joint_err", "final", names, unit="joint", label="final qr - q"))
-    _, dur = _segments(m)
-    end = int(round(sum(dur) * 1e6)) if dur else None
-    return Contribution(columns=cols + err, metrics=metrics, motion_end_us=end)
+    return Contribution(columns=cols + err, metrics=metrics)
 
 
 UNIT = ClassUnit(

@@ -7,7 +7,7 @@ import numpy as np
 
 from ... import ir
 from ...codegen.names import dbl
-from ..base import ClassUnit, Contribution, ParamSpec, PortSpec, floats, param_value
+from ..base import ClassUnit, ParamSpec, PortSpec, floats, param_value
 from .start import check_start
 from .trajectory import segments
 
@@ -35,9 +35,6 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
     return {"nseg": len(segs), "segments": out, "T_total": dbl(sum(dur)), "traj_fn": "trajectory"}
 
 
-def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
-    return Contribution(motion_end_us=int(round(sum(floats(m, "durations")) * 1e6)))
-
 
 UNIT = ClassUnit(
     "TG_SE3", "module",
@@ -48,4 +45,4 @@ UNIT = ClassUnit(
      ParamSpec("path", "word", default="scalar", words=("scalar", "coordinates"))),
     "reference trajectory in SE(3), eq. (32), through via frames",
     "TG_SE3.hpp.j2", runtime=("se3.hpp", "poly.hpp", "trajectory.hpp"),
-    check=_check, check_task=check_start, build=_build, contribute=_contribute, motion="durations")
+    check=_check, check_task=check_start, build=_build, motion="durations")
