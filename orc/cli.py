@@ -98,6 +98,7 @@ def _verify_cache(sub: Any) -> None:
     k = _command(sub, "cache", "the build cache: where it is and how big, or empty it", "orc cache info")
     k.add_argument("action", choices=("info", "clean"),
                    help="info: folder, entries, size; clean: remove every entry")
+    _command(sub, "lsp", "the language server for editors, on stdin/stdout (docs/editor.md)", "orc lsp")
 
 
 class _Version(argparse.Action):

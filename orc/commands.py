@@ -6,6 +6,7 @@ from collections.abc import Callable
 
 from .compile_cli import cmd_compile
 from .esterel.cli import cmd_esterel, cmd_verify
+from .lsp.cli import cmd_lsp
 from .model.cli import cmd_model
 from .pipeline import cmd_check, cmd_dump
 from .sim.cache import cmd_cache
@@ -20,4 +21,5 @@ HANDLERS: dict[str, Callable[[argparse.Namespace], int]] = {
     "esterel": cmd_esterel,
     "verify": cmd_verify,
     "cache": cmd_cache,
+    "lsp": cmd_lsp,
 }

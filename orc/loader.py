@@ -16,6 +16,7 @@ from __future__ import annotations
 import os
 import posixpath
 import sys
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 
 from . import ast, resources
@@ -140,11 +141,13 @@ def read_stdin(sink: DiagnosticSink) -> SourceFile | None:
 class _Loader:
     """Depth-first over the `use` graph; `stack` holds the files being read (for cycles)."""
 
-    def __init__(self, top: str, sink: DiagnosticSink, root: str | None = None):
+    def __init__(self, top: str, sink: DiagnosticSink, root: str | None = None,
+                 unsaved: Mapping[str, str] | None = None):
         self.out = Loaded()
         self.root = project_root(top, root)
         self.sink = sink
         self.done: set[str] = set()
+        self.unsaved = unsaved or {}  # real path -> text of a file open in an editor (orc/lsp)
 
     def visit(self, name: str, stack: list[str], span: Span | None) -> None:
         if name == STDIN and span is None:  # `orc check -`: the top file from stdin
@@ -166,7 +169,9 @@ class _Loader:
         if span is not None and outside and not name.startswith(LIBRARY_PREFIX):
             self.sink.error(span, f"'{name}' is outside the project root '{os.path.relpath(self.root)}'")
             return
-        self._read(name, real, stack, read_source(real, self.sink, span, name))
+        text = self.unsaved.get(real)
+        src = read_source(real, self.sink, span, name) if text is None else SourceFile(name, text)
+        self._read(name, real, stack, src)
 
     def _read(self, name: str, real: str, stack: list[str], src: SourceFile | None) -> None:
         if src is None:
@@ -199,8 +204,10 @@ class _Loader:
             self.visit(target, stack, use.span)
 
 
-def load(top: str, sink: DiagnosticSink, root: str | None = None) -> Loaded:
-    """Parse `top` and its imports (dependencies first); syntax errors of every file are collected."""
-    loader = _Loader(top, sink, root)
+def load(top: str, sink: DiagnosticSink, root: str | None = None,
+         unsaved: Mapping[str, str] | None = None) -> Loaded:
+    """Parse `top` and its imports (dependencies first); syntax errors of every file are collected.
+    unsaved: real path -> text, read instead of the file (an editor's open buffers, orc/lsp)."""
+    loader = _Loader(top, sink, root, unsaved)
     loader.visit(top, [], None)
     return loader.out

@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 from . import ast, ir, terminal
 from .check_bounds import check_horizon
@@ -77,11 +77,13 @@ def load_program(path: str, overrides: Sequence[str] = (),
 
 
 def check_file(path: str, overrides: Sequence[str] = (), root: str | None = None,
-               horizon_us: int | None = None) -> tuple[ir.Program, dict[str, SourceFile], list[Diagnostic]]:
+               horizon_us: int | None = None, unsaved: Mapping[str, str] | None = None,
+               ) -> tuple[ir.Program, dict[str, SourceFile], list[Diagnostic]]:
     """Load, then check with every well-formed `--set`: a malformed one does not hide spec errors.
-    horizon_us: the longest run allowed (orc/check_bounds.py; default 2 h)."""
+    horizon_us: the longest run allowed (orc/check_bounds.py; default 2 h); unsaved: real path ->
+    text read instead of that file (an editor's buffers, orc/lsp)."""
     load_sink = DiagnosticSink()
-    loaded = load(path, load_sink, root)
+    loaded = load(path, load_sink, root, unsaved)
     set_sink = DiagnosticSink()
     sets = [parse_set(text, i, set_sink, loaded.sources) for i, text in enumerate(overrides, start=1)]
     if load_sink.has_errors:

@@ -1,0 +1,32 @@
+"""`orc check` on an editor's buffers: the same entry point (orc/pipeline.py check_file), the
+same project-root rule, the open documents read instead of their files."""
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
+from ..diagnostics import Diagnostic, DiagnosticSink, Severity
+from ..loader import load
+from ..pipeline import check_file
+from ..source import SourceFile
+from .index import Index, build_index
+
+
+@dataclass
+class Analysis:
+    diagnostics: dict[str, list[Diagnostic]] = field(default_factory=dict)  # path -> its own
+    sources: dict[str, SourceFile] = field(default_factory=dict)  # path -> text read
+    index: Index | None = None  # None when the spec does not parse
+
+
+def analyse(path: str, unsaved: Mapping[str, str], root: str | None = None) -> Analysis:
+    """Check `path` as `orc check PATH` would (`root`: its `--root`); `unsaved` maps the real path
+    of each open document to its text. Diagnostics are grouped by the file they point into."""
+    program, sources, diagnostics = check_file(path, (), root, unsaved=unsaved)
+    out = Analysis(sources=sources)
+    for d in diagnostics:
+        out.diagnostics.setdefault(d.span.path, []).append(d)
+    loaded = load(path, DiagnosticSink(), root, unsaved)  # the files that parse lead to names
+    checked = program if not any(d.severity is Severity.ERROR for d in diagnostics) else None
+    out.index = build_index(loaded.files, checked) if loaded.files else None
+    return out

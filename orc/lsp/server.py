@@ -1,0 +1,186 @@
+"""The language server (pygls): diagnostics on open and on every change, hover, go to
+definition, completion. Positions: orc's spans count code points from 1, the client counts in
+the encoding it negotiated (UTF-16 by default) from 0; pygls's position codec converts.
+
+The folder the editor opens is taken as the current directory, so diagnostics are those of
+`orc check FILE` run from that folder (the project-root rule of orc/loader.py, paths relative
+to it in messages).
+"""
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+
+from lsprotocol import types as lsp
+from pygls import uris
+from pygls.lsp.server import LanguageServer
+from pygls.workspace.position_codec import ServerTextPosition, ServerTextRange
+
+from .. import __version__
+from ..diagnostics import Diagnostic, Severity
+from ..loader import LIBRARY_PREFIX, LibraryError, library_file
+from ..source import SourceFile, Span
+from .analysis import Analysis, analyse
+from .complete import complete
+from .index import Index
+
+_SEVERITY = {Severity.ERROR: lsp.DiagnosticSeverity.Error,
+             Severity.WARNING: lsp.DiagnosticSeverity.Warning,
+             Severity.NOTE: lsp.DiagnosticSeverity.Information}
+_KINDS = {"class": lsp.CompletionItemKind.Class, "param": lsp.CompletionItemKind.Property,
+          "port": lsp.CompletionItemKind.Field}
+
+
+@dataclass
+class _State:
+    indexes: dict[str, Index] = field(default_factory=dict)  # document uri -> last index that parsed
+    # target uri -> checked document uri -> diagnostics that check put in the target
+    published: dict[str, dict[str, list[lsp.Diagnostic]]] = field(default_factory=dict)
+
+
+class OrcServer(LanguageServer):
+    def __init__(self) -> None:
+        super().__init__("orc", __version__)
+        self.state = _State()
+
+
+def real_path(span_path: str) -> str:
+    """The file a span's path names (an `orc:` library name, or a path relative to the cwd)."""
+    if span_path.startswith(LIBRARY_PREFIX):
+        try:
+            return library_file(span_path)[1]
+        except LibraryError:
+            return span_path
+    return os.path.realpath(span_path)
+
+
+def _uri(span_path: str) -> str:
+    return uris.from_fs_path(real_path(span_path)) or span_path
+
+
+def _doc_path(uri: str) -> str | None:
+    """The path `orc check` would be given: relative to the current directory when inside it."""
+    path = uris.to_fs_path(uri)
+    if path is None:
+        return None
+    rel = os.path.relpath(path)
+    return path if rel.startswith("..") else rel
+
+
+def _range(ls: LanguageServer, span: Span, sources: dict[str, SourceFile]) -> lsp.Range:
+    src = sources.get(span.path)
+    lines = src.text.splitlines(True) if src is not None else []
+    server = ServerTextRange(ServerTextPosition(max(span.line - 1, 0), max(span.col - 1, 0)),
+                             ServerTextPosition(max(span.end_line - 1, 0), max(span.end_col - 1, 0)))
+    return ls.workspace.position_codec.range_to_client_units(lines, server)
+
+
+def _diagnostic(ls: LanguageServer, d: Diagnostic, sources: dict[str, SourceFile]) -> lsp.Diagnostic:
+    related = [lsp.DiagnosticRelatedInformation(
+        lsp.Location(_uri(n.span.path), _range(ls, n.span, sources)), n.message) for n in d.notes]
+    return lsp.Diagnostic(_range(ls, d.span, sources), d.message, severity=_SEVERITY[d.severity],
+                          source="orc", related_information=related or None)
+
+
+def _publish(ls: OrcServer, doc_uri: str, result: Analysis) -> None:
+    """Each file's diagnostics to its uri; a file's list joins what every open document's check
+    found in it, and a target this check no longer reaches is cleared of what it put there."""
+    fresh = {_uri(path): [_diagnostic(ls, d, result.sources) for d in items]
+             for path, items in result.diagnostics.items()}
+    fresh.setdefault(doc_uri, [])
+    targets = set(fresh) | {t for t, by in ls.state.published.items() if doc_uri in by}
+    for target in sorted(targets):
+        by = ls.state.published.setdefault(target, {})
+        by[doc_uri] = fresh.get(target, [])
+        joined = [d for items in by.values() for d in items]
+        ls.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(target, joined))
+
+
+def _unsaved(ls: LanguageServer) -> dict[str, str]:
+    out = {}
+    for uri, doc in ls.workspace.text_documents.items():
+        path = uris.to_fs_path(uri)
+        if path is not None:
+            out[os.path.realpath(path)] = doc.source
+    return out
+
+
+def check_document(ls: OrcServer, uri: str) -> None:
+    path = _doc_path(uri)
+    if path is None:
+        return
+    result = analyse(path, _unsaved(ls))
+    if result.index is not None and path in result.index.modules:
+        ls.state.indexes[uri] = result.index
+    _publish(ls, uri, result)
+
+
+def _symbol_at(ls: OrcServer, uri: str, pos: lsp.Position):  # type: ignore[no-untyped-def]
+    index, path = ls.state.indexes.get(uri), _doc_path(uri)
+    if index is None or path is None:
+        return None, None
+    doc = ls.workspace.get_text_document(uri)
+    at = doc.position_from_client_units(pos)
+    return index.at(path, at.line + 1, at.character + 1), index
+
+
+def _target_range(ls: LanguageServer, span: Span) -> lsp.Range:
+    path = real_path(span.path)
+    try:
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except OSError:
+        text = ""
+    return _range(ls, span, {span.path: SourceFile(span.path, text)})
+
+
+def make_server() -> OrcServer:
+    server = OrcServer()
+
+    @server.feature(lsp.INITIALIZE)
+    def initialize(ls: OrcServer, params: lsp.InitializeParams) -> None:
+        root = uris.to_fs_path(params.root_uri) if params.root_uri else params.root_path
+        if root and os.path.isdir(root):
+            os.chdir(root)  # as `orc check` run from the folder the editor opened
+
+    @server.feature(lsp.TEXT_DOCUMENT_DID_OPEN)
+    def did_open(ls: OrcServer, params: lsp.DidOpenTextDocumentParams) -> None:
+        check_document(ls, params.text_document.uri)
+
+    @server.feature(lsp.TEXT_DOCUMENT_DID_CHANGE)
+    def did_change(ls: OrcServer, params: lsp.DidChangeTextDocumentParams) -> None:
+        check_document(ls, params.text_document.uri)
+
+    @server.feature(lsp.TEXT_DOCUMENT_DID_SAVE)
+    def did_save(ls: OrcServer, params: lsp.DidSaveTextDocumentParams) -> None:
+        check_document(ls, params.text_document.uri)
+
+    @server.feature(lsp.TEXT_DOCUMENT_HOVER)
+    def hover(ls: OrcServer, params: lsp.HoverParams) -> lsp.Hover | None:
+        symbol, _ = _symbol_at(ls, params.text_document.uri, params.position)
+        if symbol is None:
+            return None
+        doc = ls.workspace.get_text_document(params.text_document.uri)
+        rng = _range(ls, symbol.span, {symbol.span.path: SourceFile(symbol.span.path, doc.source)})
+        return lsp.Hover(lsp.MarkupContent(lsp.MarkupKind.Markdown, symbol.hover), rng)
+
+    @server.feature(lsp.TEXT_DOCUMENT_DEFINITION)
+    def definition(ls: OrcServer, params: lsp.DefinitionParams) -> lsp.Location | None:
+        symbol, _ = _symbol_at(ls, params.text_document.uri, params.position)
+        if symbol is None or symbol.target is None:
+            return None
+        return lsp.Location(_uri(symbol.target.path), _target_range(ls, symbol.target))
+
+    @server.feature(lsp.TEXT_DOCUMENT_COMPLETION, lsp.CompletionOptions(trigger_characters=[".", ":"]))
+    def completion(ls: OrcServer, params: lsp.CompletionParams) -> lsp.CompletionList:
+        uri = params.text_document.uri
+        doc = ls.workspace.get_text_document(uri)
+        before = doc.source[:doc.offset_at_position(params.position)]
+        index, path = ls.state.indexes.get(uri), _doc_path(uri)
+        modules = index.modules.get(path, {}) if index is not None and path is not None else {}
+        items = [lsp.CompletionItem(i.label, kind=_KINDS[i.kind], detail=i.detail,
+                                    documentation=lsp.MarkupContent(lsp.MarkupKind.Markdown, i.doc))
+                 for i in complete(before, modules)]
+        return lsp.CompletionList(is_incomplete=False, items=items)
+
+    return server

@@ -1,0 +1,195 @@
+"""`orc lsp` over stdio, driven by an LSP client (pytest-lsp): the diagnostics of a buffer are
+those `orc check` prints for the same text on disk; hover, definition and completion answer
+from the AST/IR of the spec and the class registry (orc/classes)."""
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import pytest_lsp
+from lsprotocol import types as lsp
+from pytest_lsp import ClientServerConfig, LanguageClient
+
+from orc.classes import CLASSES
+from orc.pipeline import check_file
+
+ROOT = Path(__file__).resolve().parent.parent
+SPEC = "shoulder_2.rt"
+TEMPLATE = "common/se3_tracking.rt"
+BAD = {"SING.det_s = 0.025;": "SING.det_z = 0.025;", "600 ms": "600 m"}  # two check errors
+pytestmark = pytest.mark.asyncio(loop_scope="module")
+
+
+def _project(where: Path) -> Path:
+    """A copy of a spec, its template and its robots: a project of its own."""
+    for sub in ("common", "robots"):
+        shutil.copytree(ROOT / "specs" / sub, where / sub)
+    shutil.copy(ROOT / "specs" / SPEC, where / SPEC)
+    return where
+
+
+@pytest.fixture(scope="module")
+def workspace(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return _project(tmp_path_factory.mktemp("lsp_ws"))
+
+
+def _env() -> dict[str, str]:
+    return {**os.environ, "PYTHONPATH": str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+
+
+@pytest_lsp.fixture(scope="module", config=ClientServerConfig(
+    server_command=[sys.executable, "-m", "orc", "lsp"], server_env=_env()))
+async def client(lsp_client: LanguageClient, workspace: Path):  # type: ignore[no-untyped-def]
+    await lsp_client.initialize_session(lsp.InitializeParams(
+        capabilities=lsp.ClientCapabilities(), root_uri=workspace.as_uri()))
+    yield
+    await lsp_client.shutdown_session()
+
+
+def _bad_text() -> str:
+    text = (ROOT / "specs" / SPEC).read_text()
+    for old, new in BAD.items():
+        assert old in text
+        text = text.replace(old, new)
+    return text
+
+
+def _orc_check(where: Path, spec: str) -> list[tuple[int, int, str]]:
+    """(line, col, message) of every `file:line:col: error: message` line of `orc check`."""
+    out = subprocess.run([sys.executable, "-m", "orc", "check", spec], cwd=where, env=_env(),
+                         capture_output=True, text=True, timeout=60)
+    assert out.returncode == 1
+    found = re.findall(rf"^{re.escape(spec)}:(\d+):(\d+): error: (.*)$", out.stderr, re.M)
+    return [(int(line), int(col), msg) for line, col, msg in found]
+
+
+async def _open(client: LanguageClient, path: Path, text: str | None = None) -> None:
+    client.text_document_did_open(lsp.DidOpenTextDocumentParams(lsp.TextDocumentItem(
+        path.as_uri(), "orc", 1, path.read_text() if text is None else text)))
+    await client.wait_for_notification(lsp.TEXT_DOCUMENT_PUBLISH_DIAGNOSTICS)
+
+
+async def _change(client: LanguageClient, path: Path, text: str, version: int) -> None:
+    client.text_document_did_change(lsp.DidChangeTextDocumentParams(
+        lsp.VersionedTextDocumentIdentifier(version, path.as_uri()),
+        [lsp.TextDocumentContentChangeWholeDocument(text)]))
+    await client.wait_for_notification(lsp.TEXT_DOCUMENT_PUBLISH_DIAGNOSTICS)
+
+
+def _diags(client: LanguageClient, path: Path) -> list[tuple[int, int, str]]:
+    return [(d.range.start.line + 1, d.range.start.character + 1, d.message)
+            for d in client.diagnostics.get(path.as_uri(), [])]
+
+
+async def test_diagnostics_as_orc_check(client: LanguageClient, workspace: Path,
+                                        tmp_path: Path) -> None:
+    spec = workspace / SPEC
+    await _open(client, spec)
+    assert _diags(client, spec) == []
+    await _change(client, spec, _bad_text(), 2)  # the file on disk is unchanged: the buffer counts
+    disk = _project(tmp_path / "disk")
+    (disk / SPEC).write_text(_bad_text())
+    expected = _orc_check(disk, SPEC)
+    assert len(expected) == 2
+    assert _diags(client, spec) == expected
+    await _change(client, spec, (ROOT / "specs" / SPEC).read_text(), 3)
+    assert _diags(client, spec) == []
+
+
+async def test_an_unsaved_template_error_reaches_its_own_file(client: LanguageClient,
+                                                              workspace: Path) -> None:
+    spec, template = workspace / SPEC, workspace / TEMPLATE
+    await _open(client, spec)
+    broken = template.read_text().replace("k = 15;", "k = 15 s;")
+    await _open(client, template, broken)
+    await _change(client, spec, (workspace / SPEC).read_text(), 4)  # re-check with the buffer
+    found = [m for _, _, m in _diags(client, template)]
+    assert any("'CO.k' must be in '1', found 's'" in m for m in found), found
+    await _change(client, template, template.read_text(), 2)
+    await _change(client, spec, (workspace / SPEC).read_text(), 5)
+    assert _diags(client, template) == []
+
+
+def _position(path: Path, needle: str, offset: int = 0) -> lsp.Position:
+    for i, line in enumerate(path.read_text().splitlines()):
+        if needle in line:
+            return lsp.Position(i, line.index(needle) + offset)
+    raise AssertionError(needle)
+
+
+async def test_hover_parameter_meaning_and_unit(client: LanguageClient, workspace: Path) -> None:
+    spec = workspace / SPEC
+    await _open(client, spec)
+    hover = await client.text_document_hover_async(lsp.HoverParams(
+        lsp.TextDocumentIdentifier(spec.as_uri()), _position(spec, "TF.T_lambda", 4)))
+    assert hover is not None and isinstance(hover.contents, lsp.MarkupContent)
+    spec_p = next(p for p in CLASSES["TF_SE3"].params if p.name == "T_lambda")
+    text = hover.contents.value
+    assert f"SI unit: `{spec_p.unit}`" in text and CLASSES["TF_SE3"].doc in text
+    program = check_file(str(spec))[0]
+    value = program.tasks[0].module("TF").param("T_lambda").value  # SI: seconds
+    assert f"value in this task: {value:g}" in text and value == pytest.approx(0.6)
+
+
+async def test_hover_class_doc(client: LanguageClient, workspace: Path) -> None:
+    template = workspace / TEMPLATE
+    await _open(client, template)
+    hover = await client.text_document_hover_async(lsp.HoverParams(
+        lsp.TextDocumentIdentifier(template.as_uri()), _position(template, "OBS_SING", 2)))
+    assert hover is not None and CLASSES["OBS_SING"].doc in hover.contents.value  # type: ignore[union-attr]
+
+
+async def _definition(client: LanguageClient, path: Path, pos: lsp.Position) -> lsp.Location:
+    found = await client.text_document_definition_async(lsp.DefinitionParams(
+        lsp.TextDocumentIdentifier(path.as_uri()), pos))
+    assert isinstance(found, lsp.Location), found
+    return found
+
+
+async def test_definition_of_module_port_and_event(client: LanguageClient, workspace: Path) -> None:
+    spec, template = workspace / SPEC, workspace / TEMPLATE
+    await _open(client, spec)
+    await _open(client, template)
+    program = check_file(str(spec))[0]
+    task = program.tasks[0]
+    module = await _definition(client, spec, _position(spec, "SING.det_s", 1))  # in the template
+    sing = task.module("SING")
+    assert module.uri == template.as_uri() and module.range.start.line + 1 == sing.span.line
+    port = await _definition(client, template, _position(template, "DIF.J -> SING.J", 14))
+    j = sing.port("J")
+    line = template.read_text().splitlines()[port.range.start.line]
+    assert port.range.start.line + 1 == j.span.line
+    assert line[port.range.start.character:port.range.end.character] == j.name
+    event = await _definition(client, template, _position(template, "exception sing_in", 11))
+    emits_line = next(i for i, line in enumerate(template.read_text().splitlines(), 1)
+                      if "emits sing_in" in line)
+    assert event.range.start.line + 1 == emits_line
+    assert task.event("sing_in").emitted_by == ("SING",)
+
+
+async def _labels(client: LanguageClient, path: Path, text: str, version: int) -> set[str]:
+    await _change(client, path, text, version)
+    lines = text.split("\n")
+    end = lsp.Position(len(lines) - 1, len(lines[-1]))
+    found = await client.text_document_completion_async(lsp.CompletionParams(
+        lsp.TextDocumentIdentifier(path.as_uri()), end))
+    items = found.items if isinstance(found, lsp.CompletionList) else found or []
+    return {i.label for i in items}
+
+
+async def test_completion_classes_and_parameters(client: LanguageClient, workspace: Path) -> None:
+    spec = workspace / SPEC
+    await _open(client, spec)
+    base = spec.read_text().rstrip().removesuffix("}")
+    observers = {n for n, u in CLASSES.items() if u.role == "observer"}
+    assert await _labels(client, spec, base + "  observer W : ", 10) == observers
+    params = {p.name for p in CLASSES["OBS_SING"].params}
+    assert await _labels(client, spec, base + "  observer W : OBS_SING {\n    ", 11) == params
+    ports = {p.name for p in CLASSES["TF_SE3"].ports}
+    tf = {p.name for p in CLASSES["TF_SE3"].params} | ports
+    assert await _labels(client, spec, base + "  TF.", 12) == tf
