@@ -19,6 +19,7 @@ from pathlib import Path
 from .. import terminal
 from ..codegen.render import content_hash
 from ..files import write_tree
+from ..progress import elapsed
 from . import cache
 from . import proc as proc_mod
 from .cache import cache_root
@@ -59,8 +60,10 @@ def toolchain(extra_cxxflags: str = "", ldflags: str | None = None) -> Toolchain
                      os.environ.get("LDFLAGS", "") if ldflags is None else ldflags, eigen_include())
 
 
-def build(files: dict[str, str], tc: Toolchain | None = None) -> tuple[Path, bool]:
-    """(path of the binary, True when it was reused from the cache)."""
+def build(files: dict[str, str], tc: Toolchain | None = None,
+          progress: bool = True) -> tuple[Path, bool]:
+    """(path of the binary, True when it was reused from the cache); `progress`: show the build's
+    time on a terminal (orc/progress.py; never when piped)."""
     tc = tc or toolchain()
     key = content_hash(files, tc.describe() + LAYOUT)
     root = cache_root()
@@ -74,7 +77,8 @@ def build(files: dict[str, str], tc: Toolchain | None = None) -> tuple[Path, boo
         print(terminal.field(f"orc: warning: cache entry {final} refused: {why}; rebuilding"), file=sys.stderr)
         cache.discard(final)
     proc_mod.clean_stale(root)  # the temporary folders of builds killed with SIGKILL
-    _make(files, tc, key, root / f"{key}.tmp-{os.getpid()}", final)
+    with elapsed("orc: building the simulator (C++)", progress):
+        _make(files, tc, key, root / f"{key}.tmp-{os.getpid()}", final)
     return final / "task", False
 
 

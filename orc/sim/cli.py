@@ -31,7 +31,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     if too_large:
         return error(too_large)
     try:
-        binary, cached = build(compiled.files)
+        binary, cached = build(compiled.files, progress=not args.quiet)
     except BuildError as err:
         print(str(err), file=sys.stderr)
         error(f"the generated code of '{args.file}' did not build (output above)")
