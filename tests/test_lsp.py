@@ -3,10 +3,11 @@ those `orc check` prints for the same text on disk; hover, definition and comple
 from the AST/IR of the spec and the class registry (orc/classes)."""
 from __future__ import annotations
 
+import contextlib
+import io
 import os
 import re
 import shutil
-import subprocess
 import sys
 from pathlib import Path
 
@@ -16,6 +17,7 @@ from lsprotocol import types as lsp
 from pytest_lsp import ClientServerConfig, LanguageClient
 
 from orc.classes import CLASSES
+from orc.cli import main
 from orc.pipeline import check_file
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -60,25 +62,37 @@ def _bad_text() -> str:
 
 
 def _orc_check(where: Path, spec: str) -> list[tuple[int, int, str]]:
-    """(line, col, message) of every `file:line:col: error: message` line of `orc check`."""
-    out = subprocess.run([sys.executable, "-m", "orc", "check", spec], cwd=where, env=_env(),
-                         capture_output=True, text=True, timeout=60)
-    assert out.returncode == 1
-    found = re.findall(rf"^{re.escape(spec)}:(\d+):(\d+): error: (.*)$", out.stderr, re.M)
+    """(line, col, message) of every `file:line:col: error: message` line that `orc check SPEC`
+    run in folder `where` prints (orc's own main, in this process)."""
+    err, here = io.StringIO(), os.getcwd()
+    os.chdir(where)
+    try:
+        with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+            assert main(["check", spec]) == 1
+    finally:
+        os.chdir(here)
+    found = re.findall(rf"^{re.escape(spec)}:(\d+):(\d+): error: (.*)$", err.getvalue(), re.M)
     return [(int(line), int(col), msg) for line, col, msg in found]
+
+
+async def _settled(client: LanguageClient, path: Path) -> None:
+    """A request after a notification: the server handles messages in order and writes its
+    answers in order, so when the answer is in, so is every diagnostic of the checks before."""
+    await client.text_document_hover_async(lsp.HoverParams(
+        lsp.TextDocumentIdentifier(path.as_uri()), lsp.Position(0, 0)))
 
 
 async def _open(client: LanguageClient, path: Path, text: str | None = None) -> None:
     client.text_document_did_open(lsp.DidOpenTextDocumentParams(lsp.TextDocumentItem(
         path.as_uri(), "orc", 1, path.read_text() if text is None else text)))
-    await client.wait_for_notification(lsp.TEXT_DOCUMENT_PUBLISH_DIAGNOSTICS)
+    await _settled(client, path)
 
 
 async def _change(client: LanguageClient, path: Path, text: str, version: int) -> None:
     client.text_document_did_change(lsp.DidChangeTextDocumentParams(
         lsp.VersionedTextDocumentIdentifier(version, path.as_uri()),
         [lsp.TextDocumentContentChangeWholeDocument(text)]))
-    await client.wait_for_notification(lsp.TEXT_DOCUMENT_PUBLISH_DIAGNOSTICS)
+    await _settled(client, path)
 
 
 def _diags(client: LanguageClient, path: Path) -> list[tuple[int, int, str]]:
@@ -193,3 +207,23 @@ async def test_completion_classes_and_parameters(client: LanguageClient, workspa
     ports = {p.name for p in CLASSES["TF_SE3"].ports}
     tf = {p.name for p in CLASSES["TF_SE3"].params} | ports
     assert await _labels(client, spec, base + "  TF.", 12) == tf
+
+
+async def test_columns_in_utf16_after_a_wide_character(client: LanguageClient, workspace: Path,
+                                                       tmp_path: Path) -> None:
+    """orc counts code points, the client UTF-16 units: U+1F916 is one of the first, two of the
+    second, so a diagnostic after it on its line moves one unit right."""
+    spec = workspace / SPEC
+    text = (ROOT / "specs" / SPEC).read_text().replace(
+        "SING.det_s = 0.025;", 'TF.y_filter = "\U0001F916"; SING.det_z = 0.025;')
+    await _open(client, spec)
+    await _change(client, spec, text, 20)
+    disk = _project(tmp_path / "disk")
+    (disk / SPEC).write_text(text)
+    expected = _orc_check(disk, SPEC)
+    line = next(i for i, t in enumerate(text.splitlines(), 1) if "\U0001F916" in t)
+    wide_at = text.splitlines()[line - 1].index("\U0001F916") + 1
+    shifted = [(ln, col + 1 if ln == line and col > wide_at else col, m) for ln, col, m in expected]
+    assert any(ln == line and col > wide_at for ln, col, _ in expected)
+    assert _diags(client, spec) == shifted
+    await _change(client, spec, (ROOT / "specs" / SPEC).read_text(), 21)
