@@ -117,15 +117,35 @@ async def test_diagnostics_as_orc_check(client: LanguageClient, workspace: Path,
 
 async def test_an_unsaved_template_error_reaches_its_own_file(client: LanguageClient,
                                                               workspace: Path) -> None:
+    """Editing the template re-checks the open spec that `use`s it; closing withdraws."""
     spec, template = workspace / SPEC, workspace / TEMPLATE
     await _open(client, spec)
     broken = template.read_text().replace("k = 15;", "k = 15 s;")
     await _open(client, template, broken)
-    await _change(client, spec, (workspace / SPEC).read_text(), 4)  # re-check with the buffer
-    found = [m for _, _, m in _diags(client, template)]
-    assert any("'CO.k' must be in '1', found 's'" in m for m in found), found
+    message = "'CO.k' must be in '1', found 's'"
+    line = next(i for i, t in enumerate(broken.splitlines(), 1) if "k = 15 s;" in t)
+    assert [(ln, m) for ln, _, m in _diags(client, template)] == [(line, message)]
+    await _change(client, template, template.read_text(), 2)  # the spec is re-checked too
+    assert _diags(client, template) == [] and _diags(client, spec) == []
+    await _change(client, template, broken, 3)
+    client.text_document_did_close(lsp.DidCloseTextDocumentParams(
+        lsp.TextDocumentIdentifier(template.as_uri())))
+    await _change(client, spec, spec.read_text(), 6)  # the template's file on disk is fine
+    assert _diags(client, template) == []
+
+
+async def test_a_template_syntax_error_once(client: LanguageClient, workspace: Path,
+                                           tmp_path: Path) -> None:
+    """Found by the template's own check and by the spec's: shown once, as `orc check` shows it."""
+    spec, template = workspace / SPEC, workspace / TEMPLATE
+    broken = template.read_text().replace("k = 15;", "k = 15")
+    await _open(client, spec)
+    await _open(client, template, broken)
+    disk = _project(tmp_path / "disk")
+    (disk / TEMPLATE).write_text(broken)
+    expected = _orc_check(disk, TEMPLATE)
+    assert len(expected) == 1 and _diags(client, template) == expected
     await _change(client, template, template.read_text(), 2)
-    await _change(client, spec, (workspace / SPEC).read_text(), 5)
     assert _diags(client, template) == []
 
 

@@ -22,7 +22,7 @@ from ..loader import LIBRARY_PREFIX, LibraryError, library_file
 from ..source import SourceFile, Span
 from .analysis import Analysis, analyse
 from .complete import complete
-from .index import Index
+from .index import Index, Symbol
 
 _SEVERITY = {Severity.ERROR: lsp.DiagnosticSeverity.Error,
              Severity.WARNING: lsp.DiagnosticSeverity.Warning,
@@ -34,6 +34,7 @@ _KINDS = {"class": lsp.CompletionItemKind.Class, "param": lsp.CompletionItemKind
 @dataclass
 class _State:
     indexes: dict[str, Index] = field(default_factory=dict)  # document uri -> last index that parsed
+    reads: dict[str, set[str]] = field(default_factory=dict)  # document uri -> real paths its check read
     # target uri -> checked document uri -> diagnostics that check put in the target
     published: dict[str, dict[str, list[lsp.Diagnostic]]] = field(default_factory=dict)
 
@@ -92,8 +93,20 @@ def _publish(ls: OrcServer, doc_uri: str, result: Analysis) -> None:
     for target in sorted(targets):
         by = ls.state.published.setdefault(target, {})
         by[doc_uri] = fresh.get(target, [])
-        joined = [d for items in by.values() for d in items]
-        ls.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(target, joined))
+        ls.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(target, _joined(by)))
+
+
+def _joined(by: dict[str, list[lsp.Diagnostic]]) -> list[lsp.Diagnostic]:
+    """One list from several checks; a diagnostic two checks found (a syntax error of a template
+    found by its own check and by a spec's) once."""
+    seen: set[tuple[int, int, str]] = set()
+    out = []
+    for d in (d for items in by.values() for d in items):
+        key = (d.range.start.line, d.range.start.character, d.message)
+        if key not in seen:
+            seen.add(key)
+            out.append(d)
+    return out
 
 
 def _unsaved(ls: LanguageServer) -> dict[str, str]:
@@ -112,26 +125,53 @@ def check_document(ls: OrcServer, uri: str) -> None:
     result = analyse(path, _unsaved(ls))
     if result.index is not None and path in result.index.modules:
         ls.state.indexes[uri] = result.index
+    ls.state.reads[uri] = {real_path(p) for p in result.sources}
     _publish(ls, uri, result)
 
 
-def _symbol_at(ls: OrcServer, uri: str, pos: lsp.Position):  # type: ignore[no-untyped-def]
+def check_with_dependents(ls: OrcServer, uri: str) -> None:
+    """Check `uri`, then every other open document whose last check read it (a spec that
+    `use`s the template being edited)."""
+    check_document(ls, uri)
+    changed = uris.to_fs_path(uri)
+    if changed is None:
+        return
+    for other, read in list(ls.state.reads.items()):
+        if other != uri and os.path.realpath(changed) in read and other in ls.workspace.text_documents:
+            check_document(ls, other)
+
+
+def forget_document(ls: OrcServer, uri: str) -> None:
+    """A closed document: what its checks published is withdrawn."""
+    ls.state.indexes.pop(uri, None)
+    ls.state.reads.pop(uri, None)
+    for target, by in ls.state.published.items():
+        if by.pop(uri, None) is not None:
+            ls.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(target, _joined(by)))
+
+
+def _symbol_at(ls: OrcServer, uri: str, pos: lsp.Position) -> Symbol | None:
     index, path = ls.state.indexes.get(uri), _doc_path(uri)
     if index is None or path is None:
-        return None, None
-    doc = ls.workspace.get_text_document(uri)
-    at = doc.position_from_client_units(pos)
-    return index.at(path, at.line + 1, at.character + 1), index
+        return None
+    at = ls.workspace.get_text_document(uri).position_from_client_units(pos)
+    return index.at(path, at.line + 1, at.character + 1)
+
+
+def _text_of(ls: LanguageServer, real: str) -> str:
+    """An open document's buffer, else the file."""
+    doc = ls.workspace.text_documents.get(uris.from_fs_path(real) or "")
+    if doc is not None:
+        return doc.source
+    try:
+        with open(real, encoding="utf-8") as f:
+            return f.read()
+    except (OSError, UnicodeDecodeError):
+        return ""
 
 
 def _target_range(ls: LanguageServer, span: Span) -> lsp.Range:
-    path = real_path(span.path)
-    try:
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
-    except OSError:
-        text = ""
-    return _range(ls, span, {span.path: SourceFile(span.path, text)})
+    return _range(ls, span, {span.path: SourceFile(span.path, _text_of(ls, real_path(span.path)))})
 
 
 def make_server() -> OrcServer:
@@ -145,11 +185,15 @@ def make_server() -> OrcServer:
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_OPEN)
     def did_open(ls: OrcServer, params: lsp.DidOpenTextDocumentParams) -> None:
-        check_document(ls, params.text_document.uri)
+        check_with_dependents(ls, params.text_document.uri)
+
+    @server.feature(lsp.TEXT_DOCUMENT_DID_CLOSE)
+    def did_close(ls: OrcServer, params: lsp.DidCloseTextDocumentParams) -> None:
+        forget_document(ls, params.text_document.uri)
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_CHANGE)
     def did_change(ls: OrcServer, params: lsp.DidChangeTextDocumentParams) -> None:
-        check_document(ls, params.text_document.uri)
+        check_with_dependents(ls, params.text_document.uri)
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_SAVE)
     def did_save(ls: OrcServer, params: lsp.DidSaveTextDocumentParams) -> None:
@@ -157,7 +201,7 @@ def make_server() -> OrcServer:
 
     @server.feature(lsp.TEXT_DOCUMENT_HOVER)
     def hover(ls: OrcServer, params: lsp.HoverParams) -> lsp.Hover | None:
-        symbol, _ = _symbol_at(ls, params.text_document.uri, params.position)
+        symbol = _symbol_at(ls, params.text_document.uri, params.position)
         if symbol is None:
             return None
         doc = ls.workspace.get_text_document(params.text_document.uri)
@@ -166,7 +210,7 @@ def make_server() -> OrcServer:
 
     @server.feature(lsp.TEXT_DOCUMENT_DEFINITION)
     def definition(ls: OrcServer, params: lsp.DefinitionParams) -> lsp.Location | None:
-        symbol, _ = _symbol_at(ls, params.text_document.uri, params.position)
+        symbol = _symbol_at(ls, params.text_document.uri, params.position)
         if symbol is None or symbol.target is None:
             return None
         return lsp.Location(_uri(symbol.target.path), _target_range(ls, symbol.target))
