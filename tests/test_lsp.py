@@ -166,8 +166,9 @@ async def test_hover_parameter_meaning_and_unit(client: LanguageClient, workspac
     text = hover.contents.value
     assert f"SI unit: `{spec_p.unit}`" in text and CLASSES["TF_SE3"].doc in text
     program = check_file(str(spec))[0]
-    value = program.tasks[0].module("TF").param("T_lambda").value  # SI: seconds
-    assert f"value in this task: {value:g}" in text and value == pytest.approx(0.6)
+    checked = program.tasks[0].module("TF").param("T_lambda")  # 600 ms in the spec: SI seconds
+    assert f"value in this task: {checked.value:g} {checked.unit}" in text
+    assert (checked.value, checked.unit) == (pytest.approx(0.6), "s")
 
 
 async def test_hover_class_doc(client: LanguageClient, workspace: Path) -> None:

@@ -10,7 +10,7 @@ from ..classes import CLASSES, ClassUnit, ParamSpec
 
 _BOUNDS = {"positive": "> 0", "nonnegative": ">= 0"}
 _SIZES = {"dof": "one value per joint"}
-_TUNABLE = "tunable (a T1 exception may set it; `--set` too)"
+_TUNABLE = "tunable: a T1 exception may change it while the task runs"
 _MAX_VALUE_CHARS = 120  # a hover shows the start of a long matrix, not all of it
 
 
@@ -56,8 +56,8 @@ def param_hover(unit: ClassUnit, p: ParamSpec, checked: ir.Param | None) -> str:
     lines = [f"**{p.name}**: parameter of `{unit.name}` ({unit.doc})", ""]
     lines += [f"- {fact}" for fact in param_facts(p)]
     if checked is not None:
-        lines.append(f"- value in this task: {_short(value_text(checked.value))} "
-                     f"({unit_text(checked.unit)})")
+        unit = "" if checked.unit == "1" else f" {checked.unit}"
+        lines.append(f"- value in this task: {_short(value_text(checked.value))}{unit}")
     return "\n".join(lines)
 
 
