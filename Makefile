@@ -20,9 +20,11 @@ setup: $(STAMP)
 demo: $(STAMP)
 	$(PY) scripts/demo.py
 
-## Every test (what .ci/run calls).
+## Every test (what .ci/run calls), in TEST_JOBS worker processes (pytest-xdist; default: one per
+## core); the tests of one file stay in one worker, so a file's shared runs are made once.
+TEST_JOBS ?= auto
 test: $(STAMP)
-	$(PY) -m pytest
+	$(PY) -m pytest -n $(TEST_JOBS) --dist loadfile
 
 ## The check-implies-compile property test with a larger budget (tasks compiled and run;
 ## PROPERTY_TASKS=N, PROPERTY_CHECKS=N to change it; about 11 min on 2 cores: 12 s per build).

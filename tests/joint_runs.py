@@ -10,6 +10,11 @@ from pathlib import Path
 
 import numpy as np
 
+try:
+    from scratch import scratch
+except ImportError:  # tests/ imported as a package (the golden scripts)
+    from tests.scratch import scratch
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -30,7 +35,7 @@ def run(spec: str, sets: tuple[str, ...] = (), task: str | None = None, root: st
         os.chdir(cwd)
     binary, _ = build(files)
     tag = Path(spec).stem + "".join("_" + s.replace("=", "-").replace(".", "_") for s in sets)
-    out = ROOT / "build" / "test-runs" / "joint" / "".join(c if c.isalnum() or c in "_-" else "_" for c in tag)
+    out = scratch("test-runs", "joint") / "".join(c if c.isalnum() or c in "_-" else "_" for c in tag)
     simulate(binary, out, quiet=True, aux=True)
     return out
 

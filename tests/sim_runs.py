@@ -7,6 +7,11 @@ import json
 import os
 from pathlib import Path
 
+try:
+    from scratch import scratch
+except ImportError:  # tests/ imported as a package (the golden scripts)
+    from tests.scratch import scratch
+
 ROOT = Path(__file__).resolve().parents[1]
 EXPERIMENTS = ("shoulder_1", "shoulder_2", "shoulder_3", "wrist_1", "wrist_2", "wrist_3", "elbow")
 VARIANTS = {"": [], "_untreated": ["SING.det_s=0"]}  # golden dir suffix -> --set overrides
@@ -58,7 +63,7 @@ def run(exp: str, suffix: str = "", out_root: str = "") -> Path:
     from orc.sim.build import build
     from orc.sim.run import simulate
 
-    out = Path(out_root or (ROOT / "build" / "test-runs")) / f"{exp}{suffix}"
+    out = Path(out_root or scratch("test-runs")) / f"{exp}{suffix}"
     binary, _ = build(files(exp, suffix))
     simulate(binary, out, quiet=True, aux=True)
     return out
@@ -83,7 +88,7 @@ def run_variant(exp: str, sets: tuple[str, ...]) -> Path:
     finally:
         os.chdir(cwd)
     binary, _ = build(files)
-    out = ROOT / "build" / "test-runs" / (exp + "_" + "_".join(s.replace("=", "-").replace(".", "_") for s in sets))
+    out = scratch("test-runs") / (exp + "_" + "_".join(s.replace("=", "-").replace(".", "_") for s in sets))
     simulate(binary, out, quiet=True, aux=True)
     return out
 

@@ -30,8 +30,10 @@ import pytest
 
 try:
     from joint_runs import ROOT, quintic, run, summary, table
+    from scratch import scratch
 except ImportError:  # tests/ imported as a package
     from tests.joint_runs import ROOT, quintic, run, summary, table
+    from tests.scratch import scratch
 
 pin = pytest.importorskip("pinocchio")
 
@@ -39,7 +41,7 @@ Q0 = np.array([0.0, -1.0, 1.2, 0.0, -0.8, 0.0])
 VIA = np.array([0.5, -0.6, 0.7, 0.6, -0.3, -0.7])
 T = 2.0  # s
 KP, KD = 400.0, 40.0  # 1/s^2, 1/s (every joint)
-COPY = ROOT / "build" / "joint-specs"  # the examples beside a Coulomb-free robot file
+COPY = scratch("joint-specs")  # the examples beside a Coulomb-free robot file
 
 
 def _write(path, text: str) -> None:

@@ -22,6 +22,7 @@ import shutil
 
 import numpy as np
 import pytest
+from scratch import scratch
 from sim_runs import ROOT, run
 
 from orc.sim.trace import read_trace
@@ -92,7 +93,7 @@ def test_controller_of_each_instant_equals_the_reference_kernels() -> None:
 @pytest.fixture(scope="module")
 def no_coulomb():
     """orc and the reference on a copy of the specs whose robot has no Coulomb friction."""
-    root = ROOT / "build" / "test-specs-no-coulomb"
+    root = scratch("test-specs-no-coulomb")
     shutil.rmtree(root, ignore_errors=True)
     shutil.copytree(ROOT / "specs", root / "specs")
     rf = root / "specs" / "robots" / "aid_v5.robot"

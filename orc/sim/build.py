@@ -66,6 +66,14 @@ def build(files: dict[str, str], tc: Toolchain | None = None) -> tuple[Path, boo
     root = cache_root()
     if root.exists() and not root.is_dir():
         raise BuildError(f"the build cache '{root}' is not a directory (ORC_CACHE_DIR)")
+    try:
+        with cache.entry_lock(root, key):  # a concurrent build of the same code waits, then reuses
+            return _reuse_or_make(files, tc, key, root)
+    except OSError as err:  # _make reports its own; this is the cache folder itself
+        raise BuildError(f"cannot use the build cache '{root}': {err.strerror or err}") from None
+
+
+def _reuse_or_make(files: dict[str, str], tc: Toolchain, key: str, root: Path) -> tuple[Path, bool]:
     final = root / key
     why = cache.problem(final, key)
     if why is None:

@@ -14,11 +14,13 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import fcntl
 import json
 import os
 import re
 import shutil
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 from ..codegen.render import content_hash
@@ -70,6 +72,20 @@ def discard(entry: Path) -> None:
             entry.unlink()
 
 
+@contextlib.contextmanager
+def entry_lock(root: Path, key: str) -> Iterator[None]:
+    """Held while one process checks and builds the entry `key`: a second process building the
+    same code (parallel test workers, two terminals) waits, then reuses the first one's build
+    instead of compiling it again. The lock is advisory (flock) and dies with its process."""
+    root.mkdir(parents=True, exist_ok=True)
+    with open(root / f"{key}.lock", "a") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
+
+
 def cache_root() -> Path:
     if os.environ.get("ORC_CACHE_DIR"):
         return Path(os.environ["ORC_CACHE_DIR"])
@@ -102,5 +118,9 @@ def cmd_cache(args: argparse.Namespace) -> int:
         return 0
     for e in entries:
         shutil.rmtree(e, ignore_errors=True)
+    for lock in root.glob("*.lock") if root.is_dir() else ():
+        if _ENTRY.fullmatch(lock.stem):
+            with contextlib.suppress(OSError):
+                lock.unlink()
     print(f"orc: removed {len(entries)} entries from {root}", file=sys.stderr)
     return 0
