@@ -56,8 +56,8 @@ def param_hover(unit: ClassUnit, p: ParamSpec, checked: ir.Param | None) -> str:
     lines = [f"**{p.name}**: parameter of `{unit.name}` ({unit.doc})", ""]
     lines += [f"- {fact}" for fact in param_facts(p)]
     if checked is not None:
-        unit = "" if checked.unit == "1" else f" {checked.unit}"
-        lines.append(f"- value in this task: {_short(value_text(checked.value))}{unit}")
+        si = "" if checked.unit == "1" else f" {checked.unit}"
+        lines.append(f"- value in this task: {_short(value_text(checked.value))}{si}")
     return "\n".join(lines)
 
 
