@@ -1,7 +1,7 @@
 """The VS Code folder (editors/vscode): the TextMate grammar colours every keyword of the
-language's lark grammar (read from orc.parser, not listed here), its regexes compile (Python's
-re standing in for Oniguruma), and package.json points at files that exist. `orc lsp`'s pygls
-stays out of the other commands."""
+language's lark grammar (read from orc.parser, not listed here) and its regexes compile, with
+Oniguruma itself (onigurumacffi, the engine of TextMate grammars) and with Python's re; and
+package.json points at files that exist. `orc lsp`'s pygls stays out of the other commands."""
 from __future__ import annotations
 
 import json
@@ -9,8 +9,9 @@ import re
 import shutil
 import subprocess
 import sys
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -20,6 +21,14 @@ ROOT = Path(__file__).resolve().parent.parent
 VSCODE = ROOT / "editors" / "vscode"
 GRAMMAR = VSCODE / "syntaxes" / "orc.tmLanguage.json"
 KEYWORD_SCOPES = ("keyword.", "constant.language.")
+
+
+def _oniguruma() -> Callable[[str], Any]:
+    onig = pytest.importorskip("onigurumacffi", reason="onigurumacffi (the test extra) is missing")
+    return onig.compile  # type: ignore[no-any-return]
+
+
+ENGINES = {"oniguruma": _oniguruma, "python-re": lambda: re.compile}
 
 
 def _keywords() -> set[str]:
@@ -50,38 +59,50 @@ def _scopes(rule: dict) -> list[tuple[str | None, str]]:
     return out
 
 
-def _colours_as_keyword(word: str, rules: list[dict]) -> bool:
+def _matches(pattern: Any, line: str) -> Iterator[Any]:
+    pos = 0
+    while pos <= len(line) and (m := pattern.search(line, pos)) is not None:
+        yield m
+        pos = max(m.end(), pos + 1)
+
+
+def _colours_as_keyword(word: str, rules: list[dict], compile_: Callable[[str], Any]) -> bool:
     line = f"  {word} "
     for rule in rules:
         if "match" not in rule:
             continue
-        for m in re.finditer(rule["match"], line):
+        for m in _matches(compile_(rule["match"]), line):
             for scope, group in _scopes(rule):
                 if scope and scope.startswith(KEYWORD_SCOPES) and m.group(int(group)) == word:
                     return True
     return False
 
 
-def test_grammar_regexes_compile() -> None:
+@pytest.fixture(params=sorted(ENGINES))
+def compile_(request: pytest.FixtureRequest) -> Callable[[str], Any]:
+    return ENGINES[request.param]()
+
+
+def test_grammar_regexes_compile(compile_: Callable[[str], Any]) -> None:
     rules = list(_rules(_grammar()))
     assert len(rules) > 10
     for rule in rules:
         for key in ("match", "begin", "end"):
             if key in rule:
-                re.compile(rule[key])
+                compile_(rule[key])
 
 
-def test_every_keyword_of_the_lark_grammar_is_coloured() -> None:
+def test_every_keyword_of_the_lark_grammar_is_coloured(compile_: Callable[[str], Any]) -> None:
     keywords = _keywords()
     assert {"robot_task", "module", "precondition", "emit", "abort"} <= keywords  # the list is read
     rules = list(_rules(_grammar()))
-    missing = sorted(w for w in keywords if not _colours_as_keyword(w, rules))
+    missing = sorted(w for w in keywords if not _colours_as_keyword(w, rules, compile_))
     assert missing == []
 
 
-def test_keywords_only_as_whole_words() -> None:
+def test_keywords_only_as_whole_words(compile_: Callable[[str], Any]) -> None:
     rules = list(_rules(_grammar()))
-    assert not any(_colours_as_keyword(w, rules) for w in ("robot_tasks", "modules", "xin"))
+    assert not any(_colours_as_keyword(w, rules, compile_) for w in ("robot_tasks", "modules", "xin"))
 
 
 def test_includes_resolve_and_scope_matches_package() -> None:
