@@ -170,8 +170,16 @@ class _Loader:
             self.sink.error(span, f"'{name}' is outside the project root '{os.path.relpath(self.root)}'")
             return
         text = self.unsaved.get(real)
-        src = read_source(real, self.sink, span, name) if text is None else SourceFile(name, text)
+        src = read_source(real, self.sink, span, name) if text is None else self._buffer(name, text, span)
         self._read(name, real, stack, src)
+
+    def _buffer(self, name: str, text: str, span: Span | None) -> SourceFile | None:
+        """An editor's buffer, under the bounds of a file."""
+        if len(text.encode("utf-8", "surrogatepass")) > MAX_FILE_BYTES or "\x00" in text:
+            self.sink.error(span or Span(name, 1, 1, 1, 2),
+                            f"cannot read '{name}': larger than 4 MiB or not a text file")
+            return None
+        return SourceFile(name, text)
 
     def _read(self, name: str, real: str, stack: list[str], src: SourceFile | None) -> None:
         if src is None:
