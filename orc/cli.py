@@ -100,6 +100,12 @@ def _verify_cache(sub: Any) -> None:
                    help="info: folder, entries, size; clean: remove every entry")
 
 
+def _test_init(sub: Any) -> None:
+    from .project.args import add_test_init  # orc test, orc init: orc/project/
+
+    add_test_init(sub, _command)
+
+
 class _Version(argparse.Action):
     """`--version`: orc's version, and the C++ compiler and Eigen a build would use."""
 
@@ -116,7 +122,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action=_Version, nargs=0, help="print the version, the C++ compiler "
                                                                 "and Eigen, and exit")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for add in (_check_dump, _compile_run, _model_esterel, _verify_cache):
+    for add in (_check_dump, _compile_run, _model_esterel, _verify_cache, _test_init):
         add(sub)
     return p
 

@@ -8,6 +8,8 @@ from .compile_cli import cmd_compile
 from .esterel.cli import cmd_esterel, cmd_verify
 from .model.cli import cmd_model
 from .pipeline import cmd_check, cmd_dump
+from .project.cli import cmd_test
+from .project.init import cmd_init
 from .sim.cache import cmd_cache
 from .sim.cli import cmd_run
 
@@ -20,4 +22,6 @@ HANDLERS: dict[str, Callable[[argparse.Namespace], int]] = {
     "esterel": cmd_esterel,
     "verify": cmd_verify,
     "cache": cmd_cache,
+    "test": cmd_test,
+    "init": cmd_init,
 }

@@ -1,0 +1,87 @@
+// orc runtime: scheduler helpers. Logical time is integer microseconds; a module with period P
+// and offset O is released at every t with t >= O and (t - O) % P == 0. Wall-clock time is
+// measured only around the simulation loop (summary.json: sim_wall_s).
+#pragma once
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "types.hpp"
+
+namespace orc {
+
+constexpr bool released(Micros t_us, Micros period_us, Micros offset_us = 0) noexcept {
+  return t_us >= offset_us && (t_us - offset_us) % period_us == 0;
+}
+
+class WallClock {
+ public:
+  void start() noexcept { t0_ = std::chrono::steady_clock::now(); }
+  double seconds() const noexcept {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  }
+
+ private:
+  std::chrono::steady_clock::time_point t0_{};
+};
+
+/// Fixed-capacity list of the events of one instant, space separated (trace column `events`).
+class EventList {
+ public:
+  void clear() noexcept {
+    len_ = 0;
+    buf_[0] = '\0';
+  }
+  void add(const char* name) noexcept {
+    const std::size_t n = std::strlen(name);
+    if (len_ + n + 2 >= sizeof buf_) return;
+    if (len_ > 0) buf_[len_++] = ' ';
+    std::memcpy(buf_ + len_, name, n);
+    len_ += n;
+    buf_[len_] = '\0';
+  }
+  const char* c_str() const noexcept { return buf_; }
+  bool empty() const noexcept { return len_ == 0; }
+
+ private:
+  char buf_[512] = {};
+  std::size_t len_ = 0;
+};
+
+/// Command line of a generated simulator: --trace F --summary F [--aux F] [--quiet]
+/// [--t-max SECONDS] (an earlier time limit than the task's own; end reason `time_limit`).
+struct SimArgs {
+  const char* trace = "trace.csv";
+  const char* summary = "summary.json";
+  const char* aux = nullptr;
+  bool quiet = false;
+  Micros t_max_us = -1;  // -1: the task's own limit only
+  bool parse(int argc, char** argv) noexcept {
+    for (int i = 1; i < argc; ++i) {
+      const bool has = i + 1 < argc;
+      if (!std::strcmp(argv[i], "--trace") && has) trace = argv[++i];
+      else if (!std::strcmp(argv[i], "--summary") && has) summary = argv[++i];
+      else if (!std::strcmp(argv[i], "--aux") && has) aux = argv[++i];
+      else if (!std::strcmp(argv[i], "--quiet")) quiet = true;
+      else if (!std::strcmp(argv[i], "--t-max") && has && seconds_arg(argv[++i], t_max_us)) continue;
+      else {
+        std::fprintf(stderr, "usage: %s [--trace F] [--summary F] [--aux F] [--quiet] [--t-max S]\n", argv[0]);
+        return false;
+      }
+    }
+    return true;
+  }
+
+ private:
+  static bool seconds_arg(const char* text, Micros& out) noexcept {
+    char* end = nullptr;
+    const double s = std::strtod(text, &end);
+    if (end == text || *end != '\0' || !(s >= 0.0) || s > 1e9) return false;
+    out = static_cast<Micros>(std::llround(s * 1e6));
+    return true;
+  }
+};
+
+}  // namespace orc

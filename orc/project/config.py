@@ -1,0 +1,282 @@
+"""`orc.toml`: a project's regression suite (docs/testing.md), read with tomllib and validated.
+
+Every mistake becomes a diagnostic `orc.toml:line:col: error: message` with the line and a
+caret (orc/project/locate.py finds the key), all of them collected: a ProjectError.
+"""
+from __future__ import annotations
+
+import os
+import re
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..check_bounds import parse_duration
+from ..diagnostics import CompileError, DiagnosticSink
+from ..source import SourceFile, Span
+from .locate import locate
+
+PROJECT_FILE = "orc.toml"
+RUN_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*\Z")  # a folder name under goldens/
+DEFAULT_DECIMATION = 10
+# |new - golden| <= abs + rel |golden|, per unit of trace.json (a space in a unit: `N m` = `N*m`)
+DEFAULT_TOLERANCES: dict[str, tuple[float, float]] = {
+    "rad": (1e-6, 1e-6), "m": (1e-6, 1e-6), "N*m": (1e-4, 1e-6), "s": (1e-9, 0.0),
+    "default": (1e-6, 1e-6)}
+GOLDEN_PARTS = ("trace", "summary", "code")
+DEFAULT_LAYOUT = {"trace": "goldens/{run}/trace.csv", "summary": "goldens/{run}/summary.json",
+                  "code": "goldens/{run}/code"}
+
+
+class ProjectError(CompileError):
+    """orc.toml has errors (diagnostics with the file's text, for rendering)."""
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    abs: float
+    rel: float
+
+    def allows(self, golden: float, new: float) -> bool:
+        return abs(new - golden) <= self.abs + self.rel * abs(golden)
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    name: str
+    spec: str  # relative to the project root (the folder `orc test` compiles from)
+    task: str | None = None
+    sets: tuple[str, ...] = ()
+    horizon_us: int | None = None
+    until_s: float | None = None  # compare trace rows up to this instant only
+    decimation: int = DEFAULT_DECIMATION
+    columns: dict[str, Tolerance] = field(default_factory=dict)  # per-column tolerances
+
+
+@dataclass(frozen=True)
+class Project:
+    file: Path  # the orc.toml read
+    root: Path  # the project root: compiles run from here, no `use` reads outside it
+    robots: tuple[Path, ...]
+    units: dict[str, Tolerance]  # per unit, and "default"
+    layout: dict[str, str | None]  # part -> path template relative to the file's folder (None: off)
+    runs: tuple[RunConfig, ...]
+
+    def golden(self, part: str, run: str) -> Path | None:
+        template = self.layout[part]
+        return None if template is None else self.file.parent / template.format(run=run)
+
+    def tolerance(self, run: RunConfig, column: str, unit: str) -> Tolerance:
+        return run.columns.get(column) or self.units.get(norm_unit(unit)) or self.units["default"]
+
+
+def norm_unit(unit: str) -> str:
+    return "*".join(unit.split())
+
+
+class _Reader:
+    """Validation of the parsed TOML with the text at hand for positions."""
+
+    def __init__(self, path: str, text: str):
+        self.path, self.text, self.sink = path, text, DiagnosticSink()
+
+    def error(self, keys: tuple[str, ...], message: str) -> None:
+        self.sink.error(locate(self.path, self.text, keys), message)
+
+    def table(self, data: Any, keys: tuple[str, ...], allowed: tuple[str, ...] | None) -> dict[str, Any]:
+        if not isinstance(data, dict):
+            self.error(keys, f"'{'.'.join(keys)}' must be a table")
+            return {}
+        for k in data:
+            if allowed is not None and k not in allowed:
+                self.error(keys + (k,), f"unknown key '{k}' in [{'.'.join(keys)}] "
+                                        f"(known: {', '.join(allowed)})")
+        return data
+
+    def typed(self, data: dict[str, Any], keys: tuple[str, ...], kind: type | tuple[type, ...],
+              what: str) -> Any:
+        value = data.get(keys[-1])
+        if value is None:
+            return None
+        if not isinstance(value, kind) or isinstance(value, bool) and kind is not bool:
+            self.error(keys, f"'{keys[-1]}' must be {what}")
+            return None
+        return value
+
+    def duration(self, data: dict[str, Any], keys: tuple[str, ...]) -> int | None:
+        text = self.typed(data, keys, str, "a duration text such as \"3 s\"")
+        if text is None:
+            return None
+        try:
+            return parse_duration(text)
+        except ValueError as err:
+            self.error(keys, f"'{keys[-1]}': {err}")
+            return None
+
+    def tolerance(self, data: Any, keys: tuple[str, ...], base: Tolerance) -> Tolerance:
+        t = self.table(data, keys, ("abs", "rel"))
+        values = []
+        for name, dflt in (("abs", base.abs), ("rel", base.rel)):
+            v = self.typed(t, keys + (name,), (int, float), "a number (abs: in the column's unit; rel: 1)")
+            if v is not None and not 0 <= v < float("inf"):
+                self.error(keys + (name,), f"'{name}' must be finite and not negative")
+                v = None
+            values.append(dflt if v is None else float(v))
+        return Tolerance(values[0], values[1])
+
+    def folder(self, base: Path, rel: Any, keys: tuple[str, ...], what: str) -> Path | None:
+        if not isinstance(rel, str):
+            self.error(keys, f"{what} must be a folder name (text)")
+            return None
+        p = (base / rel).resolve()
+        if not p.is_dir():
+            self.error(keys, f"{what} '{rel}' is not a folder")
+            return None
+        return p
+
+
+def load_project(file: Path) -> Project:
+    """The project of `file` (an orc.toml); ProjectError with every mistake found."""
+    shown = os.path.relpath(file) if not file.is_absolute() or Path.cwd() in file.parents else str(file)
+    try:
+        text = file.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        raise _single(shown, "", f"cannot read '{shown}': {getattr(err, 'strerror', None) or err}") from None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise _decode_error(shown, text, err) from None
+    r = _Reader(shown, text)
+    project = _project(r, file.resolve(), data)
+    if r.sink.has_errors:
+        raise ProjectError(r.sink.items, {shown: SourceFile(shown, text)})
+    assert project is not None
+    return project
+
+
+def _project(r: _Reader, file: Path, data: dict[str, Any]) -> Project | None:
+    r.table(data, (), ("project", "tolerance", "goldens", "run"))
+    head = r.table(data.get("project", {}), ("project",), ("root", "robots", "decimation"))
+    root = r.folder(file.parent, head.get("root", "."), ("project", "root"), "the project root")
+    robots = _robots(r, file.parent, root, head.get("robots", []))
+    decimation = _decimation(r, head, ("project", "decimation")) or DEFAULT_DECIMATION
+    units = _units(r, data.get("tolerance", {}))
+    layout = _layout(r, data.get("goldens", {}))
+    runs = _runs(r, file.parent, root, data.get("run", {}), decimation)
+    if root is None:
+        return None
+    return Project(file, root, robots, units, layout, runs)
+
+
+def _robots(r: _Reader, base: Path, root: Path | None, value: Any) -> tuple[Path, ...]:
+    if not isinstance(value, list):
+        r.error(("project", "robots"), "'robots' must be a list of folders")
+        return ()
+    out = []
+    for rel in value:
+        p = r.folder(base, rel, ("project", "robots"), "robot library")
+        if p is not None and root is not None and root != p and root not in p.parents:
+            r.error(("project", "robots"), f"robot library '{rel}' is outside the project root "
+                                           "(a `use` could not read it)")
+        elif p is not None:
+            out.append(p)
+    return tuple(out)
+
+
+def _decimation(r: _Reader, data: dict[str, Any], keys: tuple[str, ...]) -> int | None:
+    n = r.typed(data, keys, int, "a whole number of trace rows (1: every row)")
+    if n is not None and not 1 <= n <= 1_000_000:
+        r.error(keys, "'decimation' must be between 1 and 1000000")
+        return None
+    return n
+
+
+def _units(r: _Reader, data: Any) -> dict[str, Tolerance]:
+    out = {k: Tolerance(*v) for k, v in DEFAULT_TOLERANCES.items()}
+    for unit, value in r.table(data, ("tolerance",), None).items():
+        key = norm_unit(unit)
+        out[key] = r.tolerance(value, ("tolerance", unit), out.get(key, out["default"]))
+    return out
+
+
+def _layout(r: _Reader, data: Any) -> dict[str, str | None]:
+    out: dict[str, str | None] = dict(DEFAULT_LAYOUT)
+    for part, value in r.table(data, ("goldens",), GOLDEN_PARTS).items():
+        if value is False:
+            out[part] = None
+        elif isinstance(value, str) and "{run}" in value:
+            out[part] = value
+        else:
+            r.error(("goldens", part), f"'{part}' must be a path with {{run}} in it, or false")
+    return out
+
+
+RUN_KEYS = ("spec", "task", "set", "horizon", "until", "decimation", "tolerance")
+
+
+def _runs(r: _Reader, base: Path, root: Path | None, data: Any, decimation: int) -> tuple[RunConfig, ...]:
+    runs = []
+    for name, value in r.table(data, ("run",), None).items():
+        keys = ("run", name)
+        if not RUN_NAME.match(name):
+            r.error(keys, f"run name '{name}' must be letters, digits, '_', '.' or '-' (a folder name)")
+            continue
+        t = r.table(value, keys, RUN_KEYS)
+        run = _run(r, keys, t, base, root, decimation)
+        if run is not None:
+            runs.append(run)
+    if not runs and not r.sink.has_errors:
+        r.error(("run",), "the project declares no run (add a [run.NAME] table with a spec)")
+    return tuple(runs)
+
+
+def _run(r: _Reader, keys: tuple[str, ...], t: dict[str, Any], base: Path, root: Path | None,
+         decimation: int) -> RunConfig | None:
+    spec = r.typed(t, keys + ("spec",), str, "the path of a .rt file")
+    if spec is None:
+        r.error(keys, f"run '{keys[1]}' has no 'spec'")
+        return None
+    real = (base / spec).resolve()
+    if not real.is_file():
+        r.error(keys + ("spec",), f"spec '{spec}' is not a file")
+    elif root is not None and root not in real.parents:
+        r.error(keys + ("spec",), f"spec '{spec}' is outside the project root")
+    sets = t.get("set", [])
+    if not isinstance(sets, list) or not all(isinstance(s, str) for s in sets):
+        r.error(keys + ("set",), "'set' must be a list of MODULE.PARAM=VALUE texts")
+        sets = []
+    until = r.duration(t, keys + ("until",))
+    columns = {c: r.tolerance(v, keys + ("tolerance", c), Tolerance(0.0, 0.0))
+               for c, v in r.table(t.get("tolerance", {}), keys + ("tolerance",), None).items()}
+    rel = os.path.relpath(real, root) if root is not None else spec
+    return RunConfig(keys[1], Path(rel).as_posix(), r.typed(t, keys + ("task",), str, "a task name"),
+                     tuple(sets), r.duration(t, keys + ("horizon",)),
+                     None if until is None else until / 1e6,
+                     _decimation(r, t, keys + ("decimation",)) or decimation, columns)
+
+
+def _single(path: str, text: str, message: str) -> ProjectError:
+    sink = DiagnosticSink()
+    sink.error(Span(path, 1, 1, 1, 2), message)
+    return ProjectError(sink.items, {path: SourceFile(path, text)} if text else {})
+
+
+def _decode_error(path: str, text: str, err: tomllib.TOMLDecodeError) -> ProjectError:
+    """tomllib's message ends with `(at line L, column C)`: that becomes the position."""
+    m = re.search(r"\(at line (\d+), column (\d+)\)$", str(err))
+    line, col = (int(m.group(1)), int(m.group(2))) if m else (1, 1)
+    message = str(err)[:m.start()].strip() if m else str(err)
+    sink = DiagnosticSink()
+    sink.error(Span(path, line, col, line, col + 1), message[:1].lower() + message[1:])
+    return ProjectError(sink.items, {path: SourceFile(path, text)})
+
+
+def find_project(start: Path) -> Path | None:
+    """The orc.toml in `start` (a file or a folder) or in the nearest folder above it."""
+    if start.is_file():
+        return start
+    for d in (start.resolve(), *start.resolve().parents):
+        if (d / PROJECT_FILE).is_file():
+            return d / PROJECT_FILE
+    return None

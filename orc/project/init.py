@@ -1,0 +1,96 @@
+"""`orc init [DIR]`: a commented orc.toml listing one run per robot task of the specs found
+under DIR (never overwriting an existing file)."""
+from __future__ import annotations
+
+import argparse
+import contextlib
+import json
+from pathlib import Path
+
+from .. import terminal
+from ..compiler import choose_task
+from ..diagnostics import Severity
+from ..pipeline import check_file
+from .config import DEFAULT_DECIMATION, PROJECT_FILE, RUN_NAME
+
+SKIP = {"goldens", "build", "runs", "generated", "node_modules", "__pycache__"}
+
+HEAD = """\
+# orc.toml: this project's golden-output suite (docs/testing.md). `orc test` runs every run
+# below and compares it with goldens/<run>/; `orc test --update` records them.
+
+[project]
+root = "."                  # the project root: no `use` reads outside it
+robots = {robots}      # robot library folders (inside the root)
+decimation = {decimation}             # keep every {decimation}th trace row in the goldens
+
+# Tolerances per unit (from trace.json): a number passes when
+# |new - golden| <= abs + rel * |golden|. `state`, `events` and the generated code are exact.
+[tolerance]
+rad = {{ abs = 1e-6, rel = 1e-6 }}
+m = {{ abs = 1e-6, rel = 1e-6 }}
+"N*m" = {{ abs = 1e-4, rel = 1e-6 }}
+s = {{ abs = 1e-9, rel = 0 }}
+default = {{ abs = 1e-6, rel = 1e-6 }}
+
+# Where the goldens live ({{run}}: the run's name); `false` leaves a part out.
+# [goldens]
+# trace = "goldens/{{run}}/trace.csv"     # and events.csv beside it
+# summary = "goldens/{{run}}/summary.json"
+# code = "goldens/{{run}}/code"           # and code.sha256 beside it
+"""
+
+RUN = """
+[run.{name}]
+spec = {spec}
+task = {task}
+# set = ["MODULE.PARAM=VALUE"]      # --set overrides
+# horizon = "10 s"                  # the longest run allowed
+# until = "1 s"                     # compare the trace up to this instant only
+# tolerance = {{ q1 = {{ abs = 1e-5 }} }}  # per column
+"""
+
+
+def find_runs(folder: Path) -> list[tuple[str, str, str]]:
+    """(run name, spec relative to folder, task) for each robot task a spec declares itself."""
+    out = []
+    for spec in sorted(folder.rglob("*.rt")):
+        rel = spec.relative_to(folder)
+        if any(part in SKIP or part.startswith(".") for part in rel.parts[:-1]):
+            continue
+        with contextlib.chdir(folder):
+            program, _, diagnostics = check_file(rel.as_posix(), (), ".")
+        if any(d.severity is Severity.ERROR for d in diagnostics):
+            continue
+        own = [t for t in program.tasks if Path(t.span.path).resolve() == spec.resolve()]
+        for task in own:
+            name = spec.stem if len(own) == 1 else f"{spec.stem}.{task.name}"
+            if RUN_NAME.match(name) and choose_task(program, str(spec), task.name):
+                out.append((name, rel.as_posix(), task.name))
+    return out
+
+
+def project_text(folder: Path) -> tuple[str, int]:
+    runs = find_runs(folder)
+    robots = sorted({p.parent.relative_to(folder).as_posix() for p in folder.rglob("*.robot")
+                     if not any(s.startswith(".") for s in p.relative_to(folder).parts)})
+    text = HEAD.format(robots=json.dumps(robots), decimation=DEFAULT_DECIMATION)
+    for name, spec, task in runs:
+        text += RUN.format(name=name, spec=json.dumps(spec), task=json.dumps(task))
+    return text, len(runs)
+
+
+def cmd_init(args: argparse.Namespace) -> int:
+    folder = Path(args.folder)
+    if not folder.is_dir():
+        return terminal.error(f"'{folder}' is not a folder")
+    target = folder / PROJECT_FILE
+    if target.exists():
+        return terminal.error(f"'{target}' exists; it was left as it was")
+    text, n = project_text(folder)
+    if n == 0:
+        return terminal.error(f"no spec under '{folder}' declares a robot task")
+    target.write_text(text)
+    print(terminal.field(f"orc: wrote {target} with {n} run(s); record the goldens with "
+                         f"`orc test --update` and review them"))
+    return 0

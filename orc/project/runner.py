@@ -1,0 +1,152 @@
+"""Running a project's runs and checking or recording their goldens (what `orc test` and the
+pytest plugin share).
+
+Compiles happen one after the other in the calling thread with the project root as the
+current directory (spec paths in banners stay relative, so a project can move); builds and
+simulations, subprocesses, go in parallel over `jobs` threads into a temporary folder.
+"""
+from __future__ import annotations
+
+import contextlib
+import json
+import tempfile
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from ..codegen.names import CodegenError
+from ..codegen.render import content_hash
+from ..compiler import TaskChoiceError, compile_file
+from ..diagnostics import CompileError, render_all
+from ..files import write_tree
+from ..sim.build import BuildError, build
+from ..sim.run import RunError, simulate
+from .compare import (Difference, compare_code, compare_events, compare_summary, compare_trace,
+                      decimate, event_sequence, summary_view)
+from .config import Project, RunConfig
+
+
+@dataclass
+class Outcome:
+    """The new results of one run (or the error that stopped it)."""
+
+    run: RunConfig
+    error: str = ""
+    files: dict[str, str] = field(default_factory=dict)
+    code_hash: str = ""
+    trace: str = ""  # decimated as the run declares
+    events: str = ""  # the state and event sequence of the whole trace
+    summary: dict[str, Any] = field(default_factory=dict)
+    described: dict[str, Any] = field(default_factory=dict)  # trace.json
+    work: Path | None = None  # the run directory (kept while the results are used)
+
+
+def compile_run(project: Project, run: RunConfig) -> Outcome:
+    with contextlib.chdir(project.root):  # this thread only: compiles are not parallel
+        try:
+            c = compile_file(run.spec, run.sets, run.task, str(project.root), run.horizon_us)
+        except CompileError as err:
+            return Outcome(run, error=render_all(err.diagnostics, err.sources))
+        except (TaskChoiceError, CodegenError) as err:
+            return Outcome(run, error=f"orc: error: {err}")
+    return Outcome(run, files=c.files, code_hash=content_hash(c.files),
+                   described=json.loads(c.files.get("trace.json", "{}")))
+
+
+def simulate_run(outcome: Outcome, work: Path) -> Outcome:
+    if outcome.error:
+        return outcome
+    try:
+        binary, _ = build(outcome.files)
+        summary = simulate(binary, work, quiet=True)
+    except BuildError as err:
+        outcome.error = f"the generated code did not build:\n{err}"
+        return outcome
+    except (RunError, OSError) as err:
+        outcome.error = str(err)
+        return outcome
+    full = (work / "trace.csv").read_text()
+    outcome.trace = decimate(full, outcome.run.decimation, outcome.run.until_s)
+    outcome.events = event_sequence(full)
+    outcome.summary, outcome.work = summary, work
+    return outcome
+
+
+def execute(project: Project, runs: list[RunConfig], work: Path, jobs: int = 1,
+            done: Callable[[Outcome], None] | None = None) -> list[Outcome]:
+    """Every run's outcome, in the order given; `done` is called as each one finishes."""
+    compiled = [compile_run(project, r) for r in runs]
+    with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        futures = [pool.submit(simulate_run, o, work / o.run.name) for o in compiled]
+        out = []
+        for f in futures:
+            out.append(f.result())
+            if done is not None:
+                done(out[-1])
+    return out
+
+
+def _shown(project: Project, p: Path) -> str:
+    try:
+        return p.relative_to(project.file.parent).as_posix()
+    except ValueError:
+        return str(p)
+
+
+def _read(p: Path | None) -> str | None:
+    return p.read_text().strip() if p is not None and p.is_file() else None
+
+
+def _code(p: Path) -> dict[str, str]:
+    return {f.relative_to(p).as_posix(): f.read_text() for f in sorted(p.rglob("*")) if f.is_file()}
+
+
+def check(project: Project, o: Outcome) -> list[Difference]:
+    """Every difference between a run's outcome and its goldens (empty: it passes)."""
+    if o.error:
+        return [Difference(o.run.spec, o.error)]
+    name, out = o.run.name, []
+    tol = lambda col, unit: project.tolerance(o.run, col, unit)
+    units = {c["name"]: c["unit"] for c in o.described.get("columns", [])}
+    parts = {part: project.golden(part, name) for part in ("trace", "summary", "code")}
+    missing = [(_shown(project, p)) for p in parts.values()
+               if p is not None and not p.exists()]
+    if missing:
+        return [Difference(m, "no golden recorded (run `orc test --update` and review it)") for m in missing]
+    if (p := parts["trace"]) is not None:
+        out += compare_trace(p.read_text(), o.trace, units, tol, _shown(project, p))
+        events = p.with_name("events.csv")
+        if p.name == "trace.csv" and events.is_file():
+            out += compare_events(events.read_text(), o.events, _shown(project, events))
+    if (p := parts["summary"]) is not None:
+        out += compare_summary(json.loads(p.read_text()), o.summary, o.described, tol, _shown(project, p))
+    if (p := parts["code"]) is not None:
+        out += compare_code(_code(p), o.files, _read(p.with_name(p.name + ".sha256")),
+                            o.code_hash, _shown(project, p))
+    return [d for d in out if d.message.strip()]
+
+
+def record(project: Project, o: Outcome) -> list[str]:
+    """Write a run's goldens; the names of the files that changed (nothing when it failed)."""
+    if o.error:
+        return []
+    changed: list[str] = []
+    texts: dict[Path, str] = {}
+    if (p := project.golden("trace", o.run.name)) is not None:
+        texts[p] = o.trace
+        if p.name == "trace.csv":  # a folder of its own: the event sequence beside the trace
+            texts[p.with_name("events.csv")] = o.events
+    if (p := project.golden("summary", o.run.name)) is not None:
+        texts[p] = json.dumps(summary_view(o.summary), indent=1) + "\n"
+    if (p := project.golden("code", o.run.name)) is not None:
+        changed += [_shown(project, p / n) for n in write_tree(o.files, p, prune=True)]
+        texts[p.with_name(p.name + ".sha256")] = o.code_hash + "\n"
+    for path, text in texts.items():
+        changed += [_shown(project, path)] if write_tree({path.name: text}, path.parent) else []
+    return changed
+
+
+def temporary_work() -> tempfile.TemporaryDirectory[str]:
+    return tempfile.TemporaryDirectory(prefix="orc-test-")
