@@ -10,10 +10,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 EXPERIMENTS = ("shoulder_1", "shoulder_2", "shoulder_3", "wrist_1", "wrist_2", "wrist_3", "elbow")
 VARIANTS = {"": [], "_untreated": ["SING.det_s=0"]}  # golden dir suffix -> --set overrides
-# Untreated runs are chaotic after the singular instant (paper-notes): their trace goldens
-# compare rows up to this time only (s).
-UNTREATED_GOLDEN_T = 1.0
-TRACE_RTOL, TRACE_ATOL = 1e-6, 1e-7  # trace goldens (same compiler; cross-compiler drift larger)
+# The trace goldens' decimation, window and tolerances: the repository's orc.toml.
 
 
 def golden_view(tree: dict[str, str]) -> dict[str, str]:

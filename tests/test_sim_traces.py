@@ -1,30 +1,31 @@
-"""Trace goldens: every experiment, treated (whole run) and untreated (up to
-UNTREATED_GOLDEN_T, the runs being chaotic after the singular instant), every 10th control
-instant, compared numerically (rtol TRACE_RTOL, atol TRACE_ATOL; text columns exactly).
-Rewritten by `make golden` (scripts/golden_traces.py)."""
+"""Trace goldens through `orc test`'s code path (orc/project/): the runs of the repository's
+orc.toml (every experiment treated, whole run; untreated up to 1 s, the runs being chaotic
+after the singular instant), every 10th control instant, numbers within the file's tolerance,
+`state` and `events` exactly. Rewritten by `make golden` (scripts/golden_traces.py)."""
 from __future__ import annotations
 
-import numpy as np
+from pathlib import Path
+
 import pytest
-from sim_runs import EXPERIMENTS, ROOT, TRACE_ATOL, TRACE_RTOL, VARIANTS, run
+from sim_runs import EXPERIMENTS, ROOT, VARIANTS
 
-CASES = [(e, s) for e in EXPERIMENTS for s in VARIANTS]
+from orc.project.config import RunConfig, load_project
+from orc.project.runner import check, compile_run, simulate_run
+
+PROJECT = load_project(ROOT / "orc.toml")
 
 
-@pytest.mark.parametrize("exp,suffix", CASES, ids=[f"{e}{s}" for e, s in CASES])
-def test_trace_matches_golden(exp: str, suffix: str) -> None:
-    import sys
+@pytest.mark.parametrize("run", PROJECT.runs, ids=[r.name for r in PROJECT.runs])
+def test_trace_matches_golden(run: RunConfig, tmp_path: Path) -> None:
+    diffs = check(PROJECT, simulate_run(compile_run(PROJECT, run), tmp_path))
+    assert not diffs, "\n".join(f"{d.file}: {d.message}" for d in diffs) + \
+        "\nrun `make golden` and review git diff"
 
-    sys.path.insert(0, str(ROOT / "scripts"))
-    from golden_traces import golden_rows
 
-    gold = (ROOT / "tests" / "traces" / f"{exp}{suffix}.csv").read_text().splitlines()
-    new = golden_rows(run(exp, suffix) / "trace.csv", suffix).splitlines()
-    assert gold[0] == new[0], "columns changed; run `make golden` and review git diff"
-    assert len(gold) == len(new), "row count changed; run `make golden` and review git diff"
-    for a, b in zip(gold[1:], new[1:]):
-        fa, fb = a.split(","), b.split(",")
-        assert fa[-2:] == fb[-2:], f"state/events differ at t={fa[0]}"
-        x, y = np.array(fa[:-2], float), np.array(fb[:-2], float)
-        assert np.allclose(x, y, rtol=TRACE_RTOL, atol=TRACE_ATOL), \
-            f"t={fa[0]}: max diff {np.abs(x - y).max()}; run `make golden` and review git diff"
+def test_the_project_lists_every_experiment_and_variant() -> None:
+    """orc.toml's runs are the experiments and variants the other golden tests use."""
+    want = {(f"{e}{s}", f"specs/{e}.rt", tuple(sets)) for e in EXPERIMENTS for s, sets in VARIANTS.items()}
+    assert {(r.name, r.spec, r.sets) for r in PROJECT.runs} == want
+    assert all((r.until_s == 1.0) == bool(r.sets) and r.decimation == 10 for r in PROJECT.runs)
+    assert all(PROJECT.golden("trace", r.name) == ROOT / "tests" / "traces" / f"{r.name}.csv"
+               for r in PROJECT.runs)

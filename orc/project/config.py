@@ -193,8 +193,13 @@ def _decimation(r: _Reader, data: dict[str, Any], keys: tuple[str, ...]) -> int 
 
 
 def _units(r: _Reader, data: Any) -> dict[str, Tolerance]:
-    out = {k: Tolerance(*v) for k, v in DEFAULT_TOLERANCES.items()}
-    for unit, value in r.table(data, ("tolerance",), None).items():
+    """orc's per-unit defaults, unless the file gives a `default`: then every unit it does not
+    list gets that one."""
+    table = r.table(data, ("tolerance",), None)
+    out = {k: Tolerance(*v) for k, v in DEFAULT_TOLERANCES.items() if "default" not in table or k == "default"}
+    if "default" in table:
+        out["default"] = r.tolerance(table["default"], ("tolerance", "default"), out["default"])
+    for unit, value in table.items():
         key = norm_unit(unit)
         out[key] = r.tolerance(value, ("tolerance", unit), out.get(key, out["default"]))
     return out
