@@ -89,7 +89,7 @@ def cmd_test(args: argparse.Namespace) -> int:
         return _usage(found)
     file, specs = found
     try:
-        project = load_project(Path(os.path.relpath(file)))
+        project = load_project(Path(os.path.relpath(file)) if Path.cwd() in file.parents else file)
     except ProjectError as err:
         print(render_all(err.diagnostics, err.sources), file=sys.stderr)
         return USAGE

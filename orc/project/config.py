@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Any
 
 from ..check_bounds import parse_duration
-from ..diagnostics import CompileError, DiagnosticSink
+from ..diagnostics import CompileError, DiagnosticSink, sort_key
 from ..source import SourceFile, Span
 from .locate import locate
 
@@ -150,7 +150,7 @@ def load_project(file: Path) -> Project:
     r = _Reader(shown, text)
     project = _project(r, file.resolve(), data)
     if r.sink.has_errors:
-        raise ProjectError(r.sink.items, {shown: SourceFile(shown, text)})
+        raise ProjectError(sorted(r.sink.items, key=sort_key), {shown: SourceFile(shown, text)})
     assert project is not None
     return project
 

@@ -62,7 +62,7 @@ def find_runs(folder: Path) -> list[tuple[str, str, str]]:
             program, _, diagnostics = check_file(rel.as_posix(), (), ".")
         if any(d.severity is Severity.ERROR for d in diagnostics):
             continue
-        own = [t for t in program.tasks if Path(t.span.path).resolve() == spec.resolve()]
+        own = [t for t in program.tasks if (folder / t.span.path).resolve() == spec.resolve()]
         for task in own:
             name = spec.stem if len(own) == 1 else f"{spec.stem}.{task.name}"
             if RUN_NAME.match(name) and choose_task(program, str(spec), task.name):

@@ -9,8 +9,8 @@ struct MT_CO {
   Robot::Vec in_ddqr{};  // in ddqr
   Robot::Vec out_Gamma{};  // out Gamma
   // Gains per joint: 1/s^2 and 1/s (they scale a joint acceleration, rad/s^2 or m/s^2).
-  static constexpr std::array<double, Robot::nq> kKp{ 100.0, 100.0, 100.0, 100.0 };
-  static constexpr std::array<double, Robot::nq> kKd{ 20.0, 20.0, 20.0, 20.0 };
+  static constexpr std::array<double, Robot::nq> kKp{ 400.0, 400.0, 400.0, 400.0 };
+  static constexpr std::array<double, Robot::nq> kKd{ 40.0, 40.0, 40.0, 40.0 };
   Robot::Data data{};
   Robot::Mat M{};
   Robot::Vec N{};

@@ -1,0 +1,193 @@
+"""`orc test` on a temporary copy of the example project (examples/golden_suite: one SCARA move,
+run as is and with a tracking bound it breaks): record, pass; a gain changed moves the trace
+beyond tolerance (the column and first instant named) and the generated code (a unified diff);
+a wider tolerance passes; an exception's type changed (T3 -> T1) is an exact event difference
+that no tolerance hides; the same project under pytest, its runs collected as items.
+Four builds in all (the two runs, before and after the change)."""
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+
+from orc.cli import main
+from orc.project.compare import compare_events, compare_trace, decimate
+from orc.project.config import Tolerance
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE = ROOT / "examples" / "golden_suite"
+
+
+def orc(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
+    code = main(list(argv))
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def _copy(dest: Path) -> Path:
+    shutil.copytree(EXAMPLE, dest, ignore=shutil.ignore_patterns("goldens"))
+    return dest
+
+
+@pytest.fixture(scope="module")
+def recorded(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A copy of the example project with its goldens recorded by `orc test --update`."""
+    d = _copy(tmp_path_factory.mktemp("project") / "p")
+    assert main(["test", "--update", str(d)]) == 0
+    return d
+
+
+@pytest.fixture(scope="module")
+def changed(recorded: Path, tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, int, str]:
+    """The recorded project with CO.Kp 400 -> 300 and track_err T3 -> T1 (widen the bound and go
+    on) in its spec, tested
+    with --report and --junit: (folder, exit status, output)."""
+    d = tmp_path_factory.mktemp("changed") / "p"
+    shutil.copytree(recorded, d)
+    spec = d / "specs" / "move.rt"
+    text = spec.read_text().replace("Kp = [400, 400, 400, 400]", "Kp = [300, 300, 300, 300]")
+    spec.write_text(text.replace("exception track_err : T3;",
+                                "exception track_err : T1 { TRACK.max_pos_err = 5 mm; }"))
+    proc = subprocess.run([sys.executable, "-m", "orc", "test", "--report", "report", "--junit",
+                           "junit.xml"], cwd=d, capture_output=True, text=True, timeout=600,
+                          env=os.environ | {"PYTHONPATH": str(ROOT)})
+    return d, proc.returncode, proc.stdout + proc.stderr
+
+
+def test_recorded_goldens_pass_and_hold_every_part(recorded: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = orc(capsys, "test", str(recorded))
+    assert code == 0 and "PASS move\n" in out and "PASS move_tight\n" in out
+    g = recorded / "goldens" / "move_tight"
+    assert (g / "events.csv").read_text().splitlines()[-1].endswith("track_err T3_track_err SafeStop KillRT")
+    assert '"end_reason": "T3:track_err"' in (g / "summary.json").read_text()
+    assert (g / "code" / "task.cpp").is_file() and len((g / "code.sha256").read_text().strip()) == 20
+    rows = (g / "trace.csv").read_text().splitlines()
+    assert rows[0].startswith("t,q1,") and [r.split(",")[0] for r in rows[1:3]] == ["0", "0.01"]  # every 10th ms
+
+
+def test_a_changed_gain_names_the_column_and_its_first_instant(changed: tuple[Path, int, str]) -> None:
+    _, code, out = changed
+    assert code == 1 and "FAIL move\n" in out and "orc: 2 run(s): 0 passed, 2 failed" in out
+    m = re.search(r"goldens/move/trace\.csv: column (\w+) \((\w+)\) beyond tolerance from t = ([0-9.e-]+) s", out)
+    assert m, out
+    assert float(m.group(3)) > 0  # both runs start from q0 at rest: the first row agrees
+    assert "largest deviation" in out and "goldens/move/code/mt_CO.hpp: generated file mt_CO.hpp changed" in out
+
+
+def test_the_report_holds_plots_a_summary_and_the_code_diff(changed: tuple[Path, int, str]) -> None:
+    d, _, out = changed
+    report = d / "report" / "move"
+    assert "column q1 (rad)" in (report / "summary.txt").read_text()
+    png = (report / "q1.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5000
+    diff = (report / "goldens__move__code__mt_CO.hpp.diff").read_text()
+    assert "-" in diff and re.search(r"^\+.*300", diff, re.M) and re.search(r"^-.*400", diff, re.M)
+    suite = ET.parse(d / "junit.xml").getroot().find("testsuite")
+    assert suite is not None and suite.get("tests") == "2" and suite.get("failures") == "2"
+
+
+def test_an_exception_type_change_is_an_exact_event_difference(changed: tuple[Path, int, str]) -> None:
+    _, _, out = changed
+    line = "goldens/move_tight/events.csv: event sequence differs at entry 2 (t,state,events): " \
+           "golden '0.03,final,track_err T3_track_err SafeStop KillRT', new '0.03,"
+    assert line in out, out
+    assert "track_err T1_track_err'" in out.split(line, 1)[1].splitlines()[0]
+    assert "end_reason: golden 'T3:track_err', new 'good_end'" in out
+
+
+def test_a_wider_tolerance_passes_but_never_hides_events(changed: tuple[Path, int, str], tmp_path: Path,
+                                                         capsys: pytest.CaptureFixture[str]) -> None:
+    d = tmp_path / "p"
+    shutil.copytree(changed[0], d)
+    toml = d / "orc.toml"
+    text = toml.read_text().replace("default = { abs = 1e-6, rel = 1e-6 }", "default = { abs = 100, rel = 1 }")
+    text = re.sub(r'^(rad|m|"N\*m"|s) = .*$', "", text, flags=re.M)  # every unit: the default
+    toml.write_text(text + '\n[goldens]\ncode = false\n')
+    code, out, _ = orc(capsys, "test", str(d))
+    assert code == 1 and "PASS move\n" in out and "FAIL move_tight\n" in out
+    assert "goldens/move/" not in out and "goldens/move_tight/events.csv: event sequence differs" in out
+
+
+def test_pytest_collects_the_runs_as_items(recorded: Path) -> None:
+    proc = subprocess.run([sys.executable, "-m", "pytest", "-p", "orc.project.pytest_plugin", "-v",
+                           "-p", "no:cacheprovider"], cwd=recorded, capture_output=True, text=True,
+                          timeout=600, env=os.environ | {"PYTHONPATH": str(ROOT)})
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert re.search(r"orc\.toml::move PASSED", proc.stdout) and "orc.toml::move_tight PASSED" in proc.stdout
+
+
+def test_pytest_fails_a_changed_run_with_orc_tests_message(changed: tuple[Path, int, str]) -> None:
+    d, _, _ = changed
+    proc = subprocess.run([sys.executable, "-m", "pytest", "-p", "orc.project.pytest_plugin",
+                           "-p", "no:cacheprovider", "-k", "move_tight"], cwd=d, capture_output=True,
+                          text=True, timeout=600, env=os.environ | {"PYTHONPATH": str(ROOT)})
+    assert proc.returncode == 1
+    assert "run move_tight differs from its goldens" in proc.stdout
+    assert "event sequence differs at entry 2" in proc.stdout
+
+
+def test_the_plugin_is_registered_by_an_entry_point() -> None:
+    import tomllib
+
+    points = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["entry-points"]["pytest11"]
+    assert points == {"orc": "orc.project.pytest_plugin"}
+
+
+def test_comparison_of_hand_written_traces() -> None:
+    """Tolerances by unit: 1e-3 rad passes at abs 2e-3, 1e-2 rad does not; text exact."""
+    gold = "t,q1,state,events\n0,0,s1,\n0.01,1,s1,\n0.02,2,s2,e\n"
+    new = "t,q1,state,events\n0,0,s1,\n0.01,1.001,s1,\n0.02,2.01,s2,e\n"
+    tol = lambda col, unit: Tolerance(2e-3, 0.0) if unit == "rad" else Tolerance(0.0, 0.0)
+    (d,) = compare_trace(gold, new, {"q1": "rad", "t": "s"}, tol, "g.csv")
+    assert d.column == "q1" and d.t_first == 0.02 and "largest deviation 0.01 rad at t = 0.02 s" in d.message
+    assert compare_trace(gold, new.replace("2.01", "2.001"), {"q1": "rad"}, tol, "g.csv") == []
+    (e,) = compare_trace(gold, new.replace("s2,e", "s2,f").replace("2.01", "2"), {"q1": "rad"}, tol, "g.csv")
+    assert e.message == "column events differs first at t = 0.02 s: golden 'e', new 'f' (compared exactly)"
+    assert compare_events("t,state,events\n0,s1,a\n", "t,state,events\n0,s1,b\n", "e.csv")[0].t_first == 0.0
+    assert decimate("h\n" + "".join(f"{i / 10},x\n" for i in range(25)), 10, 1.0) == "h\n0.0,x\n1.0,x\n"
+
+
+def test_project_file_errors_name_line_and_column(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    (tmp_path / "a.rt").write_text("")
+    (tmp_path / "orc.toml").write_text('[project]\ndecimation = 0\n\n[run.a]\nspec = "a.rt"\n'
+                                       'horizon = "3 parsecs"\ncolour = 1\n'
+                                       'tolerance = { q1 = { abs = -1 } }\n')
+    code, _, err = orc(capsys, "test", str(tmp_path))
+    assert code == 2 and err.startswith(f"{tmp_path}/orc.toml:2:1: error")
+    assert "orc.toml:2:1: error: 'decimation' must be between 1 and 1000000" in err
+    assert "orc.toml:6:1: error: 'horizon': '3 parsecs' is not a duration" in err
+    assert "orc.toml:7:1: error: unknown key 'colour' in [run.a]" in err
+    assert "orc.toml:8:22: error: 'abs' must be finite and not negative" in err
+    assert "    8 | tolerance = { q1 = { abs = -1 } }" in err
+    (tmp_path / "orc.toml").write_text("[run.a\n")
+    code, _, err = orc(capsys, "test", str(tmp_path))
+    assert code == 2 and "orc.toml:1:7: error: expected ']' at the end of a table declaration" in err
+
+
+def test_usage_errors_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    code, _, err = orc(capsys, "test", str(tmp_path))  # no orc.toml anywhere above a tmp folder
+    assert code == 2 and "no orc.toml in" in err
+    shutil.copy(EXAMPLE / "orc.toml", tmp_path / "orc.toml")
+    (tmp_path / "specs").mkdir()
+    shutil.copy(EXAMPLE / "specs" / "move.rt", tmp_path / "specs")
+    code, _, err = orc(capsys, "test", str(tmp_path), "-k", "nothing*")
+    assert code == 2 and "no run of" in err
+
+
+def test_init_writes_a_project_and_never_overwrites(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    shutil.copytree(EXAMPLE / "specs", tmp_path / "specs")
+    code, out, _ = orc(capsys, "init", str(tmp_path))
+    assert code == 0 and "1 run(s)" in out
+    import tomllib
+
+    data = tomllib.loads((tmp_path / "orc.toml").read_text())
+    assert data["run"] == {"move": {"spec": "specs/move.rt", "task": "Move"}}
+    before = (tmp_path / "orc.toml").read_text()
+    code, _, err = orc(capsys, "init", str(tmp_path))
+    assert code == 1 and "exists; it was left as it was" in err and (tmp_path / "orc.toml").read_text() == before
