@@ -23,8 +23,16 @@ from ..diagnostics import CompileError, render_all
 from ..files import write_tree
 from ..sim.build import BuildError, build
 from ..sim.run import RunError, simulate
-from .compare import (Difference, compare_code, compare_events, compare_summary, compare_trace,
-                      decimate, event_sequence, summary_view)
+from .compare import (
+    Difference,
+    compare_code,
+    compare_events,
+    compare_summary,
+    compare_trace,
+    decimate,
+    event_sequence,
+    summary_view,
+)
 from .config import Project, RunConfig
 
 
