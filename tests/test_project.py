@@ -98,7 +98,8 @@ def test_an_exception_type_change_is_an_exact_event_difference(changed: tuple[Pa
            "golden '0.03,final,track_err T3_track_err SafeStop KillRT', new '0.03,"
     assert line in out, out
     assert "track_err T1_track_err'" in out.split(line, 1)[1].splitlines()[0]
-    assert "end_reason: golden 'T3:track_err', new 'good_end'" in out
+    summary = (changed[0] / "report" / "move_tight" / "summary.txt").read_text()
+    assert "goldens/move_tight/summary.json: end_reason: golden 'T3:track_err', new 'good_end'" in summary
 
 
 def test_a_wider_tolerance_passes_but_never_hides_events(changed: tuple[Path, int, str], tmp_path: Path,
@@ -191,3 +192,51 @@ def test_init_writes_a_project_and_never_overwrites(tmp_path: Path, capsys: pyte
     before = (tmp_path / "orc.toml").read_text()
     code, _, err = orc(capsys, "init", str(tmp_path))
     assert code == 1 and "exists; it was left as it was" in err and (tmp_path / "orc.toml").read_text() == before
+
+
+def _doc_block(lang: str, after: str) -> str:
+    text = (ROOT / "docs" / "testing.md").read_text()
+    return text.split(after, 1)[1].split(f"```{lang}\n", 1)[1].split("```", 1)[0]
+
+
+def _plugin_registered() -> bool:
+    from importlib.metadata import entry_points
+
+    return any(e.name == "orc" for e in entry_points(group="pytest11"))
+
+
+def test_the_docs_commands_work_on_a_copy_of_the_example(tmp_path: Path) -> None:
+    """docs/testing.md, "The example project": each command exits 0 in a copy of the project
+    (its goldens included: they pass as committed)."""
+    lines = [line.split("#", 1)[0].strip() for line in _doc_block("sh", "## The example project").splitlines()]
+    assert lines[0] == "cp -r examples/golden_suite /tmp/golden_suite && cd /tmp/golden_suite"
+    d = tmp_path / "golden_suite"
+    shutil.copytree(EXAMPLE, d)
+    env = os.environ | {"PYTHONPATH": str(ROOT)}
+    for line in lines[1:]:
+        argv = line.split()
+        if argv[0] == "pytest":  # the plugin comes from orc's entry point once orc is installed
+            argv += [] if _plugin_registered() else ["-p", "orc.project.pytest_plugin"]
+        proc = subprocess.run([sys.executable, "-m", *argv, "-p", "no:cacheprovider"] if argv[0] == "pytest"
+                              else [sys.executable, "-m", *argv], cwd=d, capture_output=True, text=True,
+                              timeout=600, env=env)
+        assert proc.returncode == 0, f"{line}\n{proc.stdout}{proc.stderr}"
+        if argv[:2] == ["orc", "test"]:
+            assert "PASS move" in proc.stdout and "FAIL" not in proc.stdout
+    assert (d / "junit.xml").is_file()
+
+
+def test_the_docs_project_file_is_valid(tmp_path: Path) -> None:
+    (tmp_path / "robots").mkdir()
+    shutil.copytree(EXAMPLE / "specs", tmp_path / "specs")
+    (tmp_path / "orc.toml").write_text(_doc_block("toml", "## Setting up"))
+    from orc.project.config import load_project
+
+    p = load_project(tmp_path / "orc.toml")
+    (run,) = p.runs
+    assert (run.name, run.sets, run.horizon_us, run.until_s, run.decimation) == \
+        ("move_tight", ("TRACK.max_pos_err=0.1 mm",), 10_000_000, 1.0, 5)
+    assert p.tolerance(run, "tau2", "N*m") == Tolerance(1e-3, 1e-5)
+    assert p.tolerance(run, "tau1", "N m") == Tolerance(1e-4, 1e-6)
+    assert p.tolerance(run, "qd1", "rad/s") == Tolerance(1e-6, 1e-6)
+    assert p.robots == ((tmp_path / "robots").resolve(),)

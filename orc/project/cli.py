@@ -61,6 +61,16 @@ def resolve_paths(paths: list[str]) -> tuple[Path, list[Path]] | str:
 
 NEW = "no golden recorded"
 SHOWN_FILES = 8  # after --update: the files rewritten listed up to this many
+SHOWN_DIFFERENCES = 12  # per run on the terminal; --report and --junit hold every one
+EXACT = ("events", "state")
+
+
+def _rank(d: Difference) -> int:
+    """The order on the terminal: events and states, generated code, other exact differences,
+    numbers beyond tolerance."""
+    if d.column in EXACT:
+        return 0
+    return 1 if d.detail and not d.series else 2 if "beyond tolerance" not in d.message else 3
 
 
 def _print_result(o: Outcome, diffs: list[Difference], changed: list[str] | None) -> None:
@@ -78,9 +88,12 @@ def _print_result(o: Outcome, diffs: list[Difference], changed: list[str] | None
             print(f"    ... and {len(changed) - SHOWN_FILES} more")
     else:
         print(terminal.field(f"{'FAIL' if diffs else 'PASS'} {o.run.name}"))
-    for d in diffs:
+    shown = sorted(diffs, key=_rank)
+    for d in shown[:SHOWN_DIFFERENCES]:
         for i, line in enumerate(f"{d.file}: {d.message}".splitlines()):
             print(("    " if i == 0 else "      ") + terminal.field(line))
+    if len(diffs) > SHOWN_DIFFERENCES:
+        print(f"    ... and {len(diffs) - SHOWN_DIFFERENCES} more difference(s) (all: --report DIR)")
 
 
 def cmd_test(args: argparse.Namespace) -> int:

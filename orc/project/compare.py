@@ -149,11 +149,16 @@ def summary_view(summary: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in summary.items() if k not in RUN_ONLY_KEYS}
 
 
+# The summary's own per-joint peaks (orc/sim/run.py): a speed and a force in each joint's unit
+JOINT_RATES = {"max_qd": {"rad": "rad/s", "m": "m/s"}, "max_tau": {"rad": "N*m", "m": "N"}}
+
+
 def _units_of(described: dict[str, Any], key: str, n: int) -> list[str]:
     metric = next((m for m in described.get("metrics", []) if m["key"] == key), None)
     unit = metric["unit"] if metric else ("s" if key.startswith("t_") else "")
     if unit == "joint":
-        return [j["unit"] for j in described.get("joints", [])] or [""] * n
+        joints = [j["unit"] for j in described.get("joints", [])] or [""] * n
+        return [JOINT_RATES.get(key, {}).get(u, u) for u in joints]
     return [unit] * n
 
 
