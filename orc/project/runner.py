@@ -10,6 +10,7 @@ from __future__ import annotations
 import contextlib
 import json
 import tempfile
+import threading
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
@@ -63,11 +64,25 @@ def compile_run(project: Project, run: RunConfig) -> Outcome:
                    described=json.loads(c.files.get("trace.json", "{}")))
 
 
+_LOCKS: dict[str, threading.Lock] = {}
+_LOCKS_GUARD = threading.Lock()
+
+
+def _build_once(files: dict[str, str], code_hash: str) -> Path:
+    """Two runs with the same code (a different `until` or tolerance) in two threads of this
+    process would share the build's temporary folder (`<key>.tmp-<pid>`): one builds, the
+    other then finds it in the cache."""
+    with _LOCKS_GUARD:
+        lock = _LOCKS.setdefault(code_hash, threading.Lock())
+    with lock:
+        return build(files)[0]
+
+
 def simulate_run(outcome: Outcome, work: Path) -> Outcome:
     if outcome.error:
         return outcome
     try:
-        binary, _ = build(outcome.files)
+        binary = _build_once(outcome.files, outcome.code_hash)
         summary = simulate(binary, work, quiet=True)
     except BuildError as err:
         outcome.error = f"the generated code did not build:\n{err}"
