@@ -115,22 +115,17 @@ def test_a_wider_tolerance_passes_but_never_hides_events(changed: tuple[Path, in
     assert "goldens/move/" not in out and "goldens/move_tight/events.csv: event sequence differs" in out
 
 
-def test_pytest_collects_the_runs_as_items(recorded: Path) -> None:
+def test_pytest_collects_the_runs_as_items_failing_with_orc_tests_messages(
+        changed: tuple[Path, int, str]) -> None:
+    """The changed project under pytest (the unchanged one passes: the docs test below)."""
     proc = subprocess.run([sys.executable, "-m", "pytest", "-p", "orc.project.pytest_plugin", "-v",
-                           "-p", "no:cacheprovider"], cwd=recorded, capture_output=True, text=True,
+                           "-p", "no:cacheprovider"], cwd=changed[0], capture_output=True, text=True,
                           timeout=600, env=os.environ | {"PYTHONPATH": str(ROOT)})
-    assert proc.returncode == 0, proc.stdout + proc.stderr
-    assert re.search(r"orc\.toml::move PASSED", proc.stdout) and "orc.toml::move_tight PASSED" in proc.stdout
-
-
-def test_pytest_fails_a_changed_run_with_orc_tests_message(changed: tuple[Path, int, str]) -> None:
-    d, _, _ = changed
-    proc = subprocess.run([sys.executable, "-m", "pytest", "-p", "orc.project.pytest_plugin",
-                           "-p", "no:cacheprovider", "-k", "move_tight"], cwd=d, capture_output=True,
-                          text=True, timeout=600, env=os.environ | {"PYTHONPATH": str(ROOT)})
-    assert proc.returncode == 1
+    assert proc.returncode == 1, proc.stdout + proc.stderr
+    assert "orc.toml::move FAILED" in proc.stdout and "orc.toml::move_tight FAILED" in proc.stdout
     assert "run move_tight differs from its goldens" in proc.stdout
-    assert "event sequence differs at entry 2" in proc.stdout
+    assert "goldens/move_tight/events.csv: event sequence differs at entry 2" in proc.stdout
+    assert re.search(r"goldens/move/trace\.csv: column \w+ \(\w+\) beyond tolerance from t = ", proc.stdout)
 
 
 def test_the_plugin_is_registered_by_an_entry_point() -> None:
@@ -138,6 +133,9 @@ def test_the_plugin_is_registered_by_an_entry_point() -> None:
 
     points = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["entry-points"]["pytest11"]
     assert points == {"orc": "orc.project.pytest_plugin"}
+    # orc's own run is undisturbed: pytest visits testpaths = tests/, which holds no orc.toml
+    assert tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["pytest"]["ini_options"]["testpaths"] == ["tests"]
+    assert not list((ROOT / "tests").rglob("orc.toml"))
 
 
 def test_comparison_of_hand_written_traces() -> None:
@@ -205,24 +203,27 @@ def _plugin_registered() -> bool:
     return any(e.name == "orc" for e in entry_points(group="pytest11"))
 
 
-def test_the_docs_commands_work_on_a_copy_of_the_example(tmp_path: Path) -> None:
+def test_the_docs_commands_work_on_a_copy_of_the_example(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                         capsys: pytest.CaptureFixture[str]) -> None:
     """docs/testing.md, "The example project": each command exits 0 in a copy of the project
-    (its goldens included: they pass as committed)."""
+    (its goldens included: they pass as committed); `orc` in this process, `pytest` in a child."""
     lines = [line.split("#", 1)[0].strip() for line in _doc_block("sh", "## The example project").splitlines()]
     assert lines[0] == "cp -r examples/golden_suite /tmp/golden_suite && cd /tmp/golden_suite"
     d = tmp_path / "golden_suite"
     shutil.copytree(EXAMPLE, d)
-    env = os.environ | {"PYTHONPATH": str(ROOT)}
+    monkeypatch.chdir(d)
     for line in lines[1:]:
         argv = line.split()
-        if argv[0] == "pytest":  # the plugin comes from orc's entry point once orc is installed
-            argv += [] if _plugin_registered() else ["-p", "orc.project.pytest_plugin"]
-        proc = subprocess.run([sys.executable, "-m", *argv, "-p", "no:cacheprovider"] if argv[0] == "pytest"
-                              else [sys.executable, "-m", *argv], cwd=d, capture_output=True, text=True,
-                              timeout=600, env=env)
-        assert proc.returncode == 0, f"{line}\n{proc.stdout}{proc.stderr}"
-        if argv[:2] == ["orc", "test"]:
-            assert "PASS move" in proc.stdout and "FAIL" not in proc.stdout
+        if argv[0] == "orc":
+            code, out, err = orc(capsys, *argv[1:])
+            assert code == 0 and "PASS move" in out and "FAIL" not in out, f"{line}\n{out}{err}"
+            continue
+        assert argv == ["pytest"]  # the plugin comes from orc's entry point once orc is installed
+        plugin = [] if _plugin_registered() else ["-p", "orc.project.pytest_plugin"]
+        proc = subprocess.run([sys.executable, "-m", "pytest", *plugin, "-p", "no:cacheprovider"], cwd=d,
+                              capture_output=True, text=True, timeout=600,
+                              env=os.environ | {"PYTHONPATH": str(ROOT)})
+        assert proc.returncode == 0 and "2 passed" in proc.stdout, proc.stdout + proc.stderr
     assert (d / "junit.xml").is_file()
 
 
