@@ -10,7 +10,6 @@ import argparse
 import fnmatch
 import os
 import sys
-import time
 from pathlib import Path
 
 from .. import terminal
@@ -111,6 +110,13 @@ def cmd_test(args: argparse.Namespace) -> int:
         return _usage(f"no run of '{os.path.relpath(file)}' matches")
     if args.jobs is not None and args.jobs < 1:
         return _usage("-j must be at least 1")
+    try:
+        if args.report:
+            Path(args.report).mkdir(parents=True, exist_ok=True)
+        if args.junit:
+            Path(args.junit).touch()
+    except OSError as err:
+        return _usage(f"cannot write '{err.filename}': {err.strerror or err}")
     results = _run_all(project, runs, args)
     failed = sum(1 for _, diffs, _ in results if diffs)
     verb = "recorded" if args.update else "passed"
@@ -125,8 +131,6 @@ def cmd_test(args: argparse.Namespace) -> int:
 def _run_all(project: Project, runs: list[RunConfig], args: argparse.Namespace
              ) -> list[tuple[str, list[Difference], float]]:
     results: list[tuple[str, list[Difference], float]] = []
-    start = time.monotonic()
-
     def done(o: Outcome) -> None:
         diffs = check(project, o)  # with --update: what changed, listed as the goldens are written
         changed = record(project, o) if args.update else None
@@ -137,7 +141,7 @@ def _run_all(project: Project, runs: list[RunConfig], args: argparse.Namespace
             from .report import write_run_report
 
             write_run_report(Path(args.report), o.run.name, diffs)
-        results.append((o.run.name, diffs, time.monotonic() - start))
+        results.append((o.run.name, diffs, o.seconds))
 
     with temporary_work() as work:
         execute(project, runs, Path(work), args.jobs or os.cpu_count() or 1, done)

@@ -11,6 +11,7 @@ import contextlib
 import json
 import tempfile
 import threading
+import time
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
@@ -49,10 +50,11 @@ class Outcome:
     events: str = ""  # the state and event sequence of the whole trace
     summary: dict[str, Any] = field(default_factory=dict)
     described: dict[str, Any] = field(default_factory=dict)  # trace.json
-    work: Path | None = None  # the run directory (kept while the results are used)
+    seconds: float = 0.0  # wall time of its compile, build and simulation
 
 
 def compile_run(project: Project, run: RunConfig) -> Outcome:
+    start = time.monotonic()
     with contextlib.chdir(project.root):  # this thread only: compiles are not parallel
         try:
             c = compile_file(run.spec, run.sets, run.task, str(project.root), run.horizon_us)
@@ -61,7 +63,7 @@ def compile_run(project: Project, run: RunConfig) -> Outcome:
         except (TaskChoiceError, CodegenError) as err:
             return Outcome(run, error=f"orc: error: {err}")
     return Outcome(run, files=c.files, code_hash=content_hash(c.files),
-                   described=json.loads(c.files.get("trace.json", "{}")))
+                   described=json.loads(c.files.get("trace.json", "{}")), seconds=time.monotonic() - start)
 
 
 _LOCKS: dict[str, threading.Lock] = {}
@@ -81,6 +83,7 @@ def _build_once(files: dict[str, str], code_hash: str) -> Path:
 def simulate_run(outcome: Outcome, work: Path) -> Outcome:
     if outcome.error:
         return outcome
+    start = time.monotonic()
     try:
         binary = _build_once(outcome.files, outcome.code_hash)
         summary = simulate(binary, work, quiet=True)
@@ -93,7 +96,8 @@ def simulate_run(outcome: Outcome, work: Path) -> Outcome:
     full = (work / "trace.csv").read_text()
     outcome.trace = decimate(full, outcome.run.decimation, outcome.run.until_s)
     outcome.events = event_sequence(full)
-    outcome.summary, outcome.work = summary, work
+    outcome.summary = summary
+    outcome.seconds += time.monotonic() - start
     return outcome
 
 
