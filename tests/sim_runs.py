@@ -10,7 +10,11 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 EXPERIMENTS = ("shoulder_1", "shoulder_2", "shoulder_3", "wrist_1", "wrist_2", "wrist_3", "elbow")
 VARIANTS = {"": [], "_untreated": ["SING.det_s=0"]}  # golden dir suffix -> --set overrides
-# The trace goldens' decimation, window and tolerances: the repository's orc.toml.
+# The trace goldens of tests/traces/ take their decimation, window and tolerances from the
+# repository's orc.toml (until = "1 s" for the untreated runs; 1e-7 + 1e-6 |golden|); these are
+# the same values, for other tests comparing runs of their own.
+UNTREATED_GOLDEN_T = 1.0
+TRACE_RTOL, TRACE_ATOL = 1e-6, 1e-7
 
 
 def golden_view(tree: dict[str, str]) -> dict[str, str]:

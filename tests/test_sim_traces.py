@@ -29,3 +29,12 @@ def test_the_project_lists_every_experiment_and_variant() -> None:
     assert all((r.until_s == 1.0) == bool(r.sets) and r.decimation == 10 for r in PROJECT.runs)
     assert all(PROJECT.golden("trace", r.name) == ROOT / "tests" / "traces" / f"{r.name}.csv"
                for r in PROJECT.runs)
+
+
+def test_the_project_uses_the_shared_window_and_tolerance() -> None:
+    from sim_runs import TRACE_ATOL, TRACE_RTOL, UNTREATED_GOLDEN_T
+
+    run = next(r for r in PROJECT.runs if r.sets)
+    assert run.until_s == UNTREATED_GOLDEN_T
+    assert PROJECT.tolerance(run, "q1", "rad") == PROJECT.tolerance(run, "detJ", "1")
+    assert (PROJECT.units["default"].abs, PROJECT.units["default"].rel) == (TRACE_ATOL, TRACE_RTOL)
