@@ -30,6 +30,13 @@ def orc(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
     return code, out.out, out.err
 
 
+def _plugin_registered() -> bool:
+    """Whether orc's entry point is installed (then `-p` would register the plugin twice)."""
+    from importlib.metadata import entry_points
+
+    return any(e.name == "orc" for e in entry_points(group="pytest11"))
+
+
 def _copy(dest: Path) -> Path:
     shutil.copytree(EXAMPLE, dest, ignore=shutil.ignore_patterns("goldens"))
     return dest
@@ -118,9 +125,10 @@ def test_a_wider_tolerance_passes_but_never_hides_events(changed: tuple[Path, in
 def test_pytest_collects_the_runs_as_items_failing_with_orc_tests_messages(
         changed: tuple[Path, int, str]) -> None:
     """The changed project under pytest (the unchanged one passes: the docs test below)."""
-    proc = subprocess.run([sys.executable, "-m", "pytest", "-p", "orc.project.pytest_plugin", "-v",
-                           "-p", "no:cacheprovider"], cwd=changed[0], capture_output=True, text=True,
-                          timeout=600, env=os.environ | {"PYTHONPATH": str(ROOT)})
+    plugin = [] if _plugin_registered() else ["-p", "orc.project.pytest_plugin"]
+    proc = subprocess.run([sys.executable, "-m", "pytest", *plugin, "-v", "-p", "no:cacheprovider"],
+                          cwd=changed[0], capture_output=True, text=True, timeout=600,
+                          env=os.environ | {"PYTHONPATH": str(ROOT)})
     assert proc.returncode == 1, proc.stdout + proc.stderr
     assert "orc.toml::move FAILED" in proc.stdout and "orc.toml::move_tight FAILED" in proc.stdout
     assert "run move_tight differs from its goldens" in proc.stdout
@@ -195,12 +203,6 @@ def test_init_writes_a_project_and_never_overwrites(tmp_path: Path, capsys: pyte
 def _doc_block(lang: str, after: str) -> str:
     text = (ROOT / "docs" / "testing.md").read_text()
     return text.split(after, 1)[1].split(f"```{lang}\n", 1)[1].split("```", 1)[0]
-
-
-def _plugin_registered() -> bool:
-    from importlib.metadata import entry_points
-
-    return any(e.name == "orc" for e in entry_points(group="pytest11"))
 
 
 def test_the_docs_commands_work_on_a_copy_of_the_example(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,

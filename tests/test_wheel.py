@@ -126,3 +126,14 @@ def test_installed_orc_compiles_and_runs_a_spec_from_anywhere(venv: Path, work: 
     assert summary["end_reason"] == "good_end" and summary["t_end"] == 3
     assert rows[0].startswith("t,q1,") and len(rows) > 100  # a row every few ms up to t_end
     assert float(rows[-1].split(",")[0]) == pytest.approx(summary["t_end"], abs=0.02)
+
+
+def test_installed_orc_registers_its_pytest_plugin(venv: Path, wheel: Path, tmp_path: Path) -> None:
+    """`pip install orc` is enough for `pytest` in a project to collect its orc.toml runs."""
+    points = next(n for n in zipfile.ZipFile(wheel).namelist() if n.endswith(".dist-info/entry_points.txt"))
+    assert "[pytest11]\norc = orc.project.pytest_plugin" in zipfile.ZipFile(wheel).read(points).decode()
+    project = tmp_path / "golden_suite"
+    shutil.copytree(ROOT / "examples" / "golden_suite", project)
+    r = subprocess.run([str(venv / "bin" / "python"), "-m", "pytest", "-v", "-p", "no:cacheprovider"],
+                       cwd=project, env=environment(tmp_path), capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0 and "orc.toml::move PASSED" in r.stdout, r.stdout + r.stderr
