@@ -243,3 +243,17 @@ def test_the_docs_project_file_is_valid(tmp_path: Path) -> None:
     assert p.tolerance(run, "tau1", "N m") == Tolerance(1e-4, 1e-6)
     assert p.tolerance(run, "qd1", "rad/s") == Tolerance(1e-6, 1e-6)
     assert p.robots == ((tmp_path / "robots").resolve(),)
+
+
+def test_update_records_and_says_what_changed(changed: tuple[Path, int, str], tmp_path: Path,
+                                              capsys: pytest.CaptureFixture[str]) -> None:
+    d = tmp_path / "p"
+    shutil.copytree(changed[0], d)
+    code, out, _ = orc(capsys, "test", "--update", "-k", "tight", str(d))
+    assert code == 0 and re.search(r"RECORDED move_tight: \d+ file\(s\) rewritten", out)
+    assert "    wrote goldens/move_tight/code/atr.hpp" in out and "event sequence differs at entry 2" in out
+    assert "track_err T1_track_err" in (d / "goldens" / "move_tight" / "events.csv").read_text()
+    code, out, _ = orc(capsys, "test", "-k", "tight", str(d))
+    assert code == 0 and "PASS move_tight" in out
+    code, out, _ = orc(capsys, "test", "--update", "-k", "tight", str(d))
+    assert code == 0 and "RECORDED move_tight: unchanged" in out
