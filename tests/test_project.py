@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 
 from orc.cli import main
-from orc.project.compare import compare_events, compare_trace, decimate
+from orc.project.compare import compare_events, compare_trace, decimate, event_sequence
 from orc.project.config import Tolerance
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -158,6 +158,9 @@ def test_comparison_of_hand_written_traces() -> None:
     assert e.message == "column events differs first at t = 0.02 s: golden 'e', new 'f' (compared exactly)"
     assert compare_events("t,state,events\n0,s1,a\n", "t,state,events\n0,s1,b\n", "e.csv")[0].t_first == 0.0
     assert decimate("h\n" + "".join(f"{i / 10},x\n" for i in range(25)), 10, 1.0) == "h\n0.0,x\n1.0,x\n"
+    trace = "t,q1,state,events\n0,0,s1,a\n0.5,0,s1,\n1,0,s2,\n1.5,0,s2,b\n2,0,s2,c\n"
+    assert event_sequence(trace) == "t,state,events\n0,s1,a\n1,s2,\n1.5,s2,b\n2,s2,c\n"
+    assert event_sequence(trace, 1.5) == "t,state,events\n0,s1,a\n1,s2,\n1.5,s2,b\n"
 
 
 def test_project_file_errors_name_line_and_column(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

@@ -45,13 +45,16 @@ def decimate(trace: str, decimation: int, until_s: float | None = None) -> str:
     return "\n".join(keep) + "\n"
 
 
-def event_sequence(trace: str) -> str:
-    """`t,state,events` of every row whose events are not empty or whose state changed."""
+def event_sequence(trace: str, until_s: float | None = None) -> str:
+    """`t,state,events` of every row whose events are not empty or whose state changed (up to
+    `until_s`)."""
     rows = list(csv.reader(io.StringIO(trace)))
     head = rows[0]
     it, ist, iev = head.index("t"), head.index("state"), head.index("events")
     out, last = ["t,state,events"], None
     for r in rows[1:]:
+        if until_s is not None and float(r[it]) > until_s:
+            break
         if r[iev] or r[ist] != last:
             out.append(f"{r[it]},{r[ist]},{r[iev]}")
         last = r[ist]

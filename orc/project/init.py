@@ -46,7 +46,7 @@ spec = {spec}
 task = {task}
 # set = ["MODULE.PARAM=VALUE"]      # --set overrides
 # horizon = "10 s"                  # the longest run allowed
-# until = "1 s"                     # compare the trace up to this instant only
+# until = "1 s"                     # compare the trace and events up to here only
 # tolerance = {{ q1 = {{ abs = 1e-5 }} }}  # per column
 """
 

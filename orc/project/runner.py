@@ -95,7 +95,7 @@ def simulate_run(outcome: Outcome, work: Path) -> Outcome:
         return outcome
     full = (work / "trace.csv").read_text()
     outcome.trace = decimate(full, outcome.run.decimation, outcome.run.until_s)
-    outcome.events = event_sequence(full)
+    outcome.events = event_sequence(full, outcome.run.until_s)
     outcome.summary = summary
     outcome.seconds += time.monotonic() - start
     return outcome
