@@ -9,6 +9,8 @@ from .esterel.cli import cmd_esterel, cmd_verify
 from .lsp.cli import cmd_lsp
 from .model.cli import cmd_model
 from .pipeline import cmd_check, cmd_dump
+from .project.cli import cmd_test
+from .project.init import cmd_init
 from .sim.cache import cmd_cache
 from .sim.cli import cmd_run
 
@@ -22,4 +24,6 @@ HANDLERS: dict[str, Callable[[argparse.Namespace], int]] = {
     "verify": cmd_verify,
     "cache": cmd_cache,
     "lsp": cmd_lsp,
+    "test": cmd_test,
+    "init": cmd_init,
 }
