@@ -73,6 +73,10 @@ class Column:
     expr: str  # C++ expression of type double, evaluated at trace instants
     unit: str  # SI unit ("1" dimensionless)
     group: str = "other"  # a COLUMN_GROUPS entry
+    # For the figures (orc/plot), copied into trace.json; none changes the generated C++:
+    vector: str = ""  # the quantity this column is a component of ("O6"), components in order
+    reference: str = ""  # the column holding this column's reference value ("xd6" for "x6")
+    beside: str = ""  # a group whose figure draws this column on a second y axis ("measure")
 
 
 @dataclass(frozen=True, slots=True)
@@ -94,8 +98,21 @@ class Metric:
 
 
 @dataclass(frozen=True, slots=True)
+class Band:
+    """A region of one column's values the figures shade (e.g. the singular region
+    |det J| < det_s): `column` a contributed column's name, `low` <= value <= `high`, in the
+    column's unit; `label` says where the bounds come from ("SING.det_s = 0.025")."""
+
+    column: str
+    low: float
+    high: float
+    label: str
+
+
+@dataclass(frozen=True, slots=True)
 class Contribution:
     columns: tuple[Column, ...] = ()
+    bands: tuple[Band, ...] = ()  # for the figures only (trace.json)
     metrics: tuple[Metric, ...] = ()
     files: tuple[tuple[str, str], ...] = ()  # extra generated files: (relative path, text)
     includes: tuple[str, ...] = ()  # headers task.cpp includes (e.g. a second robot model)

@@ -10,7 +10,7 @@ import jinja2
 
 from .. import classes, ir, resources, templating
 from ..files import write_tree
-from . import atr, context
+from . import atr, context, plotinfo
 from .model import TaskContext, to_json
 
 __all__ = ["content_hash", "generate", "render_files", "runtime_files", "write_tree"]
@@ -35,12 +35,13 @@ def trace_description(task: ir.RobotTask, ctx: TaskContext) -> str:
     """trace.json: the units of the trace and probe columns, the metrics and the joints."""
     joints = [{"name": j.name, "type": "revolute" if j.revolute else "prismatic",
                "unit": "rad" if j.revolute else "m"} for j in task.robot.joints]
-    data = {"columns": [{"name": c.name, "unit": c.unit} for c in ctx.columns]
+    plot = plotinfo.plot_description(task, ctx)  # groups and hints of the figures (orc/plot)
+    data = {"columns": [{"name": c.name, "unit": c.unit, **plot["columns"].get(c.name, {})} for c in ctx.columns]
             + [{"name": "state", "unit": ""}, {"name": "events", "unit": ""}],
             "probes": [{"name": c.name, "unit": c.unit} for c in ctx.probes],
             "metrics": [{"key": m.key, "kind": m.kind, "unit": m.unit, "label": m.label}
                         for m in ctx.metrics],
-            "events": ctx.event_names, "joints": joints}
+            "events": ctx.event_names, "joints": joints, "bands": plot["bands"], "params": plot["params"]}
     return json.dumps(data, indent=1) + "\n"
 
 

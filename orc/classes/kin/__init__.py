@@ -28,7 +28,7 @@ def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
     if m.port("o4") is None:  # O4 in the trace only when the spec declares the port
         return Contribution()
     o4 = ref(mc, "o4")
-    return Contribution(columns=tuple(Column(f"{c}4", f"{o4}({i})", "m", "point")
+    return Contribution(columns=tuple(Column(f"{c}4", f"{o4}({i})", "m", "point", vector="O4")
                                       for i, c in enumerate("xyz")))
 
 

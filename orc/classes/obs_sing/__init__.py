@@ -7,7 +7,7 @@ from __future__ import annotations
 from typing import Any
 
 from ... import ir
-from ..base import ClassUnit, Contribution, Metric, ParamSpec, PortSpec, param_value
+from ..base import Band, ClassUnit, Contribution, Metric, ParamSpec, PortSpec, param_value
 from ..dif import check_six_joints
 
 
@@ -15,9 +15,16 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
     return {"inside": "inside", "measure": str(param_value(m, "measure"))}
 
 
+def _band(m: ir.Module) -> Band:
+    """The singular region on DIF's column of the measure this observer watches."""
+    det_s, measure = float(param_value(m, "det_s")), str(param_value(m, "measure"))
+    column, low = ("detJ", -det_s) if measure == "det" else ("sigma_min", 0.0)
+    return Band(column, low, det_s, f"{m.name}.det_s = {det_s:g}")
+
+
 def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
     return Contribution(metrics=(Metric("t_detect", "first_event", event=m.emits[0], unit="s",
-                                        label="singular region detected"),))
+                                        label="singular region detected"),), bands=(_band(m),))
 
 
 UNIT = ClassUnit(

@@ -69,8 +69,9 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
 
 
 def _pose_columns(x: str, xd: str) -> tuple[Column, ...]:
-    cols = [Column(f"{c}6", f"{x}.p({i})", "m", "pose") for i, c in enumerate("xyz")]
-    cols += [Column(f"{c}d6", f"{xd}.p({i})", "m", "pose") for i, c in enumerate("xyz")]
+    cols = [Column(f"{c}6", f"{x}.p({i})", "m", "pose", vector="O6", reference=f"{c}d6")
+            for i, c in enumerate("xyz")]
+    cols += [Column(f"{c}d6", f"{xd}.p({i})", "m", "pose", vector="O6 reference") for i, c in enumerate("xyz")]
     cols += [Column(f"r{i + 1}{j + 1}", f"{x}.R({i}, {j})", "1", "pose") for i in range(3) for j in range(3)]
     return tuple(cols)
 
@@ -78,7 +79,7 @@ def _pose_columns(x: str, xd: str) -> tuple[Column, ...]:
 def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
     x, xd = ref(mc, "x"), ref(mc, "Rd")
     cols = _pose_columns(x, xd) + (
-        Column("lambda", ref(mc, "lambda"), "1", "task"),
+        Column("lambda", ref(mc, "lambda"), "1", "task", beside="measure"),
         Column("e_norm", ref(mc, "e") + ".norm()", "1", "task"),
         Column("pos_err", f"({x}.p - {xd}.p).norm()", "m", "error"),
         Column("ori_err", f"orc::rotation_angle({x}.R * {xd}.R.transpose())", "rad", "error"))

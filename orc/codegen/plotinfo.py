@@ -1,0 +1,62 @@
+"""What the figures (orc/plot) need to know of a run, for trace.json: each contributed column's
+group and plot hints, the bands the classes declare, and the task's short parameters.
+
+Read from the class units' contributions, so that the figures never name a class.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+from .. import ir
+from ..classes import unit_of
+from ..classes.base import Band, Column
+from . import context as context_mod
+from .model import TaskContext
+
+SHORT_KINDS = ("scalar", "int", "bool", "word")  # parameters short enough for a figure's title
+
+
+def _contributed(task: ir.RobotTask, ctx: TaskContext) -> tuple[dict[str, Column], list[Band]]:
+    """The trace name of every contributed column -> its declaration; every band."""
+    mods = {mc.name: mc for mc in ctx.modules}
+    contribs = {m.name: unit_of(m.cls).contribute(task, m, mods[m.name]) for m in task.modules}
+    _, renamed = context_mod._contributed_columns(task, contribs)  # the codegen's own renaming
+    columns = {renamed[(name, c.name)]: c for name, cb in contribs.items() for c in cb.columns}
+    return columns, [b for cb in contribs.values() for b in cb.bands]
+
+
+def _hints(c: Column, names: dict[str, str]) -> dict[str, str]:
+    out = {"group": c.group}
+    for key in ("vector", "reference", "beside"):
+        value = getattr(c, key)
+        if value:
+            out[key] = names.get(value, value) if key == "reference" else value
+    return out
+
+
+def _band_column(band: Band, names: set[str]) -> str | None:
+    """A band names a column as its class gave it; the trace may have prefixed it (`DIF.detJ`)."""
+    if band.column in names:
+        return band.column
+    return next((n for n in sorted(names) if n.endswith("." + band.column)), None)
+
+
+def _value_text(p: ir.Param) -> str:
+    v = p.value
+    text = ("true" if v else "false") if isinstance(v, bool) else f"{v:g}" if isinstance(v, float) else str(v)
+    return text if p.unit in ("", "1") or p.kind not in ("scalar", "int") else f"{text} {p.unit}"
+
+
+def plot_description(task: ir.RobotTask, ctx: TaskContext) -> dict[str, Any]:
+    """`columns`: name -> hints (group, vector, reference, beside); `bands`; `params`."""
+    columns, bands = _contributed(task, ctx)
+    renamed = {c.name: name for name, c in columns.items()}
+    hints = {name: _hints(c, renamed) for name, c in columns.items()}
+    placed = []
+    for b in bands:
+        column = _band_column(b, set(columns))
+        if column is not None:
+            placed.append({"column": column, "low": b.low, "high": b.high, "label": b.label})
+    params = {f"{m.name}.{p.name}": _value_text(p) for m in task.modules for p in m.params
+              if p.kind in SHORT_KINDS}
+    return {"columns": hints, "bands": placed, "params": params}
