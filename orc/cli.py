@@ -10,6 +10,7 @@ import sys
 from typing import Any, NoReturn
 
 from . import __version__, terminal
+from .plot.args import add_picture_commands
 
 
 class _Parser(argparse.ArgumentParser):
@@ -118,6 +119,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for add in (_check_dump, _compile_run, _model_esterel, _verify_cache):
         add(sub)
+    add_picture_commands(sub, _command)  # plot, graph, report (orc/plot/args.py)
     return p
 
 

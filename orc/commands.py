@@ -8,6 +8,7 @@ from .compile_cli import cmd_compile
 from .esterel.cli import cmd_esterel, cmd_verify
 from .model.cli import cmd_model
 from .pipeline import cmd_check, cmd_dump
+from .plot.cli import cmd_graph, cmd_plot, cmd_report
 from .sim.cache import cmd_cache
 from .sim.cli import cmd_run
 
@@ -20,4 +21,7 @@ HANDLERS: dict[str, Callable[[argparse.Namespace], int]] = {
     "esterel": cmd_esterel,
     "verify": cmd_verify,
     "cache": cmd_cache,
+    "plot": cmd_plot,
+    "graph": cmd_graph,
+    "report": cmd_report,
 }

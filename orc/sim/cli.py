@@ -60,9 +60,9 @@ def _report(args: argparse.Namespace, summary: dict[str, Any], task: Any, out: P
             print(f"  at the event: {line}")
         print(f"orc: wrote {out / 'trace.csv'} and {out / 'summary.json'}")
     if getattr(args, "plots", False):
-        from .plots import write_plots  # matplotlib: about 0.3 s to import, only for plots
+        from ..plot.write import write_run_plots  # matplotlib: about 0.3 s to import, only for plots
 
-        for p in write_plots(out / "trace.csv", out, summary.get("task", "")):
+        for p in write_run_plots(out):
             print(f"orc: wrote {p}")
 
 

@@ -1,0 +1,105 @@
+"""A run directory read for the figures: trace.csv, trace.json (units, groups, hints, bands,
+parameters) and summary.json; every figure is chosen from what these declare."""
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..sim.trace import read_trace
+
+
+class RunDirError(Exception):
+    """The folder holds no readable run (a user error: `orc: error: ...`)."""
+
+
+@dataclass
+class Run:
+    folder: Path
+    trace: dict[str, np.ndarray]
+    columns: dict[str, dict[str, Any]]  # name -> trace.json entry (unit, group, vector, ...)
+    described: dict[str, Any]  # the whole trace.json ({} when the run has none)
+    summary: dict[str, Any]
+    label: str = ""
+    joints: list[str] = field(default_factory=list)  # "1".."N" as the trace's q1..qN
+
+    def unit(self, column: str) -> str:
+        unit = str(self.columns.get(column, {}).get("unit", ""))
+        return "" if unit == "1" else unit
+
+    def label_of(self, column: str) -> str:
+        """`qd1 (rad/s)`: a column with its unit, for an axis label."""
+        unit = self.unit(column)
+        return f"{column} ({unit})" if unit else column
+
+    def with_group(self, group: str) -> list[str]:
+        return [n for n, c in self.columns.items() if c.get("group") == group and n in self.trace]
+
+    @property
+    def params(self) -> dict[str, str]:
+        return dict(self.described.get("params", {}))
+
+    @property
+    def bands(self) -> list[dict[str, Any]]:
+        return [b for b in self.described.get("bands", []) if b.get("column") in self.trace]
+
+    def title(self) -> str:
+        return f"{self.summary.get('task', '') or self.folder.name} ({self.summary.get('spec', '?')})"
+
+
+def _json(path: Path) -> dict[str, Any]:
+    try:
+        data = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return {}
+    return data if isinstance(data, dict) else {}
+
+
+def load_run(folder: Path) -> Run:
+    """Raises RunDirError when `folder` has no trace.csv that can be read."""
+    csv_path = folder / "trace.csv"
+    if not csv_path.is_file():
+        raise RunDirError(f"'{folder}' holds no run (no trace.csv; `orc run SPEC -o {folder}` writes one)")
+    try:
+        trace = read_trace(csv_path)
+    except (OSError, ValueError, IndexError, UnicodeDecodeError) as err:
+        raise RunDirError(f"cannot read '{csv_path}': {err}") from err
+    if "t" not in trace or len(trace["t"]) == 0:
+        raise RunDirError(f"the trace '{csv_path}' has no rows")
+    described = _json(folder / "trace.json")
+    columns = {str(c["name"]): c for c in described.get("columns", []) if isinstance(c, dict) and "name" in c}
+    for name in trace:  # a trace without trace.json still has its columns, without units
+        columns.setdefault(name, {"name": name, "unit": ""})
+    joints = [n[1:] for n in trace if n.startswith("q") and n[1:].isdigit()]
+    return Run(folder, trace, columns, described, _json(folder / "summary.json"),
+               label=folder.name, joints=joints)
+
+
+def label_runs(runs: list[Run]) -> None:
+    """Two runs are told apart by the parameters that differ (`SING.det_s = 0`), else by folder."""
+    if len(runs) < 2:
+        return
+    first, second = runs[0].params, runs[1].params
+    differ = sorted(k for k in set(first) | set(second) if first.get(k) != second.get(k))
+    for run in runs:
+        if differ:
+            run.label = ", ".join(f"{k} = {run.params.get(k, '-')}" for k in differ[:3])
+
+
+def singular_axes(run: Run, most: int = 3) -> list[str]:
+    """The joints the singularity concerns: while a banded column is inside its band (the
+    region a class declares, e.g. |det J| < det_s), the `most` joints of largest peak |qd|,
+    in joint order; every joint when the run declares no band or never enters it."""
+    inside = np.zeros(len(run.trace["t"]), dtype=bool)
+    for band in run.bands:
+        values = run.trace[band["column"]]
+        inside |= (values >= float(band["low"])) & (values <= float(band["high"]))
+    velocities = [f"qd{j}" for j in run.joints if f"qd{j}" in run.trace]
+    if not inside.any() or len(velocities) <= most:
+        return [v[2:] for v in velocities]
+    peaks = {v: float(np.max(np.abs(run.trace[v][inside]))) for v in velocities}
+    chosen = sorted(velocities, key=lambda v: -peaks[v])[:most]
+    return [v[2:] for v in velocities if v in chosen]
