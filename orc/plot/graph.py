@@ -61,7 +61,8 @@ def _feedback(task: ir.RobotTask, c: ir.Connection) -> dict[str, str]:
 def block_diagram(task: ir.RobotTask) -> graphviz.Digraph:
     ids = {m.name: f"m{i}" for i, m in enumerate(task.modules)}
     g = graphviz.Digraph("robot_task", graph_attr={
-        "label": f"<Robot-task <B>{_html(task.name)}</B> on {_html(task.robot.name)}>",
+        "label": f"<Robot-task <B>{_html(task.name)}</B> on {_html(task.robot.name)}"
+                 f'<BR/><FONT POINT-SIZE="9">{_html(task.source_path)}</FONT>>',
         "labelloc": "t", "rankdir": "TB", "fontname": "Helvetica"},
         node_attr={"shape": "plain", "fontname": "Helvetica", "fontsize": "11"},
         edge_attr={"fontname": "Helvetica", "fontsize": "9"})
