@@ -1,0 +1,139 @@
+"""`orc report SPEC [--compare M.P=V]... [-o DIR]`: run the task (and once more with the
+overrides of --compare), then write one self-contained HTML page per run: the spec with line
+numbers, the block diagram and the automaton, the figures (overlaid when compared), the summary
+table, the events and state changes on a timeline. Every picture is a data URI inside the page
+(no server, no network); every text goes through jinja2's autoescape.
+"""
+from __future__ import annotations
+
+import argparse
+import base64
+import io
+import json
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import jinja2
+
+from .. import resources, terminal
+from ..compiler import Compilation
+
+
+@dataclass
+class RunPage:
+    name: str  # folder under DIR and page name: "run", "compare"
+    compiled: Compilation
+    folder: Path
+    sets: list[str]
+
+
+def _environment() -> jinja2.Environment:
+    return jinja2.Environment(loader=jinja2.FileSystemLoader(str(resources.TEMPLATES / "report")),
+                              autoescape=True, undefined=jinja2.StrictUndefined)
+
+
+def _uri(data: bytes, mime: str) -> str:
+    return f"data:{mime};base64,{base64.b64encode(data).decode()}"
+
+
+def _graphs(c: Compilation) -> list[dict[str, str]]:
+    """The block diagram and the automaton: SVG images when `dot` exists, else their DOT text."""
+    from .graph import RenderError, automaton_graph, block_diagram, dot_program, render
+
+    out = []
+    for title, graph in (("Block diagram", block_diagram(c.task)), ("Automaton", automaton_graph(c.automaton))):
+        source = str(graph.source)
+        try:
+            uri = _uri(render(source, "svg"), "image/svg+xml") if dot_program() else ""
+        except RenderError:
+            uri = ""
+        out.append({"title": title, "uri": uri, "dot": "" if uri else source})
+    return out
+
+
+def _figures(pages: list[RunPage], index: int) -> list[dict[str, str]]:
+    from .figures import DPI, figure_set
+    from .runs import label_runs, load_run, singular_axes
+
+    runs = [load_run(p.folder) for p in pages]
+    runs.insert(0, runs.pop(index))  # this page's run first (solid lines)
+    label_runs(runs)
+    out = []
+    for stem, fig in figure_set(runs, singular_axes(runs[0])):
+        buf = io.BytesIO()
+        fig.savefig(buf, format="png", dpi=DPI, metadata={"Software": None})
+        out.append({"title": stem, "uri": _uri(buf.getvalue(), "image/png")})
+    return out
+
+
+def _timeline(folder: Path) -> tuple[list[dict[str, str]], dict[str, str]]:
+    """The rows where the automaton changed state or an event occurred, and a picture of them."""
+    from .runs import load_run
+    from .timeline import timeline_png
+
+    run = load_run(folder)
+    rows, last = [], None
+    for t, state, events in zip(run.trace["t"], run.trace.get("state", []), run.trace.get("events", [])):
+        if state != last or events:
+            rows.append({"t": f"{float(t):.3f}", "state": str(state), "events": str(events)})
+        last = state
+    return rows, {"title": "timeline", "uri": _uri(timeline_png(run), "image/png")}
+
+
+def _summary_rows(summary: dict[str, Any]) -> list[dict[str, str]]:
+    """Each entry as JSON text (what summary.json holds, exactly)."""
+    return [{"key": k, "value": json.dumps(v)} for k, v in summary.items()]
+
+
+def page_html(pages: list[RunPage], index: int) -> str:
+    page = pages[index]
+    c = page.compiled
+    summary = json.loads((page.folder / "summary.json").read_text())
+    source = Path(c.task.span.path).read_text() if Path(c.task.span.path).is_file() else ""
+    events, timeline = _timeline(page.folder)
+    return _environment().get_template("report.html.j2").render(
+        task=c.task.name, spec=c.task.source_path, sets=page.sets, name=page.name,
+        others=[p.name for p in pages if p is not page], spec_lines=source.splitlines(),
+        graphs=_graphs(c), figures=_figures(pages, index), summary=_summary_rows(summary),
+        events=events, timeline=timeline)
+
+
+def _run_one(args: argparse.Namespace, name: str, sets: list[str], out: Path) -> RunPage | int:
+    from ..compile_cli import compile_args
+    from ..sim.build import BuildError, build
+    from ..sim.run import RunError, simulate
+
+    run_args = argparse.Namespace(**{**vars(args), "set": sets, "root": None, "horizon": None})
+    compiled = compile_args(run_args)
+    if isinstance(compiled, int):
+        return compiled
+    try:
+        binary, _ = build(compiled.files)
+        simulate(binary, out / name, quiet=True, t_max=args.t_max)
+    except BuildError as err:
+        return terminal.error(f"the generated code did not build: {str(err)[:2000]}")
+    except (RunError, OSError) as err:
+        return terminal.error(f"run '{name}': {err}")
+    return RunPage(name, compiled, out / name, sets)
+
+
+def run_report(args: argparse.Namespace) -> int:
+    from ..compile_cli import spec_stem
+    from .save import write_atomic
+
+    out = Path(args.output or Path("runs") / spec_stem(args.file) / "report")
+    wanted = [("run", list(args.set))] + ([("compare", list(args.set) + list(args.compare))] if args.compare else [])
+    pages = []
+    for name, sets in wanted:
+        page = _run_one(args, name, sets, out)
+        if isinstance(page, int):
+            return page
+        pages.append(page)
+    try:
+        for i, page in enumerate(pages):
+            path = write_atomic(out / f"{page.name}.html", page_html(pages, i).encode())
+            print(f"orc: wrote {terminal.field(str(path))}")
+    except OSError as err:
+        return terminal.error(f"cannot write the report in '{terminal.field(str(out))}': {err.strerror or err}")
+    return 0
