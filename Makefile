@@ -4,7 +4,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: all setup demo test property fuzz soak golden bench lint typecheck clean
+.PHONY: all setup system-packages demo test property fuzz soak golden bench lint typecheck clean
 
 all: test
 
@@ -14,14 +14,26 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install -q -e '.[test,fuzz]'
 	touch $(STAMP)
 
-setup: $(STAMP)
+setup: $(STAMP) system-packages
+
+## Graphviz's `dot` (orc graph, orc report) and Chromium (the report's browser test), from
+## Debian's packages, where missing; only as root (CI), else it says what to install.
+system-packages:
+	@missing=""; command -v dot >/dev/null || missing="$$missing graphviz"; \
+	  [ -x /usr/bin/chromium ] || missing="$$missing chromium"; \
+	  command -v chromedriver >/dev/null || missing="$$missing chromium-driver"; \
+	  if [ -n "$$missing" ]; then \
+	    if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
+	      apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
+	    else echo "orc: for orc graph and the report test, install:$$missing"; fi; \
+	  fi
 
 ## The main job: compile and simulate a paper experiment, print its summary, write its plots.
 demo: $(STAMP)
 	$(PY) scripts/demo.py
 
 ## Every test (what .ci/run calls).
-test: $(STAMP)
+test: $(STAMP) system-packages
 	$(PY) -m pytest
 
 ## The check-implies-compile property test with a larger budget (tasks compiled and run;

@@ -13,10 +13,10 @@ sys.path.insert(0, str(ROOT))
 
 from orc.compiler import compile_file  # noqa: E402
 from orc.files import write_tree  # noqa: E402
+from orc.plot.runs import load_run  # noqa: E402
+from orc.plot.write import write_figures  # noqa: E402
 from orc.sim.build import build  # noqa: E402
-from orc.sim.plots import write_comparison  # noqa: E402
 from orc.sim.run import read_description, simulate, summary_table  # noqa: E402
-from orc.sim.trace import read_trace  # noqa: E402
 
 SPEC = "specs/shoulder_2.rt"
 OUT = Path("runs/demo")
@@ -43,9 +43,7 @@ def main() -> int:
         print(f"  max |tau{j}| (N m)            {treated['max_tau'][j - 1]:12.2f}{untreated['max_tau'][j - 1]:12.2f}")
     print(f"  max O6 error (mm)            {1e3 * treated['max_pos_err']:12.1f}{1e3 * untreated['max_pos_err']:12.1f}")
     print(f"  end                          {treated['end_reason']:>12s}  {untreated['end_reason']}")
-    runs = [("treated", read_trace(OUT / "treated" / "trace.csv")),
-            ("untreated", read_trace(OUT / "untreated" / "trace.csv"))]
-    for p in write_comparison(runs, OUT, "shoulder 2"):
+    for p in write_figures([load_run(OUT / "treated"), load_run(OUT / "untreated")], OUT):
         print(f"wrote {p}")
     return 0
 

@@ -26,7 +26,8 @@ def timeline_figure(run: Run) -> Figure:
     marks = [(t[i], e) for i, e in enumerate(events) if e]
     for k, (when, text) in enumerate(marks):
         ax.axvline(when, ymin=0.3, ymax=1.0, color="k", linewidth=0.8)
-        ax.text(when, 0.4 + 0.18 * (k % 3), text, fontsize=7, rotation=0, ha="left", va="bottom")
+        late = when > (t[0] + t[-1]) / 2  # right of the middle: the text ends at the mark
+        ax.text(when, 0.4 + 0.18 * (k % 3), f" {text} ", fontsize=7, ha="right" if late else "left", va="bottom")
     ax.set_ylim(0, 1)
     ax.set_yticks([])
     ax.set_xlim(t[0], t[-1] if t[-1] > t[0] else t[0] + 1)

@@ -60,7 +60,8 @@ def _report(args: argparse.Namespace, summary: dict[str, Any], task: Any, out: P
             print(f"  at the event: {line}")
         print(f"orc: wrote {out / 'trace.csv'} and {out / 'summary.json'}")
     if getattr(args, "plots", False):
-        from ..plot.write import write_run_plots  # matplotlib: about 0.3 s to import, only for plots
+        # matplotlib: about 0.3 s to import, only for plots
+        from ..plot.write import write_run_plots
 
         for p in write_run_plots(out):
             print(f"orc: wrote {p}")
