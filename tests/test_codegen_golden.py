@@ -53,7 +53,9 @@ def test_generated_text_has_banner_and_no_absolute_paths() -> None:
 def test_untreated_variant_differs_only_by_det_s() -> None:
     a, b = files("shoulder_2"), files("shoulder_2", "_untreated")
     differing = sorted(n for n in a if a[n] != b[n])
-    assert differing == ["context.json", "mt_SING.hpp"]
+    assert differing == ["context.json", "mt_SING.hpp", "trace.json"]  # trace.json: the parameter and its band
+    ta, tb = json.loads(a["trace.json"]), json.loads(b["trace.json"])
+    assert {k for k in ta["params"] if ta["params"][k] != tb["params"][k]} == {"SING.det_s"}
     assert "p_det_s = 0.0;" in b["mt_SING.hpp"] and "p_det_s = 0.025;" in a["mt_SING.hpp"]
 
 

@@ -35,7 +35,7 @@ def _hints(c: Column, names: dict[str, str]) -> dict[str, str]:
 
 
 def _band_column(band: Band, names: set[str]) -> str | None:
-    """A band names a column as its class gave it; the trace may have prefixed it (`DIF.detJ`)."""
+    """A band names a column as its class gave it; the trace may have prefixed it with its module (`M.name`)."""
     if band.column in names:
         return band.column
     return next((n for n in sorted(names) if n.endswith("." + band.column)), None)

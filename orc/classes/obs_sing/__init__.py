@@ -16,7 +16,7 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
 
 
 def _band(m: ir.Module) -> Band:
-    """The singular region on DIF's column of the measure this observer watches."""
+    """The singular region on the trace column of the measure this observer watches."""
     det_s, measure = float(param_value(m, "det_s")), str(param_value(m, "measure"))
     column, low = ("detJ", -det_s if det_s else 0.0) if measure == "det" else ("sigma_min", 0.0)
     return Band(column, low, det_s, f"{m.name}.det_s = {det_s:g}")
