@@ -150,8 +150,27 @@ def test_timeline_without_the_timing_module(run_dirs, tmp_path: Path, capsys, mo
     import sys
 
     monkeypatch.setitem(sys.modules, "orc.timing.gantt", None)  # absent: import fails
-    assert main(["plot", str(run_dirs[0]), "-o", str(tmp_path), "--timeline"]) == 1
+    assert main(["plot", str(run_dirs[0]), "-o", str(tmp_path / "t"), "--timeline"]) == 1
     assert "has no timeline" in capsys.readouterr().err
+    assert not (tmp_path / "t").exists()  # refused before any figure was written
+
+
+def test_timeline_hook_is_called(run_dirs, tmp_path: Path, monkeypatch) -> None:
+    """With the timing module present, its draw_timeline(run_dir, out_dir) adds its files."""
+    import sys
+    import types
+
+    calls = []
+
+    def draw_timeline(run_dir: Path, out_dir: Path) -> list[Path]:
+        calls.append((run_dir, out_dir))
+        (out_dir / "timeline.png").write_bytes(b"x")
+        return [out_dir / "timeline.png"]
+
+    monkeypatch.setitem(sys.modules, "orc.timing", types.ModuleType("orc.timing"))
+    monkeypatch.setitem(sys.modules, "orc.timing.gantt", types.SimpleNamespace(draw_timeline=draw_timeline))
+    assert main(["plot", str(run_dirs[0]), "-o", str(tmp_path), "--timeline", "--axes", "1"]) == 0
+    assert calls == [(run_dirs[0], tmp_path)] and (tmp_path / "timeline.png").is_file()
 
 
 def test_run_plots_uses_the_same_figures(tmp_path: Path, monkeypatch) -> None:

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 from .. import terminal
@@ -23,13 +24,14 @@ def _axes(text: str | None, joints: list[str]) -> list[str] | None:
     return wanted if wanted and all(a in joints for a in wanted) else None
 
 
-def _timeline(run_dir: Path, out: Path) -> list[Path] | int:
+def _timeline_drawer(run_dir: Path) -> Callable[[Path, Path], list[Path]] | int:
+    """orc.timing.gantt.draw_timeline (the timing work's module), or the error when it is absent."""
     try:
-        from ..timing.gantt import draw_timeline  # type: ignore[import-not-found]  # orc.timing, optional
+        from ..timing.gantt import draw_timeline  # type: ignore[import-not-found]  # optional
     except ImportError:
         return terminal.error(f"the run in '{terminal.field(str(run_dir))}' has no timeline "
                               "(this orc has no orc.timing.gantt to draw one)")
-    return list(draw_timeline(run_dir, out))
+    return draw_timeline  # type: ignore[no-any-return]
 
 
 def cmd_plot(args: argparse.Namespace) -> int:
@@ -50,13 +52,13 @@ def cmd_plot(args: argparse.Namespace) -> int:
         return terminal.error(f"--axes {terminal.field(args.axes)}: give joints among "
                               f"{', '.join(runs[0].joints)}, comma separated")
     out = Path(args.output) if args.output else runs[0].folder
+    drawer = _timeline_drawer(runs[0].folder) if args.timeline else None
+    if isinstance(drawer, int):  # before any figure is written
+        return drawer
     try:
         paths = write_figures(runs, out, axes, formats)
-        if args.timeline:
-            drawn = _timeline(runs[0].folder, out)
-            if isinstance(drawn, int):
-                return drawn
-            paths += drawn
+        if drawer is not None:
+            paths += list(drawer(runs[0].folder, out))
     except OSError as err:
         return terminal.error(f"cannot write the figures in '{terminal.field(str(out))}': {err.strerror or err}")
     for p in paths:
