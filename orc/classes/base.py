@@ -77,6 +77,7 @@ class Column:
     vector: str = ""  # the quantity this column is a component of ("O6"), components in order
     reference: str = ""  # the column holding this column's reference value ("xd6" for "x6")
     beside: str = ""  # a group whose figure draws this column on a second y axis ("measure")
+    reference_of: str = ""  # the column (contributed or the plant's) whose reference this one is
 
 
 @dataclass(frozen=True, slots=True)
@@ -198,7 +199,10 @@ def joint_unit(joint: ir.Joint, unit: str) -> str:
     return unit if joint.revolute else unit.replace("N*m", "N").replace("rad", "m")
 
 
-def joint_columns(robot: ir.Robot, prefix: str, expr: str, unit: str, group: str) -> tuple[Column, ...]:
-    """One trace column per joint, `prefix1..N`; `expr` has `{i}` for the 0-based joint index."""
-    return tuple(Column(f"{prefix}{i + 1}", expr.format(i=i), joint_unit(j, unit), group)
+def joint_columns(robot: ir.Robot, prefix: str, expr: str, unit: str, group: str,
+                  reference_of: str = "") -> tuple[Column, ...]:
+    """One trace column per joint, `prefix1..N`; `expr` has `{i}` for the 0-based joint index.
+    reference_of: the prefix of the columns these are the references of (`q`: qr1 of q1)."""
+    return tuple(Column(f"{prefix}{i + 1}", expr.format(i=i), joint_unit(j, unit), group,
+                        reference_of=f"{reference_of}{i + 1}" if reference_of else "")
                  for i, j in enumerate(robot.joints))

@@ -27,7 +27,7 @@ def _contributed(task: ir.RobotTask, ctx: TaskContext) -> tuple[dict[str, Column
 
 def _hints(c: Column, names: dict[str, str]) -> dict[str, str]:
     out = {"group": c.group}
-    for key in ("vector", "reference", "beside"):
+    for key in ("vector", "reference", "beside", "reference_of"):
         value = getattr(c, key)
         if value:
             out[key] = names.get(value, value) if key == "reference" else value

@@ -105,13 +105,15 @@ def joints(runs: list[Run], axes: list[str]) -> Figure | None:
 
 
 def pose(runs: list[Run]) -> Figure | None:
-    """Every column declaring a reference, against that reference (dashed black, first run)."""
+    """Every column with a declared reference (its `reference`, or a column `reference_of` it),
+    against that reference (dashed black, first run)."""
     run = runs[0]
-    pairs = [(n, str(c["reference"])) for n, c in run.columns.items()
-             if c.get("reference") and _common(runs, [n, str(c["reference"])]) == [n, str(c["reference"])]]
+    pairs = [(n, str(c["reference"])) for n, c in run.columns.items() if c.get("reference")]
+    pairs += [(str(c["reference_of"]), n) for n, c in run.columns.items() if c.get("reference_of")]
+    pairs = [(a, r) for a, r in pairs if _common(runs, [a, r]) == [a, r]]
     if not pairs:
         return None
-    vector = str(run.columns[pairs[0][0]].get("vector", "")) or "pose"
+    vector = str(run.columns[pairs[0][0]].get("vector", "")) or "positions"
     fig = _figure(runs, f"{vector}: reference and actual", (3.6 * len(pairs), 3.8))
     grid = fig.subplots(1, len(pairs), squeeze=False)[0]
     for ax, (col, ref) in zip(grid, pairs):

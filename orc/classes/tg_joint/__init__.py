@@ -62,7 +62,7 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
 def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
     robot = task.robot
     qr, dqr, q = ref(mc, "qr"), ref(mc, "dqr"), ref(mc, "q")
-    cols = joint_columns(robot, "qr", qr + "({i})", "rad", "task")
+    cols = joint_columns(robot, "qr", qr + "({i})", "rad", "task", reference_of="q")
     cols += joint_columns(robot, "dqr", dqr + "({i})", "rad/s", "task")
     # q as TG read it at its last release (the plant's q when TG runs at the control period)
     err = joint_columns(robot, "eq", f"{qr}({{i}}) - {q}({{i}})", "rad", "error")
