@@ -187,3 +187,27 @@ def test_atomic_write_keeps_the_old_file_on_failure(tmp_path: Path) -> None:
     with pytest.raises(TypeError):
         write_atomic(target, "not bytes")  # type: ignore[arg-type]
     assert target.read_bytes() == b"old" and list(tmp_path.iterdir()) == [target]
+
+
+def test_a_joint_space_run_gets_its_own_figures(tmp_path: Path, monkeypatch) -> None:
+    """No singularity measure, no band: every joint; the pose figure pairs q_i with TG_JOINT's
+    qr_i (declared `reference_of`), with each joint's unit (q3 of the SCARA is prismatic: m)."""
+    from orc.compiler import compile_file
+    from orc.sim.build import build
+    from orc.sim.run import simulate
+
+    monkeypatch.chdir(sim_runs.ROOT)  # as tests/joint_runs.py compiles it: the same build
+    binary, _ = build(compile_file("specs/examples/scara_joint_move.rt").files)
+    simulate(binary, tmp_path / "scara", quiet=True)
+    run = load_run(tmp_path / "scara")
+    assert singular_axes(run) == ["1", "2", "3", "4"]
+    figs = dict(figure_set([run], singular_axes(run)))
+    assert set(figs) == {"joints", "pose", "errors"}
+    raw = _csv(tmp_path / "scara")
+    pose_axes = figs["pose"].axes
+    assert [ax.get_ylabel() for ax in pose_axes] == ["q1 (rad)", "q2 (rad)", "q3 (m)", "q4 (rad)"]
+    for j, ax in enumerate(pose_axes, start=1):
+        by_gid = {line.get_gid(): line for line in ax.get_lines()}
+        assert set(by_gid) == {f"0:q{j}", f"0:qr{j}"}
+        for col in (f"q{j}", f"qr{j}"):
+            np.testing.assert_array_equal(by_gid[f"0:{col}"].get_ydata(), np.array(raw[col], dtype=float))
