@@ -211,3 +211,13 @@ def test_a_joint_space_run_gets_its_own_figures(tmp_path: Path, monkeypatch) -> 
         assert set(by_gid) == {f"0:q{j}", f"0:qr{j}"}
         for col in (f"q{j}", f"qr{j}"):
             np.testing.assert_array_equal(by_gid[f"0:{col}"].get_ydata(), np.array(raw[col], dtype=float))
+
+
+def test_the_same_run_gives_the_same_bytes(run_dirs, tmp_path: Path) -> None:
+    from orc.plot.write import _save
+
+    for fmt in ("png", "svg"):
+        first, second = ([f for s, f in figure_set([load_run(run_dirs[0])], ["1"]) if s == "singularity"][0]
+                         for _ in range(2))
+        a, b = _save(first, tmp_path / f"a.{fmt}"), _save(second, tmp_path / f"b.{fmt}")
+        assert a.read_bytes() == b.read_bytes() and len(a.read_bytes()) > 10_000

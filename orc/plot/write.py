@@ -1,29 +1,27 @@
 """Saving the figure set of one or two runs (matplotlib's Agg renderer, no display needed)."""
 from __future__ import annotations
 
-import os
+import io
 from pathlib import Path
 
 import matplotlib
 
 matplotlib.use("Agg")  # before any canvas is made: no display, no GUI toolkit
+matplotlib.rcParams["svg.hashsalt"] = "orc"  # SVG element ids from a fixed salt: the same bytes each time
+from matplotlib.figure import Figure  # noqa: E402
 
 from .figures import DPI, figure_set  # noqa: E402
 from .runs import Run, label_runs, load_run, singular_axes  # noqa: E402
+from .save import write_atomic  # noqa: E402
 
 FORMATS = ("png", "svg")
 
 
-def _save(fig: object, path: Path) -> Path:
-    """Written to a temporary name and renamed: an existing figure is replaced only by a whole one."""
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    try:
-        fig.savefig(tmp, dpi=DPI, format=path.suffix[1:], metadata=_metadata(path.suffix))  # type: ignore[attr-defined]
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
-    return path
+def _save(fig: Figure, path: Path) -> Path:
+    """Rendered in memory, then written whole: an existing figure is replaced only by a complete one."""
+    buf = io.BytesIO()
+    fig.savefig(buf, dpi=DPI, format=path.suffix[1:], metadata=_metadata(path.suffix))
+    return write_atomic(path, buf.getvalue())
 
 
 def _metadata(suffix: str) -> dict[str, str | None]:
