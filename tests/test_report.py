@@ -68,7 +68,9 @@ def test_pages_open_offline_with_every_image_and_the_summary(report: Path, tmp_p
 def test_page_text_spec_lines_and_events(report: Path) -> None:
     text = (report / "run.html").read_text()
     spec = (sim_runs.ROOT / "specs/shoulder_2.rt").read_text().splitlines()
-    assert text.count('<span class="n">') == len(spec)
+    used = (sim_runs.ROOT / "specs/common/se3_tracking.rt").read_text().splitlines()
+    assert text.count('<span class="n">') == len(spec) + len(used)  # the spec, then the file it uses
+    assert text.index("shoulder_2.rt</code></h2>") < text.index("se3_tracking.rt</code></h2>")
     assert "Rd_init = [[0.0, 0.0, 1.0, -0.13]" in text  # a line of the spec, verbatim
     assert "sing_in T1_sing_in" in text  # the event row of the detection (summary: t_detect)
     assert "--set SING.det_s=0" in (report / "compare.html").read_text()
@@ -80,7 +82,7 @@ def test_spec_text_is_escaped() -> None:
 
     hostile = '<script>alert(1)</script> & "q" \\'
     page = _environment().get_template("report.html.j2").render(
-        task=hostile, spec=hostile, sets=[hostile], name="run", others=[], spec_lines=[hostile],
+        task=hostile, spec=hostile, sets=[hostile], name="run", others=[], spec_files=[{"path": "s.rt", "lines": [hostile]}],
         graphs=[{"title": hostile, "uri": "", "dot": hostile}], figures=[], summary=[{"key": hostile, "value": hostile}],
         events=[{"t": "0", "state": hostile, "events": hostile}], timeline={"title": hostile, "uri": "data:,"})
     assert "<script>" not in page

@@ -86,15 +86,21 @@ def _summary_rows(summary: dict[str, Any]) -> list[dict[str, str]]:
     return [{"key": k, "value": json.dumps(v)} for k, v in summary.items()]
 
 
+def _spec_files(c: Compilation) -> list[dict[str, Any]]:
+    """The task's file first, then the other .rt files it uses (as read by the compiler)."""
+    files = [s for s in c.sources.values() if s.path.endswith(".rt") or s.path == "<stdin>"]
+    files.sort(key=lambda s: (s.path != c.task.span.path, s.path))
+    return [{"path": s.path, "lines": s.text.splitlines()} for s in files]
+
+
 def page_html(pages: list[RunPage], index: int) -> str:
     page = pages[index]
     c = page.compiled
     summary = json.loads((page.folder / "summary.json").read_text())
-    source = Path(c.task.span.path).read_text() if Path(c.task.span.path).is_file() else ""
     events, timeline = _timeline(page.folder)
     return _environment().get_template("report.html.j2").render(
         task=c.task.name, spec=c.task.source_path, sets=page.sets, name=page.name,
-        others=[p.name for p in pages if p is not page], spec_lines=source.splitlines(),
+        others=[p.name for p in pages if p is not page], spec_files=_spec_files(c),
         graphs=_graphs(c), figures=_figures(pages, index), summary=_summary_rows(summary),
         events=events, timeline=timeline)
 
