@@ -6,6 +6,7 @@ from collections.abc import Callable
 
 from .compile_cli import cmd_compile
 from .esterel.cli import cmd_esterel, cmd_verify
+from .lsp.cli import cmd_lsp
 from .model.cli import cmd_model
 from .pipeline import cmd_check, cmd_dump
 from .plot.cli import cmd_graph, cmd_plot, cmd_report
@@ -24,4 +25,5 @@ HANDLERS: dict[str, Callable[[argparse.Namespace], int]] = {
     "plot": cmd_plot,
     "graph": cmd_graph,
     "report": cmd_report,
+    "lsp": cmd_lsp,
 }
