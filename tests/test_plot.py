@@ -14,7 +14,7 @@ from PIL import Image
 
 from orc.cli import main
 from orc.plot.figures import DPI, figure_set
-from orc.plot.runs import label_runs, load_run, singular_axes
+from orc.plot.runs import default_axes, label_runs, load_run, singular_axes
 from orc.plot.save import write_atomic
 from tests import sim_runs
 
@@ -128,6 +128,9 @@ def test_labels_units_band_and_title(compared, run_dirs) -> None:
 def test_default_axes_are_those_of_the_paper(run_dirs) -> None:
     """RR-2654 figures 5-7 show axes 1, 4 and 6 for the shoulder singularity."""
     assert singular_axes(load_run(run_dirs[0])) == ["1", "4", "6"]
+    untreated_first = [load_run(run_dirs[1]), load_run(run_dirs[0])]  # det_s = 0: an empty region
+    assert singular_axes(untreated_first[0]) == ["1", "2", "3", "4", "5", "6"]
+    assert default_axes(untreated_first) == ["1", "4", "6"]
 
 
 def test_cli_formats_and_errors(run_dirs, tmp_path: Path, capsys) -> None:

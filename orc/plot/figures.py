@@ -57,8 +57,11 @@ def singularity(runs: list[Run]) -> Figure | None:
         return None
     fig = _figure(runs, "singularity measure and treatment", (8, 4))
     ax = fig.add_subplot()
-    for band in run.bands:
-        ax.axhspan(float(band["low"]), float(band["high"]), color="0.85", label=str(band["label"]))
+    for i, other in enumerate(runs):  # each run's band (an empty one, e.g. det_s = 0, is not drawn)
+        for band in other.bands:
+            if float(band["high"]) > float(band["low"]):
+                ax.axhspan(float(band["low"]), float(band["high"]), color="0.85", alpha=1.0 if i == 0 else 0.5,
+                           hatch="" if i == 0 else "//", label=str(band["label"]))
     for k, col in enumerate(measures):
         for i in range(len(runs)):
             _line(ax, runs, i, col, COLOURS[k % len(COLOURS)])

@@ -54,13 +54,13 @@ def _graphs(c: Compilation) -> list[dict[str, str]]:
 
 def _figures(pages: list[RunPage], index: int) -> list[dict[str, str]]:
     from .figures import DPI, figure_set
-    from .runs import label_runs, load_run, singular_axes
+    from .runs import default_axes, label_runs, load_run
 
     runs = [load_run(p.folder) for p in pages]
     runs.insert(0, runs.pop(index))  # this page's run first (solid lines)
     label_runs(runs)
     out = []
-    for stem, fig in figure_set(runs, singular_axes(runs[0])):
+    for stem, fig in figure_set(runs, default_axes(runs)):
         buf = io.BytesIO()
         fig.savefig(buf, format="png", dpi=DPI, metadata={"Software": None})
         out.append({"title": stem, "uri": _uri(buf.getvalue(), "image/png")})

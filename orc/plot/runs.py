@@ -89,6 +89,13 @@ def label_runs(runs: list[Run]) -> None:
             run.label = ", ".join(f"{k} = {run.params.get(k, '-')}" for k in differ[:3])
 
 
+def default_axes(runs: list[Run]) -> list[str]:
+    """singular_axes of the first run that enters its declared region (an untreated run with
+    det_s = 0 declares an empty one), else every joint."""
+    everyone = singular_axes(runs[0])
+    return next((a for a in (singular_axes(r) for r in runs) if len(a) < len(everyone)), everyone)
+
+
 def singular_axes(run: Run, most: int = 3) -> list[str]:
     """The joints the singularity concerns: while a banded column is inside its band (the
     region a class declares, e.g. |det J| < det_s), the `most` joints of largest peak |qd|,

@@ -11,7 +11,7 @@ matplotlib.rcParams["svg.hashsalt"] = "orc"  # SVG element ids from a fixed salt
 from matplotlib.figure import Figure  # noqa: E402
 
 from .figures import DPI, figure_set  # noqa: E402
-from .runs import Run, label_runs, load_run, singular_axes  # noqa: E402
+from .runs import Run, default_axes, label_runs, load_run  # noqa: E402
 from .save import write_atomic  # noqa: E402
 
 FORMATS = ("png", "svg")
@@ -33,7 +33,7 @@ def write_figures(runs: list[Run], out: Path, axes: list[str] | None = None,
                   formats: tuple[str, ...] = ("png",)) -> list[Path]:
     """Every figure the runs allow, as out/<stem>.<format>; returns the paths written."""
     label_runs(runs)
-    chosen = axes if axes else singular_axes(runs[0])
+    chosen = axes if axes else default_axes(runs)
     out.mkdir(parents=True, exist_ok=True)
     paths = []
     for stem, fig in figure_set(runs, chosen):
