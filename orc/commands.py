@@ -11,6 +11,7 @@ from .model.cli import cmd_model
 from .pipeline import cmd_check, cmd_dump
 from .project.cli import cmd_test
 from .project.init import cmd_init
+from .plot.cli import cmd_graph, cmd_plot, cmd_report
 from .sim.cache import cmd_cache
 from .sim.cli import cmd_run
 
@@ -23,6 +24,9 @@ HANDLERS: dict[str, Callable[[argparse.Namespace], int]] = {
     "esterel": cmd_esterel,
     "verify": cmd_verify,
     "cache": cmd_cache,
+    "plot": cmd_plot,
+    "graph": cmd_graph,
+    "report": cmd_report,
     "lsp": cmd_lsp,
     "test": cmd_test,
     "init": cmd_init,
