@@ -28,6 +28,7 @@ from .frame_values import START, frame_q
 from .model.numeric import forward_kinematics
 from .names import check_identifier
 from .source import Span
+from .timing.events import deadline_events
 from .values import Consts
 
 SYNC_HELP = ", ".join(f"'{s}'" for s in ir.SYNC_KINDS)
@@ -96,6 +97,7 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
     connections = tuple(c for c in (check_connection(c, modules, sink, decls) for c in conn_decls) if c)
     _check_inputs_driven(modules, connections, {(c.dst.module, c.dst.port) for c in conn_decls}, sink)
     events = collect_events(modules, decls, sink)
+    events.update(deadline_events(items, modules, events))  # `M.deadline_miss` (docs/timing.md)
     silent = declared_events(decls) - set(events)  # declared, but with errors reported
     pre = check_event_refs([i for i in items if isinstance(i, ast.Precondition)], events, silent, sink)
     post = check_event_refs([i for i in items if isinstance(i, ast.Postcondition)], events, silent, sink)

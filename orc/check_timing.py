@@ -8,25 +8,29 @@ from . import ast, ir
 from .check_bounds import MAX_TIME_US
 from .diagnostics import DiagnosticSink
 from .names import check_identifier
-from .values import Consts, as_int, as_scalar, as_word, fold
+from .values import Consts, Q, as_int, as_scalar, as_word, fold
 
 DEFAULT_TICK_US = 1000  # 1 ms: the plant step of the paper's simulations
 DEFAULT_PERIOD_US = 10_000  # 10 ms: the paper's control period
 DEFAULT_PROCESSOR = "cpu0"
-ATTRS = ("period", "duration", "processor", "priority")
+ATTRS = ("period", "duration", "processor", "priority", "offset")
 
 
 def _us(v: ast.Value, consts: Consts, sink: DiagnosticSink, what: str) -> int | None:
     q = fold(v, consts, sink)
-    seconds = as_scalar(q, "s", sink, what) if q is not None else None
+    return _q_us(q, sink, what) if q is not None else None
+
+
+def _q_us(q: Q, sink: DiagnosticSink, what: str) -> int | None:
+    seconds = as_scalar(q, "s", sink, what)
     if seconds is None:
         return None
     us = seconds * 1e6
     if not abs(us) <= MAX_TIME_US:  # also NaN
-        sink.error(v.span, f"{what} is beyond the range of logical time (int64 microseconds)")
+        sink.error(q.span, f"{what} is beyond the range of logical time (int64 microseconds)")
         return None
     if abs(us - round(us)) > 1e-6 * max(1.0, abs(us)):
-        sink.error(v.span, f"{what} is not a whole number of microseconds")
+        sink.error(q.span, f"{what} is not a whole number of microseconds")
         return None
     return int(round(us))
 
@@ -87,8 +91,11 @@ def _module_timing(mt: ast.ModuleTiming | None, default: ir.Timing | None, tick:
     duration = default.duration_us if default else 0
     processor = default.processor if default else procs[0]
     priority = default.priority if default else 0
+    offset = default.offset_us if default else 0
+    dmax = default.duration_max_us if default else None
     if mt is None:
-        return ir.Timing(period, duration, processor, priority, span or (default.span if default else None))  # type: ignore[arg-type]
+        return ir.Timing(period, duration, processor, priority, span or (default.span if default else None),  # type: ignore[arg-type]
+                         offset, dmax)
     seen: set[str] = set()
     for a in mt.attrs:
         what = f"'{a.name}' of '{mt.module}'"
@@ -99,21 +106,28 @@ def _module_timing(mt: ast.ModuleTiming | None, default: ir.Timing | None, tick:
             sink.error(a.span, f"duplicate timing attribute '{a.name}'")
             continue
         seen.add(a.name)
-        if a.name in ("period", "duration"):
+        if a.name == "duration":
+            got = _duration(a.value, consts, sink, what)
+            if got is not None:
+                duration, dmax = got
+            continue
+        if a.name == "offset":
+            us = _us(a.value, consts, sink, what)
+            if us is not None and (us < 0 or us % tick):
+                sink.error(a.value.span, f"{what} ({us} us) must be a non-negative multiple of the base tick ({tick} us)")
+            elif us is not None:
+                offset = us
+            continue
+        if a.name == "period":
             us = _us(a.value, consts, sink, what)
             if us is None:
                 continue
-            if a.name == "period":
-                if us <= 0:
-                    sink.error(a.value.span, f"{what} must be positive")
-                elif us % tick:
-                    sink.error(a.value.span, f"{what} ({us} us) is not a multiple of the base tick ({tick} us)")
-                else:
-                    period = us
-            elif us < 0:
-                sink.error(a.value.span, f"{what} must not be negative")
+            if us <= 0:
+                sink.error(a.value.span, f"{what} must be positive")
+            elif us % tick:
+                sink.error(a.value.span, f"{what} ({us} us) is not a multiple of the base tick ({tick} us)")
             else:
-                duration = us
+                period = us
         elif a.name == "processor":
             q = fold(a.value, consts, sink)
             word = as_word(q, sink, (), "processor") if q is not None else None
@@ -125,6 +139,31 @@ def _module_timing(mt: ast.ModuleTiming | None, default: ir.Timing | None, tick:
             q = fold(a.value, consts, sink)
             prio = as_int(q, sink, -1000, 1000, what) if q is not None else None
             priority = prio if prio is not None else priority
-    if duration > period:
-        sink.error(mt.span, f"duration of '{mt.module}' ({duration} us) is longer than its period ({period} us)")
-    return ir.Timing(period, duration, processor, priority, mt.span)
+    worst = duration if dmax is None else dmax
+    if worst > period:
+        sink.error(mt.span, f"duration of '{mt.module}' ({worst} us) is longer than its period ({period} us)")
+    return ir.Timing(period, duration, processor, priority, mt.span, offset, dmax)
+
+
+def _duration(v: ast.Value, consts: Consts, sink: DiagnosticSink, what: str) -> tuple[int, int | None] | None:
+    """A constant duration (us, None), or a range `[lo, hi]` (us, us) drawn per job by the
+    timed simulation (a seeded generator): (lo, hi)."""
+    q = fold(v, consts, sink)
+    if q is None:
+        return None
+    items = q.data if isinstance(q.data, list) else [q]
+    if len(items) not in (1, 2) or any(isinstance(x.data, list) for x in items):
+        sink.error(q.span, f"{what} must be a time or a range [shortest, longest]")
+        return None
+    got = [_q_us(Q(x.data, x.dim if x.dim is not None else q.dim, x.span), sink, what) for x in items]
+    if any(x is None for x in got):
+        return None
+    lo, hi = got[0], got[-1]
+    assert lo is not None and hi is not None
+    if lo < 0:
+        sink.error(q.span, f"{what} must not be negative")
+        return None
+    if hi < lo:
+        sink.error(q.span, f"{what}: the range's longest duration ({hi} us) is shorter than its shortest ({lo} us)")
+        return None
+    return lo, (hi if isinstance(q.data, list) else None)

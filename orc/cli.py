@@ -62,7 +62,11 @@ def _compile_run(sub: Any) -> None:
         r.add_argument("--horizon", metavar="DURATION",
                        help="the longest simulated run allowed, e.g. '3 h' (default: 2 h)")
         _root(r)
+        r.add_argument("--timed", action="store_true", help="simulate the implementation: durations, "
+                       "processors, priorities (docs/timing.md; default: logical time)")
         if name == "run":
+            r.add_argument("--timeline", action="store_true", help="--timed, and draw the Gantt chart "
+                           "of trace_timeline.csv (default: off)")
             r.add_argument("--quiet", action="store_true", help="no progress, no summary table (default: off)")
             r.add_argument("--plots", action="store_true", help="also write PNG plots (default: off)")
             r.add_argument("--fail-on", metavar="KINDS",

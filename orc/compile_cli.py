@@ -35,7 +35,8 @@ def compile_args(args: argparse.Namespace) -> Compilation | int:
     except ValueError as err:
         return error(f"--horizon: {err}")
     try:
-        compiled = compile_file(args.file, args.set, args.task, args.root, horizon)
+        compiled = compile_file(args.file, args.set, args.task, args.root, horizon,
+                                timed=getattr(args, "timed", False) or getattr(args, "timeline", False))
     except CompileError as err:
         print_diagnostics(err.diagnostics, err.sources)
         return 1

@@ -45,11 +45,12 @@ class Compilation:
 
 
 def compile_file(path: str, overrides: Sequence[str] = (), task: str | None = None,
-                 root: str | None = None, horizon_us: int | None = None) -> Compilation:
+                 root: str | None = None, horizon_us: int | None = None, timed: bool = False) -> Compilation:
     """Compile robot task `task` (default: the file's only one) of `path`.
 
     overrides: `MODULE.PARAM=VALUE` texts, as `--set` takes them. root: the project root
-    (orc/loader.py). horizon_us: the longest run allowed (orc/check_bounds.py). Raises CompileError (with `.sources`) when the program has errors,
+    (orc/loader.py). horizon_us: the longest run allowed (orc/check_bounds.py). timed: generate
+    the timed simulation of the implementation (docs/timing.md). Raises CompileError (with `.sources`) when the program has errors,
     TaskChoiceError when there is no task to choose, CodegenError when the generator rejects
     the task.
     """
@@ -62,7 +63,7 @@ def compile_file(path: str, overrides: Sequence[str] = (), task: str | None = No
         automaton = build_automaton(esterel)
     except CompileError as err:  # the stages after the checker do not know the sources
         raise CompileError(err.diagnostics, sources) from None
-    context = build_context(chosen)
+    context = build_context(chosen, timed=timed)
     files = render_files(chosen, context, automaton_files(chosen, context.banner, esterel, automaton))
     return Compilation(program, chosen, esterel, automaton, context, files, tuple(diagnostics), sources)
 

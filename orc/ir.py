@@ -115,6 +115,13 @@ class Timing:
     processor: str
     priority: int  # larger runs first among modules released in the same instant
     span: Span
+    offset_us: int = 0  # first release, integer microseconds (a multiple of the tick)
+    duration_max_us: int | None = None  # a range [duration_us, duration_max_us]: drawn per job
+
+    @property
+    def wcet_us(self) -> int:
+        """The worst-case execution duration (us): the range's top, else the duration."""
+        return self.duration_us if self.duration_max_us is None else self.duration_max_us
 
 
 @dataclass(frozen=True, slots=True)

@@ -29,6 +29,7 @@ from .model import (
 )
 from .modules import module_context
 from .probes import port_columns, probe_columns
+from .timed import deadline_event_names, timed_context
 
 BASE_RUNTIME = ("types.hpp", "csv.hpp", "sched.hpp", "run.hpp")
 
@@ -199,13 +200,14 @@ def _runtime(task: ir.RobotTask) -> list[str]:
     return sorted(headers)
 
 
-def build_context(task: ir.RobotTask) -> TaskContext:
+def build_context(task: ir.RobotTask, timed: bool = False) -> TaskContext:
+    """timed: simulate the implementation (durations, processors, priorities; orc/codegen/timed.py)."""
     plant_ir = next(m for m in task.modules if m.role == "plant")
     text = banner(task)
     mods = {m.name: module_context(task, m, text) for m in task.modules}
     contribs = {m.name: unit_of(m.cls).contribute(task, m, mods[m.name]) for m in task.modules}
     base = math.gcd(*([m.timing.period_us for m in task.modules]))
-    events = _event_names(task)
+    events = _event_names(task) + deadline_event_names(task)
     event_index = {e: i for i, e in enumerate(events)}
     steps = [Step(m.name, mods[m.name].var, m.timing.period_us, 0, _copies(task, m),
                   _event_hooks(task, m, mods[m.name], event_index))
@@ -221,7 +223,7 @@ def build_context(task: ir.RobotTask) -> TaskContext:
         robot={"name": task.robot.name, "header": names.robot_header(task.robot.name),
                "cpp": f"orc::robots::{names.robot_struct(task.robot.name)}",
                "alias": "Robot", "nq": task.robot.dof},
-        runtime=_runtime(task),
+        runtime=sorted(set(_runtime(task)) | ({"timed.hpp"} if timed else set())),
         includes=sorted({h for c in contribs.values() for h in c.includes}),
         binary="task", base_tick_us=base, t_max_us=int(round(run_end_us(task)[0])),
         trace_period_us=trace_period, brake_h=names.dbl(trace_period * 1e-6),
@@ -234,7 +236,8 @@ def build_context(task: ir.RobotTask) -> TaskContext:
         metrics=_metrics(task, columns, contribs, renamed, events), event_names=events,
         preconditions=[{"name": names.event_text(e), "index": event_index[names.event_text(e)]}
                        for e in task.preconditions],
-        extra_files=extra)
+        extra_files=extra,
+        timed=timed_context(task, steps, mods, event_index) if timed else None)
 
 
 def dump_context(task: ir.RobotTask) -> str:

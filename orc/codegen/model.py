@@ -134,9 +134,13 @@ class TaskContext:
     event_names: list[str]
     preconditions: list[dict[str, Any]]  # {name, index}: a pre-condition event, its first-instant slot
     extra_files: dict[str, str] = field(default_factory=dict)
+    timed: Any = None  # orc/codegen/timed.py TimedContext: the timed simulation, else None
 
 
 def to_json(ctx: TaskContext) -> str:
     data = dataclasses.asdict(ctx)
     data.pop("extra_files")  # whole generated files: they are in the output tree already
+    if data["timed"] is None:
+        data.pop("timed")  # the logical-time simulation: its context as before
     return json.dumps(data, indent=1, sort_keys=True) + "\n"
+

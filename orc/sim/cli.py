@@ -39,12 +39,17 @@ def cmd_run(args: argparse.Namespace) -> int:
     if not args.quiet:
         print(f"orc: {'reusing' if cached else 'built'} {binary}", file=sys.stderr)
     try:
-        summary = simulate(binary, out, quiet=args.quiet)
+        summary = simulate(binary, out, quiet=args.quiet, timeline=compiled.context.timed is not None)
     except RunError as err:
         return error(f"{err}; previous results in {out} left as they were")
     except OSError as err:  # the output folder: a file, read-only, a trace.csv that is a folder
         return error(f"cannot write the results in '{out}': {err.strerror or err}")
     _report(args, summary, compiled.task, out)
+    if getattr(args, "timeline", False):
+        from ..timing.gantt import draw_timeline  # matplotlib, only for the chart
+
+        for p in draw_timeline(out, out):
+            print(f"orc: wrote {p}")
     t1 = frozenset(h.event for h in compiled.task.exceptions if h.kind == "T1")
     code = exit_code(summary, fail_on, t1)
     if code:

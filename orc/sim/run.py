@@ -17,10 +17,11 @@ class RunError(Exception):
 
 
 def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False,
-             t_max: float | None = None) -> dict[str, Any]:
+             t_max: float | None = None, timeline: bool = False) -> dict[str, Any]:
     """Runs `binary`, writes out/trace.csv and out/summary.json atomically, returns the summary.
 
-    `t_max` (s): end the run at this simulated time if the task's own limit is later."""
+    `t_max` (s): end the run at this simulated time if the task's own limit is later.
+    `timeline`: a timed simulator's out/trace_timeline.csv too (docs/timing.md)."""
     out.mkdir(parents=True, exist_ok=True)
     proc_mod.clean_stale(out)  # the temporary files of a run killed with SIGKILL
     tag = f".tmp-{os.getpid()}"
@@ -32,15 +33,21 @@ def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False,
         cmd.append("--quiet")
     if t_max is not None:
         cmd += ["--t-max", repr(float(t_max))]
+    jobs = out / ("trace_timeline.csv" + tag)
+    if timeline:
+        cmd += ["--timeline", str(jobs)]
     try:
         proc = proc_mod.run(cmd, stderr=subprocess.PIPE if quiet else None, text=True)
         if proc.returncode != 0:
             raise RunError(f"the simulator exited with status {proc.returncode}"
                            + (f": {proc.stderr.strip()}" if proc.stderr else ""))
         # trace.json: the columns' units, written by the generator beside the binary
-        return commit(out, trace, summary, binary.parent / "trace.json")
+        result = commit(out, trace, summary, binary.parent / "trace.json")
+        if timeline:
+            jobs.replace(out / "trace_timeline.csv")
+        return result
     finally:
-        for p in (trace, summary):
+        for p in (trace, summary, jobs):
             if p.exists():
                 p.unlink()
 

@@ -58,6 +58,8 @@ struct SimArgs {
   const char* aux = nullptr;
   bool quiet = false;
   Micros t_max_us = -1;  // -1: the task's own limit only
+  const char* timeline = nullptr;  // timed simulation: one row per job (orc/timing, docs/timing.md)
+  unsigned long long seed = 1;     // timed simulation: the generator of durations drawn in a range
   bool parse(int argc, char** argv) noexcept {
     for (int i = 1; i < argc; ++i) {
       const bool has = i + 1 < argc;
@@ -66,8 +68,10 @@ struct SimArgs {
       else if (!std::strcmp(argv[i], "--aux") && has) aux = argv[++i];
       else if (!std::strcmp(argv[i], "--quiet")) quiet = true;
       else if (!std::strcmp(argv[i], "--t-max") && has && seconds_arg(argv[++i], t_max_us)) continue;
+      else if (!std::strcmp(argv[i], "--timeline") && has) timeline = argv[++i];
+      else if (!std::strcmp(argv[i], "--seed") && has) seed = std::strtoull(argv[++i], nullptr, 10);
       else {
-        std::fprintf(stderr, "usage: %s [--trace F] [--summary F] [--aux F] [--quiet] [--t-max S]\n", argv[0]);
+        std::fprintf(stderr, "usage: %s [--trace F] [--summary F] [--aux F] [--quiet] [--t-max S] [--timeline F] [--seed N]\n", argv[0]);
         return false;
       }
     }

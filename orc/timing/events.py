@@ -1,0 +1,45 @@
+"""Deadline-miss events: `M.deadline_miss` exists for a module M as soon as the task names it
+(an exception, a pre/postcondition or a `behavior` test), emitted by the timed simulation when
+a job of M has not completed by M's next release. Naming it adds nothing to the logical-time
+simulation (where no job takes time, so no deadline is ever missed)."""
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+from .. import ast, ir
+from ..check_behavior import signals_tested
+
+DEADLINE_SUFFIX = ".deadline_miss"
+
+
+def _references(items: Sequence[object]) -> list[tuple[str, object]]:
+    """(event name, span) of every event an exception or pre/postcondition names."""
+    out: list[tuple[str, object]] = []
+    for i in items:
+        if isinstance(i, ast.ExceptionDecl):
+            out.append((i.event.name, i.event.span))
+        elif isinstance(i, (ast.Precondition, ast.Postcondition)):
+            out += [(r.name, r.span) for r in i.events]
+    return out
+
+
+def deadline_events(items: Sequence[object], modules: dict[str, ir.Module],
+                    known: dict[str, ir.Event]) -> dict[str, ir.Event]:
+    """The deadline-miss events `items` refer to, of modules that are scheduled (not the plant)."""
+    refs = _references(items)
+    tested: set[str] = set()
+    for b in items:
+        if isinstance(b, ast.Behavior):
+            tested |= signals_tested(b.body)
+    out: dict[str, ir.Event] = {}
+    for m in modules.values():
+        name = m.name + DEADLINE_SUFFIX
+        ident = name.replace(".", "_")
+        if m.role == "plant" or name in known:
+            continue
+        span = next((s for n, s in refs if n == name), None)
+        if span is None and (ident in tested or name in tested):
+            span = m.span
+        if span is not None:
+            out[name] = ir.Event(name, ident, (m.name,), span)  # type: ignore[arg-type]
+    return out
