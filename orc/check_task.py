@@ -21,6 +21,7 @@ from .check_events import (
     warn_unhandled,
 )
 from .check_params import check_params, port_shape
+from .check_schedule import check_schedule
 from .check_timing import check_timing, tick_and_processors
 from .classes import CLASSES, USER, unit_of
 from .diagnostics import DiagnosticSink
@@ -28,7 +29,7 @@ from .frame_values import START, frame_q
 from .model.numeric import forward_kinematics
 from .names import check_identifier
 from .source import Span
-from .timing.events import deadline_events
+from .timing.events import deadline_events, overloaded
 from .values import Consts
 
 SYNC_HELP = ", ".join(f"'{s}'" for s in ir.SYNC_KINDS)
@@ -92,7 +93,7 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
         _check_duplicate_overrides([i for i in d.items if isinstance(i, ast.Override)], sink)
     overrides = [i for i in items if isinstance(i, ast.Override)] + env.set_overrides
     blocks = [i for i in items if isinstance(i, ast.TimingBlock)]
-    modules = _build_modules(decls, broken, overrides, blocks, robot, env, sink)
+    modules = _build_modules(decls, broken, overrides, blocks, robot, env, sink, overloaded(items))
     conn_decls = [c for c in items if isinstance(c, ast.ConnectionDecl)]
     connections = tuple(c for c in (check_connection(c, modules, sink, decls) for c in conn_decls) if c)
     _check_inputs_driven(modules, connections, {(c.dst.module, c.dst.port) for c in conn_decls}, sink)
@@ -120,6 +121,8 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
         tuple(p.module for p in items if isinstance(p, ast.PropertyDecl)),
         _check_trace([i for i in items if isinstance(i, ast.TraceDecl)], modules, sink))
     _check_runnable(decl, task, sink)
+    if not sink.has_errors:
+        check_schedule(task, overloaded(items), sink)  # utilisation, response times, latency
     return None if sink.has_errors else task
 
 
@@ -233,7 +236,7 @@ def _check_emits(m: ast.ModuleDecl, sink: DiagnosticSink) -> tuple[str, ...]:
 
 def _build_modules(decls: dict[str, ast.ModuleDecl], broken: set[str], overrides: list[ast.Override],
                    blocks: list[ast.TimingBlock], robot: ir.Robot, env: TaskEnv,
-                   sink: DiagnosticSink) -> dict[str, ir.Module]:
+                   sink: DiagnosticSink, overload: frozenset[str] = frozenset()) -> dict[str, ir.Module]:
     props: dict[str, list[ast.Prop]] = {name: list(m.props) for name, m in decls.items()}
     for m in decls.values():
         _check_duplicate_props(m, sink)
@@ -242,7 +245,7 @@ def _build_modules(decls: dict[str, ast.ModuleDecl], broken: set[str], overrides
             sink.error(o.target.span, f"unknown module '{o.target.module}'")
             continue
         props[o.target.module].append(ast.Prop(o.target.port, o.value, o.span, o.target.span))
-    timings = check_timing(blocks, decls, env.consts, sink)
+    timings = check_timing(blocks, decls, env.consts, sink, overload)
     built: dict[str, ir.Module] = {}
     consts = env.consts
     for name, m in sorted(decls.items(), key=lambda kv: kv[1].role != "plant"):  # the plant first

@@ -13,7 +13,7 @@ from .values import Consts, Q, as_int, as_scalar, as_word, fold
 DEFAULT_TICK_US = 1000  # 1 ms: the plant step of the paper's simulations
 DEFAULT_PERIOD_US = 10_000  # 10 ms: the paper's control period
 DEFAULT_PROCESSOR = "cpu0"
-ATTRS = ("period", "duration", "processor", "priority", "offset")
+ATTRS = ("period", "duration", "processor", "priority", "offset", "latency")
 
 
 def _us(v: ast.Value, consts: Consts, sink: DiagnosticSink, what: str) -> int | None:
@@ -60,8 +60,10 @@ def tick_and_processors(blocks: list[ast.TimingBlock], consts: Consts,
 
 
 def check_timing(blocks: list[ast.TimingBlock], decls: dict[str, ast.ModuleDecl], consts: Consts,
-                 sink: DiagnosticSink) -> dict[str, ir.Timing]:
-    """Timing of every non-plant module: its own entry, else the `default:` entry, else 10 ms."""
+                 sink: DiagnosticSink, overload: frozenset[str] = frozenset()) -> dict[str, ir.Timing]:
+    """Timing of every non-plant module: its own entry, else the `default:` entry, else 10 ms.
+    `overload`: modules whose deadline miss the task handles (orc/timing/events.py): their
+    duration may exceed their period."""
     tick, procs = tick_and_processors(blocks, consts, sink) if blocks else (DEFAULT_TICK_US, (DEFAULT_PROCESSOR,))
     entries: dict[str, ast.ModuleTiming] = {}
     for b in blocks:  # a later block (a derived task's) overrides an earlier one's entry
@@ -76,26 +78,27 @@ def check_timing(blocks: list[ast.TimingBlock], decls: dict[str, ast.ModuleDecl]
                            sink.note(in_block[mt.module].name_span, "first given here"))
             else:
                 in_block[mt.module] = entries[mt.module] = mt
-    default = _module_timing(entries.get("default"), None, tick, procs, consts, sink)
+    default = _module_timing(entries.get("default"), None, tick, procs, consts, sink, overload=overload)
     out: dict[str, ir.Timing] = {}
     for name, m in decls.items():
         if m.role != "plant":
-            out[name] = _module_timing(entries.get(name), default, tick, procs, consts, sink, m.span)
+            out[name] = _module_timing(entries.get(name), default, tick, procs, consts, sink, m.span, overload)
     return out
 
 
 def _module_timing(mt: ast.ModuleTiming | None, default: ir.Timing | None, tick: int,
                    procs: tuple[str, ...], consts: Consts, sink: DiagnosticSink,
-                   span: object = None) -> ir.Timing:
+                   span: object = None, overload: frozenset[str] = frozenset()) -> ir.Timing:
     period = default.period_us if default else DEFAULT_PERIOD_US
     duration = default.duration_us if default else 0
     processor = default.processor if default else procs[0]
     priority = default.priority if default else 0
     offset = default.offset_us if default else 0
     dmax = default.duration_max_us if default else None
+    latency = default.latency_us if default else None
     if mt is None:
         return ir.Timing(period, duration, processor, priority, span or (default.span if default else None),  # type: ignore[arg-type]
-                         offset, dmax)
+                         offset, dmax, latency)
     seen: set[str] = set()
     for a in mt.attrs:
         what = f"'{a.name}' of '{mt.module}'"
@@ -110,6 +113,13 @@ def _module_timing(mt: ast.ModuleTiming | None, default: ir.Timing | None, tick:
             got = _duration(a.value, consts, sink, what)
             if got is not None:
                 duration, dmax = got
+            continue
+        if a.name == "latency":
+            us = _us(a.value, consts, sink, what)
+            if us is not None and us <= 0:
+                sink.error(a.value.span, f"{what} must be positive")
+            elif us is not None:
+                latency = us
             continue
         if a.name == "offset":
             us = _us(a.value, consts, sink, what)
@@ -140,9 +150,9 @@ def _module_timing(mt: ast.ModuleTiming | None, default: ir.Timing | None, tick:
             prio = as_int(q, sink, -1000, 1000, what) if q is not None else None
             priority = prio if prio is not None else priority
     worst = duration if dmax is None else dmax
-    if worst > period:
+    if worst > period and mt.module not in overload:
         sink.error(mt.span, f"duration of '{mt.module}' ({worst} us) is longer than its period ({period} us)")
-    return ir.Timing(period, duration, processor, priority, mt.span, offset, dmax)
+    return ir.Timing(period, duration, processor, priority, mt.span, offset, dmax, latency)
 
 
 def _duration(v: ast.Value, consts: Consts, sink: DiagnosticSink, what: str) -> tuple[int, int | None] | None:
@@ -153,7 +163,7 @@ def _duration(v: ast.Value, consts: Consts, sink: DiagnosticSink, what: str) -> 
         return None
     items = q.data if isinstance(q.data, list) else [q]
     if len(items) not in (1, 2) or any(isinstance(x.data, list) for x in items):
-        sink.error(q.span, f"{what} must be a time or a range [shortest, longest]")
+        sink.error(v.span, f"{what} must be a time or a range [shortest, longest]")
         return None
     got = [_q_us(Q(x.data, x.dim if x.dim is not None else q.dim, x.span), sink, what) for x in items]
     if any(x is None for x in got):
@@ -161,9 +171,9 @@ def _duration(v: ast.Value, consts: Consts, sink: DiagnosticSink, what: str) -> 
     lo, hi = got[0], got[-1]
     assert lo is not None and hi is not None
     if lo < 0:
-        sink.error(q.span, f"{what} must not be negative")
+        sink.error(v.span, f"{what} must not be negative")
         return None
     if hi < lo:
-        sink.error(q.span, f"{what}: the range's longest duration ({hi} us) is shorter than its shortest ({lo} us)")
+        sink.error(v.span, f"{what}: the range's longest duration ({hi} us) is shorter than its shortest ({lo} us)")
         return None
     return lo, (hi if isinstance(q.data, list) else None)

@@ -117,6 +117,7 @@ class Timing:
     span: Span
     offset_us: int = 0  # first release, integer microseconds (a multiple of the tick)
     duration_max_us: int | None = None  # a range [duration_us, duration_max_us]: drawn per job
+    latency_us: int | None = None  # bound on the sensing-to-command chains through the module
 
     @property
     def wcet_us(self) -> int:

@@ -43,3 +43,14 @@ def deadline_events(items: Sequence[object], modules: dict[str, ir.Module],
         if span is not None:
             out[name] = ir.Event(name, ident, (m.name,), span)  # type: ignore[arg-type]
     return out
+
+
+def overloaded(items: Sequence[object]) -> frozenset[str]:
+    """Modules whose deadline miss the task names (an exception, a pre/postcondition, a
+    `behavior` test): they may be overloaded on purpose (unschedulable: a warning, not an
+    error; a duration longer than the period)."""
+    names = {n for n, _ in _references(items)}
+    for b in items:
+        if isinstance(b, ast.Behavior):
+            names |= {s.replace("_deadline_miss", DEADLINE_SUFFIX) for s in signals_tested(b.body)}
+    return frozenset(n.removesuffix(DEADLINE_SUFFIX) for n in names if n.endswith(DEADLINE_SUFFIX))

@@ -1,0 +1,107 @@
+"""Schedulability and latency of a checked Robot-task (`orc check`, docs/timing.md "Analysis").
+
+An unschedulable module (its exact response time under fixed-priority preemptive scheduling
+exceeds its period) is an error, a warning when the task handles a deadline miss
+(`M.deadline_miss`: it expects the overload); a sensing-to-command chain longer than a module's declared `latency` is a
+warning. The task set, its priorities and the chains come from orc/timing; nothing names a class.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from . import ir
+from .diagnostics import DiagnosticSink
+from .source import Span
+from .timing.analysis import Chain, Response, chain_latency, chains, response_times, utilisation
+from .timing.taskset import RtTask, task_set
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """What the analysis found for one task (docs/timing.md prints it)."""
+
+    tasks: list[RtTask]
+    responses: list[Response]
+    utilisation: dict[str, float]
+    chains: list[Chain]
+
+
+def data_flow_order(task: ir.RobotTask) -> list[str]:
+    """The scheduled modules in the logical scheduler's order (the last priority tie-break)."""
+    from .codegen.context import _order  # the one definition of that order
+
+    plant = next(m.name for m in task.modules if m.role == "plant")
+    return [m.name for m in _order(task, plant)]
+
+
+def _graph(task: ir.RobotTask) -> tuple[dict[str, list[str]], list[str], set[str]]:
+    """Data-flow edges between scheduled modules, the modules reading the plant, and those
+    writing its inputs (its command)."""
+    plant = next(m.name for m in task.modules if m.role == "plant")
+    edges: dict[str, list[str]] = {}
+    sources: list[str] = []
+    sinks: set[str] = set()
+    for c in task.connections:
+        if c.sync == "event":
+            continue
+        if c.src_module == plant and c.dst_module != plant and c.dst_module not in sources:
+            sources.append(c.dst_module)
+        elif c.dst_module == plant and c.src_module != plant:
+            sinks.add(c.src_module)
+        elif c.dst_module not in edges.setdefault(c.src_module, []):
+            edges[c.src_module].append(c.dst_module)
+    return edges, sources, sinks
+
+
+def analyse(task: ir.RobotTask) -> Schedule:
+    tasks = task_set(task, data_flow_order(task))
+    responses = response_times(tasks)
+    by_name = {t.name: t for t in tasks}
+    resp = {r.task.name: r.response for r in responses}
+    plant = next(m for m in task.modules if m.role == "plant")
+    edges, sources, sinks = _graph(task)
+    found = [Chain(p, chain_latency([by_name[n] for n in p], resp, plant.timing.period_us))
+             for p in chains(edges, sources, sinks)]
+    return Schedule(tasks, responses, utilisation(tasks), found)
+
+
+def check_schedule(task: ir.RobotTask, overload: frozenset[str], sink: DiagnosticSink) -> None:
+    s = analyse(task)
+    spans = {m.name: m.timing.span for m in task.modules}
+    for r in s.responses:
+        if r.schedulable:
+            continue
+        t = r.task
+        hp = sorted((o for o in s.tasks if o.processor == t.processor and o.rank < t.rank), key=lambda o: o.rank)
+        msg = (f"'{t.name}' is not schedulable on '{t.processor}': its worst-case response time "
+               f"reaches {r.bound} us, beyond its period {t.period} us (utilisation of "
+               f"'{t.processor}' {100 * s.utilisation[t.processor]:.1f} %"
+               + _preempters(hp) + ")")
+        if overload:  # the task expects an overload: it handles a deadline miss
+            handled = ", ".join(f"'{n}.deadline_miss'" for n in sorted(overload))
+            sink.warning(spans[t.name], msg + f"; the task handles {handled}")
+        else:
+            sink.error(spans[t.name], msg)
+    _check_latency(task, s, spans, sink)
+
+
+def _preempters(hp: list[RtTask]) -> str:
+    if not hp:
+        return ""
+    shown = ", ".join(f"'{o.name}'" for o in hp[:3])
+    return f", below {shown}" + (f" and {len(hp) - 3} more" if len(hp) > 3 else "")
+
+
+def _check_latency(task: ir.RobotTask, s: Schedule, spans: dict[str, Span], sink: DiagnosticSink) -> None:
+    plant = next(m.name for m in task.modules if m.role == "plant")
+    for m in task.modules:
+        bound = m.timing.latency_us if m.role != "plant" else None
+        through = [c for c in s.chains if m.name in c.modules and c.latency is not None]
+        if bound is None or not through:
+            continue
+        worst = max(through, key=lambda c: c.latency or 0)
+        assert worst.latency is not None
+        if worst.latency > bound:
+            path = " -> ".join((plant, *worst.modules, plant))
+            sink.warning(spans[m.name], f"the sensing-to-command latency through '{m.name}' can reach "
+                                        f"{worst.latency} us ({path}), above its bound {bound} us")

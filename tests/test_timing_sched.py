@@ -1,0 +1,119 @@
+"""The timed scheduler (templates/runtime/orc/timed.hpp) through tests/timing_driver.cpp, built
+once: a hand-computed timeline (three tasks, two processors, preemption, a miss), and random
+task sets against the response-time analysis: with constant (worst-case) durations released
+together, a set the analysis finds schedulable never misses in 60 s and its simulated worst
+response times are the analysis' exactly; the first unschedulable task of a processor misses its
+first deadline."""
+from __future__ import annotations
+
+import csv
+import random
+import shlex
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from orc.sim.build import toolchain
+from orc.timing.analysis import response_times
+from orc.timing.taskset import RtTask
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def driver(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("timing_driver")
+    tc = toolchain()
+    exe = out / "timing_driver"
+    cmd = [tc.cxx, "-std=c++17", "-O1", "-Wall", "-Wextra", "-Werror", f"-I{ROOT / 'templates' / 'runtime'}",
+           "-isystem", tc.eigen, str(ROOT / "tests" / "timing_driver.cpp"), "-o", str(exe), *shlex.split(tc.ldflags)]
+    build = subprocess.run(cmd, capture_output=True, text=True)
+    assert build.returncode == 0, build.stderr
+    return exe
+
+
+def simulate(driver: Path, tmp: Path, tasks: list[RtTask], horizon_us: int, tick_us: int = 1000
+             ) -> tuple[list[dict[str, str]], list[tuple[str, int]]]:
+    procs = sorted({t.processor for t in tasks})
+    args = [str(driver), str(tmp / "timeline.csv"), str(horizon_us), str(tick_us)]
+    for t in tasks:
+        args += [t.name, str(t.period), str(t.offset), str(t.bcet), str(t.wcet), str(procs.index(t.processor)), str(t.rank)]
+    out = subprocess.run(args, capture_output=True, text=True, timeout=60, check=True).stdout.split("\n")
+    assert out[-2].startswith("done")
+    misses = [(w[1], int(w[2])) for w in (line.split() for line in out) if w and w[0] == "miss"]
+    with open(tmp / "timeline.csv") as f:
+        rows = [r for r in csv.DictReader(f) if r["module"] != "unused"]
+    return rows, misses
+
+
+def ms(x: str) -> float:
+    return round(float(x) * 1e3, 6)
+
+
+def test_hand_computed_timeline(driver: Path, tmp_path: Path) -> None:
+    # cpu0: A (T 4, C 2) above B (T 6, C 3), U = 1 but B's first job ends at 7 > 6: A 0-2,
+    # B 2-4, A 4-6 preempts B, B 6-7: B's release at 6 is a miss (skipped); B again at 12:
+    # A 12-14, B 14-16, A 16-18, B 18-19: a miss at 18. cpu1: C (T 5, C 2, offset 1) alone.
+    tasks = [RtTask("A", 4000, 2000, 2000, "cpu0", 0), RtTask("B", 6000, 3000, 3000, "cpu0", 1),
+             RtTask("C", 5000, 2000, 2000, "cpu1", 0, offset=1000)]
+    rows, misses = simulate(driver, tmp_path, tasks, 20000)
+    assert misses == [("B", 6000), ("B", 18000)]
+    got = {(r["module"], int(r["job"])): (ms(r["release"]), ms(r["start"]), ms(r["completion"]),
+                                          int(r["preemptions"]), int(r["missed"]), int(r["processor"]))
+           for r in rows}
+    assert got[("A", 0)] == (0, 0, 2, 0, 0, 0)
+    assert got[("B", 0)] == (0, 2, 7, 1, 1, 0)
+    assert got[("A", 1)] == (4, 4, 6, 0, 0, 0)
+    assert got[("A", 2)] == (8, 8, 10, 0, 0, 0)
+    assert got[("B", 1)] == (12, 14, 19, 1, 1, 0)
+    assert [got[("C", k)][:3] for k in range(4)] == [(1, 1, 3), (6, 6, 8), (11, 11, 13), (16, 16, 18)]
+    assert all(v[5] == 1 for (m, _), v in got.items() if m == "C")
+
+
+def test_preemption_chain(driver: Path, tmp_path: Path) -> None:
+    # A (10, 3), B (15, 4), C (30, 5) under RM: C runs 7-10, is preempted by A 10-13, ends at 15
+    # (Joseph & Pandya: R_C = 5 + 2*3 + 1*4 = 15)
+    tasks = [RtTask("A", 10000, 3000, 3000, "cpu0", 0), RtTask("B", 15000, 4000, 4000, "cpu0", 1),
+             RtTask("C", 30000, 5000, 5000, "cpu0", 2)]
+    rows, misses = simulate(driver, tmp_path, tasks, 30000)
+    c0 = next(r for r in rows if r["module"] == "C")
+    assert (ms(c0["start"]), ms(c0["completion"]), int(c0["preemptions"])) == (7, 15, 1) and not misses
+
+
+def random_set(rng: random.Random) -> list[RtTask]:
+    procs = ["cpu0", "cpu1"][: rng.randint(1, 2)]
+    periods = [2, 3, 4, 5, 6, 8, 10, 12, 15, 20]
+    tasks = []
+    for i in range(rng.randint(3, 6)):
+        period = rng.choice(periods) * 1000
+        tasks.append((f"M{i}", period, rng.randint(1, period // 2500 + 1) * 500, rng.choice(procs)))
+    ranked = []
+    for name, period, wcet, proc in tasks:  # rate-monotonic, declaration order on ties
+        rank = sum(1 for n, p, _, q in tasks if q == proc and (p, n) < (period, name))
+        ranked.append(RtTask(name, period, wcet, wcet, proc, rank))
+    return ranked
+
+
+def test_analysis_agrees_with_the_simulation(driver: Path, tmp_path: Path) -> None:
+    rng = random.Random(11)
+    seen = {True: 0, False: 0}
+    for _ in range(30):
+        tasks = random_set(rng)
+        resp = {r.task.name: r.response for r in response_times(tasks)}
+        rows, misses = simulate(driver, tmp_path, tasks, 60_000_000)
+        missed = {m for m, _ in misses}
+        for t in tasks:
+            above = [o for o in tasks if o.processor == t.processor and o.rank < t.rank]
+            if resp[t.name] is None and all(resp[o.name] is not None for o in above):
+                # the first unschedulable task of its processor: released together with every
+                # task above it at 0, its first job is the worst case and misses
+                assert (t.name, t.period) in misses, (tasks, misses)
+            elif resp[t.name] is None:  # below an overloaded task, whose skipped releases help it
+                assert any(m in missed for m in [o.name for o in above] + [t.name])
+            else:
+                assert t.name not in missed, (tasks, misses)
+                worst = max(round(float(r["response"]) * 1e6) for r in rows if r["module"] == t.name)
+                assert worst == resp[t.name], (t, tasks)
+        seen[all(v is not None for v in resp.values())] += 1
+    assert seen[True] >= 5 and seen[False] >= 5, seen
