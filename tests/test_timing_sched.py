@@ -117,3 +117,24 @@ def test_analysis_agrees_with_the_simulation(driver: Path, tmp_path: Path) -> No
                 assert worst == resp[t.name], (t, tasks)
         seen[all(v is not None for v in resp.values())] += 1
     assert seen[True] >= 5 and seen[False] >= 5, seen
+
+
+def test_gantt_segments_and_files(driver: Path, tmp_path: Path) -> None:
+    from orc.timing.gantt import draw_timeline, hyperperiod, misses, read_timeline
+
+    tasks = [RtTask("A", 4000, 2000, 2000, "cpu0", 0), RtTask("B", 6000, 3000, 3000, "cpu0", 1),
+             RtTask("C", 5000, 2000, 2000, "cpu1", 0, offset=1000)]
+    simulate(driver, tmp_path, tasks, 20000)
+    run = tmp_path / "run"
+    run.mkdir()
+    with open(tmp_path / "timeline.csv") as f:  # the driver's unused slots dropped
+        (run / "trace_timeline.csv").write_text("".join(line for line in f if not line.startswith("unused")))
+    jobs = read_timeline(run / "trace_timeline.csv")
+    b0 = next(j for j in jobs if j.module == "B")
+    # B runs 2-4 ms, A preempts it 4-6 ms, B ends 6-7 ms (the hand timeline above)
+    assert [(round(a * 1e3, 6), round(b * 1e3, 6)) for a, b in b0.segments(jobs)] == [(2, 4), (6, 7)]
+    assert hyperperiod(jobs) == pytest.approx(0.060)  # lcm(4, 6, 5) ms
+    assert [(round(t * 1e3, 6), m) for t, m in misses(jobs)] == [(6, "B"), (18, "B")]
+    paths = draw_timeline(run, tmp_path / "png")
+    assert [p.name for p in paths] == ["timeline.png", "timeline_miss.png"]
+    assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in paths)
