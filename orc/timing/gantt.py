@@ -108,7 +108,7 @@ def _draw(jobs: list[Job], window: tuple[float, float], path: pathlib.Path, titl
             ax.plot([1e3 * j.start], [row], marker="|", color=c, ms=9)
         ax.plot([1e3 * j.release], [row + 0.42], marker="v", color="k", ms=3)
     for t, module in misses(jobs):
-        for (p, m), row in y.items():
+        for (_p, m), row in y.items():
             if m == module and lo <= t <= hi:
                 ax.plot([1e3 * t], [row], marker="x", color="red", ms=10, mew=2)
     ax.set_yticks(list(y.values()), [f"{m} (cpu {p})" for p, m in y])
