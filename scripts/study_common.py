@@ -63,10 +63,11 @@ class Run:
 
 
 def orc_run(spec: str, label: str, study: str, sets: Sequence[str] = (), task: str | None = None,
-            verbose: bool = True, retries: int = 2) -> Run:
-    """One `orc run` (blocking; a failure raises with orc's stderr)."""
+            verbose: bool = True, retries: int = 2, options: Sequence[str] = ()) -> Run:
+    """One `orc run` (blocking; a failure raises with orc's stderr). options: more of its
+    options (`--timed`)."""
     out = RUNS / study / label
-    cmd = [sys.executable, "-m", "orc", "run", spec, "-o", str(out.relative_to(ROOT)), "--quiet"]
+    cmd = [sys.executable, "-m", "orc", "run", spec, "-o", str(out.relative_to(ROOT)), "--quiet", *options]
     if task:
         cmd += ["--task", task]
     for s in sets:

@@ -76,3 +76,17 @@ def test_overloaded_module_misses_at_the_hand_computed_instant(tmp_path: Path) -
                       "CO": 690, "PREC": 990, "SING": 1090}
     assert "LIM" not in rows  # its first job never completed
     assert s["worst_response"]["CO"] == pytest.approx(0.00099)
+
+
+def test_cli_timeline(zero: Path, tmp_path: Path) -> None:
+    # the zero-duration build again (cached): orc run --timeline writes the timeline and its chart
+    import subprocess
+    import sys
+
+    out = tmp_path / "run"
+    proc = subprocess.run([sys.executable, "-m", "orc", "run", ZERO, "--timeline", "-o", str(out), "--quiet"],
+                          cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    assert (out / "trace_timeline.csv").read_text() == (zero / "trace_timeline.csv").read_text()
+    assert f"orc: wrote {out / 'timeline.png'}" in proc.stdout
+    assert (out / "timeline.png").read_bytes()[:4] == b"\x89PNG"
