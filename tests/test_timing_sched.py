@@ -138,3 +138,14 @@ def test_gantt_segments_and_files(driver: Path, tmp_path: Path) -> None:
     paths = draw_timeline(run, tmp_path / "png")
     assert [p.name for p in paths] == ["timeline.png", "timeline_miss.png"]
     assert all(p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for p in paths)
+
+
+def test_duration_range_is_seeded_and_bounded(driver: Path, tmp_path: Path) -> None:
+    # alone on its processor a job runs from release to completion: its drawn duration
+    tasks = [RtTask("R", 5000, 3000, 1000, "cpu0", 0)]  # wcet 3 ms, bcet 1 ms
+    rows, misses = simulate(driver, tmp_path, tasks, 1_000_000)
+    drawn = [round((float(r["completion"]) - float(r["start"])) * 1e6) for r in rows]
+    assert not misses and len(drawn) == 200  # released at 0, 5, ..., 995 ms (the one at 1 s runs on)
+    assert min(drawn) >= 1000 and max(drawn) <= 3000 and len(set(drawn)) > 100
+    again, _ = simulate(driver, tmp_path, tasks, 1_000_000)
+    assert [r["completion"] for r in again] == [r["completion"] for r in rows]  # same seed, same draws
