@@ -33,12 +33,14 @@ def driver(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return exe
 
 
-def simulate(driver: Path, tmp: Path, tasks: list[RtTask], horizon_us: int, tick_us: int = 1000
-             ) -> tuple[list[dict[str, str]], list[tuple[str, int]]]:
+def simulate(driver: Path, tmp: Path, tasks: list[RtTask], horizon_us: int, tick_us: int = 1000,
+             links: tuple[tuple[int, int, int], ...] = ()) -> tuple[list[dict[str, str]], list[tuple[str, int]]]:
     procs = sorted({t.processor for t in tasks})
     args = [str(driver), str(tmp / "timeline.csv"), str(horizon_us), str(tick_us)]
     for t in tasks:
         args += [t.name, str(t.period), str(t.offset), str(t.bcet), str(t.wcet), str(procs.index(t.processor)), str(t.rank)]
+    for w, r, kind in links:
+        args += ["link", str(w), str(r), str(kind)]
     out = subprocess.run(args, capture_output=True, text=True, timeout=60, check=True).stdout.split("\n")
     assert out[-2].startswith("done")
     misses = [(w[1], int(w[2])) for w in (line.split() for line in out) if w and w[0] == "miss"]
@@ -149,3 +151,28 @@ def test_duration_range_is_seeded_and_bounded(driver: Path, tmp_path: Path) -> N
     assert min(drawn) >= 1000 and max(drawn) <= 3000 and len(set(drawn)) > 100
     again, _ = simulate(driver, tmp_path, tasks, 1_000_000)
     assert [r["completion"] for r in again] == [r["completion"] for r in rows]  # same seed, same draws
+
+
+def jobs_of(rows: list[dict[str, str]], module: str) -> list[tuple[float, float, float]]:
+    return [(ms(r["release"]), ms(r["start"]), ms(r["completion"])) for r in rows if r["module"] == module]
+
+
+def test_async_sync_reader_waits_for_a_fresh_value(driver: Path, tmp_path: Path) -> None:
+    # W (5 ms, 2 ms) below R (10 ms, 1 ms), W -> R async/sync: R's first job waits for W's first
+    # value (W 0-2, R 2-3); at 10 ms W has published again (at 7 ms): R runs first, 10-11,
+    # then W 11-13
+    tasks = [RtTask("W", 5000, 2000, 2000, "cpu0", 1), RtTask("R", 10000, 1000, 1000, "cpu0", 0)]
+    rows, misses = simulate(driver, tmp_path, tasks, 14000, links=((0, 1, 1),))
+    assert jobs_of(rows, "W") == [(0, 0, 2), (5, 5, 7), (10, 11, 13)]
+    assert jobs_of(rows, "R") == [(0, 2, 3), (10, 10, 11)] and not misses
+
+
+def test_rendezvous_holds_the_writer(driver: Path, tmp_path: Path) -> None:
+    # W (5 ms, 1 ms) above R (10 ms, 1 ms), sync/sync: W 0-1, R 1-2; W 5-6; at 10 ms W's value of
+    # 5 ms is not taken yet: R 10-11 first, then W 11-12; W's job of 15 ms waits for R (20-21),
+    # so its release at 20 ms is a miss; it runs 21-22
+    tasks = [RtTask("W", 5000, 1000, 1000, "cpu0", 0), RtTask("R", 10000, 1000, 1000, "cpu0", 1)]
+    rows, misses = simulate(driver, tmp_path, tasks, 24000, links=((0, 1, 2),))
+    assert jobs_of(rows, "R") == [(0, 1, 2), (10, 10, 11), (20, 20, 21)]
+    assert jobs_of(rows, "W") == [(0, 0, 1), (5, 5, 6), (10, 11, 12), (15, 21, 22)]
+    assert misses == [("W", 20000)]

@@ -3,36 +3,42 @@
 // it on many task sets (hand-computed timelines, textbook sets, random ones against the
 // response-time analysis). Usage:
 //   timing_driver TIMELINE.csv HORIZON_US TICK_US [NAME PERIOD OFFSET LO HI PROC RANK]...
+//                 [link WRITER READER KIND]...   (module indices, KIND as orc::LinkKind)
 // Prints one line "miss NAME T_US" per deadline miss, then "done".
 #include <array>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 
 #include "orc/timed.hpp"
 
 namespace {
 constexpr int kMax = 12;  // modules; unused slots are instantaneous jobs released once
 constexpr int kProcs = 4;
+constexpr int kLinks = 4;
 std::array<orc::TimedModule, kMax> g_mods{};
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 4 || (argc - 4) % 7 != 0 || (argc - 4) / 7 > kMax) {
-    std::fprintf(stderr, "usage: %s TIMELINE HORIZON_US TICK_US [NAME PERIOD OFFSET LO HI PROC RANK]...\n", argv[0]);
+  int n = 0, links = 0;
+  std::array<orc::TimedLink, kLinks> link{};
+  for (auto& l : link) l = {kMax - 2, kMax - 1, orc::kFirst};  // between two unused slots: inert
+  int i = 4;
+  for (; i + 6 < argc && std::strcmp(argv[i], "link") != 0 && n < kMax - 2; i += 7, ++n) {
+    char** a = argv + i;
+    g_mods[n] = {a[0], std::atoll(a[1]), std::atoll(a[2]), std::atoll(a[3]), std::atoll(a[4]),
+                 std::atoi(a[5]), std::atoi(a[6])};
+  }
+  for (; i + 3 < argc && std::strcmp(argv[i], "link") == 0 && links < kLinks; i += 4, ++links)
+    link[links] = {std::atoi(argv[i + 1]), std::atoi(argv[i + 2]), std::atoi(argv[i + 3])};
+  if (argc < 4 || i != argc) {
+    std::fprintf(stderr, "usage: %s TIMELINE HORIZON_US TICK_US [NAME PERIOD OFFSET LO HI PROC RANK]... "
+                         "[link W R KIND]...\n", argv[0]);
     return 2;
   }
-  const int n = (argc - 4) / 7;
   const orc::Micros horizon = std::atoll(argv[2]), tick = std::atoll(argv[3]);
-  for (int i = 0; i < kMax; ++i) {
-    if (i < n) {
-      char** a = argv + 4 + 7 * i;
-      g_mods[i] = {a[0], std::atoll(a[1]), std::atoll(a[2]), std::atoll(a[3]), std::atoll(a[4]),
-                   std::atoi(a[5]), std::atoi(a[6])};
-    } else {
-      g_mods[i] = {"unused", horizon + tick, 0, 0, 0, 0, kMax + i};
-    }
-  }
-  static orc::TimedScheduler<kMax, kProcs, 0> sched(g_mods, {});
+  for (int k = n; k < kMax; ++k) g_mods[k] = {"unused", horizon + tick, 0, 0, 0, 0, kMax + k};
+  static orc::TimedScheduler<kMax, kProcs, kLinks> sched(g_mods, link);
   if (!sched.open_timeline(argv[1])) return 3;
   int reactions = 0;
   auto start = [&](int, orc::Micros) noexcept {};
