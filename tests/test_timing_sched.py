@@ -89,7 +89,7 @@ def random_set(rng: random.Random) -> list[RtTask]:
     tasks = []
     for i in range(rng.randint(3, 6)):
         period = rng.choice(periods) * 1000
-        tasks.append((f"M{i}", period, rng.randint(1, period // 2500 + 1) * 500, rng.choice(procs)))
+        tasks.append((f"M{i}", period, rng.randint(1, period // 1500 + 1) * 500, rng.choice(procs)))
     ranked = []
     for name, period, wcet, proc in tasks:  # rate-monotonic, declaration order on ties
         rank = sum(1 for n, p, _, q in tasks if q == proc and (p, n) < (period, name))
