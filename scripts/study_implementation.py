@@ -116,6 +116,28 @@ def table(runs: dict[str, Run]) -> str:
     return md_table(head, rows) + "\n"
 
 
+def findings(runs: dict[str, Run]) -> list[str]:
+    lo, pa = runs["logical"], runs["paper"]
+    out = [f"Paper's timing: in logical time the peak |qdot| is {lo.peak_qd:.2f} rad/s and the peak torque "
+           f"{lo.peak_tau:.1f} N m; timed (outputs at completion, so CO uses the values of the modules below it "
+           f"from the previous period and the plant gets each torque at the next 1 ms step) "
+           f"{pa.peak_qd:.2f} rad/s and {pa.peak_tau:.1f} N m; max |O6 - O6d| {mm(lo.summary['max_pos_err'])} -> "
+           f"{mm(pa.summary['max_pos_err'])} mm. CO's simulated worst response ({timeline_stats(pa)[0]} ms) is "
+           f"its first job, which waits for the first values of TF, JD, JL and TD; the analysis' R_CO "
+           f"({analysis('paper')[1]} ms) is that of every later job."]
+    for key in ("S2_CO50", "S2_CO90", "S2_CO110"):
+        r = runs[key]
+        n = sum((r.summary.get("deadline_misses") or {}).values())
+        out.append(f"{label(key)}: {'no deadline miss' if n == 0 else f'{n} deadline misses'}, peak |qdot| "
+                   f"{r.peak_qd:.2f} rad/s (joint {r.peak_joint}), peak torque {r.peak_tau:.1f} N m, "
+                   f"final |O6 - O6d| {mm(r.summary['final_pos_err'])} mm ({r.summary['end_reason']}).")
+    tg = runs["S2_TG_CPU1"]
+    out.append(f"TG on cpu1: R_CO {analysis('paper')[1]} -> {analysis('S2_TG_CPU1')[1]} ms (TG no longer "
+               f"preempts the 10 ms modules), peak |qdot| {tg.peak_qd:.2f} rad/s; with CO at 9 ms it frees "
+               f"cpu0 of TG's {90 / 15000 * 100:.1f} %.")
+    return out
+
+
 def plot(runs: dict[str, Run]) -> None:
     import matplotlib
 
@@ -156,7 +178,8 @@ def main() -> int:
         print(f"wrote {SPEC.relative_to(ROOT)}", file=sys.stderr)
         return 0
     runs = run_all()
-    text = "_Printed by `scripts/study_implementation.py`._\n\n" + table(runs)
+    text = ("_Printed by `scripts/study_implementation.py`._\n\n" + table(runs) + "\n"
+            + "\n".join(f"- {line}" for line in findings(runs)) + "\n")
     print(text)
     if not args.no_plots:
         plot(runs)
