@@ -82,3 +82,13 @@ def test_chain_latency_hand_computed() -> None:
 def test_chains_are_every_simple_path() -> None:
     edges = {"A": ["B", "C"], "B": ["D"], "C": ["D", "A"], "D": []}
     assert chains(edges, ["A"], {"D"}) == [("A", "B", "D"), ("A", "C", "D")]
+
+
+def test_chains_are_bounded_on_a_dense_graph() -> None:
+    from orc.timing.analysis import MAX_CHAINS
+
+    names = [f"M{i}" for i in range(24)]  # every edge forward: 2^22 paths from M0 to M23
+    edges = {a: names[i + 1:] for i, a in enumerate(names)}
+    assert len(chains(edges, ["M0"], {"M23"})) == MAX_CHAINS
+    # no way to the sink: the search stops after MAX_STEPS extensions all the same
+    assert chains(edges, ["M0"], {"nowhere"}) == []

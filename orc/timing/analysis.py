@@ -94,12 +94,21 @@ def chain_latency(chain: Sequence[RtTask], resp: dict[str, int | None], plant_pe
     return total + plant_period
 
 
+MAX_CHAINS = 10_000  # bounded time on a dense graph: the first chains found, in order
+MAX_STEPS = 200_000  # paths extended, found or not
+
+
 def chains(edges: dict[str, list[str]], sources: Sequence[str], sinks: set[str]) -> list[tuple[str, ...]]:
     """Every simple path of the data-flow graph `edges` from a module in `sources` (reading
-    the plant) to one in `sinks` (driving the plant's command), in a deterministic order."""
+    the plant) to one in `sinks` (driving the plant's command), in a deterministic order; at
+    most MAX_CHAINS of them, within MAX_STEPS path extensions."""
     out: list[tuple[str, ...]] = []
+    steps = [0]
 
     def walk(path: tuple[str, ...]) -> None:
+        steps[0] += 1
+        if len(out) >= MAX_CHAINS or steps[0] > MAX_STEPS:
+            return
         if path[-1] in sinks:
             out.append(path)
         for n in edges.get(path[-1], []):
