@@ -105,3 +105,27 @@ def _check_latency(task: ir.RobotTask, s: Schedule, spans: dict[str, Span], sink
             path = " -> ".join((plant, *worst.modules, plant))
             sink.warning(spans[m.name], f"the sensing-to-command latency through '{m.name}' can reach "
                                         f"{worst.latency} us ({path}), above its bound {bound} us")
+
+
+def schedule_report(task: ir.RobotTask) -> str:
+    """`orc check --schedule`: per processor its utilisation, each module's priority rank,
+    period, longest duration and response time (us), and the worst sensing-to-command chain."""
+    s = analyse(task)
+    plant = next(m.name for m in task.modules if m.role == "plant")
+    lines = [f"{task.name}: fixed-priority preemptive scheduling (docs/timing.md)"]
+    for proc in task.processors:
+        mine = sorted((r for r in s.responses if r.task.processor == proc), key=lambda r: r.task.rank)
+        if not mine:
+            continue
+        lines.append(f"  {proc}: utilisation {100 * s.utilisation[proc]:.1f} %")
+        lines.append(f"    {'module':<12}{'rank':>5}{'period us':>11}{'duration us':>13}{'response us':>13}")
+        for r in mine:
+            t = r.task
+            resp = str(r.response) if r.response is not None else f"> {t.period}"
+            lines.append(f"    {t.name:<12}{t.rank:>5}{t.period:>11}{t.wcet:>13}{resp:>13}")
+    bounded = [c for c in s.chains if c.latency is not None]
+    if bounded:
+        worst = max(bounded, key=lambda c: c.latency or 0)
+        lines.append(f"  worst sensing-to-command latency {worst.latency} us: "
+                     + " -> ".join((plant, *worst.modules, plant)))
+    return "\n".join(lines)

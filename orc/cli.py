@@ -37,6 +37,8 @@ def _command(sub: Any, name: str, helptext: str, example: str) -> argparse.Argum
 def _check_dump(sub: Any) -> None:
     c = _command(sub, "check", "parse and check .rt files", "orc check specs/shoulder_2.rt")
     c.add_argument("files", nargs="+", metavar="FILE", help="specs or robot files ('-': the standard input)")
+    c.add_argument("--schedule", action="store_true", help="also print each task's schedulability "
+                   "analysis (docs/timing.md; default: off)")
     _root(c)
     d = _command(sub, "dump", "print one pipeline stage as canonical text",
                  "orc dump --stage ir specs/wrist_2.rt --set SING.det_s=0")

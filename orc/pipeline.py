@@ -136,6 +136,10 @@ def cmd_check(args: argparse.Namespace) -> int:
         print_diagnostics(diagnostics, sources)
         if any(d.severity is Severity.ERROR for d in diagnostics):
             status = 1
+        elif getattr(args, "schedule", False) and program.tasks:
+            from .check_schedule import schedule_report  # docs/timing.md
+
+            print("\n".join(schedule_report(t) for t in program.tasks))
     return status
 
 

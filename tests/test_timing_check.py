@@ -64,3 +64,18 @@ def test_ranges_and_offsets(tmp_path: Path) -> None:
 def test_unknown_deadline_event_is_still_an_error(tmp_path: Path) -> None:
     got = check(tmp_path, "exception PR.deadline_miss : T3;")  # the plant is not scheduled
     assert ("ERROR", "no observer emits event 'PR.deadline_miss'") in got
+
+
+def test_check_schedule_prints_the_analysis() -> None:
+    import subprocess
+    import sys
+
+    proc = subprocess.run([sys.executable, "-m", "orc", "check", "--schedule", "specs/shoulder_2.rt"],
+                          cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    lines = proc.stdout.splitlines()
+    assert "  cpu0: utilisation 12.6 %" in lines  # 90/15000 + 300/10000 + 9 x 100/10000
+    # CO below TG only: 300 + 90; LIM below all: 9 x 100 + 300 + 90 + 100
+    assert any(line.split()[:5] == ["CO", "1", "10000", "300", "390"] for line in lines)
+    assert any(line.split()[:5] == ["LIM", "10", "10000", "100", "1290"] for line in lines)
+    assert lines[-1] == "  worst sensing-to-command latency 14350 us: PR -> DIF -> TF -> JD -> JL -> CO -> PR"
