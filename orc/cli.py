@@ -69,6 +69,8 @@ def _compile_run(sub: Any) -> None:
         if name == "run":
             r.add_argument("--timeline", action="store_true", help="--timed, and draw the Gantt chart "
                            "of trace_timeline.csv (default: off)")
+            r.add_argument("--seed", type=int, metavar="N", help="--timed: the seed of the durations drawn "
+                           "in a range (default: 1)")
             r.add_argument("--quiet", action="store_true", help="no progress, no summary table (default: off)")
             r.add_argument("--plots", action="store_true", help="also write PNG plots (default: off)")
             r.add_argument("--fail-on", metavar="KINDS",

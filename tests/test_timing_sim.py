@@ -84,7 +84,7 @@ def test_cli_timeline(zero: Path, tmp_path: Path) -> None:
     import sys
 
     out = tmp_path / "run"
-    proc = subprocess.run([sys.executable, "-m", "orc", "run", ZERO, "--timeline", "-o", str(out), "--quiet"],
+    proc = subprocess.run([sys.executable, "-m", "orc", "run", ZERO, "--timeline", "--seed", "3", "-o", str(out), "--quiet"],
                           cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert proc.returncode == 0, proc.stderr
     assert (out / "trace_timeline.csv").read_text() == (zero / "trace_timeline.csv").read_text()

@@ -39,7 +39,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     if not args.quiet:
         print(f"orc: {'reusing' if cached else 'built'} {binary}", file=sys.stderr)
     try:
-        summary = simulate(binary, out, quiet=args.quiet, timeline=compiled.context.timed is not None)
+        timed = compiled.context.timed is not None
+        summary = simulate(binary, out, quiet=args.quiet, timeline=timed, seed=getattr(args, "seed", None) if timed else None)
     except RunError as err:
         return error(f"{err}; previous results in {out} left as they were")
     except OSError as err:  # the output folder: a file, read-only, a trace.csv that is a folder

@@ -17,11 +17,12 @@ class RunError(Exception):
 
 
 def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False,
-             t_max: float | None = None, timeline: bool = False) -> dict[str, Any]:
+             t_max: float | None = None, timeline: bool = False, seed: int | None = None) -> dict[str, Any]:
     """Runs `binary`, writes out/trace.csv and out/summary.json atomically, returns the summary.
 
     `t_max` (s): end the run at this simulated time if the task's own limit is later.
-    `timeline`: a timed simulator's out/trace_timeline.csv too (docs/timing.md)."""
+    `timeline`: a timed simulator's out/trace_timeline.csv too, `seed` its generator of durations
+    (docs/timing.md)."""
     out.mkdir(parents=True, exist_ok=True)
     proc_mod.clean_stale(out)  # the temporary files of a run killed with SIGKILL
     tag = f".tmp-{os.getpid()}"
@@ -36,6 +37,8 @@ def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False,
     jobs = out / ("trace_timeline.csv" + tag)
     if timeline:
         cmd += ["--timeline", str(jobs)]
+    if seed is not None:
+        cmd += ["--seed", str(seed)]
     try:
         proc = proc_mod.run(cmd, stderr=subprocess.PIPE if quiet else None, text=True)
         if proc.returncode != 0:
