@@ -38,6 +38,8 @@ def _command(sub: Any, name: str, helptext: str, example: str) -> argparse.Argum
 def _check_dump(sub: Any) -> None:
     c = _command(sub, "check", "parse and check .rt files", "orc check specs/shoulder_2.rt")
     c.add_argument("files", nargs="+", metavar="FILE", help="specs or robot files ('-': the standard input)")
+    c.add_argument("--schedule", action="store_true", help="also print each task's schedulability "
+                   "analysis (docs/timing.md; default: off)")
     _root(c)
     d = _command(sub, "dump", "print one pipeline stage as canonical text",
                  "orc dump --stage ir specs/wrist_2.rt --set SING.det_s=0")
@@ -63,7 +65,13 @@ def _compile_run(sub: Any) -> None:
         r.add_argument("--horizon", metavar="DURATION",
                        help="the longest simulated run allowed, e.g. '3 h' (default: 2 h)")
         _root(r)
+        r.add_argument("--timed", action="store_true", help="simulate the implementation: durations, "
+                       "processors, priorities (docs/timing.md; default: logical time)")
         if name == "run":
+            r.add_argument("--timeline", action="store_true", help="--timed, and draw the Gantt chart "
+                           "of trace_timeline.csv (default: off)")
+            r.add_argument("--seed", type=int, metavar="N", help="--timed: the seed of the durations drawn "
+                           "in a range (default: 1)")
             r.add_argument("--quiet", action="store_true", help="no progress, no summary table (default: off)")
             r.add_argument("--plots", action="store_true", help="also write PNG plots (default: off)")
             r.add_argument("--fail-on", metavar="KINDS",

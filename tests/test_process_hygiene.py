@@ -142,7 +142,8 @@ def test_an_interrupted_build_leaves_no_temporary_folder_and_no_make(tmp_path: P
     assert orc.wait(timeout=20) == 128 + signal.SIGTERM
     time.sleep(0.2)
     assert not _alive(make)
-    assert [p.name for p in cache_dir.iterdir()] == []
+    # nothing but the entry's advisory lock file (orc/sim/cache.py entry_lock): no tmp folder
+    assert [p.name for p in cache_dir.iterdir() if not p.name.endswith(".lock")] == []
 
 
 def test_a_damaged_cache_entry_is_reported_and_rebuilt(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
