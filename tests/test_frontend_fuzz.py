@@ -31,7 +31,8 @@ TOKEN = re.compile(r"\s+|[A-Za-z_][A-Za-z0-9_]*|\d+(?:\.\d*)?(?:[eE][+-]?\d+)?|\
 HEADER = re.compile(r"^[^:]+:\d+:\d+: (error|warning|note): ")
 GUTTER = re.compile(r"^ +(\d+ )?\| ")
 SUMMARY = re.compile(r"^\d+ errors? generated\.$")
-FUZZ = settings(max_examples=500, deadline=None, derandomize=True, database=None,
+# deadline: a hang detector, not a speed test (a loaded 2-core CI machine runs a case 10x slower)
+FUZZ = settings(max_examples=500, deadline=30000, derandomize=True, database=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 HUGE = ("1e999", "-1e999", "9" * 400, "1e-400", "0.0", "-0", "123456789012345678901234567890",
         "1e308 * 1e308", "pi/0")
@@ -118,7 +119,7 @@ def test_mutated_specs_give_diagnostics_not_tracebacks(tree: Path, mutant: tuple
     _check_mutant(tree, *mutant)
 
 
-@settings(max_examples=40, deadline=None, derandomize=True, database=None,
+@settings(max_examples=40, deadline=30000, derandomize=True, database=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.text(alphabet=st.sampled_from(list("[](){};:.=-+*/^,\"abTMq01 \n")), max_size=200))
 def test_random_text_gives_diagnostics_not_tracebacks(tree: Path, text: str) -> None:
@@ -126,7 +127,7 @@ def test_random_text_gives_diagnostics_not_tracebacks(tree: Path, text: str) -> 
     assert_well_formed(*run_in_process(["check", "specs/random.rt"]))
 
 
-@settings(max_examples=40, deadline=None, derandomize=True, database=None,
+@settings(max_examples=40, deadline=30000, derandomize=True, database=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(st.text(max_size=40))
 def test_random_set_values_give_diagnostics(tree: Path, value: str) -> None:
