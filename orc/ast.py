@@ -204,6 +204,25 @@ class TraceDecl:
 
 
 @dataclass(frozen=True, slots=True)
+class LimitDecl:
+    """`limit saturation = 100 ms;`, `limit tracking TF.e = 0.05;`: a numerical fault's bound."""
+
+    kind: str  # saturation | velocity | tracking (orc/check_faults.py)
+    kind_span: Span
+    port: Endpoint | None  # tracking: the error port
+    value: Value
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class HorizonDecl:
+    """`horizon 30 s;`: the longest run of the task (orc/check_bounds.py)."""
+
+    value: Value
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
 class ExceptionDecl:
     event: EventRef
     kind: str  # as written: T1 | T2 | T3
@@ -250,7 +269,7 @@ class PropertyDecl:
 
 
 TaskItem = (PropertyDecl | ModuleDecl | ConnectionDecl | Override | Precondition | Postcondition | ExceptionDecl
-            | TimingBlock | Behavior | TraceDecl)
+            | TimingBlock | Behavior | TraceDecl | LimitDecl | HorizonDecl)
 
 
 @dataclass(frozen=True, slots=True)

@@ -4,7 +4,8 @@ Logical time is int64 microseconds (`orc::Micros`). The run of a task lasts unti
 the motion its classes command (the sum of a class's `motion` parameter: the trajectory
 generators' `durations`) plus MOTION_MARGIN_US; that must fit in the *horizon*: by default
 DEFAULT_HORIZON_US (2 h of simulated time, which covers every experiment and the soak run),
-`orc run --horizon DURATION` to change it for one run. Beyond it: an error at the span of the
+a task's `horizon DURATION;` declaration to change it for the task (orc/check_faults.py reads
+it, with its span), `orc run --horizon DURATION` for one run (it wins over the declaration). Beyond it: an error at the span of the
 parameter, at check time, before anything is generated or built.
 """
 from __future__ import annotations
@@ -50,7 +51,8 @@ def run_end_us(task: ir.RobotTask) -> tuple[float, ir.Module | None]:
 
 
 def check_horizon(task: ir.RobotTask, sink: DiagnosticSink, horizon_us: int | None = None) -> None:
-    horizon = DEFAULT_HORIZON_US if horizon_us is None else horizon_us
+    declared = task.horizon_us if task.horizon_us is not None else DEFAULT_HORIZON_US
+    horizon = declared if horizon_us is None else horizon_us
     end, m = run_end_us(task)
     if end <= horizon or m is None:
         return
@@ -61,4 +63,4 @@ def check_horizon(task: ir.RobotTask, sink: DiagnosticSink, horizon_us: int | No
     sink.error(p.span, f"'{m.name}.{param}' add up to {total:.6g} s: the run (the motion and "
                        f"{MOTION_MARGIN_US / 1e6:g} s after it) would end after the horizon of "
                        f"{horizon / 1e6:g} s; shorten the motion, or give a longer horizon with "
-                       "`orc run --horizon DURATION`")
+                       "`horizon DURATION;` in the task or `orc run --horizon DURATION`")

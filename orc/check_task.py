@@ -20,6 +20,7 @@ from .check_events import (
     declared_events,
     warn_unhandled,
 )
+from .check_faults import check_horizon_decl, default_handlers, task_faults
 from .check_params import check_params, port_shape
 from .check_timing import check_timing, tick_and_processors
 from .classes import CLASSES, USER, unit_of
@@ -97,6 +98,8 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
     _check_inputs_driven(modules, connections, {(c.dst.module, c.dst.port) for c in conn_decls}, sink)
     events = collect_events(modules, decls, sink)
     silent = declared_events(decls) - set(events)  # declared, but with errors reported
+    limits, faults, unarmed = task_faults(items, modules, robot, env.consts, events, decl.span, sink)
+    silent |= unarmed
     pre = check_event_refs([i for i in items if isinstance(i, ast.Precondition)], events, silent, sink)
     post = check_event_refs([i for i in items if isinstance(i, ast.Postcondition)], events, silent, sink)
     exceptions = tuple(x for x in (check_exception(e, modules, events, robot, env.tasks, env.consts, sink, silent)
@@ -104,6 +107,8 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
     check_duplicate_handlers(exceptions, sink)
     behaviors = [i for i in items if isinstance(i, ast.Behavior)]
     handled = {e.event.name for e in items if isinstance(e, ast.ExceptionDecl)}  # even failed ones
+    exceptions += default_handlers(faults, handled, decl.span)
+    handled |= set(faults)
     warn_unhandled(events, pre + post + tuple(sorted(handled)), behaviors, sink)
     if len(behaviors) > 1:
         sink.error(behaviors[1].span, "a robot task has at most one 'behavior' block")
@@ -116,7 +121,8 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
         tick_us, behaviors[0].body if behaviors else None,
         behaviors[0].mode if behaviors else "parallel", decl.span, decl.span.path,
         tuple(p.module for p in items if isinstance(p, ast.PropertyDecl)),
-        _check_trace([i for i in items if isinstance(i, ast.TraceDecl)], modules, sink))
+        _check_trace([i for i in items if isinstance(i, ast.TraceDecl)], modules, sink),
+        limits, check_horizon_decl(items, env.consts, sink))
     _check_runnable(decl, task, sink)
     return None if sink.has_errors else task
 

@@ -178,6 +178,7 @@ class ExceptionHandler:
     actions: tuple[ParamAction, ...]  # T1 only
     recovery: str | None  # T2: the robot task to activate
     span: Span
+    default: bool = False  # orc's own T3 for a numerical fault the spec does not handle
 
 
 @dataclass(frozen=True, slots=True)
@@ -187,6 +188,25 @@ class TracePort:
     module: str
     port: str
     span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class TrackingLimit:
+    """`limit tracking M.p = b;`: orc_tracking when the largest |component| of M.p exceeds b (SI)."""
+
+    module: str
+    port: str
+    bound: float
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class FaultLimits:
+    """The bounds of the numerical-fault guards a task declares (orc/check_faults.py)."""
+
+    saturation_us: int | None = None  # orc_saturation: a joint saturated this long, in a row
+    velocity: tuple[float, ...] | None = None  # orc_velocity: per joint, rad/s or m/s
+    tracking: tuple[TrackingLimit, ...] = ()
 
 
 @dataclass(frozen=True, slots=True)
@@ -207,6 +227,8 @@ class RobotTask:
     source_path: str  # the spec as given on the command line (relative), for banners
     properties: tuple[es.Module, ...] = ()  # observers checked by `orc verify`
     trace: tuple[TracePort, ...] = ()  # `trace` declarations, in order
+    limits: FaultLimits = FaultLimits()  # `limit` declarations
+    horizon_us: int | None = None  # `horizon` declaration
 
     def module(self, name: str) -> Module | None:
         return next((m for m in self.modules if m.name == name), None)

@@ -163,6 +163,13 @@ class _ToAst(Transformer[Token, Any]):
     def trace_decl(self, meta: Any, c: list[Any]) -> ast.TraceDecl:
         return ast.TraceDecl(tuple(c), self._span(meta))
 
+    def limit_decl(self, meta: Any, c: list[Any]) -> ast.LimitDecl:
+        port = c[1] if len(c) == 3 else None
+        return ast.LimitDecl(_str(c[0]), self._tspan(c[0]), port, c[-1], self._span(meta))
+
+    def horizon_decl(self, meta: Any, c: list[Any]) -> ast.HorizonDecl:
+        return ast.HorizonDecl(c[0], self._span(meta))
+
     def actions(self, meta: Any, c: list[Any]) -> tuple[str, Any]:
         return ("actions", tuple(c))
 

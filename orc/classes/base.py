@@ -147,6 +147,8 @@ class ClassUnit:
     # user modules: rewrite the generic member context (ports and parameters from the spec)
     adapt: Callable[[ir.RobotTask, ir.Module, ModuleContext], ModuleContext] | None = None
     ports_from_spec: bool = False
+    # numerical faults the template raises: (event, bool member compute() sets), orc/check_faults.py
+    faults: tuple[tuple[str, str], ...] = ()
     folder: Path = field(default=Path("."))  # set by the registry
 
     def port(self, name: str) -> PortSpec | None:

@@ -16,7 +16,7 @@ from .. import ir
 from ..check_bounds import run_end_us
 from ..classes import COLUMN_GROUPS, Column, Contribution, Metric, unit_of
 from ..classes.base import joint_unit
-from . import atr, names
+from . import atr, faults, names
 from .model import (
     EventHook,
     MetricContext,
@@ -30,7 +30,7 @@ from .model import (
 from .modules import module_context
 from .probes import port_columns, probe_columns
 
-BASE_RUNTIME = ("types.hpp", "csv.hpp", "sched.hpp", "run.hpp")
+BASE_RUNTIME = ("types.hpp", "csv.hpp", "faults.hpp", "sched.hpp", "run.hpp")
 
 
 def banner(task: ir.RobotTask) -> str:
@@ -205,12 +205,15 @@ def build_context(task: ir.RobotTask) -> TaskContext:
     mods = {m.name: module_context(task, m, text) for m in task.modules}
     contribs = {m.name: unit_of(m.cls).contribute(task, m, mods[m.name]) for m in task.modules}
     base = math.gcd(*([m.timing.period_us for m in task.modules]))
-    events = _event_names(task)
+    events = _event_names(task) + faults.fault_event_names(task)
     event_index = {e: i for i, e in enumerate(events)}
+    ports = faults.port_table(task, mods)
     steps = [Step(m.name, mods[m.name].var, m.timing.period_us, 0, _copies(task, m),
-                  _event_hooks(task, m, mods[m.name], event_index))
+                  _event_hooks(task, m, mods[m.name], event_index)
+                  + faults.step_hooks(task, m, mods[m.name], ports, event_index))
              for m in _order(task, plant_ir.name)]
     plant = _plant(task, mods, base)
+    outputs = atr.outputs(task)
     contributed, renamed = _contributed_columns(task, contribs)
     columns = _plant_columns(task, plant) + contributed + _declared_columns(task, mods)
     trace_period = _command_period(task, plant_ir)
@@ -227,14 +230,15 @@ def build_context(task: ir.RobotTask) -> TaskContext:
         trace_period_us=trace_period, brake_h=names.dbl(trace_period * 1e-6),
         modules=[mods[m.name] for m in task.modules], steps=steps, plant=plant,
         atr={"cls": names.task_class(task.name), "var": "atr", "header": "atr.hpp",
-             "outputs": atr.outputs(task)},
+             "outputs": outputs},
         sim={"state_type": "Sim", "state": "g_sim", "trace": "trace", "aux": "aux"},
         columns=[TraceColumn(c.name, c.expr, c.unit) for c in columns],
         probes=probe_columns(task, mods),
         metrics=_metrics(task, columns, contribs, renamed, events), event_names=events,
         preconditions=[{"name": names.event_text(e), "index": event_index[names.event_text(e)]}
                        for e in task.preconditions],
-        extra_files=extra)
+        extra_files=extra,
+        faults=faults.fault_context(task, mods, plant, ports, event_index, faults.event_chars(events, outputs)))
 
 
 def dump_context(task: ir.RobotTask) -> str:

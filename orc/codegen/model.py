@@ -134,6 +134,7 @@ class TaskContext:
     event_names: list[str]
     preconditions: list[dict[str, Any]]  # {name, index}: a pre-condition event, its first-instant slot
     extra_files: dict[str, str] = field(default_factory=dict)
+    faults: dict[str, Any] = field(default_factory=dict)  # orc/codegen/faults.py fault_context
 
 
 def to_json(ctx: TaskContext) -> str:

@@ -151,7 +151,8 @@ def _doc(task: RobotTask, idents: dict[str, str]) -> tuple[str, ...]:
         elif x.kind == "T2":
             lines.append(f"T2 {ident}: emit T2_{ident} and KillRT; recovery task '{x.recovery}'")
         else:
-            lines.append(f"T3 {ident}: emit T3_{ident}, KillRT and SafeStop (fatal)")
+            by = " (orc's default for a numerical fault)" if x.default else ""
+            lines.append(f"T3 {ident}: emit T3_{ident}, KillRT and SafeStop (fatal){by}")
     if task.postconditions:
         lines.append("post-conditions: " + ", ".join(idents[p] for p in task.postconditions)
                      + " (any one emits GoodEnd)")

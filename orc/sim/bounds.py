@@ -9,8 +9,11 @@ rows and columns, before the build.
 from __future__ import annotations
 
 import os
+from typing import Any
 
 from ..codegen.model import TaskContext
+from ..diagnostics import DiagnosticSink
+from ..source import SourceFile
 
 DEFAULT_MAX_TRACE_BYTES = 4 * 1024**3
 NUMBER_CHARS = 25
@@ -40,3 +43,22 @@ def trace_too_large(ctx: TaskContext) -> str | None:
     return (f"the trace of this run could take {size / 1e6:.0f} MB ({rows} rows of {cols} numbers, "
             f"to t = {ctx.t_max_us / 1e6:g} s), more than the limit of {limit / 1e6:.0f} MB "
             "(ORC_MAX_TRACE_BYTES); shorten the run or lengthen the command's period")
+
+
+def sim_arguments(inject: str | None, compiled: Any) -> list[str] | int:
+    """The simulator's bounded-run arguments: the trace cap it enforces itself (end reason
+    `trace_limit`), and a validated `--inject` (orc/sim/inject.py); exit status 1 after
+    printing the diagnostics of a bad `--inject`."""
+    out = ["--max-trace-bytes", str(max_trace_bytes())]
+    if inject is None:
+        return out
+    from ..pipeline import print_diagnostics
+    from .inject import parse_injection
+
+    sink = DiagnosticSink()
+    sources: dict[str, SourceFile] = {}
+    injection = parse_injection(inject, compiled.context, sink, sources)
+    if injection is None:
+        print_diagnostics(sink.items, sources)
+        return 1
+    return out + ["--inject", injection.argument()]

@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from ..compile_cli import compile_args, error, spec_stem
-from .bounds import trace_too_large
+from .bounds import sim_arguments, trace_too_large
 from .build import BuildError, build
 from .outcome import EXIT_BUILD, FailOnError, end_line, exit_code, joints_at_bounds, parse_fail_on
 from .run import RunError, read_description, simulate, summary_table
@@ -30,6 +30,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     too_large = trace_too_large(compiled.context)
     if too_large:
         return error(too_large)
+    extra = sim_arguments(getattr(args, "inject", None), compiled)  # checked before the build
+    if isinstance(extra, int):
+        return extra
     try:
         binary, cached = build(compiled.files)
     except BuildError as err:
@@ -39,14 +42,15 @@ def cmd_run(args: argparse.Namespace) -> int:
     if not args.quiet:
         print(f"orc: {'reusing' if cached else 'built'} {binary}", file=sys.stderr)
     try:
-        summary = simulate(binary, out, quiet=args.quiet)
+        summary = simulate(binary, out, quiet=args.quiet, extra=extra)
     except RunError as err:
         return error(f"{err}; previous results in {out} left as they were")
     except OSError as err:  # the output folder: a file, read-only, a trace.csv that is a folder
         return error(f"cannot write the results in '{out}': {err.strerror or err}")
     _report(args, summary, compiled.task, out)
     t1 = frozenset(h.event for h in compiled.task.exceptions if h.kind == "T1")
-    code = exit_code(summary, fail_on, t1)
+    defaults = frozenset(h.event for h in compiled.task.exceptions if h.default)
+    code = exit_code(summary, fail_on, t1, defaults)
     if code:
         print(f"orc: the run failed (exit {code}): {end_line(summary)}", file=sys.stderr)
     return code

@@ -16,9 +16,10 @@ EXIT_DIVERGED = 4  # the simulation diverged
 EXIT_NOT_STARTED = 5  # the pre-conditions never held: the task never started
 EXIT_TIME_LIMIT = 6  # the run reached its time limit
 EXIT_FAIL_ON = 7  # a handled exception listed in `--fail-on`
+EXIT_FAULT = 8  # a numerical fault the spec does not handle stopped the run (orc's default T3)
 
 _BY_REASON = {"diverged": EXIT_DIVERGED, "precondition_not_met": EXIT_NOT_STARTED,
-              "time_limit": EXIT_TIME_LIMIT}
+              "time_limit": EXIT_TIME_LIMIT, "trace_limit": EXIT_TIME_LIMIT}
 FAIL_ON_KINDS = ("T1", "T2", "T3")
 
 
@@ -38,12 +39,15 @@ def parse_fail_on(text: str | None) -> frozenset[str]:
 
 
 def exit_code(summary: dict[str, Any], fail_on: frozenset[str] = frozenset(),
-              t1_events: frozenset[str] = frozenset()) -> int:
-    """The exit code of `orc run` for a finished run; `t1_events`: the events T1 handlers read."""
+              t1_events: frozenset[str] = frozenset(), default_faults: frozenset[str] = frozenset()) -> int:
+    """The exit code of `orc run` for a finished run; `t1_events`: the events T1 handlers read;
+    `default_faults`: the fault events orc's own T3 handles (the spec does not)."""
     reason = str(summary.get("end_reason", ""))
     if reason in _BY_REASON:
         return _BY_REASON[reason]
-    kind = reason.split(":", 1)[0]
+    kind, _, event = reason.partition(":")
+    if kind == "T3" and event in default_faults:
+        return EXIT_FAULT
     if kind in ("T2", "T3") and kind in fail_on:
         return EXIT_FAIL_ON
     fired = {name for name, t in (summary.get("events") or {}).items() if t is not None}
@@ -69,6 +73,8 @@ def end_line(s: dict[str, Any]) -> str:
     if t_event is None:
         return f"{head} at t = {t_end:.3f} s"
     by = f" (emitted by {s['end_by']})" if s.get("end_by") else ""
+    if s["end_reason"] == "T3:orc_nan" and s.get("nan_port"):
+        by = f" (not finite: {s['nan_port']})"
     if abs(float(t_event) - t_end) < 5e-7:
         return f"{head} at t = {t_event:.3f} s{by}"
     return f"{head} at t = {t_event:.3f} s{by}; run ended at t = {t_end:.3f} s"

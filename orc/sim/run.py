@@ -17,10 +17,11 @@ class RunError(Exception):
 
 
 def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False,
-             t_max: float | None = None) -> dict[str, Any]:
+             t_max: float | None = None, extra: list[str] | None = None) -> dict[str, Any]:
     """Runs `binary`, writes out/trace.csv and out/summary.json atomically, returns the summary.
 
-    `t_max` (s): end the run at this simulated time if the task's own limit is later."""
+    `t_max` (s): end the run at this simulated time if the task's own limit is later; `extra`:
+    more simulator arguments (orc/sim/bounds.py sim_arguments: the trace cap, an injection)."""
     out.mkdir(parents=True, exist_ok=True)
     proc_mod.clean_stale(out)  # the temporary files of a run killed with SIGKILL
     tag = f".tmp-{os.getpid()}"
@@ -32,6 +33,7 @@ def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False,
         cmd.append("--quiet")
     if t_max is not None:
         cmd += ["--t-max", repr(float(t_max))]
+    cmd += extra or []
     try:
         proc = proc_mod.run(cmd, stderr=subprocess.PIPE if quiet else None, text=True)
         if proc.returncode != 0:
@@ -52,7 +54,8 @@ def read_description(out: Path) -> dict[str, Any] | None:
 
 
 _RUN_KEYS = ("spec", "task", "end_reason", "t_end", "t_event", "end_by", "warnings", "allocations_in_loop",
-             "sim_wall_s", "trace_sha256", "trace_bytes")
+             "sim_wall_s", "trace_sha256", "trace_bytes",
+             "saturation_count", "nan_port")
 
 
 def _scaled(value: float | list[float] | None, unit: str) -> str:
@@ -82,7 +85,9 @@ def _joint_rows(s: dict[str, Any], joints: list[dict[str, str]]) -> list[str]:
             + "   " + " ".join(sorted(set(speed))),
             "  max |torque|                " + "".join(_cell(v, 2) for v in s["max_tau"])
             + "   " + " ".join(sorted(set(force))),
-            "  joint units                 " + "".join(f"{u:>9}" for u in units)]
+            "  joint units                 " + "".join(f"{u:>9}" for u in units)] + (
+            ["  saturated (plant steps)     " + "".join(f"{int(v):>9d}" for v in s["saturation_count"])]
+            if isinstance(s.get("saturation_count"), list) and len(s["saturation_count"]) == n else [])
 
 
 def summary_table(s: dict[str, Any], described: dict[str, Any] | None = None) -> str:

@@ -1,4 +1,7 @@
-"""JL_SE3: the inverse of the task Jacobian, as its Cholesky factor (never an explicit inverse)."""
+"""JL_SE3: the inverse of the task Jacobian, as its Cholesky factor (never an explicit inverse).
+
+A pivot <= 0 (dedq not positive definite) raises the fault event `orc_pivot` (orc/check_faults.py);
+the factor is then clamped (orc/chol.hpp) so the release stays finite."""
 from __future__ import annotations
 
 from ..base import ClassUnit, PortSpec
@@ -9,4 +12,5 @@ UNIT = ClassUnit(
     (PortSpec("dedq", "in", "mat6"), PortSpec("L", "out", "mat6")),
     (),
     "inverse of the task Jacobian, as its Cholesky factor (never an explicit inverse)",
-    "JL_SE3.hpp.j2", runtime=("chol.hpp",), check=check_six_joints)
+    "JL_SE3.hpp.j2", runtime=("chol.hpp",), check=check_six_joints,
+    build=lambda task, m, mc: {"pivot": "pivot_fault"}, faults=(("orc_pivot", "pivot_fault"),))

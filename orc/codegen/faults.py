@@ -1,0 +1,79 @@
+"""The numerical-fault guards of the generated simulator (orc/check_faults.py decides which
+faults a task has; templates/runtime/orc/faults.hpp holds the checks).
+
+Generic: every numeric output port of every module is checked for NaN or infinity after the
+module's release (`faults.nonfinite`, one call per module) and, for the plant, after its sample;
+a class's own faults (`ClassUnit.faults`) are flags its template sets; the tracking limits are
+checked after the release of their module; saturation and joint speed once per instant, after
+the plant's sample. Each guard is an EventHook: the scheduler raises its event like an
+observer's. The port table (`port_names`) numbers the ports for `--inject nan:` and
+`sensor_dropout:` (orc/sim/inject.py maps a port name to its index; the binary sees numbers).
+"""
+from __future__ import annotations
+
+from typing import Any
+
+from .. import ir
+from ..check_faults import NAN, SATURATION, TRACKING, VELOCITY
+from ..classes import unit_of
+from . import names
+from .model import EventHook, ModuleContext, PlantContext
+
+
+def fault_event_names(task: ir.RobotTask) -> list[str]:
+    """The fault events of the task (names with orc's reserved prefix), for the event table."""
+    return [e.name for e in task.events if e.name.startswith("orc_")]
+
+
+def port_table(task: ir.RobotTask, mods: dict[str, ModuleContext]) -> list[tuple[str, str, str]]:
+    """(module, port, C++ expression) of every numeric output port, in declaration order."""
+    return [(m.name, pm.port, f"S.{mods[m.name].var}.{pm.member}") for m in task.modules
+            for pm in mods[m.name].outputs if pm.ctype != "bool"]
+
+
+def _first(table: list[tuple[str, str, str]], module: str) -> tuple[int, list[str]]:
+    rows = [(i, expr) for i, (m, _, expr) in enumerate(table) if m == module]
+    return (rows[0][0] if rows else -1), [expr for _, expr in rows]
+
+
+def step_hooks(task: ir.RobotTask, m: ir.Module, mc: ModuleContext, table: list[tuple[str, str, str]],
+               event_index: dict[str, int]) -> list[EventHook]:
+    """The guards run after module m's release: NaN/infinity, the class's faults, tracking."""
+    out: list[EventHook] = []
+    first, exprs = _first(table, m.name)
+    if exprs:
+        out.append(EventHook(f"faults.nonfinite(t, {first}, {', '.join(exprs)})", NAN, NAN, event_index[NAN]))
+    for event, member in unit_of(m.cls).faults:
+        out.append(EventHook(f"S.{mc.var}.{member}", names.ident(event, "event"), event, event_index[event]))
+    for k, lim in enumerate(task.limits.tracking):
+        if lim.module == m.name:
+            cond = f"faults.tracking({k}, S.{mc.var}.{mc.io[lim.port]}, {names.dbl(lim.bound)})"
+            out.append(EventHook(cond, TRACKING, TRACKING, event_index[TRACKING]))
+    return out
+
+
+def fault_context(task: ir.RobotTask, mods: dict[str, ModuleContext], plant: PlantContext,
+                  table: list[tuple[str, str, str]], event_index: dict[str, int],
+                  event_chars: int) -> dict[str, Any]:
+    """What task.cpp.j2 reads: the guard object, the per-instant statements and hooks."""
+    first, exprs = _first(table, plant.name)
+    after_sample = [f"faults.sensors(t, {first}, {', '.join(exprs)});"] if exprs else []
+    instant = [EventHook(f"faults.nonfinite(t, {first}, {', '.join(exprs)})", NAN, NAN, event_index[NAN])] if exprs else []
+    lim = task.limits
+    if lim.velocity is not None:
+        instant.append(EventHook(f"faults.overspeed(S.{plant.var}.{plant.qd})", VELOCITY, VELOCITY, event_index[VELOCITY]))
+    if lim.saturation_us is not None:
+        instant.append(EventHook("faults.saturated_long()", SATURATION, SATURATION, event_index[SATURATION]))
+    speed = lim.velocity if lim.velocity is not None else (0.0,) * task.robot.dof
+    return {
+        "type": f"orc::FaultGuards<Robot::nq, {len(table)}, {len(lim.tracking)}>",
+        "args": f"args.inject, {lim.saturation_us or 0}, {plant.period_us}, "
+                f"{{ {', '.join(names.dbl(v) for v in speed)} }}, {names.boolean(lim.velocity is not None)}",
+        "port_names": [names.json_in_c_string(f"{m}.{p}") for m, p, _ in table],
+        "after_sample": after_sample, "instant": instant, "event_chars": event_chars}
+
+
+def event_chars(event_names: list[str], outputs: list[dict[str, Any]]) -> int:
+    """Bytes of the longest `events` cell: every event and scheduled automaton output once,
+    each with a separator, and the terminating NUL (EventList never holds a name twice)."""
+    return sum(len(e) + 1 for e in event_names) + sum(len(o["name"]) + 1 for o in outputs) + 1
