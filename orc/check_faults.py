@@ -17,6 +17,8 @@ never clash with a spec's events. They are inputs of the ATR like any event:
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 from . import ast, ir
 from .check_timing import _us
 from .classes import unit_of
@@ -155,7 +157,7 @@ def _tracking(d: ast.LimitDecl, modules: dict[str, ir.Module], consts: Consts,
     return ir.TrackingLimit(m.name, port.name, bound, d.span)
 
 
-def task_faults(items: list[object], modules: dict[str, ir.Module], robot: ir.Robot, consts: Consts,
+def task_faults(items: Sequence[object], modules: dict[str, ir.Module], robot: ir.Robot, consts: Consts,
                 events: dict[str, ir.Event], span: Span, sink: DiagnosticSink
                 ) -> tuple[ir.FaultLimits, dict[str, ir.Event], set[str]]:
     """The task's limits and fault events (added to `events`), and the names of unarmed faults
@@ -173,7 +175,7 @@ def task_faults(items: list[object], modules: dict[str, ir.Module], robot: ir.Ro
     return limits, faults, silent
 
 
-def check_horizon_decl(items: list[object], consts: Consts, sink: DiagnosticSink) -> int | None:
+def check_horizon_decl(items: Sequence[object], consts: Consts, sink: DiagnosticSink) -> int | None:
     """A task's `horizon D;` (the derived task's wins over its base's), in microseconds."""
     decls = [i for i in items if isinstance(i, ast.HorizonDecl)]
     horizon = None

@@ -140,6 +140,16 @@ def with_start(plant: ir.Module, robot: ir.Robot, consts: Consts) -> Consts:
 
 
 
+def _check_case_collision(m: ast.ModuleDecl, seen: dict[str, ast.ModuleDecl], sink: DiagnosticSink) -> None:
+    """Each module is a generated file `mt_<name>.hpp`: two names differing only by case would
+    be one file on a case-insensitive file system (macOS, Windows), so they are an error."""
+    other = next((d for n, d in seen.items() if n.casefold() == m.name.casefold()), None)
+    if other is not None:
+        sink.error(m.name_span, f"module '{m.name}' differs from module '{other.name}' only by case: their "
+                                "generated files would be one file on a case-insensitive file system",
+                   sink.note(other.name_span, "the other module is declared here"))
+
+
 def _check_module_decls(decls: list[ast.ModuleDecl], robot: ir.Robot,
                         sink: DiagnosticSink) -> tuple[dict[str, ast.ModuleDecl], set[str]]:
     """Modules by name, and those with a class error (kept unbuilt, so that nothing cascades)."""
@@ -151,6 +161,7 @@ def _check_module_decls(decls: list[ast.ModuleDecl], robot: ir.Robot,
             sink.error(m.name_span, f"duplicate module '{m.name}'", sink.note(out[m.name].name_span, "first declared here"))
             continue
         check_identifier(m.name, m.name_span, "module", sink)
+        _check_case_collision(m, out, sink)
         if m.cls != USER:
             spec = CLASSES.get(m.cls)
             if spec is None:

@@ -19,6 +19,8 @@ public:
         in_TG_done_ = false;
         in_init_ok_ = false;
         in_joint_lim_ = false;
+        in_orc_nan_ = false;
+        in_orc_pivot_ = false;
         in_sing_in_ = false;
         in_sing_out_ = false;
         clear_outputs();
@@ -28,6 +30,8 @@ public:
     void input_TG_done() noexcept { in_TG_done_ = true; }
     void input_init_ok() noexcept { in_init_ok_ = true; }
     void input_joint_lim() noexcept { in_joint_lim_ = true; }
+    void input_orc_nan() noexcept { in_orc_nan_ = true; }
+    void input_orc_pivot() noexcept { in_orc_pivot_ = true; }
     void input_sing_in() noexcept { in_sing_in_ = true; }
     void input_sing_out() noexcept { in_sing_out_ = true; }
 
@@ -38,7 +42,7 @@ public:
         case 0:  // boot
             if (!in_start_) {
                 state_ = 0;  // boot
-            } else if (in_start_ && !in_TG_done_ && in_init_ok_ && !in_joint_lim_) {
+            } else if (in_start_ && !in_TG_done_ && in_init_ok_ && !in_joint_lim_ && !in_orc_nan_ && !in_orc_pivot_) {
                 out_Activate_ = true;
                 out_T1_sing_in_ = in_sing_in_;
                 out_T1_sing_out_ = in_sing_out_;
@@ -47,32 +51,36 @@ public:
                 state_ = 2;  // s2
             } else {
                 out_Activate_ = true;
-                out_GoodEnd_ = !in_joint_lim_;
-                out_KillRT_ = in_joint_lim_;
-                out_SafeStop_ = in_joint_lim_;
+                out_GoodEnd_ = !in_joint_lim_ && !in_orc_nan_ && !in_orc_pivot_;
+                out_KillRT_ = in_joint_lim_ || in_orc_nan_ || in_orc_pivot_;
+                out_SafeStop_ = in_joint_lim_ || in_orc_nan_ || in_orc_pivot_;
                 out_T1_sing_in_ = in_sing_in_;
                 out_T1_sing_out_ = in_sing_out_;
                 out_T3_joint_lim_ = in_joint_lim_;
+                out_T3_orc_nan_ = in_orc_nan_;
+                out_T3_orc_pivot_ = in_orc_pivot_;
                 state_ = 3;  // final
             }
             break;
-        case 1:  // s1: pause @101:3; pause @102:3; await joint_lim @103:3; await TG_done @11:1
-            if (!in_TG_done_ && !in_joint_lim_) {
+        case 1:  // s1: pause @101:3; pause @102:3; await joint_lim @103:3; await orc_nan @11:1; await orc_pivot @11:1; await TG_done @11:1
+            if (!in_TG_done_ && !in_joint_lim_ && !in_orc_nan_ && !in_orc_pivot_) {
                 out_T1_sing_in_ = in_sing_in_;
                 out_T1_sing_out_ = in_sing_out_;
                 state_ = 1;  // s1
             } else {
-                out_GoodEnd_ = !in_joint_lim_;
-                out_KillRT_ = in_joint_lim_;
-                out_SafeStop_ = in_joint_lim_;
+                out_GoodEnd_ = !in_joint_lim_ && !in_orc_nan_ && !in_orc_pivot_;
+                out_KillRT_ = in_joint_lim_ || in_orc_nan_ || in_orc_pivot_;
+                out_SafeStop_ = in_joint_lim_ || in_orc_nan_ || in_orc_pivot_;
                 out_T1_sing_in_ = in_sing_in_;
                 out_T1_sing_out_ = in_sing_out_;
                 out_T3_joint_lim_ = in_joint_lim_;
+                out_T3_orc_nan_ = in_orc_nan_;
+                out_T3_orc_pivot_ = in_orc_pivot_;
                 state_ = 3;  // final
             }
             break;
         case 2:  // s2: await init_ok @11:1
-            if (!in_TG_done_ && in_init_ok_ && !in_joint_lim_) {
+            if (!in_TG_done_ && in_init_ok_ && !in_joint_lim_ && !in_orc_nan_ && !in_orc_pivot_) {
                 out_Activate_ = true;
                 out_T1_sing_in_ = in_sing_in_;
                 out_T1_sing_out_ = in_sing_out_;
@@ -81,12 +89,14 @@ public:
                 state_ = 2;  // s2
             } else {
                 out_Activate_ = true;
-                out_GoodEnd_ = !in_joint_lim_;
-                out_KillRT_ = in_joint_lim_;
-                out_SafeStop_ = in_joint_lim_;
+                out_GoodEnd_ = !in_joint_lim_ && !in_orc_nan_ && !in_orc_pivot_;
+                out_KillRT_ = in_joint_lim_ || in_orc_nan_ || in_orc_pivot_;
+                out_SafeStop_ = in_joint_lim_ || in_orc_nan_ || in_orc_pivot_;
                 out_T1_sing_in_ = in_sing_in_;
                 out_T1_sing_out_ = in_sing_out_;
                 out_T3_joint_lim_ = in_joint_lim_;
+                out_T3_orc_nan_ = in_orc_nan_;
+                out_T3_orc_pivot_ = in_orc_pivot_;
                 state_ = 3;  // final
             }
             break;
@@ -99,6 +109,8 @@ public:
         in_TG_done_ = false;
         in_init_ok_ = false;
         in_joint_lim_ = false;
+        in_orc_nan_ = false;
+        in_orc_pivot_ = false;
         in_sing_in_ = false;
         in_sing_out_ = false;
     }
@@ -110,6 +122,8 @@ public:
     bool output_T1_sing_in() const noexcept { return out_T1_sing_in_; }
     bool output_T1_sing_out() const noexcept { return out_T1_sing_out_; }
     bool output_T3_joint_lim() const noexcept { return out_T3_joint_lim_; }
+    bool output_T3_orc_nan() const noexcept { return out_T3_orc_nan_; }
+    bool output_T3_orc_pivot() const noexcept { return out_T3_orc_pivot_; }
 
     int state() const noexcept { return state_; }
     const char* state_name() const noexcept {
@@ -127,6 +141,8 @@ private:
         out_T1_sing_in_ = false;
         out_T1_sing_out_ = false;
         out_T3_joint_lim_ = false;
+        out_T3_orc_nan_ = false;
+        out_T3_orc_pivot_ = false;
     }
 
     int state_ = 0;
@@ -134,6 +150,8 @@ private:
     bool in_TG_done_ = false;
     bool in_init_ok_ = false;
     bool in_joint_lim_ = false;
+    bool in_orc_nan_ = false;
+    bool in_orc_pivot_ = false;
     bool in_sing_in_ = false;
     bool in_sing_out_ = false;
     bool out_Activate_ = false;
@@ -143,4 +161,6 @@ private:
     bool out_T1_sing_in_ = false;
     bool out_T1_sing_out_ = false;
     bool out_T3_joint_lim_ = false;
+    bool out_T3_orc_nan_ = false;
+    bool out_T3_orc_pivot_ = false;
 };

@@ -15,6 +15,7 @@
 #include "orc/chol.hpp"
 #include "orc/control.hpp"
 #include "orc/csv.hpp"
+#include "orc/faults.hpp"
 #include "orc/filters.hpp"
 #include "orc/lambda.hpp"
 #include "orc/plant.hpp"
@@ -62,7 +63,29 @@ constexpr const char* kTimeLimit = "time_limit";  // the end reason until anothe
 constexpr const char* kNotStarted = "precondition_not_met";  // time limit before Activate
 constexpr int kColumns = 43;
 constexpr int kProbes = 195;
-constexpr int kEvents = 6;
+constexpr int kEvents = 8;
+using Faults = orc::FaultGuards<Robot::nq, 19, 0>;  // numerical-fault guards (orc/faults.hpp)
+const char* const kPortNames[] = {  // JSON text of each guarded output port, for summary.json
+  "TG.Rd",
+  "TG.dRd",
+  "TG.ddRd",
+  "KIN.x",
+  "KIN.o4",
+  "DIF.J",
+  "DIF.detJ",
+  "DIF.sigma_min",
+  "TF.e",
+  "TF.lambda",
+  "TF.dlambda",
+  "TF.y",
+  "TF.dy",
+  "JD.dedq",
+  "JL.L",
+  "TD.dedt",
+  "CO.Gamma",
+  "PR.q",
+  "PR.qd",
+};
 using MetricTable = orc::MetricTable<16, 7>;
 
 struct Sim {
@@ -334,6 +357,8 @@ const char* const kEventNames[kEvents] = {
   "sing_in",
   "sing_out",
   "joint_lim",
+  "orc_nan",
+  "orc_pivot",
 };
 
 /// Values of the trace row at instant t (in the order of kColumnNames).
@@ -588,7 +613,7 @@ void probe_row(orc::Micros t, orc::CsvWriter& w) noexcept {
 /// summary.json: run facts, per-joint peaks, class metrics, first instant of every event.
 bool write_summary(const char* path, const char* end_reason, double t_end, orc::Micros t_event,
                    const char* end_by, double wall, int warnings, long allocations, const MetricTable& mt,
-                   const std::array<orc::Micros, kEvents + 1>& first) noexcept {
+                   const std::array<orc::Micros, kEvents + 1>& first, const Faults& faults) noexcept {
   orc::JsonWriter j;
   if (!j.open(path)) return false;
   j.raw("spec", "specs/shoulder_3.rt");
@@ -611,6 +636,7 @@ bool write_summary(const char* path, const char* end_reason, double t_end, orc::
   j.time("start", first[1]);
   j.time("init_ok", first[2]);
   j.end();
+  faults.write(j, kPortNames);
   j.integer("warnings", warnings);
   if (allocations >= 0) j.integer("allocations_in_loop", allocations);
   j.num("sim_wall_s", wall);
@@ -633,7 +659,8 @@ int main(int argc, char** argv) {
   orc::write_names(S.trace, kColumnNames, kColumns, true);
   const bool aux = args.aux != nullptr && S.aux.open(args.aux);
   if (aux) orc::write_names(S.aux, kProbeNames, kProbes, false);
-  orc::EventList events;
+  orc::EventList<161> events;
+  Faults faults(args.inject, 0, 1000, { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 }, false);
   std::array<orc::Micros, kEvents + 1> first_us;  // first instant of each event (us), -1: never
   first_us.fill(-1);
   std::array<double, kColumns> row{};
@@ -663,6 +690,13 @@ int main(int argc, char** argv) {
     S.m_PR.sample();
     events.clear();
     bool reacted = false;
+    faults.sensors(t, 17, S.m_PR.out_q, S.m_PR.out_qd);
+    if (faults.nonfinite(t, 17, S.m_PR.out_q, S.m_PR.out_qd)) {  // a numerical fault (orc/faults.hpp)
+      S.atr.input_orc_nan();
+      events.add("orc_nan");
+      if (first_us[6] < 0) first_us[6] = t;
+      reacted = true;
+    }
     if (orc::released(t, 15000, 0)) {  // TG
       warnings += S.m_TG.compute(t, t_act) != orc::kOk;
       if (S.m_TG.ev[0]) {
@@ -675,16 +709,31 @@ int main(int argc, char** argv) {
         events.add("TG.done");
         if (first_us[0] < 0) first_us[0] = t;
       }
+      if (faults.nonfinite(t, 0, S.m_TG.out_Rd, S.m_TG.out_dRd, S.m_TG.out_ddRd)) {
+        S.atr.input_orc_nan();
+        events.add("orc_nan");
+        if (first_us[6] < 0) first_us[6] = t;
+      }
       reacted = true;
     }
     if (orc::released(t, 10000, 0)) {  // KIN
       S.m_KIN.in_q = S.m_PR.out_q;
       warnings += S.m_KIN.compute(t, t_act) != orc::kOk;
+      if (faults.nonfinite(t, 3, S.m_KIN.out_x, S.m_KIN.out_o4)) {
+        S.atr.input_orc_nan();
+        events.add("orc_nan");
+        if (first_us[6] < 0) first_us[6] = t;
+      }
       reacted = true;
     }
     if (orc::released(t, 10000, 0)) {  // DIF
       S.m_DIF.in_q = S.m_PR.out_q;
       warnings += S.m_DIF.compute(t, t_act) != orc::kOk;
+      if (faults.nonfinite(t, 5, S.m_DIF.out_J, S.m_DIF.out_detJ, S.m_DIF.out_sigma_min)) {
+        S.atr.input_orc_nan();
+        events.add("orc_nan");
+        if (first_us[6] < 0) first_us[6] = t;
+      }
       reacted = true;
     }
     if (orc::released(t, 10000, 0)) {  // TF
@@ -693,6 +742,11 @@ int main(int argc, char** argv) {
       S.m_TF.in_J = S.m_DIF.out_J;
       S.m_TF.in_Rd = S.m_TG.out_Rd;
       warnings += S.m_TF.compute(t, t_act) != orc::kOk;
+      if (faults.nonfinite(t, 8, S.m_TF.out_e, S.m_TF.out_lambda, S.m_TF.out_dlambda, S.m_TF.out_y, S.m_TF.out_dy)) {
+        S.atr.input_orc_nan();
+        events.add("orc_nan");
+        if (first_us[6] < 0) first_us[6] = t;
+      }
       reacted = true;
     }
     if (orc::released(t, 10000, 0)) {  // JD
@@ -701,11 +755,26 @@ int main(int argc, char** argv) {
       S.m_JD.in_Rd = S.m_TG.out_Rd;
       S.m_JD.in_lambda = S.m_TF.out_lambda;
       warnings += S.m_JD.compute(t, t_act) != orc::kOk;
+      if (faults.nonfinite(t, 13, S.m_JD.out_dedq)) {
+        S.atr.input_orc_nan();
+        events.add("orc_nan");
+        if (first_us[6] < 0) first_us[6] = t;
+      }
       reacted = true;
     }
     if (orc::released(t, 10000, 0)) {  // JL
       S.m_JL.in_dedq = S.m_JD.out_dedq;
       warnings += S.m_JL.compute(t, t_act) != orc::kOk;
+      if (faults.nonfinite(t, 14, S.m_JL.out_L)) {
+        S.atr.input_orc_nan();
+        events.add("orc_nan");
+        if (first_us[6] < 0) first_us[6] = t;
+      }
+      if (S.m_JL.pivot_fault) {
+        S.atr.input_orc_pivot();
+        events.add("orc_pivot");
+        if (first_us[7] < 0) first_us[7] = t;
+      }
       reacted = true;
     }
     if (orc::released(t, 10000, 0)) {  // TD
@@ -719,6 +788,11 @@ int main(int argc, char** argv) {
       S.m_TD.in_y = S.m_TF.out_y;
       S.m_TD.in_dy = S.m_TF.out_dy;
       warnings += S.m_TD.compute(t, t_act) != orc::kOk;
+      if (faults.nonfinite(t, 15, S.m_TD.out_dedt)) {
+        S.atr.input_orc_nan();
+        events.add("orc_nan");
+        if (first_us[6] < 0) first_us[6] = t;
+      }
       reacted = true;
     }
     if (orc::released(t, 10000, 0)) {  // CO
@@ -729,6 +803,11 @@ int main(int argc, char** argv) {
       S.m_CO.in_L = S.m_JL.out_L;
       S.m_CO.in_dedt = S.m_TD.out_dedt;
       warnings += S.m_CO.compute(t, t_act) != orc::kOk;
+      if (faults.nonfinite(t, 16, S.m_CO.out_Gamma)) {
+        S.atr.input_orc_nan();
+        events.add("orc_nan");
+        if (first_us[6] < 0) first_us[6] = t;
+      }
       reacted = true;
     }
     if (orc::released(t, 10000, 0)) {  // PREC
@@ -793,6 +872,20 @@ int main(int argc, char** argv) {
         t_event = t;
         end_by = "LIM";
       }
+      if (S.atr.output_T3_orc_nan()) {
+        events.add("T3_orc_nan");
+        end_reason = "T3:orc_nan";
+        braking = true;
+        t_event = t;
+        end_by = "";
+      }
+      if (S.atr.output_T3_orc_pivot()) {
+        events.add("T3_orc_pivot");
+        end_reason = "T3:orc_pivot";
+        braking = true;
+        t_event = t;
+        end_by = "JL";
+      }
       if (S.atr.output_SafeStop()) {
         events.add("SafeStop");
         braking = true;
@@ -814,8 +907,9 @@ int main(int argc, char** argv) {
     }
     if (orc::released(t, 1000, 0)) {  // PR: the command it holds
       S.m_PR.in_Gamma = S.m_CO.out_Gamma;
-      const Robot::Vec& cmd = braking ? tau_brake : S.m_PR.in_Gamma;
+      const Robot::Vec& cmd = faults.command(braking ? tau_brake : S.m_PR.in_Gamma, t);
       tau_applied = active ? S.m_PR.applied(cmd) : Robot::Vec::Zero();
+      faults.saturation(cmd, tau_applied, active);
     }
     const bool trace_instant = orc::released(t, 10000, 0);
     if (t >= 6500000 || (args.t_max_us >= 0 && t >= args.t_max_us)) ended = true;
@@ -832,6 +926,10 @@ int main(int argc, char** argv) {
       w.str(events.c_str());
       w.end_row();
       if (aux) probe_row(t, S.aux);
+      if (args.max_trace_bytes >= 0 && w.bytes() > args.max_trace_bytes) {
+        end_reason = "trace_limit";  // the trace-size cap (orc/sim/bounds.py): rows kept up to here
+        ended = true;
+      }
       if (S.m_PR.diverged()) {
         end_reason = "diverged";
         ended = true;
@@ -854,7 +952,7 @@ int main(int argc, char** argv) {
   if (aux) S.aux.close();
   if (end_reason == kTimeLimit && !active) end_reason = kNotStarted;  // pointers: no string compare
   if (!trace_ok || !write_summary(args.summary, end_reason, orc::seconds(t - 1000), t_event, end_by,
-                                  wall, warnings, allocations, metrics, first_us)) {
+                                  wall, warnings, allocations, metrics, first_us, faults)) {
     std::fprintf(stderr, "orc: error: cannot write the trace or '%s'\n", args.summary);
     return 3;
   }

@@ -10,7 +10,7 @@ import jinja2
 
 from .. import classes, ir, resources, templating
 from ..files import write_tree
-from . import atr, context
+from . import atr, context, names
 from .model import TaskContext, to_json
 
 __all__ = ["content_hash", "generate", "render_files", "runtime_files", "write_tree"]
@@ -72,7 +72,18 @@ def render_files(task: ir.RobotTask, ctx: TaskContext,
     files.update(runtime_files(task))
     files["context.json"] = to_json(ctx)
     files["trace.json"] = trace_description(task, ctx)
+    _no_case_collision(files)
     return dict(sorted(files.items()))
+
+
+def _no_case_collision(files: dict[str, str]) -> None:
+    """Generated names are distinct letter case aside (the checker ensures it for modules and
+    user bodies; prefixes separate the rest): a last guard before a case-insensitive disk."""
+    seen: dict[str, str] = {}
+    for name in files:
+        other = seen.setdefault(name.casefold(), name)
+        if other != name:
+            raise names.CodegenError(f"generated files '{other}' and '{name}' differ only by case")
 
 
 def generate(task: ir.RobotTask) -> dict[str, str]:

@@ -69,7 +69,8 @@ def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
 
 
 def check_task_bodies(task: ir.RobotTask, sink: Any) -> None:
-    """Two user modules whose different bodies share a basename would overwrite each other."""
+    """Two user modules whose different bodies share a basename, or basenames differing only by
+    letter case (one file on a case-insensitive file system), would overwrite each other."""
     seen: dict[str, tuple[ir.Module, str]] = {}
     for m in task.modules:
         if m.user_source is None:
@@ -78,11 +79,12 @@ def check_task_bodies(task: ir.RobotTask, sink: Any) -> None:
             name, text = user_body(m)
         except BodyError:
             continue  # reported by _check
-        if name in seen and seen[name][1] != text:
+        key = name.casefold()  # one file on a case-insensitive file system
+        if key in seen and seen[key][1] != text:
             sink.error(m.span, f"module '{m.name}': two different body files are named "
-                               f"'{name.removeprefix('user/')}'; rename one",
-                       sink.note(seen[name][0].span, "the other one is used here"))
-        seen.setdefault(name, (m, text))
+                               f"'{name.removeprefix('user/')}' (letter case aside); rename one",
+                       sink.note(seen[key][0].span, "the other one is used here"))
+        seen.setdefault(key, (m, text))
 
 
 def _param(m: ir.Module, prm: ir.Param) -> tuple[ParamMember, bool]:
