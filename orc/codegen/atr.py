@@ -29,8 +29,9 @@ def outputs(task: ir.RobotTask) -> list[dict[str, Any]]:
             out.append({"name": f"T2_{ident}", "stmts": [f'end_reason = "T2:{text}";', "ended = true;",
                                                           *_fired(task, (h.event,))]})
         else:
-            out.append({"name": f"T3_{ident}", "stmts": [f'end_reason = "T3:{text}";', "braking = true;",
-                                                          *_fired(task, (h.event,))]})
+            # several T3 in one instant (a NaN reaching a pivot): the first handler listed names the end
+            first = [f'  {x}' for x in (f'end_reason = "T3:{text}";', *_fired(task, (h.event,)))]
+            out.append({"name": f"T3_{ident}", "stmts": ["if (!braking) {", *first, "}", "braking = true;"]})
     out.append({"name": "SafeStop", "stmts": ["braking = true;"]})
     out.append({"name": "GoodEnd", "stmts": ['end_reason = "good_end";', "ended = true;",
                                              *_fired(task, task.postconditions)]})

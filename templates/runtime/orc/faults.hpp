@@ -125,7 +125,7 @@ class FaultGuards {
   /// Entering the region where a joint is faster than its bound.
   bool overspeed(const Vec& qd) noexcept {
     bool over = false;
-    for (int i = 0; i < NQ; ++i) over |= !(std::fabs(qd(i)) <= speed_[i]);
+    for (int i = 0; i < NQ; ++i) over |= std::fabs(qd(i)) > speed_[i];  // NaN: the plant's diverged()
     const bool entering = speed_armed_ && over && !over_;
     over_ = over;
     return entering;
@@ -133,7 +133,7 @@ class FaultGuards {
   /// Entering the region where limit k's port has a component beyond its bound.
   template <class Port>
   bool tracking(int k, const Port& e, double bound) noexcept {
-    const bool over = !(max_abs(e) <= bound);
+    const bool over = max_abs(e) > bound;  // NaN: orc_nan's guard, not this one
     const bool entering = over && !track_over_[k];
     track_over_[k] = over;
     return entering;
