@@ -867,24 +867,30 @@ int main(int argc, char** argv) {
       }
       if (S.atr.output_T3_joint_lim()) {
         events.add("T3_joint_lim");
-        end_reason = "T3:joint_lim";
+        if (!braking) {
+          end_reason = "T3:joint_lim";
+          t_event = t;
+          end_by = "LIM";
+        }
         braking = true;
-        t_event = t;
-        end_by = "LIM";
       }
       if (S.atr.output_T3_orc_nan()) {
         events.add("T3_orc_nan");
-        end_reason = "T3:orc_nan";
+        if (!braking) {
+          end_reason = "T3:orc_nan";
+          t_event = t;
+          end_by = "";
+        }
         braking = true;
-        t_event = t;
-        end_by = "";
       }
       if (S.atr.output_T3_orc_pivot()) {
         events.add("T3_orc_pivot");
-        end_reason = "T3:orc_pivot";
+        if (!braking) {
+          end_reason = "T3:orc_pivot";
+          t_event = t;
+          end_by = "JL";
+        }
         braking = true;
-        t_event = t;
-        end_by = "JL";
       }
       if (S.atr.output_SafeStop()) {
         events.add("SafeStop");
