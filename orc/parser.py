@@ -104,7 +104,7 @@ def syntax_diagnostic(err: UnexpectedInput, source: SourceFile) -> Diagnostic:
     expected = _expected(err)
     message = f"syntax error: unexpected {_found(err, source)}"
     if expected:
-        shown = expected if len(expected) <= 12 else expected[:12] + ["..."]
+        shown = expected if len(expected) <= 16 else expected[:16] + ["..."]
         message += ", expected " + ", ".join(shown)
     return Diagnostic(Severity.ERROR, Span(source.path, line, col, line, col + width), message)
 

@@ -21,7 +21,7 @@ from sim_runs import ROOT
 
 from orc import compile_file
 from orc.diagnostics import DiagnosticSink
-from orc.sim.build import build
+from orc.sim.build import build, toolchain
 from orc.sim.inject import parse_injection
 from orc.sim.outcome import EXIT_FAULT, EXIT_TIME_LIMIT, exit_code
 from orc.sim.run import simulate
@@ -178,6 +178,20 @@ def test_inject_diagnostics(faults_bin: tuple[Any, Path], text: str, col: int, m
     assert parse_injection(text, faults_bin[0].context, sink, {}) is None
     (d,) = sink.items
     assert d.span.col == col and message in d.message
+
+
+def test_fault_paths_clean_under_sanitizers(tmp_path: Path) -> None:
+    """Every guard and injection path of tests/specs/faults.rt built with ASan and UBSan (a
+    NaN written into a port, a pulse, a dropout, a T3 stop from each): no report, same ends."""
+    tc = toolchain("-fsanitize=address,undefined -fno-sanitize-recover=all -g", "-fsanitize=address,undefined")
+    tc = type(tc)(tc.cxx, tc.cxxflags.replace("-O2", "-O1"), tc.ldflags, tc.eigen)
+    c = _compiled(FAULTS)
+    sanitized = (c, build(c.files, tc)[0])
+    for i, (inject, reason) in enumerate((("nan:TF.e@1.2s", "T3:orc_nan"),
+                                          ("torque_pulse:3:300Nm@1.0s..1.1s", "T3:orc_saturation"),
+                                          ("sensor_dropout:q@1.5s..1.6s", "T3:orc_tracking"))):
+        summary, _ = _run(sanitized, tmp_path / str(i), inject)
+        assert summary["end_reason"] == reason
 
 
 DOC = ROOT / "docs" / "reliability.md"
