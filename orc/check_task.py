@@ -20,6 +20,7 @@ from .check_events import (
     declared_events,
     warn_unhandled,
 )
+from .check_faults import check_horizon_decl, default_handlers, task_faults
 from .check_params import check_params, port_shape
 from .check_schedule import check_schedule
 from .check_timing import check_timing, tick_and_processors
@@ -100,6 +101,8 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
     events = collect_events(modules, decls, sink)
     events.update(deadline_events(items, modules, events))  # `M.deadline_miss` (docs/timing.md)
     silent = declared_events(decls) - set(events)  # declared, but with errors reported
+    limits, faults, unarmed = task_faults(items, modules, robot, env.consts, events, decl.span, sink)
+    silent |= unarmed
     pre = check_event_refs([i for i in items if isinstance(i, ast.Precondition)], events, silent, sink)
     post = check_event_refs([i for i in items if isinstance(i, ast.Postcondition)], events, silent, sink)
     exceptions = tuple(x for x in (check_exception(e, modules, events, robot, env.tasks, env.consts, sink, silent)
@@ -107,6 +110,8 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
     check_duplicate_handlers(exceptions, sink)
     behaviors = [i for i in items if isinstance(i, ast.Behavior)]
     handled = {e.event.name for e in items if isinstance(e, ast.ExceptionDecl)}  # even failed ones
+    exceptions += default_handlers(faults, handled, decl.span)
+    handled |= set(faults)
     warn_unhandled(events, pre + post + tuple(sorted(handled)), behaviors, sink)
     if len(behaviors) > 1:
         sink.error(behaviors[1].span, "a robot task has at most one 'behavior' block")
@@ -119,7 +124,8 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
         tick_us, behaviors[0].body if behaviors else None,
         behaviors[0].mode if behaviors else "parallel", decl.span, decl.span.path,
         tuple(p.module for p in items if isinstance(p, ast.PropertyDecl)),
-        _check_trace([i for i in items if isinstance(i, ast.TraceDecl)], modules, sink))
+        _check_trace([i for i in items if isinstance(i, ast.TraceDecl)], modules, sink),
+        limits, check_horizon_decl(items, env.consts, sink))
     _check_runnable(decl, task, sink)
     if not sink.has_errors:
         check_schedule(task, overloaded(items), sink)  # utilisation, response times, latency
@@ -139,6 +145,16 @@ def with_start(plant: ir.Module, robot: ir.Robot, consts: Consts) -> Consts:
 
 
 
+def _check_case_collision(m: ast.ModuleDecl, seen: dict[str, ast.ModuleDecl], sink: DiagnosticSink) -> None:
+    """Each module is a generated file `mt_<name>.hpp`: two names differing only by case would
+    be one file on a case-insensitive file system (macOS, Windows), so they are an error."""
+    other = next((d for n, d in seen.items() if n.casefold() == m.name.casefold()), None)
+    if other is not None:
+        sink.error(m.name_span, f"module '{m.name}' differs from module '{other.name}' only by case: their "
+                                "generated files would be one file on a case-insensitive file system",
+                   sink.note(other.name_span, "the other module is declared here"))
+
+
 def _check_module_decls(decls: list[ast.ModuleDecl], robot: ir.Robot,
                         sink: DiagnosticSink) -> tuple[dict[str, ast.ModuleDecl], set[str]]:
     """Modules by name, and those with a class error (kept unbuilt, so that nothing cascades)."""
@@ -150,6 +166,7 @@ def _check_module_decls(decls: list[ast.ModuleDecl], robot: ir.Robot,
             sink.error(m.name_span, f"duplicate module '{m.name}'", sink.note(out[m.name].name_span, "first declared here"))
             continue
         check_identifier(m.name, m.name_span, "module", sink)
+        _check_case_collision(m, out, sink)
         if m.cls != USER:
             spec = CLASSES.get(m.cls)
             if spec is None:

@@ -9,9 +9,9 @@ from .esterel.cli import cmd_esterel, cmd_verify
 from .lsp.cli import cmd_lsp
 from .model.cli import cmd_model
 from .pipeline import cmd_check, cmd_dump
+from .plot.cli import cmd_graph, cmd_plot, cmd_report
 from .project.cli import cmd_test
 from .project.init import cmd_init
-from .plot.cli import cmd_graph, cmd_plot, cmd_report
 from .sim.cache import cmd_cache
 from .sim.cli import cmd_run
 

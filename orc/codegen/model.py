@@ -135,6 +135,7 @@ class TaskContext:
     preconditions: list[dict[str, Any]]  # {name, index}: a pre-condition event, its first-instant slot
     extra_files: dict[str, str] = field(default_factory=dict)
     timed: Any = None  # orc/codegen/timed.py TimedContext: the timed simulation, else None
+    faults: dict[str, Any] = field(default_factory=dict)  # orc/codegen/faults.py fault_context
 
 
 def to_json(ctx: TaskContext) -> str:

@@ -10,7 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from ..compile_cli import compile_args, error, spec_stem
-from .bounds import trace_too_large
+from .bounds import sim_arguments, trace_too_large
 from .build import BuildError, build
 from .outcome import EXIT_BUILD, FailOnError, end_line, exit_code, joints_at_bounds, parse_fail_on
 from .run import RunError, read_description, simulate, summary_table
@@ -30,6 +30,9 @@ def cmd_run(args: argparse.Namespace) -> int:
     too_large = trace_too_large(compiled.context)
     if too_large:
         return error(too_large)
+    extra = sim_arguments(getattr(args, "inject", None), compiled)  # checked before the build
+    if isinstance(extra, int):
+        return extra
     try:
         binary, cached = build(compiled.files, progress=not args.quiet)
     except BuildError as err:
@@ -40,7 +43,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(f"orc: {'reusing' if cached else 'built'} {binary}", file=sys.stderr)
     try:
         timed = compiled.context.timed is not None
-        summary = simulate(binary, out, quiet=args.quiet, timeline=timed, seed=getattr(args, "seed", None) if timed else None)
+        summary = simulate(binary, out, quiet=args.quiet, extra=extra, timeline=timed,
+                           seed=getattr(args, "seed", None) if timed else None)
     except RunError as err:
         return error(f"{err}; previous results in {out} left as they were")
     except OSError as err:  # the output folder: a file, read-only, a trace.csv that is a folder
@@ -52,7 +56,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         for p in draw_timeline(out, out):
             print(f"orc: wrote {p}")
     t1 = frozenset(h.event for h in compiled.task.exceptions if h.kind == "T1")
-    code = exit_code(summary, fail_on, t1)
+    defaults = frozenset(h.event for h in compiled.task.exceptions if h.default)
+    code = exit_code(summary, fail_on, t1, defaults)
     if code:
         print(f"orc: the run failed (exit {code}): {end_line(summary)}", file=sys.stderr)
     return code
