@@ -4,6 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .esterel import ast as es
+from .procedure.syntax import ProcedureDecl
 from .source import Span
 
 
@@ -272,3 +273,4 @@ class File:
     robots: tuple[RobotDecl, ...]
     tasks: tuple[TaskDecl, ...]
     span: Span
+    procedures: tuple[ProcedureDecl, ...] = ()  # orc/procedure/syntax.py

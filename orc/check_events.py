@@ -5,6 +5,7 @@ from . import ast, ir
 from .check_behavior import signals_tested
 from .check_params import check_action
 from .diagnostics import DiagnosticSink
+from .procedure.check import declared_robot
 from .source import Span
 from .values import Consts
 
@@ -93,6 +94,10 @@ def check_exception(e: ast.ExceptionDecl, modules: dict[str, ir.Module], events:
             ok = False
         elif name not in tasks or tasks[name].template:
             sink.error(span, f"unknown recovery robot task '{name}'")
+            ok = False
+        elif declared_robot(name, tasks) not in (None, robot.name):
+            sink.error(span, f"the recovery task '{name}' drives robot '{declared_robot(name, tasks)}', "
+                             f"not '{robot.name}' of the task it recovers")
             ok = False
     actions = tuple(a for a in (check_action(a, modules, robot, consts, sink) for a in e.actions) if a)
     if not ok or len(actions) != len(e.actions):

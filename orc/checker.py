@@ -6,6 +6,8 @@ from .check_robot import check_robot
 from .check_task import TaskEnv, check_task
 from .diagnostics import DiagnosticSink
 from .names import check_identifier
+from .procedure.check import check_procedure
+from .procedure.model import Procedure
 from .source import Span
 from .values import BROKEN, Consts, Q, fold
 
@@ -57,4 +59,19 @@ def check_program(files: list[ast.File], sink: DiagnosticSink,
             task = check_task(t, with_set if t.span.path == top else env, sink)
             if task is not None:
                 tasks.append(task)
-    return ir.Program(tuple(robots.values()), tuple(tasks))
+    procedures = check_procedures(files, robots, {t.name: t for t in tasks}, decls, seen, sink)
+    return ir.Program(tuple(robots.values()), tuple(tasks), procedures)
+
+
+def check_procedures(files: list[ast.File], robots: dict[str, ir.Robot], tasks: dict[str, ir.RobotTask],
+                     decls: dict[str, ast.TaskDecl], seen: dict[str, tuple[str, Span]],
+                     sink: DiagnosticSink) -> tuple[Procedure, ...]:
+    """Every `procedure` of the program (orc/procedure/check.py)."""
+    out = []
+    for f in files:
+        for p in f.procedures:
+            if _declare("procedure", p.name, p.name_span, seen, sink):
+                proc = check_procedure(p, robots, tasks, decls, sink)
+                if proc is not None:
+                    out.append(proc)
+    return tuple(out)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Union
+from typing import Any, Union
 
 from .esterel import ast as es
 from .source import Span
@@ -221,6 +221,7 @@ class Program:
 
     robots: tuple[Robot, ...]
     tasks: tuple[RobotTask, ...]
+    procedures: tuple[Any, ...] = ()  # orc.procedure.model.Procedure (docs/procedures.md)
 
 
 INF = math.inf

@@ -7,6 +7,7 @@ from lark import Token, Transformer, Tree, v_args
 
 from . import ast
 from .esterel.syntax import to_esterel_ast, to_esterel_module
+from .procedure.syntax import ProcedureDecl, ProcedureTransformer
 from .source import SourceFile, Span
 
 
@@ -15,7 +16,7 @@ def _str(tok: Token) -> str:
 
 
 @v_args(meta=True)
-class _ToAst(Transformer[Token, Any]):
+class _ToAst(ProcedureTransformer):
     def __init__(self, source: SourceFile):
         super().__init__(visit_tokens=False)
         self.src = source
@@ -245,7 +246,8 @@ class _ToAst(Transformer[Token, Any]):
             tuple(x for x in c if isinstance(x, ast.Const)),
             tuple(x for x in c if isinstance(x, ast.RobotDecl)),
             tuple(x for x in c if isinstance(x, ast.TaskDecl)),
-            Span(self.src.path, 1, 1, 1, 1))
+            Span(self.src.path, 1, 1, 1, 1),
+            tuple(x for x in c if isinstance(x, ProcedureDecl)))
 
 
 def to_ast(tree: Tree[Token], source: SourceFile) -> ast.File:
