@@ -23,6 +23,8 @@ from .esterel.atr import generate_atr
 from .esterel.automaton import Automaton
 from .esterel.automaton import build as build_automaton
 from .pipeline import check_file
+from .procedure.codegen import generate_procedure
+from .procedure.model import Procedure
 from .source import SourceFile
 
 
@@ -56,6 +58,13 @@ def compile_file(path: str, overrides: Sequence[str] = (), task: str | None = No
     program, sources, diagnostics = check_file(path, overrides, root, horizon_us)
     if any(d.severity is Severity.ERROR for d in diagnostics):
         raise CompileError(diagnostics, sources)
+    proc = choose_procedure(program, path, task)
+    if proc is not None:  # docs/procedures.md: one controller for the procedure and its tasks
+        try:
+            merged, module, aut, ctx, files = generate_procedure(proc)
+        except CompileError as err:
+            raise CompileError(err.diagnostics, sources) from None
+        return Compilation(program, merged, module, aut, ctx, files, tuple(diagnostics), sources)
     chosen = choose_task(program, path, task)
     try:
         esterel = generate_atr(chosen)
@@ -65,6 +74,14 @@ def compile_file(path: str, overrides: Sequence[str] = (), task: str | None = No
     context = build_context(chosen)
     files = render_files(chosen, context, automaton_files(chosen, context.banner, esterel, automaton))
     return Compilation(program, chosen, esterel, automaton, context, files, tuple(diagnostics), sources)
+
+
+def choose_procedure(program: ir.Program, path: str, name: str | None) -> Procedure | None:
+    """The procedure `name`, or the file's only own procedure when no name is given."""
+    if name is not None:
+        return next((p for p in program.procedures if p.name == name), None)
+    own = [p for p in program.procedures if _same_file(p.span.path, path)]
+    return own[0] if len(own) == 1 else None
 
 
 def choose_task(program: ir.Program, path: str, name: str | None) -> ir.RobotTask:

@@ -18,6 +18,7 @@ from .esterel.atr import generate_atr
 from .esterel.automaton import build as build_automaton
 from .loader import Loaded, load, project_root, read_source
 from .parser import _lark, parse
+from .procedure.stages import check_procedure_automata, dump_procedures
 from .source import SourceFile, Span
 from .stages import dump_later_stage
 from .to_ast import value_to_ast
@@ -90,6 +91,7 @@ def check_file(path: str, overrides: Sequence[str] = (), root: str | None = None
     program = check_program(loaded.files, check_sink, [s for s in sets if s is not None])
     _check_user_bodies(program, project_root(path, root), check_sink)
     _check_behaviors(program, check_sink)
+    check_procedure_automata(program, check_sink)
     for task in program.tasks:
         check_horizon(task, check_sink, horizon_us)
     return program, loaded.sources, _dedupe(load_sink.items + set_sink.items + check_sink.items)
@@ -153,6 +155,8 @@ def cmd_dump(args: argparse.Namespace) -> int:
     if any(d.severity is Severity.ERROR for d in diagnostics):
         print_diagnostics(diagnostics, sources)
         return 1
+    if dump_procedures(args.stage, program, args.file, args.task):  # docs/procedures.md
+        return 0
     tasks = select_tasks(program, args.task)
     if tasks is None:
         terminal.error(f"no robot task '{args.task}' in '{args.file}'")
