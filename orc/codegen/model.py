@@ -136,12 +136,14 @@ class TaskContext:
     extra_files: dict[str, str] = field(default_factory=dict)
     loop_decls: list[str] = field(default_factory=list)  # extra loop state (a procedure's, orc/procedure/codegen.py)
     step_t_act: dict[str, str] = field(default_factory=dict)  # module -> its activation instant variable
+    atr_before: list[str] = field(default_factory=list)  # statements before the outputs are applied
+    atr_after: list[str] = field(default_factory=list)  # and after
 
 
 def to_json(ctx: TaskContext) -> str:
     data = dataclasses.asdict(ctx)
     data.pop("extra_files")  # whole generated files: they are in the output tree already
-    for key in ("loop_decls", "step_t_act"):  # a procedure's only
+    for key in ("loop_decls", "step_t_act", "atr_before", "atr_after"):  # a procedure's only
         if not data[key]:
             data.pop(key)
     return json.dumps(data, indent=1, sort_keys=True) + "\n"

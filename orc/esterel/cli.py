@@ -13,6 +13,8 @@ from ..source import SourceFile, Span
 from .automaton import Automaton, build
 from .syntax import parse_module_file
 from .verify import verify_task
+from ..procedure.stages import chosen_procedures
+from ..procedure.verify import verify_procedure
 
 
 def _fail(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> int:
@@ -113,6 +115,11 @@ def cmd_verify(args: argparse.Namespace) -> int:
         program, sources = load_program(args.file, tuple(getattr(args, "set", ())), args.root)
     except CompileError as err:
         return _fail(err.diagnostics, err.sources)
+    procs = chosen_procedures(program, args.file, args.task)
+    if procs:  # docs/procedures.md, "Verification"
+        reports = [verify_procedure(p) for p in procs]
+        print("".join(r.text() for r in reports), end="")
+        return 0 if all(r.ok for r in reports) else 1
     tasks = [t for t in program.tasks if args.task in (None, t.name)]
     if not tasks:
         return terminal.error(f"no robot task '{args.task}' in '{args.file}'" if args.task

@@ -79,7 +79,21 @@ def _event_name(task: ir.RobotTask, name: str) -> str:
 
 
 def _ends(k: int) -> list[str]:
-    return [f"if (proc_driver == {k}) proc_driver = -1;", f"t_act_{k} = -1;"]
+    return [f"proc_off |= 1u << {k};"]
+
+
+def _handover(n: int) -> list[str]:
+    """After the outputs of an instant: who drives now. A task activated in the instant drives,
+    unless it also ended in it and was not driving before (a run of zero length); a task that
+    ended and was activated again (a restart) drives on; the one driving before stops if it
+    ended. Its modules see t_act_k >= 0 exactly while it drives (verify.py models the same)."""
+    out = ["{", "  int next = proc_from >= 0 && (proc_off & (1u << proc_from)) != 0u ? -1 : proc_from;"]
+    out += [f"  if ((proc_on & {1 << k}u) != 0u && ((proc_off & {1 << k}u) == 0u || proc_from == {k})) next = {k};"
+            for k in range(n)]
+    for k in range(n):
+        out.append(f"  t_act_{k} = next != {k} ? -1 : ((proc_on & {1 << k}u) != 0u ? t : t_act_{k});")
+    out += ["  proc_driver = next;", "}"]
+    return out
 
 
 def _fired(text: str) -> list[str]:
@@ -111,8 +125,7 @@ def _outputs(proc: Procedure, merged: ir.RobotTask) -> list[dict[str, object]]:
             else:
                 ends.append({"name": sig(f"T3_{ident}"), "stmts": [f'end_reason = "T3:{text}";', *_fired(text)]})
         starts.append({"name": sig("Run"), "stmts": []})
-        starts.append({"name": sig("Activate"), "stmts": ["active = true;", f"proc_driver = {k};",
-                                                          f"t_act_{k} = t;", "t_act = t;"]})
+        starts.append({"name": sig("Activate"), "stmts": ["active = true;", f"proc_on |= 1u << {k};", "t_act = t;"]})
         starts.append({"name": sig("SafeStop"), "stmts": ["braking = true;"]})
     tail: list[dict[str, object]] = [
         {"name": "SafeStop", "stmts": ["braking = true;"]},
@@ -150,7 +163,11 @@ def procedure_context(proc: Procedure, merged: ir.RobotTask) -> TaskContext:
     ctx.plant.copies = _plant_copies(proc, ctx)
     ctx.atr = {"cls": names.task_class(proc.name), "var": "atr", "header": "atr.hpp",
                "outputs": _outputs(proc, merged)}
-    ctx.loop_decls = ["int proc_driver = -1;  // the task driving the plant (procedure order), -1: none"]
+    ctx.loop_decls = ["int proc_driver = -1;  // the task driving the plant (procedure order), -1: none",
+                      "int proc_from = -1;  // the driver before this instant's outputs",
+                      "unsigned proc_on = 0u, proc_off = 0u;  // bit k: task k activated, ended this instant"]
+    ctx.atr_before = ["proc_from = proc_driver;", "proc_on = 0u;", "proc_off = 0u;"]
+    ctx.atr_after = _handover(len(proc.tasks))
     ctx.loop_decls += [f"orc::Micros t_act_{k} = -1;  // us, activation instant of task {names.comment_text(t.name)}"
                        for k, t in enumerate(proc.tasks)]
     ctx.step_t_act = {m: f"t_act_{k}" for k, t in enumerate(proc.tasks) for m in _owned(t)}

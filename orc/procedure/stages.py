@@ -21,7 +21,7 @@ def check_procedure_automata(program: ir.Program, sink: DiagnosticSink) -> None:
             sink.extend(err.diagnostics)
 
 
-def _chosen(program: ir.Program, path: str, name: str | None) -> list[Procedure]:
+def chosen_procedures(program: ir.Program, path: str, name: str | None) -> list[Procedure]:
     if name is not None:
         return [p for p in program.procedures if p.name == name]
     here = Path(path).resolve() if path != "-" else None
@@ -30,7 +30,7 @@ def _chosen(program: ir.Program, path: str, name: str | None) -> list[Procedure]
 
 def dump_procedures(stage: str, program: ir.Program, path: str, name: str | None) -> bool:
     """Print the stage of the file's procedures (or of the one named); False: none to print."""
-    procs = _chosen(program, path, name)
+    procs = chosen_procedures(program, path, name)
     if not procs or stage not in ("esterel", "automaton", "context"):
         return False
     from .codegen import merged_task, procedure_context

@@ -1,0 +1,137 @@
+"""Robot-procedures (docs/procedures.md): composition traces derived by hand, `orc verify`, and
+the scenario (a) run with checks independent of the generated code."""
+from __future__ import annotations
+
+import csv
+import json
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from orc.esterel.automaton import build
+from orc.model.numeric import forward_dynamics
+from orc.pipeline import check_file
+from orc.procedure.compose import compose
+from orc.procedure.verify import verify_procedure
+
+from sim_runs import ROOT
+
+SPECS = "tests/specs/procedures"
+
+
+def _proc(path: str):
+    program, _, diags = check_file(str(ROOT / path))
+    assert not [d for d in diags if d.severity.name == "ERROR"], diags
+    return program.procedures[0]
+
+
+def _run(path: str, instants: list[set[str]]) -> list[set[str]]:
+    return [set(o) for o in build(compose(_proc(path))).run(instants)]
+
+
+def test_recovery_trace():
+    # instant 0: Track runs and activates (no pre-condition); 1: nothing; 2: joint_lim -> Track
+    # killed with its T2 report, Back run and activated in the same instant; 3: Back's done ends it
+    out = _run("specs/procedures/joint_limit.rt", [set(), set(), {"Track_joint_lim"}, {"Back_TG_done"}])
+    assert out[0] == {"Track_Run", "Track_Activate"}
+    assert out[1] == set()
+    assert out[2] == {"Track_KillRT", "Track_T2_joint_lim", "Back_Run", "Back_Activate"}
+    assert out[3] == {"Back_GoodEnd", "GoodEnd"}
+
+
+def test_sequence_trace():
+    # the first Move ends on its done; the second starts in that instant and, its post-condition
+    # being watched immediately, a later done ends it and the procedure
+    out = _run(f"{SPECS}/sequence.rt", [set(), {"Move_TG_done"}])
+    assert out[0] == {"Move_Run", "Move_Activate"}
+    assert {"Move_GoodEnd", "GoodEnd"} <= out[1]
+    out = _run(f"{SPECS}/sequence.rt", [set(), {"Move_lim"}, set(), {"Move_lim"}])
+    assert out[1] == {"Move_KillRT", "Move_T2_lim", "Hold_Run", "Hold_Activate"}
+    assert out[2] == set() and out[3] == set()  # Hold runs on; the handler blocks the sequence
+
+
+def test_abort_trace():
+    # strong abort, delayed: 'stop' in the first instant is not seen; in instant 1 it preempts
+    # Hold (Hold_Abort) and Move starts in the same instant
+    out = _run(f"{SPECS}/abort.rt", [{"stop"}, {"stop"}, set(), {"Move_lim"}])
+    assert out[0] == {"Hold_Run", "Hold_Activate"}
+    assert out[1] == {"Hold_Abort", "Move_Run", "Move_Activate"}
+    assert out[2] == set()
+    assert out[3] == {"Move_KillRT", "Move_T2_lim", "GoodEnd"}  # handled by `do nothing`
+
+
+def test_verify_accepts_recovery():
+    report = verify_procedure(_proc("specs/procedures/joint_limit.rt"))
+    assert report.ok, report.text()
+
+
+def test_verify_rejects_unhandled_t2():
+    report = verify_procedure(_proc(f"{SPECS}/unhandled.rt"))
+    failed = [c for c in report.checks if not c.ok]
+    assert [c.name for c in failed] == ["T2 recovery"]
+    assert failed[0].counterexample == ("0: Move_lim -> Move_Activate Move_KillRT Move_Run Move_T2_lim "
+                                        "Unhandled_Move_lim",)
+
+
+def test_verify_cli_exit_status():
+    cmd = [sys.executable, "-m", "orc", "verify", f"{SPECS}/unhandled.rt"]
+    res = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert res.returncode == 1 and "FAIL  T2 recovery" in res.stdout
+
+
+# ---------------------------------------------------------------- scenario (a), simulated
+@pytest.fixture(scope="module")
+def joint_limit_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("joint_limit")
+    cmd = [sys.executable, "-m", "orc", "run", "specs/procedures/joint_limit.rt", "-o", str(out), "--quiet"]
+    res = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    with open(out / "trace.csv") as f:
+        rows = list(csv.DictReader(f))
+    return rows, json.loads((out / "summary.json").read_text())
+
+
+LIMIT_Q6 = math.pi - 2.5  # rad: LIM's margin of 2.5 rad below joint 6's upper limit pi
+
+
+def test_scenario_a_switch_instant(joint_limit_run):
+    rows, summary = joint_limit_run
+    assert summary["end_reason"] == "good_end"
+    # independent: the first 10 ms instant at which q6 (as the trace holds it) is past the bound
+    first_in = next(r for r in rows if float(r["q6"]) > LIMIT_Q6)
+    switch = next(r for r in rows if "Back_Activate" in r["events"].split())
+    assert switch["t"] == first_in["t"]
+    assert {"Track_KillRT", "Track_T2_joint_lim"} <= set(switch["events"].split())
+    # the automaton, replayed in Python on the trace's input events, switches at that instant
+    proc = _proc("specs/procedures/joint_limit.rt")
+    a = build(compose(proc))
+    inputs = [{e.replace(".", "_") for e in r["events"].split()} & set(a.inputs) for r in rows]
+    outs = a.run(inputs)
+    decided = next(i for i, o in enumerate(outs) if "Back_Activate" in o)
+    assert rows[decided]["t"] == switch["t"]
+
+
+def test_scenario_a_joint_back_in_range(joint_limit_run):
+    rows, _ = joint_limit_run
+    t_switch = float(next(r for r in rows if "Back_Activate" in r["events"].split())["t"])
+    after = [r for r in rows if float(r["t"]) >= t_switch + 1.5]  # Back's quintic lasts 1.5 s
+    assert after and all(float(r["q6"]) < LIMIT_Q6 for r in after)
+    assert abs(float(rows[-1]["q6"]) - 0.3) < 0.01  # Back's via configuration
+
+
+def test_scenario_a_velocity_continuous(joint_limit_run):
+    rows, _ = joint_limit_run
+    program, _, _ = check_file(str(ROOT / "specs/procedures/joint_limit.rt"))
+    robot = program.robots[0]
+    h = 0.01  # s, the control period
+    i = next(k for k, r in enumerate(rows) if "Back_Activate" in r["events"].split())
+    vec = lambda r, p: np.array([float(r[f"{p}{j}"]) for j in range(1, 7)])  # noqa: E731
+    for k in (i - 1, i, i + 1):
+        # qdd from the applied torque by the numpy Newton-Euler model, at both ends of the period
+        acc = [np.abs(forward_dynamics(robot, vec(r, "q"), vec(r, "qd"), vec(rows[k], "tau")))
+               for r in (rows[k], rows[k + 1])]
+        jump = np.abs(vec(rows[k + 1], "qd") - vec(rows[k], "qd"))
+        assert np.all(jump <= h * np.maximum(acc[0], acc[1]) * 1.5 + 1e-3), (k, jump)
