@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from lark import Token, Transformer, Tree, v_args
+from lark import Token, Tree, v_args
 
 from . import ast
 from .esterel.syntax import to_esterel_ast, to_esterel_module

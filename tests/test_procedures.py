@@ -10,14 +10,13 @@ import sys
 
 import numpy as np
 import pytest
+from sim_runs import ROOT
 
 from orc.esterel.automaton import build
 from orc.model.numeric import forward_dynamics
 from orc.pipeline import check_file
 from orc.procedure.compose import compose
 from orc.procedure.verify import verify_procedure
-
-from sim_runs import ROOT
 
 SPECS = "tests/specs/procedures"
 

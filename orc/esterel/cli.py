@@ -9,12 +9,12 @@ from ..diagnostics import CompileError, Diagnostic, Severity, render_all, sort_k
 from ..files import ReadError, read_text_file
 from ..loader import MAX_FILE_BYTES
 from ..pipeline import load_program
+from ..procedure.stages import chosen_procedures
+from ..procedure.verify import verify_procedure
 from ..source import SourceFile, Span
 from .automaton import Automaton, build
 from .syntax import parse_module_file
 from .verify import verify_task
-from ..procedure.stages import chosen_procedures
-from ..procedure.verify import verify_procedure
 
 
 def _fail(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> int:

@@ -18,7 +18,6 @@ from .syntax import (
     PEvent,
     PHandled,
     PLoopEach,
-    PNothing,
     PPar,
     PPresent,
     ProcedureDecl,

@@ -106,7 +106,7 @@ def _outputs(proc: Procedure, merged: ir.RobotTask) -> list[dict[str, object]]:
     starts: list[dict[str, object]] = []
     for k, t in enumerate(proc.tasks):
         sig = lambda n, t=t: task_signal(t.name, n)  # noqa: E731
-        done_by = " ".join(b for p in t.postconditions for b in (t.event(p).emitted_by if t.event(p) else ()))
+        done_by = " ".join(b for p in t.postconditions for b in getattr(t.event(p), "emitted_by", ()))
         ends.append({"name": sig("GoodEnd"), "stmts": [*_ends(k), *_fired(" ".join(
             task_signal(t.name, b) for b in done_by.split()))]})
         ends += [{"name": sig(n), "stmts": _ends(k)} for n in ("KillRT", "Abort")]

@@ -79,7 +79,7 @@ def _rename(node: Any, refs: dict[str, str], emits: EmitMap) -> Any:
             changes[f.name] = tuple(_rename(v, refs, emits) for v in value)
         elif dataclasses.is_dataclass(value):
             changes[f.name] = _rename(value, refs, emits)
-    return dataclasses.replace(node, **changes)
+    return dataclasses.replace(node, **changes)  # type: ignore[type-var]
 
 
 class _Composer:
@@ -180,7 +180,7 @@ def compose(proc: Procedure) -> es.Module:
     sp = proc.span
     pairs = _t2_pairs(proc)
     top = {p: f"P_U_{p[0]}_{p[1]}" for p in pairs}
-    body = es.Seq((c.stmt(proc.body, dict(top)), es.Emit("GoodEnd", sp)), sp)
+    body: es.Stmt = es.Seq((c.stmt(proc.body, dict(top)), es.Emit("GoodEnd", sp)), sp)
     if pairs:
         handlers = tuple(es.Handler(top[p], es.Emit(unhandled(*p), sp), sp) for p in pairs)
         body = es.Trap(tuple(top.values()), body, handlers, sp)

@@ -33,8 +33,8 @@ def dump_procedures(stage: str, program: ir.Program, path: str, name: str | None
     procs = chosen_procedures(program, path, name)
     if not procs or stage not in ("esterel", "automaton", "context"):
         return False
-    from .codegen import merged_task, procedure_context
     from ..codegen.model import to_json
+    from .codegen import merged_task, procedure_context
     for proc in procs:
         module = compose(proc)
         if stage == "esterel":
