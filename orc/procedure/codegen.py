@@ -11,8 +11,8 @@ module then decides what the scheduler does with the automaton's outputs:
   Ends are applied before activations, so a switch in one instant hands the plant over.
 
 Bumpless transfer: every task's modules run at their periods all along, with `t_act_k = -1`
-until T is activated, so a reference generator that starts from the measured state (TG_JOINT
-holds the configuration it last read before activation) has its command ready in the very
+until T is activated, so a reference generator that starts from the measured state (the
+joint-space generator holds the configuration it last read before activation) has its command ready in the very
 instant of the switch, computed from the robot's current state, not from the spec's q0.
 """
 from __future__ import annotations
