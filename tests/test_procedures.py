@@ -42,11 +42,12 @@ def test_recovery_trace():
 
 
 def test_sequence_trace():
-    # the first Move ends on its done; the second starts in that instant and, its post-condition
-    # being watched immediately, a later done ends it and the procedure
-    out = _run(f"{SPECS}/sequence.rt", [set(), {"Move_TG_done"}])
-    assert out[0] == {"Move_Run", "Move_Activate"}
-    assert {"Move_GoodEnd", "GoodEnd"} <= out[1]
+    # the first Move ends on its done (instant 1); the second run of the same task starts one
+    # instant later (2): the events of instant 1 came from the first run's modules; a later done
+    # ends it and the procedure (3)
+    out = _run(f"{SPECS}/sequence.rt", [set(), {"Move_TG_done"}, set(), {"Move_TG_done"}])
+    assert out == [{"Move_Run", "Move_Activate"}, {"Move_GoodEnd"}, {"Move_Run", "Move_Activate"},
+                   {"Move_GoodEnd", "GoodEnd"}]
     out = _run(f"{SPECS}/sequence.rt", [set(), {"Move_lim"}, set(), {"Move_lim"}])
     assert out[1] == {"Move_KillRT", "Move_T2_lim", "Hold_Run", "Hold_Activate"}
     assert out[2] == set() and out[3] == set()  # Hold runs on; the handler blocks the sequence

@@ -44,6 +44,7 @@ from .syntax import (
 )
 
 FATAL = "P_Fatal"
+Env = dict[tuple[str, str], str]  # (task, T2 event ident) -> the trap of its handler
 EmitMap = dict[str, tuple[str, ...]]  # signal -> the signals an `emit` of it emits
 
 
@@ -105,38 +106,41 @@ class _Composer:
     def delay(self, e: PEvent) -> es.Delay:
         return es.Delay(self.event(e), False, 1, e.span)
 
-    def stmt(self, s: PStmt, env: dict[tuple[str, str], str]) -> es.Stmt:
+    def stmt(self, s: PStmt, env: Env, recent: frozenset[str]) -> es.Stmt:
+        """`recent`: the tasks a run of which may have ended earlier in the instant s starts."""
         if isinstance(s, PRun):
-            return self.run(s, env)
+            return self.run(s, env, recent)
         if isinstance(s, PNothing):
             return es.Nothing(s.span)
         if isinstance(s, PAwait):
             return es.Await(self.delay(s.event), None, s.span)
         if isinstance(s, PSeq):
-            return es.Seq(tuple(self.stmt(i, env) for i in s.items), s.span)
+            items = [self.stmt(i, env, recent | _ran(s.items[:k])) for k, i in enumerate(s.items)]
+            return es.Seq(tuple(items), s.span)
         if isinstance(s, PPar):
-            return es.Par(tuple(self.stmt(b, env) for b in s.branches), s.span)
+            return es.Par(tuple(self.stmt(b, env, recent) for b in s.branches), s.span)
         if isinstance(s, PPresent):
-            orelse = self.stmt(s.orelse, env) if s.orelse is not None else None
-            return es.Present(self.event(s.event), self.stmt(s.then, env), orelse, s.span)
-        if isinstance(s, PLoopEach):
-            return es.LoopEach(self.stmt(s.body, env), self.delay(s.event), s.span)
+            orelse = self.stmt(s.orelse, env, recent) if s.orelse is not None else None
+            return es.Present(self.event(s.event), self.stmt(s.then, env, recent), orelse, s.span)
+        if isinstance(s, PLoopEach):  # a new iteration may restart a task the last one ran
+            return es.LoopEach(self.stmt(s.body, env, recent | _ran((s.body,))), self.delay(s.event), s.span)
         if isinstance(s, PAbort):
-            return self.abort(s, env)
+            return self.abort(s, env, recent)
         assert isinstance(s, PHandled)
-        return self.handled(s, env)
+        return self.handled(s, env, recent)
 
-    def abort(self, s: PAbort, env: dict[tuple[str, str], str]) -> es.Stmt:
+    def abort(self, s: PAbort, env: Env, recent: frozenset[str]) -> es.Stmt:
         names = list(dict.fromkeys(r.task for r in runs(s.body)))
         kills = tuple(es.Emit(task_signal(n, "Abort"), s.span) for n in names)
         handler = None if not kills else kills[0] if len(kills) == 1 else es.Seq(kills, s.span)
-        return es.Abort(self.stmt(s.body, env), self.delay(s.event), False, handler, s.span)
+        return es.Abort(self.stmt(s.body, env, recent), self.delay(s.event), False, handler, s.span)
 
-    def handled(self, s: PHandled, env: dict[tuple[str, str], str]) -> es.Stmt:
+    def handled(self, s: PHandled, env: Env, recent: frozenset[str]) -> es.Stmt:
         traps = {(h.task, self.ident(h.task, h.event)): self.fresh("H") for h in s.handlers}
-        body = self.stmt(s.body, {**env, **traps})
-        handlers = tuple(es.Handler(traps[(h.task, self.ident(h.task, h.event))], self.stmt(h.body, env), h.span)
-                         for h in s.handlers)
+        body = self.stmt(s.body, {**env, **traps}, recent)
+        after = recent | _ran((s.body,))
+        handlers = tuple(es.Handler(traps[(h.task, self.ident(h.task, h.event))], self.stmt(h.body, env, after),
+                                    h.span) for h in s.handlers)
         return es.Trap(tuple(traps.values()), body, handlers, s.span)
 
     def ident(self, task_name: str, event: str) -> str:
@@ -144,7 +148,7 @@ class _Composer:
         ev = task.event(event) if task is not None else None
         return ev.ident if ev is not None else event
 
-    def run(self, s: PRun, env: dict[tuple[str, str], str]) -> es.Stmt:
+    def run(self, s: PRun, env: Env, recent: frozenset[str]) -> es.Stmt:
         task = self.proc.task(s.task)
         assert task is not None
         t2 = [self.ident(task.name, x.event) for x in task.exceptions if x.kind == "T2"]
@@ -153,7 +157,10 @@ class _Composer:
         refs, emits = self.maps(task, local, fatal)
         atr = _rename(self.atrs[task.name].body, refs, emits)
         sp = s.span
-        steps: list[es.Stmt] = [es.Emit(task_signal(task.name, "Run"), sp), atr,
+        # a run right after another run of the same task starts one instant later: the task's
+        # events of that instant come from its previous run (its modules' old activation)
+        steps: list[es.Stmt] = [es.Pause(sp)] if task.name in recent else []
+        steps += [es.Emit(task_signal(task.name, "Run"), sp), atr,
                                 es.Present(es.SigRef(fatal, sp), es.Exit(FATAL, sp), None, sp)]
         checks = [es.Present(es.SigRef(local[i], sp), es.Exit(env[(task.name, i)], sp), None, sp) for i in t2]
         if checks:
@@ -169,6 +176,10 @@ class _Composer:
         return refs, emits
 
 
+def _ran(items: tuple[PStmt, ...]) -> frozenset[str]:
+    return frozenset(r.task for i in items for r in runs(i))
+
+
 def _t2_pairs(proc: Procedure) -> list[tuple[str, str]]:
     return [(t.name, e.ident) for t in proc.tasks for x in t.exceptions if x.kind == "T2"
             for e in t.events if e.name == x.event]
@@ -180,7 +191,7 @@ def compose(proc: Procedure) -> es.Module:
     sp = proc.span
     pairs = _t2_pairs(proc)
     top = {p: f"P_U_{p[0]}_{p[1]}" for p in pairs}
-    body: es.Stmt = es.Seq((c.stmt(proc.body, dict(top)), es.Emit("GoodEnd", sp)), sp)
+    body: es.Stmt = es.Seq((c.stmt(proc.body, dict(top), frozenset()), es.Emit("GoodEnd", sp)), sp)
     if pairs:
         handlers = tuple(es.Handler(top[p], es.Emit(unhandled(*p), sp), sp) for p in pairs)
         body = es.Trap(tuple(top.values()), body, handlers, sp)
