@@ -138,6 +138,7 @@ class TaskContext:
     step_t_act: dict[str, str] = field(default_factory=dict)  # module -> its activation instant variable
     atr_before: list[str] = field(default_factory=list)  # statements before the outputs are applied
     atr_after: list[str] = field(default_factory=list)  # and after
+    timed: Any = None  # orc/codegen/timed.py TimedContext: the timed simulation, else None
 
 
 def to_json(ctx: TaskContext) -> str:
@@ -146,4 +147,7 @@ def to_json(ctx: TaskContext) -> str:
     for key in ("loop_decls", "step_t_act", "atr_before", "atr_after"):  # a procedure's only
         if not data[key]:
             data.pop(key)
+    if data["timed"] is None:
+        data.pop("timed")  # the logical-time simulation: its context as before
     return json.dumps(data, indent=1, sort_keys=True) + "\n"
+
