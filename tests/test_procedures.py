@@ -13,9 +13,10 @@ import pytest
 from sim_runs import ROOT
 
 from orc.esterel.automaton import build
-from orc.model.numeric import forward_dynamics
+from orc.model.numeric import forward_dynamics, forward_kinematics
 from orc.pipeline import check_file
 from orc.procedure.compose import compose
+from orc.procedure.stages import chosen_procedures
 from orc.procedure.verify import verify_procedure
 
 SPECS = "tests/specs/procedures"
@@ -24,7 +25,8 @@ SPECS = "tests/specs/procedures"
 def _proc(path: str):
     program, _, diags = check_file(str(ROOT / path))
     assert not [d for d in diags if d.severity.name == "ERROR"], diags
-    return program.procedures[0]
+    (proc,) = chosen_procedures(program, str(ROOT / path), None)  # the one the file declares
+    return proc
 
 
 def _run(path: str, instants: list[set[str]]) -> list[set[str]]:
@@ -83,10 +85,13 @@ def test_verify_cli_exit_status():
 
 
 # ---------------------------------------------------------------- scenario (a), simulated
+RETRY = "specs/procedures/joint_limit_retry.rt"  # scenario (a) and a retry: one build for both
+
+
 @pytest.fixture(scope="module")
-def joint_limit_run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("joint_limit")
-    cmd = [sys.executable, "-m", "orc", "run", "specs/procedures/joint_limit.rt", "-o", str(out), "--quiet"]
+def retry_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("joint_limit_retry")
+    cmd = [sys.executable, "-m", "orc", "run", RETRY, "-o", str(out), "--quiet"]
     res = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, res.stderr
     with open(out / "trace.csv") as f:
@@ -97,41 +102,66 @@ def joint_limit_run(tmp_path_factory):
 LIMIT_Q6 = math.pi - 2.5  # rad: LIM's margin of 2.5 rad below joint 6's upper limit pi
 
 
-def test_scenario_a_switch_instant(joint_limit_run):
-    rows, summary = joint_limit_run
+def _at(rows, output: str) -> int:
+    return next(i for i, r in enumerate(rows) if output in r["events"].split())
+
+
+def _vec(r, prefix: str) -> np.ndarray:
+    return np.array([float(r[f"{prefix}{j}"]) for j in range(1, 7)])
+
+
+def test_scenario_a_switch_instant(retry_run):
+    rows, summary = retry_run
     assert summary["end_reason"] == "good_end"
     # independent: the first 10 ms instant at which q6 (as the trace holds it) is past the bound
     first_in = next(r for r in rows if float(r["q6"]) > LIMIT_Q6)
-    switch = next(r for r in rows if "Back_Activate" in r["events"].split())
+    switch = rows[_at(rows, "Back_Activate")]
     assert switch["t"] == first_in["t"]
     assert {"Track_KillRT", "Track_T2_joint_lim"} <= set(switch["events"].split())
     # the automaton, replayed in Python on the trace's input events, switches at that instant
-    proc = _proc("specs/procedures/joint_limit.rt")
-    a = build(compose(proc))
+    a = build(compose(_proc(RETRY)))
     inputs = [{e.replace(".", "_") for e in r["events"].split()} & set(a.inputs) for r in rows]
     outs = a.run(inputs)
-    decided = next(i for i, o in enumerate(outs) if "Back_Activate" in o)
-    assert rows[decided]["t"] == switch["t"]
+    for output in ("Back_Activate", "Retry_Activate", "GoodEnd"):
+        decided = next(i for i, o in enumerate(outs) if output in o)
+        assert decided == _at(rows, output), output
 
 
-def test_scenario_a_joint_back_in_range(joint_limit_run):
-    rows, _ = joint_limit_run
-    t_switch = float(next(r for r in rows if "Back_Activate" in r["events"].split())["t"])
-    after = [r for r in rows if float(r["t"]) >= t_switch + 1.5]  # Back's quintic lasts 1.5 s
-    assert after and all(float(r["q6"]) < LIMIT_Q6 for r in after)
-    assert abs(float(rows[-1]["q6"]) - 0.3) < 0.01  # Back's via configuration
+def test_scenario_a_joint_back_in_range(retry_run):
+    rows, _ = retry_run
+    t_back = float(rows[_at(rows, "Back_Activate")]["t"])
+    i_retry = _at(rows, "Retry_Activate")
+    settled = [r for r in rows[:i_retry + 1] if float(r["t"]) >= t_back + 1.5]  # Back's quintic: 1.5 s
+    assert settled and all(float(r["q6"]) < LIMIT_Q6 for r in settled)
+    assert abs(float(rows[i_retry]["q6"]) - 0.3) < 0.01  # Back's via configuration
 
 
-def test_scenario_a_velocity_continuous(joint_limit_run):
-    rows, _ = joint_limit_run
-    program, _, _ = check_file(str(ROOT / "specs/procedures/joint_limit.rt"))
+def test_scenario_a_retry_starts_where_the_robot_is(retry_run):
+    # Retry's trajectory is 'start * rotz(-0.6)' moved onto the tool frame measured at its
+    # activation: the final tool pose, by the numpy model, is FK(q at activation) rotz(-0.6)
+    rows, _ = retry_run
+    program, _, _ = check_file(str(ROOT / RETRY))
+    robot = program.robots[0]
+    X_a = forward_kinematics(robot, _vec(rows[_at(rows, "Retry_Activate")], "q"))[-1]
+    c, s_ = math.cos(-0.6), math.sin(-0.6)
+    Rz = np.array([[c, -s_, 0, 0], [s_, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
+    goal = X_a @ Rz
+    X_end = forward_kinematics(robot, _vec(rows[-1], "q"))[-1]
+    assert np.linalg.norm(X_end[:3, 3] - goal[:3, 3]) < 2e-3  # m
+    assert np.linalg.norm(X_end[:3, :3] - goal[:3, :3]) < 0.02
+    assert float(rows[-1]["q6"]) < float(rows[_at(rows, "Retry_Activate")]["q6"]) - 0.55
+
+
+def test_scenario_a_velocity_continuous(retry_run):
+    rows, _ = retry_run
+    program, _, _ = check_file(str(ROOT / RETRY))
     robot = program.robots[0]
     h = 0.01  # s, the control period
-    i = next(k for k, r in enumerate(rows) if "Back_Activate" in r["events"].split())
-    vec = lambda r, p: np.array([float(r[f"{p}{j}"]) for j in range(1, 7)])  # noqa: E731
-    for k in (i - 1, i, i + 1):
-        # qdd from the applied torque by the numpy Newton-Euler model, at both ends of the period
-        acc = [np.abs(forward_dynamics(robot, vec(r, "q"), vec(r, "qd"), vec(rows[k], "tau")))
-               for r in (rows[k], rows[k + 1])]
-        jump = np.abs(vec(rows[k + 1], "qd") - vec(rows[k], "qd"))
-        assert np.all(jump <= h * np.maximum(acc[0], acc[1]) * 1.5 + 1e-3), (k, jump)
+    for output in ("Back_Activate", "Retry_Activate"):
+        i = _at(rows, output)
+        for k in (i - 1, i, i + 1):
+            # qdd from the applied torque by the numpy Newton-Euler model, at both ends of the period
+            acc = [np.abs(forward_dynamics(robot, _vec(r, "q"), _vec(r, "qd"), _vec(rows[k], "tau")))
+                   for r in (rows[k], rows[k + 1])]
+            jump = np.abs(_vec(rows[k + 1], "qd") - _vec(rows[k], "qd"))
+            assert np.all(jump <= h * np.maximum(acc[0], acc[1]) * 1.5 + 1e-3), (output, k, jump)

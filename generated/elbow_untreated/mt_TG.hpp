@@ -2,6 +2,7 @@
 // Module task TG (TG_SE3): reference trajectory in SE(3), eq. (32), through via frames
 // Period 15000 us.
 struct MT_TG {
+  orc::Frame in_x{};  // in x
   orc::Frame out_Rd{};  // out Rd
   orc::Twist out_dRd{};  // out dRd
   orc::Twist out_ddRd{};  // out ddRd

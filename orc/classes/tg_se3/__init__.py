@@ -8,7 +8,7 @@ import numpy as np
 from ... import ir
 from ...codegen.names import dbl
 from ..base import ClassUnit, ParamSpec, PortSpec, floats, param_value
-from .start import check_start
+from .start import check_start, start_frame
 from .trajectory import segments
 
 
@@ -22,6 +22,10 @@ def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
                    f"{n_via - 1} for {n_via} frames, found {len(dur)}")
     elif any(d <= 0 for d in dur):
         sink.error(durations.span, f"'{m.name}.durations' must be positive")
+    anchor = m.param("anchor")
+    if anchor is not None and anchor.value == "activation" and m.port("x") is None:
+        sink.error(anchor.span, f"'{m.name}.anchor = activation' moves the trajectory to the frame measured "
+                                f"at activation: declare 'in x: frame' and connect the measured frame to it")
 
 
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
@@ -32,17 +36,24 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
             "pc": [[dbl(x) for x in row] for row in s.pc],
             "A0": [dbl(x) for row in s.A0 for x in row], "u": [dbl(x) for x in s.u],
             "theta": dbl(s.theta)} for s in segs]
-    return {"nseg": len(segs), "segments": out, "T_total": dbl(sum(dur)), "traj_fn": "trajectory"}
+    k = {"nseg": len(segs), "segments": out, "T_total": dbl(sum(dur)), "traj_fn": "trajectory", "anchor": False}
+    if param_value(m, "anchor") == "activation":
+        Xs = start_frame(task, m)
+        k.update(anchor=True, Xs_R=[dbl(x) for row in Xs[:3, :3] for x in row], Xs_p=[dbl(x) for x in Xs[:3, 3]],
+                 A_R="anchor_R", A_p="anchor_p")
+    return k
 
 
 
 UNIT = ClassUnit(
     "TG_SE3", "module",
     (PortSpec("Rd", "out", "frame"), PortSpec("dRd", "out", "twist"),
-     PortSpec("ddRd", "out", "twist", False), PortSpec("done", "out", "event", False)),
+     PortSpec("ddRd", "out", "twist", False), PortSpec("done", "out", "event", False),
+     PortSpec("x", "in", "frame", False)),
     (ParamSpec("via", "frames"), ParamSpec("durations", "vector", "s"),
      ParamSpec("interpolation", "word", default="auto", words=("auto", "quintic", "spline44", "spline434")),
-     ParamSpec("path", "word", default="scalar", words=("scalar", "coordinates"))),
+     ParamSpec("path", "word", default="scalar", words=("scalar", "coordinates")),
+     ParamSpec("anchor", "word", default="spec", words=("spec", "activation"))),
     "reference trajectory in SE(3), eq. (32), through via frames",
     "TG_SE3.hpp.j2", runtime=("se3.hpp", "poly.hpp", "trajectory.hpp"),
     check=_check, check_task=check_start, build=_build, motion="durations")

@@ -73,3 +73,12 @@ def check_start(task: ir.RobotTask, sink: Any) -> None:
                          f"holds and the run will not start; FK(q0) = {pose_text(T)}, "
                          f"via[0] = {pose_text(v0)}",
                          sink.note(q0.span, "q0 is set here"))
+
+
+def start_frame(task: ir.RobotTask, tg: ir.Module) -> np.ndarray:
+    """FK(q0) of the frame TG's reference is compared with (4x4): `start`, the pose the via
+    frames are written from; `anchor = activation` moves it onto the frame measured then."""
+    plant = next(m for m in task.modules if m.role == "plant")
+    q0 = plant.param("q0")
+    assert q0 is not None  # required by the plant class (checked)
+    return forward_kinematics(task.robot, np.asarray(q0.value, dtype=float))[_tracked_frame(task, tg)]
