@@ -78,6 +78,16 @@ def test_verify_rejects_unhandled_t2():
                                         "Unhandled_Move_lim",)
 
 
+def test_run_restarts_the_task_observers():
+    # `run Retry` value-initialises Retry's observer, so an edge it saw while Retry was not
+    # running does not hide the robot already being inside its region
+    from orc.compiler import compile_file
+    cpp = compile_file(str(ROOT / RETRY)).files["task.cpp"]
+    block = cpp[cpp.index("output_Retry_Run()"):]
+    assert "S.m_Retry_LIM = proc_fresh_m_Retry_LIM;" in block[:block.index("}")]
+    assert "static const MT_Retry_LIM proc_fresh_m_Retry_LIM{};" in cpp
+
+
 def test_verify_cli_exit_status():
     cmd = [sys.executable, "-m", "orc", "verify", f"{SPECS}/unhandled.rt"]
     res = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=120)
@@ -165,3 +175,34 @@ def test_scenario_a_velocity_continuous(retry_run):
                    for r in (rows[k], rows[k + 1])]
             jump = np.abs(_vec(rows[k + 1], "qd") - _vec(rows[k], "qd"))
             assert np.all(jump <= h * np.maximum(acc[0], acc[1]) * 1.5 + 1e-3), (output, k, jump)
+
+
+# ---------------------------------------------------------------- scenario (c), simulated
+@pytest.fixture(scope="module")
+def collision_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("collision")
+    cmd = [sys.executable, "-m", "orc", "run", "specs/procedures/collision.rt", "-o", str(out), "--quiet"]
+    res = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    with open(out / "trace.csv") as f:
+        rows = list(csv.DictReader(f))
+    return rows, json.loads((out / "summary.json").read_text())
+
+
+def test_scenario_c_t3_stops_the_application(collision_run):
+    rows, summary = collision_run
+    assert summary["end_reason"] == "T3:Carry.collision"
+    # independent: the position error from the traced tool and reference positions (m)
+    err = [math.dist([float(r[c]) for c in ("x6", "y6", "z6")], [float(r[c]) for c in ("xd6", "yd6", "zd6")])
+           for r in rows]
+    first = next(i for i, e in enumerate(err) if e > 5e-3)
+    assert float(rows[first]["t"]) > 0.5  # not before the pulse (0.5 s)
+    i = _at(rows, "Carry_T3_collision")
+    assert i == first
+    assert "SafeStop" in rows[i]["events"].split()  # the same instant
+    # braked to rest: once the pulse is over (0.55 s) the fastest joint only slows down, and the
+    # run ends with every joint below its rest speed (0.02 rad/s), well within 0.5 s
+    speeds = [np.max(np.abs(_vec(r, "qd"))) for r in rows[i:] if float(r["t"]) > 0.56]
+    assert all(b <= a + 1e-9 for a, b in zip(speeds, speeds[1:]))
+    assert np.all(np.abs(_vec(rows[-1], "qd")) < 0.02)
+    assert float(rows[-1]["t"]) - float(rows[i]["t"]) < 0.5

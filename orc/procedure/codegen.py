@@ -100,6 +100,24 @@ def _fired(text: str) -> list[str]:
     return ["t_event = t;", f'end_by = "{names.event_text(text)}";']
 
 
+def _fresh_observers(task: ir.RobotTask) -> list[str]:
+    """At `run T`, T's observers start afresh (value-initialised: no allocation): one that
+    raises its event on entering a region raises it again if the robot is inside already,
+    though it entered while the task was not running."""
+    return [f"S.{names.module_var(n)} = proc_fresh_{names.module_var(n)};" for n in _observers(task)]
+
+
+def _observers(task: ir.RobotTask) -> list[str]:
+    return [task_signal(task.name, m.name) for m in task.modules if m.role == "observer"]
+
+
+def _fresh_decls(proc: Procedure) -> list[str]:
+    """A value-initialised copy of each observer, static (zero-filled storage, so the compiler
+    sees no uninitialised Eigen member), copied over the observer at its task's `run`."""
+    return [f"static const {names.module_class(n)} proc_fresh_{names.module_var(n)}{{}};  // state at `run`"
+            for t in proc.tasks for n in _observers(t)]
+
+
 def _outputs(proc: Procedure, merged: ir.RobotTask) -> list[dict[str, object]]:
     """What the scheduler does with each automaton output, in the order it applies them."""
     ends: list[dict[str, object]] = []
@@ -124,7 +142,7 @@ def _outputs(proc: Procedure, merged: ir.RobotTask) -> list[dict[str, object]]:
                     f'end_reason = "T2:{text}";', "braking = true;"]})
             else:
                 ends.append({"name": sig(f"T3_{ident}"), "stmts": [f'end_reason = "T3:{text}";', *_fired(text)]})
-        starts.append({"name": sig("Run"), "stmts": []})
+        starts.append({"name": sig("Run"), "stmts": _fresh_observers(t)})
         starts.append({"name": sig("Activate"), "stmts": ["active = true;", f"proc_on |= 1u << {k};", "t_act = t;"]})
         starts.append({"name": sig("SafeStop"), "stmts": ["braking = true;"]})
     tail: list[dict[str, object]] = [
@@ -166,6 +184,7 @@ def procedure_context(proc: Procedure, merged: ir.RobotTask) -> TaskContext:
     ctx.loop_decls = ["int proc_driver = -1;  // the task driving the plant (procedure order), -1: none",
                       "int proc_from = -1;  // the driver before this instant's outputs",
                       "unsigned proc_on = 0u, proc_off = 0u;  // bit k: task k activated, ended this instant"]
+    ctx.loop_decls += _fresh_decls(proc)
     ctx.atr_before = ["proc_from = proc_driver;", "proc_on = 0u;", "proc_off = 0u;"]
     ctx.atr_after = _handover(len(proc.tasks))
     ctx.loop_decls += [f"orc::Micros t_act_{k} = -1;  // us, activation instant of task {names.comment_text(t.name)}"

@@ -31,7 +31,19 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
             "h": dbl(step_us * 1e-6), "rk4": boolean(param_value(m, "integrator") == "rk4"),
             "brake_decel": [dbl(x) for x in floats(m, "brake_decel")],
             "rest_speed": [dbl(x) for x in floats(m, "rest_speed")],
-            "diverge_speed": [dbl(x) for x in floats(m, "diverge_speed")], "brake_data": "brake_data"}
+            "diverge_speed": [dbl(x) for x in floats(m, "diverge_speed")], "brake_data": "brake_data",
+            **_pulse(m, step_us)}
+
+
+def _pulse(m: ir.Module, step_us: int) -> dict[str, Any]:
+    """The disturbance pulse as whole plant steps [on, off) (nothing when it is zero)."""
+    torque = floats(m, "disturbance")
+    duration = float(param_value(m, "disturbance_duration"))
+    if not any(torque) or duration <= 0:
+        return {"pulse": False}
+    on = int(round(float(param_value(m, "disturbance_at")) * 1e6 / step_us))
+    return {"pulse": True, "pulse_tau": [dbl(x) for x in torque], "pulse_on": on,
+            "pulse_off": on + max(1, int(round(duration * 1e6 / step_us))), "steps": "steps"}
 
 
 UNIT = ClassUnit(
@@ -45,7 +57,12 @@ UNIT = ClassUnit(
      ParamSpec("brake_decel", "vector", "rad/s^2", default=per_joint(50.0, 5.0), size="dof", bound="positive"),
      ParamSpec("rest_speed", "vector", "rad/s", default=per_joint(0.02, 0.002), size="dof", bound="positive"),
      # a run above this speed on any joint has diverged
-     ParamSpec("diverge_speed", "vector", "rad/s", default=per_joint(1e3, 1e2), size="dof", bound="positive")),
+     ParamSpec("diverge_speed", "vector", "rad/s", default=per_joint(1e3, 1e2), size="dof", bound="positive"),
+     # an external torque pulse (a simulated collision): `disturbance` on each joint from
+     # `disturbance_at` for `disturbance_duration`, in the plant's own time (s since it first moved)
+     ParamSpec("disturbance", "vector", "N*m", default="zeros", size="dof"),
+     ParamSpec("disturbance_at", "scalar", "s", default=0.0, bound="nonnegative"),
+     ParamSpec("disturbance_duration", "scalar", "s", default=0.0, bound="nonnegative")),
     "the simulated robot: forward dynamics integrated between control instants",
     "AID_PR.hpp.j2", runtime=("plant.hpp",), check=_check, build=_build,
     plant=PlantInterface(command="Gamma", position="q", velocity="qd", initial="q0"))
