@@ -85,7 +85,10 @@ def choose_procedure(program: ir.Program, path: str, name: str | None) -> Proced
     if name is not None:
         return next((p for p in program.procedures if p.name == name), None)
     own = [p for p in program.procedures if _same_file(p.span.path, path)]
-    return own[0] if len(own) == 1 else None
+    if len(own) > 1:
+        raise TaskChoiceError(f"'{path}' declares {len(own)} procedures ({', '.join(p.name for p in own)}); "
+                              "choose one with --task")
+    return own[0] if own else None
 
 
 def choose_task(program: ir.Program, path: str, name: str | None) -> ir.RobotTask:

@@ -188,6 +188,9 @@ def check_procedure(decl: ProcedureDecl, robots: dict[str, ir.Robot], tasks: dic
         check_identifier(name, span, "procedure input", sink)
     before = len(sink.items)
     c = _Checker(decl, robot, tasks, decls, sink)
+    if next(runs(decl.body), None) is None:
+        sink.error(decl.name_span, f"procedure '{decl.name}' runs no robot task")
+        return None
     if not c.run_targets():
         return None
     c.one_plant()
