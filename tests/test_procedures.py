@@ -206,3 +206,21 @@ def test_scenario_c_t3_stops_the_application(collision_run):
     assert all(b <= a + 1e-9 for a, b in zip(speeds, speeds[1:]))
     assert np.all(np.abs(_vec(rows[-1], "qd")) < 0.02)
     assert float(rows[-1]["t"]) - float(rows[i]["t"]) < 0.5
+
+
+def test_one_task_procedure_moves_as_the_task(tmp_path):
+    # `run Shoulder2` alone: the procedure's controller drives the robot as the task's own
+    # (tests/traces/shoulder_2.csv, written from `orc run specs/shoulder_2.rt`) to the last
+    # instant; there the task has ended and the procedure's plant holds the previous command
+    cmd = [sys.executable, "-m", "orc", "run", f"{SPECS}/single.rt", "-o", str(tmp_path), "--quiet"]
+    res = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    with open(tmp_path / "trace.csv") as f:
+        mine = {r["t"]: r for r in csv.DictReader(f)}
+    with open(ROOT / "tests" / "traces" / "shoulder_2.csv") as f:
+        golden = list(csv.DictReader(f))
+    columns = [f"{p}{j}" for p in ("q", "qd", "tau") for j in range(1, 7)] + ["lambda", "detJ"]
+    for r in golden[:-1]:
+        for c in columns:
+            assert float(mine[r["t"]][c]) == pytest.approx(float(r[c]), rel=1e-6, abs=1e-7), (r["t"], c)
+    assert json.loads((tmp_path / "summary.json").read_text())["end_reason"] == "good_end"
