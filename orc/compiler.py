@@ -61,11 +61,8 @@ def compile_file(path: str, overrides: Sequence[str] = (), task: str | None = No
         raise CompileError(diagnostics, sources)
     proc = choose_procedure(program, path, task)
     if proc is not None:  # docs/procedures.md: one controller for the procedure and its tasks
-        if timed:
-            raise TaskChoiceError(f"procedure '{proc.name}': the timed simulation (--timed) is not "
-                                  "supported for procedures yet")
         try:
-            merged, module, aut, ctx, files = generate_procedure(proc)
+            merged, module, aut, ctx, files = generate_procedure(proc, timed)
         except CompileError as err:
             raise CompileError(err.diagnostics, sources) from None
         return Compilation(program, merged, module, aut, ctx, files, tuple(diagnostics), sources)

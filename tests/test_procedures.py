@@ -224,3 +224,18 @@ def test_one_task_procedure_moves_as_the_task(tmp_path):
         for c in columns:
             assert float(mine[r["t"]][c]) == pytest.approx(float(r[c]), rel=1e-6, abs=1e-7), (r["t"], c)
     assert json.loads((tmp_path / "summary.json").read_text())["end_reason"] == "good_end"
+
+
+def test_timed_procedure_switches(tmp_path):
+    # the timed simulation (docs/timing.md) of the same controller: the T2 comes within one
+    # control period of the logical instant (1.04 s), and each task then runs its 1.5 s motion
+    # from the instant it was switched to
+    cmd = [sys.executable, "-m", "orc", "run", RETRY, "--timed", "-o", str(tmp_path), "--quiet"]
+    res = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["end_reason"] == "good_end"
+    ev = summary["events"]
+    assert abs(ev["Track_joint_lim"] - 1.04) <= 0.01
+    assert ev["Back_TG.done"] - ev["Track_joint_lim"] == pytest.approx(1.5, abs=0.02)
+    assert ev["Retry_TG.done"] - ev["Back_TG.done"] == pytest.approx(1.5, abs=0.02)

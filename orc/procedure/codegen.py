@@ -158,12 +158,13 @@ def _value(v: object) -> str:
     return names.dbl(float(v))
 
 
-def _plant_copies(proc: Procedure, ctx: TaskContext) -> list[str]:
-    """The plant's inputs from the driving task's modules only."""
+def _plant_copies(proc: Procedure, copies: list[str]) -> list[str]:
+    """The plant's inputs from the driving task's modules only (`S.`: the modules, `P.`: their
+    published outputs in the timed simulation)."""
     out = []
     for k, t in enumerate(proc.tasks):
-        own = {f"= S.{names.module_var(m)}." for m in _owned(t)}
-        mine = [c for c in ctx.plant.copies if any(o in c for o in own)]
+        own = {f"= {s}.{names.module_var(m)}." for m in _owned(t) for s in ("S", "P")}
+        mine = [c for c in copies if any(o in c for o in own)]
         if mine:
             out.append(f"if (proc_driver == {k}) {{")
             out += [f"  {c}" for c in mine]
@@ -176,9 +177,11 @@ def _owned(task: ir.RobotTask) -> list[str]:
     return [task_signal(task.name, m.name) for m in task.modules if m.role != "plant"]
 
 
-def procedure_context(proc: Procedure, merged: ir.RobotTask) -> TaskContext:
-    ctx = build_context(merged)
-    ctx.plant.copies = _plant_copies(proc, ctx)
+def procedure_context(proc: Procedure, merged: ir.RobotTask, timed: bool = False) -> TaskContext:
+    ctx = build_context(merged, timed=timed)
+    ctx.plant.copies = _plant_copies(proc, ctx.plant.copies)
+    if ctx.timed is not None:
+        ctx.timed.plant_copies = _plant_copies(proc, ctx.timed.plant_copies)
     ctx.atr = {"cls": names.task_class(proc.name), "var": "atr", "header": "atr.hpp",
                "outputs": _outputs(proc, merged)}
     ctx.loop_decls = ["int proc_driver = -1;  // the task driving the plant (procedure order), -1: none",
@@ -202,8 +205,10 @@ def automaton_files(proc: Procedure, banner: str, module: es.Module, aut: Automa
             "atr.strl": e_pr.print_module(module), "atr.txt": aut.to_text()}
 
 
-def generate_procedure(proc: Procedure) -> tuple[ir.RobotTask, es.Module, Automaton, TaskContext, dict[str, str]]:
-    """(merged task, Esterel module, automaton, context, files) of the procedure's controller."""
+def generate_procedure(proc: Procedure, timed: bool = False
+                       ) -> tuple[ir.RobotTask, es.Module, Automaton, TaskContext, dict[str, str]]:
+    """(merged task, Esterel module, automaton, context, files) of the procedure's controller;
+    timed: the timed simulation of its implementation (docs/timing.md)."""
     from ..codegen.render import render_files
     from ..esterel.automaton import build
     from .compose import compose
@@ -211,6 +216,6 @@ def generate_procedure(proc: Procedure) -> tuple[ir.RobotTask, es.Module, Automa
     module = compose(proc)
     aut = build(module)
     merged = merged_task(proc)
-    ctx = procedure_context(proc, merged)
+    ctx = procedure_context(proc, merged, timed)
     files = render_files(merged, ctx, automaton_files(proc, ctx.banner, module, aut))
     return merged, module, aut, ctx, files
