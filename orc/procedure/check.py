@@ -163,6 +163,18 @@ class _Checker:
             t2 = ", ".join(f"'{x.event}'" for x in task.exceptions if x.kind == "T2") or "none"
             self.sink.error(h.event_span, f"'{h.event}' is not a T2 exception of task '{h.task}' (its T2: {t2})")
 
+    def merged_names(self) -> None:
+        """The controller names module M of task T `T_M` (orc/procedure/codegen.py): unique."""
+        seen: dict[str, str] = {}
+        for t in self.used.values():
+            for m in t.modules:
+                name = f"{t.name}_{m.name}"
+                if m.role != "plant" and name in seen:
+                    self.sink.error(self.decl.name_span, f"procedure '{self.decl.name}': module '{m.name}' of "
+                                    f"task '{t.name}' and a module of task '{seen[name]}' are both '{name}' in "
+                                    "its controller; rename one")
+                seen.setdefault(name, t.name)
+
     def event_refs(self) -> None:
         inputs = {n for n, _ in self.decl.inputs}
         for e in events(self.decl.body):
@@ -196,6 +208,7 @@ def check_procedure(decl: ProcedureDecl, robots: dict[str, ir.Robot], tasks: dic
     c.one_plant()
     c.statement(decl.body)
     c.event_refs()
+    c.merged_names()
     if any(d.severity.name == "ERROR" for d in sink.items[before:]):
         return None
     return Procedure(decl.name, robot, tuple(n for n, _ in decl.inputs), tuple(c.used.values()),
