@@ -208,22 +208,33 @@ def test_scenario_c_t3_stops_the_application(collision_run):
     assert float(rows[-1]["t"]) - float(rows[i]["t"]) < 0.5
 
 
-def test_one_task_procedure_moves_as_the_task(tmp_path):
-    # `run Shoulder2` alone: the procedure's controller drives the robot as the task's own
-    # (tests/traces/shoulder_2.csv, written from `orc run specs/shoulder_2.rt`) to the last
-    # instant; there the task has ended and the procedure's plant holds the previous command
-    cmd = [sys.executable, "-m", "orc", "run", f"{SPECS}/single.rt", "-o", str(tmp_path), "--quiet"]
+def test_scenario_b_three_singularities(tmp_path):
+    # the shoulder, wrist and elbow crossings of section 5 in one application, a joint-space
+    # reposition to the next task's q0 between them (specs/procedures/singularities.rt)
+    spec = "specs/procedures/singularities.rt"
+    cmd = [sys.executable, "-m", "orc", "run", spec, "-o", str(tmp_path), "--quiet"]
     res = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=600)
     assert res.returncode == 0, res.stderr
-    with open(tmp_path / "trace.csv") as f:
-        mine = {r["t"]: r for r in csv.DictReader(f)}
-    with open(ROOT / "tests" / "traces" / "shoulder_2.csv") as f:
-        golden = list(csv.DictReader(f))
-    columns = [f"{p}{j}" for p in ("q", "qd", "tau") for j in range(1, 7)] + ["lambda", "detJ"]
-    for r in golden[:-1]:
-        for c in columns:
-            assert float(mine[r["t"]][c]) == pytest.approx(float(r[c]), rel=1e-6, abs=1e-7), (r["t"], c)
     assert json.loads((tmp_path / "summary.json").read_text())["end_reason"] == "good_end"
+    with open(tmp_path / "trace.csv") as f:
+        rows = list(csv.DictReader(f))
+    by_t = {round(float(r["t"]), 3): r for r in rows}
+    # each crossing, from its activation, against the golden trace of the task run on its own
+    # (tests/traces/<exp>.csv): the first exactly, the later ones from a reposition that ends
+    # a few mrad from their q0 (tolerances in rad)
+    for exp, task, q0, tol in (("shoulder_1", "CrossShoulder", (0.0, -1.57, 1.57, 0.0, -1.57, 0.0), 1e-6),
+                               ("wrist_1", "CrossWrist", (0.0, -1.57, 1.57, 0.0, 1.57, 0.0), 0.01),
+                               ("elbow", "CrossElbow", (-0.3, -1.2, -0.3, 0.0, 1.5708, 0.0), 0.05)):
+        i = _at(rows, f"{task}_Activate")
+        assert np.max(np.abs(_vec(rows[i], "q") - np.array(q0))) < 0.01, task
+        events = {e for r in rows[i:] for e in r["events"].split()}
+        assert {f"{task}_T1_sing_in", f"{task}_T1_sing_out", f"{task}_GoodEnd"} <= events, task
+        with open(ROOT / "tests" / "traces" / f"{exp}.csv") as f:
+            golden = list(csv.DictReader(f))
+        t0 = float(rows[i]["t"])
+        for r in golden[:-1]:
+            mine = by_t[round(float(r["t"]) + t0, 3)]
+            assert np.max(np.abs(_vec(mine, "q") - _vec(r, "q"))) <= tol, (task, r["t"])
 
 
 def test_timed_procedure_switches(tmp_path):

@@ -9,6 +9,7 @@ from __future__ import annotations
 from collections.abc import Iterator
 
 from .. import ast, ir
+from ..classes import unit_of
 from ..diagnostics import DiagnosticSink
 from ..names import check_identifier
 from .model import Procedure
@@ -73,7 +74,11 @@ def events(s: PStmt) -> Iterator[PEvent]:
 
 
 def _plant_key(plant: ir.Module) -> tuple[object, ...]:
-    return (plant.cls, plant.timing.period_us, tuple((p.name, p.value) for p in plant.params))
+    """What must be equal for two tasks to share their plant: all but the initial configuration
+    (the robot starts at the first task's; a later task's is where its spec is written from)."""
+    iface = unit_of(plant.cls).plant
+    initial = iface.initial if iface is not None else ""
+    return (plant.cls, plant.timing.period_us, tuple((p.name, p.value) for p in plant.params if p.name != initial))
 
 
 class _Checker:
