@@ -4,6 +4,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .esterel import ast as es
+from .procedure.syntax import ProcedureDecl
 from .source import Span
 
 
@@ -291,3 +292,4 @@ class File:
     robots: tuple[RobotDecl, ...]
     tasks: tuple[TaskDecl, ...]
     span: Span
+    procedures: tuple[ProcedureDecl, ...] = ()  # orc/procedure/syntax.py

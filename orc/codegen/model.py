@@ -134,6 +134,10 @@ class TaskContext:
     event_names: list[str]
     preconditions: list[dict[str, Any]]  # {name, index}: a pre-condition event, its first-instant slot
     extra_files: dict[str, str] = field(default_factory=dict)
+    loop_decls: list[str] = field(default_factory=list)  # extra loop state (a procedure's, orc/procedure/codegen.py)
+    step_t_act: dict[str, str] = field(default_factory=dict)  # module -> its activation instant variable
+    atr_before: list[str] = field(default_factory=list)  # statements before the outputs are applied
+    atr_after: list[str] = field(default_factory=list)  # and after
     timed: Any = None  # orc/codegen/timed.py TimedContext: the timed simulation, else None
     faults: dict[str, Any] = field(default_factory=dict)  # orc/codegen/faults.py fault_context
 
@@ -141,6 +145,9 @@ class TaskContext:
 def to_json(ctx: TaskContext) -> str:
     data = dataclasses.asdict(ctx)
     data.pop("extra_files")  # whole generated files: they are in the output tree already
+    for key in ("loop_decls", "step_t_act", "atr_before", "atr_after"):  # a procedure's only
+        if not data[key]:
+            data.pop(key)
     if data["timed"] is None:
         data.pop("timed")  # the logical-time simulation: its context as before
     return json.dumps(data, indent=1, sort_keys=True) + "\n"
