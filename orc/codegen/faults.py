@@ -36,19 +36,34 @@ def _first(table: list[tuple[str, str, str]], module: str) -> tuple[int, list[st
     return (rows[0][0] if rows else -1), [expr for _, expr in rows]
 
 
+def raised(event_index: dict[str, int], fault: str, module: str | None = None) -> list[str]:
+    """The events a guard of `module` (None: of the plant, shared) raises for `fault`: the fault
+    itself in a task; in a procedure's merged task, where each task's events carry its prefix
+    (`TASK_orc_nan`, orc/procedure/codegen.py), the module's own task's event, and for the plant
+    every task's (only the task that runs listens)."""
+    if fault in event_index:
+        return [fault]
+    prefixed = [e for e in event_index if e.endswith("_" + fault)]
+    return [e for e in prefixed if module is None or module.startswith(e[:-len(fault)])]
+
+
+def _hooks(cond: str, fault: str, event_index: dict[str, int], module: str | None) -> list[EventHook]:
+    return [EventHook(cond, names.ident(e, "event"), e, event_index[e]) for e in raised(event_index, fault, module)]
+
+
 def step_hooks(task: ir.RobotTask, m: ir.Module, mc: ModuleContext, table: list[tuple[str, str, str]],
                event_index: dict[str, int]) -> list[EventHook]:
     """The guards run after module m's release: NaN/infinity, the class's faults, tracking."""
     out: list[EventHook] = []
     first, exprs = _first(table, m.name)
     if exprs:
-        out.append(EventHook(f"faults.nonfinite(t, {first}, {', '.join(exprs)})", NAN, NAN, event_index[NAN]))
+        out += _hooks(f"faults.nonfinite(t, {first}, {', '.join(exprs)})", NAN, event_index, m.name)
     for event, member in unit_of(m.cls).faults:
-        out.append(EventHook(f"S.{mc.var}.{member}", names.ident(event, "event"), event, event_index[event]))
+        out += _hooks(f"S.{mc.var}.{member}", event, event_index, m.name)
     for k, lim in enumerate(task.limits.tracking):
         if lim.module == m.name:
             cond = f"faults.tracking({k}, S.{mc.var}.{mc.io[lim.port]}, {names.dbl(lim.bound)})"
-            out.append(EventHook(cond, TRACKING, TRACKING, event_index[TRACKING]))
+            out += _hooks(cond, TRACKING, event_index, m.name)
     return out
 
 
@@ -58,12 +73,12 @@ def fault_context(task: ir.RobotTask, mods: dict[str, ModuleContext], plant: Pla
     """What task.cpp.j2 reads: the guard object, the per-instant statements and hooks."""
     first, exprs = _first(table, plant.name)
     after_sample = [f"faults.sensors(t, {first}, {', '.join(exprs)});"] if exprs else []
-    instant = [EventHook(f"faults.nonfinite(t, {first}, {', '.join(exprs)})", NAN, NAN, event_index[NAN])] if exprs else []
+    instant = _hooks(f"faults.nonfinite(t, {first}, {', '.join(exprs)})", NAN, event_index, None) if exprs else []
     lim = task.limits
     if lim.velocity is not None:
-        instant.append(EventHook(f"faults.overspeed(S.{plant.var}.{plant.qd})", VELOCITY, VELOCITY, event_index[VELOCITY]))
+        instant += _hooks(f"faults.overspeed(S.{plant.var}.{plant.qd})", VELOCITY, event_index, None)
     if lim.saturation_us is not None:
-        instant.append(EventHook("faults.saturated_long()", SATURATION, SATURATION, event_index[SATURATION]))
+        instant += _hooks("faults.saturated_long()", SATURATION, event_index, None)
     speed = lim.velocity if lim.velocity is not None else (0.0,) * task.robot.dof
     return {
         "type": f"orc::FaultGuards<Robot::nq, {len(table)}, {len(lim.tracking)}>",

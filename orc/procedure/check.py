@@ -133,6 +133,22 @@ class _Checker:
                 self.sink.error(r.name_span, f"the tasks of a procedure share one plant: '{plant.name}' of "
                                              f"'{r.task}' differs from '{first[1].name}' of '{first[0]}'")
 
+    def shared_limits(self) -> None:
+        """The plant's fault bounds (`limit saturation`, `limit velocity`) guard the one shared
+        plant: the tasks that declare one must declare the same value."""
+        first: dict[str, tuple[str, object]] = {}
+        for r in runs(self.decl.body):
+            task = self.used.get(r.task)
+            if task is None:
+                continue
+            for kind, value in (("saturation", task.limits.saturation_us), ("velocity", task.limits.velocity)):
+                if value is None:
+                    continue
+                seen = first.setdefault(kind, (r.task, value))
+                if seen[1] != value:
+                    self.sink.error(r.name_span, f"the tasks of a procedure share one plant: 'limit {kind}' "
+                                                 f"of '{r.task}' differs from that of '{seen[0]}'")
+
     def statement(self, s: PStmt) -> None:
         if isinstance(s, PPar):
             self._parallel(s)
@@ -211,6 +227,7 @@ def check_procedure(decl: ProcedureDecl, robots: dict[str, ir.Robot], tasks: dic
     if not c.run_targets():
         return None
     c.one_plant()
+    c.shared_limits()
     c.statement(decl.body)
     c.event_refs()
     c.merged_names()

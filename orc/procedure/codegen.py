@@ -68,7 +68,17 @@ def merged_task(proc: Procedure) -> ir.RobotTask:
     first = proc.tasks[0]
     return ir.RobotTask(proc.name, proc.robot, tuple(modules), tuple(conns), tuple(sorted(events, key=lambda e: e.name)),
                         (), tuple(exceptions), (), first.processors, first.base_tick_us, None, "parallel",
-                        proc.span, proc.source_path, (), tuple(trace))
+                        proc.span, proc.source_path, (), tuple(trace), _merged_limits(proc))
+
+
+def _merged_limits(proc: Procedure) -> ir.FaultLimits:
+    """The fault bounds of the merged task: every task's tracking bounds on its renamed modules;
+    the plant's bounds, which the checker requires equal among the tasks declaring them."""
+    tracking = tuple(dataclasses.replace(t, module=task_signal(task.name, t.module))
+                     for task in proc.tasks for t in task.limits.tracking)
+    saturation = next((t.limits.saturation_us for t in proc.tasks if t.limits.saturation_us is not None), None)
+    velocity = next((t.limits.velocity for t in proc.tasks if t.limits.velocity is not None), None)
+    return ir.FaultLimits(saturation, velocity, tracking)
 
 
 def _event_name(task: ir.RobotTask, name: str) -> str:
