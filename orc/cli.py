@@ -27,7 +27,10 @@ SET_HELP = "override a parameter at build time, e.g. SING.det_s=0 (repeatable; d
 def _root(p: argparse.ArgumentParser) -> None:
     p.add_argument("--root", metavar="DIR",
                    help="project root: no `use` reads outside it (default: the current directory, "
-                        "widened to the folder holding robots/ or .orc-project)")
+                        "widened to the folder holding robots/, .orc-project or orc.toml)")
+    p.add_argument("--robots", action="append", metavar="DIR",
+                   help="a robot library folder: a `use` not found next to its file is looked up "
+                        "there (repeatable, searched in order; default: orc.toml's [project] robots)")
 
 
 def _command(sub: Any, name: str, helptext: str, example: str) -> argparse.ArgumentParser:

@@ -12,6 +12,7 @@ from .compiler import Compilation, TaskChoiceError, compile_file
 from .diagnostics import CompileError
 from .files import write_tree
 from .pipeline import print_diagnostics
+from .project.settings import settings_of
 
 
 def spec_stem(file: str) -> str:
@@ -24,7 +25,7 @@ def error(msg: str) -> int:
 
 
 def compile_args(args: argparse.Namespace) -> Compilation | int:
-    """The compilation of `args.file` (with --set, --task, --root); its warnings printed.
+    """The compilation of `args.file` (with --set, --task, --root, --robots); its warnings printed.
 
     An exit status instead when it failed, its diagnostics or error printed.
     """
@@ -34,9 +35,13 @@ def compile_args(args: argparse.Namespace) -> Compilation | int:
         horizon = parse_duration(args.horizon) if getattr(args, "horizon", None) else None
     except ValueError as err:
         return error(f"--horizon: {err}")
+    use = settings_of(args, args.file)
+    if isinstance(use, int):
+        return use
     try:
-        compiled = compile_file(args.file, args.set, args.task, args.root, horizon,
-                                timed=getattr(args, "timed", False) or getattr(args, "timeline", False))
+        compiled = compile_file(args.file, args.set, args.task, use.root, horizon,
+                                timed=getattr(args, "timed", False) or getattr(args, "timeline", False),
+                                robots=use.robots)
     except CompileError as err:
         print_diagnostics(err.diagnostics, err.sources)
         return 1

@@ -45,16 +45,18 @@ class Compilation:
 
 
 def compile_file(path: str, overrides: Sequence[str] = (), task: str | None = None,
-                 root: str | None = None, horizon_us: int | None = None, timed: bool = False) -> Compilation:
+                 root: str | None = None, horizon_us: int | None = None, timed: bool = False,
+                 robots: Sequence[str] = ()) -> Compilation:
     """Compile robot task `task` (default: the file's only one) of `path`.
 
     overrides: `MODULE.PARAM=VALUE` texts, as `--set` takes them. root: the project root
-    (orc/loader.py). horizon_us: the longest run allowed (orc/check_bounds.py). timed: generate
+    (orc/loader.py). robots: the robot library folders a `use` is looked up in, in order
+    (orc/loader.py; orc.toml's `[project] robots`). horizon_us: the longest run allowed (orc/check_bounds.py). timed: generate
     the timed simulation of the implementation (docs/timing.md). Raises CompileError (with `.sources`) when the program has errors,
     TaskChoiceError when there is no task to choose, CodegenError when the generator rejects
     the task.
     """
-    program, sources, diagnostics = check_file(path, overrides, root, horizon_us)
+    program, sources, diagnostics = check_file(path, overrides, root, horizon_us, robots=robots)
     if any(d.severity is Severity.ERROR for d in diagnostics):
         raise CompileError(diagnostics, sources)
     chosen = choose_task(program, path, task)

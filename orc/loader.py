@@ -6,6 +6,11 @@ the root is `--root DIR` when given, else the current directory when the top fil
 else the top file's folder, widened to the nearest folder above the top file that holds a
 `.orc-project` file or a `robots/` folder. The file named on the command line is always read.
 
+A relative `use` (no `..` in it) that names no file next to the importing file is looked up in
+the robot library folders given (`robots`: orc.toml's `[project] robots`, or `--robots DIR`), in
+order; the first folder holding it wins (a warning names the others). A folder outside the root
+is never searched. `orc:` names are never searched there, nor bare names in orc's library.
+
 `orc:LIB/PATH` names a file of orc's own library LIB (orc.resources.LIBRARIES: `orc:robots/...`),
 wherever orc is installed. Those are orc's files, so the project root does not restrict them,
 but PATH must stay inside LIB. A library file keeps its `orc:` name in diagnostics and banners,
@@ -16,7 +21,7 @@ from __future__ import annotations
 import os
 import posixpath
 import sys
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 
 from . import ast, resources
@@ -37,6 +42,7 @@ class Loaded:
 
 
 PROJECT_MARKER = ".orc-project"  # a file marking a project's root folder (docs/language.md)
+PROJECT_FILE = "orc.toml"  # a project file (docs/testing.md) marks its root folder too
 ROBOT_LIBRARY = "robots"  # a folder of robot files: its parent is a project's root
 
 
@@ -61,7 +67,8 @@ def _marked_folder(start: str) -> str | None:
     search stops at a repository's top folder (holding `.git`) and at the filesystem's root."""
     d = start
     while True:
-        if os.path.isfile(os.path.join(d, PROJECT_MARKER)) or os.path.isdir(os.path.join(d, ROBOT_LIBRARY)):
+        if any(os.path.isfile(os.path.join(d, m)) for m in (PROJECT_MARKER, PROJECT_FILE)) \
+                or os.path.isdir(os.path.join(d, ROBOT_LIBRARY)):
             return d
         parent = os.path.dirname(d)
         if parent == d or os.path.exists(os.path.join(d, ".git")):
@@ -103,6 +110,13 @@ def _target(importer: str, used: str) -> str:
     return os.path.normpath(os.path.join(os.path.dirname(importer), used))
 
 
+def _searchable(importer: str, used: str) -> bool:
+    """A `use` looked up in the robot libraries: relative, without `..`, outside orc's library."""
+    if importer.startswith(LIBRARY_PREFIX) or used.startswith(LIBRARY_PREFIX) or os.path.isabs(used):
+        return False
+    return ".." not in used.replace("\\", "/").split("/")
+
+
 def read_source(path: str, sink: DiagnosticSink, span: Span | None,
                 name: str | None = None) -> SourceFile | None:
     """The text of file `path`, called `name` (default: `path`) in diagnostics and spans."""
@@ -142,12 +156,45 @@ class _Loader:
     """Depth-first over the `use` graph; `stack` holds the files being read (for cycles)."""
 
     def __init__(self, top: str, sink: DiagnosticSink, root: str | None = None,
-                 unsaved: Mapping[str, str] | None = None):
+                 unsaved: Mapping[str, str] | None = None, robots: Sequence[str] = ()):
         self.out = Loaded()
         self.root = project_root(top, root)
         self.sink = sink
         self.done: set[str] = set()
         self.unsaved = unsaved or {}  # real path -> text of a file open in an editor (orc/lsp)
+        self.robots = tuple(robots)  # robot library folders, as given (their names in diagnostics)
+
+    def _inside(self, real: str) -> bool:
+        return os.path.commonpath([self.root, real]) == self.root
+
+    def _exists(self, name: str) -> bool:
+        real = os.path.realpath(name)
+        return os.path.exists(real) or real in self.unsaved
+
+    def find(self, importer: str, use: ast.Use) -> str | None:
+        """The name `use` in `importer` refers to: next to the importer, else in the first robot
+        library holding it; None (an error at the `use`) when it is in neither."""
+        target = _target(importer, use.path)
+        if not self.robots or not _searchable(importer, use.path) or self._exists(target):
+            return target
+        outside = [d for d in self.robots if not self._inside(os.path.realpath(d))]
+        for d in outside:
+            self.sink.error(use.span, f"robot library '{d}' is outside the project root "
+                                      f"'{os.path.relpath(self.root)}' (not searched)")
+        tried = [os.path.normpath(os.path.join(d, use.path)) for d in self.robots if d not in outside]
+        hits = [t for t in tried if os.path.isfile(os.path.realpath(t)) or os.path.realpath(t) in self.unsaved]
+        if outside:
+            return None
+        if not hits:
+            looked = ", ".join(f"'{t}'" for t in tried)
+            self.sink.error(use.span, f"cannot find '{use.path}': looked next to this file ('{target}') "
+                                      f"and in the robot libraries ({looked})")
+            return None
+        if len(hits) > 1:
+            others = ", ".join(f"'{t}'" for t in hits[1:])
+            self.sink.warning(use.span, f"'{use.path}' is in {len(hits)} robot libraries: '{hits[0]}' is "
+                                        f"read, not {others} (the first folder declared wins)")
+        return hits[0]
 
     def visit(self, name: str, stack: list[str], span: Span | None) -> None:
         if name == STDIN and span is None:  # `orc check -`: the top file from stdin
@@ -196,10 +243,13 @@ class _Loader:
         self.out.files.append(file)
 
     def visit_uses(self, file: ast.File, path: str, stack: list[str]) -> None:
-        """Each `use` once per file, relative to the importing file."""
+        """Each `use` once per file, relative to the importing file (or in a robot library)."""
         used: dict[str, ast.Use] = {}
         for use in file.uses:
-            target = _target(path, use.path)
+            found = self.find(path, use)
+            if found is None:
+                continue
+            target = found
             try:
                 key = resolve(target)[1]
             except LibraryError:  # reported when visited
@@ -213,9 +263,10 @@ class _Loader:
 
 
 def load(top: str, sink: DiagnosticSink, root: str | None = None,
-         unsaved: Mapping[str, str] | None = None) -> Loaded:
+         unsaved: Mapping[str, str] | None = None, robots: Sequence[str] = ()) -> Loaded:
     """Parse `top` and its imports (dependencies first); syntax errors of every file are collected.
-    unsaved: real path -> text, read instead of the file (an editor's open buffers, orc/lsp)."""
-    loader = _Loader(top, sink, root, unsaved)
+    unsaved: real path -> text, read instead of the file (an editor's open buffers, orc/lsp);
+    robots: the robot library folders searched, in order (relative to the current directory)."""
+    loader = _Loader(top, sink, root, unsaved, robots)
     loader.visit(top, [], None)
     return loader.out

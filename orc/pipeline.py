@@ -18,6 +18,7 @@ from .esterel.atr import generate_atr
 from .esterel.automaton import build as build_automaton
 from .loader import Loaded, load, project_root, read_source
 from .parser import _lark, parse
+from .project.settings import settings_of
 from .source import SourceFile, Span
 from .stages import dump_later_stage
 from .to_ast import value_to_ast
@@ -58,19 +59,20 @@ def _dedupe(items: list[Diagnostic]) -> list[Diagnostic]:
     return out
 
 
-def load_ast(path: str, root: str | None = None) -> tuple[Loaded, list[Diagnostic]]:
+def load_ast(path: str, root: str | None = None,
+             robots: Sequence[str] = ()) -> tuple[Loaded, list[Diagnostic]]:
     sink = DiagnosticSink()
-    loaded = load(path, sink, root)
+    loaded = load(path, sink, root, robots=robots)
     return loaded, _dedupe(sink.items)
 
 
-def load_program(path: str, overrides: Sequence[str] = (),
-                 root: str | None = None) -> tuple[ir.Program, dict[str, SourceFile]]:
+def load_program(path: str, overrides: Sequence[str] = (), root: str | None = None,
+                 robots: Sequence[str] = ()) -> tuple[ir.Program, dict[str, SourceFile]]:
     """Parse and check `path` and its imports; raise CompileError (with warnings too) on errors.
 
     Warnings of a successful check are available from `check_file`.
     """
-    program, sources, diagnostics = check_file(path, overrides, root)
+    program, sources, diagnostics = check_file(path, overrides, root, robots=robots)
     if any(d.severity is Severity.ERROR for d in diagnostics):
         raise CompileError(diagnostics, sources)
     return program, sources
@@ -78,12 +80,13 @@ def load_program(path: str, overrides: Sequence[str] = (),
 
 def check_file(path: str, overrides: Sequence[str] = (), root: str | None = None,
                horizon_us: int | None = None, unsaved: Mapping[str, str] | None = None,
-               ) -> tuple[ir.Program, dict[str, SourceFile], list[Diagnostic]]:
+               robots: Sequence[str] = ()) -> tuple[ir.Program, dict[str, SourceFile], list[Diagnostic]]:
     """Load, then check with every well-formed `--set`: a malformed one does not hide spec errors.
     horizon_us: the longest run allowed (orc/check_bounds.py; default 2 h); unsaved: real path ->
-    text read instead of that file (an editor's buffers, orc/lsp)."""
+    text read instead of that file (an editor's buffers, orc/lsp); robots: the robot library
+    folders a `use` is looked up in (orc/loader.py)."""
     load_sink = DiagnosticSink()
-    loaded = load(path, load_sink, root, unsaved)
+    loaded = load(path, load_sink, root, unsaved, robots)
     set_sink = DiagnosticSink()
     sets = [parse_set(text, i, set_sink, loaded.sources) for i, text in enumerate(overrides, start=1)]
     if load_sink.has_errors:
@@ -134,7 +137,11 @@ def print_diagnostics(diagnostics: list[Diagnostic], sources: dict[str, SourceFi
 def cmd_check(args: argparse.Namespace) -> int:
     status = 0
     for path in args.files:
-        program, sources, diagnostics = check_file(path, (), args.root)
+        use = settings_of(args, path)
+        if isinstance(use, int):
+            status = 1
+            continue
+        program, sources, diagnostics = check_file(path, (), use.root, robots=use.robots)
         print_diagnostics(diagnostics, sources)
         if any(d.severity is Severity.ERROR for d in diagnostics):
             status = 1
@@ -155,7 +162,10 @@ def select_tasks(program: ir.Program, name: str | None) -> tuple[ir.RobotTask, .
 def cmd_dump(args: argparse.Namespace) -> int:
     if args.stage in ("tokens", "tree", "ast"):
         return _dump_syntax(args)
-    program, sources, diagnostics = check_file(args.file, args.set, args.root)
+    use = settings_of(args, args.file)
+    if isinstance(use, int):
+        return use
+    program, sources, diagnostics = check_file(args.file, args.set, use.root, robots=use.robots)
     if any(d.severity is Severity.ERROR for d in diagnostics):
         print_diagnostics(diagnostics, sources)
         return 1
@@ -172,7 +182,10 @@ def cmd_dump(args: argparse.Namespace) -> int:
 def _dump_syntax(args: argparse.Namespace) -> int:
     sink = DiagnosticSink()
     if args.stage == "ast":
-        loaded, diagnostics = load_ast(args.file, args.root)
+        use = settings_of(args, args.file)
+        if isinstance(use, int):
+            return use
+        loaded, diagnostics = load_ast(args.file, use.root, use.robots)
         if diagnostics:
             print_diagnostics(diagnostics, loaded.sources)
         if any(d.severity is Severity.ERROR for d in diagnostics):

@@ -9,6 +9,7 @@ from ..diagnostics import CompileError, Diagnostic, Severity, render_all, sort_k
 from ..files import ReadError, read_text_file
 from ..loader import MAX_FILE_BYTES
 from ..pipeline import load_program
+from ..project.settings import settings_of
 from ..source import SourceFile, Span
 from .automaton import Automaton, build
 from .syntax import parse_module_file
@@ -109,8 +110,11 @@ def _run_stdin(automaton: Automaton, sources: dict[str, SourceFile], module_from
 
 
 def cmd_verify(args: argparse.Namespace) -> int:
+    use = settings_of(args, args.file)
+    if isinstance(use, int):
+        return use
     try:
-        program, sources = load_program(args.file, tuple(getattr(args, "set", ())), args.root)
+        program, sources = load_program(args.file, tuple(getattr(args, "set", ())), use.root, use.robots)
     except CompileError as err:
         return _fail(err.diagnostics, err.sources)
     tasks = [t for t in program.tasks if args.task in (None, t.name)]

@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 from ..diagnostics import Diagnostic, DiagnosticSink, Severity
 from ..loader import load
 from ..pipeline import check_file
+from ..project.settings import quiet_settings
 from ..source import SourceFile
 from .index import Index, build_index
 
@@ -22,11 +23,12 @@ class Analysis:
 def analyse(path: str, unsaved: Mapping[str, str], root: str | None = None) -> Analysis:
     """Check `path` as `orc check PATH` would (`root`: its `--root`); `unsaved` maps the real path
     of each open document to its text. Diagnostics are grouped by the file they point into."""
-    program, sources, diagnostics = check_file(path, (), root, unsaved=unsaved)
+    use = quiet_settings(path, root)  # orc.toml's robot libraries, as `orc check` reads them
+    program, sources, diagnostics = check_file(path, (), use.root, unsaved=unsaved, robots=use.robots)
     out = Analysis(sources=sources)
     for d in diagnostics:
         out.diagnostics.setdefault(d.span.path, []).append(d)
-    loaded = load(path, DiagnosticSink(), root, unsaved)  # the files that parse lead to names
+    loaded = load(path, DiagnosticSink(), use.root, unsaved, use.robots)  # the files that parse lead to names
     checked = program if not any(d.severity is Severity.ERROR for d in diagnostics) else None
     out.index = build_index(loaded.files, checked) if loaded.files else None
     return out

@@ -67,6 +67,10 @@ class Project:
         template = self.layout[part]
         return None if template is None else self.file.parent / template.format(run=run)
 
+    def use_robots(self) -> tuple[str, ...]:
+        """The robot libraries relative to the root (compiles run there: names stay relative)."""
+        return tuple(Path(os.path.relpath(p, self.root)).as_posix() for p in self.robots)
+
     def tolerance(self, run: RunConfig, column: str, unit: str) -> Tolerance:
         return run.columns.get(column) or self.units.get(norm_unit(unit)) or self.units["default"]
 
@@ -136,23 +140,42 @@ class _Reader:
         return p
 
 
-def load_project(file: Path) -> Project:
-    """The project of `file` (an orc.toml); ProjectError with every mistake found."""
+def _read(file: Path) -> tuple[_Reader, dict[str, Any]]:
     shown = os.path.relpath(file) if not file.is_absolute() or Path.cwd() in file.parents else str(file)
     try:
         text = file.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as err:
         raise _single(shown, "", f"cannot read '{shown}': {getattr(err, 'strerror', None) or err}") from None
     try:
-        data = tomllib.loads(text)
+        return _Reader(shown, text), tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise _decode_error(shown, text, err) from None
-    r = _Reader(shown, text)
-    project = _project(r, file.resolve(), data)
+
+
+def _raise_errors(r: _Reader) -> None:
     if r.sink.has_errors:
-        raise ProjectError(sorted(r.sink.items, key=sort_key), {shown: SourceFile(shown, text)})
+        raise ProjectError(sorted(r.sink.items, key=sort_key), {r.path: SourceFile(r.path, r.text)})
+
+
+def load_project(file: Path) -> Project:
+    """The project of `file` (an orc.toml); ProjectError with every mistake found."""
+    r, data = _read(file)
+    project = _project(r, file.resolve(), data)
+    _raise_errors(r)
     assert project is not None
     return project
+
+
+def load_use_settings(file: Path) -> tuple[Path, tuple[Path, ...]]:
+    """(root, robot libraries) of `file`'s `[project]` table, all that `orc check` and `orc
+    compile` read of an orc.toml (its runs are `orc test`'s); ProjectError for their mistakes."""
+    r, data = _read(file)
+    head = r.table(data.get("project", {}), ("project",), None)
+    root = r.folder(file.resolve().parent, head.get("root", "."), ("project", "root"), "the project root")
+    robots = _robots(r, file.resolve().parent, root, head.get("robots", []))
+    _raise_errors(r)
+    assert root is not None
+    return root, robots
 
 
 def _project(r: _Reader, file: Path, data: dict[str, Any]) -> Project | None:

@@ -57,7 +57,8 @@ def compile_run(project: Project, run: RunConfig) -> Outcome:
     start = time.monotonic()
     with contextlib.chdir(project.root):  # this thread only: compiles are not parallel
         try:
-            c = compile_file(run.spec, run.sets, run.task, str(project.root), run.horizon_us)
+            c = compile_file(run.spec, run.sets, run.task, str(project.root), run.horizon_us,
+                             robots=project.use_robots())
         except CompileError as err:
             return Outcome(run, error=render_all(err.diagnostics, err.sources))
         except (TaskChoiceError, CodegenError) as err:
