@@ -136,3 +136,14 @@ def test_a_library_outside_the_root_is_rejected(copy: Path, tmp_path: Path, caps
     assert [d.message for d in diagnostics] == [
         "robot library '../elsewhere' is outside the project root '.' (not searched)"]
     assert os.path.isfile(outside / "scara_rrpr.robot")
+
+
+def test_orc_init_declares_the_library_and_finds_the_spec_that_uses_it(
+        copy: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    import tomllib
+
+    (copy / "orc.toml").unlink()
+    assert orc(capsys, "init", str(copy))[0] == 0
+    data = tomllib.loads((copy / "orc.toml").read_text())
+    assert data["project"]["robots"] == ["libs/arms"]
+    assert data["run"] == {"move": {"spec": "specs/move.rt", "task": "Move"}}

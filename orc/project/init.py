@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import contextlib
 import json
+from collections.abc import Sequence
 from pathlib import Path
 
 from .. import terminal
@@ -21,7 +22,7 @@ HEAD = """\
 
 [project]
 root = "."                  # the project root: no `use` reads outside it
-robots = {robots}      # robot library folders (inside the root)
+robots = {robots}      # robot library folders (inside the root), searched in order by a `use`
 decimation = {decimation}             # keep every {decimation}th trace row in the goldens
 
 # Tolerances per unit (from trace.json): a number passes when
@@ -51,15 +52,16 @@ task = {task}
 """
 
 
-def find_runs(folder: Path) -> list[tuple[str, str, str]]:
-    """(run name, spec relative to folder, task) for each robot task a spec declares itself."""
+def find_runs(folder: Path, robots: Sequence[str] = ()) -> list[tuple[str, str, str]]:
+    """(run name, spec relative to folder, task) for each robot task a spec declares itself;
+    robots: the robot library folders the file will declare (relative to folder)."""
     out = []
     for spec in sorted(folder.rglob("*.rt")):
         rel = spec.relative_to(folder)
         if any(part in SKIP or part.startswith(".") for part in rel.parts[:-1]):
             continue
         with contextlib.chdir(folder):
-            program, _, diagnostics = check_file(rel.as_posix(), (), ".")
+            program, _, diagnostics = check_file(rel.as_posix(), (), ".", robots=robots)
         if any(d.severity is Severity.ERROR for d in diagnostics):
             continue
         own = [t for t in program.tasks if (folder / t.span.path).resolve() == spec.resolve()]
@@ -71,9 +73,9 @@ def find_runs(folder: Path) -> list[tuple[str, str, str]]:
 
 
 def project_text(folder: Path) -> tuple[str, int]:
-    runs = find_runs(folder)
     robots = sorted({p.parent.relative_to(folder).as_posix() for p in folder.rglob("*.robot")
                      if not any(s.startswith(".") for s in p.relative_to(folder).parts)})
+    runs = find_runs(folder, robots)
     text = HEAD.format(robots=json.dumps(robots), decimation=DEFAULT_DECIMATION)
     for name, spec, task in runs:
         text += RUN.format(name=name, spec=json.dumps(spec), task=json.dumps(task))
