@@ -178,13 +178,13 @@ class _Loader:
         if not self.robots or not _searchable(importer, use.path) or self._exists(target):
             return target
         outside = [d for d in self.robots if not self._inside(os.path.realpath(d))]
-        for d in outside:
+        for d in outside:  # never searched: nothing outside the root is read
             self.sink.error(use.span, f"robot library '{d}' is outside the project root "
                                       f"'{os.path.relpath(self.root)}' (not searched)")
-        tried = [os.path.normpath(os.path.join(d, use.path)) for d in self.robots if d not in outside]
-        hits = [t for t in tried if os.path.isfile(os.path.realpath(t)) or os.path.realpath(t) in self.unsaved]
         if outside:
             return None
+        tried = [os.path.normpath(os.path.join(d, use.path)) for d in self.robots]
+        hits = [t for t in tried if os.path.isfile(os.path.realpath(t)) or os.path.realpath(t) in self.unsaved]
         if not hits:
             looked = ", ".join(f"'{t}'" for t in tried)
             self.sink.error(use.span, f"cannot find '{use.path}': looked next to this file ('{target}') "
