@@ -31,11 +31,12 @@ def _safe(name: str) -> str:
 
 
 def _plot(path: Path, run: str, d: Difference) -> Path:
-    from ..sim.plots import plt  # matplotlib (Agg), imported only when a report is asked for
+    from matplotlib.figure import Figure  # no pyplot state (as orc/plot); only when a report is asked for
 
     assert d.series is not None
     t, golden, new, unit = d.series
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+    fig = Figure(figsize=(7, 5))
+    top, bottom = fig.subplots(2, 1, sharex=True)
     top.plot(t, golden, "k-", label="golden")
     top.plot(t, new, "r--", label="new")
     top.set_ylabel(f"{d.column} ({unit})" if unit not in ("", "1") else str(d.column))
@@ -49,7 +50,6 @@ def _plot(path: Path, run: str, d: Difference) -> Path:
     bottom.set_xlabel("t (s)")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
-    plt.close(fig)
     return path
 
 
