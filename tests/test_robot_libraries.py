@@ -3,12 +3,14 @@ to its file is looked up in them, in order, inside the project root only (docs/l
 
 A temporary project: the example's SCARA move (`specs/move.rt`) with `use "scara_rrpr.robot";`
 and the robot in `libs/arms/` (a second library `libs/spare/` declared after it). `orc test`
-records and passes (one build, cached); the rest are checks, no build.
+records and passes, and so does its pytest plugin (one build, cached); the rest are checks.
 """
 from __future__ import annotations
 
 import os
 import shutil
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -69,6 +71,18 @@ def test_orc_test_records_and_passes_with_the_robot_from_a_library(
     robot_header = (code_dir / "robot_scara_rrpr.hpp").read_text()
     assert "libs/arms/scara_rrpr.robot" in robot_header  # the library's file, named relatively
     assert not any(str(project) in p.read_text() for p in code_dir.rglob("*") if p.is_file())
+
+
+def test_the_pytest_plugin_passes_the_same_run(project: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    from importlib.metadata import entry_points
+
+    assert orc(capsys, "test", "--update", str(project))[0] == 0  # whatever the test order
+    registered = any(e.name == "orc" for e in entry_points(group="pytest11"))
+    plugin = [] if registered else ["-p", "orc.project.pytest_plugin"]
+    proc = subprocess.run([sys.executable, "-m", "pytest", *plugin, "-v", "-p", "no:cacheprovider"],
+                          cwd=project, capture_output=True, text=True, timeout=600,
+                          env=os.environ | {"PYTHONPATH": str(ROOT)})
+    assert proc.returncode == 0 and "orc.toml::move PASSED" in proc.stdout, proc.stdout + proc.stderr
 
 
 def test_orc_check_finds_it_from_the_root_and_from_the_spec_folder(
