@@ -31,7 +31,8 @@ def _safe(name: str) -> str:
 
 
 def _plot(path: Path, run: str, d: Difference) -> Path:
-    from matplotlib.figure import Figure  # no pyplot state (as orc/plot); only when a report is asked for
+    # no pyplot state (as orc/plot); matplotlib is imported only when a report is asked for
+    from matplotlib.figure import Figure
 
     assert d.series is not None
     t, golden, new, unit = d.series
