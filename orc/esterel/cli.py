@@ -11,6 +11,7 @@ from ..loader import MAX_FILE_BYTES
 from ..pipeline import load_program
 from ..procedure.stages import chosen_procedures
 from ..procedure.verify import verify_procedure
+from ..project.settings import settings_of
 from ..source import SourceFile, Span
 from .automaton import Automaton, build
 from .syntax import parse_module_file
@@ -111,8 +112,11 @@ def _run_stdin(automaton: Automaton, sources: dict[str, SourceFile], module_from
 
 
 def cmd_verify(args: argparse.Namespace) -> int:
+    use = settings_of(args, args.file)
+    if isinstance(use, int):
+        return use
     try:
-        program, sources = load_program(args.file, tuple(getattr(args, "set", ())), args.root)
+        program, sources = load_program(args.file, tuple(getattr(args, "set", ())), use.root, use.robots)
     except CompileError as err:
         return _fail(err.diagnostics, err.sources)
     procs = chosen_procedures(program, args.file, args.task)
