@@ -17,12 +17,14 @@ public:
         state_ = 0;
         in_start_ = false;
         in_TG_done_ = false;
+        in_orc_nan_ = false;
         in_track_err_ = false;
         clear_outputs();
     }
 
     void input_start() noexcept { in_start_ = true; }
     void input_TG_done() noexcept { in_TG_done_ = true; }
+    void input_orc_nan() noexcept { in_orc_nan_ = true; }
     void input_track_err() noexcept { in_track_err_ = true; }
 
     // One instant: outputs of this instant, next state; the inputs are cleared afterwards.
@@ -32,26 +34,28 @@ public:
         case 0:  // boot
             if (!in_start_) {
                 state_ = 0;  // boot
-            } else if (in_start_ && !in_TG_done_ && !in_track_err_) {
+            } else if (in_start_ && !in_TG_done_ && !in_orc_nan_ && !in_track_err_) {
                 out_Activate_ = true;
                 state_ = 1;  // s1
             } else {
                 out_Activate_ = true;
-                out_GoodEnd_ = !in_track_err_;
-                out_KillRT_ = in_track_err_;
-                out_SafeStop_ = in_track_err_;
+                out_GoodEnd_ = !in_orc_nan_ && !in_track_err_;
+                out_KillRT_ = in_orc_nan_ || in_track_err_;
+                out_SafeStop_ = in_orc_nan_ || in_track_err_;
                 out_T3_track_err_ = in_track_err_;
+                out_T3_orc_nan_ = in_orc_nan_;
                 state_ = 2;  // final
             }
             break;
-        case 1:  // s1: await track_err @44:3; await TG_done @5:1
-            if (!in_TG_done_ && !in_track_err_) {
+        case 1:  // s1: await track_err @44:3; await orc_nan @5:1; await TG_done @5:1
+            if (!in_TG_done_ && !in_orc_nan_ && !in_track_err_) {
                 state_ = 1;  // s1
             } else {
-                out_GoodEnd_ = !in_track_err_;
-                out_KillRT_ = in_track_err_;
-                out_SafeStop_ = in_track_err_;
+                out_GoodEnd_ = !in_orc_nan_ && !in_track_err_;
+                out_KillRT_ = in_orc_nan_ || in_track_err_;
+                out_SafeStop_ = in_orc_nan_ || in_track_err_;
                 out_T3_track_err_ = in_track_err_;
+                out_T3_orc_nan_ = in_orc_nan_;
                 state_ = 2;  // final
             }
             break;
@@ -62,6 +66,7 @@ public:
         }
         in_start_ = false;
         in_TG_done_ = false;
+        in_orc_nan_ = false;
         in_track_err_ = false;
     }
 
@@ -70,6 +75,7 @@ public:
     bool output_KillRT() const noexcept { return out_KillRT_; }
     bool output_SafeStop() const noexcept { return out_SafeStop_; }
     bool output_T3_track_err() const noexcept { return out_T3_track_err_; }
+    bool output_T3_orc_nan() const noexcept { return out_T3_orc_nan_; }
 
     int state() const noexcept { return state_; }
     const char* state_name() const noexcept {
@@ -85,15 +91,18 @@ private:
         out_KillRT_ = false;
         out_SafeStop_ = false;
         out_T3_track_err_ = false;
+        out_T3_orc_nan_ = false;
     }
 
     int state_ = 0;
     bool in_start_ = false;
     bool in_TG_done_ = false;
+    bool in_orc_nan_ = false;
     bool in_track_err_ = false;
     bool out_Activate_ = false;
     bool out_GoodEnd_ = false;
     bool out_KillRT_ = false;
     bool out_SafeStop_ = false;
     bool out_T3_track_err_ = false;
+    bool out_T3_orc_nan_ = false;
 };

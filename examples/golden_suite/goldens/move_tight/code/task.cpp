@@ -13,6 +13,7 @@
 
 #include "robot_scara_rrpr.hpp"
 #include "orc/csv.hpp"
+#include "orc/faults.hpp"
 #include "orc/plant.hpp"
 #include "orc/run.hpp"
 #include "orc/sched.hpp"
@@ -46,7 +47,20 @@ constexpr const char* kTimeLimit = "time_limit";  // the end reason until anothe
 constexpr const char* kNotStarted = "precondition_not_met";  // time limit before Activate
 constexpr int kColumns = 25;
 constexpr int kProbes = 56;
-constexpr int kEvents = 3;
+constexpr int kEvents = 4;
+using Faults = orc::FaultGuards<Robot::nq, 10, 0>;  // numerical-fault guards (orc/faults.hpp)
+const char* const kPortNames[] = {  // JSON text of each guarded output port, for summary.json
+  "TG.qr",
+  "TG.dqr",
+  "TG.ddqr",
+  "CO.Gamma",
+  "KIN.x",
+  "KIN.o4",
+  "KINR.x",
+  "KINR.o4",
+  "PR.q",
+  "PR.qd",
+};
 using MetricTable = orc::MetricTable<16, 4>;
 
 struct Sim {
@@ -153,6 +167,7 @@ const char* const kEventNames[kEvents] = {
   "TG.done",
   "start",
   "track_err",
+  "orc_nan",
 };
 
 /// Values of the trace row at instant t (in the order of kColumnNames).
@@ -250,7 +265,7 @@ void probe_row(orc::Micros t, orc::CsvWriter& w) noexcept {
 /// summary.json: run facts, per-joint peaks, class metrics, first instant of every event.
 bool write_summary(const char* path, const char* end_reason, double t_end, orc::Micros t_event,
                    const char* end_by, double wall, int warnings, long allocations, const MetricTable& mt,
-                   const std::array<orc::Micros, kEvents + 1>& first) noexcept {
+                   const std::array<orc::Micros, kEvents + 1>& first, const Faults& faults) noexcept {
   orc::JsonWriter j;
   if (!j.open(path)) return false;
   j.raw("spec", "specs/move.rt");
@@ -269,6 +284,7 @@ bool write_summary(const char* path, const char* end_reason, double t_end, orc::
   j.begin("preconditions");  // the first instant of each pre-condition event, null: never
   j.time("start", first[1]);
   j.end();
+  faults.write(j, kPortNames);
   j.integer("warnings", warnings);
   if (allocations >= 0) j.integer("allocations_in_loop", allocations);
   j.num("sim_wall_s", wall);
@@ -291,7 +307,8 @@ int main(int argc, char** argv) {
   orc::write_names(S.trace, kColumnNames, kColumns, true);
   const bool aux = args.aux != nullptr && S.aux.open(args.aux);
   if (aux) orc::write_names(S.aux, kProbeNames, kProbes, false);
-  orc::EventList events;
+  orc::EventList<90> events;
+  Faults faults(args.inject, 0, 1000, { 0.0, 0.0, 0.0, 0.0 }, false);
   std::array<orc::Micros, kEvents + 1> first_us;  // first instant of each event (us), -1: never
   first_us.fill(-1);
   std::array<double, kColumns> row{};
@@ -318,6 +335,13 @@ int main(int argc, char** argv) {
     S.m_PR.sample();
     events.clear();
     bool reacted = false;
+    faults.sensors(t, 8, S.m_PR.out_q, S.m_PR.out_qd);
+    if (faults.nonfinite(t, 8, S.m_PR.out_q, S.m_PR.out_qd)) {  // a numerical fault (orc/faults.hpp)
+      S.atr.input_orc_nan();
+      events.add("orc_nan");
+      if (first_us[3] < 0) first_us[3] = t;
+      reacted = true;
+    }
     if (orc::released(t, 1000, 0)) {  // TG
       S.m_TG.in_q = S.m_PR.out_q;
       warnings += S.m_TG.compute(t, t_act) != orc::kOk;
@@ -331,6 +355,11 @@ int main(int argc, char** argv) {
         events.add("TG.done");
         if (first_us[0] < 0) first_us[0] = t;
       }
+      if (faults.nonfinite(t, 0, S.m_TG.out_qr, S.m_TG.out_dqr, S.m_TG.out_ddqr)) {
+        S.atr.input_orc_nan();
+        events.add("orc_nan");
+        if (first_us[3] < 0) first_us[3] = t;
+      }
       reacted = true;
     }
     if (orc::released(t, 1000, 0)) {  // CO
@@ -340,16 +369,31 @@ int main(int argc, char** argv) {
       S.m_CO.in_dqr = S.m_TG.out_dqr;
       S.m_CO.in_ddqr = S.m_TG.out_ddqr;
       warnings += S.m_CO.compute(t, t_act) != orc::kOk;
+      if (faults.nonfinite(t, 3, S.m_CO.out_Gamma)) {
+        S.atr.input_orc_nan();
+        events.add("orc_nan");
+        if (first_us[3] < 0) first_us[3] = t;
+      }
       reacted = true;
     }
     if (orc::released(t, 10000, 0)) {  // KIN
       S.m_KIN.in_q = S.m_PR.out_q;
       warnings += S.m_KIN.compute(t, t_act) != orc::kOk;
+      if (faults.nonfinite(t, 4, S.m_KIN.out_x, S.m_KIN.out_o4)) {
+        S.atr.input_orc_nan();
+        events.add("orc_nan");
+        if (first_us[3] < 0) first_us[3] = t;
+      }
       reacted = true;
     }
     if (orc::released(t, 10000, 0)) {  // KINR
       S.m_KINR.in_q = S.m_TG.out_qr;
       warnings += S.m_KINR.compute(t, t_act) != orc::kOk;
+      if (faults.nonfinite(t, 6, S.m_KINR.out_x, S.m_KINR.out_o4)) {
+        S.atr.input_orc_nan();
+        events.add("orc_nan");
+        if (first_us[3] < 0) first_us[3] = t;
+      }
       reacted = true;
     }
     if (orc::released(t, 10000, 0)) {  // PREC
@@ -381,10 +425,21 @@ int main(int argc, char** argv) {
       }
       if (S.atr.output_T3_track_err()) {
         events.add("T3_track_err");
-        end_reason = "T3:track_err";
+        if (!braking) {
+          end_reason = "T3:track_err";
+          t_event = t;
+          end_by = "TRACK";
+        }
         braking = true;
-        t_event = t;
-        end_by = "TRACK";
+      }
+      if (S.atr.output_T3_orc_nan()) {
+        events.add("T3_orc_nan");
+        if (!braking) {
+          end_reason = "T3:orc_nan";
+          t_event = t;
+          end_by = "";
+        }
+        braking = true;
       }
       if (S.atr.output_SafeStop()) {
         events.add("SafeStop");
@@ -407,8 +462,9 @@ int main(int argc, char** argv) {
     }
     if (orc::released(t, 1000, 0)) {  // PR: the command it holds
       S.m_PR.in_Gamma = S.m_CO.out_Gamma;
-      const Robot::Vec& cmd = braking ? tau_brake : S.m_PR.in_Gamma;
+      const Robot::Vec& cmd = faults.command(braking ? tau_brake : S.m_PR.in_Gamma, t);
       tau_applied = active ? S.m_PR.applied(cmd) : Robot::Vec::Zero();
+      faults.saturation(cmd, tau_applied, active);
     }
     const bool trace_instant = orc::released(t, 1000, 0);
     if (t >= 2300000 || (args.t_max_us >= 0 && t >= args.t_max_us)) ended = true;
@@ -425,6 +481,10 @@ int main(int argc, char** argv) {
       w.str(events.c_str());
       w.end_row();
       if (aux) probe_row(t, S.aux);
+      if (args.max_trace_bytes >= 0 && w.bytes() > args.max_trace_bytes) {
+        end_reason = "trace_limit";  // the trace-size cap (orc/sim/bounds.py): rows kept up to here
+        ended = true;
+      }
       if (S.m_PR.diverged()) {
         end_reason = "diverged";
         ended = true;
@@ -447,7 +507,7 @@ int main(int argc, char** argv) {
   if (aux) S.aux.close();
   if (end_reason == kTimeLimit && !active) end_reason = kNotStarted;  // pointers: no string compare
   if (!trace_ok || !write_summary(args.summary, end_reason, orc::seconds(t - 1000), t_event, end_by,
-                                  wall, warnings, allocations, metrics, first_us)) {
+                                  wall, warnings, allocations, metrics, first_us, faults)) {
     std::fprintf(stderr, "orc: error: cannot write the trace or '%s'\n", args.summary);
     return 3;
   }

@@ -18,6 +18,7 @@ class CsvWriter {
     f_ = std::fopen(path, "w");
     if (f_ != nullptr) std::setvbuf(f_, buf_, _IOFBF, sizeof buf_);
     first_ = true;
+    bytes_ = 0;
     return f_ != nullptr;
   }
   bool ok() const noexcept { return f_ != nullptr; }
@@ -25,6 +26,7 @@ class CsvWriter {
   void str(const char* s) noexcept {
     sep();
     std::fputs(s, f_);
+    bytes_ += static_cast<long long>(std::strlen(s));
   }
   void num(double v) noexcept {
     sep();
@@ -32,11 +34,15 @@ class CsvWriter {
     if (v == 0.0) v = 0.0;  // no "-0"
     const auto r = std::to_chars(tmp, tmp + sizeof tmp, v);
     std::fwrite(tmp, 1, static_cast<std::size_t>(r.ptr - tmp), f_);
+    bytes_ += r.ptr - tmp;
   }
   void end_row() noexcept {
     std::fputc('\n', f_);
+    ++bytes_;
     first_ = true;
   }
+  /// Bytes written since open (the trace-size cap of SimArgs::max_trace_bytes).
+  long long bytes() const noexcept { return bytes_; }
   /// Returns false when a write failed (disk full, ...).
   bool close() noexcept {
     if (f_ == nullptr) return true;
@@ -48,11 +54,15 @@ class CsvWriter {
 
  private:
   void sep() noexcept {
-    if (!first_) std::fputc(',', f_);
+    if (!first_) {
+      std::fputc(',', f_);
+      ++bytes_;
+    }
     first_ = false;
   }
   std::FILE* f_ = nullptr;
   bool first_ = true;
+  long long bytes_ = 0;
   char buf_[1 << 16];
 };
 

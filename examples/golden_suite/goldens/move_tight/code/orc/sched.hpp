@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "faults.hpp"
 #include "types.hpp"
 
 namespace orc {
@@ -27,37 +28,50 @@ class WallClock {
   std::chrono::steady_clock::time_point t0_{};
 };
 
-/// Fixed-capacity list of the events of one instant, space separated (trace column `events`).
+/// The events of one instant, space separated (trace column `events`). N bytes: the generator
+/// sizes it for every event and automaton output of the task at once (none is ever cut).
+template <std::size_t N>
 class EventList {
  public:
   void clear() noexcept {
     len_ = 0;
     buf_[0] = '\0';
   }
+  /// Adds `name` unless it is listed already (an event several modules raise appears once).
   void add(const char* name) noexcept {
     const std::size_t n = std::strlen(name);
-    if (len_ + n + 2 >= sizeof buf_) return;
+    if (has(name, n) || len_ + n + 2 > sizeof buf_) return;  // sized by the generator: never full
     if (len_ > 0) buf_[len_++] = ' ';
     std::memcpy(buf_ + len_, name, n);
     len_ += n;
     buf_[len_] = '\0';
   }
   const char* c_str() const noexcept { return buf_; }
+  bool has(const char* name, std::size_t n) const noexcept {
+    for (const char* p = std::strstr(buf_, name); p != nullptr; p = std::strstr(p + 1, name))
+      if ((p == buf_ || p[-1] == ' ') && (p[n] == ' ' || p[n] == '\0')) return true;
+    return false;
+  }
   bool empty() const noexcept { return len_ == 0; }
 
  private:
-  char buf_[512] = {};
+  char buf_[N] = {};
   std::size_t len_ = 0;
 };
 
 /// Command line of a generated simulator: --trace F --summary F [--aux F] [--quiet]
-/// [--t-max SECONDS] (an earlier time limit than the task's own; end reason `time_limit`).
+/// [--t-max SECONDS] (an earlier time limit than the task's own; end reason `time_limit`)
+/// [--max-trace-bytes N] (end reason `trace_limit` past N bytes) [--inject SPEC] (faults.hpp).
 struct SimArgs {
   const char* trace = "trace.csv";
   const char* summary = "summary.json";
   const char* aux = nullptr;
   bool quiet = false;
   Micros t_max_us = -1;  // -1: the task's own limit only
+  const char* timeline = nullptr;  // timed simulation: one row per job (orc/timing, docs/timing.md)
+  unsigned long long seed = 1;     // timed simulation: the generator of durations drawn in a range
+  long long max_trace_bytes = -1;  // -1: no cap
+  Injection inject{};
   bool parse(int argc, char** argv) noexcept {
     for (int i = 1; i < argc; ++i) {
       const bool has = i + 1 < argc;
@@ -66,8 +80,13 @@ struct SimArgs {
       else if (!std::strcmp(argv[i], "--aux") && has) aux = argv[++i];
       else if (!std::strcmp(argv[i], "--quiet")) quiet = true;
       else if (!std::strcmp(argv[i], "--t-max") && has && seconds_arg(argv[++i], t_max_us)) continue;
+      else if (!std::strcmp(argv[i], "--timeline") && has) timeline = argv[++i];
+      else if (!std::strcmp(argv[i], "--seed") && has) seed = std::strtoull(argv[++i], nullptr, 10);
+      else if (!std::strcmp(argv[i], "--max-trace-bytes") && has && bytes_arg(argv[++i], max_trace_bytes)) continue;
+      else if (!std::strcmp(argv[i], "--inject") && has && inject.parse(argv[++i])) continue;
       else {
-        std::fprintf(stderr, "usage: %s [--trace F] [--summary F] [--aux F] [--quiet] [--t-max S]\n", argv[0]);
+        std::fprintf(stderr, "usage: %s [--trace F] [--summary F] [--aux F] [--quiet] [--t-max S] "
+                     "[--timeline F] [--seed N] [--max-trace-bytes N] [--inject SPEC]\n", argv[0]);
         return false;
       }
     }
@@ -75,6 +94,11 @@ struct SimArgs {
   }
 
  private:
+  static bool bytes_arg(const char* text, long long& out) noexcept {
+    char* end = nullptr;
+    out = std::strtoll(text, &end, 10);
+    return end != text && *end == '\0' && out >= 0;
+  }
   static bool seconds_arg(const char* text, Micros& out) noexcept {
     char* end = nullptr;
     const double s = std::strtod(text, &end);
