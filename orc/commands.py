@@ -1,23 +1,34 @@
-"""Command name -> handler: a function of the parsed arguments returning the exit status."""
+"""Command name -> handler: a function of the parsed arguments returning the exit status.
+
+Each handler's module is imported only when its command runs: `orc check` never loads the code
+generator, jinja2 or the simulator driver (docs/performance.md, the front end's budget).
+"""
 from __future__ import annotations
 
 import argparse
+import importlib
 from collections.abc import Callable
 
-from .compile_cli import cmd_compile
-from .esterel.cli import cmd_esterel, cmd_verify
-from .model.cli import cmd_model
-from .pipeline import cmd_check, cmd_dump
-from .sim.cache import cmd_cache
-from .sim.cli import cmd_run
+_WHERE = {
+    "check": ("orc.pipeline", "cmd_check"),
+    "dump": ("orc.pipeline", "cmd_dump"),
+    "compile": ("orc.compile_cli", "cmd_compile"),
+    "run": ("orc.sim.cli", "cmd_run"),
+    "model": ("orc.model.cli", "cmd_model"),
+    "esterel": ("orc.esterel.cli", "cmd_esterel"),
+    "verify": ("orc.esterel.cli", "cmd_verify"),
+    "cache": ("orc.sim.cache", "cmd_cache"),
+}
+
+
+def _lazy(module: str, func: str) -> Callable[[argparse.Namespace], int]:
+    def handler(args: argparse.Namespace) -> int:
+        run: Callable[[argparse.Namespace], int] = getattr(importlib.import_module(module), func)
+        return run(args)
+
+    handler.__name__ = func
+    return handler
+
 
 HANDLERS: dict[str, Callable[[argparse.Namespace], int]] = {
-    "check": cmd_check,
-    "dump": cmd_dump,
-    "compile": cmd_compile,
-    "run": cmd_run,
-    "model": cmd_model,
-    "esterel": cmd_esterel,
-    "verify": cmd_verify,
-    "cache": cmd_cache,
-}
+    name: _lazy(module, func) for name, (module, func) in _WHERE.items()}

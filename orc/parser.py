@@ -9,6 +9,7 @@ from lark.exceptions import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 
 from . import resources
 from .diagnostics import CompileError, Diagnostic, Severity
+from .grammar_cache import cached_lark
 from .source import SourceFile, Span
 
 GRAMMAR_FILES = ("common.lark", "orc.lark", "esterel.lark")  # the Robot-task language
@@ -27,14 +28,15 @@ _TOKEN_NAMES = {
 
 @functools.cache
 def lark_parser(files: tuple[str, ...], start: tuple[str, ...]) -> Lark:
-    """The LALR parser of the grammar files of grammar/ (concatenated), built once per process.
+    """The LALR parser of the grammar files of grammar/ (concatenated), built once per process
+    and its tables cached across processes (orc/grammar_cache.py).
 
     The one place a Lark is configured: the Robot-task front end and the standalone Esterel
     parser (orc/esterel/syntax.py) compile their grammars alike.
     """
     text = "\n".join((resources.GRAMMAR / name).read_text() for name in files)
-    return Lark(text, parser="lalr", lexer="contextual", propagate_positions=True,
-                maybe_placeholders=False, start=list(start))
+    return cached_lark(text, parser="lalr", lexer="contextual", propagate_positions=True,
+                       maybe_placeholders=False, start=list(start))
 
 
 def _lark() -> Lark:

@@ -19,7 +19,6 @@ from .esterel.automaton import build as build_automaton
 from .loader import Loaded, load, project_root, read_source
 from .parser import _lark, parse
 from .source import SourceFile, Span
-from .stages import dump_later_stage
 from .to_ast import value_to_ast
 
 
@@ -160,6 +159,8 @@ def cmd_dump(args: argparse.Namespace) -> int:
     if args.stage == "ir":
         sys.stdout.write(dump(ir.Program(program.robots, tasks), spans=False))
         return 0
+    from .stages import dump_later_stage  # the code generator: not loaded by `orc check`
+
     return dump_later_stage(args.stage, program, tasks)
 
 

@@ -22,7 +22,10 @@ import sys
 from pathlib import Path
 
 from ..codegen.render import content_hash
+from .cache_root import cache_root
 from .commit import sha256_file
+
+__all__ = ["cache_root", "cmd_cache", "discard", "problem", "write_manifest"]
 
 MANIFEST = "manifest.json"
 
@@ -68,14 +71,6 @@ def discard(entry: Path) -> None:
     if entry.is_file() or entry.is_symlink():
         with contextlib.suppress(OSError):
             entry.unlink()
-
-
-def cache_root() -> Path:
-    if os.environ.get("ORC_CACHE_DIR"):
-        return Path(os.environ["ORC_CACHE_DIR"])
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    base = Path(xdg) if xdg and Path(xdg).is_absolute() else Path.home() / ".cache"
-    return base / "orc"
 
 
 _ENTRY = re.compile(r"[0-9a-f]{8,64}((\.bad)?\.tmp-[0-9]+)?")  # <key>, <key>[.bad].tmp-<pid> (build.py)
