@@ -5,6 +5,8 @@ Cache layout: orc/sim/cache.py cache_root() ($ORC_CACHE_DIR, else $XDG_CACHE_HOM
 verified before it is reused, and rebuilt when it fails). A build happens in <key>.tmp-<pid>
 and is renamed into place only when it succeeded, so a failed or interrupted build never leaves
 a half-written entry; make runs in its own process group and dies with orc (orc/sim/proc.py).
+The robot model, the runtime and Eigen are compiled once per robot and toolchain into an entry
+of their own (orc/sim/precompiled.py); the task's build folder holds only its own files.
 """
 from __future__ import annotations
 
@@ -20,6 +22,7 @@ from .. import terminal
 from ..codegen.render import content_hash
 from ..files import write_tree
 from . import cache
+from . import precompiled
 from . import proc as proc_mod
 from .cache import cache_root
 
@@ -62,7 +65,8 @@ def toolchain(extra_cxxflags: str = "", ldflags: str | None = None) -> Toolchain
 def build(files: dict[str, str], tc: Toolchain | None = None) -> tuple[Path, bool]:
     """(path of the binary, True when it was reused from the cache)."""
     tc = tc or toolchain()
-    key = content_hash(files, tc.describe() + LAYOUT)
+    pre = precompiled.enabled()
+    key = content_hash(files, tc.describe() + LAYOUT + ("\nprecompiled part" if pre else ""))
     root = cache_root()
     if root.exists() and not root.is_dir():
         raise BuildError(f"the build cache '{root}' is not a directory (ORC_CACHE_DIR)")
@@ -74,17 +78,20 @@ def build(files: dict[str, str], tc: Toolchain | None = None) -> tuple[Path, boo
         print(terminal.field(f"orc: warning: cache entry {final} refused: {why}; rebuilding"), file=sys.stderr)
         cache.discard(final)
     proc_mod.clean_stale(root)  # the temporary folders of builds killed with SIGKILL
-    _make(files, tc, key, root / f"{key}.tmp-{os.getpid()}", final)
+    shared = precompiled.ensure(files, tc, root, BuildError) if pre else None
+    _make(files, tc, key, root / f"{key}.tmp-{os.getpid()}", final, shared)
     return final / "task", False
 
 
-def _make(files: dict[str, str], tc: Toolchain, key: str, tmp: Path, final: Path) -> None:
-    """Build in `tmp`, then rename it to `final`; `tmp` never outlives this call."""
+def _make(files: dict[str, str], tc: Toolchain, key: str, tmp: Path, final: Path,
+          shared: Path | None) -> None:
+    """Build in `tmp`, then rename it to `final`; `tmp` never outlives this call. With `shared`
+    (the precompiled part's entry) only the task's own files are written: the rest is read there."""
     try:
         shutil.rmtree(tmp, ignore_errors=True)
-        write_tree(files, tmp)
+        write_tree(precompiled.split(files)[1] if shared else files, tmp)
         cmd = ["make", "-s", f"CXX={tc.cxx}", f"CXXFLAGS={tc.cxxflags}", f"LDFLAGS={tc.ldflags}",
-               f"EIGEN_INC={tc.eigen}"]
+               f"EIGEN_INC={tc.eigen}"] + ([f"ORC_PRE={shared}"] if shared else [])
         proc = proc_mod.run(cmd, cwd=tmp, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         if proc.returncode != 0:
             lines = (proc.stdout + proc.stderr).strip().splitlines()

@@ -8,7 +8,8 @@ the key, the sha256 and size of the binary and the sha256 of the sources as buil
 entry is reused, its manifest must name its own key (an entry copied or moved under another
 key is refused) and the binary must have the recorded size and checksum (a truncated, empty or
 swapped binary is refused). A refused entry is reported once (`orc: warning: ...`), moved
-aside and rebuilt.
+aside and rebuilt. The entries of the precompiled part (orc/sim/precompiled.py) are verified
+alike, their precompiled header and object in place of the binary.
 """
 from __future__ import annotations
 
@@ -30,16 +31,19 @@ __all__ = ["cache_root", "cmd_cache", "discard", "problem", "write_manifest"]
 MANIFEST = "manifest.json"
 
 
-def write_manifest(entry: Path, key: str, files: dict[str, str]) -> None:
-    binary = entry / "task"
-    data = {"key": key, "binary_sha256": sha256_file(binary), "binary_bytes": binary.stat().st_size,
-            "sources_sha256": content_hash(files)}
+def write_manifest(entry: Path, key: str, files: dict[str, str], artifacts: tuple[str, ...] = ("task",)) -> None:
+    """The key, the sources' hash and the sha256 and size of each built file (`task`, or the
+    precompiled part's header and object, orc/sim/precompiled.py)."""
+    data: dict[str, object] = {"key": key, "sources_sha256": content_hash(files)}
+    for name in artifacts:
+        path = entry / name
+        prefix = "binary" if name == "task" else name
+        data[f"{prefix}_sha256"], data[f"{prefix}_bytes"] = sha256_file(path), path.stat().st_size
     (entry / MANIFEST).write_text(json.dumps(data, indent=1) + "\n")
 
 
-def problem(entry: Path, key: str) -> str | None:
+def problem(entry: Path, key: str, artifacts: tuple[str, ...] = ("task",)) -> str | None:
     """Why the entry cannot be reused (None: it can; 'missing': there is none)."""
-    binary = entry / "task"
     if not entry.exists():
         return "missing"
     try:
@@ -48,17 +52,26 @@ def problem(entry: Path, key: str) -> str | None:
             return "its manifest is not an object"
         if data.get("key") != key:
             return f"its manifest names another key ({str(data.get('key'))[:20]})"
-        if not binary.is_file():
-            return "it has no binary"
-        size = binary.stat().st_size
-        if size != data.get("binary_bytes"):
-            return f"its binary has {size} bytes, {data.get('binary_bytes')} were built"
-        if sha256_file(binary) != data.get("binary_sha256"):
-            return "its binary's checksum differs from the one built"
+        for name in artifacts:
+            why = _artifact_problem(entry / name, data, "binary" if name == "task" else name)
+            if why:
+                return why
     except FileNotFoundError:
         return "it has no manifest"
     except (OSError, ValueError) as err:
         return f"it cannot be read ({type(err).__name__})"
+    return None
+
+
+def _artifact_problem(path: Path, data: dict[str, object], prefix: str) -> str | None:
+    what = "its binary" if prefix == "binary" else f"its {prefix}"
+    if not path.is_file():
+        return "it has no binary" if prefix == "binary" else f"it has no {prefix}"
+    size = path.stat().st_size
+    if size != data.get(f"{prefix}_bytes"):
+        return f"{what} has {size} bytes, {data.get(f'{prefix}_bytes')} were built"
+    if sha256_file(path) != data.get(f"{prefix}_sha256"):
+        return f"{what}'s checksum differs from the one built"
     return None
 
 
