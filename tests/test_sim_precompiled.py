@@ -6,11 +6,11 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from sim_runs import ROOT, files
 
 from orc.codegen.render import content_hash
 from orc.sim import cache, precompiled
 from orc.sim.build import build, toolchain
-from sim_runs import ROOT, files
 
 MAKEFILE = (ROOT / "generated" / "shoulder_2" / "Makefile").read_text()
 

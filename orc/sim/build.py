@@ -21,8 +21,7 @@ from pathlib import Path
 from .. import terminal
 from ..codegen.render import content_hash
 from ..files import write_tree
-from . import cache
-from . import precompiled
+from . import cache, precompiled
 from . import proc as proc_mod
 from .cache import cache_root
 
