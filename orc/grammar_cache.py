@@ -9,7 +9,7 @@ parser is built as before and the file rewritten.
 
 A file is named by the sha256 of the grammar text, the Lark options and lark's version, and
 names that key inside: a changed grammar or another lark never meets an old table.
-`ORC_GRAMMAR_CACHE=0` turns the cache off (the benchmark's baseline, bench/bench_front.py).
+`ORC_FRONT_CACHE=0` turns the cache off (the benchmark's baseline, bench/bench_front.py).
 """
 from __future__ import annotations
 
@@ -85,7 +85,7 @@ def _write(key: str, parser: lark.Lark) -> None:
 
 def cached_lark(text: str, **options: Any) -> lark.Lark:
     """Lark(text, **options), its tables read from the cache when they were built before."""
-    if os.environ.get("ORC_GRAMMAR_CACHE", "1") == "0":
+    if os.environ.get("ORC_FRONT_CACHE", "1") == "0":
         return lark.Lark(text, **options)
     key = _key(text, options)
     parser = _read(key)

@@ -6,11 +6,13 @@ empty string (StrictUndefined); a template's last newline is kept, so files end 
 from __future__ import annotations
 
 import functools
+import os
 from pathlib import Path
 
 import jinja2
 
 from . import resources
+from .sim.cache_root import cache_root
 
 
 @functools.cache
@@ -23,4 +25,18 @@ def environment(*extra_dirs: Path, trim: bool = False) -> jinja2.Environment:
     search = [str(resources.TEMPLATES), *(str(d) for d in extra_dirs)]
     return jinja2.Environment(loader=jinja2.FileSystemLoader(search), undefined=jinja2.StrictUndefined,
                               keep_trailing_newline=True, trim_blocks=trim, lstrip_blocks=trim,
-                              autoescape=False)
+                              autoescape=False, bytecode_cache=_bytecode_cache())
+
+
+def _bytecode_cache() -> jinja2.BytecodeCache | None:
+    """Compiled templates kept in the build cache (`<cache>/jinja/`): compiling orc's templates
+    costs about 0.1 s per run; jinja2 checks each against its source's checksum before use.
+    None (compile every time) when `ORC_FRONT_CACHE=0` or the folder cannot be made."""
+    if os.environ.get("ORC_FRONT_CACHE", "1") == "0":
+        return None
+    folder = cache_root() / "jinja"
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return None
+    return jinja2.FileSystemBytecodeCache(str(folder))

@@ -60,6 +60,6 @@ def test_another_grammar_another_file(text: str, tmp_path: Path) -> None:
 
 
 def test_cache_off(text: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setenv("ORC_GRAMMAR_CACHE", "0")
+    monkeypatch.setenv("ORC_FRONT_CACHE", "0")
     grammar_cache.cached_lark(text, **OPTIONS)
     assert not _files(tmp_path)

@@ -86,6 +86,7 @@ def discard(entry: Path) -> None:
             entry.unlink()
 
 
+FRONT = ("grammar", "jinja")  # the front end's caches (orc/grammar_cache.py, orc/templating.py)
 _ENTRY = re.compile(r"[0-9a-f]{8,64}((\.bad)?\.tmp-[0-9]+)?")  # <key>, <key>[.bad].tmp-<pid> (build.py)
 
 
@@ -93,7 +94,7 @@ def _entries(root: Path) -> list[Path]:
     """The cache's own entries: nothing else in the folder is counted or removed."""
     if not root.is_dir():
         return []
-    return sorted(p for p in root.iterdir() if p.is_dir() and _ENTRY.fullmatch(p.name))
+    return sorted(p for p in root.iterdir() if p.is_dir() and (_ENTRY.fullmatch(p.name) or p.name in FRONT))
 
 
 def _size(p: Path) -> int:
