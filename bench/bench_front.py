@@ -89,10 +89,11 @@ def build_row() -> None:
     def fresh() -> dict[str, str]:
         return {**base, "task.cpp": base["task.cpp"] + f"// bench {uuid.uuid4().hex}\n"}
 
+    os.environ["ORC_CACHE_DIR"] += "-build"  # a cache without the precompiled part yet
     c0, t0 = _children_cpu(), time.perf_counter()
     build_mod.build(fresh())  # the precompiled part of this robot and toolchain, once
     print(f"{'precompiled part':16s} {_children_cpu() - c0:8.2f} {'':8s} {'':8s} "
-          f"{time.perf_counter() - t0:8.2f}   (once per robot and toolchain, with a first task)")
+          f"{time.perf_counter() - t0:8.2f}   (once per robot and toolchain, with its first task)")
     best = {"1": (1e9, 1e9), "0": (1e9, 1e9)}
     for _ in range(REPEAT):
         for mode in ("1", "0"):

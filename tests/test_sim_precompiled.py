@@ -1,5 +1,7 @@
-"""The precompiled part of a build (orc/sim/precompiled.py): one entry per robot and toolchain,
-shared by every task, verified like a binary, and the task's folder without its headers."""
+"""The precompiled part of a build (orc/sim/precompiled.py): one entry per toolchain, shared by
+every task, verified like a binary, and the task's folder without the runtime headers. The
+mechanics run on a library of one small header (a real entry costs about 20 s of CPU to build);
+the paper's tasks on the real one, in the session's cache."""
 from __future__ import annotations
 
 import subprocess
@@ -15,10 +17,19 @@ from orc.sim.build import build, toolchain
 MAKEFILE = (ROOT / "generated" / "shoulder_2" / "Makefile").read_text()
 
 
+LIBRARY = {"orc/tiny.hpp": "#pragma once\ninline int tiny_exit() { return 0; }\n"}
+
+
 def tiny(code: int) -> dict[str, str]:
-    """A task of three files: the generated Makefile, a runtime header and its main."""
-    return {"Makefile": MAKEFILE, "orc/tiny.hpp": "#pragma once\ninline int tiny_exit() { return 0; }\n",
+    """A task of three files: the generated Makefile, the library's header and its main."""
+    return {"Makefile": MAKEFILE, **LIBRARY,
             "task.cpp": f'#include "orc/tiny.hpp"\nint main() {{ return tiny_exit() + {code}; }}\n'}
+
+
+@pytest.fixture()
+def small_library(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    monkeypatch.setattr(precompiled, "library_runtime", lambda: LIBRARY)
+    monkeypatch.setenv("ORC_CACHE_DIR", str(tmp_path))
 
 
 def _pre_entries(root: Path) -> list[Path]:
@@ -27,25 +38,31 @@ def _pre_entries(root: Path) -> list[Path]:
 
 def test_split_keeps_the_task_own_files_apart() -> None:
     f = files("shoulder_2")
-    shared, own = precompiled.split(f)
-    assert "robot_aid_v5.hpp" in shared and "orc/se3.hpp" in shared and "orc/run.hpp" in shared
-    assert "task.cpp" in own and "mt_DIF.hpp" in own and "Makefile" in own
-    assert set(shared) | set(own) == set(f) and not set(shared) & set(own)
-    umbrella = precompiled.sources(shared)["orc_pre.hpp"]
-    assert '#include "robot_aid_v5.hpp"' in umbrella and '#include "orc/se3.hpp"' in umbrella
+    parts = precompiled.split(f)
+    assert parts is not None
+    shared, own = parts
+    assert "orc/se3.hpp" in shared and "orc/run.hpp" in shared and "robot_aid_v5.hpp" not in shared
+    assert "task.cpp" in own and "mt_DIF.hpp" in own and "robot_aid_v5.hpp" in own
+    assert not any(n.startswith("orc/") for n in own)
+    assert all(shared[n] == f[n] for n in f if n.startswith("orc/"))
+    umbrella = shared["orc_pre.hpp"]
+    assert '#include "orc/se3.hpp"' in umbrella and '#include "orc/plant.hpp"' in umbrella
     assert "alloc_count" not in umbrella  # it replaces operator new: only with ORC_COUNT_ALLOC
+    joint = files("shoulder_2")
+    joint["orc/se3.hpp"] += "// changed\n"
+    assert precompiled.split(joint) is None  # not the library's: one translation unit
 
 
+@pytest.mark.usefixtures("small_library")
 def test_two_tasks_share_one_entry_and_a_damaged_one_is_rebuilt(
-        tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
-    monkeypatch.setenv("ORC_CACHE_DIR", str(tmp_path))
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     tc = toolchain()
     first, _ = build(tiny(0), tc)
     second, _ = build(tiny(1), tc)
     (entry,) = _pre_entries(tmp_path)
     assert [subprocess.run([str(b)]).returncode for b in (first, second)] == [0, 1]
     assert not (first.parent / "orc").exists()  # headers read from the entry: one copy each
-    src = precompiled.sources(precompiled.split(tiny(0))[0])
+    src = precompiled.sources(LIBRARY)
     assert entry.name == content_hash(src, tc.describe() + precompiled.LAYOUT)
     assert cache.problem(entry, entry.name, precompiled.ARTIFACTS) is None
     (entry / "orc_pre.o").write_bytes(b"")
@@ -56,19 +73,19 @@ def test_two_tasks_share_one_entry_and_a_damaged_one_is_rebuilt(
     assert subprocess.run([str(third)]).returncode == 2
 
 
+@pytest.mark.usefixtures("small_library")
 def test_off_builds_one_translation_unit(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setenv("ORC_CACHE_DIR", str(tmp_path))
     monkeypatch.setenv("ORC_PRECOMPILED", "0")
     binary, _ = build(tiny(3), toolchain())
     assert not _pre_entries(tmp_path) and (binary.parent / "orc" / "tiny.hpp").is_file()
     assert subprocess.run([str(binary)]).returncode == 3
 
 
-def test_a_task_of_the_paper_uses_the_entry_of_its_robot() -> None:
+def test_a_task_of_the_paper_uses_the_shared_entry() -> None:
     f = files("shoulder_1")
     binary, _ = build(f)
     tc = toolchain()
-    src = precompiled.sources(precompiled.split(f)[0])
-    entry = cache.cache_root() / content_hash(src, tc.describe() + precompiled.LAYOUT)
+    src = precompiled.library_runtime()
+    entry = cache.cache_root() / content_hash(precompiled.sources(src), tc.describe() + precompiled.LAYOUT)
     assert cache.problem(entry, entry.name, precompiled.ARTIFACTS) is None
-    assert not (binary.parent / "robot_aid_v5.hpp").exists()
+    assert (binary.parent / "robot_aid_v5.hpp").is_file() and not (binary.parent / "orc").exists()

@@ -5,8 +5,8 @@ Cache layout: orc/sim/cache.py cache_root() ($ORC_CACHE_DIR, else $XDG_CACHE_HOM
 verified before it is reused, and rebuilt when it fails). A build happens in <key>.tmp-<pid>
 and is renamed into place only when it succeeded, so a failed or interrupted build never leaves
 a half-written entry; make runs in its own process group and dies with orc (orc/sim/proc.py).
-The robot model, the runtime and Eigen are compiled once per robot and toolchain into an entry
-of their own (orc/sim/precompiled.py); the task's build folder holds only its own files.
+The runtime and Eigen are compiled once per toolchain into an entry of their own
+(orc/sim/precompiled.py); the task's build folder then holds only its own files.
 """
 from __future__ import annotations
 
@@ -88,7 +88,8 @@ def _make(files: dict[str, str], tc: Toolchain, key: str, tmp: Path, final: Path
     (the precompiled part's entry) only the task's own files are written: the rest is read there."""
     try:
         shutil.rmtree(tmp, ignore_errors=True)
-        write_tree(precompiled.split(files)[1] if shared else files, tmp)
+        parts = precompiled.split(files) if shared else None
+        write_tree(parts[1] if parts else files, tmp)
         cmd = ["make", "-s", f"CXX={tc.cxx}", f"CXXFLAGS={tc.cxxflags}", f"LDFLAGS={tc.ldflags}",
                f"EIGEN_INC={tc.eigen}"] + ([f"ORC_PRE={shared}"] if shared else [])
         proc = proc_mod.run(cmd, cwd=tmp, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)

@@ -1,24 +1,28 @@
-"""The precompiled part of a build: the robot model, the runtime and Eigen, compiled once.
+"""The precompiled part of a build: orc's runtime and Eigen, compiled once per toolchain.
 
-A task's translation unit used to parse Eigen, the runtime headers and the robot header and
-instantiate the eigensolver of `orc::sigma_min` on every build: about half of its compile time.
-Those files do not depend on the task, only on the robot and the toolchain, so they are compiled
-once into a cache entry of their own, content-addressed like the binaries (orc/sim/build.py):
+A task's translation unit used to parse Eigen and the runtime headers and instantiate the
+eigensolver of `orc::sigma_min` on every build: about half of its compile time. Those files do
+not depend on the task, so they are compiled once into a cache entry of their own,
+content-addressed like the binaries (orc/sim/build.py):
 
-  <cache>/<key>/orc_pre.hpp       includes the robot header(s) and every runtime header
-  <cache>/<key>/orc_pre.hpp.gch   its precompiled header (g++; clang reads `-include-pch`-less
-                                  .gch too, any other compiler falls back to the text)
+  <cache>/<key>/orc_pre.hpp       includes every runtime header of the library (templates/runtime
+                                  and the class units' headers), whichever a task uses
+  <cache>/<key>/orc_pre.hpp.gch   its precompiled header (g++; another compiler reads the text)
   <cache>/<key>/orc_pre.o         explicit instances (orc_pre.cpp): sigma_min<6>
-  <cache>/<key>/robot_*.hpp, orc/*.hpp, manifest.json (the key, sha256 and size of both)
+  <cache>/<key>/orc/*.hpp, manifest.json (the key, sha256 and size of the .gch and the .o)
 
 The key hashes those sources and the toolchain (compiler version and every flag): a sanitizer
-build gets its own entry. The task is then compiled with `ORC_PRE=<entry>` (the generated
-Makefile adds `-DORC_PRECOMPILED -include orc_pre.hpp` and links orc_pre.o) from a folder that
-holds only its own files, so every header is read from the entry and `#pragma once` sees one
-copy. `ORC_PRECOMPILED=0` builds as before, in one translation unit (bench/bench_front.py).
+build gets its own entry, every robot and task shares it. The robot header is the task's (it is
+small next to Eigen; one entry per robot would cost a full precompiled part for every robot
+built once, as the tests' generated robots are). The task is compiled with `ORC_PRE=<entry>`
+(the generated Makefile adds `-DORC_PRECOMPILED -include orc_pre.hpp` and links orc_pre.o) from
+a folder without the runtime headers, so each is read from the entry and `#pragma once` sees one
+copy. A task whose runtime copies differ from the library's (none that orc generates) is built
+as one translation unit, as is everything with `ORC_PRECOMPILED=0` (bench/bench_front.py).
 """
 from __future__ import annotations
 
+import functools
 import os
 import shlex
 import shutil
@@ -28,7 +32,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from .. import terminal
-from ..codegen.render import content_hash
+from ..classes import CLASSES
+from ..codegen.render import RUNTIME, content_hash
 from ..files import write_tree
 from . import cache
 from . import proc as proc_mod
@@ -54,33 +59,36 @@ def enabled() -> bool:
     return os.environ.get("ORC_PRECOMPILED", "1") != "0"
 
 
-def is_shared(name: str) -> bool:
-    """A file of the precompiled part: a robot header or a runtime header."""
-    return (name.startswith("robot_") and name.endswith(".hpp") and "/" not in name) or \
-        (name.startswith("orc/") and name.endswith(".hpp"))
+@functools.cache
+def library_runtime() -> dict[str, str]:
+    """Every runtime header of the library as `orc/<header>`: the shared ones and the units'."""
+    out = {f"orc/{p.name}": p.read_text() for p in sorted(RUNTIME.glob("*.hpp"))}
+    for unit in sorted(CLASSES.values(), key=lambda u: u.name):
+        for h in unit.runtime:
+            if (unit.folder / h).is_file():
+                out[f"orc/{h}"] = (unit.folder / h).read_text()
+    return out
 
 
-def split(files: dict[str, str]) -> tuple[dict[str, str], dict[str, str]]:
-    """(the precompiled part's sources, the task's own files)."""
-    shared = {n: t for n, t in files.items() if is_shared(n)}
-    own = {n: t for n, t in files.items() if not is_shared(n)}
-    return shared, own
+def split(files: dict[str, str]) -> tuple[dict[str, str], dict[str, str]] | None:
+    """(the precompiled part's sources, the task's own files); None when the task has no
+    runtime header or one that is not the library's own (then: one translation unit)."""
+    runtime = {n for n in files if n.startswith("orc/")}
+    lib = library_runtime()
+    if not runtime or any(lib.get(n) != files[n] for n in runtime):
+        return None
+    return sources(lib), {n: t for n, t in files.items() if n not in runtime}
 
 
 def sources(shared: dict[str, str]) -> dict[str, str]:
-    """The entry's files: the shared headers, the umbrella header and the explicit instances."""
-    heads = sorted(n for n in shared if n not in NOT_PRECOMPILED)
-    robots = [n for n in heads if not n.startswith("orc/")]
-    runtime = [n for n in heads if n.startswith("orc/")]
-    umbrella = ["// Generated by orc: what every task of this robot includes (orc/sim/precompiled.py).",
+    """The entry's files: the runtime headers, the umbrella header and the explicit instances."""
+    heads = [n for n in sorted(shared) if n not in NOT_PRECOMPILED]
+    umbrella = ["// Generated by orc: the runtime every task includes (orc/sim/precompiled.py).",
                 "#ifndef ORC_PRE_HPP", "#define ORC_PRE_HPP"] + [f"#include <{h}>" for h in SYSTEM] + \
-        [f'#include "{n}"' for n in robots + runtime]
+        [f'#include "{n}"' for n in heads]
     out = dict(shared)
     out["orc_pre.hpp"] = "\n".join(umbrella) + "\n#endif  // ORC_PRE_HPP\n"
-    if "orc/se3.hpp" in shared:
-        out["orc_pre.cpp"] = EXPLICIT
-    else:  # a runtime without sigma_min: an empty object keeps the link line the same
-        out["orc_pre.cpp"] = '#include "orc_pre.hpp"\n'
+    out["orc_pre.cpp"] = EXPLICIT if "orc/se3.hpp" in shared else '#include "orc_pre.hpp"\n'
     return out
 
 
@@ -90,12 +98,12 @@ def flags(tc: Toolchain) -> list[str]:
 
 
 def ensure(files: dict[str, str], tc: Toolchain, root: Path, error: type[Exception]) -> Path | None:
-    """The verified entry of the precompiled part of `files`, built when missing or refused
-    (None: `files` have neither a robot nor a runtime header, nothing to share)."""
-    shared = split(files)[0]
-    if not shared:
+    """The verified entry of the precompiled part, built when missing or refused (None: `files`
+    are built as one translation unit, see split)."""
+    parts = split(files)
+    if parts is None:
         return None
-    src = sources(shared)
+    src = parts[0]
     key = content_hash(src, tc.describe() + LAYOUT)
     final = root / key
     why = cache.problem(final, key, ARTIFACTS)
