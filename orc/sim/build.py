@@ -77,21 +77,22 @@ def build(files: dict[str, str], tc: Toolchain | None = None) -> tuple[Path, boo
         print(terminal.field(f"orc: warning: cache entry {final} refused: {why}; rebuilding"), file=sys.stderr)
         cache.discard(final)
     proc_mod.clean_stale(root)  # the temporary folders of builds killed with SIGKILL
-    shared = precompiled.ensure(files, tc, root, BuildError) if pre else None
+    shared = precompiled.prepare(files, tc, root, BuildError) if pre else []
     _make(files, tc, key, root / f"{key}.tmp-{os.getpid()}", final, shared)
     return final / "task", False
 
 
 def _make(files: dict[str, str], tc: Toolchain, key: str, tmp: Path, final: Path,
-          shared: Path | None) -> None:
+          shared: list[str]) -> None:
     """Build in `tmp`, then rename it to `final`; `tmp` never outlives this call. With `shared`
-    (the precompiled part's entry) only the task's own files are written: the rest is read there."""
+    (make variables naming the precompiled parts' entries) the runtime headers are not written:
+    they are read there."""
     try:
         shutil.rmtree(tmp, ignore_errors=True)
         parts = precompiled.split(files) if shared else None
         write_tree(parts[1] if parts else files, tmp)
         cmd = ["make", "-s", f"CXX={tc.cxx}", f"CXXFLAGS={tc.cxxflags}", f"LDFLAGS={tc.ldflags}",
-               f"EIGEN_INC={tc.eigen}"] + ([f"ORC_PRE={shared}"] if shared else [])
+               f"EIGEN_INC={tc.eigen}", *shared]
         proc = proc_mod.run(cmd, cwd=tmp, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         if proc.returncode != 0:
             lines = (proc.stdout + proc.stderr).strip().splitlines()
