@@ -20,10 +20,24 @@ MAKEFILE = (ROOT / "generated" / "shoulder_2" / "Makefile").read_text()
 LIBRARY = {"orc/tiny.hpp": "#pragma once\ninline int tiny_exit() { return 0; }\n"}
 
 
+ROBOT = """#pragma once
+struct robot_Tiny { static int offset() noexcept; };
+#if !defined(ORC_ROBOT_EXTERN) || defined(ORC_ROBOT_OBJECT)
+#ifdef ORC_ROBOT_OBJECT
+#define ORC_ROBOT_FN
+#else
+#define ORC_ROBOT_FN inline
+#endif
+ORC_ROBOT_FN int robot_Tiny::offset() noexcept { return 0; }
+#endif
+"""  # the generated robot headers' scheme (templates/robot/robot.hpp.j2), in small
+
+
 def tiny(code: int) -> dict[str, str]:
-    """A task of three files: the generated Makefile, the library's header and its main."""
-    return {"Makefile": MAKEFILE, **LIBRARY,
-            "task.cpp": f'#include "orc/tiny.hpp"\nint main() {{ return tiny_exit() + {code}; }}\n'}
+    """A task of four files: the generated Makefile, the library's header, a robot and main."""
+    return {"Makefile": MAKEFILE, **LIBRARY, "robot_tiny.hpp": ROBOT,
+            "task.cpp": '#include "orc/tiny.hpp"\n#include "robot_tiny.hpp"\n'
+                        f'int main() {{ return tiny_exit() + robot_Tiny::offset() + {code}; }}\n'}
 
 
 @pytest.fixture()
@@ -62,6 +76,8 @@ def test_two_tasks_share_one_entry_and_a_damaged_one_is_rebuilt(
     (entry,) = _pre_entries(tmp_path)
     assert [subprocess.run([str(b)]).returncode for b in (first, second)] == [0, 1]
     assert not (first.parent / "orc").exists()  # headers read from the entry: one copy each
+    (robot,) = sorted(p.parent for p in tmp_path.glob("*/robot.o"))  # one robot, one object
+    assert cache.problem(robot, robot.name, ("robot.o",)) is None
     src = precompiled.sources(LIBRARY)
     assert entry.name == content_hash(src, tc.describe() + precompiled.LAYOUT)
     assert cache.problem(entry, entry.name, precompiled.ARTIFACTS) is None
@@ -89,3 +105,7 @@ def test_a_task_of_the_paper_uses_the_shared_entry() -> None:
     entry = cache.cache_root() / content_hash(precompiled.sources(src), tc.describe() + precompiled.LAYOUT)
     assert cache.problem(entry, entry.name, precompiled.ARTIFACTS) is None
     assert (binary.parent / "robot_aid_v5.hpp").is_file() and not (binary.parent / "orc").exists()
+    header = "robot_aid_v5.hpp"
+    robot_src = {header: f[header], "robot.cpp": precompiled.ROBOT_OBJECT.format(header=header)}
+    robot = cache.cache_root() / content_hash(robot_src, tc.describe() + precompiled.ROBOT_LAYOUT + entry.name)
+    assert cache.problem(robot, robot.name, ("robot.o",)) is None
