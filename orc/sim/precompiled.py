@@ -1,4 +1,5 @@
-"""The precompiled part of a build: orc's runtime and Eigen, compiled once per toolchain.
+"""The precompiled parts of a build: orc's runtime and Eigen once per toolchain, a robot's model
+once per robot and toolchain.
 
 A task's translation unit used to parse Eigen and the runtime headers and instantiate the
 eigensolver of `orc::sigma_min` on every build: about half of its compile time. Those files do
@@ -18,8 +19,8 @@ build gets its own entry, every robot and task shares it. A robot's object is sm
 build with the precompiled header), so a robot built once, as the tests' generated ones, costs
 little. The task is compiled with `ORC_PRE=<entry> ORC_ROBOT=<entry2>` (the generated Makefile
 adds `-DORC_PRECOMPILED -include orc_pre.hpp -DORC_ROBOT_EXTERN`, so the robot header only
-declares its functions, and links orc_pre.o and robot.o) from a folder without the runtime headers, so each is read from the entry and `#pragma once` sees one
-copy. A task whose runtime copies differ from the library's (none that orc generates) is built
+declares its functions, and links orc_pre.o and robot.o) from a folder without the runtime
+headers, so each is read from the entry and `#pragma once` sees one copy. A task whose runtime copies differ from the library's (none that orc generates) is built
 as one translation unit, as is everything with `ORC_PRECOMPILED=0` (bench/bench_front.py).
 """
 from __future__ import annotations
