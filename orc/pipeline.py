@@ -21,7 +21,6 @@ from .parser import _lark, parse
 from .procedure.stages import check_procedure_automata, dump_procedures
 from .project.settings import settings_of
 from .source import SourceFile, Span
-from .stages import dump_later_stage
 from .to_ast import value_to_ast
 
 
@@ -180,6 +179,8 @@ def cmd_dump(args: argparse.Namespace) -> int:
     if args.stage == "ir":
         sys.stdout.write(dump(ir.Program(program.robots, tasks), spans=False))
         return 0
+    from .stages import dump_later_stage  # the code generator: not loaded by `orc check`
+
     return dump_later_stage(args.stage, program, tasks)
 
 

@@ -5,6 +5,8 @@ Cache layout: orc/sim/cache.py cache_root() ($ORC_CACHE_DIR, else $XDG_CACHE_HOM
 verified before it is reused, and rebuilt when it fails). A build happens in <key>.tmp-<pid>
 and is renamed into place only when it succeeded, so a failed or interrupted build never leaves
 a half-written entry; make runs in its own process group and dies with orc (orc/sim/proc.py).
+The runtime and Eigen are compiled once per toolchain into an entry of their own
+(orc/sim/precompiled.py); the task's build folder then holds only its own files.
 """
 from __future__ import annotations
 
@@ -20,7 +22,7 @@ from .. import terminal
 from ..codegen.render import content_hash
 from ..files import write_tree
 from ..progress import elapsed
-from . import cache
+from . import cache, precompiled
 from . import proc as proc_mod
 from .cache import cache_root
 
@@ -65,19 +67,20 @@ def build(files: dict[str, str], tc: Toolchain | None = None,
     """(path of the binary, True when it was reused from the cache); `progress`: show the build's
     time on a terminal (orc/progress.py; never when piped)."""
     tc = tc or toolchain()
-    key = content_hash(files, tc.describe() + LAYOUT)
+    pre = precompiled.enabled()
+    key = content_hash(files, tc.describe() + LAYOUT + ("\nprecompiled part" if pre else ""))
     root = cache_root()
     if root.exists() and not root.is_dir():
         raise BuildError(f"the build cache '{root}' is not a directory (ORC_CACHE_DIR)")
     try:
         with cache.entry_lock(root, key):  # a concurrent build of the same code waits, then reuses
-            return _reuse_or_make(files, tc, key, root, progress)
+            return _reuse_or_make(files, tc, key, root, progress, pre)
     except OSError as err:  # _make reports its own; this is the cache folder itself
         raise BuildError(f"cannot use the build cache '{root}': {err.strerror or err}") from None
 
 
 def _reuse_or_make(files: dict[str, str], tc: Toolchain, key: str, root: Path,
-                   progress: bool) -> tuple[Path, bool]:
+                   progress: bool, pre: bool) -> tuple[Path, bool]:
     final = root / key
     why = cache.problem(final, key)
     if why is None:
@@ -86,18 +89,23 @@ def _reuse_or_make(files: dict[str, str], tc: Toolchain, key: str, root: Path,
         print(terminal.field(f"orc: warning: cache entry {final} refused: {why}; rebuilding"), file=sys.stderr)
         cache.discard(final)
     proc_mod.clean_stale(root)  # the temporary folders of builds killed with SIGKILL
+    shared = precompiled.prepare(files, tc, root, BuildError) if pre else []
     with elapsed("orc: building the simulator (C++)", progress):
-        _make(files, tc, key, root / f"{key}.tmp-{os.getpid()}", final)
+        _make(files, tc, key, root / f"{key}.tmp-{os.getpid()}", final, shared)
     return final / "task", False
 
 
-def _make(files: dict[str, str], tc: Toolchain, key: str, tmp: Path, final: Path) -> None:
-    """Build in `tmp`, then rename it to `final`; `tmp` never outlives this call."""
+def _make(files: dict[str, str], tc: Toolchain, key: str, tmp: Path, final: Path,
+          shared: list[str]) -> None:
+    """Build in `tmp`, then rename it to `final`; `tmp` never outlives this call. With `shared`
+    (make variables naming the precompiled parts' entries) the runtime headers are not written:
+    they are read there."""
     try:
         shutil.rmtree(tmp, ignore_errors=True)
-        write_tree(files, tmp)
+        parts = precompiled.split(files) if shared else None
+        write_tree(parts[1] if parts else files, tmp)
         cmd = ["make", "-s", f"CXX={tc.cxx}", f"CXXFLAGS={tc.cxxflags}", f"LDFLAGS={tc.ldflags}",
-               f"EIGEN_INC={tc.eigen}"]
+               f"EIGEN_INC={tc.eigen}", *shared]
         proc = proc_mod.run(cmd, cwd=tmp, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         if proc.returncode != 0:
             lines = (proc.stdout + proc.stderr).strip().splitlines()

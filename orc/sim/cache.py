@@ -8,7 +8,8 @@ the key, the sha256 and size of the binary and the sha256 of the sources as buil
 entry is reused, its manifest must name its own key (an entry copied or moved under another
 key is refused) and the binary must have the recorded size and checksum (a truncated, empty or
 swapped binary is refused). A refused entry is reported once (`orc: warning: ...`), moved
-aside and rebuilt.
+aside and rebuilt. The entries of the precompiled part (orc/sim/precompiled.py) are verified
+alike, their precompiled header and object in place of the binary.
 """
 from __future__ import annotations
 
@@ -24,21 +25,27 @@ from collections.abc import Iterator
 from pathlib import Path
 
 from ..codegen.render import content_hash
+from .cache_root import cache_root
 from .commit import sha256_file
+
+__all__ = ["cache_root", "cmd_cache", "discard", "problem", "write_manifest"]
 
 MANIFEST = "manifest.json"
 
 
-def write_manifest(entry: Path, key: str, files: dict[str, str]) -> None:
-    binary = entry / "task"
-    data = {"key": key, "binary_sha256": sha256_file(binary), "binary_bytes": binary.stat().st_size,
-            "sources_sha256": content_hash(files)}
+def write_manifest(entry: Path, key: str, files: dict[str, str], artifacts: tuple[str, ...] = ("task",)) -> None:
+    """The key, the sources' hash and the sha256 and size of each built file (`task`, or the
+    precompiled part's header and object, orc/sim/precompiled.py)."""
+    data: dict[str, object] = {"key": key, "sources_sha256": content_hash(files)}
+    for name in artifacts:
+        path = entry / name
+        prefix = "binary" if name == "task" else name
+        data[f"{prefix}_sha256"], data[f"{prefix}_bytes"] = sha256_file(path), path.stat().st_size
     (entry / MANIFEST).write_text(json.dumps(data, indent=1) + "\n")
 
 
-def problem(entry: Path, key: str) -> str | None:
+def problem(entry: Path, key: str, artifacts: tuple[str, ...] = ("task",)) -> str | None:
     """Why the entry cannot be reused (None: it can; 'missing': there is none)."""
-    binary = entry / "task"
     if not entry.exists():
         return "missing"
     try:
@@ -47,17 +54,26 @@ def problem(entry: Path, key: str) -> str | None:
             return "its manifest is not an object"
         if data.get("key") != key:
             return f"its manifest names another key ({str(data.get('key'))[:20]})"
-        if not binary.is_file():
-            return "it has no binary"
-        size = binary.stat().st_size
-        if size != data.get("binary_bytes"):
-            return f"its binary has {size} bytes, {data.get('binary_bytes')} were built"
-        if sha256_file(binary) != data.get("binary_sha256"):
-            return "its binary's checksum differs from the one built"
+        for name in artifacts:
+            why = _artifact_problem(entry / name, data, "binary" if name == "task" else name)
+            if why:
+                return why
     except FileNotFoundError:
         return "it has no manifest"
     except (OSError, ValueError) as err:
         return f"it cannot be read ({type(err).__name__})"
+    return None
+
+
+def _artifact_problem(path: Path, data: dict[str, object], prefix: str) -> str | None:
+    what = "its binary" if prefix == "binary" else f"its {prefix}"
+    if not path.is_file():
+        return "it has no binary" if prefix == "binary" else f"it has no {prefix}"
+    size = path.stat().st_size
+    if size != data.get(f"{prefix}_bytes"):
+        return f"{what} has {size} bytes, {data.get(f'{prefix}_bytes')} were built"
+    if sha256_file(path) != data.get(f"{prefix}_sha256"):
+        return f"{what}'s checksum differs from the one built"
     return None
 
 
@@ -86,12 +102,7 @@ def entry_lock(root: Path, key: str) -> Iterator[None]:
             fcntl.flock(handle, fcntl.LOCK_UN)
 
 
-def cache_root() -> Path:
-    if os.environ.get("ORC_CACHE_DIR"):
-        return Path(os.environ["ORC_CACHE_DIR"])
-    xdg = os.environ.get("XDG_CACHE_HOME")
-    base = Path(xdg) if xdg and Path(xdg).is_absolute() else Path.home() / ".cache"
-    return base / "orc"
+FRONT = ("grammar", "jinja")  # the front end's caches (orc/grammar_cache.py, orc/templating.py)
 
 
 _ENTRY = re.compile(r"[0-9a-f]{8,64}((\.bad)?\.tmp-[0-9]+)?")  # <key>, <key>[.bad].tmp-<pid> (build.py)
@@ -101,7 +112,7 @@ def _entries(root: Path) -> list[Path]:
     """The cache's own entries: nothing else in the folder is counted or removed."""
     if not root.is_dir():
         return []
-    return sorted(p for p in root.iterdir() if p.is_dir() and _ENTRY.fullmatch(p.name))
+    return sorted(p for p in root.iterdir() if p.is_dir() and (_ENTRY.fullmatch(p.name) or p.name in FRONT))
 
 
 def _size(p: Path) -> int:
