@@ -20,6 +20,9 @@
 //                                   (viscous qd + Coulomb sign(qd), sign(0) = 0).
 //   forward_dynamics(q, qd, tau, d, qdd)  qdd = M^-1 (tau - N) by an unrolled Cholesky solve.
 //   The dynamic functions keep everything in registers and do not touch d.
+//   The model functions are defined after the struct, inline; with ORC_ROBOT_EXTERN they are
+//   only declared, and linked from this header compiled once with ORC_ROBOT_OBJECT (orc's build
+//   cache does that, orc/sim/precompiled.py).
 //
 // Folded at generation time (no run-time work for these terms):
 //   joint 1 (q1): cos/sin(alpha) = 1/0; d = 0; r = 0; com y,z = 0; inertia products = 0
@@ -61,245 +64,13 @@ struct robot_SCARA_RRPR {
     std::array<Eigen::Vector3d, nq + 1> p;
   };
 
-  // The casts below: a small robot's folded model may not read every argument.
-  static void forward_kinematics(const Vec& q, Data& d) noexcept {
-    static_cast<void>(q);
-    const double t0 = std::cos(q(0));
-    const double t1 = std::sin(q(0));
-    const double t2 = std::cos(q(1));
-    const double t3 = std::sin(q(1));
-    const double t4 = q(2) + 0.05;
-    const double t5 = std::cos(q(3));
-    const double t6 = std::sin(q(3));
-    const double t7 = 0.8660254037844388 * t0 - 0.5 * t1;
-    const double t8 = -0.8660254037844388 * t1 - 0.5 * t0;
-    const double t9 = 0.5 * t0 + 0.8660254037844386 * t1;
-    const double t10 = -0.5 * t1 + 0.8660254037844386 * t0;
-    const double t11 = t2 * t7 + t3 * t8;
-    const double t12 = -t3 * t7 + t2 * t8;
-    const double t13 = t2 * t9 + t10 * t3;
-    const double t14 = -t3 * t9 + t10 * t2;
-    const double t15 = 0.35 * t7 + 0.3 * t11;
-    const double t16 = 0.35 * t9 + 0.3 * t13;
-    const double t17 = -t4 + 0.4;
-    const double t18 = t11 * t5 - t12 * t6;
-    const double t19 = -t11 * t6 - t12 * t5;
-    const double t20 = t13 * t5 - t14 * t6;
-    const double t21 = -t13 * t6 - t14 * t5;
-    const double t22 = t17 - 0.08;
-    d.R[0](0, 0) = t7;
-    d.R[0](0, 1) = t8;
-    d.R[0](0, 2) = 0.0;
-    d.p[0](0) = 0.0;
-    d.R[0](1, 0) = t9;
-    d.R[0](1, 1) = t10;
-    d.R[0](1, 2) = 0.0;
-    d.p[0](1) = 0.0;
-    d.R[0](2, 0) = 0.0;
-    d.R[0](2, 1) = 0.0;
-    d.R[0](2, 2) = 1.0;
-    d.p[0](2) = 0.4;
-    d.R[1](0, 0) = t11;
-    d.R[1](0, 1) = t12;
-    d.R[1](0, 2) = 0.0;
-    d.p[1](0) = 0.35 * t7;
-    d.R[1](1, 0) = t13;
-    d.R[1](1, 1) = t14;
-    d.R[1](1, 2) = 0.0;
-    d.p[1](1) = 0.35 * t9;
-    d.R[1](2, 0) = 0.0;
-    d.R[1](2, 1) = 0.0;
-    d.R[1](2, 2) = 1.0;
-    d.p[1](2) = 0.4;
-    d.R[2](0, 0) = t11;
-    d.R[2](0, 1) = -t12;
-    d.R[2](0, 2) = 0.0;
-    d.p[2](0) = t15;
-    d.R[2](1, 0) = t13;
-    d.R[2](1, 1) = -t14;
-    d.R[2](1, 2) = 0.0;
-    d.p[2](1) = t16;
-    d.R[2](2, 0) = 0.0;
-    d.R[2](2, 1) = 0.0;
-    d.R[2](2, 2) = -1.0;
-    d.p[2](2) = t17;
-    d.R[3](0, 0) = t18;
-    d.R[3](0, 1) = t19;
-    d.R[3](0, 2) = 0.0;
-    d.p[3](0) = t15;
-    d.R[3](1, 0) = t20;
-    d.R[3](1, 1) = t21;
-    d.R[3](1, 2) = 0.0;
-    d.p[3](1) = t16;
-    d.R[3](2, 0) = 0.0;
-    d.R[3](2, 1) = 0.0;
-    d.R[3](2, 2) = -1.0;
-    d.p[3](2) = t17;
-    d.R[4](0, 0) = t18;
-    d.R[4](0, 1) = t19;
-    d.R[4](0, 2) = 0.0;
-    d.p[4](0) = t15;
-    d.R[4](1, 0) = t20;
-    d.R[4](1, 1) = t21;
-    d.R[4](1, 2) = 0.0;
-    d.p[4](1) = t16;
-    d.R[4](2, 0) = 0.0;
-    d.R[4](2, 1) = 0.0;
-    d.R[4](2, 2) = -1.0;
-    d.p[4](2) = t22;
-  }
-
-  static void jacobian(const Data& d, Jac& J) noexcept {
-    static_cast<void>(d);
-    J(0, 0) = -d.p[4](1);
-    J(1, 0) = d.p[4](0);
-    J(2, 0) = 0.0;
-    J(3, 0) = 0.0;
-    J(4, 0) = 0.0;
-    J(5, 0) = 1.0;
-    const double t1 = d.p[4](0) - d.p[1](0);
-    const double t2 = d.p[4](1) - d.p[1](1);
-    J(0, 1) = -t2;
-    J(1, 1) = t1;
-    J(2, 1) = 0.0;
-    J(3, 1) = 0.0;
-    J(4, 1) = 0.0;
-    J(5, 1) = 1.0;
-    J(0, 2) = 0.0;
-    J(1, 2) = 0.0;
-    J(2, 2) = -1.0;
-    J(3, 2) = 0.0;
-    J(4, 2) = 0.0;
-    J(5, 2) = 0.0;
-    const double t4 = d.p[4](0) - d.p[3](0);
-    const double t5 = d.p[4](1) - d.p[3](1);
-    J(0, 3) = t5;
-    J(1, 3) = -t4;
-    J(2, 3) = 0.0;
-    J(3, 3) = 0.0;
-    J(4, 3) = 0.0;
-    J(5, 3) = -1.0;
-  }
-
-  static void jacobian_frame(const Data& d, int frame, Jac& J) noexcept {
-    static_cast<void>(d);
-    switch (frame) {
-      case 1: {
-        J(0, 0) = 0.0;
-        J(1, 0) = 0.0;
-        J(2, 0) = 0.0;
-        J(3, 0) = 0.0;
-        J(4, 0) = 0.0;
-        J(5, 0) = 1.0;
-        J(0, 1) = 0.0;
-        J(1, 1) = 0.0;
-        J(2, 1) = 0.0;
-        J(3, 1) = 0.0;
-        J(4, 1) = 0.0;
-        J(5, 1) = 0.0;
-        J(0, 2) = 0.0;
-        J(1, 2) = 0.0;
-        J(2, 2) = 0.0;
-        J(3, 2) = 0.0;
-        J(4, 2) = 0.0;
-        J(5, 2) = 0.0;
-        J(0, 3) = 0.0;
-        J(1, 3) = 0.0;
-        J(2, 3) = 0.0;
-        J(3, 3) = 0.0;
-        J(4, 3) = 0.0;
-        J(5, 3) = 0.0;
-        break;
-      }
-      case 2: {
-        J(0, 0) = -d.p[1](1);
-        J(1, 0) = d.p[1](0);
-        J(2, 0) = 0.0;
-        J(3, 0) = 0.0;
-        J(4, 0) = 0.0;
-        J(5, 0) = 1.0;
-        J(0, 1) = 0.0;
-        J(1, 1) = 0.0;
-        J(2, 1) = 0.0;
-        J(3, 1) = 0.0;
-        J(4, 1) = 0.0;
-        J(5, 1) = 1.0;
-        J(0, 2) = 0.0;
-        J(1, 2) = 0.0;
-        J(2, 2) = 0.0;
-        J(3, 2) = 0.0;
-        J(4, 2) = 0.0;
-        J(5, 2) = 0.0;
-        J(0, 3) = 0.0;
-        J(1, 3) = 0.0;
-        J(2, 3) = 0.0;
-        J(3, 3) = 0.0;
-        J(4, 3) = 0.0;
-        J(5, 3) = 0.0;
-        break;
-      }
-      case 3: {
-        J(0, 0) = -d.p[2](1);
-        J(1, 0) = d.p[2](0);
-        J(2, 0) = 0.0;
-        J(3, 0) = 0.0;
-        J(4, 0) = 0.0;
-        J(5, 0) = 1.0;
-        const double t1 = d.p[2](0) - d.p[1](0);
-        const double t2 = d.p[2](1) - d.p[1](1);
-        J(0, 1) = -t2;
-        J(1, 1) = t1;
-        J(2, 1) = 0.0;
-        J(3, 1) = 0.0;
-        J(4, 1) = 0.0;
-        J(5, 1) = 1.0;
-        J(0, 2) = 0.0;
-        J(1, 2) = 0.0;
-        J(2, 2) = -1.0;
-        J(3, 2) = 0.0;
-        J(4, 2) = 0.0;
-        J(5, 2) = 0.0;
-        J(0, 3) = 0.0;
-        J(1, 3) = 0.0;
-        J(2, 3) = 0.0;
-        J(3, 3) = 0.0;
-        J(4, 3) = 0.0;
-        J(5, 3) = 0.0;
-        break;
-      }
-      case 4: {
-        J(0, 0) = -d.p[3](1);
-        J(1, 0) = d.p[3](0);
-        J(2, 0) = 0.0;
-        J(3, 0) = 0.0;
-        J(4, 0) = 0.0;
-        J(5, 0) = 1.0;
-        const double t1 = d.p[3](0) - d.p[1](0);
-        const double t2 = d.p[3](1) - d.p[1](1);
-        J(0, 1) = -t2;
-        J(1, 1) = t1;
-        J(2, 1) = 0.0;
-        J(3, 1) = 0.0;
-        J(4, 1) = 0.0;
-        J(5, 1) = 1.0;
-        J(0, 2) = 0.0;
-        J(1, 2) = 0.0;
-        J(2, 2) = -1.0;
-        J(3, 2) = 0.0;
-        J(4, 2) = 0.0;
-        J(5, 2) = 0.0;
-        J(0, 3) = 0.0;
-        J(1, 3) = 0.0;
-        J(2, 3) = 0.0;
-        J(3, 3) = 0.0;
-        J(4, 3) = 0.0;
-        J(5, 3) = -1.0;
-        break;
-      }
-      default:
-        J.setZero();
-    }
-  }
+  static void forward_kinematics(const Vec& q, Data& d) noexcept;
+  static void jacobian(const Data& d, Jac& J) noexcept;
+  static void jacobian_frame(const Data& d, int frame, Jac& J) noexcept;
+  static void mass_matrix(const Vec& q, Data& d, Mat& M) noexcept;
+  static void nonlinear_effects(const Vec& q, const Vec& qd, Data& d, Vec& n) noexcept;
+  static void forward_dynamics(const Vec& q, const Vec& qd, const Vec& tau, Data& d,
+                               Vec& qdd) noexcept;
 
   static double det6(const Eigen::Matrix<double, 6, 6>& A) noexcept {
     Eigen::Matrix<double, 6, 6> a = A;  // fixed size: on the stack
@@ -324,153 +95,405 @@ struct robot_SCARA_RRPR {
     return det;
   }
 
-  static void mass_matrix(const Vec& q, Data& d, Mat& M) noexcept {
-    static_cast<void>(d);
-    static_cast<void>(q);
-    const double t2 = std::cos(q(1));
-    const double t4 = q(2) + 0.05;
-    const double t10 = t4 * t4 + 0.09;
-    const double t14 = 1.4 * t10 - 1.4 * t4 * t4 + 0.0912888;
-    const double t26 = t14 + 0.6089999999999999 * t2 + 0.7451667;
-    const double t28 = t14 + 0.03;
-    const double t31 = t14 + 0.30449999999999994 * t2;
-    const double t32 = t26 + 0.05;
-    M(0, 0) = t32;
-    M(0, 1) = t31;
-    M(0, 2) = 0.0;
-    M(0, 3) = -0.00032;
-    M(1, 0) = t31;
-    M(1, 1) = t28;
-    M(1, 2) = 0.0;
-    M(1, 3) = -0.00032;
-    M(2, 0) = 0.0;
-    M(2, 1) = 0.0;
-    M(2, 2) = 1.9;
-    M(2, 3) = 0.0;
-    M(3, 0) = -0.00032;
-    M(3, 1) = -0.00032;
-    M(3, 2) = 0.0;
-    M(3, 3) = 0.00532;
-  }
-
-  static void nonlinear_effects(const Vec& q, const Vec& qd, Data& d, Vec& n) noexcept {
-    static_cast<void>(d);
-    static_cast<void>(q);
-    static_cast<void>(qd);
-    const double t2 = std::cos(q(1));
-    const double t3 = std::sin(q(1));
-    const double t5 = std::cos(q(3));
-    const double t6 = std::sin(q(3));
-    const double t8 = -0.35 * qd(0) * qd(0);
-    const double t9 = t2 * t8;
-    const double t10 = -t3 * t8;
-    const double t11 = qd(0) + qd(1);
-    const double t12 = -0.44999999999999996 * t11 * t11;
-    const double t13 = 3.0 * t9 + t12;
-    const double t14 = -0.3 * t11 * t11;
-    const double t15 = t9 + t14;
-    const double t16 = t15 * t5 - t10 * t6;
-    const double t17 = -t15 * t6 - t10 * t5;
-    const double t19 = sgn(qd(3));
-    const double t20 = 0.1 * qd(3) + 0.05 * t19;
-    const double t21 = 0.4 * t16 * t5 - 0.4 * t17 * t6;
-    const double t22 = 0.4 * t16 * t6 + 0.4 * t17 * t5;
-    const double t23 = t15 + t21;
-    const double t24 = -t10 + t22;
-    const double t29 = sgn(qd(2));
-    const double t30 = 20.0 * qd(2) + 5.0 * t29 - 13.734000000000002;
-    const double t31 = t13 + t23;
-    const double t32 = 3.0 * t10 - t24;
-    const double t37 = 0.44999999999999996 * t10 - 0.3 * t24;
-    const double t38 = sgn(qd(1));
-    const double t39 = t37 + 0.8 * qd(1) + 0.4 * t38;
-    const double t41 = t3 * t31 + t2 * t32;
-    const double t46 = t37 + 0.35 * t41;
-    const double t47 = sgn(qd(0));
-    const double t48 = t46 + qd(0) + 0.5 * t47;
-    n(0) = t48;
-    n(1) = t39;
-    n(2) = t30;
-    n(3) = t20;
-  }
-
-  static void forward_dynamics(const Vec& q, const Vec& qd, const Vec& tau, Data& d,
-                               Vec& qdd) noexcept {
-    static_cast<void>(d);
-    static_cast<void>(q);
-    static_cast<void>(qd);
-    const double t2 = std::cos(q(1));
-    const double t3 = std::sin(q(1));
-    const double t4 = q(2) + 0.05;
-    const double t5 = std::cos(q(3));
-    const double t6 = std::sin(q(3));
-    const double t10 = t4 * t4 + 0.09;
-    const double t14 = 1.4 * t10 - 1.4 * t4 * t4 + 0.0912888;
-    const double t26 = t14 + 0.6089999999999999 * t2 + 0.7451667;
-    const double t28 = t14 + 0.03;
-    const double t31 = t14 + 0.30449999999999994 * t2;
-    const double t32 = t26 + 0.05;
-    const double t34 = -0.35 * qd(0) * qd(0);
-    const double t35 = t2 * t34;
-    const double t36 = -t3 * t34;
-    const double t37 = qd(0) + qd(1);
-    const double t38 = -0.44999999999999996 * t37 * t37;
-    const double t39 = 3.0 * t35 + t38;
-    const double t40 = -0.3 * t37 * t37;
-    const double t41 = t35 + t40;
-    const double t42 = t41 * t5 - t36 * t6;
-    const double t43 = -t41 * t6 - t36 * t5;
-    const double t45 = sgn(qd(3));
-    const double t46 = 0.1 * qd(3) + 0.05 * t45;
-    const double t47 = 0.4 * t42 * t5 - 0.4 * t43 * t6;
-    const double t48 = 0.4 * t42 * t6 + 0.4 * t43 * t5;
-    const double t49 = t41 + t47;
-    const double t50 = -t36 + t48;
-    const double t55 = sgn(qd(2));
-    const double t56 = 20.0 * qd(2) + 5.0 * t55 - 13.734000000000002;
-    const double t57 = t39 + t49;
-    const double t58 = 3.0 * t36 - t50;
-    const double t63 = 0.44999999999999996 * t36 - 0.3 * t50;
-    const double t64 = sgn(qd(1));
-    const double t65 = t63 + 0.8 * qd(1) + 0.4 * t64;
-    const double t67 = t3 * t57 + t2 * t58;
-    const double t72 = t63 + 0.35 * t67;
-    const double t73 = sgn(qd(0));
-    const double t74 = t72 + qd(0) + 0.5 * t73;
-    const double t75 = tau(0) - t74;
-    const double t76 = tau(1) - t65;
-    const double t77 = tau(2) - t56;
-    const double t78 = tau(3) - t46;
-    const double t79 = std::sqrt(t32);
-    const double t80 = 1.0 / (t79);
-    const double t81 = t31 * t80;
-    const double t82 = t28 - t81 * t81;
-    const double t83 = std::sqrt(t82);
-    const double t84 = 1.0 / (t83);
-    const double t85 = 0.00032 * t80 * t81 - 0.00032;
-    const double t86 = t84 * t85;
-    const double t87 = -1.0240000000000002e-07 * t80 * t80 - t86 * t86 + 0.00532;
-    const double t88 = std::sqrt(t87);
-    const double t89 = 1.0 / (t88);
-    const double t90 = t75 * t80;
-    const double t91 = t76 - t81 * t90;
-    const double t92 = t84 * t91;
-    const double t93 = t78 + 0.00032 * t80 * t90 - t86 * t92;
-    const double t94 = t89 * t93;
-    const double t95 = t89 * t94;
-    const double t96 = t92 - t86 * t95;
-    const double t97 = t84 * t96;
-    const double t98 = t90 - t81 * t97 + 0.00032 * t80 * t95;
-    const double t99 = t80 * t98;
-    qdd(0) = t99;
-    qdd(1) = t97;
-    qdd(2) = 0.5263157894736843 * t77;
-    qdd(3) = t95;
-  }
-
  private:
   static double sgn(double x) noexcept { return static_cast<double>((x > 0.0) - (x < 0.0)); }
 };
+
+// The definitions: inline, unless the build links this robot's object (ORC_ROBOT_EXTERN; the
+// object is this header compiled once with ORC_ROBOT_OBJECT, orc/sim/precompiled.py). The casts:
+// a small robot's folded model may not read every argument.
+#if !defined(ORC_ROBOT_EXTERN) || defined(ORC_ROBOT_OBJECT)
+#ifdef ORC_ROBOT_OBJECT
+#define ORC_ROBOT_FN
+#else
+#define ORC_ROBOT_FN inline
+#endif
+
+ORC_ROBOT_FN void robot_SCARA_RRPR::forward_kinematics(const Vec& q, Data& d) noexcept {
+  static_cast<void>(q);
+  const double t0 = std::cos(q(0));
+  const double t1 = std::sin(q(0));
+  const double t2 = std::cos(q(1));
+  const double t3 = std::sin(q(1));
+  const double t4 = q(2) + 0.05;
+  const double t5 = std::cos(q(3));
+  const double t6 = std::sin(q(3));
+  const double t7 = 0.8660254037844388 * t0 - 0.5 * t1;
+  const double t8 = -0.8660254037844388 * t1 - 0.5 * t0;
+  const double t9 = 0.5 * t0 + 0.8660254037844386 * t1;
+  const double t10 = -0.5 * t1 + 0.8660254037844386 * t0;
+  const double t11 = t2 * t7 + t3 * t8;
+  const double t12 = -t3 * t7 + t2 * t8;
+  const double t13 = t2 * t9 + t10 * t3;
+  const double t14 = -t3 * t9 + t10 * t2;
+  const double t15 = 0.35 * t7 + 0.3 * t11;
+  const double t16 = 0.35 * t9 + 0.3 * t13;
+  const double t17 = -t4 + 0.4;
+  const double t18 = t11 * t5 - t12 * t6;
+  const double t19 = -t11 * t6 - t12 * t5;
+  const double t20 = t13 * t5 - t14 * t6;
+  const double t21 = -t13 * t6 - t14 * t5;
+  const double t22 = t17 - 0.08;
+  d.R[0](0, 0) = t7;
+  d.R[0](0, 1) = t8;
+  d.R[0](0, 2) = 0.0;
+  d.p[0](0) = 0.0;
+  d.R[0](1, 0) = t9;
+  d.R[0](1, 1) = t10;
+  d.R[0](1, 2) = 0.0;
+  d.p[0](1) = 0.0;
+  d.R[0](2, 0) = 0.0;
+  d.R[0](2, 1) = 0.0;
+  d.R[0](2, 2) = 1.0;
+  d.p[0](2) = 0.4;
+  d.R[1](0, 0) = t11;
+  d.R[1](0, 1) = t12;
+  d.R[1](0, 2) = 0.0;
+  d.p[1](0) = 0.35 * t7;
+  d.R[1](1, 0) = t13;
+  d.R[1](1, 1) = t14;
+  d.R[1](1, 2) = 0.0;
+  d.p[1](1) = 0.35 * t9;
+  d.R[1](2, 0) = 0.0;
+  d.R[1](2, 1) = 0.0;
+  d.R[1](2, 2) = 1.0;
+  d.p[1](2) = 0.4;
+  d.R[2](0, 0) = t11;
+  d.R[2](0, 1) = -t12;
+  d.R[2](0, 2) = 0.0;
+  d.p[2](0) = t15;
+  d.R[2](1, 0) = t13;
+  d.R[2](1, 1) = -t14;
+  d.R[2](1, 2) = 0.0;
+  d.p[2](1) = t16;
+  d.R[2](2, 0) = 0.0;
+  d.R[2](2, 1) = 0.0;
+  d.R[2](2, 2) = -1.0;
+  d.p[2](2) = t17;
+  d.R[3](0, 0) = t18;
+  d.R[3](0, 1) = t19;
+  d.R[3](0, 2) = 0.0;
+  d.p[3](0) = t15;
+  d.R[3](1, 0) = t20;
+  d.R[3](1, 1) = t21;
+  d.R[3](1, 2) = 0.0;
+  d.p[3](1) = t16;
+  d.R[3](2, 0) = 0.0;
+  d.R[3](2, 1) = 0.0;
+  d.R[3](2, 2) = -1.0;
+  d.p[3](2) = t17;
+  d.R[4](0, 0) = t18;
+  d.R[4](0, 1) = t19;
+  d.R[4](0, 2) = 0.0;
+  d.p[4](0) = t15;
+  d.R[4](1, 0) = t20;
+  d.R[4](1, 1) = t21;
+  d.R[4](1, 2) = 0.0;
+  d.p[4](1) = t16;
+  d.R[4](2, 0) = 0.0;
+  d.R[4](2, 1) = 0.0;
+  d.R[4](2, 2) = -1.0;
+  d.p[4](2) = t22;
+}
+
+ORC_ROBOT_FN void robot_SCARA_RRPR::jacobian(const Data& d, Jac& J) noexcept {
+  static_cast<void>(d);
+  J(0, 0) = -d.p[4](1);
+  J(1, 0) = d.p[4](0);
+  J(2, 0) = 0.0;
+  J(3, 0) = 0.0;
+  J(4, 0) = 0.0;
+  J(5, 0) = 1.0;
+  const double t1 = d.p[4](0) - d.p[1](0);
+  const double t2 = d.p[4](1) - d.p[1](1);
+  J(0, 1) = -t2;
+  J(1, 1) = t1;
+  J(2, 1) = 0.0;
+  J(3, 1) = 0.0;
+  J(4, 1) = 0.0;
+  J(5, 1) = 1.0;
+  J(0, 2) = 0.0;
+  J(1, 2) = 0.0;
+  J(2, 2) = -1.0;
+  J(3, 2) = 0.0;
+  J(4, 2) = 0.0;
+  J(5, 2) = 0.0;
+  const double t4 = d.p[4](0) - d.p[3](0);
+  const double t5 = d.p[4](1) - d.p[3](1);
+  J(0, 3) = t5;
+  J(1, 3) = -t4;
+  J(2, 3) = 0.0;
+  J(3, 3) = 0.0;
+  J(4, 3) = 0.0;
+  J(5, 3) = -1.0;
+}
+
+ORC_ROBOT_FN void robot_SCARA_RRPR::jacobian_frame(const Data& d, int frame, Jac& J) noexcept {
+  static_cast<void>(d);
+  switch (frame) {
+    case 1: {
+      J(0, 0) = 0.0;
+      J(1, 0) = 0.0;
+      J(2, 0) = 0.0;
+      J(3, 0) = 0.0;
+      J(4, 0) = 0.0;
+      J(5, 0) = 1.0;
+      J(0, 1) = 0.0;
+      J(1, 1) = 0.0;
+      J(2, 1) = 0.0;
+      J(3, 1) = 0.0;
+      J(4, 1) = 0.0;
+      J(5, 1) = 0.0;
+      J(0, 2) = 0.0;
+      J(1, 2) = 0.0;
+      J(2, 2) = 0.0;
+      J(3, 2) = 0.0;
+      J(4, 2) = 0.0;
+      J(5, 2) = 0.0;
+      J(0, 3) = 0.0;
+      J(1, 3) = 0.0;
+      J(2, 3) = 0.0;
+      J(3, 3) = 0.0;
+      J(4, 3) = 0.0;
+      J(5, 3) = 0.0;
+      break;
+    }
+    case 2: {
+      J(0, 0) = -d.p[1](1);
+      J(1, 0) = d.p[1](0);
+      J(2, 0) = 0.0;
+      J(3, 0) = 0.0;
+      J(4, 0) = 0.0;
+      J(5, 0) = 1.0;
+      J(0, 1) = 0.0;
+      J(1, 1) = 0.0;
+      J(2, 1) = 0.0;
+      J(3, 1) = 0.0;
+      J(4, 1) = 0.0;
+      J(5, 1) = 1.0;
+      J(0, 2) = 0.0;
+      J(1, 2) = 0.0;
+      J(2, 2) = 0.0;
+      J(3, 2) = 0.0;
+      J(4, 2) = 0.0;
+      J(5, 2) = 0.0;
+      J(0, 3) = 0.0;
+      J(1, 3) = 0.0;
+      J(2, 3) = 0.0;
+      J(3, 3) = 0.0;
+      J(4, 3) = 0.0;
+      J(5, 3) = 0.0;
+      break;
+    }
+    case 3: {
+      J(0, 0) = -d.p[2](1);
+      J(1, 0) = d.p[2](0);
+      J(2, 0) = 0.0;
+      J(3, 0) = 0.0;
+      J(4, 0) = 0.0;
+      J(5, 0) = 1.0;
+      const double t1 = d.p[2](0) - d.p[1](0);
+      const double t2 = d.p[2](1) - d.p[1](1);
+      J(0, 1) = -t2;
+      J(1, 1) = t1;
+      J(2, 1) = 0.0;
+      J(3, 1) = 0.0;
+      J(4, 1) = 0.0;
+      J(5, 1) = 1.0;
+      J(0, 2) = 0.0;
+      J(1, 2) = 0.0;
+      J(2, 2) = -1.0;
+      J(3, 2) = 0.0;
+      J(4, 2) = 0.0;
+      J(5, 2) = 0.0;
+      J(0, 3) = 0.0;
+      J(1, 3) = 0.0;
+      J(2, 3) = 0.0;
+      J(3, 3) = 0.0;
+      J(4, 3) = 0.0;
+      J(5, 3) = 0.0;
+      break;
+    }
+    case 4: {
+      J(0, 0) = -d.p[3](1);
+      J(1, 0) = d.p[3](0);
+      J(2, 0) = 0.0;
+      J(3, 0) = 0.0;
+      J(4, 0) = 0.0;
+      J(5, 0) = 1.0;
+      const double t1 = d.p[3](0) - d.p[1](0);
+      const double t2 = d.p[3](1) - d.p[1](1);
+      J(0, 1) = -t2;
+      J(1, 1) = t1;
+      J(2, 1) = 0.0;
+      J(3, 1) = 0.0;
+      J(4, 1) = 0.0;
+      J(5, 1) = 1.0;
+      J(0, 2) = 0.0;
+      J(1, 2) = 0.0;
+      J(2, 2) = -1.0;
+      J(3, 2) = 0.0;
+      J(4, 2) = 0.0;
+      J(5, 2) = 0.0;
+      J(0, 3) = 0.0;
+      J(1, 3) = 0.0;
+      J(2, 3) = 0.0;
+      J(3, 3) = 0.0;
+      J(4, 3) = 0.0;
+      J(5, 3) = -1.0;
+      break;
+    }
+    default:
+      J.setZero();
+  }
+}
+
+ORC_ROBOT_FN void robot_SCARA_RRPR::mass_matrix(const Vec& q, Data& d, Mat& M) noexcept {
+  static_cast<void>(d);
+  static_cast<void>(q);
+  const double t2 = std::cos(q(1));
+  const double t4 = q(2) + 0.05;
+  const double t10 = t4 * t4 + 0.09;
+  const double t14 = 1.4 * t10 - 1.4 * t4 * t4 + 0.0912888;
+  const double t26 = t14 + 0.6089999999999999 * t2 + 0.7451667;
+  const double t28 = t14 + 0.03;
+  const double t31 = t14 + 0.30449999999999994 * t2;
+  const double t32 = t26 + 0.05;
+  M(0, 0) = t32;
+  M(0, 1) = t31;
+  M(0, 2) = 0.0;
+  M(0, 3) = -0.00032;
+  M(1, 0) = t31;
+  M(1, 1) = t28;
+  M(1, 2) = 0.0;
+  M(1, 3) = -0.00032;
+  M(2, 0) = 0.0;
+  M(2, 1) = 0.0;
+  M(2, 2) = 1.9;
+  M(2, 3) = 0.0;
+  M(3, 0) = -0.00032;
+  M(3, 1) = -0.00032;
+  M(3, 2) = 0.0;
+  M(3, 3) = 0.00532;
+}
+
+ORC_ROBOT_FN void robot_SCARA_RRPR::nonlinear_effects(const Vec& q, const Vec& qd, Data& d, Vec& n) noexcept {
+  static_cast<void>(d);
+  static_cast<void>(q);
+  static_cast<void>(qd);
+  const double t2 = std::cos(q(1));
+  const double t3 = std::sin(q(1));
+  const double t5 = std::cos(q(3));
+  const double t6 = std::sin(q(3));
+  const double t8 = -0.35 * qd(0) * qd(0);
+  const double t9 = t2 * t8;
+  const double t10 = -t3 * t8;
+  const double t11 = qd(0) + qd(1);
+  const double t12 = -0.44999999999999996 * t11 * t11;
+  const double t13 = 3.0 * t9 + t12;
+  const double t14 = -0.3 * t11 * t11;
+  const double t15 = t9 + t14;
+  const double t16 = t15 * t5 - t10 * t6;
+  const double t17 = -t15 * t6 - t10 * t5;
+  const double t19 = sgn(qd(3));
+  const double t20 = 0.1 * qd(3) + 0.05 * t19;
+  const double t21 = 0.4 * t16 * t5 - 0.4 * t17 * t6;
+  const double t22 = 0.4 * t16 * t6 + 0.4 * t17 * t5;
+  const double t23 = t15 + t21;
+  const double t24 = -t10 + t22;
+  const double t29 = sgn(qd(2));
+  const double t30 = 20.0 * qd(2) + 5.0 * t29 - 13.734000000000002;
+  const double t31 = t13 + t23;
+  const double t32 = 3.0 * t10 - t24;
+  const double t37 = 0.44999999999999996 * t10 - 0.3 * t24;
+  const double t38 = sgn(qd(1));
+  const double t39 = t37 + 0.8 * qd(1) + 0.4 * t38;
+  const double t41 = t3 * t31 + t2 * t32;
+  const double t46 = t37 + 0.35 * t41;
+  const double t47 = sgn(qd(0));
+  const double t48 = t46 + qd(0) + 0.5 * t47;
+  n(0) = t48;
+  n(1) = t39;
+  n(2) = t30;
+  n(3) = t20;
+}
+
+ORC_ROBOT_FN void robot_SCARA_RRPR::forward_dynamics(const Vec& q, const Vec& qd, const Vec& tau,
+                                          Data& d, Vec& qdd) noexcept {
+  static_cast<void>(d);
+  static_cast<void>(q);
+  static_cast<void>(qd);
+  const double t2 = std::cos(q(1));
+  const double t3 = std::sin(q(1));
+  const double t4 = q(2) + 0.05;
+  const double t5 = std::cos(q(3));
+  const double t6 = std::sin(q(3));
+  const double t10 = t4 * t4 + 0.09;
+  const double t14 = 1.4 * t10 - 1.4 * t4 * t4 + 0.0912888;
+  const double t26 = t14 + 0.6089999999999999 * t2 + 0.7451667;
+  const double t28 = t14 + 0.03;
+  const double t31 = t14 + 0.30449999999999994 * t2;
+  const double t32 = t26 + 0.05;
+  const double t34 = -0.35 * qd(0) * qd(0);
+  const double t35 = t2 * t34;
+  const double t36 = -t3 * t34;
+  const double t37 = qd(0) + qd(1);
+  const double t38 = -0.44999999999999996 * t37 * t37;
+  const double t39 = 3.0 * t35 + t38;
+  const double t40 = -0.3 * t37 * t37;
+  const double t41 = t35 + t40;
+  const double t42 = t41 * t5 - t36 * t6;
+  const double t43 = -t41 * t6 - t36 * t5;
+  const double t45 = sgn(qd(3));
+  const double t46 = 0.1 * qd(3) + 0.05 * t45;
+  const double t47 = 0.4 * t42 * t5 - 0.4 * t43 * t6;
+  const double t48 = 0.4 * t42 * t6 + 0.4 * t43 * t5;
+  const double t49 = t41 + t47;
+  const double t50 = -t36 + t48;
+  const double t55 = sgn(qd(2));
+  const double t56 = 20.0 * qd(2) + 5.0 * t55 - 13.734000000000002;
+  const double t57 = t39 + t49;
+  const double t58 = 3.0 * t36 - t50;
+  const double t63 = 0.44999999999999996 * t36 - 0.3 * t50;
+  const double t64 = sgn(qd(1));
+  const double t65 = t63 + 0.8 * qd(1) + 0.4 * t64;
+  const double t67 = t3 * t57 + t2 * t58;
+  const double t72 = t63 + 0.35 * t67;
+  const double t73 = sgn(qd(0));
+  const double t74 = t72 + qd(0) + 0.5 * t73;
+  const double t75 = tau(0) - t74;
+  const double t76 = tau(1) - t65;
+  const double t77 = tau(2) - t56;
+  const double t78 = tau(3) - t46;
+  const double t79 = std::sqrt(t32);
+  const double t80 = 1.0 / (t79);
+  const double t81 = t31 * t80;
+  const double t82 = t28 - t81 * t81;
+  const double t83 = std::sqrt(t82);
+  const double t84 = 1.0 / (t83);
+  const double t85 = 0.00032 * t80 * t81 - 0.00032;
+  const double t86 = t84 * t85;
+  const double t87 = -1.0240000000000002e-07 * t80 * t80 - t86 * t86 + 0.00532;
+  const double t88 = std::sqrt(t87);
+  const double t89 = 1.0 / (t88);
+  const double t90 = t75 * t80;
+  const double t91 = t76 - t81 * t90;
+  const double t92 = t84 * t91;
+  const double t93 = t78 + 0.00032 * t80 * t90 - t86 * t92;
+  const double t94 = t89 * t93;
+  const double t95 = t89 * t94;
+  const double t96 = t92 - t86 * t95;
+  const double t97 = t84 * t96;
+  const double t98 = t90 - t81 * t97 + 0.00032 * t80 * t95;
+  const double t99 = t80 * t98;
+  qdd(0) = t99;
+  qdd(1) = t97;
+  qdd(2) = 0.5263157894736843 * t77;
+  qdd(3) = t95;
+}
+
+#undef ORC_ROBOT_FN
+#endif
 
 }  // namespace orc::robots
 

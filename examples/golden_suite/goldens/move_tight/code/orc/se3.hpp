@@ -53,11 +53,17 @@ inline Mat3 w_of(const Mat3& Re) noexcept {
 }
 
 /// Smallest singular value of a square matrix: sqrt of the least eigenvalue of A^T A.
+// Not inline: with ORC_PRECOMPILED the 6x6 instance is compiled once, in the cached object of
+// the precompiled part (orc/sim/precompiled.py), and the eigensolver stays out of the task's TU.
 template <int N>
-inline double sigma_min(const Eigen::Matrix<double, N, N>& A) noexcept {
+double sigma_min(const Eigen::Matrix<double, N, N>& A) noexcept {
   const Eigen::Matrix<double, N, N> AtA = A.transpose() * A;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, N, N>> es(AtA, Eigen::EigenvaluesOnly);
   return std::sqrt(std::max(0.0, es.eigenvalues()(0)));
 }
+
+#ifdef ORC_PRECOMPILED
+extern template double sigma_min<6>(const Eigen::Matrix<double, 6, 6>& A) noexcept;
+#endif
 
 }  // namespace orc
