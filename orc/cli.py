@@ -108,6 +108,8 @@ def _verify_cache(sub: Any) -> None:
                  "orc verify specs/shoulder_2.rt --set SING.det_s=0")
     v.add_argument("file", metavar="SPEC", help=FILE_HELP)
     v.add_argument("--task", help="robot task to verify (default: every task)")
+    v.add_argument("--timeline", metavar="DIR",
+                   help="also draw each counterexample as a timeline, DIR/<task>_<check>.png (default: off)")
     v.add_argument("--set", action="append", default=[], metavar="MODULE.PARAM=VALUE", help=SET_HELP)
     _root(v)
     k = _command(sub, "cache", "the build cache: where it is and how big, or empty it", "orc cache info")

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 
 from .. import terminal
 from ..diagnostics import CompileError, Diagnostic, Severity, render_all, sort_key
@@ -15,7 +16,7 @@ from ..project.settings import settings_of
 from ..source import SourceFile, Span
 from .automaton import Automaton, build
 from .syntax import parse_module_file
-from .verify import verify_task
+from .verify import Report, verify_task
 
 
 def _fail(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> int:
@@ -123,7 +124,8 @@ def cmd_verify(args: argparse.Namespace) -> int:
     if procs:  # docs/procedures.md, "Verification"
         reports = [verify_procedure(p) for p in procs]
         print("".join(r.text() for r in reports), end="")
-        return 0 if all(r.ok for r in reports) else 1
+        drawn = _draw_counterexamples(reports, args.timeline)
+        return drawn if drawn else (0 if all(r.ok for r in reports) else 1)
     tasks = [t for t in program.tasks if args.task in (None, t.name)]
     if not tasks:
         return terminal.error(f"no robot task '{args.task}' in '{args.file}'" if args.task
@@ -137,4 +139,29 @@ def cmd_verify(args: argparse.Namespace) -> int:
             return _fail(err.diagnostics, sources)
         print(report.text(), end="")
         ok = ok and report.ok
+        drawn = _draw_counterexamples([report], args.timeline)
+        if drawn:
+            return drawn
     return 0 if ok else 1
+
+
+def _draw_counterexamples(reports: list[Report], folder: str | None) -> int:
+    """`--timeline DIR`: each failed check's counterexample as DIR/<task>_<check>.png; 0, or
+    the exit status of an error writing them."""
+    if not folder:
+        return 0
+    from .timeline import draw_counterexample
+
+    out = Path(folder)
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        for r in reports:
+            for c in r.checks:
+                if c.steps:
+                    slug = "".join(ch if ch.isalnum() else "_" for ch in c.name)
+                    path = out / f"{r.task}_{slug}.png"  # r.task: a checked identifier
+                    draw_counterexample(c, r.task, path)
+                    print(terminal.field(f"orc: wrote {path}"))
+    except OSError as err:
+        return terminal.error(f"cannot write the counterexample timeline in '{folder}': {err.strerror or err}")
+    return 0

@@ -12,6 +12,7 @@ sequence, one instant per line, with the task's outputs.
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 from ..diagnostics import CompileError, DiagnosticSink
@@ -24,12 +25,16 @@ from .bdd import FALSE, TRUE, Manager
 Path = tuple[frozenset[str], ...]  # the inputs present in each instant
 
 
+Step = tuple[tuple[str, ...], tuple[str, ...]]  # one instant: the inputs present, the outputs emitted
+
+
 @dataclass(frozen=True, slots=True)
 class Check:
     name: str
     ok: bool
     message: str
     counterexample: tuple[str, ...] = ()
+    steps: tuple[Step, ...] = ()  # the counterexample as data, drawn by orc/esterel/timeline.py
 
 
 @dataclass(frozen=True, slots=True)
@@ -66,10 +71,20 @@ def _witness(a: Automaton, f: int) -> frozenset[str]:
     return frozenset(n for n, v in pick.items() if v)
 
 
-def _render(a: Automaton, path: Path) -> tuple[str, ...]:
-    outs = a.run([set(p) for p in path])
-    return tuple(f"{n}: {' '.join(sorted(p)) or '-'} -> {' '.join(o) or '-'}"
-                 for n, (p, o) in enumerate(zip(path, outs)))
+def counterexample_steps(a: Automaton, path: Sequence[Iterable[str]]) -> tuple[Step, ...]:
+    """The instants of `path` (the inputs present at each) with what the automaton emits."""
+    instants = [set(p) for p in path]
+    return tuple((tuple(sorted(p)), tuple(o)) for p, o in zip(instants, a.run(instants)))
+
+
+def render_steps(steps: tuple[Step, ...]) -> tuple[str, ...]:
+    return tuple(f"{n}: {' '.join(p) or '-'} -> {' '.join(o) or '-'}" for n, (p, o) in enumerate(steps))
+
+
+def failed(name: str, message: str, a: Automaton, path: Sequence[Iterable[str]]) -> Check:
+    """A failed check with its counterexample as text and as data."""
+    steps = counterexample_steps(a, path)
+    return Check(name, False, message, render_steps(steps), steps)
 
 
 def _output(t: Transition, name: str) -> int:
@@ -100,9 +115,8 @@ def check_safe_stop(a: Automaton, task: RobotTask) -> Check:
         for ident in t3:
             bad = a.mgr.diff(a.mgr.var(ident), stop)
             if bad != FALSE:
-                return Check("safe stop", False, f"T3 event '{ident}' does not emit 'SafeStop' in the "
-                             f"same instant from state {a.states[s].name}",
-                             _render(a, path + (_witness(a, bad),)))
+                return failed("safe stop", f"T3 event '{ident}' does not emit 'SafeStop' in the "
+                              f"same instant from state {a.states[s].name}", a, path + (_witness(a, bad),))
     return Check("safe stop", True, f"{len(t3)} T3 event(s) emit 'SafeStop' in the same instant "
                  f"from all {len(running)} running state(s)")
 
@@ -141,8 +155,8 @@ def check_deadlock(a: Automaton) -> Check:
             continue
         moves = [t for t in st.transitions if t.target != s or t.outputs]
         if not moves:
-            return Check("no deadlock", False, f"state {st.name} ({', '.join(st.pauses) or 'no pause'}) "
-                         "can never leave nor emit anything", _render(a, path))
+            return failed("no deadlock", f"state {st.name} ({', '.join(st.pauses) or 'no pause'}) "
+                          "can never leave nor emit anything", a, path)
     return Check("no deadlock", True, "every reachable state but the final one can progress")
 
 
@@ -165,8 +179,7 @@ def check_observer(task_automaton: Automaton, observer: ast.Module) -> Check:
         sa, sb = queue.popleft()
         for g, ta, tb, viol in _product_moves(a, b, sa, sb):
             if viol != FALSE:
-                return Check(name, False, "'violation' is reachable",
-                             _render(a, paths[(sa, sb)] + (_witness(a, viol),)))
+                return failed(name, "'violation' is reachable", a, paths[(sa, sb)] + (_witness(a, viol),))
             if (ta, tb) not in paths:
                 paths[(ta, tb)] = paths[(sa, sb)] + (_witness(a, g),)
                 queue.append((ta, tb))

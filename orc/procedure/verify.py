@@ -14,7 +14,7 @@ from __future__ import annotations
 from collections import deque
 
 from ..esterel.automaton import Automaton, build
-from ..esterel.verify import Check, Report
+from ..esterel.verify import Check, Report, failed
 from .compose import compose, task_signal
 from .model import Procedure
 
@@ -27,12 +27,6 @@ def _edges(a: Automaton) -> dict[int, list[Edge]]:
     for s, lits, outs, target in a.cubes():
         out[s].append((frozenset(n for n, v in lits.items() if v), outs, target))
     return out
-
-
-def _render(a: Automaton, path: Path) -> tuple[str, ...]:
-    outs = a.run([set(p) for p in path])
-    return tuple(f"{n}: {' '.join(sorted(p)) or '-'} -> {' '.join(o) or '-'}"
-                 for n, (p, o) in enumerate(zip(path, outs)))
 
 
 def _search(a: Automaton, edges: dict[int, list[Edge]], proc: Procedure,
@@ -66,7 +60,7 @@ def _drive(proc: Procedure, driving: frozenset[str], outs: tuple[str, ...]) -> f
 def _check(name: str, ok_text: str, a: Automaton, found: tuple[str, Path] | None) -> Check:
     if found is None:
         return Check(name, True, ok_text)
-    return Check(name, False, found[0], _render(a, found[1]))
+    return failed(name, found[0], a, found[1])
 
 
 def check_recovery(a: Automaton, edges: dict[int, list[Edge]], proc: Procedure) -> Check:
@@ -109,8 +103,8 @@ def check_termination(a: Automaton, edges: dict[int, list[Edge]]) -> Check:
     while queue:
         s = queue.popleft()
         if s not in ending:
-            return Check("termination", False, f"from state {a.states[s].name} the application can never end",
-                         _render(a, paths[s]))
+            return failed("termination", f"from state {a.states[s].name} the application can never end",
+                          a, paths[s])
         for inputs, _, t in edges[s]:
             if t not in paths:
                 paths[t] = paths[s] + (inputs,)
