@@ -1,6 +1,6 @@
 """Trace goldens through `orc test`'s code path (orc/project/): the runs of the repository's
 orc.toml (every experiment treated, whole run; untreated up to 1 s, the runs being chaotic
-after the singular instant), every 10th control instant, numbers within the file's tolerance,
+after the singular instant; the Robot-procedures of specs/procedures/, whole runs), every 10th control instant, numbers within the file's tolerance,
 `state` and `events` exactly. Rewritten by `make golden` (scripts/golden_traces.py)."""
 from __future__ import annotations
 
@@ -23,8 +23,11 @@ def test_trace_matches_golden(run: RunConfig, tmp_path: Path) -> None:
 
 
 def test_the_project_lists_every_experiment_and_variant() -> None:
-    """orc.toml's runs are the experiments and variants the other golden tests use."""
+    """orc.toml's runs are the experiments and variants the other golden tests use, and every
+    Robot-procedure of specs/procedures/ (whole runs)."""
     want = {(f"{e}{s}", f"specs/{e}.rt", tuple(sets)) for e in EXPERIMENTS for s, sets in VARIANTS.items()}
+    want |= {(f"procedure_{p.stem}", f"specs/procedures/{p.name}", ())
+             for p in (ROOT / "specs" / "procedures").glob("*.rt")}
     assert {(r.name, r.spec, r.sets) for r in PROJECT.runs} == want
     assert all((r.until_s == 1.0) == bool(r.sets) and r.decimation == 10 for r in PROJECT.runs)
     assert all(PROJECT.golden("trace", r.name) == ROOT / "tests" / "traces" / f"{r.name}.csv"
