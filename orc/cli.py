@@ -72,6 +72,10 @@ def _compile_run(sub: Any) -> None:
                            "of trace_timeline.csv (default: off)")
             r.add_argument("--seed", type=int, metavar="N", help="--timed: the seed of the durations drawn "
                            "in a range (default: 1)")
+            r.add_argument("--realtime", action="store_true", help="run the module tasks as POSIX threads in "
+                           "real time, the plant simulated (docs/timing.md; default: off)")
+            r.add_argument("--duration", type=float, metavar="S", help="--realtime: stop after S seconds "
+                           "(default: the task's own limit)")
             r.add_argument("--quiet", action="store_true", help="no progress, no summary table (default: off)")
             r.add_argument("--plots", action="store_true", help="also write PNG plots (default: off)")
             r.add_argument("--fail-on", metavar="KINDS",

@@ -18,6 +18,10 @@ from .trace import read_trace
 
 
 def cmd_run(args: argparse.Namespace) -> int:
+    if getattr(args, "realtime", False):  # the real-time target (orc/sim/realtime.py)
+        from .realtime import cmd_run_realtime
+
+        return cmd_run_realtime(args)
     try:
         fail_on = parse_fail_on(getattr(args, "fail_on", None))
     except FailOnError as err:

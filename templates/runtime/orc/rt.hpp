@@ -142,10 +142,12 @@ struct PeriodicStats {
 
 /// The loop of one periodic thread: job k is released at t0 + offset + k period (absolute, us)
 /// until `end_us` or `stop`; body(k, release_us) runs the job. A late job makes the thread skip
-/// the releases it overran (no catching up: the next job starts at its own release). No allocation.
+/// the releases it overran (the next job starts at its own release), unless `catch_up` (a
+/// simulated plant, whose time must advance by one step per release): then the overdue
+/// releases run at once, each late by what it waited. No allocation.
 template <class Body>
 void run_periodic(Micros t0_us, Micros period_us, Micros offset_us, Micros end_us, const std::atomic<bool>& stop,
-                  PeriodicStats& st, Body&& body) noexcept {
+                  PeriodicStats& st, Body&& body, bool catch_up = false) noexcept {
   const long last = (end_us - t0_us - offset_us + period_us - 1) / period_us;  // releases before end_us
   for (long k = 0; k < last && !stop.load(std::memory_order_acquire);) {
     const Micros release = t0_us + offset_us + k * period_us;
@@ -154,7 +156,8 @@ void run_periodic(Micros t0_us, Micros period_us, Micros offset_us, Micros end_u
     ++st.releases;
     body(k, release);
     const Micros done = now_us();
-    const long next = std::max((done - t0_us - offset_us) / period_us + 1, k + 1);  // the first release after done
+    const long after = catch_up ? k + 1 : (done - t0_us - offset_us) / period_us + 1;  // the first release after done
+    const long next = std::max(after, k + 1);
     st.misses += done > release + period_us;
     st.skipped += std::min(next, last) - (k + 1);
     k = next;

@@ -1,0 +1,131 @@
+"""The template context of the real-time target (`orc run --realtime`, docs/timing.md).
+
+templates/task/realtime.cpp.j2 runs the module tasks already generated as POSIX threads
+(templates/runtime/orc/rt.hpp). Each thread owns its module object; after every job it
+writes a copy of the object into one triple buffer per reader (a triple buffer has one reader),
+and a job starts by reading the copies it needs into its thread's view `V`: so the copies of
+the logical scheduler become `S.dst.in = V.src.out;`. The plant's thread reads every module
+(the trace columns read their members). Events go to the automaton thread through one SPSC
+queue per module; the automaton's statements that set a module's parameter (T1 actions,
+`S.m_X.p = v;`) are sent back as commands through one SPSC queue per module and run by the
+module's own thread before its next job. Generic over the class units: nothing names a class.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from .. import ir
+from ..timing.taskset import task_set
+from . import names
+from .model import Step, TaskContext
+
+
+@dataclass
+class RtBuffer:
+    name: str  # the C++ variable of one triple buffer
+    writer: str  # the writer module's variable (its object is the value)
+    cpp_class: str
+    reader: int  # the reading thread (a job index, or the plant's index = len(jobs))
+
+
+@dataclass
+class RtJob:
+    index: int
+    name: str
+    var: str
+    period_us: int
+    offset_us: int
+    fifo_priority: int
+    # "buffer, member, k": what its job start reads; k >= 0: the job waits for a first value of
+    # buffer k (its writer comes earlier in the data flow, as the timed simulation's kFirst)
+    reads: list[str] = field(default_factory=list)
+    writes: list[str] = field(default_factory=list)  # buffers its job end writes
+    copies: list[str] = field(default_factory=list)
+    commands: list[tuple[int, str]] = field(default_factory=list)  # (id, statement) it runs
+
+
+@dataclass
+class RtOutput:
+    name: str
+    stmts: list[str]  # run by the automaton thread (on the shared atomics)
+    commands: list[tuple[int, int]]  # (job index, command id) sent to a module thread
+
+
+@dataclass
+class RtContext:
+    jobs: list[RtJob]
+    buffers: list[RtBuffer]
+    plant_reads: list[str]  # "buffer, member, -1" of every module, for the command and the trace
+    plant_copies: list[str]
+    plant_writes: list[str]  # the buffers the plant's object goes to (the modules reading it)
+    plant_fifo_priority: int
+    outputs: list[RtOutput]
+    event_bits: dict[int, list[tuple[int, Any]]]  # job -> (bit, EventHook)
+
+
+def _copy(c: ir.Connection) -> str:
+    return (f"S.{names.module_var(c.dst_module)}.{names.port_member('in', c.dst_port)} = "
+            f"V.{names.module_var(c.src_module)}.{names.port_member('out', c.src_port)};")
+
+
+def _outputs(ctx: TaskContext, index: dict[str, int], jobs: list[RtJob]) -> list[RtOutput]:
+    """The automaton's outputs: statements on a module (`S.m_X.` ...) become commands."""
+    out, next_id = [], 0
+    for o in ctx.atr["outputs"]:
+        stmts, commands = [], []
+        for s in o["stmts"]:
+            var = s[2:].split(".", 1)[0] if s.startswith("S.") else None
+            if var is None or var not in index:
+                stmts.append(s)
+                continue
+            jobs[index[var]].commands.append((next_id, s))
+            commands.append((index[var], next_id))
+            next_id += 1
+        out.append(RtOutput(o["name"], stmts, commands))
+    return out
+
+
+def realtime_context(task: ir.RobotTask, ctx: TaskContext) -> RtContext:
+    steps: list[Step] = ctx.steps
+    plant = ctx.plant
+    order = [s.name for s in steps]
+    ranks = {rt.name: rt.rank for rt in task_set(task, order)}
+    cls = {m.var: m.cpp_class for m in ctx.modules}
+    jobs = [RtJob(i, s.name, s.var, s.period_us, s.offset_us, 10 + len(steps) - ranks[s.name])
+            for i, s in enumerate(steps)]
+    index = {j.var: j.index for j in jobs}
+    plant_i = len(jobs)
+    buffers: list[RtBuffer] = []
+
+    def buffer(writer: str, reader: int) -> RtBuffer:
+        for b in buffers:
+            if b.writer == writer and b.reader == reader:
+                return b
+        b = RtBuffer(f"g_tb_{len(buffers)}", writer, cls[writer], reader)
+        buffers.append(b)
+        if writer in index:
+            jobs[index[writer]].writes.append(b.name)
+        return b
+
+    plant_reads = []
+    for j in jobs:  # the plant reads every module: the command, and the trace's columns
+        plant_reads.append(f"{buffer(j.var, plant_i).name}, V.{j.var}, -1")
+    for c in task.connections:
+        if c.sync == "event":
+            continue
+        src, dst = names.module_var(c.src_module), names.module_var(c.dst_module)
+        reader = index.get(dst, plant_i)
+        b = buffer(src, reader)
+        wait = src in index and index[src] < reader  # an earlier producer: its first value is awaited
+        read = f"{b.name}, V.{src}, {buffers.index(b) if wait else -1}"
+        if reader != plant_i:
+            j = jobs[reader]
+            if read not in j.reads:
+                j.reads.append(read)
+            j.copies.append(_copy(c))
+    plant_copies = [_copy(c) for c in task.connections if c.sync != "event" and c.dst_module == plant.name]
+    bits = {j.index: list(enumerate(s.events)) for j, s in zip(jobs, steps)}
+    plant_writes = [b.name for b in buffers if b.writer == plant.var]
+    return RtContext(jobs, buffers, plant_reads, plant_copies, plant_writes, 11 + len(steps),
+                     _outputs(ctx, index, jobs), bits)

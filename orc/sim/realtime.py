@@ -1,0 +1,72 @@
+"""`orc run --realtime [--duration S]`: the real-time target (docs/timing.md "Real-time target").
+
+The same compilation as `orc run`; task.cpp is replaced by the real-time entry point
+(templates/task/realtime.cpp.j2, orc/codegen/realtime.py) and built with -pthread; the run's
+trace and summary are written as the simulator's are, and its jitter is printed.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+from typing import Any
+
+from ..codegen.realtime import realtime_context
+from ..codegen.render import _env
+from ..compile_cli import compile_args, error, spec_stem
+from ..compiler import Compilation
+from .build import BuildError, build, toolchain
+from .outcome import EXIT_BUILD, end_line
+from .run import RunError, read_description, simulate, summary_table
+
+
+def realtime_files(compiled: Compilation) -> dict[str, str]:
+    """The generated files, task.cpp the real-time entry point."""
+    ctx = compiled.context
+    files = dict(compiled.files)
+    text = _env().get_template("task/realtime.cpp.j2").render(**vars(ctx), rt=realtime_context(compiled.task, ctx))
+    files["task.cpp"] = text
+    return files
+
+
+def jitter_table(summary: dict[str, Any]) -> str:
+    """Release jitter (us: p50, p99, max) and deadline misses per thread."""
+    jit, miss, skip = summary["release_jitter_us"], summary["deadline_misses"], summary["skipped_releases"]
+    lines = [f"  {'thread':<8} {'p50 us':>8} {'p99 us':>8} {'max us':>8} {'misses':>7} {'skipped':>8}"]
+    for name, (p50, p99, mx) in jit.items():
+        lines.append(f"  {name:<8} {p50:>8.0f} {p99:>8.0f} {mx:>8.0f} {miss[name]:>7} {skip[name]:>8}")
+    return "\n".join(lines)
+
+
+def cmd_run_realtime(args: argparse.Namespace) -> int:
+    compiled = compile_args(args)
+    if isinstance(compiled, int):
+        return compiled
+    duration = getattr(args, "duration", None)
+    if duration is not None and not 0 < duration <= 3600:
+        return error("--duration: a time in seconds, above 0 and at most 3600")
+    out = Path(args.output or Path("runs") / (spec_stem(args.file) + "_rt"))
+    ld = (os.environ.get("LDFLAGS", "") + " -pthread").strip()
+    try:
+        binary, cached = build(realtime_files(compiled), tc=toolchain("-pthread", ld), progress=not args.quiet)
+    except BuildError as err:
+        print(str(err), file=sys.stderr)
+        error(f"the real-time target of '{args.file}' did not build (output above)")
+        return EXIT_BUILD
+    if not args.quiet:
+        print(f"orc: {'reusing' if cached else 'built'} {binary}", file=sys.stderr)
+    try:
+        summary = simulate(binary, out, quiet=True, t_max=duration)
+    except RunError as err:
+        return error(f"{err}; previous results in {out} left as they were")
+    except OSError as err:
+        return error(f"cannot write the results in '{out}': {err.strerror or err}")
+    if summary.get("scheduling") != "SCHED_FIFO":
+        print("orc: SCHED_FIFO not permitted here: the threads ran under the default policy", file=sys.stderr)
+    if not args.quiet:
+        print(summary_table(summary, read_description(out)))
+        print(jitter_table(summary))
+        print(f"orc: wrote {out / 'trace.csv'} and {out / 'summary.json'}")
+    print(f"orc: real-time run: {end_line(summary)}; events lost {summary['events_lost']}", file=sys.stderr)
+    return 0
