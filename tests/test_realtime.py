@@ -105,3 +105,12 @@ def test_final_state_agrees_with_logical_time(run: tuple[dict[str, Any], list[di
                 assert abs(float(rt[f"q{j}"]) - float(r[f"q{j}"])) <= tol, (j, r["t"], tol)
         assert abs(float(rows[-1][f"q{j}"]) - float(logical[-1][f"q{j}"])) <= tol, (j, tol)
     assert compared >= JOINTS * (len(logical) - 1) // 2
+
+
+@pytest.mark.parametrize("duration", ["0", "-1", "4000"])
+def test_a_bad_duration_is_an_error_before_anything_is_built(tmp_path: Path, duration: str) -> None:
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.run([sys.executable, "-m", "orc", "run", str(SPEC), "--realtime", "--duration", duration,
+                           "-o", str(tmp_path / "out")], capture_output=True, text=True, env=env, timeout=120, cwd=ROOT)
+    assert proc.returncode == 1 and proc.stderr.startswith("orc: error: --duration:"), proc.stderr
+    assert not (tmp_path / "out").exists()

@@ -40,12 +40,12 @@ def jitter_table(summary: dict[str, Any]) -> str:
 
 
 def cmd_run_realtime(args: argparse.Namespace) -> int:
+    duration = getattr(args, "duration", None)
+    if duration is not None and not 0 < duration <= 3600:
+        return error(f"--duration: {duration:g} is not a time in seconds above 0 and at most 3600")
     compiled = compile_args(args)
     if isinstance(compiled, int):
         return compiled
-    duration = getattr(args, "duration", None)
-    if duration is not None and not 0 < duration <= 3600:
-        return error("--duration: a time in seconds, above 0 and at most 3600")
     out = Path(args.output or Path("runs") / (spec_stem(args.file) + "_rt"))
     ld = (os.environ.get("LDFLAGS", "") + " -pthread").strip()
     try:
@@ -68,5 +68,5 @@ def cmd_run_realtime(args: argparse.Namespace) -> int:
         print(summary_table(summary, read_description(out)))
         print(jitter_table(summary))
         print(f"orc: wrote {out / 'trace.csv'} and {out / 'summary.json'}")
-    print(f"orc: real-time run: {end_line(summary)}; events lost {summary['events_lost']}", file=sys.stderr)
+        print(f"orc: real-time run: {end_line(summary)}; events lost {summary['events_lost']}", file=sys.stderr)
     return 0
