@@ -86,46 +86,56 @@ def _outputs(ctx: TaskContext, index: dict[str, int], jobs: list[RtJob]) -> list
     return out
 
 
-def realtime_context(task: ir.RobotTask, ctx: TaskContext) -> RtContext:
-    steps: list[Step] = ctx.steps
-    plant = ctx.plant
-    order = [s.name for s in steps]
-    ranks = {rt.name: rt.rank for rt in task_set(task, order)}
-    cls = {m.var: m.cpp_class for m in ctx.modules}
-    jobs = [RtJob(i, s.name, s.var, s.period_us, s.offset_us, 10 + len(steps) - ranks[s.name])
-            for i, s in enumerate(steps)]
-    index = {j.var: j.index for j in jobs}
-    plant_i = len(jobs)
-    buffers: list[RtBuffer] = []
+class _Buffers:
+    """The triple buffers, one per (writer, reading thread), in the order they are first needed."""
 
-    def buffer(writer: str, reader: int) -> RtBuffer:
-        for b in buffers:
+    def __init__(self, cls: dict[str, str], jobs: list[RtJob]) -> None:
+        self.cls, self.jobs = cls, jobs
+        self.all: list[RtBuffer] = []
+        self.index = {j.var: j.index for j in jobs}
+
+    def get(self, writer: str, reader: int) -> RtBuffer:
+        for b in self.all:
             if b.writer == writer and b.reader == reader:
                 return b
-        b = RtBuffer(f"g_tb_{len(buffers)}", writer, cls[writer], reader)
-        buffers.append(b)
-        if writer in index:
-            jobs[index[writer]].writes.append(b.name)
+        b = RtBuffer(f"g_tb_{len(self.all)}", writer, self.cls[writer], reader)
+        self.all.append(b)
+        if writer in self.index:
+            self.jobs[self.index[writer]].writes.append(b.name)
         return b
 
-    plant_reads = []
-    for j in jobs:  # the plant reads every module: the command, and the trace's columns
-        plant_reads.append(f"{buffer(j.var, plant_i).name}, V.{j.var}, -1")
+
+def _module_reads(task: ir.RobotTask, buffers: _Buffers, plant_i: int) -> None:
+    """Each job's reads (a buffer per producer) and copies; the plant's buffers are made too."""
+    index, jobs = buffers.index, buffers.jobs
     for c in task.connections:
         if c.sync == "event":
             continue
         src, dst = names.module_var(c.src_module), names.module_var(c.dst_module)
         reader = index.get(dst, plant_i)
-        b = buffer(src, reader)
+        b = buffers.get(src, reader)
         wait = src in index and index[src] < reader  # an earlier producer: its first value is awaited
-        read = f"{b.name}, V.{src}, {buffers.index(b) if wait else -1}"
+        read = f"{b.name}, V.{src}, {buffers.all.index(b) if wait else -1}"
         if reader != plant_i:
             j = jobs[reader]
             if read not in j.reads:
                 j.reads.append(read)
             j.copies.append(_copy(c))
+
+
+def realtime_context(task: ir.RobotTask, ctx: TaskContext) -> RtContext:
+    steps: list[Step] = ctx.steps
+    plant = ctx.plant
+    ranks = {rt.name: rt.rank for rt in task_set(task, [s.name for s in steps])}
+    jobs = [RtJob(i, s.name, s.var, s.period_us, s.offset_us, 10 + len(steps) - ranks[s.name])
+            for i, s in enumerate(steps)]
+    buffers = _Buffers({m.var: m.cpp_class for m in ctx.modules}, jobs)
+    plant_i = len(jobs)
+    # the plant reads every module: the command, and the trace's columns
+    plant_reads = [f"{buffers.get(j.var, plant_i).name}, V.{j.var}, -1" for j in jobs]
+    _module_reads(task, buffers, plant_i)
     plant_copies = [_copy(c) for c in task.connections if c.sync != "event" and c.dst_module == plant.name]
     bits = {j.index: list(enumerate(s.events)) for j, s in zip(jobs, steps)}
-    plant_writes = [b.name for b in buffers if b.writer == plant.var]
-    return RtContext(jobs, buffers, plant_reads, plant_copies, plant_writes, 11 + len(steps),
-                     _outputs(ctx, index, jobs), bits)
+    plant_writes = [b.name for b in buffers.all if b.writer == plant.var]
+    return RtContext(jobs, buffers.all, plant_reads, plant_copies, plant_writes, 11 + len(steps),
+                     _outputs(ctx, buffers.index, jobs), bits)
