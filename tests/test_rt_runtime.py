@@ -32,10 +32,13 @@ def _build(out: Path, flags: list[str]) -> subprocess.CompletedProcess[str]:
 
 @pytest.fixture(scope="module")
 def driver(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The ThreadSanitizer build when it builds, else the plain one."""
+    """The ThreadSanitizer build when it builds and its runtime starts on this kernel (TSan of
+    older compilers aborts on some memory layouts before main), else the plain one."""
     out = tmp_path_factory.mktemp("rt_driver")
     if _build(out / "rt_tsan", ["-fsanitize=thread"]).returncode == 0:
-        return out / "rt_tsan"
+        smoke = subprocess.run([str(out / "rt_tsan"), "0.01", "1", "1000"], capture_output=True, text=True, timeout=60)
+        if smoke.returncode == 0 or "data race" in smoke.stderr:
+            return out / "rt_tsan"  # a race fails the test below, with its report
     plain = _build(out / "rt_plain", [])
     assert plain.returncode == 0, plain.stderr
     return out / "rt_plain"
