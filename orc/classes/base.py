@@ -40,10 +40,16 @@ class ParamSpec:
     #             | "configs" (a list of joint configurations, each one value per joint)
     unit: str = "1"  # SI unit; in a joint vector "rad" reads "m" for prismatic joints
     default: Default = None  # None: required
-    tunable: bool = False  # changed by T1 actions (and, later, at run time)
+    tunable: bool = False  # changed by T1 actions; read at run time (implies `runtime`)
     words: tuple[str, ...] = ()  # allowed values of a "word" parameter
     size: str = ""  # "dof": one value per joint; "6": 6; "6x6"; "" any
     bound: str = ""  # "" | "positive" | "nonnegative" (scalars and every element of a vector)
+    # read by the built simulator at start from the parameter file (orc/codegen/runtime_params.py):
+    # its value does not change the generated code, so `orc run --set` of it never rebuilds.
+    # "member": a member of the module struct (m.p[name]), one slot of the file; "derived": the
+    # unit's `build` adds a block it computes from it (runtime_params.array); "": structural (a
+    # word choosing code, a size, a period, a value folded into the generated code)
+    runtime: str = ""
 
     def default_for(self, robot: ir.Robot) -> ir.Value:
         if callable(self.default):

@@ -16,7 +16,7 @@ from .. import ir
 from ..check_bounds import run_end_us
 from ..classes import COLUMN_GROUPS, Column, Contribution, Metric, unit_of
 from ..classes.base import joint_unit
-from . import atr, names
+from . import atr, names, runtime_params
 from .model import (
     EventHook,
     MetricContext,
@@ -30,7 +30,7 @@ from .model import (
 from .modules import module_context
 from .probes import port_columns, probe_columns
 
-BASE_RUNTIME = ("types.hpp", "csv.hpp", "sched.hpp", "run.hpp")
+BASE_RUNTIME = ("types.hpp", "csv.hpp", "sched.hpp", "run.hpp", "params.hpp")
 
 
 def banner(task: ir.RobotTask) -> str:
@@ -215,6 +215,8 @@ def build_context(task: ir.RobotTask) -> TaskContext:
     columns = _plant_columns(task, plant) + contributed + _declared_columns(task, mods)
     trace_period = _command_period(task, plant_ir)
     extra = {name: body for c in contribs.values() for name, body in c.files}
+    t_end_us = int(round(run_end_us(task)[0]))
+    slots = [runtime_params.time_limit(t_end_us)] + [pm for m in task.modules for pm in mods[m.name].tunables if pm.key]
     return TaskContext(
         banner=text, make_banner=make_banner(task), spec=names.json_in_c_string(task.source_path),
         task=names.c_string(task.name), task_name=names.ident(task.name, "robot task name"),
@@ -223,8 +225,8 @@ def build_context(task: ir.RobotTask) -> TaskContext:
                "alias": "Robot", "nq": task.robot.dof},
         runtime=_runtime(task),
         includes=sorted({h for c in contribs.values() for h in c.includes}),
-        binary="task", base_tick_us=base, t_max_us=int(round(run_end_us(task)[0])),
-        trace_period_us=trace_period, brake_h=names.dbl(trace_period * 1e-6),
+        binary="task", base_tick_us=base, t_max_us=t_end_us,
+        trace_period_us=trace_period, params=slots, params_shape=runtime_params.shape(slots), brake_h=names.dbl(trace_period * 1e-6),
         modules=[mods[m.name] for m in task.modules], steps=steps, plant=plant,
         atr={"cls": names.task_class(task.name), "var": "atr", "header": "atr.hpp",
              "outputs": atr.outputs(task)},

@@ -25,6 +25,14 @@ class ParamMember:
     ctype: str
     literal: str
     comment: str
+    # run-time parameters (orc/codegen/runtime_params.py): read from the parameter file at start,
+    # their values never in the generated code. key "M.P" ("" : a literal initialiser), the
+    # slot's kind ("double", "bool", "matrix": an Eigen member filled row by row, "array": a
+    # std::array<double, N>), and the values (exact C++/strtod literals) orc writes into the file
+    key: str = ""
+    kind: str = "double"
+    values: list[str] = field(default_factory=list)
+    owner: str = ""  # the module's member in the simulator state
 
 
 @dataclass
@@ -122,6 +130,8 @@ class TaskContext:
     base_tick_us: int
     t_max_us: int
     trace_period_us: int
+    params: list[ParamMember]  # every run-time slot of the task, in file order
+    params_shape: str  # hash of the slots' keys, kinds and counts: the file's shape
     brake_h: str  # s, the command period, as a C++ literal
     modules: list[ModuleContext]
     steps: list[Step]

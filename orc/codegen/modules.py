@@ -9,7 +9,8 @@ from __future__ import annotations
 
 from .. import ir
 from ..classes import ClassUnit, unit_of
-from . import names
+from ..classes.base import floats
+from . import names, runtime_params
 from .model import ModuleContext, ModuleEvent, ParamMember, PortMember
 from .names import dbl
 
@@ -33,18 +34,31 @@ def _literal(p: ir.Param) -> tuple[str, str]:
     return "double", dbl(float(p.value))  # type: ignore[arg-type]
 
 
-def _params(m: ir.Module) -> tuple[dict[str, str], list[ParamMember]]:
-    """Scalar-like parameters: tunable ones become members, fixed ones literals."""
+def _matrix_type(prm: ir.Param, values: list[float]) -> str:
+    rows = len(prm.value) if prm.kind == "matrix" else len(values)  # type: ignore[arg-type]
+    return f"Eigen::Matrix<double, {rows}, {len(values) // max(rows, 1)}>"  # filled row by row
+
+
+def _params(unit: ClassUnit, m: ir.Module) -> tuple[dict[str, str], list[ParamMember]]:
+    """Scalar-like parameters: run-time ones (tunable, or declared `runtime` by the unit)
+    become members read from the parameter file, fixed ones literals; run-time vectors and
+    matrices become Eigen members (`m.p[name]`)."""
     p: dict[str, str] = {}
     tunables = []
     for prm in m.params:
+        spec = unit.param(prm.name)
+        runtime = prm.tunable or (spec is not None and spec.runtime == "member")
+        if prm.kind in ("vector", "matrix") and runtime:
+            values = floats(m, prm.name)
+            tunables.append(runtime_params.matrix(m, prm, _matrix_type(prm, values), values))
+            p[prm.name] = tunables[-1].member
+            continue
         if prm.kind not in ("bool", "scalar", "int"):
             continue
         ctype, lit = _literal(prm)
-        if prm.tunable:
-            member = names.param_member(prm.name)
-            tunables.append(ParamMember(member, ctype, lit, f"{prm.name} ({prm.unit})"))
-            p[prm.name] = member
+        if runtime:
+            tunables.append(runtime_params.scalar(m, prm, ctype))
+            p[prm.name] = tunables[-1].member
         else:
             p[prm.name] = lit
     return p, tunables
@@ -60,7 +74,7 @@ def module_context(task: ir.RobotTask, m: ir.Module, banner: str) -> ModuleConte
     ports = port_kinds(unit, m)
     io = {n: names.port_member(d, n) for n, d, _ in ports}
     members = [PortMember(n, io[n], CTYPES[k]) for n, d, k in ports]
-    p, tunables = _params(m)
+    p, tunables = _params(unit, m)
     events = [ModuleEvent(i, names.event_text(e), event_ident(task, e)) for i, e in enumerate(m.emits)]
     mc = ModuleContext(
         name=m.name, cls=m.cls, role=m.role, doc=unit.doc, cpp_class=names.module_class(m.name),
@@ -72,5 +86,7 @@ def module_context(task: ir.RobotTask, m: ir.Module, banner: str) -> ModuleConte
         p=p, consts=[], tunables=tunables, events=events, banner=banner)
     if unit.adapt is not None:
         mc = unit.adapt(task, m, mc)
-    mc.k = unit.build(task, m, mc)
+    mc.k = unit.build(task, m, mc)  # may add a block it derives (runtime_params.array)
+    for pm in mc.tunables:
+        pm.owner = mc.var
     return mc

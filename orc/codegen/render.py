@@ -10,7 +10,7 @@ import jinja2
 
 from .. import classes, ir, resources, templating
 from ..files import write_tree
-from . import atr, context
+from . import atr, context, runtime_params
 from .model import TaskContext, to_json
 
 __all__ = ["content_hash", "generate", "render_files", "runtime_files", "write_tree"]
@@ -72,6 +72,7 @@ def render_files(task: ir.RobotTask, ctx: TaskContext,
     files.update(runtime_files(task))
     files["context.json"] = to_json(ctx)
     files["trace.json"] = trace_description(task, ctx)
+    files[runtime_params.PARAMS_FILE] = runtime_params.file_text(ctx.params, ctx.params_shape)
     return dict(sorted(files.items()))
 
 

@@ -14,16 +14,37 @@ import subprocess
 import sys
 import sysconfig
 from dataclasses import dataclass
-from pathlib import Path
+from pathlib import Path, PosixPath
 
 from .. import terminal
 from ..codegen.render import content_hash
+from ..codegen.runtime_params import PARAMS_FILE
 from ..files import write_tree
 from . import cache
 from . import proc as proc_mod
 from .cache import cache_root
 
 LAYOUT = "\ncache layout 2: manifest.json"  # in the key: entries of another layout never meet
+# Generated files a build does not read: the run-time values (orc/codegen/runtime_params.py) and
+# the context printed for review. Left out of the key, so that a run-time value never rebuilds.
+NOT_BUILT = (PARAMS_FILE, "context.json")
+
+
+class Binary(PosixPath):
+    """A built simulator (its path in the cache) with the parameter file text it runs with
+    (`params`: the values of the program it was built from; orc.sim.run.simulate writes it)."""
+
+    params: str | None = None
+
+    def with_params(self, text: str | None) -> Binary:
+        out = Binary(self)
+        out.params = text
+        return out
+
+
+def build_inputs(files: dict[str, str]) -> dict[str, str]:
+    """The generated files the C++ build reads (its cache key)."""
+    return {k: v for k, v in files.items() if k not in NOT_BUILT}
 
 
 class BuildError(Exception):
@@ -59,8 +80,10 @@ def toolchain(extra_cxxflags: str = "", ldflags: str | None = None) -> Toolchain
                      os.environ.get("LDFLAGS", "") if ldflags is None else ldflags, eigen_include())
 
 
-def build(files: dict[str, str], tc: Toolchain | None = None) -> tuple[Path, bool]:
-    """(path of the binary, True when it was reused from the cache)."""
+def build(files: dict[str, str], tc: Toolchain | None = None) -> tuple[Binary, bool]:
+    """(the binary with its parameter file text, True when it was reused from the cache)."""
+    params = files.get(PARAMS_FILE)
+    files = build_inputs(files)
     tc = tc or toolchain()
     key = content_hash(files, tc.describe() + LAYOUT)
     root = cache_root()
@@ -69,13 +92,13 @@ def build(files: dict[str, str], tc: Toolchain | None = None) -> tuple[Path, boo
     final = root / key
     why = cache.problem(final, key)
     if why is None:
-        return final / "task", True
+        return Binary(final / "task").with_params(params), True
     if why != "missing":
         print(terminal.field(f"orc: warning: cache entry {final} refused: {why}; rebuilding"), file=sys.stderr)
         cache.discard(final)
     proc_mod.clean_stale(root)  # the temporary folders of builds killed with SIGKILL
     _make(files, tc, key, root / f"{key}.tmp-{os.getpid()}", final)
-    return final / "task", False
+    return Binary(final / "task").with_params(params), False
 
 
 def _make(files: dict[str, str], tc: Toolchain, key: str, tmp: Path, final: Path) -> None:

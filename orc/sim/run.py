@@ -17,15 +17,22 @@ class RunError(Exception):
 
 
 def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False,
-             t_max: float | None = None) -> dict[str, Any]:
+             t_max: float | None = None, params: str | None = None) -> dict[str, Any]:
     """Runs `binary`, writes out/trace.csv and out/summary.json atomically, returns the summary.
 
-    `t_max` (s): end the run at this simulated time if the task's own limit is later."""
+    `t_max` (s): end the run at this simulated time if the task's own limit is later.
+    `params`: the parameter file's text (orc/codegen/runtime_params.py), by default the one
+    `build` attached to the binary; written to out/params.txt, the run's record of its values."""
     out.mkdir(parents=True, exist_ok=True)
     proc_mod.clean_stale(out)  # the temporary files of a run killed with SIGKILL
     tag = f".tmp-{os.getpid()}"
     trace, summary = out / ("trace.csv" + tag), out / ("summary.json" + tag)
+    params = params if params is not None else getattr(binary, "params", None)
+    values = out / ("params.txt" + tag)
     cmd = [str(binary.resolve()), "--trace", str(trace), "--summary", str(summary)]
+    if params is not None:
+        values.write_text(params)
+        cmd += ["--params", str(values)]
     if aux:
         cmd += ["--aux", str(out / "aux.csv")]
     if quiet:
@@ -38,9 +45,12 @@ def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False,
             raise RunError(f"the simulator exited with status {proc.returncode}"
                            + (f": {proc.stderr.strip()}" if proc.stderr else ""))
         # trace.json: the columns' units, written by the generator beside the binary
-        return commit(out, trace, summary, binary.parent / "trace.json")
+        result = commit(out, trace, summary, binary.parent / "trace.json")
+        if params is not None:
+            os.replace(values, out / "params.txt")
+        return result
     finally:
-        for p in (trace, summary):
+        for p in (trace, summary, values):
             if p.exists():
                 p.unlink()
 

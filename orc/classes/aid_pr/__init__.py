@@ -11,7 +11,7 @@ from typing import Any
 
 from ... import ir
 from ...codegen.names import boolean, dbl
-from ..base import ClassUnit, ParamSpec, PlantInterface, PortSpec, floats, param_value, per_joint
+from ..base import ClassUnit, ParamSpec, PlantInterface, PortSpec, param_value, per_joint
 
 
 def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
@@ -25,27 +25,27 @@ def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
 
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
     step_us = int(round(float(param_value(m, "step")) * 1e6))
-    return {"plant": "robot", "q0": [dbl(x) for x in floats(m, "q0")],
-            "qd0": [dbl(x) for x in floats(m, "qd0")],
-            "tau_max": [dbl(j.tau_max) for j in task.robot.joints], "step_us": step_us,
+    # q0, qd0 and the brake's bounds are run-time members (mc.p); the step is structural
+    return {"plant": "robot", "tau_max": [dbl(j.tau_max) for j in task.robot.joints], "step_us": step_us,
             "h": dbl(step_us * 1e-6), "rk4": boolean(param_value(m, "integrator") == "rk4"),
-            "brake_decel": [dbl(x) for x in floats(m, "brake_decel")],
-            "rest_speed": [dbl(x) for x in floats(m, "rest_speed")],
-            "diverge_speed": [dbl(x) for x in floats(m, "diverge_speed")], "brake_data": "brake_data"}
+            "brake_data": "brake_data", "decel": "decel"}
 
 
 UNIT = ClassUnit(
     "AID_PR", "plant",
     (PortSpec("Gamma", "in", "jointvec"), PortSpec("q", "out", "jointvec"), PortSpec("qd", "out", "jointvec")),
-    (ParamSpec("q0", "vector", "rad", size="dof"),
-     ParamSpec("qd0", "vector", "rad/s", default="zeros", size="dof"),
+    (ParamSpec("q0", "vector", "rad", size="dof", runtime="member"),
+     ParamSpec("qd0", "vector", "rad/s", default="zeros", size="dof", runtime="member"),
      ParamSpec("integrator", "word", default="rk4", words=("rk4", "euler")),
      ParamSpec("step", "scalar", "s", default=0.001, bound="positive"),
      # safe stop: |qdd_i| bound while braking; at rest below rest_speed on every joint
-     ParamSpec("brake_decel", "vector", "rad/s^2", default=per_joint(50.0, 5.0), size="dof", bound="positive"),
-     ParamSpec("rest_speed", "vector", "rad/s", default=per_joint(0.02, 0.002), size="dof", bound="positive"),
+     ParamSpec("brake_decel", "vector", "rad/s^2", default=per_joint(50.0, 5.0), size="dof", bound="positive",
+               runtime="member"),
+     ParamSpec("rest_speed", "vector", "rad/s", default=per_joint(0.02, 0.002), size="dof", bound="positive",
+               runtime="member"),
      # a run above this speed on any joint has diverged
-     ParamSpec("diverge_speed", "vector", "rad/s", default=per_joint(1e3, 1e2), size="dof", bound="positive")),
+     ParamSpec("diverge_speed", "vector", "rad/s", default=per_joint(1e3, 1e2), size="dof", bound="positive",
+               runtime="member")),
     "the simulated robot: forward dynamics integrated between control instants",
     "AID_PR.hpp.j2", runtime=("plant.hpp",), check=_check, build=_build,
     plant=PlantInterface(command="Gamma", position="q", velocity="qd", initial="q0"))

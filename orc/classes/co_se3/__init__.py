@@ -6,7 +6,7 @@ from typing import Any
 from ... import ir
 from ...codegen import names
 from ...codegen.names import dbl
-from ..base import ClassUnit, Contribution, ParamSpec, PortSpec, floats, param_value
+from ..base import ClassUnit, Contribution, ParamSpec, PortSpec, param_value
 from ..dif import check_six_joints
 from .perturb import factors, perturbed_robot
 
@@ -31,8 +31,7 @@ def _perturbed(task: ir.RobotTask, m: ir.Module) -> ir.Robot | None:
 
 
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
-    k: dict[str, Any] = {"data": "data", "M": "M", "N": "N", "G": [dbl(x) for x in floats(m, "G")],
-                         "D": [dbl(x) for x in floats(m, "D")], "G_fn": "gain_G", "D_fn": "gain_D",
+    k: dict[str, Any] = {"data": "data", "M": "M", "N": "N",
                          "model": mc.robot, "model_header": None, "factors": []}
     pr = _perturbed(task, m)
     if pr is not None:  # perturb.py: the controller's own model, a second generated header
@@ -60,7 +59,8 @@ UNIT = ClassUnit(
      PortSpec("Gamma", "out", "jointvec")),
     (ParamSpec("k", "scalar", default=15.0, tunable=True, bound="nonnegative"),
      ParamSpec("mu", "scalar", default=17.0, tunable=True, bound="nonnegative"),
-     ParamSpec("G", "matrix", default=I6, size="6x6"), ParamSpec("D", "matrix", default=I6, size="6x6"),
+     ParamSpec("G", "matrix", default=I6, size="6x6", runtime="member"),
+     ParamSpec("D", "matrix", default=I6, size="6x6", runtime="member"),
      ParamSpec("model", "word", default="exact", words=("exact", "perturbed")),
      ParamSpec("perturbation", "scalar", default=0.0)),
     "computed-torque control law, eq. (4)",

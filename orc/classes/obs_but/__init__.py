@@ -16,6 +16,6 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
 UNIT = ClassUnit(
     "OBS_BUT", "observer",
     (PortSpec("q", "in", "jointvec"),),
-    (ParamSpec("margin", "scalar", "rad", default=0.001, bound="nonnegative"),),
+    (ParamSpec("margin", "scalar", "rad", default=0.001, bound="nonnegative", runtime="member"),),
     "joint limits: a joint within `margin` of its range",
     "OBS_BUT.hpp.j2", min_events=1, max_events=1, build=_build)

@@ -4,17 +4,17 @@ from __future__ import annotations
 from typing import Any
 
 from ... import ir
-from ..base import ClassUnit, ParamSpec, PortSpec, param_value
+from ..base import ClassUnit, ParamSpec, PortSpec
 
 
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
-    return {"fired": "fired", "start_us": int(round(float(param_value(m, "start_at")) * 1e6))}
+    return {"fired": "fired", "start_us": "start_us"}  # from start_at (s), when it is loaded
 
 
 UNIT = ClassUnit(
     "OBS_PREC", "observer",
     (PortSpec("e", "in", "vec6", False),),
-    (ParamSpec("start_at", "scalar", "s", default=0.0, bound="nonnegative"),
-     ParamSpec("eps", "scalar", default=0.01, bound="nonnegative")),
+    (ParamSpec("start_at", "scalar", "s", default=0.0, bound="nonnegative", runtime="member"),
+     ParamSpec("eps", "scalar", default=0.01, bound="nonnegative", runtime="member")),
     "pre-conditions: the user's start at `start_at`, then ||e(q0, 0)|| < eps",
     "OBS_PREC.hpp.j2", min_events=1, max_events=2, build=_build)

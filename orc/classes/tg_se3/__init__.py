@@ -6,7 +6,7 @@ from typing import Any
 import numpy as np
 
 from ... import ir
-from ...codegen.names import dbl
+from ...codegen import runtime_params
 from ..base import ClassUnit, ParamSpec, PortSpec, floats, param_value
 from .start import check_start
 from .trajectory import segments
@@ -25,14 +25,21 @@ def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
 
 
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
+    """The number of segments is structural; their coefficients (from the via frames and the
+    durations, trajectory.py) are a run-time block `M.trajectory`, in the order of
+    orc::TrajectorySE3::unpack: per segment t0, T, r[6], pc[3][6], A0 (row by row), u[3],
+    theta; then T_total."""
     via = [np.asarray(f, dtype=float) for f in param_value(m, "via")]
     dur = floats(m, "durations")
     segs = segments(via, dur, str(param_value(m, "interpolation")), str(param_value(m, "path")))
-    out = [{"t0": dbl(s.t0), "T": dbl(s.T), "r": [dbl(x) for x in s.r],
-            "pc": [[dbl(x) for x in row] for row in s.pc],
-            "A0": [dbl(x) for row in s.A0 for x in row], "u": [dbl(x) for x in s.u],
-            "theta": dbl(s.theta)} for s in segs]
-    return {"nseg": len(segs), "segments": out, "T_total": dbl(sum(dur)), "traj_fn": "trajectory"}
+    block: list[float] = []
+    for s in segs:
+        block += [s.t0, s.T, *s.r, *(x for row in s.pc for x in row), *(x for row in s.A0 for x in row),
+                  *s.u, s.theta]
+    block.append(sum(dur))
+    mc.tunables.append(runtime_params.array(m.name, "trajectory", block,
+                                            f"segment coefficients from {m.name}.via and {m.name}.durations"))
+    return {"nseg": len(segs), "traj": "traj", "block": mc.tunables[-1].member}
 
 
 
@@ -40,7 +47,7 @@ UNIT = ClassUnit(
     "TG_SE3", "module",
     (PortSpec("Rd", "out", "frame"), PortSpec("dRd", "out", "twist"),
      PortSpec("ddRd", "out", "twist", False), PortSpec("done", "out", "event", False)),
-    (ParamSpec("via", "frames"), ParamSpec("durations", "vector", "s"),
+    (ParamSpec("via", "frames", runtime="derived"), ParamSpec("durations", "vector", "s", runtime="derived"),
      ParamSpec("interpolation", "word", default="auto", words=("auto", "quintic", "spline44", "spline434")),
      ParamSpec("path", "word", default="scalar", words=("scalar", "coordinates"))),
     "reference trajectory in SE(3), eq. (32), through via frames",

@@ -26,6 +26,25 @@ struct TrajectorySE3 {
   std::array<SegmentSE3, NSEG> seg;
   double T_total;  // s
 
+  static constexpr int kBlock = NSEG * 39 + 1;  // doubles of the run-time block (TG_SE3 _build)
+
+  /// From the block orc derives from the via frames and durations (its order: per segment t0,
+  /// T, r[6], pc[3][6], A0 row by row, u[3], theta; then T_total).
+  void unpack(const double* b) noexcept {
+    for (SegmentSE3& s : seg) {
+      s.t0 = *b++;
+      s.T = *b++;
+      for (double& x : s.r) x = *b++;
+      for (auto& row : s.pc)
+        for (double& x : row) x = *b++;
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j) s.A0(i, j) = *b++;
+      for (int i = 0; i < 3; ++i) s.u(i) = *b++;
+      s.theta = *b++;
+    }
+    T_total = *b;
+  }
+
   /// Rd, its first (dRd: v m/s, w rad/s) and second derivative (m/s^2, rad/s^2) at t (s).
   void eval(double t, Frame& Rd, Twist& dRd, Twist& ddRd, bool& done) const noexcept {
     done = t >= T_total;

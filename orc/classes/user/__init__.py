@@ -13,9 +13,9 @@ import re
 from typing import Any
 
 from ... import ir
-from ...codegen import names
+from ...codegen import names, runtime_params
 from ...codegen.model import ModuleContext, ModuleEvent, ParamMember
-from ...codegen.names import CodegenError, dbl
+from ...codegen.names import CodegenError
 from ...files import ReadError, read_text_file
 from ..base import ClassUnit, Contribution, floats
 
@@ -86,16 +86,15 @@ def check_task_bodies(task: ir.RobotTask, sink: Any) -> None:
 
 
 def _param(m: ir.Module, prm: ir.Param) -> tuple[ParamMember, bool]:
-    """(member, read-only) of one user parameter."""
-    member, comment = names.param_member(prm.name), f"{prm.name} ({prm.unit})"
+    """(member, read-only) of one user parameter: numbers are run-time, strings literals."""
     if prm.kind == "bool":
-        return ParamMember(member, "bool", names.boolean(bool(prm.value)), comment), False
+        return runtime_params.scalar(m, prm, "bool"), False
     if prm.kind in ("scalar", "int"):
-        return ParamMember(member, "double", dbl(float(prm.value)), comment), False  # type: ignore[arg-type]
+        return runtime_params.scalar(m, prm, "double"), False
     if prm.kind == "vector":
-        xs = [dbl(x) for x in floats(m, prm.name)]
-        ctype = f"Eigen::Matrix<double, {len(xs)}, 1>"
-        return ParamMember(member, ctype, f"({ctype}() << {', '.join(xs)}).finished()", comment), False
+        xs = floats(m, prm.name)
+        return runtime_params.matrix(m, prm, f"Eigen::Matrix<double, {len(xs)}, 1>", xs), False
+    member, comment = names.param_member(prm.name), f"{prm.name} ({prm.unit})"
     return ParamMember(member, "const char*", names.c_string(str(prm.value)), comment), True  # checked by _check
 
 
