@@ -118,6 +118,9 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for add in (_check_dump, _compile_run, _model_esterel, _verify_cache):
         add(sub)
+    from .sweep.args import add_parser as add_sweep  # orc/sweep/: `orc sweep`
+
+    add_sweep(sub, _command, SET_HELP, _root)
     return p
 
 

@@ -10,6 +10,7 @@ from .model.cli import cmd_model
 from .pipeline import cmd_check, cmd_dump
 from .sim.cache import cmd_cache
 from .sim.cli import cmd_run
+from .sweep.cli import cmd_sweep
 
 HANDLERS: dict[str, Callable[[argparse.Namespace], int]] = {
     "check": cmd_check,
@@ -20,4 +21,5 @@ HANDLERS: dict[str, Callable[[argparse.Namespace], int]] = {
     "esterel": cmd_esterel,
     "verify": cmd_verify,
     "cache": cmd_cache,
+    "sweep": cmd_sweep,
 }

@@ -82,17 +82,28 @@ def check_file(path: str, overrides: Sequence[str] = (), root: str | None = None
     horizon_us: the longest run allowed (orc/check_bounds.py; default 2 h)."""
     load_sink = DiagnosticSink()
     loaded = load(path, load_sink, root)
+    if load_sink.has_errors:
+        set_sink = DiagnosticSink()
+        for i, text in enumerate(overrides, start=1):
+            parse_set(text, i, set_sink, loaded.sources)
+        return ir.Program((), ()), loaded.sources, _dedupe(load_sink.items + set_sink.items)
+    program, diagnostics = check_loaded(loaded, path, overrides, root, horizon_us)
+    return program, loaded.sources, _dedupe(load_sink.items + diagnostics)
+
+
+def check_loaded(loaded: Loaded, path: str, overrides: Sequence[str] = (), root: str | None = None,
+                 horizon_us: int | None = None) -> tuple[ir.Program, list[Diagnostic]]:
+    """The checks of `check_file` on files already loaded (a study checks many `--set`s of one
+    spec, orc/sweep/); the diagnostics of the sets and the checker, deduplicated."""
     set_sink = DiagnosticSink()
     sets = [parse_set(text, i, set_sink, loaded.sources) for i, text in enumerate(overrides, start=1)]
-    if load_sink.has_errors:
-        return ir.Program((), ()), loaded.sources, _dedupe(load_sink.items + set_sink.items)
     check_sink = DiagnosticSink()
     program = check_program(loaded.files, check_sink, [s for s in sets if s is not None])
     _check_user_bodies(program, project_root(path, root), check_sink)
     _check_behaviors(program, check_sink)
     for task in program.tasks:
         check_horizon(task, check_sink, horizon_us)
-    return program, loaded.sources, _dedupe(load_sink.items + set_sink.items + check_sink.items)
+    return program, _dedupe(set_sink.items + check_sink.items)
 
 
 def _check_behaviors(program: ir.Program, sink: DiagnosticSink) -> None:

@@ -71,3 +71,41 @@ def file_text(slots: list[ParamMember], shape_hash: str) -> str:
 def time_limit(t_end_us: int) -> ParamMember:
     return ParamMember("t_limit_us", "orc::Micros", "", "s: the run's time limit", TIME_LIMIT_KEY,
                        "micros", [number(t_end_us * 1e-6)])
+
+
+def is_runtime(task: ir.RobotTask, module: str, param: str) -> bool | None:
+    """Whether `module.param` is read at run time (True), structural (False), or not a
+    parameter of the task (None). Generic: the class unit's declaration decides."""
+    from ..classes import unit_of
+
+    m = task.module(module)
+    if m is None or m.param(param) is None:
+        return None
+    prm = m.param(param)
+    assert prm is not None
+    unit = unit_of(m.cls)
+    if unit.adapt is not None and unit.ports_from_spec:  # user modules: every number is a member
+        return prm.kind in ("bool", "scalar", "int", "vector")
+    spec = unit.param(param)
+    return bool(prm.tunable or (spec is not None and spec.runtime))
+
+
+def structural_sets(task: ir.RobotTask, sets: list[str]) -> list[str]:
+    """The `--set M.P=V` texts that change the generated code (the others are run-time)."""
+    out = []
+    for text in sets:
+        target = text.split("=", 1)[0].strip()
+        module, _, param = target.partition(".")
+        if is_runtime(task, module, param) is False:
+            out.append(target)
+    return out
+
+
+def rebuild_reason(task: ir.RobotTask, sets: list[str] | None, cached: bool) -> str:
+    """What `orc run` adds to its 'built'/'reusing' line: which `--set`s are structural."""
+    structural = structural_sets(task, list(sets or []))
+    if structural:
+        return f" ({', '.join(structural)}: structural, {'built once before' if cached else 'rebuilt'})"
+    if sets:
+        return " (--set of run-time parameters only: no rebuild)" if cached else ""
+    return ""

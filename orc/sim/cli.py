@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from ..codegen.runtime_params import rebuild_reason
 from ..compile_cli import compile_args, error, spec_stem
 from .bounds import trace_too_large
 from .build import BuildError, build
@@ -37,7 +38,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         error(f"the generated code of '{args.file}' did not build (output above)")
         return EXIT_BUILD
     if not args.quiet:
-        print(f"orc: {'reusing' if cached else 'built'} {binary}", file=sys.stderr)
+        print(f"orc: {'reusing' if cached else 'built'} {binary}{rebuild_reason(compiled.task, args.set, cached)}",
+              file=sys.stderr)
     try:
         summary = simulate(binary, out, quiet=args.quiet)
     except RunError as err:

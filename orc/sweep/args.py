@@ -1,0 +1,34 @@
+"""The options of `orc sweep` (light: orc/cli.py builds its parser before importing the compiler)."""
+from __future__ import annotations
+
+from typing import Any
+
+EXAMPLE = ("orc sweep specs/shoulder_2.rt --grid SING.det_s=0.005:0.03:11 --grid TF.lambda_max=0.001,0.01 "
+           "--metric max_pos_err --subject-to 'max_qd<5' --subject-to end_reason=good_end")
+
+
+def add_parser(sub: Any, command: Any, set_help: str, root: Any) -> None:
+    """Registers `orc sweep` (orc/cli.py calls it with its helpers)."""
+    s = command(sub, "sweep", "a study of a robot task over its run-time parameters (built once)", EXAMPLE)
+    s.add_argument("file", metavar="SPEC", help="the spec")
+    s.add_argument("--grid", action="append", default=[], metavar="M.P=A:B:N|M.P=V1,V2",
+                   help="an axis: N values from A to B, or a list (values as in the spec: 200ms, 0.01; repeatable)")
+    s.add_argument("--random", type=int, default=0, metavar="N",
+                   help="N random draws over the axes' ranges instead of the grid (default: the grid)")
+    s.add_argument("--seed", type=int, default=0, help="seed of --random (default: 0)")
+    s.add_argument("--metric", default="max_pos_err", help="the metric to minimise (default: max_pos_err)")
+    s.add_argument("--subject-to", action="append", default=[], metavar="COND",
+                   help="a condition on a column: 'max_qd<5', 'end_reason=good_end' (repeatable; default: none)")
+    s.add_argument("--axes", default="", metavar="M.P,M.P", help="the heatmaps' axes (default: the first two)")
+    s.add_argument("--pareto", default="max_qd,max_pos_err", metavar="A,B",
+                   help="smoothness and tracking metrics of the Pareto front (default: max_qd,max_pos_err)")
+    s.add_argument("--trace", default="", metavar="I,J", help="points whose full trace is kept (default: none)")
+    s.add_argument("--t-max", type=float, default=None, metavar="S",
+                   help="end every run at this simulated time, s (default: the task's own limit)")
+    s.add_argument("-j", "--jobs", type=int, default=1, help="threads of a local study (default: 1)")
+    s.add_argument("--cluster", default="", metavar="ADDR",
+                   help="run on Dask: tcp://HOST:8786 or local:N worker processes (default: this process)")
+    s.add_argument("-o", "--output", metavar="DIR", help="output folder (default: runs/<spec name>-sweep)")
+    s.add_argument("--task", help="robot task (default: the one task the file declares)")
+    s.add_argument("--set", action="append", default=[], metavar="MODULE.PARAM=VALUE", help=set_help)
+    root(s)

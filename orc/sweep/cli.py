@@ -1,0 +1,76 @@
+"""`orc sweep SPEC --grid M.P=a:b:n ...`: a study over run-time parameters, one build.
+
+Bad grids (syntax, an unknown or structural parameter, a value or a point the checker refuses)
+and bad criteria are `orc: error: ...` lines, all of them, exit 1, before anything is built or
+run; existing results in the output folder are only replaced when the study is complete.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Any
+
+from ..compile_cli import compile_args, error, spec_stem
+from ..sim.build import BuildError, build
+from ..sim.outcome import EXIT_BUILD
+from .cluster import ClusterError, parse_address
+from .local import ChunkError
+from .points import Study
+from .study import Options, execute, finish, prepare
+
+
+def _options(args: argparse.Namespace) -> Options | str:
+    try:
+        traces = [int(x) for x in args.trace.split(",") if x.strip()]
+    except ValueError:
+        return f"--trace '{args.trace}': expected point indices, e.g. 0,5"
+    if args.cluster:
+        try:
+            parse_address(args.cluster)
+        except ClusterError as err:
+            return str(err)
+    if args.random < 0 or not 1 <= args.jobs <= 256:
+        return "--random must be at least 0 and --jobs from 1 to 256"
+    return Options(args.grid, args.random, args.seed, args.metric, args.subject_to, args.axes, args.pareto,
+                   args.jobs, args.cluster, traces, args.t_max)
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    opt = _options(args)
+    if isinstance(opt, str):
+        return error(opt)
+    args.horizon = None
+    compiled = compile_args(args)
+    if isinstance(compiled, int):
+        return compiled
+    plan = prepare(Study(args.file, compiled, args.set, args.root), opt)
+    if isinstance(plan, list):
+        for e in plan:
+            error(e)
+        return 1
+    out = Path(args.output or Path("runs") / f"{spec_stem(args.file)}-sweep")
+    try:
+        binary, cached = build(compiled.files)
+    except BuildError as err:
+        print(str(err), file=sys.stderr)
+        error(f"the generated code of '{args.file}' did not build (output above)")
+        return EXIT_BUILD
+    print(f"orc: {'reusing' if cached else 'built'} {binary}; {len(plan.points)} runs", file=sys.stderr)
+    try:
+        rows = execute(plan, opt, binary, out)
+    except (ChunkError, ClusterError) as err:
+        return error(str(err))
+    top, figures = finish(plan, opt, rows, out)
+    _report(top, opt, out, figures, [a.key for a in plan.axes])
+    return 0
+
+
+def _report(top: dict[str, Any] | None, opt: Options, out: Path, figures: list[Path], keys: list[str]) -> None:
+    crit = f"least {opt.metric}" + (f" subject to {', '.join(opt.subject_to)}" if opt.subject_to else "")
+    if top is None:
+        print(f"orc: no point meets the criterion ({crit})")
+    else:
+        settings = " ".join(f"{k}={top[k]:.6g}" for k in keys)
+        print(f"orc: best ({crit}): {settings}: {opt.metric} = {top[opt.metric]:.6g} (point {top['index']})")
+    print(f"orc: wrote {out / 'sweep.csv'}, {out / 'sweep.json'} and {len(figures)} figures")

@@ -1,0 +1,125 @@
+"""One row per point from its summary, the criterion, and the study's files.
+
+The metrics are the ones the task's classes contribute (trace.json `metrics`, the summary's
+keys): a per-joint metric is reduced to its largest value over the joints (e.g. `max_qd`:
+the largest |qdot| of any joint), an event's first instant is kept as it is (None: never).
+"""
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+RUN_COLUMNS = ("end_reason", "t_end", "t_event", "end_by", "warnings")
+
+
+def metric_keys(description: dict[str, Any]) -> list[str]:
+    return [m["key"] for m in description.get("metrics", [])]
+
+
+def _reduce(v: Any) -> float | None:
+    if isinstance(v, list):
+        if any(not isinstance(x, (int, float)) for x in v):
+            return None  # a non-finite value: a diverged run
+        return max(float(x) for x in v) if v else None
+    return float(v) if isinstance(v, (int, float)) else None
+
+
+def row(index: int, point: dict[str, float], summary: dict[str, Any], metrics: list[str]) -> dict[str, Any]:
+    out: dict[str, Any] = {"index": index, **point}
+    out.update({k: summary.get(k) for k in RUN_COLUMNS})
+    out.update({k: _reduce(summary.get(k)) for k in metrics})
+    return out
+
+
+@dataclass(frozen=True)
+class Condition:
+    """`NAME<V`, `NAME<=V`, `NAME>V`, `NAME>=V` (numbers), `NAME=TEXT`, `NAME!=TEXT`."""
+
+    name: str
+    op: str
+    value: str
+
+    def holds(self, r: dict[str, Any]) -> bool:
+        v = r.get(self.name)
+        if self.op in ("=", "!="):
+            return (str(v) == self.value) == (self.op == "=")
+        if not isinstance(v, (int, float)) or math.isnan(v):
+            return False
+        x = float(self.value)
+        return {"<": v < x, "<=": v <= x, ">": v > x, ">=": v >= x}[self.op]
+
+
+_COND = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_.]*)\s*(<=|>=|!=|<|>|=)\s*(\S+)\s*$")
+
+
+def parse_condition(text: str, names: list[str]) -> Condition:
+    m = _COND.match(text)
+    if m is None:
+        raise ValueError(f"--subject-to '{text}': expected NAME<V, NAME<=V, NAME>V, NAME>=V, NAME=TEXT or NAME!=TEXT")
+    c = Condition(m.group(1), m.group(2), m.group(3))
+    if c.name not in names:
+        raise ValueError(f"--subject-to '{text}': '{c.name}' is none of the study's columns ({', '.join(names)})")
+    if c.op not in ("=", "!="):
+        try:
+            float(c.value)
+        except ValueError:
+            raise ValueError(f"--subject-to '{text}': '{c.value}' is not a number") from None
+    return c
+
+
+def best(rows: list[dict[str, Any]], metric: str, conditions: list[Condition]) -> dict[str, Any] | None:
+    """The row of least `metric` among those meeting every condition (None: no row does)."""
+    ok = [r for r in rows if all(c.holds(r) for c in conditions) and isinstance(r.get(metric), (int, float))]
+    return min(ok, key=lambda r: (r[metric], r["index"])) if ok else None
+
+
+def _atomic(path: Path, text: str) -> None:
+    tmp = path.with_name(path.name + f".tmp-{os.getpid()}")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def csv_text(rows: list[dict[str, Any]], columns: list[str]) -> str:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(columns)
+    for r in rows:
+        w.writerow(["" if r.get(c) is None else (repr(r[c]) if isinstance(r[c], float) else r[c]) for c in columns])
+    return buf.getvalue()
+
+
+def write_results(out: Path, rows: list[dict[str, Any]], columns: list[str], meta: dict[str, Any]) -> None:
+    """sweep.csv and sweep.json, each written whole and renamed into place, sorted by index."""
+    rows = sorted(rows, key=lambda r: r["index"])
+    _atomic(out / "sweep.csv", csv_text(rows, columns))
+    _atomic(out / "sweep.json", json.dumps({**meta, "columns": columns, "points": rows}, indent=1) + "\n")
+
+
+class Stream:
+    """Rows written as they arrive (sweep.partial.jsonl), each grid point once: a point already
+    written (a chunk rerun after a lost worker) is not written again."""
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self.rows: dict[int, dict[str, Any]] = {}
+        self._f = path.open("w")
+
+    def add(self, r: dict[str, Any]) -> bool:
+        if r["index"] in self.rows:
+            return False
+        self.rows[r["index"]] = r
+        self._f.write(json.dumps(r) + "\n")
+        self._f.flush()
+        return True
+
+    def close(self, keep: bool = False) -> None:
+        self._f.close()
+        if not keep:
+            self.path.unlink(missing_ok=True)
