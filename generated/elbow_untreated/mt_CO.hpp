@@ -9,25 +9,19 @@ struct MT_CO {
   Robot::Vec in_q{};  // in q
   Robot::Vec in_qd{};  // in qd
   Robot::Vec out_Gamma{};  // out Gamma
-  double p_k = 15.0;  // tunable: k (1)
-  double p_mu = 17.0;  // tunable: mu (1)
+  Eigen::Matrix<double, 6, 6> p_D{};  // run-time: D (1), parameter file key CO.D
+  Eigen::Matrix<double, 6, 6> p_G{};  // run-time: G (1), parameter file key CO.G
+  double p_k{};  // run-time: k (1), parameter file key CO.k
+  double p_mu{};  // run-time: mu (1), parameter file key CO.mu
   Robot::Data data{};
   Robot::Mat M{};
   Robot::Vec N{};
-  static const Robot::Mat& gain_G() noexcept {
-    static const Robot::Mat g = (Robot::Mat() << 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0).finished();
-    return g;
-  }
-  static const Robot::Mat& gain_D() noexcept {
-    static const Robot::Mat g = (Robot::Mat() << 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0).finished();
-    return g;
-  }
 
   int compute(orc::Micros, orc::Micros) noexcept {
     Robot::mass_matrix(in_q, data, M);
     Robot::nonlinear_effects(in_q, in_qd, data, N);
     orc::control_law<Robot::nq>(in_e, in_dedq, in_L, in_dedt, in_qd, M, N,
-                        p_k, p_mu, gain_G(), gain_D(), out_Gamma);
+                        p_k, p_mu, p_G, p_D, out_Gamma);
     return orc::kOk;
   }
 };

@@ -3,7 +3,7 @@
 // Period 10000 us.
 struct MT_SING {
   orc::Mat6 in_J{};  // in J
-  double p_det_s = 0.001;  // tunable: det_s (1)
+  double p_det_s{};  // run-time: det_s (1), parameter file key SING.det_s
   std::array<bool, 2> ev{};  // sing_in, sing_out
   bool inside = false;
 

@@ -6,20 +6,15 @@ struct MT_TG {
   orc::Twist out_dRd{};  // out dRd
   orc::Twist out_ddRd{};  // out ddRd
   bool out_done{};  // out done
+  std::array<double, 40> p_trajectory{};  // run-time: segment coefficients from TG.via and TG.durations, parameter file key TG.trajectory
   std::array<bool, 1> ev{};  // TG.done
-  static const orc::TrajectorySE3<1>& trajectory() noexcept {
-    static const orc::TrajectorySE3<1> tr{ { {
-      orc::SegmentSE3{ 0.0, 3.0, { 0.0, 0.0, 0.0, 0.37037037037037035, -0.18518518518518517, 0.024691358024691357 },
-        { { { -0.13, 0.0, 0.0, 0.1925925925925926, -0.0962962962962963, 0.012839506172839505 }, { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 }, { 0.4, 0.0, 0.0, 0.0, 0.0, 0.0 } } },
-        (orc::Mat3() << 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0).finished(),
-        orc::Vec3(0.0, 0.0, 1.0), 0.0 }
-    } }, 3.0 };
-    return tr;
-  }
+  orc::TrajectorySE3<1> traj{};  // from the run-time block p_trajectory
+
+  void params_loaded() noexcept { traj.unpack(p_trajectory.data()); }
 
   int compute(orc::Micros t_us, orc::Micros t_act_us) noexcept {
     const double t = t_act_us < 0 ? 0.0 : orc::seconds(t_us - t_act_us);  // s since activation
-    trajectory().eval(t, out_Rd, out_dRd, out_ddRd, out_done);
+    traj.eval(t, out_Rd, out_dRd, out_ddRd, out_done);
     return orc::kOk;
   }
 };

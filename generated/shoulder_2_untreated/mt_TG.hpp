@@ -6,24 +6,15 @@ struct MT_TG {
   orc::Twist out_dRd{};  // out dRd
   orc::Twist out_ddRd{};  // out ddRd
   bool out_done{};  // out done
+  std::array<double, 79> p_trajectory{};  // run-time: segment coefficients from TG.via and TG.durations, parameter file key TG.trajectory
   std::array<bool, 1> ev{};  // TG.done
-  static const orc::TrajectorySE3<2>& trajectory() noexcept {
-    static const orc::TrajectorySE3<2> tr{ { {
-      orc::SegmentSE3{ 0.0, 1.5, { 0.0, 7.401486830834377e-17, 0.0, 0.5925925925925926, -0.19753086419753085, 0.0 },
-        { { { -0.13, 1.924386576016938e-17, 0.0, 0.15407407407407406, -0.05135802469135802, 0.0 }, { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 }, { 0.4, 0.0, 0.0, 0.0, 0.0, 0.0 } } },
-        (orc::Mat3() << 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0).finished(),
-        orc::Vec3(0.0, 0.0, 1.0), 0.0 },
-      orc::SegmentSE3{ 1.5, 1.5, { 0.0, 1.3333333333333333, 0.0, -0.5925925925925926, 0.19753086419753085, 0.0 },
-        { { { 0.13, 0.0, 0.0, 0.0, 0.0, 0.0 }, { 0.0, 0.532, 0.0, -0.23644444444444446, 0.07881481481481481, 0.0 }, { 0.4, 0.06533333333333331, 0.0, -0.029037037037037028, 0.009679012345679009, 0.0 } } },
-        (orc::Mat3() << 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, -1.0, 0.0, 0.0).finished(),
-        orc::Vec3(-1.0, 0.0, 0.0), 1.5707963267948966 }
-    } }, 3.0 };
-    return tr;
-  }
+  orc::TrajectorySE3<2> traj{};  // from the run-time block p_trajectory
+
+  void params_loaded() noexcept { traj.unpack(p_trajectory.data()); }
 
   int compute(orc::Micros t_us, orc::Micros t_act_us) noexcept {
     const double t = t_act_us < 0 ? 0.0 : orc::seconds(t_us - t_act_us);  // s since activation
-    trajectory().eval(t, out_Rd, out_dRd, out_ddRd, out_done);
+    traj.eval(t, out_Rd, out_dRd, out_ddRd, out_done);
     return orc::kOk;
   }
 };

@@ -11,10 +11,10 @@ struct MT_TF {
   double out_dlambda{};  // out dlambda
   Robot::Vec out_y{};  // out y
   Robot::Vec out_dy{};  // out dy
-  double p_T_lambda = 0.6;  // tunable: T_lambda (s)
-  double p_lambda_max = 0.05;  // tunable: lambda_max (1)
-  bool p_singular = false;  // tunable: singular (1)
-  double p_v_max = 0.0015;  // tunable: v_max (rad)
+  double p_T_lambda{};  // run-time: T_lambda (s), parameter file key TF.T_lambda
+  double p_lambda_max{};  // run-time: lambda_max (1), parameter file key TF.lambda_max
+  bool p_singular{};  // run-time: singular (1), parameter file key TF.singular
+  double p_v_max{};  // run-time: v_max (rad), parameter file key TF.v_max
   orc::LambdaSchedule schedule{};
   orc::YFilter<Robot::nq> yfilter{};
 

@@ -6,24 +6,15 @@ struct MT_TG {
   orc::Twist out_dRd{};  // out dRd
   orc::Twist out_ddRd{};  // out ddRd
   bool out_done{};  // out done
+  std::array<double, 79> p_trajectory{};  // run-time: segment coefficients from TG.via and TG.durations, parameter file key TG.trajectory
   std::array<bool, 1> ev{};  // TG.done
-  static const orc::TrajectorySE3<2>& trajectory() noexcept {
-    static const orc::TrajectorySE3<2> tr{ { {
-      orc::SegmentSE3{ 0.0, 1.2857142857142858, { 0.0, -6.235695501572811e-17, 0.0, 1.0418381344307264, -0.4443682365493061, 0.0 },
-        { { { -0.39, -8.106404152044655e-18, 0.0, 0.13543895747599444, -0.057767870751409794, 0.0 }, { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 }, { 0.4, -8.106404152044655e-18, 0.0, 0.13543895747599444, -0.057767870751409794, 0.0 } } },
-        (orc::Mat3() << 0.0, 0.0, -1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0).finished(),
-        orc::Vec3(0.0, 1.0, 0.0), 1.5707963267948966 },
-      orc::SegmentSE3{ 1.2857142857142858, 1.7142857142857142, { 0.0, 1.3888888888888882, -0.38888888888888723, -0.17013888888888998, 0.07167888374485619, 0.0 },
-        { { { -0.26, 0.0, 0.0, 0.0, 0.0, 0.0 }, { 0.0, 0.18055555555555547, -0.05055555555555534, -0.022118055555555696, 0.009318254886831304, 0.0 }, { 0.53, -0.18055555555555547, 0.05055555555555534, 0.022118055555555696, -0.009318254886831304, 0.0 } } },
-        (orc::Mat3() << 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0).finished(),
-        orc::Vec3(-0.5773502691896258, 0.5773502691896258, 0.5773502691896258), 2.0943951023931957 }
-    } }, 3.0 };
-    return tr;
-  }
+  orc::TrajectorySE3<2> traj{};  // from the run-time block p_trajectory
+
+  void params_loaded() noexcept { traj.unpack(p_trajectory.data()); }
 
   int compute(orc::Micros t_us, orc::Micros t_act_us) noexcept {
     const double t = t_act_us < 0 ? 0.0 : orc::seconds(t_us - t_act_us);  // s since activation
-    trajectory().eval(t, out_Rd, out_dRd, out_ddRd, out_done);
+    traj.eval(t, out_Rd, out_dRd, out_ddRd, out_done);
     return orc::kOk;
   }
 };

@@ -6,28 +6,15 @@ struct MT_TG {
   orc::Twist out_dRd{};  // out dRd
   orc::Twist out_ddRd{};  // out ddRd
   bool out_done{};  // out done
+  std::array<double, 118> p_trajectory{};  // run-time: segment coefficients from TG.via and TG.durations, parameter file key TG.trajectory
   std::array<bool, 1> ev{};  // TG.done
-  static const orc::TrajectorySE3<3>& trajectory() noexcept {
-    static const orc::TrajectorySE3<3> tr{ { {
-      orc::SegmentSE3{ 0.0, 1.5, { 0.0, 1.295260195396016e-16, 0.0, 0.5925925925925923, -0.19753086419753071, 0.0 },
-        { { { -0.39, 1.6838382540148208e-17, 0.0, 0.077037037037037, -0.025679012345678993, 0.0 }, { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 }, { 0.4, 1.6838382540148208e-17, 0.0, 0.077037037037037, -0.025679012345678993, 0.0 } } },
-        (orc::Mat3() << 0.0, 0.0, -1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0).finished(),
-        orc::Vec3(0.0, 1.0, 0.0), 1.5707963267948966 },
-      orc::SegmentSE3{ 1.5, 0.75, { 0.0, 1.3333333333333337, 7.993605777301127e-16, -5.526443500356335e-16, 0.0, 0.0 },
-        { { { -0.26, -0.1506666666666667, -9.032774528350274e-17, 6.244881155402657e-17, 0.0, 0.0 }, { 0.0, 0.0, 0.0, 0.0, 0.0, 0.0 }, { 0.53, -0.09733333333333337, -5.835332217429824e-17, 4.034303755260125e-17, 0.0, 0.0 } } },
-        (orc::Mat3() << 1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0).finished(),
-        orc::Vec3(0.0, -1.0, 0.0), 0.22919944359248168 },
-      orc::SegmentSE3{ 2.25, 1.5, { 0.0, 1.333333333333334, -4.440892098500626e-16, -0.5925925925925926, 0.19753086419753088, 0.0 },
-        { { { -0.373, 0.03866666666666672, -1.2878587085651827e-17, -0.0171851851851852, 0.005728395061728401, 0.0 }, { 0.0, 0.17333333333333342, -5.773159728050814e-17, -0.07703703703703703, 0.025679012345679014, 0.0 }, { 0.457, -0.16933333333333342, 5.639932965095795e-17, 0.07525925925925926, -0.025086419753086422, 0.0 } } },
-        (orc::Mat3() << 0.9738485918463315, 0.0, -0.22719797569282357, 0.0, 1.0, 0.0, 0.22719797569282357, 0.0, 0.9738485918463317).finished(),
-        orc::Vec3(-0.5773502691896257, 0.5773502691896258, 0.5773502691896257), 2.0943951023931957 }
-    } }, 3.75 };
-    return tr;
-  }
+  orc::TrajectorySE3<3> traj{};  // from the run-time block p_trajectory
+
+  void params_loaded() noexcept { traj.unpack(p_trajectory.data()); }
 
   int compute(orc::Micros t_us, orc::Micros t_act_us) noexcept {
     const double t = t_act_us < 0 ? 0.0 : orc::seconds(t_us - t_act_us);  // s since activation
-    trajectory().eval(t, out_Rd, out_dRd, out_ddRd, out_done);
+    traj.eval(t, out_Rd, out_dRd, out_ddRd, out_done);
     return orc::kOk;
   }
 };

@@ -3,6 +3,7 @@
 // Period 10000 us.
 struct MT_LIM {
   Robot::Vec in_q{};  // in q
+  double p_margin{};  // run-time: margin (rad), parameter file key LIM.margin
   std::array<bool, 1> ev{};  // joint_lim
   bool inside = false;
 
@@ -12,7 +13,7 @@ struct MT_LIM {
     static constexpr std::array<double, Robot::nq> hi = { 2.356194490192345, 2.356194490192345, 2.356194490192345, 3.141592653589793, 2.0943951023931953, 3.141592653589793 };  // rad
     bool now = false;
     for (int i = 0; i < Robot::nq; ++i)
-      now = now || in_q(i) < lo[i] + 0.001 || in_q(i) > hi[i] - 0.001;
+      now = now || in_q(i) < lo[i] + p_margin || in_q(i) > hi[i] - p_margin;
     if (now && !inside) ev[0] = true;
     inside = now;
     return orc::kOk;
