@@ -53,8 +53,8 @@ def test_generated_text_has_banner_and_no_absolute_paths() -> None:
 def test_untreated_variant_differs_only_by_det_s() -> None:
     a, b = files("shoulder_2"), files("shoulder_2", "_untreated")
     differing = sorted(n for n in a if a[n] != b[n])
-    assert differing == ["context.json", "mt_SING.hpp"]
-    assert "p_det_s = 0.0;" in b["mt_SING.hpp"] and "p_det_s = 0.025;" in a["mt_SING.hpp"]
+    assert differing == ["context.json", "params.txt"]  # det_s is run-time: the code is the same
+    assert "SING.det_s 1 0.0\n" in b["params.txt"] and "SING.det_s 1 0.025\n" in a["params.txt"]
 
 
 def test_context_is_json_with_validated_names() -> None:

@@ -122,7 +122,7 @@ class ParamText {
                           "): the parameters of another task or build");
     ++at;
     for (int s = 0; s < slots; ++s, ++at) {
-      if (at >= lines_.size()) return fail(at, "the file ends before its last slot");
+      if (at >= lines_.size() || lines_[at] == "end") return fail(at, "fewer slots than the header's count");
       if (!slot(lines_[at], set)) return fail(at, why_);
     }
     if (at >= lines_.size() || lines_[at] != "end") return fail(at, "expected 'end' after the slots");
