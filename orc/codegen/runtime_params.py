@@ -106,6 +106,6 @@ def rebuild_reason(task: ir.RobotTask, sets: list[str] | None, cached: bool) -> 
     structural = structural_sets(task, list(sets or []))
     if structural:
         return f" ({', '.join(structural)}: structural, {'built once before' if cached else 'rebuilt'})"
-    if sets:
-        return " (--set of run-time parameters only: no rebuild)" if cached else ""
+    if sets:  # run-time values only; a rebuild then means a size changed (a via point more)
+        return " (--set of run-time parameters only: no rebuild)" if cached else " (a size changed: rebuilt)"
     return ""

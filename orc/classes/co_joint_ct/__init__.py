@@ -10,13 +10,11 @@ from __future__ import annotations
 from typing import Any
 
 from ... import ir
-from ...codegen.names import dbl
-from ..base import ClassUnit, ParamSpec, PortSpec, floats
+from ..base import ClassUnit, ParamSpec, PortSpec
 
 
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
-    return {"Kp": [dbl(x) for x in floats(m, "Kp")], "Kd": [dbl(x) for x in floats(m, "Kd")],
-            "kKp": "kKp", "kKd": "kKd", "data": "data", "M": "M", "N": "N", "a": "a"}
+    return {"kKp": "kKp", "kKd": "kKd", "data": "data", "M": "M", "N": "N", "a": "a"}
 
 
 def _uniform(value: float) -> Any:
@@ -32,7 +30,7 @@ UNIT = ClassUnit(
     (PortSpec("q", "in", "jointvec"), PortSpec("qd", "in", "jointvec"),
      PortSpec("qr", "in", "jointvec"), PortSpec("dqr", "in", "jointvec"),
      PortSpec("ddqr", "in", "jointvec"), PortSpec("Gamma", "out", "jointvec")),
-    (ParamSpec("Kp", "vector", "1/s^2", default=_uniform(100.0), size="dof", bound="nonnegative"),
-     ParamSpec("Kd", "vector", "1/s", default=_uniform(20.0), size="dof", bound="nonnegative")),
+    (ParamSpec("Kp", "vector", "1/s^2", default=_uniform(100.0), size="dof", bound="nonnegative", runtime="member"),
+     ParamSpec("Kd", "vector", "1/s", default=_uniform(20.0), size="dof", bound="nonnegative", runtime="member")),
     "joint computed torque: M(q) (ddqr + Kd (dqr - qd) + Kp (qr - q)) + N(q, qd)",
     "CO_JOINT_CT.hpp.j2", build=_build)

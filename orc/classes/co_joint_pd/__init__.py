@@ -9,13 +9,11 @@ from __future__ import annotations
 from typing import Any
 
 from ... import ir
-from ...codegen.names import dbl
-from ..base import ClassUnit, ParamSpec, PortSpec, floats, per_joint
+from ..base import ClassUnit, ParamSpec, PortSpec, per_joint
 
 
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
-    return {"Kp": [dbl(x) for x in floats(m, "Kp")], "Kd": [dbl(x) for x in floats(m, "Kd")],
-            "kKp": "kKp", "kKd": "kKd", "data": "data", "g": "g"}
+    return {"kKp": "kKp", "kKd": "kKd", "data": "data", "g": "g"}
 
 
 UNIT = ClassUnit(
@@ -23,7 +21,7 @@ UNIT = ClassUnit(
     (PortSpec("q", "in", "jointvec"), PortSpec("qd", "in", "jointvec"),
      PortSpec("qr", "in", "jointvec"), PortSpec("dqr", "in", "jointvec"),
      PortSpec("Gamma", "out", "jointvec")),
-    (ParamSpec("Kp", "vector", "N*m/rad", default=per_joint(100.0, 1000.0), size="dof", bound="nonnegative"),
-     ParamSpec("Kd", "vector", "N*m*s/rad", default=per_joint(20.0, 200.0), size="dof", bound="nonnegative")),
+    (ParamSpec("Kp", "vector", "N*m/rad", default=per_joint(100.0, 1000.0), size="dof", bound="nonnegative", runtime="member"),
+     ParamSpec("Kd", "vector", "N*m*s/rad", default=per_joint(20.0, 200.0), size="dof", bound="nonnegative", runtime="member")),
     "joint PD plus gravity compensation: Kp (qr - q) + Kd (dqr - qd) + g(q)",
     "CO_JOINT_PD.hpp.j2", build=_build)

@@ -10,7 +10,7 @@ from typing import Any
 
 from ... import ir
 from ...codegen.names import dbl
-from ..base import ClassUnit, ParamSpec, PortSpec, floats, per_joint
+from ..base import ClassUnit, ParamSpec, PortSpec, per_joint
 
 
 def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
@@ -28,16 +28,17 @@ def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
 
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
     joints = task.robot.joints
-    return {"lo": [dbl(j.q_min + x) for j, x in zip(joints, floats(m, "margin"))],
-            "hi": [dbl(j.q_max - x) for j, x in zip(joints, floats(m, "margin"))],
-            "vmax": [dbl(x) for x in floats(m, "qd_max")], "speed": len(m.emits) > 1,
+    return {"q_min": [dbl(j.q_min) for j in joints], "q_max": [dbl(j.q_max) for j in joints],
+            "speed": len(m.emits) > 1,
             "klo": "kLo", "khi": "kHi", "kv": "kVmax", "in_lim": "at_limit", "in_speed": "too_fast"}
 
 
 UNIT = ClassUnit(
     "OBS_LIMITS", "observer",
     (PortSpec("q", "in", "jointvec"), PortSpec("qd", "in", "jointvec", False)),
-    (ParamSpec("margin", "vector", "rad", default=per_joint(0.01, 0.001), size="dof", bound="nonnegative"),
-     ParamSpec("qd_max", "vector", "rad/s", default=per_joint(3.0, 0.5), size="dof", bound="positive")),
+    (ParamSpec("margin", "vector", "rad", default=per_joint(0.01, 0.001), size="dof", bound="nonnegative",
+               runtime="member"),
+     ParamSpec("qd_max", "vector", "rad/s", default=per_joint(3.0, 0.5), size="dof", bound="positive",
+               runtime="member")),
     "joint range and speed bounds: a joint within `margin` of its range; a joint faster than `qd_max`",
     "OBS_LIMITS.hpp.j2", min_events=1, max_events=2, check=_check, build=_build)

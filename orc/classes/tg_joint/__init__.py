@@ -12,7 +12,7 @@ from __future__ import annotations
 from typing import Any
 
 from ... import ir
-from ...codegen.names import dbl
+from ...codegen import runtime_params
 from ..base import (
     ClassUnit,
     Contribution,
@@ -51,10 +51,16 @@ def _segments(m: ir.Module) -> tuple[list[list[float]], list[float]]:
 
 
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
+    """The number of segments (and the mode) is structural; the via configurations and the
+    segments' times are a run-time block `M.trajectory`: the via rows, then t0[k], then T[k],
+    then the total (s)."""
     via, dur = _segments(m)
     t0 = [sum(dur[:k]) for k in range(len(dur))]
-    return {"nseg": len(dur), "via": [[dbl(x) for x in row] for row in via],
-            "t0": [dbl(x) for x in t0], "T": [dbl(x) for x in dur], "T_total": dbl(sum(dur)),
+    if dur:
+        block = [x for row in via for x in row] + t0 + dur + [sum(dur)]
+        mc.tunables.append(runtime_params.array(m.name, "trajectory", block,
+                                                f"via configurations and durations of {m.name}"))
+    return {"nseg": len(dur), "block": mc.tunables[-1].member if dur else "",
             "start": "start", "via_fn": "via", "seg_fn": "segment",
             "kvia": "kVia", "kt0": "kT0", "kT": "kT", "ktotal": "kTotal"}
 
@@ -77,8 +83,8 @@ UNIT = ClassUnit(
     (PortSpec("q", "in", "jointvec"), PortSpec("qr", "out", "jointvec"),
      PortSpec("dqr", "out", "jointvec"), PortSpec("ddqr", "out", "jointvec", False),
      PortSpec("done", "out", "event", False)),
-    (ParamSpec("via", "configs", "rad", default=(), size="dof"),
-     ParamSpec("durations", "vector", "s", default=(), bound="positive"),
+    (ParamSpec("via", "configs", "rad", default=(), size="dof", runtime="derived"),
+     ParamSpec("durations", "vector", "s", default=(), bound="positive", runtime="derived"),
      ParamSpec("mode", "word", default="quintic", words=("quintic", "hold"))),
     "joint-space reference: rest-to-rest quintics from the configuration at activation through "
     "via configurations, or a hold of it",
