@@ -97,11 +97,12 @@ def class_section(c: ClassSpec) -> list[str]:
             for p in c.ports]
     out.append("")
     if c.params:
-        out += ["| parameter | kind | unit | default | tunable (T1) |", "|---|---|---|---|---|"]
+        out += ["| parameter | kind | unit | default | tunable (T1) | run time |", "|---|---|---|---|---|---|"]
         for p in c.params:
             default = "zeros" if p.default == "zeros" else _value(p.default)
+            runtime = "yes" if p.tunable or p.runtime else "no (structural)"
             out.append(f"| `{p.name}` | {_param_kind(p)} | `{p.unit}` | {default} | "
-                       f"{'yes' if p.tunable else 'no'} |")
+                       f"{'yes' if p.tunable else 'no'} | {runtime} |")
     else:
         out.append("No parameters.")
     out.append("")

@@ -1,0 +1,94 @@
+"""`make bench`: studies at interactive speed (issue 16), ratios side by side in one run.
+
+1. A rerun with a changed run-time parameter (`orc run --set SING.det_s=...`, the build cache
+   warm: the binary is reused, the value goes through the parameter file) against the rebuild
+   path (the same command on an empty cache: generate, C++ build, run: what every changed value
+   cost before parameters were read at run time). Target: the rerun under 0.3 s wall.
+2. A 1000-point sweep of shoulder 2 (10 x 10 x 10 over det_s, lambda_max, T_lambda; 3 s
+   simulated each), `orc sweep -j 2`, build cached, checking and writing included, against the
+   same runs as separate processes (`orc.sim.run.simulate` per point, measured on SAMPLE points
+   and scaled). Target: under 30 s wall.
+3. Sweep runs per second of the simulator's batch on 1 and 2 threads and on `--cluster local:2`
+   (chunks on 2 Dask worker processes), against the separate processes.
+Wall times on this machine, whatever else runs on it: compare the ratios, not the seconds.
+"""
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+SPEC = "specs/shoulder_2.rt"
+GRID = ["--grid", "SING.det_s=0.005:0.03:10", "--grid", "TF.lambda_max=0.0005:0.02:10",
+        "--grid", "TF.T_lambda=100ms:1s:10"]
+SAMPLE = 40
+
+
+def _orc(args: list[str], cache: str | None = None) -> float:
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    if cache is not None:
+        env["ORC_CACHE_DIR"] = cache
+    t0 = time.perf_counter()
+    r = subprocess.run([sys.executable, "-m", "orc", *args], cwd=ROOT, env=env, capture_output=True, text=True)
+    if r.returncode != 0:
+        raise SystemExit(f"orc {' '.join(args)} failed:\n{r.stderr}")
+    return time.perf_counter() - t0
+
+
+def rerun_vs_rebuild(out: Path) -> None:
+    _orc(["run", SPEC, "--quiet", "-o", str(out / "warm")])  # the binary in the cache
+    rerun = min(_orc(["run", SPEC, "--quiet", "--set", f"SING.det_s=0.0{k + 1}", "-o", str(out / "r")])
+                for k in range(3))
+    with tempfile.TemporaryDirectory() as empty:
+        rebuild = _orc(["run", SPEC, "--quiet", "--set", "SING.det_s=0.02", "-o", str(out / "b")], empty)
+    print(f"  rerun with a changed run-time parameter   {rerun:8.2f} s wall")
+    print(f"  rebuild path (empty cache: build + run)   {rebuild:8.2f} s wall   ratio {rebuild / rerun:6.1f}x")
+
+
+def separate_runs_per_s(out: Path) -> float:
+    from orc.compiler import compile_file
+    from orc.sim.build import build
+    from orc.sim.run import simulate
+    from orc.sweep.grid import grid_points, parse_axis
+    from orc.sweep.points import Study
+
+    os.chdir(ROOT)
+    compiled = compile_file(SPEC)
+    binary, _ = build(compiled.files)
+    study = Study(SPEC, compiled, [], str(ROOT))
+    axes = [a for a in (study.axis(parse_axis(GRID[i + 1]))[0] for i in range(0, len(GRID), 2)) if a]
+    blocks = [study.block(p) for p in grid_points(axes)[:SAMPLE]]
+    t0 = time.perf_counter()
+    for i, b in enumerate(blocks):
+        simulate(binary, out / "sep" / str(i), quiet=True, params=b)
+    return SAMPLE / (time.perf_counter() - t0)
+
+
+def sweeps(out: Path, separate: float) -> None:
+    rows = []
+    for label, extra in (("1 thread", ["-j", "1"]), ("2 threads", ["-j", "2"]), ("--cluster local:2", ["--cluster", "local:2"])):
+        wall = _orc(["sweep", SPEC, *GRID, "-o", str(out / label.replace(" ", "_")), *extra])
+        rows.append((label, wall))
+    print(f"  separate processes                         {separate:8.1f} runs/s   (1000 runs: {1000 / separate:6.1f} s)")
+    for label, wall in rows:
+        print(f"  orc sweep, 1000 points, {label:<18} {wall:8.2f} s wall, {1000 / wall:7.1f} runs/s   "
+              f"ratio {1000 / wall / separate:5.1f}x")
+
+
+def main() -> int:
+    with tempfile.TemporaryDirectory(prefix="orc-bench-sweep-") as tmp:
+        out = Path(tmp)
+        print("bench_sweep: shoulder 2")
+        rerun_vs_rebuild(out)
+        sweeps(out, separate_runs_per_s(out))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
