@@ -17,8 +17,11 @@ TG_OF = ("shoulder_1", "shoulder_2", "shoulder_3", "wrist_2")  # quintic, 4-4, 4
 
 
 def test_runtime_kernels_in_cpp(tmp_path) -> None:
-    for exp in TG_OF:  # the generated TG module (its coefficients come from orc.codegen)
-        (tmp_path / f"tg_{exp}.hpp").write_text(files(exp)["mt_TG.hpp"])
+    for exp in TG_OF:  # the generated TG module, its coefficients from the parameter file (orc.codegen)
+        block = next(line.split()[2:] for line in files(exp)["params.txt"].splitlines()
+                     if line.startswith("TG.trajectory "))
+        (tmp_path / f"tg_{exp}.hpp").write_text(
+            files(exp)["mt_TG.hpp"] + f"\nconst std::array<double, {len(block)}> kBlock{{ {', '.join(block)} }};\n")
     for name, text in files("shoulder_2").items():  # the runtime as a generated tree holds it
         if name.startswith("orc/"):
             (tmp_path / name).parent.mkdir(exist_ok=True)

@@ -162,11 +162,20 @@ void check_path(const Tr& tr, int nseg, const char* name) {
   }
 }
 
+/// The trajectory a generated TG holds once its run-time block (from params.txt) is loaded.
+template <class TG, class Block>
+auto loaded(const Block& block) {
+  TG tg;
+  tg.p_trajectory = block;
+  tg.params_loaded();
+  return tg.traj;
+}
+
 void test_paths() {
-  check_path(sh1::MT_TG::trajectory(), 1, "quintic (shoulder_1)");
-  check_path(sh2::MT_TG::trajectory(), 2, "4-4 (shoulder_2)");
-  check_path(sh3::MT_TG::trajectory(), 3, "4-3-4 (shoulder_3)");
-  check_path(wr2::MT_TG::trajectory(), 2, "4-4, unequal durations (wrist_2)");
+  check_path(loaded<sh1::MT_TG>(sh1::kBlock), 1, "quintic (shoulder_1)");
+  check_path(loaded<sh2::MT_TG>(sh2::kBlock), 2, "4-4 (shoulder_2)");
+  check_path(loaded<sh3::MT_TG>(sh3::kBlock), 3, "4-3-4 (shoulder_3)");
+  check_path(loaded<wr2::MT_TG>(wr2::kBlock), 2, "4-4, unequal durations (wrist_2)");
 }
 
 // ---------------------------------------------------------------- lambda schedule
