@@ -27,8 +27,10 @@ def _run(binary: Path, out: Path) -> tuple[dict, float, float]:
     """(summary, max RSS in MB, wall s). The RSS comes from GNU time's wait4 on the simulator:
     a child forked from pytest itself would count pytest's pages until its exec."""
     out.mkdir()
+    (out / "params.txt").write_text(binary.params or "")  # type: ignore[attr-defined]  # orc.sim.build.Binary
     start = time.monotonic()
-    r = subprocess.run([TIME, "-f", "maxrss %M", str(binary), "--trace", str(out / "trace.csv"),
+    r = subprocess.run([TIME, "-f", "maxrss %M", str(binary), "--params", str(out / "params.txt"),
+                        "--trace", str(out / "trace.csv"),
                         "--summary", str(out / "summary.json"), "--quiet"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     rss = float(r.stderr.strip().splitlines()[-1].split()[-1]) / 1024
