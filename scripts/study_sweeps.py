@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from study_common import PNG_DIR, ROOT, fmt_g, md_table, mm, study_args, write_docs_block  # noqa: E402
 
 EXPERIMENTS = ("shoulder_1", "shoulder_2", "shoulder_3", "wrist_1", "wrist_2", "wrist_3", "elbow")
-GRID = ["--grid", "SING.det_s=0.005:0.04:8", "--grid", "TF.lambda_max=0.0005,0.001,0.003,0.01,0.03",
+GRID = ["--grid", "SING.det_s=0.005:0.04:8", "--grid", "TF.lambda_max=0.0005,0.002,0.01,0.03,0.05,0.1",
         "--grid", "TF.T_lambda=150ms:900ms:4"]
 SMOOTH = ["--subject-to", "end_reason=good_end", "--subject-to", "max_qd<5"]
 OUT = ROOT / "runs" / "studies" / "sweeps"
@@ -71,15 +71,16 @@ def row(exp: str, data: dict[str, Any], paper: dict[str, Any]) -> list[str]:
 
 def main() -> int:
     args = study_args(__doc__)
-    rows = []
+    rows, n = [], 0
     for exp in EXPERIMENTS:
         data = _sweep(exp, GRID, "grid")
         paper = _sweep(exp, _paper(exp), "paper")
         rows.append(row(exp, data, paper))
+        n = len(data["points"])
         print(f"{exp}: {rows[-1]}", file=sys.stderr)
     head = ["experiment", "smooth / points", "det_s", "lambda_max", "T_lambda (s)", "best (det_s, lambda_max, T_lambda)",
             "its max pos. err. (mm)", "paper (det_s, lambda_max, T_lambda)", "paper smooth", "paper max pos. err. (mm)"]
-    text = (f"Grid: `{' '.join(GRID)}` ({len(EXPERIMENTS)} x 160 runs); smooth: "
+    text = (f"Grid: `{' '.join(GRID)}` ({len(EXPERIMENTS)} x {n} runs); smooth: "
             "`end_reason=good_end`, `max_qd<5`. The det_s, lambda_max and T_lambda columns give the range "
             "the smooth points span (not every combination inside it is smooth: see sweep.csv).\n\n"
             + md_table(head, rows))
