@@ -59,7 +59,8 @@ def test_body_is_copied_and_included_in_the_struct() -> None:
     assert f["user/tracking_guard.hpp"] == (ROOT / "specs/examples/tracking_guard.hpp").read_text()
     mt = f["mt_GUARD.hpp"]
     assert "struct MT_GUARD {" in mt and '#include "user/tracking_guard.hpp"' in mt
-    assert "orc::Vec6 in_e{};" in mt and "double p_threshold = 1.0;" in mt and "bool ev_track_err = false;" in mt
+    assert "orc::Vec6 in_e{};" in mt and "double p_threshold{};" in mt and "bool ev_track_err = false;" in mt
+    assert "\nGUARD.threshold 1 1.0\n" in f["params.txt"]  # a run-time value, not in the code
     assert "if (S.m_GUARD.ev_track_err) {" in f["task.cpp"]
 
 
