@@ -92,15 +92,18 @@ def check_file(path: str, overrides: Sequence[str] = (), root: str | None = None
 
 
 def check_loaded(loaded: Loaded, path: str, overrides: Sequence[str] = (), root: str | None = None,
-                 horizon_us: int | None = None) -> tuple[ir.Program, list[Diagnostic]]:
+                 horizon_us: int | None = None, automata: bool = True) -> tuple[ir.Program, list[Diagnostic]]:
     """The checks of `check_file` on files already loaded (a study checks many `--set`s of one
-    spec, orc/sweep/); the diagnostics of the sets and the checker, deduplicated."""
+    spec, orc/sweep/); the diagnostics of the sets and the checker, deduplicated. automata=False:
+    the tasks' automata are not rebuilt (a study whose spec compiled: parameter values do not
+    change events, exceptions or behaviours)."""
     set_sink = DiagnosticSink()
     sets = [parse_set(text, i, set_sink, loaded.sources) for i, text in enumerate(overrides, start=1)]
     check_sink = DiagnosticSink()
     program = check_program(loaded.files, check_sink, [s for s in sets if s is not None])
     _check_user_bodies(program, project_root(path, root), check_sink)
-    _check_behaviors(program, check_sink)
+    if automata:
+        _check_behaviors(program, check_sink)
     for task in program.tasks:
         check_horizon(task, check_sink, horizon_us)
     return program, _dedupe(set_sink.items + check_sink.items)

@@ -19,7 +19,7 @@ from ..codegen.context import banner
 from ..codegen.model import ParamMember
 from ..codegen.modules import module_context
 from ..compiler import Compilation
-from ..diagnostics import DiagnosticSink
+from ..diagnostics import DiagnosticSink, Severity
 from ..loader import load
 from ..pipeline import check_loaded
 from .grid import Axis, AxisText, GridError, axis_values
@@ -43,8 +43,9 @@ class Study:
         """The task with `key=text` assignments on top of the user's sets, or the checker's
         messages."""
         overrides = self.sets + [f"{k}={t}" for k, t in assignments]
-        program, diagnostics = check_loaded(self.loaded, self.path, overrides, self.root)
-        errors = [d.message for d in diagnostics if d.severity.name == "ERROR"]
+        # the spec compiled with the user's sets: its automata are valid, and a value changes none
+        program, diagnostics = check_loaded(self.loaded, self.path, overrides, self.root, automata=False)
+        errors = [d.message for d in diagnostics if d.severity is Severity.ERROR]
         task = next((t for t in program.tasks if t.name == self.task.name), None)
         return (task if not errors else None), errors
 
