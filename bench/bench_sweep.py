@@ -56,6 +56,7 @@ def separate_runs_per_s(out: Path) -> float:
     from orc.sim.build import build
     from orc.sim.run import simulate
     from orc.sweep.grid import grid_points, parse_axis
+    from orc.sweep.local import run_chunk
     from orc.sweep.points import Study
 
     os.chdir(ROOT)
@@ -63,11 +64,21 @@ def separate_runs_per_s(out: Path) -> float:
     binary, _ = build(compiled.files)
     study = Study(SPEC, compiled, [], str(ROOT))
     axes = [a for a in (study.axis(parse_axis(GRID[i + 1]))[0] for i in range(0, len(GRID), 2)) if a]
-    blocks = [study.block(p) for p in grid_points(axes)[:SAMPLE]]
     t0 = time.perf_counter()
-    for i, b in enumerate(blocks):
+    every = [study.block(p) for p in grid_points(axes)]
+    checked = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    for i, b in enumerate(every[:SAMPLE]):
         simulate(binary, out / "sep" / str(i), quiet=True, params=b)
-    return SAMPLE / (time.perf_counter() - t0)
+    separate = SAMPLE / (time.perf_counter() - t0)
+    print(f"  checking the 1000 points and writing their blocks   {checked:6.2f} s")
+    for jobs in (1, 2):  # the simulator's --batch alone, one chunk of 1000 runs
+        t0 = time.perf_counter()
+        run_chunk(str(binary), [(i, b, False) for i, b in enumerate(every)], jobs)
+        wall = time.perf_counter() - t0
+        print(f"  simulator --batch, 1000 runs, {jobs} thread(s)         {wall:6.2f} s wall, {1000 / wall:7.1f} runs/s"
+              f"   ratio {1000 / wall / separate:5.1f}x")
+    return separate
 
 
 def sweeps(out: Path, separate: float) -> None:
