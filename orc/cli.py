@@ -147,6 +147,9 @@ def build_parser() -> argparse.ArgumentParser:
     for add in (_check_dump, _compile_run, _model_esterel, _verify_cache, _test_init):
         add(sub)
     add_picture_commands(sub, _command)  # plot, graph, report (orc/plot/args.py)
+    from .sweep.args import add_parser as add_sweep  # orc/sweep/: `orc sweep`
+
+    add_sweep(sub, _command, SET_HELP, _root)
     return p
 
 

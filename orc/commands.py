@@ -24,6 +24,7 @@ _WHERE = {
     "lsp": ("orc.lsp.cli", "cmd_lsp"),
     "test": ("orc.project.cli", "cmd_test"),
     "init": ("orc.project.init", "cmd_init"),
+    "sweep": ("orc.sweep.cli", "cmd_sweep"),
 }
 
 

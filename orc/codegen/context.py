@@ -16,7 +16,7 @@ from .. import ir
 from ..check_bounds import run_end_us
 from ..classes import COLUMN_GROUPS, Column, Contribution, Metric, unit_of
 from ..classes.base import joint_unit
-from . import atr, faults, names
+from . import atr, faults, names, runtime_params
 from .model import (
     EventHook,
     MetricContext,
@@ -31,7 +31,7 @@ from .modules import module_context
 from .probes import port_columns, probe_columns
 from .timed import deadline_event_names, timed_context
 
-BASE_RUNTIME = ("types.hpp", "csv.hpp", "faults.hpp", "sched.hpp", "run.hpp")
+BASE_RUNTIME = ("types.hpp", "csv.hpp", "faults.hpp", "sched.hpp", "run.hpp", "params.hpp")
 
 
 def banner(task: ir.RobotTask) -> str:
@@ -220,6 +220,8 @@ def build_context(task: ir.RobotTask, timed: bool = False) -> TaskContext:
     columns = _plant_columns(task, plant) + contributed + _declared_columns(task, mods)
     trace_period = _command_period(task, plant_ir)
     extra = {name: body for c in contribs.values() for name, body in c.files}
+    t_end_us = int(round(run_end_us(task)[0]))
+    slots = [runtime_params.time_limit(t_end_us)] + [pm for m in task.modules for pm in mods[m.name].tunables if pm.key]
     return TaskContext(
         banner=text, make_banner=make_banner(task), spec=names.json_in_c_string(task.source_path),
         task=names.c_string(task.name), task_name=names.ident(task.name, "robot task name"),
@@ -228,8 +230,8 @@ def build_context(task: ir.RobotTask, timed: bool = False) -> TaskContext:
                "alias": "Robot", "nq": task.robot.dof},
         runtime=sorted(set(_runtime(task)) | ({"timed.hpp"} if timed else set())),
         includes=sorted({h for c in contribs.values() for h in c.includes}),
-        binary="task", base_tick_us=base, t_max_us=int(round(run_end_us(task)[0])),
-        trace_period_us=trace_period, brake_h=names.dbl(trace_period * 1e-6),
+        binary="task", base_tick_us=base, t_max_us=t_end_us,
+        trace_period_us=trace_period, params=slots, params_shape=runtime_params.shape(slots), brake_h=names.dbl(trace_period * 1e-6),
         modules=[mods[m.name] for m in task.modules], steps=steps, plant=plant,
         atr={"cls": names.task_class(task.name), "var": "atr", "header": "atr.hpp",
              "outputs": outputs},

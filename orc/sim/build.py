@@ -16,10 +16,11 @@ import subprocess
 import sys
 import sysconfig
 from dataclasses import dataclass
-from pathlib import Path
+from pathlib import Path, PosixPath
 
 from .. import terminal
 from ..codegen.render import content_hash
+from ..codegen.runtime_params import PARAMS_FILE
 from ..files import write_tree
 from ..progress import elapsed
 from . import cache, precompiled
@@ -27,6 +28,26 @@ from . import proc as proc_mod
 from .cache import cache_root
 
 LAYOUT = "\ncache layout 2: manifest.json"  # in the key: entries of another layout never meet
+# Generated files a build does not read: the run-time values (orc/codegen/runtime_params.py) and
+# the context printed for review. Left out of the key, so that a run-time value never rebuilds.
+NOT_BUILT = (PARAMS_FILE, "context.json")
+
+
+class Binary(PosixPath):
+    """A built simulator (its path in the cache) with the parameter file text it runs with
+    (`params`: the values of the program it was built from; orc.sim.run.simulate writes it)."""
+
+    params: str | None = None
+
+    def with_params(self, text: str | None) -> Binary:
+        out = Binary(self)
+        out.params = text
+        return out
+
+
+def build_inputs(files: dict[str, str]) -> dict[str, str]:
+    """The generated files the C++ build reads (its cache key)."""
+    return {k: v for k, v in files.items() if k not in NOT_BUILT}
 
 
 class BuildError(Exception):
@@ -63,9 +84,11 @@ def toolchain(extra_cxxflags: str = "", ldflags: str | None = None) -> Toolchain
 
 
 def build(files: dict[str, str], tc: Toolchain | None = None,
-          progress: bool = True) -> tuple[Path, bool]:
-    """(path of the binary, True when it was reused from the cache); `progress`: show the build's
-    time on a terminal (orc/progress.py; never when piped)."""
+          progress: bool = True) -> tuple[Binary, bool]:
+    """(the binary with its parameter file text, True when it was reused from the cache);
+    `progress`: show the build's time on a terminal (orc/progress.py; never when piped)."""
+    params = files.get(PARAMS_FILE)
+    files = build_inputs(files)
     tc = tc or toolchain()
     pre = precompiled.enabled()
     key = content_hash(files, tc.describe() + LAYOUT + ("\nprecompiled part" if pre else ""))
@@ -74,7 +97,8 @@ def build(files: dict[str, str], tc: Toolchain | None = None,
         raise BuildError(f"the build cache '{root}' is not a directory (ORC_CACHE_DIR)")
     try:
         with cache.entry_lock(root, key):  # a concurrent build of the same code waits, then reuses
-            return _reuse_or_make(files, tc, key, root, progress, pre)
+            path, reused = _reuse_or_make(files, tc, key, root, progress, pre)
+            return Binary(path).with_params(params), reused
     except OSError as err:  # _make reports its own; this is the cache folder itself
         raise BuildError(f"cannot use the build cache '{root}': {err.strerror or err}") from None
 

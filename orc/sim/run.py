@@ -18,18 +18,25 @@ class RunError(Exception):
 
 def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False,
              t_max: float | None = None, extra: list[str] | None = None, timeline: bool = False,
-             seed: int | None = None) -> dict[str, Any]:
+             seed: int | None = None, params: str | None = None) -> dict[str, Any]:
     """Runs `binary`, writes out/trace.csv and out/summary.json atomically, returns the summary.
 
     `t_max` (s): end the run at this simulated time if the task's own limit is later; `extra`:
     more simulator arguments (orc/sim/bounds.py sim_arguments: the trace cap, an injection).
     `timeline`: a timed simulator's out/trace_timeline.csv too, `seed` its generator of durations
-    (docs/timing.md)."""
+    (docs/timing.md). `params`: the parameter file's text (orc/codegen/runtime_params.py), by
+    default the one `build` attached to the binary; written to out/params.txt, the run's record
+    of its values."""
     out.mkdir(parents=True, exist_ok=True)
     proc_mod.clean_stale(out)  # the temporary files of a run killed with SIGKILL
     tag = f".tmp-{os.getpid()}"
     trace, summary = out / ("trace.csv" + tag), out / ("summary.json" + tag)
+    params = params if params is not None else getattr(binary, "params", None)
+    values = out / ("params.txt" + tag)
     cmd = [str(binary.resolve()), "--trace", str(trace), "--summary", str(summary)]
+    if params is not None:
+        values.write_text(params)
+        cmd += ["--params", str(values)]
     if aux:
         cmd += ["--aux", str(out / "aux.csv")]
     if quiet:
@@ -51,9 +58,11 @@ def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False,
         result = commit(out, trace, summary, binary.parent / "trace.json")
         if timeline:
             jobs.replace(out / "trace_timeline.csv")
+        if params is not None:
+            os.replace(values, out / "params.txt")
         return result
     finally:
-        for p in (trace, summary, jobs):
+        for p in (trace, summary, jobs, values):
             if p.exists():
                 p.unlink()
 

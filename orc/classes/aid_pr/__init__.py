@@ -25,14 +25,10 @@ def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
 
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
     step_us = int(round(float(param_value(m, "step")) * 1e6))
-    return {"plant": "robot", "q0": [dbl(x) for x in floats(m, "q0")],
-            "qd0": [dbl(x) for x in floats(m, "qd0")],
-            "tau_max": [dbl(j.tau_max) for j in task.robot.joints], "step_us": step_us,
+    # q0, qd0 and the brake's bounds are run-time members (mc.p); the step is structural
+    return {"plant": "robot", "tau_max": [dbl(j.tau_max) for j in task.robot.joints], "step_us": step_us,
             "h": dbl(step_us * 1e-6), "rk4": boolean(param_value(m, "integrator") == "rk4"),
-            "brake_decel": [dbl(x) for x in floats(m, "brake_decel")],
-            "rest_speed": [dbl(x) for x in floats(m, "rest_speed")],
-            "diverge_speed": [dbl(x) for x in floats(m, "diverge_speed")], "brake_data": "brake_data",
-            **_pulse(m, step_us)}
+            "brake_data": "brake_data", "decel": "decel", **_pulse(m, step_us)}
 
 
 def _pulse(m: ir.Module, step_us: int) -> dict[str, Any]:
@@ -49,17 +45,21 @@ def _pulse(m: ir.Module, step_us: int) -> dict[str, Any]:
 UNIT = ClassUnit(
     "AID_PR", "plant",
     (PortSpec("Gamma", "in", "jointvec"), PortSpec("q", "out", "jointvec"), PortSpec("qd", "out", "jointvec")),
-    (ParamSpec("q0", "vector", "rad", size="dof"),
-     ParamSpec("qd0", "vector", "rad/s", default="zeros", size="dof"),
+    (ParamSpec("q0", "vector", "rad", size="dof", runtime="member"),
+     ParamSpec("qd0", "vector", "rad/s", default="zeros", size="dof", runtime="member"),
      ParamSpec("integrator", "word", default="rk4", words=("rk4", "euler")),
      ParamSpec("step", "scalar", "s", default=0.001, bound="positive"),
      # safe stop: |qdd_i| bound while braking; at rest below rest_speed on every joint
-     ParamSpec("brake_decel", "vector", "rad/s^2", default=per_joint(50.0, 5.0), size="dof", bound="positive"),
-     ParamSpec("rest_speed", "vector", "rad/s", default=per_joint(0.02, 0.002), size="dof", bound="positive"),
+     ParamSpec("brake_decel", "vector", "rad/s^2", default=per_joint(50.0, 5.0), size="dof", bound="positive",
+               runtime="member"),
+     ParamSpec("rest_speed", "vector", "rad/s", default=per_joint(0.02, 0.002), size="dof", bound="positive",
+               runtime="member"),
      # a run above this speed on any joint has diverged
-     ParamSpec("diverge_speed", "vector", "rad/s", default=per_joint(1e3, 1e2), size="dof", bound="positive"),
+     ParamSpec("diverge_speed", "vector", "rad/s", default=per_joint(1e3, 1e2), size="dof", bound="positive",
+               runtime="member"),
      # an external torque pulse (a simulated collision): `disturbance` on each joint from
-     # `disturbance_at` for `disturbance_duration`, in the plant's own time (s since it first moved)
+     # `disturbance_at` for `disturbance_duration`, in the plant's own time (s since it first moved);
+     # structural: the pulse's steps are constants of the generated plant
      ParamSpec("disturbance", "vector", "N*m", default="zeros", size="dof"),
      ParamSpec("disturbance_at", "scalar", "s", default=0.0, bound="nonnegative"),
      ParamSpec("disturbance_duration", "scalar", "s", default=0.0, bound="nonnegative")),

@@ -6,7 +6,7 @@ from typing import Any
 import numpy as np
 
 from ... import ir
-from ...codegen.names import dbl
+from ...codegen import runtime_params
 from ..base import ClassUnit, ParamSpec, PortSpec, floats, param_value
 from .start import check_start, start_frame
 from .trajectory import segments
@@ -29,20 +29,29 @@ def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
 
 
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
+    """The number of segments is structural; their coefficients (from the via frames and the
+    durations, trajectory.py) are a run-time block `M.trajectory`, in the order of
+    orc::TrajectorySE3::unpack: per segment t0, T, r[6], pc[3][6], A0 (row by row), u[3],
+    theta; then T_total."""
     via = [np.asarray(f, dtype=float) for f in param_value(m, "via")]
     dur = floats(m, "durations")
     segs = segments(via, dur, str(param_value(m, "interpolation")), str(param_value(m, "path")))
-    out = [{"t0": dbl(s.t0), "T": dbl(s.T), "r": [dbl(x) for x in s.r],
-            "pc": [[dbl(x) for x in row] for row in s.pc],
-            "A0": [dbl(x) for row in s.A0 for x in row], "u": [dbl(x) for x in s.u],
-            "theta": dbl(s.theta)} for s in segs]
-    k = {"nseg": len(segs), "segments": out, "T_total": dbl(sum(dur)), "traj_fn": "trajectory", "anchor": False}
+    block: list[float] = []
+    for s in segs:
+        block += [s.t0, s.T, *s.r, *(x for row in s.pc for x in row), *(x for row in s.A0 for x in row),
+                  *s.u, s.theta]
+    block.append(sum(dur))
+    mc.tunables.append(runtime_params.array(m.name, "trajectory", block,
+                                            f"segment coefficients from {m.name}.via and {m.name}.durations"))
+    k = {"nseg": len(segs), "traj": "traj", "block": mc.tunables[-1].member, "anchor": False}
     if param_value(m, "anchor") == "activation":
+        # Xs = FK(q0), from which the via frames are written: a run-time block as well (q0 is)
         Xs = start_frame(task, m)
-        k.update(anchor=True, Xs_R=[dbl(x) for row in Xs[:3, :3] for x in row], Xs_p=[dbl(x) for x in Xs[:3, 3]],
-                 A_R="anchor_R", A_p="anchor_p")
+        mc.tunables.append(runtime_params.array(
+            m.name, "anchor_start", [float(x) for x in Xs[:3, :3].ravel()] + [float(x) for x in Xs[:3, 3]],
+            f"the start frame of {m.name}'s via frames: R row by row, then p (m)"))
+        k.update(anchor=True, start=mc.tunables[-1].member, A_R="anchor_R", A_p="anchor_p")
     return k
-
 
 
 UNIT = ClassUnit(
@@ -50,7 +59,7 @@ UNIT = ClassUnit(
     (PortSpec("Rd", "out", "frame"), PortSpec("dRd", "out", "twist"),
      PortSpec("ddRd", "out", "twist", False), PortSpec("done", "out", "event", False),
      PortSpec("x", "in", "frame", False)),
-    (ParamSpec("via", "frames"), ParamSpec("durations", "vector", "s"),
+    (ParamSpec("via", "frames", runtime="derived"), ParamSpec("durations", "vector", "s", runtime="derived"),
      ParamSpec("interpolation", "word", default="auto", words=("auto", "quintic", "spline44", "spline434")),
      ParamSpec("path", "word", default="scalar", words=("scalar", "coordinates")),
      ParamSpec("anchor", "word", default="spec", words=("spec", "activation"))),
