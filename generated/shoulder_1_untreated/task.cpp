@@ -1055,22 +1055,24 @@ int main(int argc, char** argv) {
   if (!args.parse(argc, argv)) return 2;
   if (args.batch != nullptr) return run_batch(args);
   if (!isatty(2)) args.quiet = true;  // progress only on a terminal
-  orc::ParamText text(kParamsShape);
-  orc::ParamSet set;
-  std::size_t at = 0;
-  std::string error;
   auto S = std::make_unique<Sim>();
-  if (!text.load(args.params) || !text.block(at, set)) {
-    std::fprintf(stderr, "orc: error: parameter file '%s': %s\n", args.params, text.error().c_str());
-    return 2;
-  }
-  if (at != text.lines()) {
-    std::fprintf(stderr, "orc: error: parameter file '%s': line %zu: text after 'end'\n", args.params, at + 1);
-    return 2;
-  }
-  if (!load_params(*S, set, error)) {
-    std::fprintf(stderr, "orc: error: parameter file '%s': %s\n", args.params, error.c_str());
-    return 2;
+{  // --params FILE: the run's values, checked against the shape this binary was built for
+    orc::ParamText text(kParamsShape);
+    orc::ParamSet set;
+    std::size_t at = 0;
+    std::string error;
+    if (!text.load(args.params) || !text.block(at, set)) {
+      std::fprintf(stderr, "orc: error: parameter file '%s': %s\n", args.params, text.error().c_str());
+      return 2;
+    }
+    if (at != text.lines()) {
+      std::fprintf(stderr, "orc: error: parameter file '%s': line %zu: text after 'end'\n", args.params, at + 1);
+      return 2;
+    }
+    if (!load_params(*S, set, error)) {
+      std::fprintf(stderr, "orc: error: parameter file '%s': %s\n", args.params, error.c_str());
+      return 2;
+    }
   }
   return run_task(*S, args);
 }

@@ -21,7 +21,7 @@ import dataclasses
 
 from .. import ir
 from ..check_bounds import MOTION_MARGIN_US, run_end_us
-from ..codegen import names
+from ..codegen import names, runtime_params
 from ..codegen.context import build_context
 from ..codegen.model import TaskContext
 from ..esterel import ast as es
@@ -122,9 +122,10 @@ def _observers(task: ir.RobotTask) -> list[str]:
 
 
 def _fresh_decls(proc: Procedure) -> list[str]:
-    """A value-initialised copy of each observer, static (zero-filled storage, so the compiler
-    sees no uninitialised Eigen member), copied over the observer at its task's `run`."""
-    return [f"static const {names.module_class(n)} proc_fresh_{names.module_var(n)}{{}};  // state at `run`"
+    """A copy of each observer as the run starts (its run-time parameters loaded, its state
+    initial), copied over the observer at its task's `run` (a value-initialised copy would
+    lose the parameters the parameter file gave it)."""
+    return [f"const {names.module_class(n)} proc_fresh_{names.module_var(n)} = S.{names.module_var(n)};  // state at `run`"
             for t in proc.tasks for n in _observers(t)]
 
 
@@ -205,6 +206,10 @@ def procedure_context(proc: Procedure, merged: ir.RobotTask, timed: bool = False
     ctx.step_t_act = {m: f"t_act_{k}" for k, t in enumerate(proc.tasks) for m in _owned(t)}
     motions = sum(run_end_us(t)[0] - MOTION_MARGIN_US for t in proc.tasks)
     ctx.t_max_us = int(round(motions + MOTION_MARGIN_US * len(proc.tasks)))
+    # the run's time limit is a run-time slot (the parameter file): the procedure's, not the
+    # merged task's (its tasks run one after the other)
+    ctx.params = [runtime_params.time_limit(ctx.t_max_us) if p.key == runtime_params.TIME_LIMIT_KEY else p
+                  for p in ctx.params]
     return ctx
 
 

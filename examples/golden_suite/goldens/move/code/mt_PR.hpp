@@ -5,13 +5,22 @@ struct MT_PR {
   Robot::Vec in_Gamma{};  // in Gamma
   Robot::Vec out_q{};  // out q
   Robot::Vec out_qd{};  // out qd
+  Eigen::Matrix<double, 4, 1> p_brake_decel{};  // run-time: brake_decel (rad/s^2), parameter file key PR.brake_decel
+  Eigen::Matrix<double, 4, 1> p_diverge_speed{};  // run-time: diverge_speed (rad/s), parameter file key PR.diverge_speed
+  Eigen::Matrix<double, 4, 1> p_q0{};  // run-time: q0 (rad), parameter file key PR.q0
+  Eigen::Matrix<double, 4, 1> p_qd0{};  // run-time: qd0 (rad/s), parameter file key PR.qd0
+  Eigen::Matrix<double, 4, 1> p_rest_speed{};  // run-time: rest_speed (rad/s), parameter file key PR.rest_speed
   orc::Plant<Robot> robot{};
   Robot::Data brake_data{};
+  std::array<double, Robot::nq> decel{};  // rad/s^2 or m/s^2: the brake's bounds
 
   void init() noexcept {
     robot.configure({ 60.0, 30.0, 200.0, 5.0 });
-    robot.q << 0.3, 0.5, 0.05, 0.0;
-    robot.qd << 0.0, 0.0, 0.0, 0.0;
+    robot.q = p_q0;
+    robot.qd = p_qd0;
+  }
+  void params_loaded() noexcept {
+    for (int i = 0; i < Robot::nq; ++i) decel[i] = p_brake_decel(i);
   }
   /// Outputs at the current instant: the robot's measured state.
   void sample() noexcept {
@@ -24,22 +33,19 @@ struct MT_PR {
   void advance(const Robot::Vec& tau) noexcept { robot.step(tau, 0.001, true); }
   /// Safe stop: the brake command for a command period h (s), per-joint deceleration bounds.
   void brake(double h, Robot::Vec& tau) noexcept {
-    static constexpr std::array<double, Robot::nq> decel{ 50.0, 50.0, 5.0, 50.0 };  // rad/s^2 or m/s^2
     orc::brake_torque<Robot>(robot.q, robot.qd, decel, h, brake_data, tau);
   }
   /// Every joint slower than its rest speed.
   bool at_rest() const noexcept {
-    static constexpr std::array<double, Robot::nq> rest{ 0.02, 0.02, 0.002, 0.02 };  // rad/s or m/s
-    for (int i = 0; i < Robot::nq; ++i)
-      if (!(std::fabs(robot.qd(i)) < rest[i])) return false;
+    for (int i = 0; i < Robot::nq; ++i)  // rad/s or m/s
+      if (!(std::fabs(robot.qd(i)) < p_rest_speed(i))) return false;
     return true;
   }
   /// A non-finite state, or a joint faster than its divergence speed.
   bool diverged() const noexcept {
-    static constexpr std::array<double, Robot::nq> lim{ 1000.0, 1000.0, 100.0, 1000.0 };  // rad/s or m/s
     if (!robot.q.allFinite() || !robot.qd.allFinite()) return true;
-    for (int i = 0; i < Robot::nq; ++i)
-      if (std::fabs(robot.qd(i)) > lim[i]) return true;
+    for (int i = 0; i < Robot::nq; ++i)  // rad/s or m/s
+      if (std::fabs(robot.qd(i)) > p_diverge_speed(i)) return true;
     return false;
   }
 };

@@ -7,18 +7,26 @@ struct MT_TG {
   Robot::Vec out_dqr{};  // out dqr
   Robot::Vec out_ddqr{};  // out ddqr
   bool out_done{};  // out done
+  std::array<double, 7> p_trajectory{};  // run-time: via configurations and durations of TG, parameter file key TG.trajectory
   std::array<bool, 1> ev{};  // TG.done
   Robot::Vec start{};  // configuration at activation (rad, m for prismatic joints)
   // Via configurations (rad, m for prismatic joints); segment k starts at kT0[k] s after
   // activation and lasts kT[k] s, from via k-1 (the configuration at activation for k = 0).
-  static constexpr std::array<std::array<double, Robot::nq>, 1> kVia{ {
-    { 0.5, 0.7, 0.08, 0.3 }
-  } };
-  static constexpr std::array<double, 1> kT0{ 0.0 };  // s
-  static constexpr std::array<double, 1> kT{ 0.3 };  // s
-  static constexpr double kTotal = 0.3;  // s, end of the motion
+  std::array<std::array<double, Robot::nq>, 1> kVia{};
+  std::array<double, 1> kT0{};  // s
+  std::array<double, 1> kT{};  // s
+  double kTotal = 0.0;  // s, end of the motion
 
-  static Robot::Vec via(int k) noexcept { return Eigen::Map<const Robot::Vec>(kVia[k].data()); }
+  void params_loaded() noexcept {  // from the run-time block: via rows, t0, T, total
+    const double* b = p_trajectory.data();
+    for (auto& row : kVia)
+      for (double& x : row) x = *b++;
+    for (double& x : kT0) x = *b++;
+    for (double& x : kT) x = *b++;
+    kTotal = *b;
+  }
+
+  Robot::Vec via(int k) const noexcept { return Eigen::Map<const Robot::Vec>(kVia[k].data()); }
 
   /// Rest-to-rest quintic from a to b at tau in [0, 1] of a segment of T s.
   void segment(const Robot::Vec& a, const Robot::Vec& b, double tau, double T) noexcept {

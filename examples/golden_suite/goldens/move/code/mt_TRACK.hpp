@@ -4,8 +4,8 @@
 struct MT_TRACK {
   orc::Frame in_x{};  // in x
   orc::Frame in_xd{};  // in xd
-  double p_max_ori_err = 0.05;  // tunable: max_ori_err (rad)
-  double p_max_pos_err = 0.005;  // tunable: max_pos_err (m)
+  double p_max_ori_err{};  // run-time: max_ori_err (rad), parameter file key TRACK.max_ori_err
+  double p_max_pos_err{};  // run-time: max_pos_err (m), parameter file key TRACK.max_pos_err
   std::array<bool, 1> ev{};  // track_err
   bool outside_bound = false;
 

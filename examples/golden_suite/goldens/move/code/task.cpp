@@ -6,14 +6,20 @@
 // trace row at trace instants (every 1000 us), then advance the plant to the
 // next instant (torques held).
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
 #include <unistd.h>
 
 #include "robot_scara_rrpr.hpp"
 #include "orc/csv.hpp"
 #include "orc/faults.hpp"
+#include "orc/params.hpp"
 #include "orc/plant.hpp"
 #include "orc/run.hpp"
 #include "orc/sched.hpp"
@@ -74,9 +80,39 @@ struct Sim {
   ATR_Move atr{};
   orc::CsvWriter trace{};
   orc::CsvWriter aux{};
+  orc::Micros t_limit_us{};  // the run's time limit (us), from the parameter file
 };
 
-Sim g_sim;
+constexpr const char* kParamsShape = "ac935ff2ce310e77";  // the parameter file this binary reads
+
+/// The run-time parameters (orc/codegen/runtime_params.py), in the file's order.
+bool load_params(Sim& S, const orc::ParamSet& set, std::string& error) {
+  orc::ParamReader r(set);
+  bool ok = true;
+  ok = ok && r.micros("run.time_limit", S.t_limit_us);
+  ok = ok && r.array("TG.trajectory", S.m_TG.p_trajectory);
+  ok = ok && r.matrix("CO.Kd", S.m_CO.p_Kd);
+  ok = ok && r.matrix("CO.Kp", S.m_CO.p_Kp);
+  ok = ok && r.matrix("PR.brake_decel", S.m_PR.p_brake_decel);
+  ok = ok && r.matrix("PR.diverge_speed", S.m_PR.p_diverge_speed);
+  ok = ok && r.matrix("PR.q0", S.m_PR.p_q0);
+  ok = ok && r.matrix("PR.qd0", S.m_PR.p_qd0);
+  ok = ok && r.matrix("PR.rest_speed", S.m_PR.p_rest_speed);
+  ok = ok && r.scalar("PREC.eps", S.m_PREC.p_eps);
+  ok = ok && r.scalar("PREC.start_at", S.m_PREC.p_start_at);
+  ok = ok && r.scalar("TRACK.max_ori_err", S.m_TRACK.p_max_ori_err);
+  ok = ok && r.scalar("TRACK.max_pos_err", S.m_TRACK.p_max_pos_err);
+  ok = r.done() && ok;
+  orc::after_params(S.m_TG);
+  orc::after_params(S.m_CO);
+  orc::after_params(S.m_KIN);
+  orc::after_params(S.m_KINR);
+  orc::after_params(S.m_PR);
+  orc::after_params(S.m_PREC);
+  orc::after_params(S.m_TRACK);
+  if (!ok) error = r.error();
+  return ok;
+}
 
 const char* const kColumnNames[kColumns] = {
   "t",
@@ -171,8 +207,8 @@ const char* const kEventNames[kEvents] = {
 };
 
 /// Values of the trace row at instant t (in the order of kColumnNames).
-void trace_row(orc::Micros t, const Robot::Vec& tau_applied, std::array<double, kColumns>& row) noexcept {
-  auto& S = g_sim;
+void trace_row(Sim& S, orc::Micros t, const Robot::Vec& tau_applied,
+               std::array<double, kColumns>& row) noexcept {
   row[0] = orc::seconds(t);
   row[1] = S.m_PR.out_q(0);
   row[2] = S.m_PR.out_q(1);
@@ -201,8 +237,7 @@ void trace_row(orc::Micros t, const Robot::Vec& tau_applied, std::array<double, 
 }
 
 /// The probe trace (--aux): every output port of every module.
-void probe_row(orc::Micros t, orc::CsvWriter& w) noexcept {
-  auto& S = g_sim;
+void probe_row(Sim& S, orc::Micros t, orc::CsvWriter& w) noexcept {
   w.num(orc::seconds(t));
   w.num(S.m_TG.out_qr(0));
   w.num(S.m_TG.out_qr(1));
@@ -291,13 +326,8 @@ bool write_summary(const char* path, const char* end_reason, double t_end, orc::
   return j.close();
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  orc::SimArgs args;
-  if (!args.parse(argc, argv)) return 2;
-  if (!isatty(2)) args.quiet = true;  // progress only on a terminal
-  auto& S = g_sim;
+/// One run from the parameters already loaded into S: its trace and summary (0 ok, 3: a file).
+int run_task(Sim& S, const orc::SimArgs& args) noexcept {
   S.m_PR.init();
   S.atr.reset();
   if (!S.trace.open(args.trace)) {
@@ -467,20 +497,20 @@ int main(int argc, char** argv) {
       faults.saturation(cmd, tau_applied, active);
     }
     const bool trace_instant = orc::released(t, 1000, 0);
-    if (t >= 2300000 || (args.t_max_us >= 0 && t >= args.t_max_us)) ended = true;
+    if (t >= S.t_limit_us || (args.t_max_us >= 0 && t >= args.t_max_us)) ended = true;
     if (trace_instant || ended) {  // trace instant (the command's period), or the last instant
       if (braking && trace_instant) {
         S.m_PR.brake(0.001, tau_brake);
         if (S.m_PR.at_rest()) ended = true;
       }
-      trace_row(t, tau_applied, row);
+      trace_row(S, t, tau_applied, row);
       if (active) metrics.update(row.data());
       auto& w = S.trace;
       for (int i = 0; i < kColumns; ++i) w.num(row[i]);
       w.str(S.atr.state_name());
       w.str(events.c_str());
       w.end_row();
-      if (aux) probe_row(t, S.aux);
+      if (aux) probe_row(S, t, S.aux);
       if (args.max_trace_bytes >= 0 && w.bytes() > args.max_trace_bytes) {
         end_reason = "trace_limit";  // the trace-size cap (orc/sim/bounds.py): rows kept up to here
         ended = true;
@@ -512,4 +542,75 @@ int main(int argc, char** argv) {
     return 3;
   }
   return 0;
+}
+/// --batch: every run of the table on args.jobs threads, one state per run (no shared mutable
+/// state: a run's files and its state are its own; the next run's index is the only shared datum).
+int run_batch(const orc::SimArgs& args) {
+  orc::ParamText text(kParamsShape);
+  std::vector<orc::ParamSet> sets;
+  std::vector<long> index;
+  std::vector<bool> traced;
+  if (!text.load(args.batch) || !text.batch(sets, index, traced)) {
+    std::fprintf(stderr, "orc: error: batch table '%s': %s\n", args.batch, text.error().c_str());
+    return 2;
+  }
+  for (std::size_t i = 0; i < sets.size(); ++i) {  // every run's parameters checked before any runs
+    auto scratch = std::make_unique<Sim>();
+    std::string error;
+    if (!load_params(*scratch, sets[i], error)) {
+      std::fprintf(stderr, "orc: error: batch table '%s', run %ld: %s\n", args.batch, index[i], error.c_str());
+      return 2;
+    }
+  }
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> failed{0};
+  auto worker = [&]() {
+    for (std::size_t i = next++; i < sets.size(); i = next++) {
+      const std::string base = std::string(args.out) + "/" + std::to_string(index[i]);
+      const std::string trace = traced[i] ? base + ".trace.csv" : std::string("/dev/null");
+      const std::string summary = base + ".summary.json";
+      orc::SimArgs one = args;
+      one.trace = trace.c_str();
+      one.summary = summary.c_str();
+      one.aux = nullptr;
+      one.quiet = true;
+      auto S = std::make_unique<Sim>();  // a fresh state per run
+      std::string error;
+      if (!load_params(*S, sets[i], error) || run_task(*S, one) != 0) ++failed;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 1; k < args.jobs && k < static_cast<int>(sets.size()); ++k) pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool) th.join();
+  return failed.load() == 0 ? 0 : 3;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  orc::SimArgs args;
+  if (!args.parse(argc, argv)) return 2;
+  if (args.batch != nullptr) return run_batch(args);
+  if (!isatty(2)) args.quiet = true;  // progress only on a terminal
+  auto S = std::make_unique<Sim>();
+{  // --params FILE: the run's values, checked against the shape this binary was built for
+    orc::ParamText text(kParamsShape);
+    orc::ParamSet set;
+    std::size_t at = 0;
+    std::string error;
+    if (!text.load(args.params) || !text.block(at, set)) {
+      std::fprintf(stderr, "orc: error: parameter file '%s': %s\n", args.params, text.error().c_str());
+      return 2;
+    }
+    if (at != text.lines()) {
+      std::fprintf(stderr, "orc: error: parameter file '%s': line %zu: text after 'end'\n", args.params, at + 1);
+      return 2;
+    }
+    if (!load_params(*S, set, error)) {
+      std::fprintf(stderr, "orc: error: parameter file '%s': %s\n", args.params, error.c_str());
+      return 2;
+    }
+  }
+  return run_task(*S, args);
 }

@@ -8,9 +8,17 @@ struct MT_CO {
   Robot::Vec in_dqr{};  // in dqr
   Robot::Vec in_ddqr{};  // in ddqr
   Robot::Vec out_Gamma{};  // out Gamma
+  Eigen::Matrix<double, 4, 1> p_Kd{};  // run-time: Kd (1/s), parameter file key CO.Kd
+  Eigen::Matrix<double, 4, 1> p_Kp{};  // run-time: Kp (1/s^2), parameter file key CO.Kp
   // Gains per joint: 1/s^2 and 1/s (they scale a joint acceleration, rad/s^2 or m/s^2).
-  static constexpr std::array<double, Robot::nq> kKp{ 400.0, 400.0, 400.0, 400.0 };
-  static constexpr std::array<double, Robot::nq> kKd{ 40.0, 40.0, 40.0, 40.0 };
+  std::array<double, Robot::nq> kKp{}, kKd{};  // the run-time gains, per joint
+
+  void params_loaded() noexcept {
+    for (int i = 0; i < Robot::nq; ++i) {
+      kKp[i] = p_Kp(i);
+      kKd[i] = p_Kd(i);
+    }
+  }
   Robot::Data data{};
   Robot::Mat M{};
   Robot::Vec N{};

@@ -16,13 +16,15 @@ inline std::size_t& alloc_count() noexcept {
 }
 }  // namespace orc
 
-void* operator new(std::size_t n) {
+// Not inlined: GCC would see malloc in new and free in delete at a call site and warn
+// (-Wmismatched-new-delete), though the pair is consistent.
+[[gnu::noinline]] void* operator new(std::size_t n) {
   if (orc::alloc_counting()) ++orc::alloc_count();
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void* operator new[](std::size_t n) { return operator new(n); }
+[[gnu::noinline]] void operator delete(void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete[](void* p) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+[[gnu::noinline]] void operator delete[](void* p, std::size_t) noexcept { std::free(p); }

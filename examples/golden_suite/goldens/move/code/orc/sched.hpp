@@ -59,13 +59,20 @@ class EventList {
   std::size_t len_ = 0;
 };
 
-/// Command line of a generated simulator: --trace F --summary F [--aux F] [--quiet]
+/// Command line of a generated simulator: --params F --trace F --summary F [--aux F] [--quiet]
 /// [--t-max SECONDS] (an earlier time limit than the task's own; end reason `time_limit`)
-/// [--max-trace-bytes N] (end reason `trace_limit` past N bytes) [--inject SPEC] (faults.hpp).
+/// [--max-trace-bytes N] (end reason `trace_limit` past N bytes) [--inject SPEC] (faults.hpp)
+/// [--timeline F] [--seed N] (a timed simulation, docs/timing.md);
+/// or --batch TABLE --out DIR [--jobs N]: every run of the table (orc/codegen/runtime_params.py)
+/// on N threads, DIR/<index>.summary.json per run, DIR/<index>.trace.csv for the runs marked.
 struct SimArgs {
+  const char* params = nullptr;
   const char* trace = "trace.csv";
   const char* summary = "summary.json";
   const char* aux = nullptr;
+  const char* batch = nullptr;
+  const char* out = ".";
+  int jobs = 1;
   bool quiet = false;
   Micros t_max_us = -1;  // -1: the task's own limit only
   const char* timeline = nullptr;  // timed simulation: one row per job (orc/timing, docs/timing.md)
@@ -75,7 +82,11 @@ struct SimArgs {
   bool parse(int argc, char** argv) noexcept {
     for (int i = 1; i < argc; ++i) {
       const bool has = i + 1 < argc;
-      if (!std::strcmp(argv[i], "--trace") && has) trace = argv[++i];
+      if (!std::strcmp(argv[i], "--params") && has) params = argv[++i];
+      else if (!std::strcmp(argv[i], "--batch") && has) batch = argv[++i];
+      else if (!std::strcmp(argv[i], "--out") && has) out = argv[++i];
+      else if (!std::strcmp(argv[i], "--jobs") && has) jobs = std::atoi(argv[++i]);
+      else if (!std::strcmp(argv[i], "--trace") && has) trace = argv[++i];
       else if (!std::strcmp(argv[i], "--summary") && has) summary = argv[++i];
       else if (!std::strcmp(argv[i], "--aux") && has) aux = argv[++i];
       else if (!std::strcmp(argv[i], "--quiet")) quiet = true;
@@ -85,11 +96,17 @@ struct SimArgs {
       else if (!std::strcmp(argv[i], "--max-trace-bytes") && has && bytes_arg(argv[++i], max_trace_bytes)) continue;
       else if (!std::strcmp(argv[i], "--inject") && has && inject.parse(argv[++i])) continue;
       else {
-        std::fprintf(stderr, "usage: %s [--trace F] [--summary F] [--aux F] [--quiet] [--t-max S] "
-                     "[--timeline F] [--seed N] [--max-trace-bytes N] [--inject SPEC]\n", argv[0]);
+        std::fprintf(stderr, "usage: %s --params F [--trace F] [--summary F] [--aux F] [--quiet] [--t-max S] "
+                             "[--timeline F] [--seed N] [--max-trace-bytes N] [--inject SPEC]\n"
+                             "       %s --batch TABLE --out DIR [--jobs N] [--t-max S]\n", argv[0], argv[0]);
         return false;
       }
     }
+    if (params == nullptr && batch == nullptr) {
+      std::fprintf(stderr, "orc: error: %s needs --params FILE (orc writes it) or --batch TABLE\n", argv[0]);
+      return false;
+    }
+    if (jobs < 1 || jobs > 256) jobs = 1;
     return true;
   }
 
