@@ -1,4 +1,4 @@
-"""Progress of long steps (a C++ build): a tqdm line on the terminal, nothing when piped.
+"""Progress of long steps (a C++ build, a batch of runs): a tqdm line on the terminal, nothing when piped.
 
 Shown only when the process's real standard error is a terminal (not `TERM=dumb`): a log, a
 pipe or a CI job gets no progress text. tqdm writes carriage returns, which orc's guarded
@@ -13,7 +13,7 @@ import sys
 import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
-from typing import TextIO
+from typing import Any, TextIO
 
 from . import terminal
 
@@ -61,3 +61,12 @@ def elapsed(label: str, enabled: bool = True) -> Iterator[None]:
         stop.set()
         ticker.join()
         bar.close()
+
+
+def counter(total: int, unit: str) -> Any:
+    """A tqdm bar counting `total` items of `unit` (a batch of runs) on the terminal; a disabled
+    one (update/close do nothing) when progress is not wanted."""
+    from tqdm import tqdm
+
+    stream = _stream()
+    return tqdm(total=total, unit=unit, file=stream, disable=not wanted(stream), leave=False)

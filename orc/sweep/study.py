@@ -8,7 +8,6 @@ sweep.csv, sweep.json and the figures and returns the best row.
 from __future__ import annotations
 
 import json
-import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -104,10 +103,9 @@ def chunks(plan: Plan, opt: Options, workers: int) -> list[Chunk]:
 
 
 def _progress(total: int) -> Any:
-    from tqdm import tqdm
+    from ..progress import counter  # the terminal's progress line, nothing when piped
 
-    stream = getattr(sys.stderr, "_inner", sys.stderr)  # tqdm's \r must reach the terminal (orc/terminal.py)
-    return tqdm(total=total, unit="run", file=stream, disable=not stream.isatty(), leave=False)
+    return counter(total, "run")
 
 
 def execute(plan: Plan, opt: Options, binary: Path, out: Path,
