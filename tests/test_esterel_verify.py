@@ -91,7 +91,7 @@ def test_cmd_verify_prints_report_and_exit_code(monkeypatch, capsys):
     good, bad = make_task(name="Good"), make_task(name="Bad", extra=("forgotten",))
     # the front end is imported statically by orc.esterel.cli: replace its loader there
     monkeypatch.setattr("orc.esterel.cli.load_program",
-                        lambda path, overrides=(), root=None: (ir.Program((), (good, bad)), {}))
+                        lambda path, overrides=(), root=None, robots=(): (ir.Program((), (good, bad)), {}))
     from orc.cli import main
 
     assert main(["verify", "spec.rt", "--task", "Good"]) == 0

@@ -85,7 +85,7 @@ def test_run_restarts_the_task_observers():
     cpp = compile_file(str(ROOT / RETRY)).files["task.cpp"]
     block = cpp[cpp.index("output_Retry_Run()"):]
     assert "S.m_Retry_LIM = proc_fresh_m_Retry_LIM;" in block[:block.index("}")]
-    assert "static const MT_Retry_LIM proc_fresh_m_Retry_LIM{};" in cpp
+    assert "const MT_Retry_LIM proc_fresh_m_Retry_LIM = S.m_Retry_LIM;" in cpp
 
 
 def test_verify_cli_exit_status():

@@ -84,7 +84,9 @@ def test_a_changed_gain_names_the_column_and_its_first_instant(changed: tuple[Pa
     m = re.search(r"goldens/move/trace\.csv: column (\w+) \((\w+)\) beyond tolerance from t = ([0-9.e-]+) s", out)
     assert m, out
     assert float(m.group(3)) > 0  # both runs start from q0 at rest: the first row agrees
-    assert "largest deviation" in out and "goldens/move/code/mt_CO.hpp: generated file mt_CO.hpp changed" in out
+    # the gain is a run-time parameter (docs/simulation.md): its value file changes, not the C++
+    assert "largest deviation" in out and "goldens/move/code/params.txt: generated file params.txt changed" in out
+    assert "mt_CO.hpp" not in out
 
 
 def test_the_report_holds_plots_a_summary_and_the_code_diff(changed: tuple[Path, int, str]) -> None:
@@ -93,7 +95,7 @@ def test_the_report_holds_plots_a_summary_and_the_code_diff(changed: tuple[Path,
     assert "column q1 (rad)" in (report / "summary.txt").read_text()
     png = (report / "q1.png").read_bytes()
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 5000
-    diff = (report / "goldens__move__code__mt_CO.hpp.diff").read_text()
+    diff = (report / "goldens__move__code__params.txt.diff").read_text()
     assert "-" in diff and re.search(r"^\+.*300", diff, re.M) and re.search(r"^-.*400", diff, re.M)
     suite = ET.parse(d / "junit.xml").getroot().find("testsuite")
     assert suite is not None and suite.get("tests") == "2" and suite.get("failures") == "2"

@@ -105,7 +105,9 @@ def test_timing_specs_are_the_generated_ones_and_check() -> None:
         path = study_timing.spec_path(exp)
         assert path.read_text() == study_timing.spec_text(exp), \
             f"{path} is stale: run scripts/study_timing.py --write-specs"
-    specs = sorted(str(p.relative_to(ROOT)) for p in (ROOT / "specs" / "studies").glob("*.rt"))
+    # study_timing's own specs (specs/studies/timing_implementation.rt, of scripts/study_implementation.py,
+    # overloads a processor on purpose: its warnings are the point)
+    specs = sorted(str(study_timing.spec_path(e).relative_to(ROOT)) for e in study_timing.EXPS)
     assert specs
     proc = subprocess.run([sys.executable, "-m", "orc", "check", *specs], cwd=ROOT,
                           capture_output=True, text=True)

@@ -13,6 +13,8 @@ from pathlib import Path
 import pytest
 from sim_runs import ROOT
 
+from orc.sim.cache import FRONT
+
 SPEC = "specs/shoulder_2.rt"
 
 
@@ -42,7 +44,9 @@ def test_a_bad_study_is_refused_before_anything_runs(tmp_path: Path, grid: list[
     r = _orc([*grid, "-o", str(tmp_path / "out")], cache)
     assert r.returncode == 1 and "orc: error:" in r.stderr and message in r.stderr, r.stderr
     assert "Traceback" not in r.stderr
-    assert not cache.exists() and not (tmp_path / "out").exists()  # nothing built, nothing written
+    # nothing built (the front end's own caches, grammar/ and jinja/, may be), nothing written
+    built = [p.name for p in cache.iterdir() if p.name not in FRONT] if cache.exists() else []
+    assert built == [] and not (tmp_path / "out").exists()
 
 
 def test_every_error_is_reported_at_once(tmp_path: Path) -> None:

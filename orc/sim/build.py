@@ -30,18 +30,22 @@ from .cache import cache_root
 LAYOUT = "\ncache layout 2: manifest.json"  # in the key: entries of another layout never meet
 # Generated files a build does not read: the run-time values (orc/codegen/runtime_params.py) and
 # the context printed for review. Left out of the key, so that a run-time value never rebuilds.
-NOT_BUILT = (PARAMS_FILE, "context.json")
+# trace.json describes a run (units, and the values of the parameters its figures name): it is
+# written into each run's folder from the program's own files, not from the cache entry.
+NOT_BUILT = (PARAMS_FILE, "context.json", "trace.json")
 
 
 class Binary(PosixPath):
     """A built simulator (its path in the cache) with the parameter file text it runs with
-    (`params`: the values of the program it was built from; orc.sim.run.simulate writes it)."""
+    (`params`: the values of the program it was built from; orc.sim.run.simulate writes it) and
+    that program's trace description (`described`: trace.json's text)."""
 
     params: str | None = None
+    described: str | None = None
 
-    def with_params(self, text: str | None) -> Binary:
+    def with_params(self, text: str | None, described: str | None = None) -> Binary:
         out = Binary(self)
-        out.params = text
+        out.params, out.described = text, described
         return out
 
 
@@ -87,7 +91,7 @@ def build(files: dict[str, str], tc: Toolchain | None = None,
           progress: bool = True) -> tuple[Binary, bool]:
     """(the binary with its parameter file text, True when it was reused from the cache);
     `progress`: show the build's time on a terminal (orc/progress.py; never when piped)."""
-    params = files.get(PARAMS_FILE)
+    params, described = files.get(PARAMS_FILE), files.get("trace.json")
     files = build_inputs(files)
     tc = tc or toolchain()
     pre = precompiled.enabled()
@@ -98,7 +102,7 @@ def build(files: dict[str, str], tc: Toolchain | None = None,
     try:
         with cache.entry_lock(root, key):  # a concurrent build of the same code waits, then reuses
             path, reused = _reuse_or_make(files, tc, key, root, progress, pre)
-            return Binary(path).with_params(params), reused
+            return Binary(path).with_params(params, described), reused
     except OSError as err:  # _make reports its own; this is the cache folder itself
         raise BuildError(f"cannot use the build cache '{root}': {err.strerror or err}") from None
 

@@ -55,7 +55,8 @@ def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False,
             raise RunError(f"the simulator exited with status {proc.returncode}"
                            + (f": {proc.stderr.strip()}" if proc.stderr else ""))
         # trace.json: the columns' units, written by the generator beside the binary
-        result = commit(out, trace, summary, binary.parent / "trace.json")
+        described = getattr(binary, "described", None)  # trace.json of the program built
+        result = commit(out, trace, summary, described if described is not None else binary.parent / "trace.json")
         if timeline:
             jobs.replace(out / "trace_timeline.csv")
         if params is not None:

@@ -12,7 +12,8 @@ def add_parser(sub: Any, command: Any, set_help: str, root: Any) -> None:
     s = command(sub, "sweep", "a study of a robot task over its run-time parameters (built once)", EXAMPLE)
     s.add_argument("file", metavar="SPEC", help="the spec")
     s.add_argument("--grid", action="append", default=[], metavar="M.P=A:B:N|M.P=V1,V2",
-                   help="an axis: N values from A to B, or a list (values as in the spec: 200ms, 0.01; repeatable)")
+                   help="an axis: N values from A to B, or a list (values as in the spec: 200ms, 0.01; "
+                        "repeatable; default: none, at least one --grid or --random)")
     s.add_argument("--random", type=int, default=0, metavar="N",
                    help="N random draws over the axes' ranges instead of the grid (default: the grid)")
     s.add_argument("--seed", type=int, default=0, help="seed of --random (default: 0)")
