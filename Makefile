@@ -24,7 +24,8 @@ system-packages:
 	  command -v chromedriver >/dev/null || missing="$$missing chromium-driver"; \
 	  if [ -n "$$missing" ]; then \
 	    if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null; then \
-	      apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; \
+	      { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; } || \
+	        echo "orc: could not install$$missing: the tests that need them are skipped"; \
 	    else echo "orc: for orc graph and the report test, install:$$missing"; fi; \
 	  fi
 
