@@ -39,7 +39,10 @@ def test_handled_overload_is_a_warning(tmp_path: Path) -> None:
     got = check(tmp_path, "timing { CO: period 10 ms, duration 11 ms, priority 1; }\n"
                           "exception CO.deadline_miss : T3;")
     assert got and all(sev == "WARNING" for sev, _ in got)
-    assert got[0][1].startswith("'CO' is not schedulable on 'cpu0': its worst-case response time reaches 11090 us")
+    # one warning per module below CO as well; the diagnostics are sorted by file, and which file
+    # sorts first (this temporary one or the repository's template) depends on where they lie
+    co = [m for _, m in got if m.startswith("'CO' ")]
+    assert len(co) == 1 and co[0].startswith("'CO' is not schedulable on 'cpu0': its worst-case response time reaches 11090 us")
 
 
 def test_latency_above_its_bound_is_a_warning(tmp_path: Path) -> None:
