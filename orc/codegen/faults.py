@@ -20,9 +20,19 @@ from . import names
 from .model import EventHook, ModuleContext, PlantContext
 
 
+def _merged_fault(task: ir.RobotTask, name: str, fault: str) -> bool:
+    """`name` is a task's `fault` in a procedure's merged task (`TASK_orc_nan`, with modules
+    `TASK_M`: orc/procedure/codegen.py); a spec event that merely ends in `_orc_nan` is not."""
+    prefix = name[:-len(fault)]
+    return name.endswith("_" + fault) and any(m.name.startswith(prefix) for m in task.modules if m.role != "plant")
+
+
 def fault_event_names(task: ir.RobotTask) -> list[str]:
-    """The fault events of the task (names with orc's reserved prefix), for the event table."""
-    return [e.name for e in task.events if e.name.startswith("orc_")]
+    """The fault events of the task (names with orc's reserved prefix, in a procedure's merged
+    task with its tasks' prefixes), for the event table."""
+    faults = {NAN, SATURATION, VELOCITY, TRACKING} | {e for m in task.modules for e, _ in unit_of(m.cls).faults}
+    return [e.name for e in task.events
+            if e.name.startswith("orc_") or any(_merged_fault(task, e.name, f) for f in faults)]
 
 
 def port_table(task: ir.RobotTask, mods: dict[str, ModuleContext]) -> list[tuple[str, str, str]]:
@@ -36,19 +46,21 @@ def _first(table: list[tuple[str, str, str]], module: str) -> tuple[int, list[st
     return (rows[0][0] if rows else -1), [expr for _, expr in rows]
 
 
-def raised(event_index: dict[str, int], fault: str, module: str | None = None) -> list[str]:
+def raised(task: ir.RobotTask, event_index: dict[str, int], fault: str, module: str | None = None) -> list[str]:
     """The events a guard of `module` (None: of the plant, shared) raises for `fault`: the fault
-    itself in a task; in a procedure's merged task, where each task's events carry its prefix
-    (`TASK_orc_nan`, orc/procedure/codegen.py), the module's own task's event, and for the plant
-    every task's (only the task that runs listens)."""
+    itself in a task; in a procedure's merged task, where each task's events and modules carry
+    its prefix (`TASK_orc_nan`, `TASK_M`: orc/procedure/codegen.py), the module's own task's
+    event, and for the plant every task's (only the task that runs listens)."""
     if fault in event_index:
         return [fault]
-    prefixed = [e for e in event_index if e.endswith("_" + fault)]
-    return [e for e in prefixed if module is None or module.startswith(e[:-len(fault)])]
+    return [e for e in event_index if _merged_fault(task, e, fault)
+            and (module is None or module.startswith(e[:-len(fault)]))]
 
 
-def _hooks(cond: str, fault: str, event_index: dict[str, int], module: str | None) -> list[EventHook]:
-    return [EventHook(cond, names.ident(e, "event"), e, event_index[e]) for e in raised(event_index, fault, module)]
+def _hooks(cond: str, fault: str, event_index: dict[str, int], module: str | None,
+           task: ir.RobotTask) -> list[EventHook]:
+    return [EventHook(cond, names.ident(e, "event"), e, event_index[e])
+            for e in raised(task, event_index, fault, module)]
 
 
 def step_hooks(task: ir.RobotTask, m: ir.Module, mc: ModuleContext, table: list[tuple[str, str, str]],
@@ -57,13 +69,13 @@ def step_hooks(task: ir.RobotTask, m: ir.Module, mc: ModuleContext, table: list[
     out: list[EventHook] = []
     first, exprs = _first(table, m.name)
     if exprs:
-        out += _hooks(f"faults.nonfinite(t, {first}, {', '.join(exprs)})", NAN, event_index, m.name)
+        out += _hooks(f"faults.nonfinite(t, {first}, {', '.join(exprs)})", NAN, event_index, m.name, task)
     for event, member in unit_of(m.cls).faults:
-        out += _hooks(f"S.{mc.var}.{member}", event, event_index, m.name)
+        out += _hooks(f"S.{mc.var}.{member}", event, event_index, m.name, task)
     for k, lim in enumerate(task.limits.tracking):
         if lim.module == m.name:
             cond = f"faults.tracking({k}, S.{mc.var}.{mc.io[lim.port]}, {names.dbl(lim.bound)})"
-            out += _hooks(cond, TRACKING, event_index, m.name)
+            out += _hooks(cond, TRACKING, event_index, m.name, task)
     return out
 
 
@@ -73,19 +85,26 @@ def fault_context(task: ir.RobotTask, mods: dict[str, ModuleContext], plant: Pla
     """What task.cpp.j2 reads: the guard object, the per-instant statements and hooks."""
     first, exprs = _first(table, plant.name)
     after_sample = [f"faults.sensors(t, {first}, {', '.join(exprs)});"] if exprs else []
-    instant = _hooks(f"faults.nonfinite(t, {first}, {', '.join(exprs)})", NAN, event_index, None) if exprs else []
+    instant = _hooks(f"faults.nonfinite(t, {first}, {', '.join(exprs)})", NAN, event_index, None, task) if exprs else []
     lim = task.limits
     if lim.velocity is not None:
-        instant += _hooks(f"faults.overspeed(S.{plant.var}.{plant.qd})", VELOCITY, event_index, None)
+        instant += _hooks(f"faults.overspeed(S.{plant.var}.{plant.qd})", VELOCITY, event_index, None, task)
     if lim.saturation_us is not None:
-        instant += _hooks("faults.saturated_long()", SATURATION, event_index, None)
-    speed = lim.velocity if lim.velocity is not None else (0.0,) * task.robot.dof
+        instant += _hooks("faults.saturated_long()", SATURATION, event_index, None, task)
     return {
         "type": f"orc::FaultGuards<Robot::nq, {len(table)}, {len(lim.tracking)}>",
-        "args": f"args.inject, {lim.saturation_us or 0}, {plant.period_us}, "
-                f"{{ {', '.join(names.dbl(v) for v in speed)} }}, {names.boolean(lim.velocity is not None)}",
+        "args": guard_args(task, plant, "args.inject"),
         "port_names": [names.json_in_c_string(f"{m}.{p}") for m, p, _ in table],
         "after_sample": after_sample, "instant": instant, "event_chars": event_chars}
+
+
+def guard_args(task: ir.RobotTask, plant: PlantContext, injection: str) -> str:
+    """The FaultGuards constructor's arguments; `injection`: the C++ expression of the
+    orc::Injection it reads (the simulator's `args.inject`)."""
+    lim = task.limits
+    speed = lim.velocity if lim.velocity is not None else (0.0,) * task.robot.dof
+    return (f"{injection}, {lim.saturation_us or 0}, {plant.period_us}, "
+            f"{{ {', '.join(names.dbl(v) for v in speed)} }}, {names.boolean(lim.velocity is not None)}")
 
 
 def event_chars(event_names: list[str], outputs: list[dict[str, Any]]) -> int:

@@ -17,7 +17,7 @@ from typing import Any
 
 from .. import ir
 from ..timing.taskset import task_set
-from . import names
+from . import faults, names
 from .model import Step, TaskContext
 
 
@@ -62,6 +62,7 @@ class RtContext:
     plant_fifo_priority: int
     outputs: list[RtOutput]
     event_bits: dict[int, list[tuple[int, Any]]]  # job -> (bit, EventHook)
+    fault_args: str  # each module thread's fault guards: no injection in the real-time target
 
 
 def _copy(c: ir.Connection) -> str:
@@ -138,4 +139,5 @@ def realtime_context(task: ir.RobotTask, ctx: TaskContext) -> RtContext:
     bits = {j.index: list(enumerate(s.events)) for j, s in zip(jobs, steps)}
     plant_writes = [b.name for b in buffers.all if b.writer == plant.var]
     return RtContext(jobs, buffers.all, plant_reads, plant_copies, plant_writes, 11 + len(steps),
-                     _outputs(ctx, buffers.index, jobs), bits)
+                     _outputs(ctx, buffers.index, jobs), bits,
+                     faults.guard_args(task, ctx.plant, "kNoInjection"))

@@ -2,6 +2,7 @@
 transformer methods orc.to_ast mixes in. Pure structure: no name resolution, no checks."""
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -109,11 +110,9 @@ class ProcedureDecl:
 class ProcedureTransformer(Transformer[Token, Any]):
     """Transformer methods for the `procedure_decl` rules (mixed into orc.to_ast._ToAst)."""
 
-    def _span(self, meta: Any) -> Span:  # provided by the transformer it is mixed into
-        raise NotImplementedError
-
-    def _tspan(self, tok: Token) -> Span:
-        raise NotImplementedError
+    # provided by the transformer this is mixed into (orc/to_ast.py _ToAst): declared, not defined
+    _span: Callable[[Any], Span]
+    _tspan: Callable[[Token], Span]
 
     def p_event(self, meta: Any, c: list[Token]) -> PEvent:
         return PEvent(".".join(str(t) for t in c), self._span(meta))

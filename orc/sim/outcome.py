@@ -46,7 +46,8 @@ def exit_code(summary: dict[str, Any], fail_on: frozenset[str] = frozenset(),
     if reason in _BY_REASON:
         return _BY_REASON[reason]
     kind, _, event = reason.partition(":")
-    if kind == "T3" and event in default_faults:
+    # a procedure reports `T3:TASK.orc_nan` for its merged task's `TASK_orc_nan` (orc/procedure/)
+    if kind == "T3" and event.replace(".", "_") in {f.replace(".", "_") for f in default_faults}:
         return EXIT_FAULT
     if kind in ("T2", "T3") and kind in fail_on:
         return EXIT_FAIL_ON
