@@ -18,7 +18,7 @@
 //   mass_matrix(q, d, M)            M(q), composite rigid bodies, rotor inertias on the diagonal.
 //   nonlinear_effects(q, qd, d, n)  N(q, qd) = Coriolis + centrifugal + gravity + friction
 //                                   (viscous qd + Coulomb sign(qd), sign(0) = 0).
-//   forward_dynamics(q, qd, tau, d, qdd)  qdd = M^-1 (tau - N) by an unrolled Cholesky solve.
+//   forward_dynamics(q, qd, tau, d, qdd)  qdd = M^-1 (tau - N) by an unrolled L D L^T solve.
 //   The dynamic functions keep everything in registers and do not touch d.
 //   The model functions are defined after the struct, inline; with ORC_ROBOT_EXTERN they are
 //   only declared, and linked from this header compiled once with ORC_ROBOT_OBJECT (orc's build
@@ -39,7 +39,7 @@
 //   jacobian: 26 mul, 23 add
 //   mass_matrix: 131 mul, 71 add
 //   nonlinear: 211 mul, 133 add
-//   forward_dynamics: 439 mul, 273 add
+//   forward_dynamics: 433 mul, 273 add
 #ifndef ORC_ROBOTS_AID_V5_HPP
 #define ORC_ROBOTS_AID_V5_HPP
 
@@ -1136,76 +1136,59 @@ ORC_ROBOT_FN void robot_AID_V5::forward_dynamics(const Vec& q, const Vec& qd, co
   const double t277 = tau(3) - t242;
   const double t278 = tau(4) - t230;
   const double t279 = tau(5) - t219;
-  const double t280 = std::sqrt(t119);
-  const double t281 = 1.0 / (t280);
-  const double t282 = t118 * t281;
-  const double t283 = t113 * t281;
-  const double t284 = t103 * t281;
-  const double t285 = t281 * t86;
-  const double t286 = t281 * t69;
-  const double t287 = t114 - t282 * t282;
-  const double t288 = std::sqrt(t287);
-  const double t289 = 1.0 / (t288);
-  const double t290 = t109 - t282 * t283;
-  const double t291 = t289 * t290;
-  const double t292 = t99 - t282 * t284;
-  const double t293 = t289 * t292;
-  const double t294 = t82 - t282 * t285;
-  const double t295 = t289 * t294;
-  const double t296 = t65 - t282 * t286;
-  const double t297 = t289 * t296;
-  const double t298 = t104 - t283 * t283 - t291 * t291;
-  const double t299 = std::sqrt(t298);
-  const double t300 = 1.0 / (t299);
-  const double t301 = t93 - t283 * t284 - t291 * t293;
-  const double t302 = t300 * t301;
-  const double t303 = t76 - t283 * t285 - t291 * t295;
-  const double t304 = t300 * t303;
-  const double t305 = t65 - t283 * t286 - t291 * t297;
-  const double t306 = t300 * t305;
-  const double t307 = t87 - t284 * t284 - t293 * t293 - t302 * t302;
-  const double t308 = std::sqrt(t307);
-  const double t309 = 1.0 / (t308);
-  const double t310 = -t284 * t285 - t293 * t295 - t302 * t304;
-  const double t311 = t309 * t310;
-  const double t312 = 0.000225 * t8 - t284 * t286 - t293 * t297 - t302 * t306;
-  const double t313 = t309 * t312;
-  const double t314 = t70 - t285 * t285 - t295 * t295 - t304 * t304 - t311 * t311;
-  const double t315 = std::sqrt(t314);
-  const double t316 = 1.0 / (t315);
-  const double t317 = -t285 * t286 - t295 * t297 - t304 * t306 - t311 * t313;
-  const double t318 = t316 * t317;
-  const double t319 = -t286 * t286 - t297 * t297 - t306 * t306 - t313 * t313 - t318 * t318 + 0.010225;
-  const double t320 = std::sqrt(t319);
-  const double t321 = 1.0 / (t320);
-  const double t322 = t274 * t281;
-  const double t323 = t275 - t282 * t322;
-  const double t324 = t289 * t323;
-  const double t325 = t276 - t283 * t322 - t291 * t324;
-  const double t326 = t300 * t325;
-  const double t327 = t277 - t284 * t322 - t293 * t324 - t302 * t326;
-  const double t328 = t309 * t327;
-  const double t329 = t278 - t285 * t322 - t295 * t324 - t304 * t326 - t311 * t328;
-  const double t330 = t316 * t329;
-  const double t331 = t279 - t286 * t322 - t297 * t324 - t306 * t326 - t313 * t328 - t318 * t330;
-  const double t332 = t321 * t331;
-  const double t333 = t321 * t332;
-  const double t334 = t330 - t318 * t333;
-  const double t335 = t316 * t334;
-  const double t336 = t328 - t311 * t335 - t313 * t333;
-  const double t337 = t309 * t336;
-  const double t338 = t326 - t302 * t337 - t304 * t335 - t306 * t333;
-  const double t339 = t300 * t338;
-  const double t340 = t324 - t291 * t339 - t293 * t337 - t295 * t335 - t297 * t333;
-  const double t341 = t289 * t340;
-  const double t342 = t322 - t282 * t341 - t283 * t339 - t284 * t337 - t285 * t335 - t286 * t333;
-  const double t343 = t281 * t342;
-  qdd(0) = t343;
-  qdd(1) = t341;
-  qdd(2) = t339;
-  qdd(3) = t337;
-  qdd(4) = t335;
-  qdd(5) = t333;
+  const double t280 = 1.0 / (t119);
+  const double t281 = t118 * t280;
+  const double t282 = t113 * t280;
+  const double t283 = t103 * t280;
+  const double t284 = t280 * t86;
+  const double t285 = t280 * t69;
+  const double t286 = t114 - t118 * t281;
+  const double t287 = t109 - t113 * t281;
+  const double t288 = t99 - t103 * t281;
+  const double t289 = t82 - t281 * t86;
+  const double t290 = t65 - t281 * t69;
+  const double t291 = 1.0 / (t286);
+  const double t292 = t287 * t291;
+  const double t293 = t288 * t291;
+  const double t294 = t289 * t291;
+  const double t295 = t290 * t291;
+  const double t296 = t104 - t113 * t282 - t287 * t292;
+  const double t297 = t93 - t103 * t282 - t288 * t292;
+  const double t298 = t76 - t282 * t86 - t289 * t292;
+  const double t299 = t65 - t282 * t69 - t290 * t292;
+  const double t300 = 1.0 / (t296);
+  const double t301 = t297 * t300;
+  const double t302 = t298 * t300;
+  const double t303 = t299 * t300;
+  const double t304 = t87 - t103 * t283 - t288 * t293 - t297 * t301;
+  const double t305 = -t283 * t86 - t289 * t293 - t298 * t301;
+  const double t306 = 0.000225 * t8 - t283 * t69 - t290 * t293 - t299 * t301;
+  const double t307 = 1.0 / (t304);
+  const double t308 = t305 * t307;
+  const double t309 = t306 * t307;
+  const double t310 = t70 - t284 * t86 - t289 * t294 - t298 * t302 - t305 * t308;
+  const double t311 = -t284 * t69 - t290 * t294 - t299 * t302 - t306 * t308;
+  const double t312 = 1.0 / (t310);
+  const double t313 = t311 * t312;
+  const double t314 = -t285 * t69 - t290 * t295 - t299 * t303 - t306 * t309 - t311 * t313 + 0.010225;
+  const double t315 = 1.0 / (t314);
+  const double t316 = t275 - t274 * t281;
+  const double t317 = t276 - t274 * t282 - t292 * t316;
+  const double t318 = t277 - t274 * t283 - t293 * t316 - t301 * t317;
+  const double t319 = t278 - t274 * t284 - t294 * t316 - t302 * t317 - t308 * t318;
+  const double t320 = t279 - t274 * t285 - t295 * t316 - t303 * t317 - t309 * t318 - t313 * t319;
+  const double t321 = t315 * t320;
+  const double t322 = t312 * t319 - t313 * t321;
+  const double t323 = t307 * t318 - t308 * t322 - t309 * t321;
+  const double t324 = t300 * t317 - t301 * t323 - t302 * t322 - t303 * t321;
+  const double t325 = t291 * t316 - t292 * t324 - t293 * t323 - t294 * t322 - t295 * t321;
+  const double t326 = t274 * t280 - t281 * t325 - t282 * t324 - t283 * t323 - t284 * t322 - t285 * t321;
+  qdd(0) = t326;
+  qdd(1) = t325;
+  qdd(2) = t324;
+  qdd(3) = t323;
+  qdd(4) = t322;
+  qdd(5) = t321;
 }
 
 #undef ORC_ROBOT_FN

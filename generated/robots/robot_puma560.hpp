@@ -18,7 +18,7 @@
 //   mass_matrix(q, d, M)            M(q), composite rigid bodies, rotor inertias on the diagonal.
 //   nonlinear_effects(q, qd, d, n)  N(q, qd) = Coriolis + centrifugal + gravity + friction
 //                                   (viscous qd + Coulomb sign(qd), sign(0) = 0).
-//   forward_dynamics(q, qd, tau, d, qdd)  qdd = M^-1 (tau - N) by an unrolled Cholesky solve.
+//   forward_dynamics(q, qd, tau, d, qdd)  qdd = M^-1 (tau - N) by an unrolled L D L^T solve.
 //   The dynamic functions keep everything in registers and do not touch d.
 //   The model functions are defined after the struct, inline; with ORC_ROBOT_EXTERN they are
 //   only declared, and linked from this header compiled once with ORC_ROBOT_OBJECT (orc's build
@@ -39,7 +39,7 @@
 //   jacobian: 26 mul, 25 add
 //   mass_matrix: 176 mul, 114 add
 //   nonlinear: 269 mul, 177 add
-//   forward_dynamics: 542 mul, 360 add
+//   forward_dynamics: 536 mul, 360 add
 #ifndef ORC_ROBOTS_PUMA560_HPP
 #define ORC_ROBOTS_PUMA560_HPP
 
@@ -1248,76 +1248,59 @@ ORC_ROBOT_FN void robot_PUMA560::forward_dynamics(const Vec& q, const Vec& qd, c
   const double t316 = tau(3) - t284;
   const double t317 = tau(4) - t274;
   const double t318 = tau(5) + 4e-05 * t241;
-  const double t319 = std::sqrt(t143);
-  const double t320 = 1.0 / (t319);
-  const double t321 = t142 * t320;
-  const double t322 = t135 * t320;
-  const double t323 = t121 * t320;
-  const double t324 = t320 * t99;
-  const double t325 = t320 * t77;
-  const double t326 = t136 - t321 * t321;
-  const double t327 = std::sqrt(t326);
-  const double t328 = 1.0 / (t327);
-  const double t329 = t129 - t321 * t322;
-  const double t330 = t328 * t329;
-  const double t331 = t115 - t321 * t323;
-  const double t332 = t328 * t331;
-  const double t333 = t93 - t321 * t324;
-  const double t334 = t328 * t333;
-  const double t335 = t73 - t321 * t325;
-  const double t336 = t328 * t335;
-  const double t337 = t122 - t322 * t322 - t330 * t330;
-  const double t338 = std::sqrt(t337);
-  const double t339 = 1.0 / (t338);
-  const double t340 = t107 - t322 * t323 - t330 * t332;
-  const double t341 = t339 * t340;
-  const double t342 = t85 - t322 * t324 - t330 * t334;
-  const double t343 = t339 * t342;
-  const double t344 = t73 - t322 * t325 - t330 * t336;
-  const double t345 = t339 * t344;
-  const double t346 = t100 - t323 * t323 - t332 * t332 - t341 * t341;
-  const double t347 = std::sqrt(t346);
-  const double t348 = 1.0 / (t347);
-  const double t349 = -t323 * t324 - t332 * t334 - t341 * t343;
-  const double t350 = t348 * t349;
-  const double t351 = 4e-05 * t8 - t323 * t325 - t332 * t336 - t341 * t345;
-  const double t352 = t348 * t351;
-  const double t353 = t78 - t324 * t324 - t334 * t334 - t343 * t343 - t350 * t350;
-  const double t354 = std::sqrt(t353);
-  const double t355 = 1.0 / (t354);
-  const double t356 = -t324 * t325 - t334 * t336 - t343 * t345 - t350 * t352;
-  const double t357 = t355 * t356;
-  const double t358 = -t325 * t325 - t336 * t336 - t345 * t345 - t352 * t352 - t357 * t357 + 0.20586600000000002;
-  const double t359 = std::sqrt(t358);
-  const double t360 = 1.0 / (t359);
-  const double t361 = t313 * t320;
-  const double t362 = t314 - t321 * t361;
-  const double t363 = t328 * t362;
-  const double t364 = t315 - t322 * t361 - t330 * t363;
-  const double t365 = t339 * t364;
-  const double t366 = t316 - t323 * t361 - t332 * t363 - t341 * t365;
-  const double t367 = t348 * t366;
-  const double t368 = t317 - t324 * t361 - t334 * t363 - t343 * t365 - t350 * t367;
-  const double t369 = t355 * t368;
-  const double t370 = t318 - t325 * t361 - t336 * t363 - t345 * t365 - t352 * t367 - t357 * t369;
-  const double t371 = t360 * t370;
-  const double t372 = t360 * t371;
-  const double t373 = t369 - t357 * t372;
-  const double t374 = t355 * t373;
-  const double t375 = t367 - t350 * t374 - t352 * t372;
-  const double t376 = t348 * t375;
-  const double t377 = t365 - t341 * t376 - t343 * t374 - t345 * t372;
-  const double t378 = t339 * t377;
-  const double t379 = t363 - t330 * t378 - t332 * t376 - t334 * t374 - t336 * t372;
-  const double t380 = t328 * t379;
-  const double t381 = t361 - t321 * t380 - t322 * t378 - t323 * t376 - t324 * t374 - t325 * t372;
-  const double t382 = t320 * t381;
-  qdd(0) = t382;
-  qdd(1) = t380;
-  qdd(2) = t378;
-  qdd(3) = t376;
-  qdd(4) = t374;
-  qdd(5) = t372;
+  const double t319 = 1.0 / (t143);
+  const double t320 = t142 * t319;
+  const double t321 = t135 * t319;
+  const double t322 = t121 * t319;
+  const double t323 = t319 * t99;
+  const double t324 = t319 * t77;
+  const double t325 = t136 - t142 * t320;
+  const double t326 = t129 - t135 * t320;
+  const double t327 = t115 - t121 * t320;
+  const double t328 = t93 - t320 * t99;
+  const double t329 = t73 - t320 * t77;
+  const double t330 = 1.0 / (t325);
+  const double t331 = t326 * t330;
+  const double t332 = t327 * t330;
+  const double t333 = t328 * t330;
+  const double t334 = t329 * t330;
+  const double t335 = t122 - t135 * t321 - t326 * t331;
+  const double t336 = t107 - t121 * t321 - t327 * t331;
+  const double t337 = t85 - t321 * t99 - t328 * t331;
+  const double t338 = t73 - t321 * t77 - t329 * t331;
+  const double t339 = 1.0 / (t335);
+  const double t340 = t336 * t339;
+  const double t341 = t337 * t339;
+  const double t342 = t338 * t339;
+  const double t343 = t100 - t121 * t322 - t327 * t332 - t336 * t340;
+  const double t344 = -t322 * t99 - t328 * t332 - t337 * t340;
+  const double t345 = 4e-05 * t8 - t322 * t77 - t329 * t332 - t338 * t340;
+  const double t346 = 1.0 / (t343);
+  const double t347 = t344 * t346;
+  const double t348 = t345 * t346;
+  const double t349 = t78 - t323 * t99 - t328 * t333 - t337 * t341 - t344 * t347;
+  const double t350 = -t323 * t77 - t329 * t333 - t338 * t341 - t345 * t347;
+  const double t351 = 1.0 / (t349);
+  const double t352 = t350 * t351;
+  const double t353 = -t324 * t77 - t329 * t334 - t338 * t342 - t345 * t348 - t350 * t352 + 0.20586600000000002;
+  const double t354 = 1.0 / (t353);
+  const double t355 = t314 - t313 * t320;
+  const double t356 = t315 - t313 * t321 - t331 * t355;
+  const double t357 = t316 - t313 * t322 - t332 * t355 - t340 * t356;
+  const double t358 = t317 - t313 * t323 - t333 * t355 - t341 * t356 - t347 * t357;
+  const double t359 = t318 - t313 * t324 - t334 * t355 - t342 * t356 - t348 * t357 - t352 * t358;
+  const double t360 = t354 * t359;
+  const double t361 = t351 * t358 - t352 * t360;
+  const double t362 = t346 * t357 - t347 * t361 - t348 * t360;
+  const double t363 = t339 * t356 - t340 * t362 - t341 * t361 - t342 * t360;
+  const double t364 = t330 * t355 - t331 * t363 - t332 * t362 - t333 * t361 - t334 * t360;
+  const double t365 = t313 * t319 - t320 * t364 - t321 * t363 - t322 * t362 - t323 * t361 - t324 * t360;
+  qdd(0) = t365;
+  qdd(1) = t364;
+  qdd(2) = t363;
+  qdd(3) = t362;
+  qdd(4) = t361;
+  qdd(5) = t360;
 }
 
 #undef ORC_ROBOT_FN

@@ -10,7 +10,7 @@ gravity vector. The formulations (link frames, Khalil-Kleinfinger modified DH):
 * M(q): composite rigid bodies with the standard parameters (m, MS = m c, J about the origin);
 * N(q, qd): Newton-Euler in link frames with qdd = 0, gravity as a base acceleration, plus
   viscous qd + Coulomb sign(qd);
-* forward dynamics: the same M and N in one body, then an unrolled Cholesky L L^T solve.
+* forward dynamics: the same M and N in one body, then an unrolled L D L^T solve (no sqrt).
 """
 from __future__ import annotations
 
@@ -207,26 +207,27 @@ def _rnea(b: Block, robot: Robot, loc: list[Local]) -> list[Sym]:
     return tau
 
 
-def _cholesky_solve(b: Block, M: list[list[Sym]], rhs: list[Sym]) -> list[Sym]:
-    """x with M x = rhs, M = L L^T unrolled (M symmetric positive definite)."""
+def _ldlt_solve(b: Block, M: list[list[Sym]], rhs: list[Sym]) -> list[Sym]:
+    """x with M x = rhs, M = L D L^T unrolled (M symmetric positive definite, L unit lower).
+
+    No square roots: one division per column (1 / D_j) on the factorisation's critical path,
+    where L L^T has a square root and then a division."""
     n = len(rhs)
     L: list[list[Sym]] = [[s.ZERO] * n for _ in range(n)]
-    inv: list[Sym] = [s.ZERO] * n
+    E: list[list[Sym]] = [[s.ZERO] * n for _ in range(n)]  # E_ij = L_ij D_j (i >= j), E_jj = D_j
+    inv: list[Sym] = [s.ZERO] * n  # 1 / D_j
     for j in range(n):
-        djj = b.lin([(1.0, M[j][j])] + [(-1.0, L[j][k], L[j][k]) for k in range(j)])
-        L[j][j] = b.call("std::sqrt", djj, math.sqrt)
-        inv[j] = b.recip(L[j][j])
+        for i in range(j, n):
+            E[i][j] = b.lin([(1.0, M[i][j])] + [(-1.0, E[i][k], L[j][k]) for k in range(j)])
+        inv[j] = b.recip(E[j][j])
         for i in range(j + 1, n):
-            e = b.lin([(1.0, M[i][j])] + [(-1.0, L[i][k], L[j][k]) for k in range(j)])
-            L[i][j] = b.lin([(1.0, e, inv[j])])
-    y: list[Sym] = [s.ZERO] * n
+            L[i][j] = b.lin([(1.0, E[i][j], inv[j])])
+    y: list[Sym] = [s.ZERO] * n  # L y = rhs
     for i in range(n):
-        e = b.lin([(1.0, rhs[i])] + [(-1.0, L[i][k], y[k]) for k in range(i)])
-        y[i] = b.lin([(1.0, e, inv[i])])
-    x: list[Sym] = [s.ZERO] * n
+        y[i] = b.lin([(1.0, rhs[i])] + [(-1.0, L[i][k], y[k]) for k in range(i)])
+    x: list[Sym] = [s.ZERO] * n  # L^T x = D^-1 y
     for i in range(n - 1, -1, -1):
-        e = b.lin([(1.0, y[i])] + [(-1.0, L[k][i], x[k]) for k in range(i + 1, n)])
-        x[i] = b.lin([(1.0, e, inv[i])])
+        x[i] = b.lin([(1.0, y[i], inv[i])] + [(-1.0, L[k][i], x[k]) for k in range(i + 1, n)])
     return x
 
 
@@ -251,7 +252,7 @@ def gen_forward_dynamics(robot: Robot) -> list[str]:
     loc = _locals(b, robot)
     M, nl = _crba(b, robot, loc), _rnea(b, robot, loc)
     rhs = [b.lin([(1.0, b.atom(f"tau({i})")), (-1.0, nl[i])]) for i in range(robot.dof)]
-    for i, x in enumerate(_cholesky_solve(b, M, rhs)):
+    for i, x in enumerate(_ldlt_solve(b, M, rhs)):
         b.output(f"qdd({i})", x)
     return b.render()
 
