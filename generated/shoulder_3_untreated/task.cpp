@@ -1029,10 +1029,10 @@ int run_batch(const orc::SimArgs& args) {
   auto worker = [&]() {
     for (std::size_t i = next++; i < sets.size(); i = next++) {
       const std::string base = std::string(args.out) + "/" + std::to_string(index[i]);
-      const std::string trace = traced[i] ? base + ".trace.csv" : std::string("/dev/null");
+      const std::string trace = base + ".trace.csv";
       const std::string summary = base + ".summary.json";
       orc::SimArgs one = args;
-      one.trace = trace.c_str();
+      one.trace = traced[i] ? trace.c_str() : nullptr;  // nullptr: no trace, no number formatted
       one.summary = summary.c_str();
       one.aux = nullptr;
       one.quiet = true;

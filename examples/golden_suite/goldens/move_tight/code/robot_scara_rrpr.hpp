@@ -18,7 +18,7 @@
 //   mass_matrix(q, d, M)            M(q), composite rigid bodies, rotor inertias on the diagonal.
 //   nonlinear_effects(q, qd, d, n)  N(q, qd) = Coriolis + centrifugal + gravity + friction
 //                                   (viscous qd + Coulomb sign(qd), sign(0) = 0).
-//   forward_dynamics(q, qd, tau, d, qdd)  qdd = M^-1 (tau - N) by an unrolled Cholesky solve.
+//   forward_dynamics(q, qd, tau, d, qdd)  qdd = M^-1 (tau - N) by an unrolled L D L^T solve.
 //   The dynamic functions keep everything in registers and do not touch d.
 //   The model functions are defined after the struct, inline; with ORC_ROBOT_EXTERN they are
 //   only declared, and linked from this header compiled once with ORC_ROBOT_OBJECT (orc's build
@@ -35,7 +35,7 @@
 //   jacobian: 0 mul, 4 add
 //   mass_matrix: 6 mul, 9 add
 //   nonlinear: 34 mul, 21 add
-//   forward_dynamics: 66 mul, 44 add
+//   forward_dynamics: 61 mul, 44 add
 #ifndef ORC_ROBOTS_SCARA_RRPR_HPP
 #define ORC_ROBOTS_SCARA_RRPR_HPP
 
@@ -465,31 +465,23 @@ ORC_ROBOT_FN void robot_SCARA_RRPR::forward_dynamics(const Vec& q, const Vec& qd
   const double t76 = tau(1) - t65;
   const double t77 = tau(2) - t56;
   const double t78 = tau(3) - t46;
-  const double t79 = std::sqrt(t32);
-  const double t80 = 1.0 / (t79);
-  const double t81 = t31 * t80;
-  const double t82 = t28 - t81 * t81;
-  const double t83 = std::sqrt(t82);
-  const double t84 = 1.0 / (t83);
-  const double t85 = 0.00032 * t80 * t81 - 0.00032;
-  const double t86 = t84 * t85;
-  const double t87 = -1.0240000000000002e-07 * t80 * t80 - t86 * t86 + 0.00532;
-  const double t88 = std::sqrt(t87);
-  const double t89 = 1.0 / (t88);
-  const double t90 = t75 * t80;
-  const double t91 = t76 - t81 * t90;
-  const double t92 = t84 * t91;
-  const double t93 = t78 + 0.00032 * t80 * t90 - t86 * t92;
-  const double t94 = t89 * t93;
-  const double t95 = t89 * t94;
-  const double t96 = t92 - t86 * t95;
-  const double t97 = t84 * t96;
-  const double t98 = t90 - t81 * t97 + 0.00032 * t80 * t95;
-  const double t99 = t80 * t98;
-  qdd(0) = t99;
-  qdd(1) = t97;
-  qdd(2) = 0.5263157894736843 * t77;
-  qdd(3) = t95;
+  const double t79 = 1.0 / (t32);
+  const double t80 = t31 * t79;
+  const double t81 = t28 - t31 * t80;
+  const double t82 = 0.00032 * t80 - 0.00032;
+  const double t83 = 1.0 / (t81);
+  const double t84 = t82 * t83;
+  const double t85 = -1.0240000000000002e-07 * t79 - t82 * t84 + 0.00532;
+  const double t86 = 1.0 / (t85);
+  const double t87 = t76 - t75 * t80;
+  const double t88 = t78 + 0.00032 * t75 * t79 - t84 * t87;
+  const double t89 = t86 * t88;
+  const double t90 = t83 * t87 - t84 * t89;
+  const double t91 = t75 * t79 - t80 * t90 + 0.00032 * t79 * t89;
+  qdd(0) = t91;
+  qdd(1) = t90;
+  qdd(2) = 0.5263157894736842 * t77;
+  qdd(3) = t89;
 }
 
 #undef ORC_ROBOT_FN
