@@ -1,13 +1,19 @@
 """`make bench`: simulated seconds per wall second of each experiment's closed loop, next to the
 same generated task built against a Pinocchio-based robot model (same controller, same
 scheduler, same RK4 steps; only the model functions differ: Pinocchio's crba, nonLinearEffects,
-aba, computeJointJacobians), in the same run. Targets (issue 4): >= 700 simulated s per wall s
-for the whole loop, >= 5x the Pinocchio loop. Best of REPEAT runs of each binary; one core.
+aba, computeJointJacobians), in the same run. Targets: >= 700 simulated s per wall s for the
+loop with its trace and >= 5x the Pinocchio loop (issue 4); >= 1500 for the loop alone (issue
+16, item 6: a `--batch` run that keeps no trace). Also the whole process of a single run with
+its trace (start and loading in), wall and CPU. Best of REPEAT runs of each binary; one core.
 """
 from __future__ import annotations
 
+import json
+import resource
+import subprocess
 import sys
 import sysconfig
+import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -17,8 +23,8 @@ sys.path.insert(0, str(ROOT / "tests"))
 from sim_runs import EXPERIMENTS, files  # noqa: E402
 
 from orc.model.reference import cpp_model_builder  # noqa: E402
+from orc.sim import proc as proc_mod  # noqa: E402
 from orc.sim.build import build, toolchain  # noqa: E402
-from orc.sim.run import simulate  # noqa: E402
 
 REPEAT = 5
 PREFIX = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix"
@@ -100,11 +106,41 @@ def pinocchio_files(exp: str) -> dict[str, str]:
     return f
 
 
-def best_speed(binary: Path, out: Path) -> float:
-    best = 0.0
+def _timed(cmd: list[str]) -> tuple[float, float]:
+    """(wall s, CPU s: user + system) of one run of a simulator process."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    proc = proc_mod.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if proc.returncode != 0:
+        raise RuntimeError(f"{cmd[0]} exited with {proc.returncode}: {proc.stderr.strip()}")
+    return wall, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+
+
+def speeds(binary: Path, out: Path) -> dict[str, float]:
+    """Simulated s per s, best of REPEAT, of: `trace` the loop with its trace (the summary's
+    sim_wall_s: from the first instant to the last, the trace's formatting and writing in);
+    `loop` the loop alone (a `--batch` run that keeps no trace: no number formatted, process
+    start and loading out); `process` and `process_cpu` the whole process of a single run with
+    its trace (start, loading the parameters, the loop, the trace and the summary), wall and CPU."""
+    best = {"trace": 0.0, "loop": 0.0, "process": 0.0, "process_cpu": 0.0}
+    table = out / "bench_table.txt"
+    out.mkdir(parents=True, exist_ok=True)
+    table.write_text("run 0 0\n" + binary.params)  # type: ignore[attr-defined]
+    params = out / "bench_params.txt"
+    params.write_text(binary.params)  # type: ignore[attr-defined]
+    single = [str(binary), "--params", str(params), "--trace", str(out / "trace.csv"),
+              "--summary", str(out / "summary.json"), "--quiet"]
     for _ in range(REPEAT):
-        s = simulate(binary, out, quiet=True)
-        best = max(best, s["t_end"] / s["sim_wall_s"])
+        wall, cpu = _timed(single)
+        s = json.loads((out / "summary.json").read_text())
+        best["trace"] = max(best["trace"], s["t_end"] / s["sim_wall_s"])
+        best["process"] = max(best["process"], s["t_end"] / wall)
+        best["process_cpu"] = max(best["process_cpu"], s["t_end"] / max(cpu, 1e-6))
+        _timed([str(binary), "--batch", str(table), "--out", str(out)])
+        b = json.loads((out / "0.summary.json").read_text())
+        best["loop"] = max(best["loop"], b["t_end"] / b["sim_wall_s"])
     return best
 
 
@@ -114,16 +150,22 @@ def main() -> int:
                        "-DBOOST_MPL_LIMIT_VECTOR_SIZE=30 -DBOOST_MPL_CFG_NO_PREPROCESSED_HEADERS -Wno-error",
                        f"-L{PREFIX / 'lib'} -Wl,-rpath,{PREFIX / 'lib'} -lpinocchio_default")
     out = ROOT / "build" / "bench"
-    print(f"{'experiment':12s} {'orc (sim s/s)':>14s} {'pinocchio (sim s/s)':>20s} {'ratio':>7s}")
-    worst_speed, worst_ratio = float("inf"), float("inf")
+    print("simulated s per s, best of", REPEAT, "(loop: --batch, no trace; loop+trace: the summary's "
+          "sim_wall_s; process: the whole run with its trace, wall and CPU)")
+    print(f"{'experiment':12s} {'orc loop':>9s} {'loop+trace':>11s} {'process':>8s} {'proc CPU':>9s}"
+          f" {'pin loop':>9s} {'pin l+t':>8s} {'ratio l+t':>9s}")
+    worst_speed, worst_loop, worst_ratio = float("inf"), float("inf"), float("inf")
     for exp in EXPERIMENTS:
         ours, _ = build(files(exp))
         theirs, _ = build(pinocchio_files(exp), pin_tc)
-        a, b = best_speed(ours, out / exp), best_speed(theirs, out / f"{exp}_pin")
-        worst_speed, worst_ratio = min(worst_speed, a), min(worst_ratio, a / b)
-        print(f"{exp:12s} {a:14.0f} {b:20.0f} {a / b:7.2f}", flush=True)
-    print(f"worst: {worst_speed:.0f} simulated s per wall s (target 700), "
-          f"ratio {worst_ratio:.2f} (target 5)")
+        a, b = speeds(ours, out / exp), speeds(theirs, out / f"{exp}_pin")
+        ratio = a["trace"] / b["trace"]
+        worst_speed, worst_loop = min(worst_speed, a["trace"]), min(worst_loop, a["loop"])
+        worst_ratio = min(worst_ratio, ratio)
+        print(f"{exp:12s} {a['loop']:9.0f} {a['trace']:11.0f} {a['process']:8.0f} {a['process_cpu']:9.0f}"
+              f" {b['loop']:9.0f} {b['trace']:8.0f} {ratio:9.2f}", flush=True)
+    print(f"worst: loop alone {worst_loop:.0f} simulated s per wall s (target 1500, issue 16 item 6), "
+          f"loop with its trace {worst_speed:.0f} (target 700), ratio {worst_ratio:.2f} (target 5)")
     return 0
 
 
