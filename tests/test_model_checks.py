@@ -147,3 +147,38 @@ def test_generated_models_never_allocate(name):
     assert row[0] == "news" and row[2] == "probe"
     assert int(row[3]) == 1, "the counting operator new is not in effect"
     assert int(row[1]) == 0, f"{row[1]} heap allocations in 1000 calls"
+
+
+# The generated headers' vectorised sincos_ (two angles per packet, fdlibm's reduction and
+# kernels, libm past |q| = 1e5): FK against numpy's (libm's) cos/sin where its paths change:
+# multiples of pi/2 and their neighbours (the quadrant's rounding), the octant boundaries, large
+# angles on both sides of the fallback, an odd count of revolute joints (SCARA: 3, a lone lane).
+_SPECIAL = sorted({0.0, 1e-300, -1e-9, 0.5, *(k * np.pi / 4 for k in range(-16, 17)),
+                   *(k * np.pi / 2 + d for k in (-3, -1, 1, 2, 5) for d in (-1e-9, 1e-9, -1e-15)),
+                   np.nextafter(np.pi / 4, 0.0), np.nextafter(np.pi / 4, 1.0), 1000.5, 9.99e4,
+                   1e5, -2.5e5, 1e7, 123456789.0})
+
+
+@pytest.mark.parametrize("name", ["AID_V5", "SCARA_RRPR"])
+def test_cpp_trigonometry_matches_libm(name):
+    r = robot(name)
+    rng = np.random.default_rng(7)
+    qs = []
+    for v in _SPECIAL:  # every revolute joint at v (one at -v), prismatic joints at 0.1 m
+        q = np.array([v if j.revolute else 0.1 for j in r.joints])
+        q[rng.integers(r.dof)] *= -1.0 if r.joints[0].revolute else 1.0
+        qs.append(q)
+    zero = np.zeros((len(qs), r.dof))
+    bad = []
+    for q, out in zip(qs, cpp_eval(name, qs, zero, zero)):
+        ref = nm.forward_kinematics(r, q)
+        got = np.array([np.vstack([np.column_stack([R.reshape(3, 3), p]), [0, 0, 0, 1]])
+                        for R, p in zip(out["R"], out["p"])])
+        # numpy rounds q + theta offset (an ulp of q: 2e-9 at 1e7), the C++ folds the offset
+        tol = 1e-13 + 8 * np.finfo(float).eps * float(np.max(np.abs(q)))
+        if not np.max(np.abs(got - ref)) <= tol:
+            bad.append((float(q[0]), float(np.max(np.abs(got - ref)))))
+    assert not bad, f"C++ FK vs numpy beyond tolerance at (q, difference): {bad}"
+    nan = np.array([np.nan if j.revolute else 0.1 for j in r.joints])
+    out = cpp_eval(name, [nan], zero[:1], zero[:1])[0]
+    assert np.isnan(out["p"][-1]).any(), "a NaN angle must not give a finite pose"

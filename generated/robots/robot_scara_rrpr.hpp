@@ -97,6 +97,65 @@ struct robot_SCARA_RRPR {
 
  private:
   static double sgn(double x) noexcept { return static_cast<double>((x > 0.0) - (x < 0.0)); }
+
+  // cos and sin of the K revolute joint angles, two per SSE2 packet (GCC/Clang vector types;
+  // scalar code where there is no SIMD): the reduction by pi/2 in two parts and the kernels
+  // of fdlibm (musl's __rem_pio2 medium case, __sin, __cos), branch-free; within 1 ulp of
+  // libm's where the value is not within 1e-6 of 0, within 1e-16 absolute everywhere
+  // (tests/test_model_pinocchio.py). |x| >= 1e5, inf and NaN: std::sin and std::cos.
+  // About 4 times fewer instructions than K calls of libm's sincos (docs/performance.md).
+  // fdlibm: Copyright (C) 1993 by Sun Microsystems, Inc. All rights reserved. Developed at
+  // SunSoft, a Sun Microsystems, Inc. business. Permission to use, copy, modify, and
+  // distribute this software is freely granted, provided that this notice is preserved.
+  template <int K>
+  struct SinCos {
+    double c[K], s[K];
+  };
+  using V2 = double __attribute__((vector_size(16)));
+  using V2i = long long __attribute__((vector_size(16)));
+  static void sincos2_(V2 x, V2& so, V2& co) noexcept {
+    const V2 toint = {6755399441055744.0, 6755399441055744.0};  // 1.5 * 2^52: round to integer
+    const V2 big = x * 6.36619772367581382433e-01 + toint;      // n = round(2 x / pi), low bits
+    const V2 fn = big - toint;
+    const V2i n = reinterpret_cast<V2i>(big);
+    const V2 r = x - fn * 1.57079632673412561417e+00;  // pi/2 = pio2_1 + pio2_1t
+    const V2 w = fn * 6.07710050650619224932e-11;
+    const V2 y = r - w, yt = (r - y) - w;  // x - n pi/2 = y + yt, |y| <= pi/4
+    const V2 z = y * y, zz = z * z, v = z * y;
+    const V2 ps = 8.33333333332248946124e-03 + z * (-1.98412698298579493134e-04 + z * 2.75573137070700676789e-06) +
+                  z * zz * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10);
+    const V2 sn = y - ((z * (0.5 * yt - v * ps) - yt) - v * -1.66666666666666324348e-01);
+    const V2 pc = z * (4.16666666666666019037e-02 + z * (-1.38888888888741095749e-03 + z * 2.48015872894767294178e-05)) +
+                  zz * zz * (-2.75573143513906633035e-07 + z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11));
+    const V2 hz = 0.5 * z, one = 1.0 - hz;
+    const V2 cs = one + (((1.0 - one) - hz) + (z * pc - y * yt));
+    const V2i odd = -(n & 1);  // all ones in quadrants 1 and 3: sin and cos swap
+    const V2i sb = reinterpret_cast<V2i>(sn), cb = reinterpret_cast<V2i>(cs);
+    so = reinterpret_cast<V2>(((cb & odd) | (sb & ~odd)) ^ ((n & 2) << 62));        // 2, 3: -sin
+    co = reinterpret_cast<V2>(((sb & odd) | (cb & ~odd)) ^ (((n + 1) & 2) << 62));  // 1, 2: -cos
+  }
+  template <int K>
+  static SinCos<K> sincos_(const double (&x)[K]) noexcept {
+    SinCos<K> out;
+    for (int i = 0; i < K; i += 2) {
+      const V2 xv = {x[i], i + 1 < K ? x[i + 1] : 0.0};
+      V2 sv, cv;
+      sincos2_(xv, sv, cv);
+      out.s[i] = sv[0];
+      out.c[i] = cv[0];
+      if (i + 1 < K) {
+        out.s[i + 1] = sv[1];
+        out.c[i + 1] = cv[1];
+      }
+    }
+    for (int i = 0; i < K; ++i) {
+      if (!(std::abs(x[i]) < 1.0e5)) {
+        out.s[i] = std::sin(x[i]);
+        out.c[i] = std::cos(x[i]);
+      }
+    }
+    return out;
+  }
 };
 
 // The definitions: inline, unless the build links this robot's object (ORC_ROBOT_EXTERN; the
@@ -111,89 +170,84 @@ struct robot_SCARA_RRPR {
 
 ORC_ROBOT_FN void robot_SCARA_RRPR::forward_kinematics(const Vec& q, Data& d) noexcept {
   static_cast<void>(q);
-  const double t0 = std::cos(q(0));
-  const double t1 = std::sin(q(0));
-  const double t2 = std::cos(q(1));
-  const double t3 = std::sin(q(1));
-  const double t4 = q(2) + 0.05;
-  const double t5 = std::cos(q(3));
-  const double t6 = std::sin(q(3));
-  const double t7 = 0.8660254037844388 * t0 - 0.5 * t1;
-  const double t8 = -0.8660254037844388 * t1 - 0.5 * t0;
-  const double t9 = 0.5 * t0 + 0.8660254037844386 * t1;
-  const double t10 = -0.5 * t1 + 0.8660254037844386 * t0;
-  const double t11 = t2 * t7 + t3 * t8;
-  const double t12 = -t3 * t7 + t2 * t8;
-  const double t13 = t2 * t9 + t10 * t3;
-  const double t14 = -t3 * t9 + t10 * t2;
-  const double t15 = 0.35 * t7 + 0.3 * t11;
-  const double t16 = 0.35 * t9 + 0.3 * t13;
-  const double t17 = -t4 + 0.4;
-  const double t18 = t11 * t5 - t12 * t6;
-  const double t19 = -t11 * t6 - t12 * t5;
-  const double t20 = t13 * t5 - t14 * t6;
-  const double t21 = -t13 * t6 - t14 * t5;
-  const double t22 = t17 - 0.08;
-  d.R[0](0, 0) = t7;
-  d.R[0](0, 1) = t8;
+  const auto t0 = sincos_<3>({q(0), q(1), q(3)});
+  const double t1 = q(2) + 0.05;
+  const double t2 = 0.8660254037844388 * t0.c[0] - 0.5 * t0.s[0];
+  const double t3 = -0.8660254037844388 * t0.s[0] - 0.5 * t0.c[0];
+  const double t4 = 0.5 * t0.c[0] + 0.8660254037844386 * t0.s[0];
+  const double t5 = -0.5 * t0.s[0] + 0.8660254037844386 * t0.c[0];
+  const double t6 = t0.c[1] * t2 + t0.s[1] * t3;
+  const double t7 = -t0.s[1] * t2 + t0.c[1] * t3;
+  const double t8 = t0.c[1] * t4 + t0.s[1] * t5;
+  const double t9 = -t0.s[1] * t4 + t0.c[1] * t5;
+  const double t10 = 0.35 * t2 + 0.3 * t6;
+  const double t11 = 0.35 * t4 + 0.3 * t8;
+  const double t12 = -t1 + 0.4;
+  const double t13 = t0.c[2] * t6 - t0.s[2] * t7;
+  const double t14 = -t0.s[2] * t6 - t0.c[2] * t7;
+  const double t15 = t0.c[2] * t8 - t0.s[2] * t9;
+  const double t16 = -t0.s[2] * t8 - t0.c[2] * t9;
+  const double t17 = t12 - 0.08;
+  d.R[0](0, 0) = t2;
+  d.R[0](0, 1) = t3;
   d.R[0](0, 2) = 0.0;
   d.p[0](0) = 0.0;
-  d.R[0](1, 0) = t9;
-  d.R[0](1, 1) = t10;
+  d.R[0](1, 0) = t4;
+  d.R[0](1, 1) = t5;
   d.R[0](1, 2) = 0.0;
   d.p[0](1) = 0.0;
   d.R[0](2, 0) = 0.0;
   d.R[0](2, 1) = 0.0;
   d.R[0](2, 2) = 1.0;
   d.p[0](2) = 0.4;
-  d.R[1](0, 0) = t11;
-  d.R[1](0, 1) = t12;
+  d.R[1](0, 0) = t6;
+  d.R[1](0, 1) = t7;
   d.R[1](0, 2) = 0.0;
-  d.p[1](0) = 0.35 * t7;
-  d.R[1](1, 0) = t13;
-  d.R[1](1, 1) = t14;
+  d.p[1](0) = 0.35 * t2;
+  d.R[1](1, 0) = t8;
+  d.R[1](1, 1) = t9;
   d.R[1](1, 2) = 0.0;
-  d.p[1](1) = 0.35 * t9;
+  d.p[1](1) = 0.35 * t4;
   d.R[1](2, 0) = 0.0;
   d.R[1](2, 1) = 0.0;
   d.R[1](2, 2) = 1.0;
   d.p[1](2) = 0.4;
-  d.R[2](0, 0) = t11;
-  d.R[2](0, 1) = -t12;
+  d.R[2](0, 0) = t6;
+  d.R[2](0, 1) = -t7;
   d.R[2](0, 2) = 0.0;
-  d.p[2](0) = t15;
-  d.R[2](1, 0) = t13;
-  d.R[2](1, 1) = -t14;
+  d.p[2](0) = t10;
+  d.R[2](1, 0) = t8;
+  d.R[2](1, 1) = -t9;
   d.R[2](1, 2) = 0.0;
-  d.p[2](1) = t16;
+  d.p[2](1) = t11;
   d.R[2](2, 0) = 0.0;
   d.R[2](2, 1) = 0.0;
   d.R[2](2, 2) = -1.0;
-  d.p[2](2) = t17;
-  d.R[3](0, 0) = t18;
-  d.R[3](0, 1) = t19;
+  d.p[2](2) = t12;
+  d.R[3](0, 0) = t13;
+  d.R[3](0, 1) = t14;
   d.R[3](0, 2) = 0.0;
-  d.p[3](0) = t15;
-  d.R[3](1, 0) = t20;
-  d.R[3](1, 1) = t21;
+  d.p[3](0) = t10;
+  d.R[3](1, 0) = t15;
+  d.R[3](1, 1) = t16;
   d.R[3](1, 2) = 0.0;
-  d.p[3](1) = t16;
+  d.p[3](1) = t11;
   d.R[3](2, 0) = 0.0;
   d.R[3](2, 1) = 0.0;
   d.R[3](2, 2) = -1.0;
-  d.p[3](2) = t17;
-  d.R[4](0, 0) = t18;
-  d.R[4](0, 1) = t19;
+  d.p[3](2) = t12;
+  d.R[4](0, 0) = t13;
+  d.R[4](0, 1) = t14;
   d.R[4](0, 2) = 0.0;
-  d.p[4](0) = t15;
-  d.R[4](1, 0) = t20;
-  d.R[4](1, 1) = t21;
+  d.p[4](0) = t10;
+  d.R[4](1, 0) = t15;
+  d.R[4](1, 1) = t16;
   d.R[4](1, 2) = 0.0;
-  d.p[4](1) = t16;
+  d.p[4](1) = t11;
   d.R[4](2, 0) = 0.0;
   d.R[4](2, 1) = 0.0;
   d.R[4](2, 2) = -1.0;
-  d.p[4](2) = t22;
+  d.p[4](2) = t17;
 }
 
 ORC_ROBOT_FN void robot_SCARA_RRPR::jacobian(const Data& d, Jac& J) noexcept {
@@ -351,20 +405,20 @@ ORC_ROBOT_FN void robot_SCARA_RRPR::jacobian_frame(const Data& d, int frame, Jac
 ORC_ROBOT_FN void robot_SCARA_RRPR::mass_matrix(const Vec& q, Data& d, Mat& M) noexcept {
   static_cast<void>(d);
   static_cast<void>(q);
-  const double t2 = std::cos(q(1));
-  const double t4 = q(2) + 0.05;
-  const double t10 = t4 * t4 + 0.09;
-  const double t14 = 1.4 * t10 - 1.4 * t4 * t4 + 0.0912888;
-  const double t26 = t14 + 0.6089999999999999 * t2 + 0.7451667;
-  const double t28 = t14 + 0.03;
-  const double t31 = t14 + 0.30449999999999994 * t2;
-  const double t32 = t26 + 0.05;
-  M(0, 0) = t32;
-  M(0, 1) = t31;
+  const auto t0 = sincos_<3>({q(0), q(1), q(3)});
+  const double t1 = q(2) + 0.05;
+  const double t5 = t1 * t1 + 0.09;
+  const double t9 = 1.4 * t5 - 1.4 * t1 * t1 + 0.0912888;
+  const double t21 = t9 + 0.6089999999999999 * t0.c[1] + 0.7451667;
+  const double t23 = t9 + 0.03;
+  const double t26 = t9 + 0.30449999999999994 * t0.c[1];
+  const double t27 = t21 + 0.05;
+  M(0, 0) = t27;
+  M(0, 1) = t26;
   M(0, 2) = 0.0;
   M(0, 3) = -0.00032;
-  M(1, 0) = t31;
-  M(1, 1) = t28;
+  M(1, 0) = t26;
+  M(1, 1) = t23;
   M(1, 2) = 0.0;
   M(1, 3) = -0.00032;
   M(2, 0) = 0.0;
@@ -381,41 +435,38 @@ ORC_ROBOT_FN void robot_SCARA_RRPR::nonlinear_effects(const Vec& q, const Vec& q
   static_cast<void>(d);
   static_cast<void>(q);
   static_cast<void>(qd);
-  const double t2 = std::cos(q(1));
-  const double t3 = std::sin(q(1));
-  const double t5 = std::cos(q(3));
-  const double t6 = std::sin(q(3));
-  const double t8 = -0.35 * qd(0) * qd(0);
-  const double t9 = t2 * t8;
-  const double t10 = -t3 * t8;
-  const double t11 = qd(0) + qd(1);
-  const double t12 = -0.44999999999999996 * t11 * t11;
-  const double t13 = 3.0 * t9 + t12;
-  const double t14 = -0.3 * t11 * t11;
-  const double t15 = t9 + t14;
-  const double t16 = t15 * t5 - t10 * t6;
-  const double t17 = -t15 * t6 - t10 * t5;
-  const double t19 = sgn(qd(3));
-  const double t20 = 0.1 * qd(3) + 0.05 * t19;
-  const double t21 = 0.4 * t16 * t5 - 0.4 * t17 * t6;
-  const double t22 = 0.4 * t16 * t6 + 0.4 * t17 * t5;
-  const double t23 = t15 + t21;
-  const double t24 = -t10 + t22;
-  const double t29 = sgn(qd(2));
-  const double t30 = 20.0 * qd(2) + 5.0 * t29 - 13.734000000000002;
-  const double t31 = t13 + t23;
-  const double t32 = 3.0 * t10 - t24;
-  const double t37 = 0.44999999999999996 * t10 - 0.3 * t24;
-  const double t38 = sgn(qd(1));
-  const double t39 = t37 + 0.8 * qd(1) + 0.4 * t38;
-  const double t41 = t3 * t31 + t2 * t32;
-  const double t46 = t37 + 0.35 * t41;
-  const double t47 = sgn(qd(0));
-  const double t48 = t46 + qd(0) + 0.5 * t47;
-  n(0) = t48;
-  n(1) = t39;
-  n(2) = t30;
-  n(3) = t20;
+  const auto t0 = sincos_<3>({q(0), q(1), q(3)});
+  const double t3 = -0.35 * qd(0) * qd(0);
+  const double t4 = t0.c[1] * t3;
+  const double t5 = -t0.s[1] * t3;
+  const double t6 = qd(0) + qd(1);
+  const double t7 = -0.44999999999999996 * t6 * t6;
+  const double t8 = 3.0 * t4 + t7;
+  const double t9 = -0.3 * t6 * t6;
+  const double t10 = t4 + t9;
+  const double t11 = t0.c[2] * t10 - t0.s[2] * t5;
+  const double t12 = -t0.s[2] * t10 - t0.c[2] * t5;
+  const double t14 = sgn(qd(3));
+  const double t15 = 0.1 * qd(3) + 0.05 * t14;
+  const double t16 = 0.4 * t0.c[2] * t11 - 0.4 * t0.s[2] * t12;
+  const double t17 = 0.4 * t0.s[2] * t11 + 0.4 * t0.c[2] * t12;
+  const double t18 = t10 + t16;
+  const double t19 = -t5 + t17;
+  const double t24 = sgn(qd(2));
+  const double t25 = 20.0 * qd(2) + 5.0 * t24 - 13.734000000000002;
+  const double t26 = t8 + t18;
+  const double t27 = 3.0 * t5 - t19;
+  const double t32 = 0.44999999999999996 * t5 - 0.3 * t19;
+  const double t33 = sgn(qd(1));
+  const double t34 = t32 + 0.8 * qd(1) + 0.4 * t33;
+  const double t36 = t0.s[1] * t26 + t0.c[1] * t27;
+  const double t41 = t32 + 0.35 * t36;
+  const double t42 = sgn(qd(0));
+  const double t43 = t41 + qd(0) + 0.5 * t42;
+  n(0) = t43;
+  n(1) = t34;
+  n(2) = t25;
+  n(3) = t15;
 }
 
 ORC_ROBOT_FN void robot_SCARA_RRPR::forward_dynamics(const Vec& q, const Vec& qd, const Vec& tau,
@@ -423,65 +474,62 @@ ORC_ROBOT_FN void robot_SCARA_RRPR::forward_dynamics(const Vec& q, const Vec& qd
   static_cast<void>(d);
   static_cast<void>(q);
   static_cast<void>(qd);
-  const double t2 = std::cos(q(1));
-  const double t3 = std::sin(q(1));
-  const double t4 = q(2) + 0.05;
-  const double t5 = std::cos(q(3));
-  const double t6 = std::sin(q(3));
-  const double t10 = t4 * t4 + 0.09;
-  const double t14 = 1.4 * t10 - 1.4 * t4 * t4 + 0.0912888;
-  const double t26 = t14 + 0.6089999999999999 * t2 + 0.7451667;
-  const double t28 = t14 + 0.03;
-  const double t31 = t14 + 0.30449999999999994 * t2;
-  const double t32 = t26 + 0.05;
-  const double t34 = -0.35 * qd(0) * qd(0);
-  const double t35 = t2 * t34;
-  const double t36 = -t3 * t34;
-  const double t37 = qd(0) + qd(1);
-  const double t38 = -0.44999999999999996 * t37 * t37;
-  const double t39 = 3.0 * t35 + t38;
-  const double t40 = -0.3 * t37 * t37;
-  const double t41 = t35 + t40;
-  const double t42 = t41 * t5 - t36 * t6;
-  const double t43 = -t41 * t6 - t36 * t5;
-  const double t45 = sgn(qd(3));
-  const double t46 = 0.1 * qd(3) + 0.05 * t45;
-  const double t47 = 0.4 * t42 * t5 - 0.4 * t43 * t6;
-  const double t48 = 0.4 * t42 * t6 + 0.4 * t43 * t5;
-  const double t49 = t41 + t47;
-  const double t50 = -t36 + t48;
-  const double t55 = sgn(qd(2));
-  const double t56 = 20.0 * qd(2) + 5.0 * t55 - 13.734000000000002;
-  const double t57 = t39 + t49;
-  const double t58 = 3.0 * t36 - t50;
-  const double t63 = 0.44999999999999996 * t36 - 0.3 * t50;
-  const double t64 = sgn(qd(1));
-  const double t65 = t63 + 0.8 * qd(1) + 0.4 * t64;
-  const double t67 = t3 * t57 + t2 * t58;
-  const double t72 = t63 + 0.35 * t67;
-  const double t73 = sgn(qd(0));
-  const double t74 = t72 + qd(0) + 0.5 * t73;
-  const double t75 = tau(0) - t74;
-  const double t76 = tau(1) - t65;
-  const double t77 = tau(2) - t56;
-  const double t78 = tau(3) - t46;
-  const double t79 = 1.0 / (t32);
-  const double t80 = t31 * t79;
-  const double t81 = t28 - t31 * t80;
-  const double t82 = 0.00032 * t80 - 0.00032;
-  const double t83 = 1.0 / (t81);
-  const double t84 = t82 * t83;
-  const double t85 = -1.0240000000000002e-07 * t79 - t82 * t84 + 0.00532;
-  const double t86 = 1.0 / (t85);
-  const double t87 = t76 - t75 * t80;
-  const double t88 = t78 + 0.00032 * t75 * t79 - t84 * t87;
-  const double t89 = t86 * t88;
-  const double t90 = t83 * t87 - t84 * t89;
-  const double t91 = t75 * t79 - t80 * t90 + 0.00032 * t79 * t89;
-  qdd(0) = t91;
-  qdd(1) = t90;
-  qdd(2) = 0.5263157894736842 * t77;
-  qdd(3) = t89;
+  const auto t0 = sincos_<3>({q(0), q(1), q(3)});
+  const double t1 = q(2) + 0.05;
+  const double t5 = t1 * t1 + 0.09;
+  const double t9 = 1.4 * t5 - 1.4 * t1 * t1 + 0.0912888;
+  const double t21 = t9 + 0.6089999999999999 * t0.c[1] + 0.7451667;
+  const double t23 = t9 + 0.03;
+  const double t26 = t9 + 0.30449999999999994 * t0.c[1];
+  const double t27 = t21 + 0.05;
+  const double t29 = -0.35 * qd(0) * qd(0);
+  const double t30 = t0.c[1] * t29;
+  const double t31 = -t0.s[1] * t29;
+  const double t32 = qd(0) + qd(1);
+  const double t33 = -0.44999999999999996 * t32 * t32;
+  const double t34 = 3.0 * t30 + t33;
+  const double t35 = -0.3 * t32 * t32;
+  const double t36 = t30 + t35;
+  const double t37 = t0.c[2] * t36 - t0.s[2] * t31;
+  const double t38 = -t0.s[2] * t36 - t0.c[2] * t31;
+  const double t40 = sgn(qd(3));
+  const double t41 = 0.1 * qd(3) + 0.05 * t40;
+  const double t42 = 0.4 * t0.c[2] * t37 - 0.4 * t0.s[2] * t38;
+  const double t43 = 0.4 * t0.s[2] * t37 + 0.4 * t0.c[2] * t38;
+  const double t44 = t36 + t42;
+  const double t45 = -t31 + t43;
+  const double t50 = sgn(qd(2));
+  const double t51 = 20.0 * qd(2) + 5.0 * t50 - 13.734000000000002;
+  const double t52 = t34 + t44;
+  const double t53 = 3.0 * t31 - t45;
+  const double t58 = 0.44999999999999996 * t31 - 0.3 * t45;
+  const double t59 = sgn(qd(1));
+  const double t60 = t58 + 0.8 * qd(1) + 0.4 * t59;
+  const double t62 = t0.s[1] * t52 + t0.c[1] * t53;
+  const double t67 = t58 + 0.35 * t62;
+  const double t68 = sgn(qd(0));
+  const double t69 = t67 + qd(0) + 0.5 * t68;
+  const double t70 = tau(0) - t69;
+  const double t71 = tau(1) - t60;
+  const double t72 = tau(2) - t51;
+  const double t73 = tau(3) - t41;
+  const double t74 = 1.0 / (t27);
+  const double t75 = t26 * t74;
+  const double t76 = t23 - t26 * t75;
+  const double t77 = 0.00032 * t75 - 0.00032;
+  const double t78 = 1.0 / (t76);
+  const double t79 = t77 * t78;
+  const double t80 = -1.0240000000000002e-07 * t74 - t77 * t79 + 0.00532;
+  const double t81 = 1.0 / (t80);
+  const double t82 = t71 - t70 * t75;
+  const double t83 = t73 + 0.00032 * t70 * t74 - t79 * t82;
+  const double t84 = t81 * t83;
+  const double t85 = t78 * t82 - t79 * t84;
+  const double t86 = t70 * t74 - t75 * t85 + 0.00032 * t74 * t84;
+  qdd(0) = t86;
+  qdd(1) = t85;
+  qdd(2) = 0.5263157894736842 * t72;
+  qdd(3) = t84;
 }
 
 #undef ORC_ROBOT_FN

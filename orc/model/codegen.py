@@ -44,13 +44,17 @@ def _cs(angle: float) -> tuple[float, float]:
 
 
 def _locals(b: Block, robot: Robot) -> list[Local]:
-    """cos/sin of every joint angle (theta offsets folded into the combination) and T_{i-1,i}."""
+    """cos/sin of every joint angle (theta offsets folded into the combination) and T_{i-1,i}.
+
+    The revolute joints' cos/sin come from one vectorised call (`sincos_` of the header)."""
+    revolute = [i for i, j in enumerate(robot.joints) if j.revolute]
+    trig = dict(zip(revolute, b.sincos([b.atom(f"q({i})") for i in revolute]))) if revolute else {}
     out = []
     for i, j in enumerate(robot.joints):
         q = b.atom(f"q({i})")
         if j.revolute:
             c0, s0 = _cs(j.theta)
-            cq, sq = b.call("std::cos", q), b.call("std::sin", q)
+            cq, sq = trig[i]
             c, sn = b.lin([(c0, cq), (-s0, sq)]), b.lin([(s0, cq), (c0, sq)])
             r = s.const(j.r)
         else:

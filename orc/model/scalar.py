@@ -109,6 +109,15 @@ class Block:
             return const(fold(x.const))
         return self.temp(f"{fn}({text(x)})")
 
+    def sincos(self, xs: list[Sym]) -> list[tuple[Sym, Sym]]:
+        """(cos, sin) of every x from one call of the header's vectorised `sincos_` (two angles
+        per SSE2 packet): one line `const auto tN = sincos_<K>({...});`, read as `tN.c[i]`."""
+        name = f"t{self._count}"
+        self._count += 1
+        args = ", ".join(text(x) for x in xs)
+        self._lines.append((name, f"const auto {name} = sincos_<{len(xs)}>({{{args}}});"))
+        return [(Sym(None, f"{name}.c[{i}]"), Sym(None, f"{name}.s[{i}]")) for i in range(len(xs))]
+
     def recip(self, x: Sym) -> Sym:
         if x.const is not None:
             return const(1.0 / x.const)
