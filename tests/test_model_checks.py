@@ -149,10 +149,10 @@ def test_generated_models_never_allocate(name):
     assert int(row[1]) == 0, f"{row[1]} heap allocations in 1000 calls"
 
 
-# The generated headers' vectorised sincos_ (two angles per packet, fdlibm's reduction and
-# kernels, libm past |q| = 1e5): FK against numpy's (libm's) cos/sin where its paths change:
-# multiples of pi/2 and their neighbours (the quadrant's rounding), the octant boundaries, large
-# angles on both sides of the fallback, an odd count of revolute joints (SCARA: 3, a lone lane).
+# The generated headers' sincos_ (the revolute joints' cos/sin once per state, shared by every
+# expression): FK against numpy's cos/sin where a trigonometry's paths change: multiples of
+# pi/2 and their neighbours, the octant boundaries, large angles, an odd count of revolute
+# joints (SCARA: 3).
 _SPECIAL = sorted({0.0, 1e-300, -1e-9, 0.5, *(k * np.pi / 4 for k in range(-16, 17)),
                    *(k * np.pi / 2 + d for k in (-3, -1, 1, 2, 5) for d in (-1e-9, 1e-9, -1e-15)),
                    np.nextafter(np.pi / 4, 0.0), np.nextafter(np.pi / 4, 1.0), 1000.5, 9.99e4,

@@ -46,7 +46,7 @@ def _cs(angle: float) -> tuple[float, float]:
 def _locals(b: Block, robot: Robot) -> list[Local]:
     """cos/sin of every joint angle (theta offsets folded into the combination) and T_{i-1,i}.
 
-    The revolute joints' cos/sin come from one vectorised call (`sincos_` of the header)."""
+    The revolute joints' cos/sin come from one call (`sincos_` of the header), once per state."""
     revolute = [i for i, j in enumerate(robot.joints) if j.revolute]
     trig = dict(zip(revolute, b.sincos([b.atom(f"q({i})") for i in revolute]))) if revolute else {}
     out = []

@@ -110,8 +110,8 @@ class Block:
         return self.temp(f"{fn}({text(x)})")
 
     def sincos(self, xs: list[Sym]) -> list[tuple[Sym, Sym]]:
-        """(cos, sin) of every x from one call of the header's vectorised `sincos_` (two angles
-        per SSE2 packet): one line `const auto tN = sincos_<K>({...});`, read as `tN.c[i]`."""
+        """(cos, sin) of every x from one call of the header's `sincos_` (libm's, once per state):
+        one line `const auto tN = sincos_<K>({...});`, read as `tN.c[i]`."""
         name = f"t{self._count}"
         self._count += 1
         args = ", ".join(text(x) for x in xs)
