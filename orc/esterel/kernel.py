@@ -1,7 +1,8 @@
 """The pure Esterel kernel: its statements, with the constructors that compute their summaries.
 
 Kernel: nothing, pause, emit, present, suspend, seq, loop, par, trap, exit, signal (the notes'
-list). The derived statements of the source AST are expanded into it, with names resolved and
+list), plus the counters of counted delays (Esterel v5's): `KCount` sets a counter on entry,
+`KDec` decrements it, and the test `KZero` is true when that decrement brings it to 0. The derived statements of the source AST are expanded into it, with names resolved and
 the static checks made, by orc/esterel/kernel_expand.py (which depends on this module, never
 the other way); orc/esterel/reaction.py runs kernel programs.
 
@@ -40,7 +41,16 @@ class KOr:
     args: tuple[KTest, ...]
 
 
-KTest = KSig | KNot | KAnd | KOr
+@dataclass(frozen=True, slots=True)
+class KZero:
+    """True when counter `cid`'s decrement of this instant brings it to 0 (it held 1 at the
+    start of the instant); only tested right after that decrement (orc/esterel/kernel_expand.py)."""
+
+    cid: int
+    name: str  # the counter's display name ("c1")
+
+
+KTest = KSig | KNot | KAnd | KOr | KZero
 
 
 # --------------------------------------------------------------------------- statements
@@ -143,12 +153,45 @@ class KSignal:
     codes: frozenset[int]
 
 
-KStmt = KNothing | KPause | KEmit | KExit | KPresent | KSuspend | KSeq | KPar | KLoop | KTrap | KSignal
+@dataclass(frozen=True, slots=True)
+class KCount:
+    """Counter `cid` := `init` (the entry into a counted delay)."""
+
+    span: Span
+    cid: int
+    init: int
+    mask: int = 0
+    codes: frozenset[int] = frozenset({0})
+
+
+@dataclass(frozen=True, slots=True)
+class KDec:
+    """Counter `cid` := counter - 1 (an occurrence of the delay's signal)."""
+
+    span: Span
+    cid: int
+    mask: int = 0
+    codes: frozenset[int] = frozenset({0})
+
+
+KStmt = (KNothing | KPause | KEmit | KExit | KPresent | KSuspend | KSeq | KPar | KLoop | KTrap | KSignal
+         | KCount | KDec)
 
 
 @dataclass(frozen=True, slots=True)
 class PauseInfo:
     label: str  # the source statement the pause belongs to ("await A", "halt", "pause")
+    span: Span
+
+
+@dataclass(frozen=True, slots=True)
+class CounterInfo:
+    """A counted delay's counter: set to `init` on entry, live while pause `pid` is selected."""
+
+    name: str  # "c1", "c2", ... in expansion order
+    init: int
+    pid: int
+    label: str  # the source statement ("await 3 S")
     span: Span
 
 
@@ -160,6 +203,7 @@ class KProgram:
     body: KStmt
     pauses: tuple[PauseInfo, ...]
     span: Span
+    counters: tuple[CounterInfo, ...] = ()
 
 
 # --------------------------------------------------------------------------- helpers

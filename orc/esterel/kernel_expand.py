@@ -7,6 +7,8 @@ Derived statements expand as in Berry's primer (see `docs/esterel.md`):
   abort p when S = trap T in [suspend p when S; exit T] || [await S; exit T]   (strong)
   weak abort p when S = trap T in [p; exit T] || [await S; exit T]
   abort p when immediate S = present S else abort p when S
+  await N S (N > 1) = count c := N; trap W in loop pause; present S then dec c;
+                          present zero(c) then exit W end end end end      (a counter, not N pauses)
   loop p each S = loop abort [p; halt] when S;  every S do p = await S; loop p each S
 Names are resolved here (signals to module or local declarations, traps to a depth), and the
 static checks run here: unknown names, emitting an input, instantaneous loops.
@@ -24,7 +26,10 @@ from ..diagnostics import CompileError, DiagnosticSink
 from ..source import Span
 from . import ast
 from .kernel import (
+    CounterInfo,
     KAnd,
+    KCount,
+    KDec,
     KEmit,
     KExit,
     KLoop,
@@ -36,6 +41,7 @@ from .kernel import (
     KSig,
     KStmt,
     KTest,
+    KZero,
     PauseInfo,
     Ref,
     par,
@@ -46,7 +52,7 @@ from .kernel import (
     trap,
 )
 
-MAX_COUNT = 1000  # `await N S`: unrolled into N pauses (about 4 s of construction at 1000)
+MAX_COUNT = 2**63 - 1  # a delay count is a counter: it must fit the generated C++'s `long long`
 
 
 @dataclass(eq=False)  # compared by identity: synthetic entries look alike
@@ -60,6 +66,7 @@ class _State:
     """Mutable expansion state: counters, the trap stack, signal scopes."""
 
     pauses: list[PauseInfo] = field(default_factory=list)
+    counters: list[CounterInfo] = field(default_factory=list)
     loops: int = 0
     decls: int = 0
     traps: list[_TrapEntry] = field(default_factory=list)
@@ -79,7 +86,7 @@ def expand_module(module: ast.Module) -> KProgram:
     body = ex.stmt(module.body)
     sink.raise_if_errors()
     return KProgram(module.name, module.input_names, module.output_names, body,
-                    tuple(ex.st.pauses), module.span)
+                    tuple(ex.st.pauses), module.span, tuple(ex.st.counters))
 
 
 class _Expander:
@@ -258,13 +265,23 @@ class _Expander:
         if d.count < 1:
             self.sink.error(d.span, "a delay count must be at least 1")
         if d.count > MAX_COUNT:
-            self.sink.error(d.span, f"a delay count of at most {MAX_COUNT} is supported (here {d.count}): "
-                                    "the automaton unrolls a count into as many states; count in a "
-                                    "module instead (an observer emitting one event every N)")
+            self.sink.error(d.span, f"a delay count must fit in a 64-bit counter (at most {MAX_COUNT})")
             return KNothing(span)
-        label = f"{what} {_expr_text(d.test)}"
-        steps = [self._await_once(d, span, label) for _ in range(max(1, d.count))]
-        return seq(span, steps)
+        if d.count <= 1 or d.immediate:
+            return self._await_once(d, span, f"{what} {_expr_text(d.test)}")
+        return self._await_counted(d, span, f"{what} {d.count} {_expr_text(d.test)}")
+
+    def _await_counted(self, d: ast.Delay, span: Span, label: str) -> KStmt:
+        """count c := N; trap W in loop pause; present S then dec c; present zero(c) then exit W."""
+        entry = self.push_trap()
+        pause = self.pause(span, label)
+        cid = len(self.st.counters)
+        name = f"c{cid + 1}"
+        self.st.counters.append(CounterInfo(name, d.count, pause.pid, label, d.span))
+        reached = present(span, KZero(cid, name), KExit(span, 0), KNothing(span))
+        hit = present(span, self.test(d.test), seq(span, [KDec(span, cid), reached]), KNothing(span))
+        self.st.traps.remove(entry)
+        return seq(span, [KCount(span, cid, d.count), trap(span, self.loop(span, seq(span, [pause, hit])))])
 
     def _await_once(self, d: ast.Delay, span: Span, label: str) -> KStmt:
         entry = self.push_trap()

@@ -14,6 +14,10 @@ and the fresh one it restarts in the same instant are different signals. A resum
 the key (decl, "d"): at most one resumed incarnation per declaration exists.
 
 State: the set of selected pauses as a bit mask (`BOOT` starts the program instead).
+
+Counters (counted delays) are data beside that state: the test "counter c reaches 0 with this
+instant's decrement" is one more BDD variable (`counter_var`, true when c holds 1 at the start of
+the instant), and the reaction returns, per counter, when it is set and when it is decremented.
 """
 from __future__ import annotations
 
@@ -24,6 +28,8 @@ from ..diagnostics import CompileError, Diagnostic, Severity
 from .bdd import FALSE, TRUE, Manager
 from .kernel import (
     KAnd,
+    KCount,
+    KDec,
     KEmit,
     KExit,
     KLoop,
@@ -41,6 +47,7 @@ from .kernel import (
     KSuspend,
     KTest,
     KTrap,
+    KZero,
 )
 
 BOOT = -1
@@ -57,13 +64,21 @@ class Reaction:
     outputs: dict[str, int]  # output -> condition under which it is emitted
     terminated: int  # condition under which the program terminates
     selected: dict[int, int]  # pause id -> condition under which it is selected next
+    counted: dict[int, tuple[int, int]]  # counter id -> (condition it is set, it is decremented)
+
+
+def counter_var(prog: KProgram, cid: int) -> str:
+    """The BDD variable of counter `cid`'s zero test (`#` keeps it apart from any signal)."""
+    return f"#{prog.name}.{prog.counters[cid].name}"
 
 
 class _Pass:
     """One Must/Can pass over the program with the statuses of the previous pass."""
 
-    def __init__(self, m: Manager, state: int, env: dict[tuple, Pair]):
+    def __init__(self, m: Manager, prog: KProgram, state: int, env: dict[tuple, Pair]):
         self.m = m
+        self.prog = prog
+        self.counted: dict[int, tuple[int, int]] = {}
         self.state = state
         self.env = env
         self.emitted: dict[tuple, Pair] = {}
@@ -84,6 +99,9 @@ class _Pass:
         m = self.m
         if isinstance(t, KSig):
             return self.status(t, scope)
+        if isinstance(t, KZero):
+            v = m.var(counter_var(self.prog, t.cid))
+            return v, v
         if isinstance(t, KNot):
             must, can = self.test(t.arg, scope)
             return m.neg(can), m.neg(must)
@@ -114,6 +132,12 @@ class _Pass:
             key = s.ref if s.ref[0] == "o" else scope[s.ref[1]]  # type: ignore[index]
             old = self.emitted.get(key, _ABSENT)
             self.emitted[key] = (self.m.or_(old[0], go[0]), self.m.or_(old[1], go[1]))
+            return {0: go}
+        if isinstance(s, (KCount, KDec)):  # set wins over a decrement of the same instant
+            old_set, old_dec = self.counted.get(s.cid, (FALSE, FALSE))
+            new = (self.m.or_(old_set, go[0]), old_dec) if isinstance(s, KCount) else \
+                (old_set, self.m.or_(old_dec, go[0]))
+            self.counted[s.cid] = new
             return {0: go}
         if isinstance(s, KPause):
             if depth:
@@ -227,7 +251,7 @@ def react(m: Manager, prog: KProgram, state: int, where: str = "an instant") -> 
     env: dict[tuple, Pair] = {}
     depth = state != BOOT
     while True:
-        p = _Pass(m, state if depth else 0, env)
+        p = _Pass(m, prog, state if depth else 0, env)
         codes = p.run(prog.body, depth, (TRUE, TRUE), {}, ())
         keys = {("o", o) for o in prog.outputs} | p.locals
         new: dict[tuple, Pair] = {}
@@ -241,7 +265,7 @@ def react(m: Manager, prog: KProgram, state: int, where: str = "an instant") -> 
     if p.bad:
         raise CompileError([_not_constructive(m, p, where)])
     return Reaction({o: p.emitted.get(("o", o), _ABSENT)[0] for o in prog.outputs},
-                    codes.get(0, _ABSENT)[0], {k: v for k, v in p.sel.items() if v != FALSE})
+                    codes.get(0, _ABSENT)[0], {k: v for k, v in p.sel.items() if v != FALSE}, p.counted)
 
 
 def _not_constructive(m: Manager, p: _Pass, where: str) -> Diagnostic:
@@ -260,6 +284,8 @@ def _not_constructive(m: Manager, p: _Pass, where: str) -> Diagnostic:
 def _sigs(t: KTest) -> list[KSig]:
     if isinstance(t, KSig):
         return [t]
+    if isinstance(t, KZero):
+        return []
     if isinstance(t, KNot):
         return _sigs(t.arg)
     return [s for a in t.args for s in _sigs(a)]

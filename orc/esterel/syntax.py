@@ -8,6 +8,7 @@ either parser: the rule names are the same.
 from __future__ import annotations
 
 from collections.abc import Callable
+from decimal import Decimal
 from typing import Any
 
 from lark import Token, Tree
@@ -145,7 +146,7 @@ class _Converter:
         parts = _trees(t)
         immediate = any(p.data == "es_immediate" for p in parts)
         counts = [p for p in parts if p.data == "es_count"]
-        count = int(float(str(counts[0].children[0]))) if counts else 1
+        count = _count(str(counts[0].children[0])) if counts else 1
         return ast.Delay(self.expr(parts[-1]), immediate, count, self.span(t))
 
     def expr(self, t: Any) -> ast.SigExpr:
@@ -158,3 +159,10 @@ class _Converter:
         if len(args) == 1:  # es_test brackets, one-operand es_or / es_and
             return args[0]
         return ast.SigOr(args, span) if t.data == "es_or" else ast.SigAnd(args, span)
+
+
+def _count(text: str) -> int:
+    """A delay count, exactly (`float` would round 99999999999999999999); a count past 10^30
+    stands for itself, the expander refuses anything past the 64-bit bound anyway."""
+    number = Decimal(text)
+    return int(number) if number.adjusted() <= 30 else 10**30

@@ -7,7 +7,9 @@
 4. observer properties: an Esterel module reading the task's signals and emitting `violation`
    never emits it, searched breadth first over the product of the two automata.
 Searches are breadth first over symbolic transitions; a counterexample is the shortest input
-sequence, one instant per line, with the task's outputs.
+sequence, one instant per line, with the task's outputs. With counters (counted delays) the
+searches run on the configurations, exactly or over-approximated (orc/esterel/counters.py);
+the report's note says which.
 """
 from __future__ import annotations
 
@@ -21,6 +23,7 @@ from . import ast
 from .atr import generate_atr
 from .automaton import Automaton, Transition, build
 from .bdd import FALSE, TRUE, Manager
+from .counters import View, for_verification, is_real, real_inputs
 
 Path = tuple[frozenset[str], ...]  # the inputs present in each instant
 
@@ -43,6 +46,7 @@ class Report:
     states: int
     transitions: int
     checks: tuple[Check, ...]
+    note: str = ""  # how counters were explored (orc/esterel/counters.py), "" without counters
 
     @property
     def ok(self) -> bool:
@@ -50,6 +54,8 @@ class Report:
 
     def text(self) -> str:
         lines = [f"verify {self.task}: {self.states} states, {self.transitions} transitions"]
+        if self.note:
+            lines.append(f"  note: {self.note}")
         for c in self.checks:
             lines.append(f"  {'ok  ' if c.ok else 'FAIL'}  {c.name}: {c.message}")
             if c.counterexample:
@@ -60,10 +66,20 @@ class Report:
 
 def verify_task(task: RobotTask, properties: tuple[ast.Module, ...] = ()) -> Report:
     mgr = Manager()
-    a = build(generate_atr(task), mgr)
-    checks = [check_safe_stop(a, task), check_events_handled(a, task), check_deadlock(a)]
+    built = build(generate_atr(task), mgr)
+    view = for_verification(built)
+    a = view.automaton
+    checks = [check_safe_stop(a, task), check_events_handled(a, task), with_caveat(check_deadlock(a), view)]
     checks += [check_observer(a, p) for p in properties]
-    return Report(task.name, len(a.states), a.transition_count, tuple(checks))
+    return Report(task.name, len(built.states), built.transition_count, tuple(checks), view.note)
+
+
+def with_caveat(check: Check, view: View) -> Check:
+    """A check that is not a safety property, made on an over-approximation, says so."""
+    if not view.over_approximated or not check.ok:
+        return check
+    return Check(check.name, True, check.message + " (on the control states, assuming every "
+                 "counter can reach 0)", check.counterexample, check.steps)
 
 
 def _witness(a: Automaton, f: int) -> frozenset[str]:
@@ -82,7 +98,15 @@ def render_steps(steps: tuple[Step, ...]) -> tuple[str, ...]:
 
 
 def failed(name: str, message: str, a: Automaton, path: Sequence[Iterable[str]]) -> Check:
-    """A failed check with its counterexample as text and as data."""
+    """A failed check with its counterexample as text and as data. On an over-approximation
+    the counterexample is kept only if the real program replays it (else: not proved)."""
+    instants = [set(p) for p in path]
+    if a.abstraction_of is not None:
+        if not is_real(a, instants):
+            return Check(name, False, f"not proved: {message} in the over-approximation of the "
+                         "counters, by a path the real program does not follow (raise ORC_MAX_STATES "
+                         "to explore the counters exactly)")
+        a, path = a.abstraction_of, real_inputs(instants)
     steps = counterexample_steps(a, path)
     return Check(name, False, message, render_steps(steps), steps)
 
@@ -171,7 +195,8 @@ def check_observer(task_automaton: Automaton, observer: ast.Module) -> Check:
     if "violation" not in observer.output_names:
         sink.error(observer.span, f"observer '{observer.name}' declares no output 'violation'")
     sink.raise_if_errors()
-    b = build(observer, a.mgr)
+    view = for_verification(build(observer, a.mgr))
+    b = view.automaton
     name = f"property {observer.name}"
     paths: dict[tuple[int, int], Path] = {(0, 0): ()}
     queue = deque([(0, 0)])
@@ -179,11 +204,26 @@ def check_observer(task_automaton: Automaton, observer: ast.Module) -> Check:
         sa, sb = queue.popleft()
         for g, ta, tb, viol in _product_moves(a, b, sa, sb):
             if viol != FALSE:
-                return failed(name, "'violation' is reachable", a, paths[(sa, sb)] + (_witness(a, viol),))
+                path = paths[(sa, sb)] + (_witness(a, viol),)
+                if view.over_approximated and not _observer_replays(a, b, path):
+                    return Check(name, False, "not proved: 'violation' is reachable in the "
+                                 "over-approximation of the observer's counters only")
+                return failed(name, "'violation' is reachable", a, path)
             if (ta, tb) not in paths:
                 paths[(ta, tb)] = paths[(sa, sb)] + (_witness(a, g),)
                 queue.append((ta, tb))
-    return Check(name, True, f"'violation' is never emitted ({len(paths)} product states)")
+    extra = f"; observer {view.note}" if view.note else ""
+    return Check(name, True, f"'violation' is never emitted ({len(paths)} product states{extra})")
+
+
+def _observer_replays(a: Automaton, b: Automaton, path: Path) -> bool:
+    """Whether the real observer `b` (over-approximated) emits `violation` at the end of `path`
+    when it reads the real task's inputs and outputs."""
+    inputs = real_inputs([set(p) for p in path])
+    task = a.abstraction_of or a
+    seen = [(p | set(o)) & set(b.inputs) for p, o in zip(inputs, task.run(inputs))]
+    source = b.abstraction_of or b
+    return "violation" in source.run(seen)[-1]
 
 
 def _product_moves(a: Automaton, b: Automaton, sa: int, sb: int) -> list[tuple[int, int, int, int]]:

@@ -7,14 +7,16 @@ shortest counterexample as an instant sequence (docs/procedures.md, "Verificatio
    Abort; ends apply before activations) are never two;
 4. termination: from every reachable state the final state stays reachable (GoodEnd or a
    declared failure), every input being free (no assumption on the environment).
-The searches are breadth first over the classic Mealy form (Automaton.cubes()).
+The searches are breadth first over the classic Mealy form (Automaton.cubes()), of the
+configurations when the tasks count (orc/esterel/counters.py; the report's note says how).
 """
 from __future__ import annotations
 
 from collections import deque
 
 from ..esterel.automaton import Automaton, build
-from ..esterel.verify import Check, Report, failed
+from ..esterel.counters import for_verification
+from ..esterel.verify import Check, Report, failed, with_caveat
 from .compose import compose, task_signal
 from .model import Procedure
 
@@ -113,8 +115,10 @@ def check_termination(a: Automaton, edges: dict[int, list[Edge]]) -> Check:
 
 
 def verify_procedure(proc: Procedure) -> Report:
-    a = build(compose(proc))
+    built = build(compose(proc))
+    view = for_verification(built)
+    a = view.automaton
     edges = _edges(a)
     checks = (check_recovery(a, edges, proc), check_safe_stop(a, edges, proc),
-              check_one_driver(a, edges, proc), check_termination(a, edges))
-    return Report(proc.name, len(a.states), a.transition_count, checks)
+              check_one_driver(a, edges, proc), with_caveat(check_termination(a, edges), view))
+    return Report(proc.name, len(built.states), built.transition_count, checks, view.note)
