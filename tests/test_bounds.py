@@ -41,11 +41,19 @@ def test_twenty_parallel_awaits_stop_at_the_transition_limit(tmp_path: Path) -> 
     assert took < 30
 
 
-@pytest.mark.parametrize("count", ["99999999999999999999", "5000"])
-def test_a_huge_delay_count_is_refused_at_once(tmp_path: Path, count: str) -> None:
-    (tmp_path / "c.strl").write_text(_module(f"await {count} S;\nemit O"))
+def test_a_count_past_64_bits_is_refused_at_once(tmp_path: Path) -> None:
+    (tmp_path / "c.strl").write_text(_module("await 99999999999999999999 S;\nemit O"))
     r, took = orc("esterel", "c.strl", "--inputs", "S", cwd=tmp_path)
-    _failed(r, "c.strl:4:7: error: a delay count of at most 1000 is supported")
+    _failed(r, "c.strl:4:7: error: a delay count must fit in a 64-bit counter")
+    assert took < 10
+
+
+@pytest.mark.parametrize("count", ["5000", "1000000"])
+def test_a_large_delay_count_is_a_counter_built_at_once(tmp_path: Path, count: str) -> None:
+    (tmp_path / "c.strl").write_text(_module(f"await {count} S;\nemit O"))
+    r, took = orc("esterel", "c.strl", "--states", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "states 3 (3 before minimisation)" in r.stdout and f"[c1 := {count}]" in r.stdout
     assert took < 10
 
 
