@@ -234,8 +234,11 @@ def counting_task():
 
 @pytest.mark.skipif(GXX is None, reason="g++ not installed")
 def test_cpp_counters_follow_the_python_configurations(tmp_path: Path) -> None:
+    rng = random.Random(3)
+    randoms = [automaton(counted(random_tree(rng, 3))) for _ in range(12)]
     autos = [automaton(SEVERAL.format(n=3), "A, B, C, R"), build(generate_atr(counting_task()))]
-    assert all(a.counters for a in autos)
+    autos += [a for a in randoms if a.counters][:4]  # and a few random programs that count
+    assert len(autos) == 6 and all(a.counters for a in autos)
     for i, a in enumerate(autos):
         (tmp_path / f"m{i}.hpp").write_text(emit_automaton(a, f"M{i}", "Generated for tests."))
     (tmp_path / "driver.cpp").write_text(driver(autos))
@@ -243,7 +246,7 @@ def test_cpp_counters_follow_the_python_configurations(tmp_path: Path) -> None:
            "-fno-sanitize-recover=all", "driver.cpp", "-o", "driver"]
     built = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300, check=False)
     assert built.returncode == 0, built.stderr[-3000:]
-    script, expected = python_side(autos, random.Random(7), 1000)
+    script, expected = python_side(autos, random.Random(7), 500)
     got = subprocess.run([str(tmp_path / "driver")], input=script, capture_output=True, text=True,
                          timeout=300, check=False, env={"ASAN_OPTIONS": "detect_leaks=0"})
     assert got.returncode == 0 and got.stderr == "", got.stderr[-2000:]
@@ -309,3 +312,43 @@ def test_an_over_approximated_counterexample_is_shown_when_it_is_real(monkeypatc
     task = make_task(extra=("tick",), behavior=parse_statement(SourceFile("spec.rt", body)), mode="replace")
     c = {c.name: c for c in verify_task(task).checks}["safe stop"]
     assert not c.ok and c.counterexample == ("0: start -> Activate", "1: err_high -> KillRT")
+
+
+# --------------------------------------------------------------------------- procedures
+def counted_procedure():
+    from sim_runs import ROOT
+
+    from orc.pipeline import check_file
+    from orc.procedure.stages import chosen_procedures
+
+    path = str(ROOT / "tests/specs/procedures/counted.rt")
+    program, _, diags = check_file(path)
+    assert not [d for d in diags if d.severity.name == "ERROR"], diags
+    (proc,) = chosen_procedures(program, path, None)
+    return proc
+
+
+def test_a_procedure_composes_its_tasks_counters() -> None:
+    from orc.procedure.compose import compose
+    from orc.procedure.verify import verify_procedure
+
+    proc = counted_procedure()
+    a = build(compose(proc))
+    assert [c.init for c in a.counters] == [3]
+    # Count starts at boot; its delayed `await 3 lim` counts the lims of instants 1, 2 and 4
+    outs = a.run([set(), {"Count_lim"}, {"Count_lim"}, set(), {"Count_lim"}, {"Count_lim"}])
+    assert [i for i, o in enumerate(outs) if "Count_thrice" in o] == [4]
+    report = verify_procedure(proc)
+    assert report.ok, report.text()
+    # boot, waiting with 3, 2 and 1 lims to go, after the 3rd, final (a T3 on orc_nan)
+    assert report.note.endswith("explored exactly, 6 configurations")
+
+
+def test_a_procedure_over_approximated_says_so(monkeypatch: pytest.MonkeyPatch) -> None:
+    from orc.procedure.verify import verify_procedure
+
+    monkeypatch.setenv("ORC_MAX_STATES", "5")  # the 4 control states fit, the 6 configurations do not
+    report = verify_procedure(counted_procedure())
+    assert report.ok, report.text()
+    assert "over-approximated" in report.note
+    assert "assuming every counter can reach 0" in {c.name: c for c in report.checks}["termination"].message

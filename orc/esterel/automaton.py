@@ -250,9 +250,8 @@ def explore(prog: KProgram, mgr: Manager) -> dict[int, _Raw]:
             continue
         where = "the first instant" if key == BOOT else f"the instant leaving {_describe(prog, key)}"
         r = react(mgr, prog, key, where)
-        edges = _split(mgr, r.selected, limits.transitions - edges_seen)
-        if edges is not None:
-            edges = _split_actions(mgr, prog, r, edges, limits.transitions - edges_seen)
+        leaves = _split(mgr, r.selected, limits.transitions - edges_seen)
+        edges = None if leaves is None else _split_actions(mgr, prog, r, leaves, limits.transitions - edges_seen)
         if edges is None:  # one state alone has too many successors
             mask = sum(1 << pid for pid in r.selected)  # the pauses that may be selected next
             limits.check(prog, len(seen), limits.transitions + 1, 0.0, mask)
@@ -323,7 +322,7 @@ def _split_actions(mgr: Manager, prog: KProgram, r: Reaction, leaves: list[tuple
                    cap: int) -> list[tuple[int, int, tuple[CounterAction, ...]]] | None:
     """Split each (guard, next mask) by what happens to the counters the next state uses:
     set (wins over a decrement of the same instant: the delay restarted), decremented, kept."""
-    out = [(g, mask, ()) for g, mask in leaves]
+    out: list[tuple[int, int, tuple[CounterAction, ...]]] = [(g, mask, ()) for g, mask in leaves]
     for cid, (set_c, dec_c) in sorted(r.counted.items()):
         info = prog.counters[cid]
         nxt: list[tuple[int, int, tuple[CounterAction, ...]]] = []
@@ -383,9 +382,19 @@ def minimise(prog: KProgram, raw: dict[int, _Raw], mgr: Manager) -> Automaton:
     for c, key in rep.items():
         towards: dict[tuple[int, tuple[CounterAction, ...]], int] = {}
         for g, t, acts in raw[key].edges:
+            # a counter the target's representative does not use is irrelevant there (the
+            # class is bisimilar to a state where it is dead): no action on it
+            acts = tuple(x for x in acts if x.counter in _live(prog, rep[cls[t]]))
             towards[cls[t], acts] = mgr.or_(towards.get((cls[t], acts), FALSE), g)
         edges[c] = [(g, t, acts) for (t, acts), g in towards.items()]
     return _number(prog, raw, rep, edges, cls[BOOT], mgr)
+
+
+def _live(prog: KProgram, key: int) -> tuple[int, ...]:
+    """The counters whose delay's pause the state `key` selects."""
+    if key in (BOOT, FINAL):
+        return ()
+    return tuple(i for i, info in enumerate(prog.counters) if key >> info.pid & 1)
 
 
 def _number(prog: KProgram, raw: dict[int, _Raw], rep: dict[int, int],
@@ -413,6 +422,5 @@ def _number(prog: KProgram, raw: dict[int, _Raw], rep: dict[int, int],
                                           if mgr.and_(f, g) != FALSE), acts)
             for g, t, acts in edges[c])
         name = "boot" if index[c] == 0 else ("final" if key == FINAL else f"s{index[c]}")
-        live = tuple(i for i, info in enumerate(prog.counters) if key not in (BOOT, FINAL) and key >> info.pid & 1)
-        states.append(State(index[c], name, key == FINAL, _pause_labels(prog, key), trans, live))
+        states.append(State(index[c], name, key == FINAL, _pause_labels(prog, key), trans, _live(prog, key)))
     return Automaton(prog.name, prog.inputs, prog.outputs, tuple(states), len(raw), mgr, counters)

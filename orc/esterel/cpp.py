@@ -37,10 +37,11 @@ def context(a: Automaton, class_name: str, banner: str) -> dict[str, Any]:
 
 
 def _actions(a: Automaton, live: tuple[int, ...], t: Transition) -> list[str]:
-    """The C++ statements on counters of transition `t` from a state using counters `live`."""
+    """The C++ statements on counters of transition `t` from a state using counters `live`
+    (the target uses every counter acted on: orc/esterel/automaton.py `minimise`)."""
     out = [f"cnt_{a.counters[x.counter].name}_ " + ("-= 1;" if x.set_to is None else f"= {x.set_to}LL;")
            for x in t.actions]
-    dead = sorted(set(live) - set(a.states[t.target].counters) - {x.counter for x in t.actions})
+    dead = sorted(set(live) - set(a.states[t.target].counters))
     return out + [f"cnt_{a.counters[c].name}_ = 0;" for c in dead]
 
 
