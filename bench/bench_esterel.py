@@ -6,6 +6,8 @@ minimisation, transitions, build time, size of the C++ header.
 Series 2: n pre-conditions: the ATR must remember which have occurred, 2^n states, inherent.
 Series 3: the T1 handlers written `every immediate E do ... end` (two pauses each) instead of
 the generated single-pause loop: 2^k raw states that minimisation merges back.
+Series 4: a counted delay `loop abort await N S; emit O; halt when R end loop`, N = 10 .. 10^6:
+a counter, so the states do not grow with N (they grew like N when counts were unrolled).
 """
 from __future__ import annotations
 
@@ -21,7 +23,8 @@ from orc.esterel import ast
 from orc.esterel.atr import generate_atr
 from orc.esterel.automaton import build
 from orc.esterel.cpp import emit_automaton
-from orc.source import Span
+from orc.esterel.syntax import parse_module_file
+from orc.source import SourceFile, Span
 
 S = Span("bench.rt", 1, 1, 1, 2)
 KINDS = ("T1", "T2", "T3")
@@ -83,6 +86,10 @@ def main() -> None:
     header("T1 handlers as `every immediate` (2 pauses each): k = n/3 T1 handlers", "n")
     for n in (6, 12, 18, 24):
         row(str(n), with_every(generate_atr(task(n))))  # type: ignore[arg-type]
+    header("await N S under abort, in a loop (a counter)", "N")
+    for n in (10, 1000, 10**6):
+        text = f"module M: input S, R; output O; loop abort await {n} S; emit O; halt when R end loop end module"
+        row(f"{n:.0e}" if n >= 10**6 else str(n), parse_module_file(SourceFile("bench.strl", text))[0])
 
 
 if __name__ == "__main__":
