@@ -19,7 +19,8 @@ def shape(node: object) -> object:
     """The AST without spans (what two parses of equivalent text must agree on)."""
     if dataclasses.is_dataclass(node):
         return (type(node).__name__,) + tuple(shape(getattr(node, f.name))
-                                              for f in dataclasses.fields(node) if f.name not in ("span", "doc"))
+                                              for f in dataclasses.fields(node)
+                                              if f.name not in ("span", "count_span", "doc"))
     if isinstance(node, tuple):
         return tuple(shape(n) for n in node)
     return node

@@ -47,6 +47,11 @@ class Delay:
     immediate: bool
     count: int
     span: Span
+    count_span: Span | None = None  # where the count is written (its diagnostics point there)
+
+    @property
+    def count_at(self) -> Span:
+        return self.count_span or self.span
 
 
 # --------------------------------------------------------------------------- kernel statements

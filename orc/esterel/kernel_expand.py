@@ -263,9 +263,9 @@ class _Expander:
         if d.immediate and d.count != 1:
             self.sink.error(d.span, "'immediate' cannot be combined with a count")
         if d.count < 1:
-            self.sink.error(d.span, "a delay count must be at least 1")
+            self.sink.error(d.count_at, "a delay count must be at least 1")
         if d.count > MAX_COUNT:
-            self.sink.error(d.span, f"a delay count must fit in a 64-bit counter (at most {MAX_COUNT})")
+            self.sink.error(d.count_at, f"a delay count must fit in a 64-bit counter (at most {MAX_COUNT})")
             return KNothing(span)
         if d.count <= 1 or d.immediate:
             return self._await_once(d, span, f"{what} {_expr_text(d.test)}")
@@ -277,7 +277,7 @@ class _Expander:
         pause = self.pause(span, label)
         cid = len(self.st.counters)
         name = f"c{cid + 1}"
-        self.st.counters.append(CounterInfo(name, d.count, pause.pid, label, d.span))
+        self.st.counters.append(CounterInfo(name, d.count, pause.pid, label, d.count_at))
         reached = present(span, KZero(cid, name), KExit(span, 0), KNothing(span))
         hit = present(span, self.test(d.test), seq(span, [KDec(span, cid), reached]), KNothing(span))
         self.st.traps.remove(entry)
@@ -293,7 +293,7 @@ class _Expander:
 
     def _every(self, s: ast.Every) -> KStmt:
         first = self.await_(s.delay, s.span, "every")
-        later = ast.Delay(s.delay.test, False, s.delay.count, s.delay.span)
+        later = ast.Delay(s.delay.test, False, s.delay.count, s.delay.span, s.delay.count_span)
         return seq(s.span, [first, self.loop(s.span, self.abort_body(s.body, later, s.span))])
 
     def abort_body(self, body: ast.Stmt, d: ast.Delay, span: Span) -> KStmt:
@@ -303,7 +303,7 @@ class _Expander:
     def _abort(self, s: ast.Abort) -> KStmt:
         d = s.delay
         if d.immediate and not s.weak:  # present S [then q] else abort p when S
-            delayed = ast.Abort(s.body, ast.Delay(d.test, False, d.count, d.span), False, s.handler, s.span)
+            delayed = ast.Abort(s.body, ast.Delay(d.test, False, d.count, d.span, d.count_span), False, s.handler, s.span)
             then = self.stmt(s.handler) if s.handler is not None else KNothing(s.span)
             return present(s.span, self.test(d.test), then, self._abort(delayed))
         done = self.push_trap()

@@ -147,7 +147,8 @@ class _Converter:
         immediate = any(p.data == "es_immediate" for p in parts)
         counts = [p for p in parts if p.data == "es_count"]
         count = _count(str(counts[0].children[0])) if counts else 1
-        return ast.Delay(self.expr(parts[-1]), immediate, count, self.span(t))
+        return ast.Delay(self.expr(parts[-1]), immediate, count, self.span(t),
+                         self.span(counts[0]) if counts else None)
 
     def expr(self, t: Any) -> ast.SigExpr:
         span = self.span(t)
