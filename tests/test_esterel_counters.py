@@ -30,7 +30,7 @@ from orc.esterel.verify import verify_task
 from orc.source import SourceFile
 
 GXX = shutil.which("g++")
-EXPRS = ("A", "B", "C", "[A and not B]")
+EXPRS = ("A", "B", "C", "[A and not B]", "L")
 OUTPUTS = ("O1", "O2", "O3", "O4")
 
 
@@ -40,16 +40,19 @@ def automaton(body: str, inputs: str = "A, B, C", outputs: str = ", ".join(OUTPU
 
 
 # --------------------------------------------------------------------------- random programs
-def random_tree(rng: random.Random, depth: int) -> tuple:
-    n, e = rng.randint(1, 6), rng.choice(EXPRS)
+def random_tree(rng: random.Random, depth: int, local: bool = False) -> tuple:
+    """A random program; `local`: it may test the local signal L (declared around it)."""
+    n, e = rng.randint(1, 6), rng.choice(EXPRS if local else EXPRS[:-1])
     if depth == 0:
         return rng.choice([("emit", rng.choice(OUTPUTS)), ("pause",), ("await", n, e, None)])
-    kind = rng.choice(["seq", "par", "await", "abort", "weak", "each", "every"])
-    sub = lambda: random_tree(rng, depth - 1)  # noqa: E731
+    kind = rng.choice(["seq", "par", "await", "abort", "weak", "each", "every", "suspend"])
+    sub = lambda: random_tree(rng, depth - 1, local)  # noqa: E731
     if kind in ("seq", "par"):
         return (kind, sub(), sub())
     if kind == "await":
         return ("await", n, e, sub())
+    if kind == "suspend":  # a suspended delay does not count
+        return ("suspend", 1, e, sub())
     if kind in ("abort", "weak"):
         return (kind, n, e, sub(), ("emit", rng.choice(OUTPUTS)) if rng.random() < 0.5 else None)
     return (kind, n, e, sub())
@@ -58,6 +61,8 @@ def random_tree(rng: random.Random, depth: int) -> tuple:
 def counted(t: tuple) -> str:
     """The program as written, with counts."""
     k = t[0]
+    if k == "local":
+        return f"signal L in {counted(t[1])} end signal"
     if k == "emit":
         return f"emit {t[1]}"
     if k == "pause":
@@ -65,6 +70,8 @@ def counted(t: tuple) -> str:
     if k in ("seq", "par"):
         return f"[{counted(t[1])}{'; ' if k == 'seq' else ' || '}{counted(t[2])}]"
     delay = f"{t[1]} {t[2]}" if t[1] > 1 else t[2]
+    if k == "suspend":
+        return f"[suspend {counted(t[3])} when {t[2]}]"
     if k == "await":
         return f"await {delay}" + (f" do {counted(t[3])} end await" if t[3] else "")
     if k in ("abort", "weak"):
@@ -98,11 +105,15 @@ class Unroller:
 
     def text(self, t: tuple) -> str:
         k = t[0]
+        if k == "local":
+            return f"signal L in {self.text(t[1])} end signal"
         if k in ("emit", "pause"):
             return counted(t)
         if k in ("seq", "par"):
             return f"[{self.text(t[1])}{'; ' if k == 'seq' else ' || '}{self.text(t[2])}]"
         n, e = t[1], t[2]
+        if k == "suspend":
+            return f"[suspend {self.text(t[3])} when {e}]"
         if k == "await":
             return self.awaits(n, e) if t[3] is None else f"[{self.awaits(n, e)}; {self.text(t[3])}]"
         if k in ("abort", "weak"):
@@ -122,8 +133,10 @@ def random_instants(rng: random.Random) -> list[set[str]]:
 def test_counters_and_unrolled_pauses_agree_on_random_programs() -> None:
     rng = random.Random(20261215)
     compared = 0
-    for _ in range(70):
-        tree = random_tree(rng, rng.randint(1, 3))
+    for k in range(70):
+        tree = random_tree(rng, rng.randint(1, 3), local=k % 3 == 2)
+        if k % 3 == 2:  # count a local signal too, itself emitted every 2 A
+            tree = ("local", ("par", tree, ("every", 2, "A", ("emit", "L"))))
         with_counters, unrolled = automaton(counted(tree)), automaton(Unroller().text(tree))
         assert not unrolled.counters
         for _ in range(25):
