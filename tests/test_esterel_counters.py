@@ -365,3 +365,21 @@ def test_a_procedure_over_approximated_says_so(monkeypatch: pytest.MonkeyPatch) 
     assert report.ok, report.text()
     assert "over-approximated" in report.note
     assert "assuming every counter can reach 0" in {c.name: c for c in report.checks}["termination"].message
+
+
+def test_only_the_large_counts_are_over_approximated(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("ORC_MAX_STATES", "500")
+    # Twice comes at the 2nd sing_in after start, so never at or before the observer's 1st:
+    # proved only if the small count stays exact while the large one is set free
+    task = task_with("await immediate start; [await 100000 tick; emit Tock || await 2 sing_in; emit Twice]")
+    prop = observer("module TwiceLate: input sing_in, Twice; output violation;"
+                    " weak abort loop present Twice then emit violation end; pause end"
+                    " when sing_in end module")
+    report = verify_task(task, (prop,))
+    assert report.ok, report.text()
+    assert report.note.startswith("counters c1 (await 100000 tick @1:31): over-approximated")
+    assert "; c2 (await 2 sing_in @1:63) exact, 26 configurations" in report.note
+    # with room for the 18 control states but not the 26 configurations, both counts are free
+    monkeypatch.setenv("ORC_MAX_STATES", "20")
+    late = verify_task(task, (prop,)).checks[-1]
+    assert not late.ok and late.message.startswith("not proved")

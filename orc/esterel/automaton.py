@@ -94,6 +94,7 @@ class Automaton:
     counters: tuple[Counter, ...] = ()
     abstraction_of: Automaton | None = field(default=None, repr=False, compare=False)
     # set on an over-approximation (orc/esterel/counters.py): the automaton whose runs are real
+    control: tuple[int, ...] = ()  # of a configuration automaton: each state's state in the source
 
     @property
     def transition_count(self) -> int:
