@@ -311,7 +311,7 @@ def test_large_counts_are_over_approximated_and_say_so(monkeypatch: pytest.Monke
                       " when immediate start end module")
     report = verify_task(task, (before, TOCK_AFTER_TWO))
     text = report.text()
-    assert "over-approximated" in text and "assuming every counter can reach 0" in text
+    assert "over-approximated" in text and "assuming every free counter can reach 0" in text
     checks = {c.name: c for c in report.checks}
     assert checks["property TockAfterStart"].ok and checks["safe stop"].ok
     # TockLate holds too, but only the count proves it: not proved, no false counterexample
@@ -364,7 +364,7 @@ def test_a_procedure_over_approximated_says_so(monkeypatch: pytest.MonkeyPatch) 
     report = verify_procedure(counted_procedure())
     assert report.ok, report.text()
     assert "over-approximated" in report.note
-    assert "assuming every counter can reach 0" in {c.name: c for c in report.checks}["termination"].message
+    assert "assuming every free counter can reach 0" in {c.name: c for c in report.checks}["termination"].message
 
 
 def test_only_the_large_counts_are_over_approximated(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -78,8 +78,8 @@ def with_caveat(check: Check, view: View) -> Check:
     """A check that is not a safety property, made on an over-approximation, says so."""
     if not view.over_approximated or not check.ok:
         return check
-    return Check(check.name, True, check.message + " (on the control states, assuming every "
-                 "counter can reach 0)", check.counterexample, check.steps)
+    return Check(check.name, True, check.message + " (over-approximated counters: assuming every "
+                 "free counter can reach 0)", check.counterexample, check.steps)
 
 
 def _witness(a: Automaton, f: int) -> frozenset[str]:
