@@ -134,8 +134,8 @@ def _moves(a: Automaton, config: Config, free: frozenset[int]) -> dict[Config, t
 
 
 def real_inputs(path: list[set[str]]) -> list[set[str]]:
-    """A path of an over-approximation without its choices of the zero tests (of `a` and of
-    any automaton searched with it, e.g. an observer's: every zero test's name starts with `#`)."""
+    """A path of an over-approximation without its choices of free zero tests (the task's and an
+    observer's searched with it: every zero test's name starts with `#`, no signal's does)."""
     return [{n for n in p if not n.startswith("#")} for p in path]
 
 
