@@ -383,3 +383,16 @@ def test_only_the_large_counts_are_over_approximated(monkeypatch: pytest.MonkeyP
     monkeypatch.setenv("ORC_MAX_STATES", "20")
     late = verify_task(task, (prop,)).checks[-1]
     assert not late.ok and late.message.startswith("not proved")
+
+
+def test_two_programs_of_one_name_keep_their_counters_apart() -> None:
+    # a task and an observer share a BDD manager: same module name, different counts
+    from orc.esterel.bdd import Manager
+
+    mgr = Manager()
+    mods = [parse_module_file(SourceFile("t.strl", f"module M: input A; output O; await {n} A; emit O end module"))[0]
+            for n in (2, 3)]
+    two, three = (build(m, mgr) for m in mods)
+    assert two.counters[0].var != three.counters[0].var
+    assert [i for i, o in enumerate(three.run([{"A"}] * 5)) if o] == [3]
+    assert [i for i, o in enumerate(two.run([{"A"}] * 5)) if o] == [2]

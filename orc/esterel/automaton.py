@@ -19,6 +19,7 @@ instant on it. Verification explores configurations (orc/esterel/counters.py).
 """
 from __future__ import annotations
 
+import dataclasses
 import os
 import time
 from collections import deque
@@ -230,6 +231,10 @@ def build(module: ast.Module, mgr: Manager | None = None) -> Automaton:
     mgr = mgr or Manager()
     for name in prog.inputs:  # BDD order = declaration order: canonical printing
         mgr.var(name)
+    tag = 0  # a task and its observer share the manager: their counters must not
+    while prog.counters and counter_var(prog, 0) in mgr.names:
+        tag += 1
+        prog = dataclasses.replace(prog, tag=f"'{tag}")
     for cid in range(len(prog.counters)):  # then the counters' zero tests
         mgr.var(counter_var(prog, cid))
     raw = explore(prog, mgr)

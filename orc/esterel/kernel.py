@@ -204,6 +204,7 @@ class KProgram:
     pauses: tuple[PauseInfo, ...]
     span: Span
     counters: tuple[CounterInfo, ...] = ()
+    tag: str = ""  # keeps its counters' BDD variables apart from another program's in one manager
 
 
 # --------------------------------------------------------------------------- helpers

@@ -69,7 +69,7 @@ class Reaction:
 
 def counter_var(prog: KProgram, cid: int) -> str:
     """The BDD variable of counter `cid`'s zero test (`#` keeps it apart from any signal)."""
-    return f"#{prog.name}.{prog.counters[cid].name}"
+    return f"#{prog.name}{prog.tag}.{prog.counters[cid].name}"
 
 
 class _Pass:
