@@ -207,6 +207,17 @@ def test_a_count_past_64_bits_is_a_diagnostic_at_the_count() -> None:
         assert "t.strl:4:7: error: a delay count must fit in a 64-bit counter (at most 9223372036854775807)" in out
 
 
+def test_a_fractional_count_is_refused_at_the_count_not_truncated() -> None:
+    for count in ("2.5", "1e-1", "3.000001"):
+        text = f"module M:\ninput A;\noutput O;\nawait {count} A; emit O\nend module\n"
+        src = SourceFile("t.strl", text)
+        with pytest.raises(CompileError) as err:
+            build(parse_module_file(src)[0])
+        out = render_all(err.value.diagnostics, {"t.strl": src})
+        assert "t.strl:4:7: error: a delay count must be a whole number" in out
+    assert automaton("await 3.0 A").counters[0].init == 3  # a whole number written with a point
+
+
 # --------------------------------------------------------------------------- C++
 def driver(autos: list[Automaton]) -> str:
     lines = ["#include <cstdio>"] + [f'#include "m{i}.hpp"' for i in range(len(autos))]

@@ -20,7 +20,7 @@ def shape(node: object) -> object:
     if dataclasses.is_dataclass(node):
         return (type(node).__name__,) + tuple(shape(getattr(node, f.name))
                                               for f in dataclasses.fields(node)
-                                              if f.name not in ("span", "count_span", "doc"))
+                                              if f.name not in ("span", "count_span", "count_whole", "doc"))
     if isinstance(node, tuple):
         return tuple(shape(n) for n in node)
     return node

@@ -48,6 +48,7 @@ class Delay:
     count: int
     span: Span
     count_span: Span | None = None  # where the count is written (its diagnostics point there)
+    count_whole: bool = True  # False: the count was written with a fraction (`await 2.5 S`), refused
 
     @property
     def count_at(self) -> Span:

@@ -262,7 +262,9 @@ class _Expander:
     def await_(self, d: ast.Delay, span: Span, what: str) -> KStmt:
         if d.immediate and d.count != 1:
             self.sink.error(d.span, "'immediate' cannot be combined with a count")
-        if d.count < 1:
+        if not d.count_whole:
+            self.sink.error(d.count_at, "a delay count must be a whole number")
+        elif d.count < 1:
             self.sink.error(d.count_at, "a delay count must be at least 1")
         if d.count > MAX_COUNT:
             self.sink.error(d.count_at, f"a delay count must fit in a 64-bit counter (at most {MAX_COUNT})")

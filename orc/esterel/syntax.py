@@ -146,9 +146,9 @@ class _Converter:
         parts = _trees(t)
         immediate = any(p.data == "es_immediate" for p in parts)
         counts = [p for p in parts if p.data == "es_count"]
-        count = _count(str(counts[0].children[0])) if counts else 1
-        return ast.Delay(self.expr(parts[-1]), immediate, count, self.span(t),
-                         self.span(counts[0]) if counts else None)
+        number = Decimal(str(counts[0].children[0])) if counts else Decimal(1)
+        return ast.Delay(self.expr(parts[-1]), immediate, _count(number), self.span(t),
+                         self.span(counts[0]) if counts else None, number == number.to_integral_value())
 
     def expr(self, t: Any) -> ast.SigExpr:
         span = self.span(t)
@@ -162,8 +162,7 @@ class _Converter:
         return ast.SigOr(args, span) if t.data == "es_or" else ast.SigAnd(args, span)
 
 
-def _count(text: str) -> int:
+def _count(number: Decimal) -> int:
     """A delay count, exactly (`float` would round 99999999999999999999); a count past 10^30
     stands for itself, the expander refuses anything past the 64-bit bound anyway."""
-    number = Decimal(text)
     return int(number) if number.adjusted() <= 30 else 10**30
