@@ -15,12 +15,26 @@ from ..base import ClassUnit, ParamSpec, PlantInterface, PortSpec, floats, param
 
 
 def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
+    _check_q0(m, robot, sink)
     p = m.param("step")
     if p is None:
         return
     step_us = float(p.value) * 1e6  # type: ignore[arg-type]
     if float(p.value) > 0 and abs(step_us - round(step_us)) > 1e-6:  # type: ignore[arg-type]
         sink.error(p.span, f"'{m.name}.step' must be a whole number of microseconds")
+
+
+def _check_q0(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
+    """The initial configuration lies in every joint's range [q_min, q_max] of the robot file:
+    a plant started outside it would be past its joint limit before the first instant."""
+    q0 = m.param("q0")
+    if q0 is None or not isinstance(q0.value, tuple) or len(q0.value) != len(robot.joints):
+        return  # a missing or misshapen q0 is the generic checker's error
+    for i, (q, j) in enumerate(zip(q0.value, robot.joints)):
+        if isinstance(q, (int, float)) and not j.q_min <= float(q) <= j.q_max:
+            unit = "rad" if j.revolute else "m"
+            sink.error(q0.span, f"'{m.name}.q0[{i}]' = {float(q):.6g} {unit} lies outside the range of joint "
+                       f"'{j.name}' [{j.q_min:.6g}, {j.q_max:.6g}] {unit} (the robot file)")
 
 
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
