@@ -15,6 +15,7 @@ from ..compile_cli import compile_args, error, spec_stem
 from ..sim.build import BuildError, build
 from ..sim.outcome import EXIT_BUILD
 from .cluster import ClusterError, parse_address
+from .grid import Located
 from .local import ChunkError
 from .points import Study
 from .study import Options, execute, finish, prepare
@@ -33,7 +34,7 @@ def _options(args: argparse.Namespace) -> Options | str:
     if args.random < 0 or not 1 <= args.jobs <= 256:
         return "--random must be at least 0 and --jobs from 1 to 256"
     return Options(args.grid, args.random, args.seed, args.metric, args.subject_to, args.axes, args.pareto,
-                   args.jobs, args.cluster, traces, args.t_max)
+                   args.jobs, args.cluster, traces, args.t_max, perturb=args.perturb)
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
@@ -46,8 +47,13 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         return compiled
     plan = prepare(Study(args.file, compiled, args.set, args.root), opt)
     if isinstance(plan, list):
-        for e in plan:
-            error(e)
+        for e in plan:  # a diagnostic in an option's text is printed as it is rendered
+            if isinstance(e, Located):
+                print(e, file=sys.stderr)
+            else:
+                error(e)
+        if any(isinstance(e, Located) for e in plan):
+            error(f"{len(plan)} error{'s' if len(plan) > 1 else ''} in the study: nothing was built or run")
         return 1
     out = Path(args.output or Path("runs") / f"{spec_stem(args.file)}-sweep")
     try:
@@ -56,13 +62,16 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         print(str(err), file=sys.stderr)
         error(f"the generated code of '{args.file}' did not build (output above)")
         return EXIT_BUILD
-    print(f"orc: {'reusing' if cached else 'built'} {binary}; {len(plan.points)} runs", file=sys.stderr)
+    runs = len(plan.points) - len(plan.refused)
+    refused = f" ({len(plan.refused)} random points refused by the checker: rows with end_reason=refused)" \
+        if plan.refused else ""
+    print(f"orc: {'reusing' if cached else 'built'} {binary}; {runs} runs{refused}", file=sys.stderr)
     try:
         rows = execute(plan, opt, binary, out)
     except (ChunkError, ClusterError) as err:
         return error(str(err))
     top, figures = finish(plan, opt, rows, out)
-    _report(top, opt, out, figures, [a.key for a in plan.axes])
+    _report(top, opt, out, figures, plan.columns)
     return 0
 
 

@@ -31,11 +31,18 @@ def _reduce(v: Any) -> float | None:
     return float(v) if isinstance(v, (int, float)) else None
 
 
-def row(index: int, point: dict[str, float], summary: dict[str, Any], metrics: list[str]) -> dict[str, Any]:
-    out: dict[str, Any] = {"index": index, **point}
+def row(index: int, cells: dict[str, Any], summary: dict[str, Any], metrics: list[str]) -> dict[str, Any]:
+    """A point's row: its sweep columns (SI numbers), then its run's end and metrics."""
+    out: dict[str, Any] = {"index": index, **cells}
     out.update({k: summary.get(k) for k in RUN_COLUMNS})
     out.update({k: _reduce(summary.get(k)) for k in metrics})
     return out
+
+
+def refused_row(index: int, cells: dict[str, Any], reason: str, why: str) -> dict[str, Any]:
+    """A point not run: end_reason `reason`, end_by `checker`, the checker's message in warnings."""
+    return {"index": index, **cells, "end_reason": reason, "t_end": None, "t_event": None,
+            "end_by": "checker", "warnings": why}
 
 
 @dataclass(frozen=True)

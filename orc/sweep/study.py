@@ -15,8 +15,11 @@ from typing import Any
 
 from .grid import Axis, GridError, grid_points, parse_axis, random_points
 from .local import Chunk, run_chunk
-from .points import Study
-from .results import Condition, Stream, metric_keys, parse_condition, row, write_results
+from .perturb import Perturbation, parse_perturb
+from .points import Dim, Study
+from .results import Condition, Stream, metric_keys, parse_condition, refused_row, row, write_results
+
+REFUSED = "refused"  # end_reason of a random point the checker refuses (recorded, not run)
 
 
 @dataclass
@@ -26,47 +29,72 @@ class Options:
     seed: int = 0
     metric: str = "max_pos_err"
     subject_to: list[str] = field(default_factory=list)
-    axes: str = ""  # "M.P,M.P": the heatmaps' axes (default: the first two)
+    axes: str = ""  # "C,C": the heatmaps' axes, two columns (default: the first two)
     pareto: str = "max_qd,max_pos_err"  # smoothness, tracking
     jobs: int = 1
     cluster: str = ""
     traces: list[int] = field(default_factory=list)  # points whose full trace is kept
     t_max: float | None = None
     chunk: int = 0  # points per chunk (0: from the number of points and workers)
+    perturb: list[str] = field(default_factory=list)  # --perturb M.P=normal(S) (with --random)
 
 
 @dataclass
 class Plan:
     study: Study
     axes: list[Axis]
-    points: list[dict[str, float]]
-    blocks: list[str]
+    points: list[dict[str, Any]]
+    blocks: list[str | None]  # None: a random point the checker refused (refused[i] says why)
     metrics: list[str]
     conditions: list[Condition]
     description: dict[str, Any]
+    perturbations: list[Perturbation] = field(default_factory=list)
+    cells: list[dict[str, Any]] = field(default_factory=list)  # each point's sweep columns
+    refused: dict[int, str] = field(default_factory=dict)
+
+    @property
+    def dims(self) -> list[Dim]:
+        return [*self.axes, *self.perturbations]
+
+    @property
+    def columns(self) -> list[str]:
+        """The sweep columns: one per swept number (`PR.q0[2]`), `M.P#` for a list of whole values."""
+        return [c for d in self.dims for c in d.columns]
 
 
-def prepare(study: Study, opt: Options) -> Plan | list[str]:
-    """Every point checked and its block written; or every problem found, nothing run."""
+def _dims(study: Study, opt: Options) -> tuple[list[Axis], list[Perturbation], list[str]]:
     errors: list[str] = []
     axes: list[Axis] = []
-    for text in opt.grids:
+    perturbations: list[Perturbation] = []
+    for k, text in enumerate(opt.grids, start=1):
         try:
-            axis, why = study.axis(parse_axis(text))
+            axis, why = study.axis(parse_axis(text, k))
         except GridError as err:
-            errors.append(str(err))
-            continue
-        errors += [f"--grid '{text}': {w}" for w in why]
-        if axis is not None:
-            axes.append(axis)
-    if not opt.grids:
-        errors.append("a study needs at least one --grid MODULE.PARAM=...")
-    if len({a.key for a in axes}) != len(axes):
-        errors.append("--grid: a parameter is swept twice")
-    description = json.loads(study.compiled.files["trace.json"])
-    metrics = metric_keys(description)
-    names = [a.key for a in axes] + ["end_reason", "t_end", "t_event", "end_by", "warnings"] + metrics
-    conditions = []
+            axis, why = None, [err.problem]
+        errors += why
+        axes += [axis] if axis is not None else []
+    for k, text in enumerate(opt.perturb, start=1):
+        try:
+            pert, why = study.perturbation(parse_perturb(text, k))
+        except GridError as err:
+            pert, why = None, [err.problem]
+        errors += why
+        perturbations += [pert] if pert is not None else []
+    if not opt.grids and not opt.perturb:
+        errors.append("a study needs at least one --grid MODULE.PARAM=... (or --perturb with --random)")
+    if opt.perturb and not opt.random:
+        errors.append("--perturb draws points: it needs --random N")
+    dims: list[Dim] = [*axes, *perturbations]
+    for d in dims:
+        clash = [e.key for e in dims if e is not d and e.param == d.param
+                 and (e.key == d.key or not e.index or not d.index)]
+        if clash and dims.index(d) < min(dims.index(e) for e in dims if e.key in clash):
+            errors.append(f"'{d.key}' and '{clash[0]}' set the same number twice (--grid, --perturb)")
+    return axes, perturbations, errors
+
+
+def _criteria(opt: Options, names: list[str]) -> tuple[list[Condition], list[str]]:
+    errors, conditions = [], []
     for text in opt.subject_to:
         try:
             conditions.append(parse_condition(text, names))
@@ -79,26 +107,48 @@ def prepare(study: Study, opt: Options) -> Plan | list[str]:
         if bad or (what != "--metric" and len(keys) != 2):
             errors.append(f"{what} '{','.join(keys)}': expected {'one' if what == '--metric' else 'two'} of "
                           f"{', '.join(names)}")
+    return conditions, errors
+
+
+def prepare(study: Study, opt: Options) -> Plan | list[str]:
+    """Every point checked and its block written; or every problem found, nothing run.
+
+    A grid point the checker refuses is an error (the user wrote its values); a random point
+    it refuses is kept as a row with end_reason `refused` and not run, so the draws keep the
+    stated distribution (no redraw, no truncation) and the count of refused draws is visible."""
+    axes, perturbations, errors = _dims(study, opt)
+    description = json.loads(study.compiled.files["trace.json"])
+    metrics = metric_keys(description)
+    plan = Plan(study, axes, [], [], metrics, [], description, perturbations)
+    names = plan.columns + ["end_reason", "t_end", "t_event", "end_by", "warnings"] + metrics
+    plan.conditions, more = _criteria(opt, names)
+    errors += more
     if errors:
         return errors
-    points = random_points(axes, opt.random, opt.seed) if opt.random else grid_points(axes)
-    blocks = []
-    for p in points:
+    dims = plan.dims
+    plan.points = random_points(axes, opt.random, opt.seed, perturbations) if opt.random else grid_points(axes)
+    for i, p in enumerate(plan.points):
+        plan.cells.append({k: v for d in dims for k, v in d.cells(p[d.key]).items()})
         try:
-            blocks.append(study.block(p))
+            plan.blocks.append(study.block(p, dims))
         except GridError as err:
-            errors.append(str(err))
-    bad_traces = [i for i in opt.traces if not 0 <= i < len(points)]
+            plan.blocks.append(None)
+            if not opt.random:
+                errors.append(err.problem)
+            plan.refused[i] = err.problem
+    bad_traces = [i for i in opt.traces if not 0 <= i < len(plan.points)]
     if bad_traces:
-        errors.append(f"--trace: no point {bad_traces[0]} (points 0 to {len(points) - 1})")
-    return errors or Plan(study, axes, points, blocks, metrics, conditions, description)
+        errors.append(f"--trace: no point {bad_traces[0]} (points 0 to {len(plan.points) - 1})")
+    if plan.points and len(plan.refused) == len(plan.points) and not errors:
+        errors.append(f"every point is refused by the checker, e.g. point 0: {plan.refused[0]}")
+    return errors or plan
 
 
 def chunks(plan: Plan, opt: Options, workers: int) -> list[Chunk]:
-    n = len(plan.blocks)
-    size = opt.chunk or max(1, min(64, -(-n // (4 * max(1, workers)))))
     keep = set(opt.traces)
-    items = [(i, b, i in keep) for i, b in enumerate(plan.blocks)]
+    items = [(i, b, i in keep) for i, b in enumerate(plan.blocks) if b is not None]
+    n = len(items)
+    size = opt.chunk or max(1, min(64, -(-n // (4 * max(1, workers)))))
     return [items[k:k + size] for k in range(0, n, size)]
 
 
@@ -115,8 +165,12 @@ def execute(plan: Plan, opt: Options, binary: Path, out: Path,
     stream = Stream(out / "sweep.partial.jsonl")
     bar = _progress(len(plan.points))
 
+    for i, why in sorted(plan.refused.items()):
+        stream.add(refused_row(i, plan.cells[i], REFUSED, why))
+    bar.update(len(plan.refused))
+
     def take(results: dict[int, dict[str, Any]]) -> None:
-        new = sum(stream.add(row(i, plan.points[i], s, plan.metrics)) for i, s in sorted(results.items()))
+        new = sum(stream.add(row(i, plan.cells[i], s, plan.metrics)) for i, s in sorted(results.items()))
         bar.update(new)
         if on_chunk is not None:
             on_chunk(results)
@@ -143,15 +197,20 @@ def finish(plan: Plan, opt: Options, rows: list[dict[str, Any]], out: Path) -> t
     from .results import best
 
     top = best(rows, opt.metric, plan.conditions)
-    keys = [a.key for a in plan.axes]
+    keys = plan.columns
     columns = ["index", *keys, "end_reason", "t_end", "t_event", "end_by", "warnings", *plan.metrics]
     meta = {"spec": plan.study.path, "task": plan.study.task.name, "sets": plan.study.sets,
-            "axes": [{"key": a.key, "values": list(a.values)} for a in plan.axes],
+            "axes": [{"key": a.key, "columns": list(a.columns), "values": list(a.values)} for a in plan.axes],
+            "perturb": [{"key": p.key, "distribution": p.distribution, "base": p.base, "columns": list(p.columns),
+                         "spread": [s for _, s in p.spreads]} for p in plan.perturbations],
+            "refused": len(plan.refused),
             "random": opt.random, "seed": opt.seed, "metric": opt.metric, "subject_to": opt.subject_to,
             "best": top}
     write_results(out, rows, columns, meta)
     figures: list[Path] = []
-    x, y = (opt.axes.split(",") if opt.axes else (keys + keys)[:2])
+    primary = [d.columns[0] for d in plan.dims]  # each axis's own column first, then the others
+    order = primary + [c for c in keys if c not in primary]
+    x, y = (opt.axes.split(",") if opt.axes else (order + order)[:2])
     if len(keys) >= 2 or opt.axes:
         for m in plan.metrics:
             figures.append(plots.heatmap(rows, x, y, m, out / f"heatmap_{terminal_safe(m)}.png", not opt.random))
