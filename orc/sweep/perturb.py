@@ -94,7 +94,7 @@ def _fold(p: PerturbText) -> tuple[Q | None, list[str]]:
     except CompileError as err:
         sink.extend(err.diagnostics)
         q = None
-    problems = [opt.diagnostic(d.span.col - 1, d.span.end_col - 1, d.message) for d in sink.items]
+    problems: list[str] = [opt.diagnostic(d.span.col - 1, d.span.end_col - 1, d.message) for d in sink.items]
     return (q if not problems else None), problems
 
 

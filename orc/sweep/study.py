@@ -17,7 +17,15 @@ from .grid import Axis, GridError, grid_points, parse_axis, random_points
 from .local import Chunk, run_chunk
 from .perturb import Perturbation, parse_perturb
 from .points import Dim, Study
-from .results import Condition, Stream, metric_keys, parse_condition, refused_row, row, write_results
+from .results import (
+    Condition,
+    Stream,
+    metric_keys,
+    parse_condition,
+    refused_row,
+    row,
+    write_results,
+)
 
 REFUSED = "refused"  # end_reason of a random point the checker refuses (recorded, not run)
 
