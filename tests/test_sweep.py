@@ -29,7 +29,7 @@ def _orc(args: list[str], cache: Path | None = None) -> subprocess.CompletedProc
 @pytest.mark.parametrize("grid,message", [
     (["--grid", "SING.det_x=0:1:3"], "'SING.det_x' is not a parameter of task Shoulder2"),
     (["--grid", "TF.y_filter=tick,plant"], "'TF.y_filter' is structural"),
-    (["--grid", "SING.det_s=-1:0.01:3"], "value '-1'"),
+    (["--grid", "SING.det_s=-1:0.01:3"], "--grid[1]:1:12: error: 'SING.det_s' must not be negative"),
     (["--grid", "TF.T_lambda=0:1s:3"], "must be positive"),
     (["--grid", "SING.det_s=0:0.1"], "a range is A:B:N"),
     (["--grid", "SING.det_s=0:0.1:x"], "the count N"),
@@ -52,7 +52,10 @@ def test_a_bad_study_is_refused_before_anything_runs(tmp_path: Path, grid: list[
 def test_every_error_is_reported_at_once(tmp_path: Path) -> None:
     r = _orc(["--grid", "SING.det_x=0:1:3", "--grid", "TF.y_filter=tick", "--grid", "TF.T_lambda=-1s,1s",
               "-o", str(tmp_path / "out")], tmp_path / "cache")
-    assert r.returncode == 1 and r.stderr.count("orc: error:") == 3, r.stderr
+    # three diagnostics in the options' texts (`--grid[k]:1:c: error:`), then the one summary line
+    assert r.returncode == 1 and r.stderr.count(": error:") == 4, r.stderr
+    assert [line.split(":")[0] for line in r.stderr.splitlines() if ": error:" in line] == \
+        ["--grid[1]", "--grid[2]", "--grid[3]", "orc"], r.stderr
 
 
 def test_a_small_study(tmp_path: Path) -> None:
