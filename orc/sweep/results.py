@@ -63,7 +63,8 @@ class Condition:
         return {"<": v < x, "<=": v <= x, ">": v > x, ">=": v >= x}[self.op]
 
 
-_COND = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_.]*)\s*(<=|>=|!=|<|>|=)\s*(\S+)\s*$")
+# a column: a name, or a swept number of a vector (`PR.q0[2]`), or a list position (`PR.q0#`)
+_COND = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_.]*(?:\[[0-9]+\])*#?)\s*(<=|>=|!=|<|>|=)\s*(\S+)\s*$")
 
 
 def parse_condition(text: str, names: list[str]) -> Condition:
