@@ -23,9 +23,9 @@ from ..codegen.context import banner
 from ..codegen.model import ParamMember
 from ..codegen.modules import module_context
 from ..compiler import Compilation
-from ..diagnostics import Diagnostic, DiagnosticSink, Severity
+from ..diagnostics import Diagnostic, DiagnosticSink
 from ..loader import load
-from ..pipeline import check_loaded
+from .checking import TaskChecker
 from .grid import Axis, AxisText, GridError, Option, Piece, Target, axis_values
 from .leaves import Raw, Value, is_number, leaf, literal, shape, with_leaf
 from .perturb import Perturbation, PerturbText, spreads
@@ -46,15 +46,12 @@ class Study:
         self.loaded = load(path, DiagnosticSink(), root)
         self.base = list(compiled.context.params)
         self._checked: dict[Any, dict[str, ir.Module] | str] = {}
+        self._checker = TaskChecker(self.loaded, path, root, self.task.name)
 
     def check(self, assignments: Sequence[tuple[str, str]]) -> tuple[ir.RobotTask | None, list[Diagnostic]]:
-        """The task with `key=text` assignments on top of the user's sets, or the checker's errors."""
-        overrides = self.sets + [f"{k}={t}" for k, t in assignments]
-        # the spec compiled with the user's sets: its automata are valid, and a value changes none
-        program, diagnostics = check_loaded(self.loaded, self.path, overrides, self.root, automata=False)
-        errors = [d for d in diagnostics if d.severity is Severity.ERROR]
-        task = next((t for t in program.tasks if t.name == self.task.name), None)
-        return (task if not errors else None), errors
+        """The task with `key=text` assignments on top of the user's sets, or the checker's errors
+        (the spec compiled with the user's sets: its automata are valid, and a value changes none)."""
+        return self._checker.check(self.sets + [f"{k}={t}" for k, t in assignments])
 
     def param(self, key: str) -> ir.Param | None:
         module, _, name = key.partition(".")
