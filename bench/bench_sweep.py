@@ -10,11 +10,18 @@
    and scaled). Target: under 30 s wall.
 3. Sweep runs per second of the simulator's batch on 1 and 2 threads and on `--cluster local:2`
    (chunks on 2 Dask worker processes), against the separate processes.
+4. The same 1000-point sweep with its build: a cache holding the runtime's and the robot's
+   precompiled objects (left by 1.'s rebuild path) but not the task, so the task's translation
+   unit is built. Target: under 30 s wall.
+5. A vector study: 1000 random perturbations of the initial configuration (`--perturb
+   'PR.q0=normal(0.002 rad)'`, each point a distinct q0, so each is checked by the checker), `-j 2`,
+   and the checking of its points alone.
 Wall times on this machine, whatever else runs on it: compare the ratios, not the seconds.
 """
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -28,6 +35,7 @@ SPEC = "specs/shoulder_2.rt"
 GRID = ["--grid", "SING.det_s=0.005:0.03:10", "--grid", "TF.lambda_max=0.0005:0.02:10",
         "--grid", "TF.T_lambda=100ms:1s:10"]
 SAMPLE = 40
+PERTURB = "PR.q0=normal(0.002 rad)"
 
 
 def _orc(args: list[str], cache: str | None = None) -> float:
@@ -41,14 +49,42 @@ def _orc(args: list[str], cache: str | None = None) -> float:
     return time.perf_counter() - t0
 
 
-def rerun_vs_rebuild(out: Path) -> None:
+def rerun_vs_rebuild(out: Path) -> Path:
+    """Returns the cache the rebuild path filled (the precompiled parts and this task)."""
     _orc(["run", SPEC, "--quiet", "-o", str(out / "warm")])  # the binary in the cache
     rerun = min(_orc(["run", SPEC, "--quiet", "--set", f"SING.det_s=0.0{k + 1}", "-o", str(out / "r")])
                 for k in range(3))
-    with tempfile.TemporaryDirectory() as empty:
-        rebuild = _orc(["run", SPEC, "--quiet", "--set", "SING.det_s=0.02", "-o", str(out / "b")], empty)
+    empty = out / "cache"
+    empty.mkdir()
+    rebuild = _orc(["run", SPEC, "--quiet", "--set", "SING.det_s=0.02", "-o", str(out / "b")], str(empty))
     print(f"  rerun with a changed run-time parameter   {rerun:8.2f} s wall")
     print(f"  rebuild path (empty cache: build + run)   {rebuild:8.2f} s wall   ratio {rebuild / rerun:6.1f}x")
+    return empty
+
+
+def sweep_with_build(out: Path, cache: Path) -> None:
+    for entry in cache.iterdir():  # the task's binary goes; the precompiled runtime and robot stay
+        if (entry / "task").is_file():
+            shutil.rmtree(entry)
+    wall = _orc(["sweep", SPEC, *GRID, "-j", "2", "-o", str(out / "with_build")], str(cache))
+    print(f"  orc sweep, 1000 points, -j 2, build included  {wall:8.2f} s wall   "
+          f"(target under 30 s: {'met' if wall < 30 else 'MISSED'})")
+
+
+def vector_study(out: Path) -> None:
+    from orc.compiler import compile_file
+    from orc.sweep.points import Study
+    from orc.sweep.study import Options, prepare
+
+    compiled = compile_file(SPEC)
+    t0 = time.perf_counter()
+    plan = prepare(Study(SPEC, compiled, [], str(ROOT)), Options([], 1000, 1, perturb=[PERTURB]))
+    checked = time.perf_counter() - t0
+    assert not isinstance(plan, list), plan
+    wall = _orc(["sweep", SPEC, "--random", "1000", "--seed", "1", "--perturb", PERTURB, "-j", "2",
+                 "-o", str(out / "vector")])
+    print(f"  checking 1000 perturbed q0 points (prepare)   {checked:8.2f} s")
+    print(f"  orc sweep --perturb PR.q0, 1000 points, -j 2  {wall:8.2f} s wall, {1000 / wall:7.1f} runs/s")
 
 
 def separate_runs_per_s(out: Path) -> float:
@@ -96,8 +132,10 @@ def main() -> int:
     with tempfile.TemporaryDirectory(prefix="orc-bench-sweep-") as tmp:
         out = Path(tmp)
         print("bench_sweep: shoulder 2")
-        rerun_vs_rebuild(out)
+        cache = rerun_vs_rebuild(out)
         sweeps(out, separate_runs_per_s(out))
+        sweep_with_build(out, cache)
+        vector_study(out)
     return 0
 
 
