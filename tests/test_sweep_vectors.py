@@ -242,3 +242,24 @@ def test_a_point_is_the_parameter_file_of_its_values_set_alone() -> None:
         assert block == alone.files["params.txt"]
     trajectory = [line for line in plan.blocks[1].splitlines() if line.startswith("TG.trajectory ")]
     assert trajectory and trajectory[0] not in plan.blocks[0]  # the via frames moved with q0
+
+
+def test_frames_and_durations_points_are_the_files_of_their_sets() -> None:
+    """A number of a via frame (p_y of the last one) and whole duration lists: each point's block
+    is the parameter file the compiler writes for `--set TG.via=[...] --set TG.durations=[...]`."""
+    from orc.compiler import compile_file
+    from orc.sweep.leaves import literal
+    from orc.sweep.points import Study
+    from orc.sweep.study import Options, prepare
+
+    os.chdir(ROOT)
+    study = Study(SPEC, compile_file(SPEC), [], str(ROOT))
+    plan = prepare(study, Options(["TG.via[2][1][3]=0.38:0.42:3", "TG.durations=[1.5 s, 1.5 s],[1 s, 2000 ms]"]))
+    assert not isinstance(plan, list), plan
+    assert plan.columns == ["TG.via[2][1][3]", "TG.durations#", "TG.durations[0]", "TG.durations[1]"]
+    assert [c["TG.durations[1]"] for c in plan.cells[:2]] == [1.5, 2.0]
+    for i in (0, 5):
+        values = study.assignments(plan.points[i], plan.dims)
+        alone = compile_file(SPEC, [f"{k}={literal(v)}" for k, v in values.items()])
+        assert plan.blocks[i] == alone.files["params.txt"], i
+    assert len(set(plan.blocks)) == 6
