@@ -263,3 +263,19 @@ def test_frames_and_durations_points_are_the_files_of_their_sets() -> None:
         alone = compile_file(SPEC, [f"{k}={literal(v)}" for k, v in values.items()])
         assert plan.blocks[i] == alone.files["params.txt"], i
     assert len(set(plan.blocks)) == 6
+
+
+def test_a_trajectory_perturbation_moves_the_via_positions_only() -> None:
+    """`--perturb TG.via=normal(...)` with a spread per number of the frames (2 mm on p, 0 on R):
+    one column per position; the blocks are the compiler's files of the drawn frames."""
+    from orc.compiler import compile_file
+    from orc.sweep.leaves import literal
+
+    frame = "[[0, 0, 0, 2 mm], [0, 0, 0, 2 mm], [0, 0, 0, 2 mm]]"
+    plan = _prepare([f"TG.via=normal([{frame}, {frame}, {frame}])"], 3, 5)
+    assert plan.columns == [f"TG.via[{k}][{r}][3]" for k in range(3) for r in range(3)]
+    via = plan.points[1]["TG.via"]
+    base = plan.perturbations[0].base
+    assert all(via[k][r][:3] == base[k][r][:3] and via[k][r][3] != base[k][r][3] for k in range(3) for r in range(3))
+    alone = compile_file(SPEC, [f"TG.via={literal(via)}"])
+    assert plan.blocks[1] == alone.files["params.txt"]

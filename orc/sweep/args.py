@@ -23,7 +23,8 @@ def add_parser(sub: Any, command: Any, set_help: str, root: Any) -> None:
     s.add_argument("--metric", default="max_pos_err", help="the metric to minimise (default: max_pos_err)")
     s.add_argument("--subject-to", action="append", default=[], metavar="COND",
                    help="a condition on a column: 'max_qd<5', 'end_reason=good_end' (repeatable; default: none)")
-    s.add_argument("--axes", default="", metavar="M.P,M.P", help="the heatmaps' axes (default: the first two)")
+    s.add_argument("--axes", default="", metavar="C,C",
+                   help="the heatmaps' axes, two sweep columns: M.P, M.P[i], M.P# (default: the first two axes)")
     s.add_argument("--pareto", default="max_qd,max_pos_err", metavar="A,B",
                    help="smoothness and tracking metrics of the Pareto front (default: max_qd,max_pos_err)")
     s.add_argument("--trace", default="", metavar="I,J", help="points whose full trace is kept (default: none)")

@@ -3,8 +3,9 @@ moves each number of TARGET (a parameter, or one number of it: `PR.q0[2]`) away 
 in the spec (after the user's `--set`) by an independent N(0, S^2) or U(-H, H) deviate.
 
 S and H are values in the spec's language and in the parameter's unit (bare: SI): one number
-for every leaf (`normal(0.05 rad)`) or one per leaf (`uniform([0.1, 0.1, 0, 0, 0, 0] rad)`); a
-leaf whose spread is 0 is not perturbed and gets no column. The draws come from the study's one
+for every leaf (`normal(0.05 rad)`) or one per leaf (`uniform([0.1, 0.1, 0, 0, 0, 0] rad)`; a
+matrix's or a list of frames' spreads as a list of the same numbers, nested or flat); a leaf
+whose spread is 0 is not perturbed and gets no column. The draws come from the study's one
 seeded stream (grid.random_points), after the `--grid` axes of the same point, so a study is
 reproduced by its seed.
 """
@@ -98,29 +99,34 @@ def _fold(p: PerturbText) -> tuple[Q | None, list[str]]:
     return (q if not problems else None), problems
 
 
-def _number(q: Q, unit: str) -> float | None:
+def _flat(q: Q) -> list[Q]:
+    """The numbers of a list, nested or not, in row order (a spread per number of a matrix or frames)."""
+    return [x for item in q.data for x in _flat(item)] if isinstance(q.data, list) else [q]
+
+
+def _number(q: Q, units: tuple[str, ...]) -> float | None:
     if not isinstance(q.data, float) or isinstance(q.data, bool) or not math.isfinite(q.data):
         return None
-    if q.dim is not None and q.dim != parse_unit_string(unit).dim:
+    if q.dim is not None and all(q.dim != parse_unit_string(u).dim for u in units):
         return None
     return q.data
 
 
-def spreads(p: PerturbText, base: Value, unit: str) -> tuple[Perturbation | None, list[str]]:
+def spreads(p: PerturbText, base: Value, units: tuple[str, ...]) -> tuple[Perturbation | None, list[str]]:
     """The checked perturbation of `base` (the target's value), or the problems with S."""
     q, problems = _fold(p)
     if q is None:
         return None, problems
     leaves = paths(base)
     opt, piece = p.option, p.spread
-    items = q.data if isinstance(q.data, list) else [q] * len(leaves)
+    items = _flat(q) if isinstance(q.data, list) else [q] * len(leaves)
     if len(items) != len(leaves):
         return None, [opt.diagnostic(piece.start, piece.end, f"one spread for every number of "
                                      f"'{p.target.key}' ({len(leaves)}) or one for all, found {len(items)}")]
-    values = [_number(x, unit) for x in items]
+    values = [_number(x, units) for x in items]
     if any(v is None or v < 0 for v in values):
         return None, [opt.diagnostic(piece.start, piece.end, f"a spread is a number not below 0 in "
-                                     f"'{unit}' (the unit of '{p.target.param_key}')")]
+                                     f"'{units[0]}' (the unit of '{p.target.param_key}')")]
     kept = tuple((path, float(v)) for path, v in zip(leaves, values) if v)  # type: ignore[arg-type]
     if not kept:
         return None, [opt.diagnostic(piece.start, piece.end, "every spread is 0: nothing is perturbed")]

@@ -127,7 +127,8 @@ class Study:
         prm, problems = self._target(p.option, p.target, "perturbed (--perturb)")
         if prm is None:
             return None, problems
-        return spreads(p, leaf(prm.value, p.target.index), prm.unit)
+        units = (prm.unit, "m") if prm.kind == "frames" else (prm.unit,)  # a frame's position is a length
+        return spreads(p, leaf(prm.value, p.target.index), units)
 
     def assignments(self, point: dict[str, Value], dims: Sequence[Dim]) -> dict[str, Value]:
         """MODULE.PARAM -> its whole value at this point (swept numbers put into the spec's value)."""
