@@ -130,9 +130,9 @@ def test_a_perturbation_is_reproducible_and_has_its_distribution() -> None:
     sigma, n = 0.002, 400
     perturb = [f"PR.q0=normal([{sigma}, {sigma}, {sigma}, {sigma}, 0, {sigma}] rad)"]
     a = _prepare(perturb + [f"SING.det_s=uniform({0.01})"], n, 7)
-    b = _prepare(perturb + [f"SING.det_s=uniform({0.01})"], n, 7)
-    c = _prepare(perturb + [f"SING.det_s=uniform({0.01})"], n, 8)
-    assert a.cells == b.cells and a.blocks == b.blocks and a.cells != c.cells  # the seed decides
+    b = _prepare(perturb + [f"SING.det_s=uniform({0.01})"], 20, 7)  # the same stream: its first points
+    c = _prepare(perturb + [f"SING.det_s=uniform({0.01})"], 20, 8)
+    assert b.cells == a.cells[:20] and b.blocks == a.blocks[:20] and c.cells != b.cells  # the seed decides
     assert list(a.cells[0]) == ["PR.q0[0]", "PR.q0[1]", "PR.q0[2]", "PR.q0[3]", "PR.q0[5]", "SING.det_s"]
     for j in (0, 1, 2, 3, 5):
         d = [cell[f"PR.q0[{j}]"] - Q0[j] for cell in a.cells]
@@ -171,7 +171,7 @@ def test_refused_draws_are_rows_not_runs(tmp_path: Path) -> None:
     assert ran["end_reason"] == alone["end_reason"] and float(ran["max_qd"]) == max(alone["max_qd"])
 
 
-@pytest.mark.parametrize("args,where,message", [
+BAD = [
     (["--grid", "PR.q0[2]=1.5:9:3"], "--grid[1]:1:14:",
      "'PR.q0[2]' = 9 rad lies outside the range of joint 'q3' [-2.35619, 2.35619] rad"),
     (["--grid", "PR.q0=[0, -1.57, 1.57, 0, -1.57, 0],[0, -1.57, 3, 0, -1.57, 0]"], "--grid[1]:1:37:",
@@ -186,26 +186,64 @@ def test_refused_draws_are_rows_not_runs(tmp_path: Path) -> None:
      "one spread for every number of 'PR.q0' (6) or one for all, found 2"),
     (["--random", "3", "--perturb", "PR.q0=normal(0.1 m)"], "--perturb[1]:1:14:", "in 'rad'"),
     (["--random", "3", "--perturb", "PR.q0=gauss(0.1)"], "--perturb[1]:1:7:", "expected MODULE.PARAM=normal(S)"),
-    (["--perturb", "PR.q0=normal(0.1)"], "orc: error:", "--perturb draws points: it needs --random N"),
-    (["--grid", "PR.q0[2]=1.5", "--random", "2", "--perturb", "PR.q0=normal(0.1)"], "orc: error:",
+    (["--perturb", "PR.q0=normal(0.1)"], "", "--perturb draws points: it needs --random N"),
+    (["--grid", "PR.q0[2]=1.5", "--random", "2", "--perturb", "PR.q0=normal(0.1)"], "",
      "'PR.q0[2]' and 'PR.q0' set the same number twice"),
-], ids=["component-range", "whole-range", "whole-size", "index", "scalar-index", "unit", "syntax",
-        "negative-spread", "spread-count", "spread-unit", "distribution", "perturb-alone", "twice"])
-def test_a_bad_vector_study_is_refused_before_anything_runs(tmp_path: Path, args: list[str], where: str,
-                                                           message: str) -> None:
+]
+BAD_IDS = ["component-range", "whole-range", "whole-size", "index", "scalar-index", "unit", "syntax",
+           "negative-spread", "spread-count", "spread-unit", "distribution", "perturb-alone", "twice"]
+
+
+def _located(text: str, args: list[str], where: str) -> None:
+    """A diagnostic `--grid[k]:1:c: error: ...` with the option's text under it, a caret at c."""
+    lines = text.splitlines()
+    assert lines[0].startswith(where), text
+    name, number = where.split("[")[0], int(where.split("[")[1].split("]")[0])
+    assert lines[1] == "    1 | " + [args[i + 1] for i, a in enumerate(args) if a == name][number - 1]
+    col = where.split(":")[2]
+    if col:
+        assert lines[2].startswith("      | ") and lines[2].index("^") - 8 == int(col) - 1, text
+
+
+@pytest.fixture(scope="module")
+def study():
+    from orc.compiler import compile_file
+    from orc.sweep.points import Study
+
+    os.chdir(ROOT)
+    return Study(SPEC, compile_file(SPEC), [], str(ROOT))
+
+
+@pytest.mark.parametrize("args,where,message", BAD, ids=BAD_IDS)
+def test_a_bad_vector_study_is_diagnosed(study, args: list[str], where: str, message: str) -> None:
+    from orc.sweep.grid import Located
+    from orc.sweep.study import Options, prepare
+
+    opt = Options([a for k, a in zip(args, args[1:]) if k == "--grid"],
+                  int(args[args.index("--random") + 1]) if "--random" in args else 0,
+                  perturb=[a for k, a in zip(args, args[1:]) if k == "--perturb"])
+    problems = prepare(study, opt)
+    assert isinstance(problems, list)
+    found = [p for p in problems if message in p]
+    assert len(found) == 1, problems
+    assert isinstance(found[0], Located) == bool(where)
+    if where:
+        _located(found[0], args, where)
+
+
+@pytest.mark.parametrize("case", ["component-range", "spread-count", "perturb-alone"])
+def test_a_bad_vector_study_is_refused_before_anything_runs(tmp_path: Path, case: str) -> None:
+    args, where, message = BAD[BAD_IDS.index(case)]
     cache = tmp_path / "cache"
     r = _orc([*args, "-o", str(tmp_path / "out")], cache)
     assert r.returncode == 1 and "Traceback" not in r.stderr, r.stderr
     lines = r.stderr.splitlines()
-    k = next((i for i, x in enumerate(lines) if message in x), -1)
-    assert k >= 0 and lines[k].startswith(where), r.stderr
-    if where.startswith("--"):  # the option's text under it, a caret at the column
-        name, number = where.split("[")[0], int(where.split("[")[1].split("]")[0])
-        assert lines[k + 1] == "    1 | " + [args[i + 1] for i, a in enumerate(args) if a == name][number - 1]
-        col = where.split(":")[2]
-        if col:
-            assert lines[k + 2].startswith("      | ") and lines[k + 2].index("^") - 8 == int(col) - 1, r.stderr
-    assert lines[-1].startswith("orc: error:")
+    k = next(i for i, x in enumerate(lines) if message in x)
+    if where:
+        _located("\n".join(lines[k:k + 3]), args, where)
+        assert lines[-1] == "orc: error: 1 error in the study: nothing was built or run"
+    else:
+        assert lines == [f"orc: error: {message}"]
     built = [p.name for p in cache.iterdir() if p.name not in FRONT] if cache.exists() else []
     assert built == [] and not (tmp_path / "out").exists()
 

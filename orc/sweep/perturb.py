@@ -74,7 +74,8 @@ def parse_perturb(text: str, number: int) -> PerturbText:
     m = _CALL.match(text[eq + 1:]) if eq >= 0 else None
     if eq < 0 or m is None:
         raise GridError(opt.diagnostic(max(eq + 1, 0), len(text),
-                                       "expected MODULE.PARAM=normal(S) or MODULE.PARAM=uniform(H)"))
+                                       "expected MODULE.PARAM=normal(S) or MODULE.PARAM=uniform(H): name the "
+                                       "distribution (S its standard deviation, H its half-width)"))
     target = parse_target(opt, eq)
     start = eq + 1 + m.start(2)
     body = m.group(2)
