@@ -166,9 +166,13 @@ def test_refused_draws_are_rows_not_runs(tmp_path: Path) -> None:
                for x in refused)
     assert all(float(x["PR.q0[4]"]) >= -2 * math.pi / 3 for x in rows if x["end_reason"] != "refused")
     assert f"{6 - len(refused)} runs" in r.stderr
-    ran = next(x for x in rows if x["end_reason"] != "refused")  # a drawn point equals its run alone
-    alone = _alone([*Q0[:4], float(ran["PR.q0[4]"]), float(ran["PR.q0[5]"])], tmp_path / "alone")
-    assert ran["end_reason"] == alone["end_reason"] and float(ran["max_qd"]) == max(alone["max_qd"])
+    for ran in (x for x in rows if x["end_reason"] != "refused"):  # a drawn point equals its run alone
+        alone = _alone([*Q0[:4], float(ran["PR.q0[4]"]), float(ran["PR.q0[5]"])], tmp_path / ran["index"])
+        assert ran["end_reason"] == alone["end_reason"]
+        if alone["end_reason"] == "precondition_not_met":  # never started: nothing measured, no metric
+            assert ran["max_qd"] == ran["max_pos_err"] == ""
+        else:
+            assert float(ran["max_qd"]) == max(alone["max_qd"])
 
 
 BAD = [

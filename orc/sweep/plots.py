@@ -17,6 +17,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
+_MARGINS = {"left": 0.17, "right": 0.98, "bottom": 0.2, "top": 0.92}  # of the 6 x 4.5 in figure
+
+
 def _finite(v: Any) -> bool:
     return isinstance(v, (int, float)) and math.isfinite(v)
 
@@ -46,7 +49,7 @@ def heatmap(rows: list[dict[str, Any]], x: str, y: str, metric: str, path: Path,
     ax.set_xlabel(x)
     ax.set_ylabel(y)
     ax.set_title(f"{metric} (least over the other axes)" if regular else metric)
-    fig.tight_layout()
+    fig.subplots_adjust(**_MARGINS)  # fixed: tight_layout draws every figure twice (0.15 s each)
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
@@ -73,7 +76,7 @@ def pareto(rows: list[dict[str, Any]], a: str, b: str, path: Path) -> Path:
     ax.set_ylabel(b)
     ax.legend()
     ax.set_title(f"Pareto front: {a} against {b}")
-    fig.tight_layout()
+    fig.subplots_adjust(**_MARGINS)  # fixed: tight_layout draws every figure twice (0.15 s each)
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
