@@ -16,7 +16,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-
 _MARGINS = {"left": 0.17, "right": 0.98, "bottom": 0.2, "top": 0.92}  # of the 6 x 4.5 in figure
 
 
