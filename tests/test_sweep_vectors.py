@@ -40,14 +40,14 @@ def _rows(out: Path) -> list[dict[str, str]]:
     return list(csv.DictReader((out / "sweep.csv").open()))
 
 
-def _alone(q0: list[float], tmp: Path) -> dict:
+def _alone(q0: list[float], tmp: Path, sets: tuple[str, ...] = ()) -> dict:
     """The run of one configuration by itself, as `orc run --set PR.q0=[...]` does it."""
     from orc.compiler import compile_file
     from orc.sim.build import build
     from orc.sim.run import simulate
 
     os.chdir(ROOT)
-    c = compile_file(SPEC, ["PR.q0=[" + ", ".join(repr(x) for x in q0) + "]"])
+    c = compile_file(SPEC, [*sets, "PR.q0=[" + ", ".join(repr(x) for x in q0) + "]"])
     binary, cached = build(c.files)
     assert cached  # a run-time parameter: the study's binary
     return simulate(binary, tmp, quiet=True, t_max=T_MAX)
@@ -156,23 +156,25 @@ def test_refused_draws_are_rows_not_runs(tmp_path: Path) -> None:
     assert all(plan.blocks[i] is None for i in outside)
     assert all("outside the range of joint 'q5'" in plan.refused[i] for i in outside)
     out = tmp_path / "study"
-    r = _orc(["--random", "6", "--seed", "3", "--perturb", "PR.q0[4]=uniform(0.6)", "--perturb",
-              "PR.q0[5]=normal(0.003 rad)", "--t-max", "0.3", "-o", str(out)])
+    # PREC.eps (run-time) widened so that the perturbed robot starts: ||e(q0, 0)|| is up to 0.8
+    r = _orc(["--random", "12", "--seed", "4", "--perturb", "PR.q0[4]=uniform(0.8)", "--perturb",
+              "PR.q0[5]=normal(0.003 rad)", "--set", "PREC.eps=1", "--t-max", "0.3", "-o", str(out)])
     assert r.returncode == 0, r.stderr
     rows = _rows(out)
-    assert [int(x["index"]) for x in rows] == list(range(6))
+    assert [int(x["index"]) for x in rows] == list(range(12))
     refused = [x for x in rows if x["end_reason"] == "refused"]
     assert all(float(x["PR.q0[4]"]) < -2 * math.pi / 3 and x["end_by"] == "checker" and not x["max_qd"]
                for x in refused)
     assert all(float(x["PR.q0[4]"]) >= -2 * math.pi / 3 for x in rows if x["end_reason"] != "refused")
-    assert f"{6 - len(refused)} runs" in r.stderr
+    assert refused and f"{12 - len(refused)} runs ({len(refused)} random points refused" in r.stderr
     for ran in (x for x in rows if x["end_reason"] != "refused"):  # a drawn point equals its run alone
-        alone = _alone([*Q0[:4], float(ran["PR.q0[4]"]), float(ran["PR.q0[5]"])], tmp_path / ran["index"])
-        assert ran["end_reason"] == alone["end_reason"]
+        alone = _alone([*Q0[:4], float(ran["PR.q0[4]"]), float(ran["PR.q0[5]"])], tmp_path / ran["index"],
+                       ("PREC.eps=1",))
+        assert ran["end_reason"] == alone["end_reason"]  # time_limit, T3 near q5's limit, or not started
         if alone["end_reason"] == "precondition_not_met":  # never started: nothing measured, no metric
             assert ran["max_qd"] == ran["max_pos_err"] == ""
         else:
-            assert float(ran["max_qd"]) == max(alone["max_qd"])
+            assert float(ran["max_qd"]) == max(alone["max_qd"]) and float(ran["max_pos_err"]) == alone["max_pos_err"]
 
 
 BAD = [
