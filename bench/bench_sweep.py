@@ -21,6 +21,7 @@ Wall times on this machine, whatever else runs on it: compare the ratios, not th
 from __future__ import annotations
 
 import os
+import resource
 import shutil
 import subprocess
 import sys
@@ -47,6 +48,11 @@ def _orc(args: list[str], cache: str | None = None) -> float:
     if r.returncode != 0:
         raise SystemExit(f"orc {' '.join(args)} failed:\n{r.stderr}")
     return time.perf_counter() - t0
+
+
+def _children_cpu() -> float:
+    r = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return r.ru_utime + r.ru_stime
 
 
 def rerun_vs_rebuild(out: Path) -> Path:
@@ -109,11 +115,12 @@ def separate_runs_per_s(out: Path) -> float:
     separate = SAMPLE / (time.perf_counter() - t0)
     print(f"  checking the 1000 points and writing their blocks   {checked:6.2f} s")
     for jobs in (1, 2):  # the simulator's --batch alone, one chunk of 1000 runs
-        t0 = time.perf_counter()
+        t0, cpu0 = time.perf_counter(), _children_cpu()
         run_chunk(str(binary), [(i, b, False) for i, b in enumerate(every)], jobs)
-        wall = time.perf_counter() - t0
+        wall, cpu = time.perf_counter() - t0, _children_cpu() - cpu0
+        # the CPU time tells contention between the threads apart from a machine busy elsewhere
         print(f"  simulator --batch, 1000 runs, {jobs} thread(s)         {wall:6.2f} s wall, {1000 / wall:7.1f} runs/s"
-              f"   ratio {1000 / wall / separate:5.1f}x")
+              f"   ratio {1000 / wall / separate:5.1f}x   ({cpu:5.2f} s CPU)")
     return separate
 
 
