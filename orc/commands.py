@@ -10,7 +10,7 @@ import importlib
 from collections.abc import Callable
 
 _WHERE = {
-    "check": ("orc.pipeline", "cmd_check"),
+    "check": ("orc.front.check", "cmd_check"),  # through the front-end cache (orc/front/)
     "dump": ("orc.pipeline", "cmd_dump"),
     "compile": ("orc.compile_cli", "cmd_compile"),
     "run": ("orc.sim.cli", "cmd_run"),

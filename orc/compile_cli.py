@@ -4,15 +4,12 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from . import terminal
-from .check_bounds import parse_duration
-from .codegen.names import CodegenError
-from .compiler import Compilation, TaskChoiceError, compile_file
-from .diagnostics import CompileError
-from .files import write_tree
-from .pipeline import print_diagnostics
-from .project.settings import settings_of
+
+if TYPE_CHECKING:
+    from .compiler import Compilation
 
 
 def spec_stem(file: str) -> str:
@@ -29,6 +26,15 @@ def compile_args(args: argparse.Namespace) -> Compilation | int:
 
     An exit status instead when it failed, its diagnostics or error printed.
     """
+    # the compiler, imported here: `orc run` of a task whose front end is cached (orc/front/)
+    # needs `spec_stem` and `error` only
+    from .check_bounds import parse_duration
+    from .codegen.names import CodegenError
+    from .compiler import TaskChoiceError, compile_file
+    from .diagnostics import CompileError
+    from .pipeline import print_diagnostics
+    from .project.settings import settings_of
+
     if args.file != "-" and not Path(args.file).is_file():  # '-': the standard input
         return error(f"cannot read '{args.file}'")
     try:
@@ -52,6 +58,8 @@ def compile_args(args: argparse.Namespace) -> Compilation | int:
 
 
 def cmd_compile(args: argparse.Namespace) -> int:
+    from .files import write_tree
+
     compiled = compile_args(args)
     if isinstance(compiled, int):
         return compiled

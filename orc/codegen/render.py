@@ -1,7 +1,6 @@
 """Template context -> generated files (text), and writing them only when they change."""
 from __future__ import annotations
 
-import hashlib
 import json
 import os
 from pathlib import Path
@@ -9,6 +8,7 @@ from pathlib import Path
 import jinja2
 
 from .. import classes, ir, resources, templating
+from ..digest import content_hash
 from ..files import write_tree
 from . import atr, context, names, plotinfo, runtime_params
 from .model import TaskContext, to_json
@@ -93,9 +93,3 @@ def generate(task: ir.RobotTask) -> dict[str, str]:
     return render_files(task, context.build_context(task))
 
 
-def content_hash(files: dict[str, str], extra: str = "") -> str:
-    h = hashlib.sha256()
-    for name, text in sorted(files.items()):
-        h.update(name.encode() + b"\0" + text.encode() + b"\0")
-    h.update(extra.encode())
-    return h.hexdigest()[:20]

@@ -9,11 +9,13 @@ rows and columns, before the build.
 from __future__ import annotations
 
 import os
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from ..codegen.model import TaskContext
 from ..diagnostics import DiagnosticSink
 from ..source import SourceFile
+
+if TYPE_CHECKING:
+    from ..codegen.model import TaskContext
 
 DEFAULT_MAX_TRACE_BYTES = 4 * 1024**3
 NUMBER_CHARS = 25
@@ -36,12 +38,18 @@ def max_trace_bytes() -> int:
 
 def trace_too_large(ctx: TaskContext) -> str | None:
     """The error message when the trace could exceed the limit, else None."""
-    size, rows, cols = trace_bound(ctx)
+    return bound_too_large(trace_bound(ctx), ctx.t_max_us)
+
+
+def bound_too_large(bound: tuple[int, int, int], t_max_us: int) -> str | None:
+    """trace_too_large from the numbers of trace_bound and the run's time limit (us): what a
+    cached front end keeps of the context (orc/front/plan.py)."""
+    size, rows, cols = bound
     limit = max_trace_bytes()
     if size <= limit:
         return None
     return (f"the trace of this run could take {size / 1e6:.0f} MB ({rows} rows of {cols} numbers, "
-            f"to t = {ctx.t_max_us / 1e6:g} s), more than the limit of {limit / 1e6:.0f} MB "
+            f"to t = {t_max_us / 1e6:g} s), more than the limit of {limit / 1e6:.0f} MB "
             "(ORC_MAX_TRACE_BYTES); shorten the run or lengthen the command's period")
 
 

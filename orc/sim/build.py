@@ -19,14 +19,14 @@ from dataclasses import dataclass
 from pathlib import Path, PosixPath
 
 from .. import terminal
-from ..codegen.render import content_hash
-from ..codegen.runtime_params import PARAMS_FILE
+from ..digest import content_hash
 from ..files import write_tree
 from ..progress import elapsed
 from . import cache, precompiled
 from . import proc as proc_mod
 from .cache import cache_root
 
+PARAMS_FILE = "params.txt"  # orc.codegen.runtime_params.PARAMS_FILE, which loads the IR to import
 LAYOUT = "\ncache layout 2: manifest.json"  # in the key: entries of another layout never meet
 # Generated files a build does not read: the run-time values (orc/codegen/runtime_params.py) and
 # the context printed for review. Left out of the key, so that a run-time value never rebuilds.

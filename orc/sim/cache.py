@@ -24,7 +24,7 @@ import sys
 from collections.abc import Iterator
 from pathlib import Path
 
-from ..codegen.render import content_hash
+from ..digest import content_hash
 from .cache_root import cache_root
 from .commit import sha256_file
 
@@ -102,7 +102,7 @@ def entry_lock(root: Path, key: str) -> Iterator[None]:
             fcntl.flock(handle, fcntl.LOCK_UN)
 
 
-FRONT = ("grammar", "jinja")  # the front end's caches (orc/grammar_cache.py, orc/templating.py)
+FRONT = ("grammar", "jinja", "front")  # the front end's caches (orc/grammar_cache.py, orc/templating.py, orc/front/)
 
 
 _ENTRY = re.compile(r"[0-9a-f]{8,64}((\.bad)?\.tmp-[0-9]+)?")  # <key>, <key>[.bad].tmp-<pid> (build.py)

@@ -35,8 +35,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from .. import terminal
-from ..classes import CLASSES
-from ..codegen.render import RUNTIME, content_hash
+from ..digest import content_hash
 from ..files import write_tree
 from . import cache
 from . import proc as proc_mod
@@ -72,6 +71,10 @@ def enabled() -> bool:
 @functools.cache
 def library_runtime() -> dict[str, str]:
     """Every runtime header of the library as `orc/<header>`: the shared ones and the units'."""
+    # the class units and the generator: only when a build needs them (a cached run does not)
+    from ..classes import CLASSES
+    from ..codegen.render import RUNTIME
+
     out = {f"orc/{p.name}": p.read_text() for p in sorted(RUNTIME.glob("*.hpp"))}
     for unit in sorted(CLASSES.values(), key=lambda u: u.name):
         for h in unit.runtime:

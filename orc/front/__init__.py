@@ -1,0 +1,14 @@
+"""The front end's result cache: `orc check` and `orc run` of inputs seen before skip the compiler.
+
+A command's front end (parse, check, automaton, generated code) is a pure function of the
+files it reads, its options, the environment variables orc reads and orc itself. Its result --
+what it printed, its exit status and, for `orc run`, what the run needs of the compiled task
+(orc/front/plan.py) -- is kept as JSON in `<cache>/front/` (orc/front/store.py), keyed by
+orc's version and the hash of its sources, the installed packages, the Python, the current
+folder, the options and the bytes of the top file. Every other file the computation read, every
+path whose existence it tested and every folder it listed is recorded while it runs
+(orc/front/record.py) and checked again before the entry is used: a changed `use`d file, robot
+file, robot library, orc.toml or user module body, or a file that appeared where the loader
+looked, sends the command down the full path, which rewrites the entry. `ORC_FRONT_CACHE=0`
+turns the cache off (the baseline of bench/bench_front.py). docs/performance.md.
+"""

@@ -1,0 +1,115 @@
+"""What `orc run` needs of the compiled task, as plain data the front-end cache can keep.
+
+`run_plan(args)` is `compile_args(args)` (orc/compile_cli.py) reduced to what the run reads
+after the front end: the generated files (the build's input), the bound of its trace, whether it
+is timed, its T1 and default-handled events, its joints' ranges, and the line saying why it was
+(or was not) rebuilt. On a cache hit none of the compiler is imported; on a miss the plan also
+carries the Compilation (`--inject` validates against its context, so it bypasses the cache).
+"""
+from __future__ import annotations
+
+import argparse
+from dataclasses import dataclass
+from typing import Any, NamedTuple
+
+from . import cached, store
+from .key import front_key
+
+NOT_BUILT_KEPT = ("params.txt", "trace.json")  # generated, not built, read by the run (orc/sim/build.py)
+
+
+class JointRange(NamedTuple):
+    """A joint as orc.sim.outcome.joints_at_bounds reads it."""
+
+    name: str
+    revolute: bool
+    q_min: float
+    q_max: float
+
+
+@dataclass(frozen=True)
+class RunPlan:
+    files: dict[str, str]  # the generated files (what build() takes)
+    bound: tuple[int, int, int]  # orc.sim.bounds.trace_bound: bytes at most, rows, columns
+    t_max_us: int  # the run's time limit
+    timed: bool  # a timed simulator (docs/timing.md)
+    t1: frozenset[str]  # events of T1 handlers
+    defaults: frozenset[str]  # events orc's default handlers take
+    joints: tuple[JointRange, ...]
+    reasons: tuple[str, str]  # rebuild_reason when the binary was (reused, built)
+    compilation: Any = None  # the Compilation, on a miss only
+
+    def too_large(self) -> str | None:
+        from ..sim.bounds import bound_too_large
+
+        return bound_too_large(self.bound, self.t_max_us)
+
+    def rebuild_reason(self, cached: bool) -> str:
+        return self.reasons[0] if cached else self.reasons[1]
+
+    def to_json(self) -> dict[str, Any]:
+        """The entry's data; the built files go to the shared code store (store.write_code)."""
+        built = {k: v for k, v in self.files.items() if k not in NOT_BUILT_KEPT}
+        return {"code": store.write_code(built), "kept": {k: self.files[k] for k in NOT_BUILT_KEPT if k in self.files},
+                "bound": list(self.bound), "t_max_us": self.t_max_us, "timed": self.timed,
+                "t1": sorted(self.t1), "defaults": sorted(self.defaults),
+                "joints": [list(j) for j in self.joints], "reasons": list(self.reasons)}
+
+
+def from_json(data: dict[str, Any]) -> RunPlan | None:
+    """The plan an entry keeps, or None when its code is gone or damaged (then: the full path)."""
+    try:
+        code = store.read_code(str(data["code"]))
+        if code is None:
+            return None
+        b0, b1, b2 = (int(x) for x in data["bound"])
+        r0, r1 = (str(x) for x in data["reasons"])
+        return RunPlan({**code, **{str(k): str(v) for k, v in data["kept"].items()}}, (b0, b1, b2),
+                       int(data["t_max_us"]), bool(data["timed"]), frozenset(map(str, data["t1"])),
+                       frozenset(map(str, data["defaults"])),
+                       tuple(JointRange(str(n), bool(r), float(lo), float(hi)) for n, r, lo, hi in data["joints"]),
+                       (r0, r1))
+    except (KeyError, TypeError, ValueError, AttributeError):
+        return None
+
+
+def from_compilation(compiled: Any, sets: list[str] | None) -> RunPlan:
+    from ..codegen.runtime_params import rebuild_reason
+    from ..sim.bounds import trace_bound
+
+    task, ctx = compiled.task, compiled.context
+    return RunPlan(
+        {k: v for k, v in compiled.files.items() if k != "context.json"}, trace_bound(ctx), ctx.t_max_us,
+        ctx.timed is not None, frozenset(h.event for h in task.exceptions if h.kind == "T1"),
+        frozenset(h.event for h in task.exceptions if h.default),
+        tuple(JointRange(j.name, j.revolute, j.q_min, j.q_max) for j in task.robot.joints),
+        (rebuild_reason(task, sets, True), rebuild_reason(task, sets, False)), compiled)
+
+
+def _full(args: argparse.Namespace) -> tuple[int, dict[str, Any] | None, RunPlan | int]:
+    from ..compile_cli import compile_args
+
+    compiled = compile_args(args)
+    if isinstance(compiled, int):
+        return compiled, None, compiled
+    plan = from_compilation(compiled, args.set)
+    return 0, plan.to_json(), plan
+
+
+def run_plan(args: argparse.Namespace) -> RunPlan | int:
+    """The plan of `orc run ARGS`, or the exit status when the front end failed (its diagnostics
+    printed)."""
+    if not cached.enabled() or args.file == "-" or getattr(args, "inject", None):
+        return _full(args)[2]
+    options = {"task": args.task, "set": list(args.set or []), "horizon": getattr(args, "horizon", None),
+               "root": getattr(args, "root", None), "robots": getattr(args, "robots", None),
+               "timed": bool(getattr(args, "timed", False) or getattr(args, "timeline", False))}
+    key = front_key("run", options, [args.file])
+    payload = cached.lookup(key)
+    if payload is not None:
+        data, status = payload.get("data"), payload.get("status")
+        plan = from_json(data) if isinstance(data, dict) and status == 0 else None
+        if plan is not None or (data is None and isinstance(status, int) and status != 0):
+            code = cached.replay(payload)  # the warnings, or the diagnostics of a failed check
+            return plan if plan is not None else code
+    return cached.compute(key, lambda: _full(args))

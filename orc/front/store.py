@@ -1,0 +1,98 @@
+"""Front-end entries on disk: JSON only (never pickle: reading must not run code), verified,
+written atomically.
+
+`<cache>/front/<key>.json` holds {"format", "key", "sha256" (of the canonical payload text),
+"payload"}; an entry whose format, key or checksum is wrong, or that does not parse, is
+ignored (the command takes the full path and writes it again). The generated files of a
+compiled task are kept once per content in `<cache>/front/code/<hash>.json` (every run-time
+value of one task shares them), named by orc.digest.content_hash of the files and checked
+against it when read. At most MAX_ENTRIES entries are kept: beyond, the oldest half goes.
+"""
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import json
+import os
+from pathlib import Path
+from typing import Any
+
+from ..digest import content_hash
+from ..sim.cache_root import cache_root
+
+FORMAT = "orc-front-entry 1"
+MAX_ENTRIES = 2000
+
+
+def folder() -> Path:
+    return cache_root() / "front"
+
+
+def _checksum(payload: Any) -> str:
+    return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    """A concurrent reader sees the old file or the new one; a failure (read-only cache, full
+    disk) only costs the full path next time."""
+    tmp = path.with_name(f"{path.name}.tmp-{os.getpid()}")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp.write_text(text)
+        os.replace(tmp, path)
+    except OSError:
+        pass
+    finally:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+
+
+def read(key: str) -> dict[str, Any] | None:
+    """The payload stored under `key`, or None (missing, damaged, foreign)."""
+    try:
+        stored = json.loads((folder() / f"{key}.json").read_text())
+        if not isinstance(stored, dict) or stored.get("format") != FORMAT or stored.get("key") != key:
+            return None
+        payload = stored.get("payload")
+        if not isinstance(payload, dict) or stored.get("sha256") != _checksum(payload):
+            return None
+        return payload
+    except (OSError, ValueError):
+        return None
+
+
+def write(key: str, payload: dict[str, Any]) -> None:
+    entry = {"format": FORMAT, "key": key, "sha256": _checksum(payload), "payload": payload}
+    _write_atomic(folder() / f"{key}.json", json.dumps(entry, sort_keys=True))
+    _prune()
+
+
+def _prune() -> None:
+    with contextlib.suppress(OSError):
+        entries = list(folder().glob("*.json"))
+        if len(entries) <= MAX_ENTRIES:
+            return
+        entries.sort(key=lambda p: p.stat().st_mtime)
+        for p in entries[: len(entries) // 2]:
+            with contextlib.suppress(OSError):
+                p.unlink()
+
+
+def write_code(files: dict[str, str]) -> str:
+    """Keep a task's generated files; their name (content hash)."""
+    name = content_hash(files)
+    path = folder() / "code" / f"{name}.json"
+    if read_code(name) is None:
+        _write_atomic(path, json.dumps(files, sort_keys=True))
+    return name
+
+
+def read_code(name: str) -> dict[str, str] | None:
+    """The generated files kept under `name`, if they are there and hash to it."""
+    try:
+        files = json.loads((folder() / "code" / f"{name}.json").read_text())
+    except (OSError, ValueError):
+        return None
+    if not isinstance(files, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in files.items()):
+        return None
+    return files if content_hash(files) == name else None
