@@ -1,22 +1,25 @@
-"""`make bench`: the front end and the build against the implementation before issue 16.
+"""`make bench`: the front end and the build, against the implementation before issue 16.
 
-Rows, each measured side by side in this one run (alternating, best of REPEAT, so both sides see
-the same load; CPU = user + system time of the process and its children, the fair measure on a
-shared machine; wall as seen):
+Rows, each measured side by side in this one run (alternating, best of REPEAT, so every side
+sees the same load; CPU = user + system time of the process and its children, the fair measure
+on a shared machine; wall as seen):
 
-  orc check          `orc check specs/shoulder_2.rt`: now (grammar tables and compiled templates
-                     cached, commands imported on use) vs BASELINE
-  cached orc run     `orc run specs/shoulder_2.rt --quiet`, binary already built, simulation
-                     included: now vs BASELINE
-  build              a new task (shoulder 2 with a fresh comment in task.cpp) built with the
-                     cached precompiled part vs as one translation unit (ORC_PRECOMPILED=0), same
-                     code, same flags (-O2 -Wall -Wextra -Werror); plus the one-off cost of the
-                     precompiled part itself
+  orc check       `orc check specs/shoulder_2.rt`: now (the front-end cache answers, orc/front/)
+                  vs this tree with ORC_FRONT_CACHE=0 vs BASELINE
+  cached orc run  `orc run specs/shoulder_2.rt --quiet`, binary built, simulation included
+  new value       `orc run ... --set SING.det_s=<a value never run before>`: now (front end
+                  computed, binary reused: run-time parameter) vs ORC_FRONT_CACHE=0 vs BASELINE,
+                  where the value is compiled in: the rebuild path
+  simulator alone the built binary run by itself with the same files: what the rows above spend
+                  after the front end ("before the simulation starts" = row - this)
+  build           a new task (shoulder 2 with a fresh comment in task.cpp) built with the cached
+                  precompiled part vs as one translation unit (ORC_PRECOMPILED=0), same code, same
+                  flags (-O2 -Wall -Wextra -Werror); plus the one-off cost of the precompiled part
 
 BASELINE is the tree of commit ORC_BENCH_BASELINE (default: the commit before issue 16's front
-end work), extracted with `git archive` into a temporary folder; without git the baseline is
-this tree with ORC_FRONT_CACHE=0. Python writes its bytecode (.pyc) as a user's install does.
-The closed loop against a Pinocchio-backed build: bench_sim.py.
+end and run-time parameter work), extracted with `git archive` into a temporary folder; without
+git that column is this tree with ORC_FRONT_CACHE=0 again. Python writes its bytecode (.pyc) as
+a user's install does. The closed loop against a Pinocchio-backed build: bench_sim.py.
 """
 from __future__ import annotations
 
@@ -66,19 +69,59 @@ def baseline_tree(tmp: Path) -> tuple[Path, dict[str, str]]:
         return ROOT, {"ORC_FRONT_CACHE": "0"}
 
 
-def side_by_side(label: str, cmd: list[str], now: tuple[Path, dict[str, str]],
-                 then: tuple[Path, dict[str, str]]) -> None:
-    best = {"now": (1e9, 1e9), "then": (1e9, 1e9)}
-    for tree, extra in (now, then):
+Side = tuple[Path, dict[str, str]]  # the tree to run from, its extra environment
+
+
+def side_by_side(label: str, cmd: list[str], sides: list[Side], fresh: bool = False) -> list[float]:
+    """Print one row: CPU and wall of each side (best of REPEAT) and the ratios to the first;
+    `fresh`: each run gets a value of SING.det_s never run before (a front-end miss). The
+    best wall times, first side first."""
+    best = [(1e9, 1e9) for _ in sides]
+    values = iter(f"SING.det_s=0.0{12000 + i}" for i in range(1, 1000))
+
+    def once(i: int) -> tuple[float, float]:
+        tree, extra = sides[i]
         env = {**os.environ, "PYTHONPATH": str(tree), **extra}
-        timed(cmd, env, tree)  # warm-up: caches filled, a binary built
+        return timed(cmd + (["--set", next(values)] if fresh else []), env, tree)
+
+    for i in range(len(sides)):
+        once(i)  # warm-up: caches filled, a binary built
     for _ in range(REPEAT):
-        for side, (tree, extra) in (("now", now), ("then", then)):
-            env = {**os.environ, "PYTHONPATH": str(tree), **extra}
-            cpu, wall = timed(cmd, env, tree)
-            best[side] = (min(best[side][0], cpu), min(best[side][1], wall))
-    (cn, wn), (ct, wt) = best["now"], best["then"]
-    print(f"{label:16s} {cn:8.3f} {ct:8.3f} {ct / cn:7.2f}x {wn:8.3f} {wt:8.3f} {wt / wn:7.2f}x", flush=True)
+        for i in range(len(sides)):
+            cpu, wall = once(i)
+            best[i] = (min(best[i][0], cpu), min(best[i][1], wall))
+    cpus = " ".join(f"{c:8.3f}" for c, _ in best) + " " + " ".join(f"{c / best[0][0]:7.2f}x" for c, _ in best[1:])
+    walls = " ".join(f"{w:8.3f}" for _, w in best) + " " + " ".join(f"{w / best[0][1]:7.2f}x" for _, w in best[1:])
+    print(f"{label:16s} {cpus}  | {walls}", flush=True)
+    return [w for _, w in best]
+
+
+def startup_row(py: str) -> None:
+    """The interpreter's own start: with `site` (this venv's .pth files: the editable install's
+    finder, cmeel's), without it (-S), and importing orc's command line (what every command pays)."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    for label, cmd in (("python", [py, "-c", "pass"]), ("python -S", [py, "-S", "-c", "pass"]),
+                       ("import orc.cli", [py, "-c", "import orc.cli"])):
+        best = (1e9, 1e9)
+        for _ in range(REPEAT + 2):
+            cpu, wall = timed(cmd, env, ROOT)
+            best = (min(best[0], cpu), min(best[1], wall))
+        print(f"{label:16s} {best[0]:8.3f}{'':36s}| {best[1]:8.3f}", flush=True)
+
+
+def simulator_row(py: str, out: Path) -> None:
+    """The built binary alone, with the files `orc run` gives it: the part of a run after orc."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    told = subprocess.run([py, "-m", "orc", "run", SPEC, "-o", str(out)], cwd=ROOT, env=env,
+                          capture_output=True, text=True, check=True).stderr
+    binary = next(w for line in told.splitlines() if line.startswith("orc: reusing") for w in line.split()[2:3])
+    cmd = [binary, "--trace", str(out / "t.csv"), "--summary", str(out / "s.json"), "--params",
+           str(out / "params.txt"), "--quiet"]
+    best = (1e9, 1e9)
+    for _ in range(REPEAT + 1):
+        cpu, wall = timed(cmd, env, ROOT)
+        best = (min(best[0], cpu), min(best[1], wall))
+    print(f"{'simulator alone':16s} {best[0]:8.3f}{'':36s}| {best[1]:8.3f}", flush=True)
 
 
 def build_row() -> None:
@@ -112,16 +155,19 @@ def main() -> int:
     py = sys.executable
     with tempfile.TemporaryDirectory(prefix="orc-bench-front-") as tmp:
         os.environ["ORC_CACHE_DIR"] = str(Path(tmp) / "cache")  # nothing of another run reused
-        then = baseline_tree(Path(tmp))
-        now = (ROOT, {})
+        sides = [(ROOT, {}), (ROOT, {"ORC_FRONT_CACHE": "0"}), baseline_tree(Path(tmp))]
         out = Path(tmp) / "run"
-        print(f"{'':16s} {'CPU s':>8s} {'':8s} {'':8s} {'wall s':>8s}")
-        print(f"{'':16s} {'now':>8s} {'before':>8s} {'ratio':>8s} {'now':>8s} {'before':>8s} {'ratio':>8s}")
-        side_by_side("orc check", [py, "-m", "orc", "check", SPEC], now, then)
-        side_by_side("cached orc run", [py, "-m", "orc", "run", SPEC, "-o", str(out), "--quiet"], now, then)
+        print(f"{'':16s} {'CPU s':>8s}{'':44s}| {'wall s':>8s}")
+        print(f"{'':16s} {'now':>8s} {'cache=0':>8s} {'before':>8s} {'ratio':>8s} {'ratio':>8s}  | "
+              f"{'now':>8s} {'cache=0':>8s} {'before':>8s} {'ratio':>8s} {'ratio':>8s}")
+        side_by_side("orc check", [py, "-m", "orc", "check", SPEC], sides)
+        side_by_side("cached orc run", [py, "-m", "orc", "run", SPEC, "-o", str(out), "--quiet"], sides)
+        side_by_side("new value", [py, "-m", "orc", "run", SPEC, "-o", str(out), "--quiet"], sides, fresh=True)
+        simulator_row(py, out)
+        startup_row(py)
         build_row()
-    print("targets: orc check and a cached orc run well under 0.3 s before the simulation starts; "
-          "a new task's build under 5 s at -O2 on one core")
+    print("targets: orc check and a cached orc run well under 0.3 s before the simulation starts; a rerun "
+          "with a changed run-time parameter under 0.3 s wall; a new task's build under 5 s at -O2 on one core")
     return 0
 
 

@@ -283,3 +283,30 @@ def test_a_lost_code_store_sends_the_run_down_the_full_path(project: Path, monke
     code.write_text(code.read_text().replace("orc", "cro", 1))
     assert orc(argv, capsys)[0] == 0 and spy.calls == 2
     assert orc(argv, capsys)[0] == 0 and spy.calls == 2
+
+
+def test_the_build_names_the_parameter_file_as_the_generator_does() -> None:
+    """orc/sim/build.py spells the name out (importing the generator would load the IR)."""
+    from orc.codegen.runtime_params import PARAMS_FILE
+    from orc.sim import build
+
+    assert build.PARAMS_FILE == PARAMS_FILE
+
+
+def test_a_cached_run_imports_no_compiler(project: Path) -> None:
+    """The modules a cache hit of `orc run` loads: no parser, checker, generator, jinja2, numpy."""
+    import subprocess
+    import sys
+
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}  # the shared build cache; the project's folder
+    env.pop("ORC_FRONT_CACHE", None)  # (in the key) keeps this test's front entries its own
+    argv = [sys.executable, "-c", "import sys; from orc import cli; cli.main(sys.argv[1:]); "
+            "print(' '.join(sorted(sys.modules)))", "run", SPEC, "-o", str(project / "out"), "--quiet"]
+    first = subprocess.run(argv, cwd=project, env=env, capture_output=True, text=True, timeout=600)
+    assert first.returncode == 0, first.stderr
+    second = subprocess.run(argv, cwd=project, env=env, capture_output=True, text=True, timeout=600)
+    loaded = set(second.stdout.split())
+    assert "orc.front.plan" in loaded and "orc.sim.build" in loaded
+    for heavy in ("numpy", "lark", "jinja2", "orc.checker", "orc.parser", "orc.codegen.context", "orc.ir"):
+        assert heavy not in loaded, heavy
+    assert "lark" in set(first.stdout.split())  # the miss did compile
