@@ -77,7 +77,7 @@ def test_diagnostics_goldens_are_replayed_byte_for_byte(tmp_path: Path, monkeypa
     spec.loader.exec_module(golden)  # type: ignore[union-attr]
     monkeypatch.delenv("ORC_FRONT_CACHE", raising=False)
     monkeypatch.setattr(store, "folder", lambda: tmp_path / "cache" / "front")
-    checked = 0
+    checked = kept = 0
     for case in golden.cases():
         if golden.command_of(case)[0] != "check":
             continue
@@ -85,18 +85,20 @@ def test_diagnostics_goldens_are_replayed_byte_for_byte(tmp_path: Path, monkeypa
         miss, hit = golden.run_case(case), golden.run_case(case)
         assert miss[0] == expected and hit == miss, case.name
         checked += 1
-    assert checked >= 30
-    assert len(list((tmp_path / "cache" / "front").glob("*.json"))) == checked
+        kept += miss[1] == 0  # warnings only: kept, the second run was a hit
+    assert checked >= 30 and kept >= 3
+    assert len(list((tmp_path / "cache" / "front").glob("*.json"))) == kept
 
 
-def test_errors_are_cached_with_their_status(project: Path, monkeypatch: pytest.MonkeyPatch,
-                                             capsys: pytest.CaptureFixture[str]) -> None:
+def test_a_failure_is_checked_again_every_time(project: Path, monkeypatch: pytest.MonkeyPatch,
+                                               capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """Errors are not kept (one may come from a bound that is not an input: the automaton's time)."""
     spy = Spy(monkeypatch, front_check)
     (project / "specs/bad.rt").write_text((project / SPEC).read_text().replace("SING.det_s = 0.025;",
                                                                                "SING.det_s = -1;"))
     first, second = orc(["check", "specs/bad.rt"], capsys), orc(["check", "specs/bad.rt"], capsys)
     assert first == second and first[0] == 1 and "specs/bad.rt:" in first[2]
-    assert spy.calls == 1
+    assert spy.calls == 2 and not _entries(tmp_path)
 
 
 # ---------------------------------------------------------------- what invalidates an entry
@@ -203,9 +205,9 @@ def test_a_damaged_entry_is_ignored_and_rewritten(project: Path, monkeypatch: py
                                                   capsys: pytest.CaptureFixture[str], tmp_path: Path,
                                                   damage: str) -> None:
     spy = Spy(monkeypatch, front_check)
-    (project / "specs/bad.rt").write_text((project / SPEC).read_text().replace("SING.det_s = 0.025;",
-                                                                               "SING.det_s = -1;"))
-    first = orc(["check", "specs/bad.rt"], capsys)
+    argv = ["check", SPEC, "--schedule"]
+    first = orc(argv, capsys)
+    assert first[0] == 0 and first[1]
     (entry,) = _entries(tmp_path)
     text = entry.read_text()
     data = json.loads(text)
@@ -214,7 +216,7 @@ def test_a_damaged_entry_is_ignored_and_rewritten(project: Path, monkeypatch: py
     elif damage == "not-json":
         entry.write_text("\x80 not json")
     elif damage == "checksum":
-        data["payload"]["output"] = [["stderr", "forged\n"]]
+        data["payload"]["output"] = [["stdout", "forged\n"]]
         entry.write_text(json.dumps(data))
     elif damage == "other-key":
         data["key"] = "0" * 64
@@ -223,9 +225,9 @@ def test_a_damaged_entry_is_ignored_and_rewritten(project: Path, monkeypatch: py
         data["payload"]["reads"] = {"files": 3}
         data["sha256"] = store._checksum(data["payload"])
         entry.write_text(json.dumps(data))
-    assert orc(["check", "specs/bad.rt"], capsys) == first and spy.calls == 2
+    assert orc(argv, capsys) == first and spy.calls == 2
     assert store.read(entry.stem) is not None  # rewritten, sound
-    assert orc(["check", "specs/bad.rt"], capsys) == first and spy.calls == 2
+    assert orc(argv, capsys) == first and spy.calls == 2
 
 
 def test_recorded_reads_see_a_missing_file_appear(tmp_path: Path) -> None:
@@ -270,7 +272,7 @@ def test_run_with_another_value_is_checked_by_the_checker(project: Path, monkeyp
     assert orc(["run", SPEC, "--set", "SING.det_s=0.02", "-o", str(tmp_path / "a"), "--quiet"], capsys)[0] == 0
     code, _, err = orc(["run", SPEC, "--set", "SING.det_s=-0.02", "-o", str(tmp_path / "a"), "--quiet"], capsys)
     again = orc(["run", SPEC, "--set", "SING.det_s=-0.02", "-o", str(tmp_path / "a"), "--quiet"], capsys)
-    assert spy.calls == 2 and code == 1 and "--set[1]:1:" in err and again == (code, "", err)
+    assert spy.calls == 3 and code == 1 and "--set[1]:1:" in err and again == (code, "", err)
     assert b"SING.det_s 1 0.02" in (tmp_path / "a" / "params.txt").read_bytes()  # kept
 
 

@@ -23,10 +23,16 @@ def enabled() -> bool:
 
 
 def ignored_folders() -> tuple[str, ...]:
-    """Not recorded: orc (hashed into the key), the Python installation (its packages are in
-    the key), the caches (each verifies its own entries) and the kernel's folders."""
-    return orc_folders() + (sys.prefix, sys.base_prefix, sys.exec_prefix, str(store.folder().parent)) \
-        + SYSTEM_FOLDERS
+    """Not recorded: orc (hashed into the key), the Python's library and packages (their names
+    and versions are in the key), the front end's own caches (each verifies its entries) and
+    the kernel's folders. Only those folders: a project kept inside a venv's or the cache's
+    folder is still recorded."""
+    import sysconfig
+
+    paths = sysconfig.get_paths()
+    python = tuple(paths[k] for k in ("stdlib", "platstdlib", "purelib", "platlib") if k in paths)
+    caches = tuple(str(store.folder().parent / name) for name in ("grammar", "jinja", "front"))
+    return orc_folders() + python + caches + SYSTEM_FOLDERS
 
 
 class _Tee:
@@ -70,11 +76,26 @@ def replay(payload: dict[str, Any]) -> int:
     return int(payload.get("status", 1))
 
 
-def compute(key: str, run: Callable[[], tuple[int, dict[str, Any] | None, T]]) -> T:
+def compute(key: str | None, run: Callable[[], tuple[int, dict[str, Any] | None, T]]) -> T:
     """Run the front end (`run` -> (exit status, the JSON the entry keeps, its result)),
-    recording its reads and output, and store them under `key`. An exception stores nothing."""
+    recording its reads and output, and store them under `key` when it succeeded. A failure is
+    not kept: its user is editing the spec, and an error may come from a bound that is not an
+    input (the automaton's construction time, orc/esterel/automaton.py Limits). An exception
+    stores nothing; key None: no cache (run only)."""
+    if key is None:
+        return run()[2]
     with record.recording(ignored_folders()) as reads, _captured() as output:
         status, data, result = run()
-    store.write(key, {"reads": reads.to_json(), "output": [list(c) for c in output], "status": status,
-                      "data": data})
+    if status == 0:
+        store.write(key, {"reads": reads.to_json(), "output": [list(c) for c in output], "status": status,
+                          "data": data})
     return result
+
+
+def key_or_none(make: Callable[[], str]) -> str | None:
+    """The entry's key, or None when it cannot be made (the current folder deleted, an
+    unreadable orc file): then the command runs without the cache."""
+    try:
+        return make()
+    except (OSError, ValueError):
+        return None

@@ -19,8 +19,8 @@ def cmd_check(args: argparse.Namespace) -> int:
         return _full(args)
     options = {"schedule": bool(getattr(args, "schedule", False)), "root": getattr(args, "root", None),
                "robots": getattr(args, "robots", None)}
-    key = front_key("check", options, args.files)
-    payload = cached.lookup(key)
+    key = cached.key_or_none(lambda: front_key("check", options, args.files))
+    payload = cached.lookup(key) if key is not None else None
     if payload is not None:
         return cached.replay(payload)
 

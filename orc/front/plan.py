@@ -104,12 +104,11 @@ def run_plan(args: argparse.Namespace) -> RunPlan | int:
     options = {"task": args.task, "set": list(args.set or []), "horizon": getattr(args, "horizon", None),
                "root": getattr(args, "root", None), "robots": getattr(args, "robots", None),
                "timed": bool(getattr(args, "timed", False) or getattr(args, "timeline", False))}
-    key = front_key("run", options, [args.file])
-    payload = cached.lookup(key)
-    if payload is not None:
-        data, status = payload.get("data"), payload.get("status")
-        plan = from_json(data) if isinstance(data, dict) and status == 0 else None
-        if plan is not None or (data is None and isinstance(status, int) and status != 0):
-            code = cached.replay(payload)  # the warnings, or the diagnostics of a failed check
-            return plan if plan is not None else code
+    key = cached.key_or_none(lambda: front_key("run", options, [args.file]))
+    payload = cached.lookup(key) if key is not None else None
+    data = payload.get("data") if payload is not None else None
+    plan = from_json(data) if payload is not None and isinstance(data, dict) and payload.get("status") == 0 else None
+    if payload is not None and plan is not None:
+        cached.replay(payload)  # the checker's warnings
+        return plan
     return cached.compute(key, lambda: _full(args))
