@@ -312,3 +312,4 @@ def test_a_cached_run_imports_no_compiler(project: Path) -> None:
     for heavy in ("numpy", "lark", "jinja2", "orc.checker", "orc.parser", "orc.codegen.context", "orc.ir"):
         assert heavy not in loaded, heavy
     assert "lark" in set(first.stdout.split())  # the miss did compile
+

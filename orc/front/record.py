@@ -51,15 +51,29 @@ class Reads:
                 "listings": sorted(self.listings.items())}
 
 
+MAX_HASHED_BYTES = 64 * 1024 * 1024  # larger files (orc reads none) are known by size and mtime
+
+
 def file_digest(path: str) -> str | None:
-    """sha256 of the file's bytes; None when it is not a readable regular file."""
+    """sha256 of the file's bytes; None when it is not a readable regular file. Opened without
+    blocking and checked on the descriptor, like orc/files.py: a named pipe is never waited on."""
+    flags = os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_NOCTTY", 0)
     try:
-        with open(path, "rb") as f:
-            if not stat.S_ISREG(os.fstat(f.fileno()).st_mode):
-                return None
+        fd = os.open(path, flags)
+    except OSError:
+        return None
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            return None
+        if st.st_size > MAX_HASHED_BYTES:
+            return f"large {st.st_size} {st.st_mtime_ns} {st.st_ino}"
+        with os.fdopen(fd, "rb", closefd=False) as f:
             return hashlib.file_digest(f, "sha256").hexdigest()
     except OSError:
         return None
+    finally:
+        os.close(fd)
 
 
 def kind(path: str, follow: bool) -> str:
