@@ -313,3 +313,15 @@ def test_a_cached_run_imports_no_compiler(project: Path) -> None:
         assert heavy not in loaded, heavy
     assert "lark" in set(first.stdout.split())  # the miss did compile
 
+
+
+def test_the_store_keeps_a_bounded_number_of_entries(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(store, "folder", lambda: tmp_path / "front")
+    monkeypatch.setattr(store, "MAX_ENTRIES", 4)
+    for i in range(5):
+        store.write(f"{i:064x}", {"n": i})
+        os.utime(tmp_path / "front" / f"{i:064x}.json", ns=(i * 10**9, i * 10**9))
+    store.write("f" * 64, {"n": 5})
+    kept = sorted(p.stem for p in (tmp_path / "front").glob("*.json"))
+    assert len(kept) <= 4 and "f" * 64 in kept and f"{0:064x}" not in kept
+    assert store.read("f" * 64) == {"n": 5}

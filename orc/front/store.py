@@ -6,7 +6,8 @@ written atomically.
 ignored (the command takes the full path and writes it again). The generated files of a
 compiled task are kept once per content in `<cache>/front/code/<hash>.json` (every run-time
 value of one task shares them), named by orc.digest.content_hash of the files and checked
-against it when read. At most MAX_ENTRIES entries are kept: beyond, the oldest half goes.
+against it when read. At most MAX_ENTRIES entries and MAX_CODES code files are kept: beyond,
+the oldest half goes (an entry whose code went is recomputed).
 """
 from __future__ import annotations
 
@@ -21,7 +22,8 @@ from ..digest import content_hash
 from ..sim.cache_root import cache_root
 
 FORMAT = "orc-front-entry 1"
-MAX_ENTRIES = 2000
+MAX_ENTRIES = 2000  # about 20 kB each
+MAX_CODES = 200  # about 300 kB each
 
 
 def folder() -> Path:
@@ -64,13 +66,13 @@ def read(key: str) -> dict[str, Any] | None:
 def write(key: str, payload: dict[str, Any]) -> None:
     entry = {"format": FORMAT, "key": key, "sha256": _checksum(payload), "payload": payload}
     _write_atomic(folder() / f"{key}.json", json.dumps(entry, sort_keys=True))
-    _prune()
+    _prune(folder(), MAX_ENTRIES)
 
 
-def _prune() -> None:
+def _prune(where: Path, most: int) -> None:
     with contextlib.suppress(OSError):
-        entries = list(folder().glob("*.json"))
-        if len(entries) <= MAX_ENTRIES:
+        entries = list(where.glob("*.json"))
+        if len(entries) <= most:
             return
         entries.sort(key=lambda p: p.stat().st_mtime)
         for p in entries[: len(entries) // 2]:
@@ -84,6 +86,7 @@ def write_code(files: dict[str, str]) -> str:
     path = folder() / "code" / f"{name}.json"
     if read_code(name) is None:
         _write_atomic(path, json.dumps(files, sort_keys=True))
+        _prune(path.parent, MAX_CODES)
     return name
 
 
