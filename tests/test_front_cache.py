@@ -262,8 +262,10 @@ def test_run_hit_writes_what_the_miss_wrote(project: Path, monkeypatch: pytest.M
     assert _outputs(tmp_path / "a") == _outputs(tmp_path / "b")
     assert b"SING.det_s 1 0.012" in (tmp_path / "b" / "params.txt").read_bytes()
     monkeypatch.setenv("ORC_FRONT_CACHE", "0")
+    shutil.rmtree(tmp_path / "cache" / "front")
     assert orc(base + ["-o", str(tmp_path / "c")], capsys)[0] == 0 and spy.calls == 2
     assert _outputs(tmp_path / "c") == _outputs(tmp_path / "a")
+    assert not (tmp_path / "cache" / "front").exists()  # off: nothing written
 
 
 def test_run_with_another_value_is_checked_by_the_checker(project: Path, monkeypatch: pytest.MonkeyPatch,

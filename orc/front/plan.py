@@ -86,21 +86,22 @@ def from_compilation(compiled: Any, sets: list[str] | None) -> RunPlan:
         (rebuild_reason(task, sets, True), rebuild_reason(task, sets, False)), compiled)
 
 
-def _full(args: argparse.Namespace) -> tuple[int, dict[str, Any] | None, RunPlan | int]:
+def _full(args: argparse.Namespace, keep: bool) -> tuple[int, dict[str, Any] | None, RunPlan | int]:
+    """The full front end; `keep`: also the JSON of its entry (its code stored)."""
     from ..compile_cli import compile_args
 
     compiled = compile_args(args)
     if isinstance(compiled, int):
         return compiled, None, compiled
     plan = from_compilation(compiled, args.set)
-    return 0, plan.to_json(), plan
+    return 0, plan.to_json() if keep else None, plan
 
 
 def run_plan(args: argparse.Namespace) -> RunPlan | int:
     """The plan of `orc run ARGS`, or the exit status when the front end failed (its diagnostics
     printed)."""
     if not cached.enabled() or args.file == "-" or getattr(args, "inject", None):
-        return _full(args)[2]
+        return _full(args, False)[2]
     options = {"task": args.task, "set": list(args.set or []), "horizon": getattr(args, "horizon", None),
                "root": getattr(args, "root", None), "robots": getattr(args, "robots", None),
                "timed": bool(getattr(args, "timed", False) or getattr(args, "timeline", False))}
@@ -111,4 +112,4 @@ def run_plan(args: argparse.Namespace) -> RunPlan | int:
     if payload is not None and plan is not None:
         cached.replay(payload)  # the checker's warnings
         return plan
-    return cached.compute(key, lambda: _full(args))
+    return cached.compute(key, lambda: _full(args, key is not None))
