@@ -327,3 +327,13 @@ def test_the_store_keeps_a_bounded_number_of_entries(tmp_path: Path, monkeypatch
     kept = sorted(p.stem for p in (tmp_path / "front").glob("*.json"))
     assert len(kept) <= 4 and "f" * 64 in kept and f"{0:064x}" not in kept
     assert store.read("f" * 64) == {"n": 5}
+
+
+def test_the_horizon_is_part_of_the_key(project: Path, monkeypatch: pytest.MonkeyPatch,
+                                        capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
+    """A run allowed by one `--horizon` and refused by another: the second is checked, not replayed."""
+    spy = Spy(monkeypatch, front_plan)
+    argv = ["run", SPEC, "-o", str(tmp_path / "a"), "--quiet", "--horizon"]
+    assert orc(argv + ["1 h"], capsys)[0] == 0
+    code, _, err = orc(argv + ["1 s"], capsys)
+    assert spy.calls == 2 and code == 1 and "horizon" in err
