@@ -81,7 +81,7 @@ def _memo_folder() -> Any:
 def installed() -> list[str]:
     """The Python and the distributions on sys.path (folder names hold their versions)."""
     found = [sys.version, sys.prefix]
-    for entry in sys.path:
+    for entry in dict.fromkeys(sys.path):  # a folder on the path twice is one input
         try:
             names = os.listdir(entry or ".")
         except OSError:
