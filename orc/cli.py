@@ -84,9 +84,10 @@ def _compile_run(sub: Any) -> None:
             r.add_argument("--fail-on", metavar="KINDS",
                            help="exit 7 when a handled exception of these kinds fired, e.g. T3,T2 "
                                 "(default: handled exceptions exit 0)")
-            r.add_argument("--inject", metavar="FAULT",
+            r.add_argument("--inject", action="append", metavar="FAULT",
                            help="inject a fault: nan:TF.e@1.2s, torque_pulse:3:50Nm@1.0s..1.1s, "
-                                "sensor_dropout:q@1.5s..1.6s (default: none; docs/simulation.md)")
+                                "sensor_dropout:q@1.5s..1.6s (repeatable, at most 8; default: none; "
+                                "docs/simulation.md)")
 
 
 def _model_esterel(sub: Any) -> None:

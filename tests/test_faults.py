@@ -22,7 +22,7 @@ from sim_runs import ROOT
 from orc import compile_file
 from orc.diagnostics import DiagnosticSink
 from orc.sim.build import build, toolchain
-from orc.sim.inject import parse_injection
+from orc.sim.inject import parse_injection, parse_injections
 from orc.sim.outcome import EXIT_FAULT, EXIT_TIME_LIMIT, exit_code
 from orc.sim.run import simulate
 
@@ -48,20 +48,22 @@ def pivot_bin() -> tuple[Any, Path]:
     return c, build(c.files)[0]
 
 
-def _run(compiled: tuple[Any, Path], out: Path, inject: str | None = None,
+def _run(compiled: tuple[Any, Path], out: Path, inject: str | tuple[str, ...] | None = None,
          extra: tuple[str, ...] = ()) -> tuple[dict[str, Any], list[dict[str, str]]]:
+    """One run; `inject`: one --inject text, or several (tests/test_faults_multi.py)."""
     c, binary = compiled
     args = list(extra)
     if inject is not None:
         sink = DiagnosticSink()
-        injection = parse_injection(inject, c.context, sink, {})
-        assert injection is not None and not sink.items
-        args += ["--inject", injection.argument()]
+        injections = parse_injections([inject] if isinstance(inject, str) else list(inject), c.context, sink, {})
+        assert injections is not None and not sink.items
+        args += [a for i in injections for a in ("--inject", i.argument())]
+        inject = " ".join(f"`{t}`" for t in ([inject] if isinstance(inject, str) else inject))
     summary = simulate(binary, out, quiet=True, extra=args)
     with open(out / "trace.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     defaults = frozenset(h.event for h in c.task.exceptions if h.default)
-    OUTCOMES.append({"spec": c.task.name, "inject": inject or "-", "reason": summary["end_reason"],
+    OUTCOMES.append({"spec": c.task.name, "inject": inject or "`-`", "reason": summary["end_reason"],
                      "t_event": summary["t_event"], "exit": exit_code(summary, default_faults=defaults)})
     return summary, rows
 
@@ -196,9 +198,12 @@ def test_fault_paths_clean_under_sanitizers(tmp_path: Path) -> None:
 
 DOC = ROOT / "docs" / "reliability.md"
 BEGIN, END = "<!-- fault table: tests/test_faults.py -->", "<!-- end of fault table -->"
-CASES = [(FAULTS, None), (FAULTS, "nan:TF.e@1.2s"), (FAULTS, "torque_pulse:3:300Nm@1.0s..1.1s"),
-         (FAULTS, "torque_pulse:3:50Nm@1.0s..1.1s"), (FAULTS, "sensor_dropout:q@1.5s..1.6s"),
-         (PIVOT, None), (PIVOT, "nan:JD.dedq@0.5s")]
+CASES: list[tuple[str, str | tuple[str, ...] | None]] = [
+    (FAULTS, None), (FAULTS, "nan:TF.e@1.2s"), (FAULTS, "torque_pulse:3:300Nm@1.0s..1.1s"),
+    (FAULTS, "torque_pulse:3:50Nm@1.0s..1.1s"), (FAULTS, "sensor_dropout:q@1.5s..1.6s"),
+    (FAULTS, ("nan:TF.e@1.2s", "sensor_dropout:q@1.25s..1.3s")),
+    (FAULTS, ("torque_pulse:3:300Nm@1.0s..1.1s", "sensor_dropout:q@1.02s..1.2s")),
+    (PIVOT, None), (PIVOT, "nan:JD.dedq@0.5s")]
 
 
 def test_reliability_doc_table(faults_bin: tuple[Any, Path], pivot_bin: tuple[Any, Path], tmp_path: Path) -> None:
@@ -210,7 +215,7 @@ def test_reliability_doc_table(faults_bin: tuple[Any, Path], pivot_bin: tuple[An
         summary, _ = _run(faults_bin if spec == FAULTS else pivot_bin, tmp_path / str(i), inject)
         fired = ", ".join(f"{k} {v:.3f}" for k, v in summary["events"].items() if k.startswith("orc_") and v is not None)
         t = "-" if summary["t_event"] is None else f"{summary['t_event']:.3f}"
-        rows.append(f"| `{spec}` | `{inject or '-'}` | `{summary['end_reason']}` | {t} | {fired or '-'} | "
+        rows.append(f"| `{spec}` | {OUTCOMES[-1]['inject']} | `{summary['end_reason']}` | {t} | {fired or '-'} | "
                     f"{OUTCOMES[-1]['exit']} |")
     table = "\n".join(rows)
     text = DOC.read_text()

@@ -45,20 +45,27 @@ def trace_too_large(ctx: TaskContext) -> str | None:
             "(ORC_MAX_TRACE_BYTES); shorten the run or lengthen the command's period")
 
 
-def sim_arguments(inject: str | None, compiled: Any) -> list[str] | int:
+def sim_arguments(inject: list[str] | str | None, compiled: Any) -> list[str] | int:
     """The simulator's bounded-run arguments: the trace cap it enforces itself (end reason
-    `trace_limit`), and a validated `--inject` (orc/sim/inject.py); exit status 1 after
-    printing the diagnostics of a bad `--inject`."""
+    `trace_limit`), and the validated `--inject`s (orc/sim/inject.py, one simulator `--inject`
+    each); exit status 1 after printing the diagnostics of a bad `--inject`."""
     out = ["--max-trace-bytes", str(max_trace_bytes())]
-    if inject is None:
-        return out
+    extra = inject_arguments([inject] if isinstance(inject, str) else list(inject or []), compiled)
+    return extra if isinstance(extra, int) else out + extra
+
+
+def inject_arguments(texts: list[str], compiled: Any) -> list[str] | int:
+    """`--inject N` simulator arguments of the `orc run/sweep --inject` texts, or 1 after printing
+    their diagnostics."""
+    if not texts:
+        return []
     from ..pipeline import print_diagnostics
-    from .inject import parse_injection
+    from .inject import parse_injections
 
     sink = DiagnosticSink()
     sources: dict[str, SourceFile] = {}
-    injection = parse_injection(inject, compiled.context, sink, sources)
-    if injection is None:
+    injections = parse_injections(texts, compiled.context, sink, sources)
+    if injections is None:
         print_diagnostics(sink.items, sources)
         return 1
-    return out + ["--inject", injection.argument()]
+    return [a for i in injections for a in ("--inject", i.argument())]

@@ -22,6 +22,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     if getattr(args, "realtime", False):  # the real-time target (orc/sim/realtime.py)
         from .realtime import cmd_run_realtime
 
+        if getattr(args, "inject", None):  # its threads take no injection: said, not ignored
+            return error("--inject is not offered with --realtime (the simulated run takes it: "
+                         "orc run without --realtime)")
+
         return cmd_run_realtime(args)
     try:
         fail_on = parse_fail_on(getattr(args, "fail_on", None))

@@ -1,4 +1,4 @@
-"""`orc run --inject KIND:...@WHEN`: a fault injected into the simulation (issue 10, item 5).
+"""`orc run --inject KIND:...@WHEN`: faults injected into the simulation (issue 10, item 5).
 
     nan:M.p@1.2s                      the output port M.p is NaN after M's first release at or
                                       after 1.2 s (`@A..B`: every release in [A, B))
@@ -6,9 +6,14 @@
                                       prismatic joint) in [1.0 s, 1.1 s), before the saturation
     sensor_dropout:q@1.5s..1.6s       the plant's output port q reads zero in [1.5 s, 1.6 s)
 
-Times take us, ms or s; amounts N*m (also `Nm`) or N. The text is checked here, as diagnostics
-pointing into it (`--inject:1:5: error: ...`); the simulator receives only numbers
-(`nan:PORT:FROM_US:TO_US`, ports numbered by orc/codegen/faults.py's port table), never text
+Times take us, ms or s; amounts N*m (also `Nm`) or N. `--inject` may be given up to
+MAX_INJECTIONS times (any mix, overlapping windows allowed): each fault acts on its own. Two on
+the same target are refused where one would hide or double the other (two NaN or two dropouts
+of one port at once, a NaN and a dropout of one port at once, two pulses on one joint at once).
+The text is checked here, as diagnostics pointing into it (`--inject:1:5: error: ...`, with
+several `--inject[2]:1:5: ...`); the simulator receives only numbers (`nan:PORT:FROM_US:TO_US`,
+ports numbered by orc/codegen/faults.py's port table; one `--inject` each, at most
+`orc::kMaxInjections` of templates/runtime/orc/faults.hpp, fixed-size storage), never text
 from the spec or the command line.
 """
 from __future__ import annotations
@@ -21,6 +26,7 @@ from ..diagnostics import DiagnosticSink
 from ..source import SourceFile, Span
 
 SOURCE = "--inject"
+MAX_INJECTIONS = 8  # = orc::kMaxInjections (templates/runtime/orc/faults.hpp; tests/test_faults_multi.py)
 KINDS = ("nan", "torque_pulse", "sensor_dropout")
 _TIME_UNITS = {"us": 1e-6, "ms": 1e-3, "s": 1.0}
 _FORCE_UNITS = {"Nm": 1.0, "N*m": 1.0, "N": 1.0}
@@ -37,6 +43,8 @@ class Injection:
     to_us: int  # -1: one release
     amount: float = 0.0  # N*m or N
     label: str = ""  # what is injected, for reports (`TF.e`, `joint 3`)
+    source: str = SOURCE  # the diagnostics' file name of its text (`--inject[2]`)
+    window_us: tuple[int, int] = (0, 0)  # [from, to) it acts in (one release: within a period)
 
     def argument(self) -> str:
         """The simulator's `--inject` value: numbers only (templates/runtime/orc/faults.hpp)."""
@@ -45,52 +53,99 @@ class Injection:
         return f"{self.kind}:{self.target}:{self.from_us}:{self.to_us}"
 
 
-def _span(col: int, end: int) -> Span:
-    return Span(SOURCE, 1, col + 1, 1, max(end, col + 1) + 1)
+def _span(col: int, end: int, source: str = SOURCE) -> Span:
+    return Span(source, 1, col + 1, 1, max(end, col + 1) + 1)
+
+
+def parse_injections(texts: list[str], ctx: TaskContext, sink: DiagnosticSink,
+                     sources: dict[str, SourceFile]) -> list[Injection] | None:
+    """Every injection `texts` ask for (one `--inject` each), or None after diagnostics: each
+    text's own, then the pairs on one target that make no sense together."""
+    names = [SOURCE] if len(texts) == 1 else [f"{SOURCE}[{k + 1}]" for k in range(len(texts))]
+    if len(texts) > MAX_INJECTIONS:  # the simulator holds MAX_INJECTIONS (fixed-size storage)
+        extra = names[MAX_INJECTIONS]
+        sources[extra] = SourceFile(extra, texts[MAX_INJECTIONS])
+        sink.error(_span(0, len(texts[MAX_INJECTIONS]), extra),
+                   f"at most {MAX_INJECTIONS} --inject per run (here {len(texts)})")
+        return None
+    parsed = [parse_injection(t, ctx, sink, sources, n) for t, n in zip(texts, names)]
+    done = [i for i in parsed if i is not None]
+    if len(done) < len(parsed):
+        return None
+    for k, later in enumerate(done):
+        for earlier in done[:k]:
+            clash = _clash(earlier, later)
+            if clash:
+                whole = [_span(0, len(sources[i.source].text), i.source) for i in (later, earlier)]
+                sink.error(whole[0], clash, sink.note(whole[1], "the other one"))
+    return None if sink.has_errors else done
+
+
+def _clash(a: Injection, b: Injection) -> str | None:
+    """Why two injections make no sense together, or None (different targets, or apart in time)."""
+    if a.target != b.target or (a.kind == "torque_pulse") != (b.kind == "torque_pulse"):
+        return None
+    if not (a.window_us[0] < b.window_us[1] and b.window_us[0] < a.window_us[1]):
+        return None
+    if a.kind == b.kind == "torque_pulse":
+        return (f"two torque pulses on {a.label} at once: the amounts would add; "
+                "give one pulse per interval")
+    if a.kind == b.kind:
+        return f"two {a.kind} injections on {a.label} at once: the second changes nothing; give one"
+    return (f"a nan and a sensor_dropout on {a.label} at once: the NaN hides the dropout; "
+            "give them disjoint intervals")
 
 
 def parse_injection(text: str, ctx: TaskContext, sink: DiagnosticSink,
-                    sources: dict[str, SourceFile]) -> Injection | None:
-    """The injection `text` asks for in the task of `ctx`, or None after diagnostics."""
-    sources[SOURCE] = SourceFile(SOURCE, text)
+                    sources: dict[str, SourceFile], source: str = SOURCE) -> Injection | None:
+    """The injection `text` asks for in the task of `ctx`, or None after diagnostics (pointing
+    into the text, as the file `source`)."""
+    sources[source] = SourceFile(source, text)
     what, at, when = text.partition("@")
     kind, _, rest = what.partition(":")
     if kind not in KINDS:
-        sink.error(_span(0, len(kind)), f"unknown fault '{kind}', expected one of {', '.join(KINDS)} "
+        sink.error(_span(0, len(kind), source), f"unknown fault '{kind}', expected one of {', '.join(KINDS)} "
                                         "(KIND:TARGET@WHEN, e.g. nan:TF.e@1.2s)")
         return None
     if not at:
-        sink.error(_span(0, len(text)), f"'{kind}' needs an instant: {kind}:...@1.2s or @1.0s..1.1s")
+        sink.error(_span(0, len(text), source), f"'{kind}' needs an instant: {kind}:...@1.2s or @1.0s..1.1s")
         return None
-    times = _when(when, len(what) + 1, sink)
+    times = _when(when, len(what) + 1, sink, source)
     head = len(kind) + 1
     if kind == "torque_pulse":
-        target = _pulse(rest, head, ctx, sink)
+        target = _pulse(rest, head, ctx, sink, source)
     else:
-        target = _port(rest, head, kind, ctx, sink)
+        target = _port(rest, head, kind, ctx, sink, source)
     if times is None or target is None:
         return None
     if kind == "torque_pulse" and times[1] < 0:
-        sink.error(_span(len(what) + 1, len(text)), "a torque pulse lasts an interval: @1.0s..1.1s")
+        sink.error(_span(len(what) + 1, len(text), source), "a torque pulse lasts an interval: @1.0s..1.1s")
         return None
-    return Injection(kind, target[0], times[0], times[1], target[1], target[2])
+    window = (times[0], times[1] if times[1] >= 0 else times[0] + _period_of(target[2], ctx))
+    return Injection(kind, target[0], times[0], times[1], target[1], target[2], source, window)
 
 
-def _when(text: str, col: int, sink: DiagnosticSink) -> tuple[int, int] | None:
+def _period_of(port: str, ctx: TaskContext) -> int:
+    """us between two releases of the module of `port` (a one-release NaN acts within it)."""
+    module = port.partition(".")[0]
+    return next((m.period_us for m in ctx.modules if m.name == module), ctx.plant.period_us)
+
+
+def _when(text: str, col: int, sink: DiagnosticSink, source: str) -> tuple[int, int] | None:
     m = _WHEN.match(text)
     if not m:
-        sink.error(_span(col, col + len(text)), f"'{text}' is not an instant or an interval "
+        sink.error(_span(col, col + len(text), source), f"'{text}' is not an instant or an interval "
                                                "(1.2s, 1.0s..1.1s; units us, ms, s)")
         return None
     start = float(m.group(1)) * _TIME_UNITS[m.group(2)]
     end = float(m.group(3)) * _TIME_UNITS[m.group(4)] if m.group(3) else None
     if not 0 <= start <= 1e9 or (end is not None and not start < end <= 1e9):
-        sink.error(_span(col, col + len(text)), "the instants must satisfy 0 <= FROM < TO <= 1e9 s")
+        sink.error(_span(col, col + len(text), source), "the instants must satisfy 0 <= FROM < TO <= 1e9 s")
         return None
     return int(round(start * 1e6)), (int(round(end * 1e6)) if end is not None else -1)
 
 
-def _port(text: str, col: int, kind: str, ctx: TaskContext, sink: DiagnosticSink
+def _port(text: str, col: int, kind: str, ctx: TaskContext, sink: DiagnosticSink, source: str
           ) -> tuple[int, float, str] | None:
     """nan: any guarded output port `M.p`; sensor_dropout: a plant output (`q` or `PR.q`)."""
     plant = ctx.plant.name
@@ -100,24 +155,25 @@ def _port(text: str, col: int, kind: str, ctx: TaskContext, sink: DiagnosticSink
     allowed = [n for n in index if kind == "nan" or n.startswith(plant + ".")]
     if name not in allowed:
         which = "a numeric output port" if kind == "nan" else f"an output port of the plant '{plant}'"
-        sink.error(_span(col, col + len(text)), f"'{text}' is not {which}; one of: {', '.join(allowed)}")
+        sink.error(_span(col, col + len(text), source), f"'{text}' is not {which}; one of: {', '.join(allowed)}")
         return None
     return index[name], 0.0, name
 
 
-def _pulse(text: str, col: int, ctx: TaskContext, sink: DiagnosticSink) -> tuple[int, float, str] | None:
+def _pulse(text: str, col: int, ctx: TaskContext, sink: DiagnosticSink, source: str
+           ) -> tuple[int, float, str] | None:
     joint, colon, amount = text.partition(":")
     n = int(ctx.robot["nq"])
     if not (joint.isascii() and joint.isdigit() and 1 <= int(joint) <= n):
-        sink.error(_span(col, col + len(joint)), f"'{joint}' is not a joint: 1 to {n}")
+        sink.error(_span(col, col + len(joint), source), f"'{joint}' is not a joint: 1 to {n}")
         return None
     m = _AMOUNT.match(amount) if colon else None
     if m is None:
         at = col + len(joint) + 1
-        sink.error(_span(at, at + len(amount)), f"'{amount}' is not a torque (50Nm, 50 N*m; N for a prismatic joint)")
+        sink.error(_span(at, at + len(amount), source), f"'{amount}' is not a torque (50Nm, 50 N*m; N for a prismatic joint)")
         return None
     value = float(m.group(1)) * _FORCE_UNITS[m.group(2)]
     if not abs(value) <= 1e9:
-        sink.error(_span(col, col + len(text)), "the torque is out of range")
+        sink.error(_span(col, col + len(text), source), "the torque is out of range")
         return None
     return int(joint) - 1, value, f"joint {joint}"

@@ -26,6 +26,9 @@ def add_parser(sub: Any, command: Any, set_help: str, root: Any) -> None:
     s.add_argument("--trace", default="", metavar="I,J", help="points whose full trace is kept (default: none)")
     s.add_argument("--t-max", type=float, default=None, metavar="S",
                    help="end every run at this simulated time, s (default: the task's own limit)")
+    s.add_argument("--inject", action="append", default=[], metavar="FAULT",
+                   help="inject a fault into every run, as orc run --inject (repeatable, at most 8; "
+                        "default: none)")
     s.add_argument("-j", "--jobs", type=int, default=1, help="threads of a local study (default: 1)")
     s.add_argument("--cluster", default="", metavar="ADDR",
                    help="run on Dask: tcp://HOST:8786 or local:N worker processes (default: this process)")

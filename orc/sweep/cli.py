@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from ..compile_cli import compile_args, error, spec_stem
+from ..sim.bounds import inject_arguments
 from ..sim.build import BuildError, build
 from ..sim.outcome import EXIT_BUILD
 from .cluster import ClusterError, parse_address
@@ -33,7 +34,7 @@ def _options(args: argparse.Namespace) -> Options | str:
     if args.random < 0 or not 1 <= args.jobs <= 256:
         return "--random must be at least 0 and --jobs from 1 to 256"
     return Options(args.grid, args.random, args.seed, args.metric, args.subject_to, args.axes, args.pareto,
-                   args.jobs, args.cluster, traces, args.t_max)
+                   args.jobs, args.cluster, traces, args.t_max, inject=list(args.inject))
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
@@ -44,6 +45,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     compiled = compile_args(args)
     if isinstance(compiled, int):
         return compiled
+    injected = inject_arguments(opt.inject, compiled)  # every run of the study under these faults
+    if isinstance(injected, int):
+        return injected
+    opt.sim_args = tuple(injected)
     plan = prepare(Study(args.file, compiled, args.set, args.root), opt)
     if isinstance(plan, list):
         for e in plan:

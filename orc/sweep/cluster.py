@@ -56,9 +56,10 @@ def _installed(data: bytes, sha: str) -> str:
     return str(path)
 
 
-def worker_chunk(data: bytes, sha: str, chunk: Chunk, t_max: float | None) -> dict[int, dict[str, Any]]:
+def worker_chunk(data: bytes, sha: str, chunk: Chunk, t_max: float | None,
+                 extra: tuple[str, ...] = ()) -> dict[int, dict[str, Any]]:
     """Runs on a worker: one chunk through the simulator (one thread: Dask runs the tasks)."""
-    return run_chunk(_installed(data, sha), chunk, jobs=1, t_max=t_max)
+    return run_chunk(_installed(data, sha), chunk, jobs=1, t_max=t_max, extra=extra)
 
 
 @contextmanager
@@ -79,13 +80,13 @@ def client_for(address: str) -> Iterator[Any]:
 
 
 def run_on_cluster(client: Any, binary: Path, chunks: list[Chunk], t_max: float | None,
-                   on_chunk: Callable[[dict[int, dict[str, Any]]], None]) -> None:
+                   on_chunk: Callable[[dict[int, dict[str, Any]]], None], extra: tuple[str, ...] = ()) -> None:
     from distributed import as_completed
 
     data = binary.read_bytes()
     sha = hashlib.sha256(data).hexdigest()[:20]
     [shared] = client.scatter([data], broadcast=True)
-    futures = [client.submit(worker_chunk, shared, sha, c, t_max, pure=False) for c in chunks]
+    futures = [client.submit(worker_chunk, shared, sha, c, t_max, extra, pure=False) for c in chunks]
     try:
         for fut in as_completed(futures):
             try:

@@ -28,14 +28,16 @@ def table(chunk: Chunk) -> str:
 
 
 def run_chunk(binary: str, chunk: Chunk, jobs: int = 1, t_max: float | None = None,
-              traces: str | None = None) -> dict[int, dict[str, Any]]:
-    """index -> summary of every point of the chunk."""
+              traces: str | None = None, extra: tuple[str, ...] = ()) -> dict[int, dict[str, Any]]:
+    """index -> summary of every point of the chunk; `extra`: more simulator arguments (the
+    injected faults, applied to every run of the table)."""
     with tempfile.TemporaryDirectory(prefix="orc-sweep-") as tmp:
         path = Path(tmp) / "table.txt"
         path.write_text(table(chunk))
         cmd = [binary, "--batch", str(path), "--out", tmp, "--jobs", str(max(1, jobs))]
         if t_max is not None:
             cmd += ["--t-max", repr(float(t_max))]
+        cmd += list(extra)
         proc = proc_mod.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         if proc.returncode != 0:
             raise ChunkError(f"the simulator exited with status {proc.returncode}: {proc.stderr.strip()}")

@@ -33,6 +33,8 @@ class Options:
     traces: list[int] = field(default_factory=list)  # points whose full trace is kept
     t_max: float | None = None
     chunk: int = 0  # points per chunk (0: from the number of points and workers)
+    inject: list[str] = field(default_factory=list)  # `--inject` texts, for sweep.json
+    sim_args: tuple[str, ...] = ()  # their simulator arguments (orc/sim/bounds.py inject_arguments)
 
 
 @dataclass
@@ -127,11 +129,11 @@ def execute(plan: Plan, opt: Options, binary: Path, out: Path,
 
             with client_for(opt.cluster) as client:
                 workers = max(1, len(client.scheduler_info().get("workers", {})))
-                run_on_cluster(client, binary, chunks(plan, opt, workers), opt.t_max, take)
+                run_on_cluster(client, binary, chunks(plan, opt, workers), opt.t_max, take, opt.sim_args)
         else:
             traces = str(out / "traces")
             for c in chunks(plan, opt, opt.jobs):
-                take(run_chunk(str(binary), c, opt.jobs, opt.t_max, traces))
+                take(run_chunk(str(binary), c, opt.jobs, opt.t_max, traces, opt.sim_args))
     finally:
         bar.close()
         stream.close(keep=len(stream.rows) < len(plan.points))  # a partial study keeps its record
@@ -148,7 +150,7 @@ def finish(plan: Plan, opt: Options, rows: list[dict[str, Any]], out: Path) -> t
     meta = {"spec": plan.study.path, "task": plan.study.task.name, "sets": plan.study.sets,
             "axes": [{"key": a.key, "values": list(a.values)} for a in plan.axes],
             "random": opt.random, "seed": opt.seed, "metric": opt.metric, "subject_to": opt.subject_to,
-            "best": top}
+            "inject": opt.inject, "best": top}
     write_results(out, rows, columns, meta)
     figures: list[Path] = []
     x, y = (opt.axes.split(",") if opt.axes else (keys + keys)[:2])
