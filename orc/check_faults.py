@@ -72,29 +72,63 @@ def unarmed_fault(name: str) -> str | None:
     return None
 
 
+def _limit_key(d: ast.LimitDecl) -> tuple[str, str]:
+    """What a limit bounds: its kind, and for `tracking` its port (one limit per key)."""
+    return d.kind, f"{d.port.module}.{d.port.port}" if d.port else ""
+
+
+def effective_limits(levels: Sequence[Sequence[ast.LimitDecl]], sink: DiagnosticSink
+                     ) -> tuple[list[ast.LimitDecl], list[ast.LimitDecl]]:
+    """The limits of a task from its chain's declarations, root first: a task's limit of the same
+    kind (and port) replaces its base's, as an override replaces a parameter; the others are kept
+    (in the base's order) and new ones added. Twice in one task declaration is an error. Also
+    returns the base declarations replaced."""
+    chosen: dict[tuple[str, str], ast.LimitDecl] = {}
+    replaced: list[ast.LimitDecl] = []
+    for decls in levels:
+        own: dict[tuple[str, str], ast.LimitDecl] = {}
+        for d in decls:
+            key = _limit_key(d)
+            if d.kind in LIMIT_EVENTS and key in own:
+                sink.error(d.span, f"duplicate 'limit {d.kind}'", sink.note(own[key].span, "first declared here"))
+                continue
+            own[key] = d
+        replaced += [chosen[k] for k in own if k in chosen]
+        chosen.update(own)
+    return list(chosen.values()), replaced
+
+
 def check_limits(decls: list[ast.LimitDecl], modules: dict[str, ir.Module], robot: ir.Robot,
-                 consts: Consts, sink: DiagnosticSink) -> ir.FaultLimits:
-    """The `limit` declarations of a task (and its bases): kinds, ports, values, units."""
+                 consts: Consts, sink: DiagnosticSink, replaced: Sequence[ast.LimitDecl] = ()) -> ir.FaultLimits:
+    """The task's effective `limit` declarations (effective_limits): kinds, ports, values, units;
+    `replaced`: the base's declarations a derived task replaced, checked for their errors only."""
     saturation: int | None = None
     velocity: tuple[float, ...] | None = None
     tracking: list[ir.TrackingLimit] = []
-    seen: dict[tuple[str, str], ast.LimitDecl] = {}
+    for d in replaced:
+        _check_one(d, modules, robot, consts, sink)
     for d in decls:
-        key = (d.kind, f"{d.port.module}.{d.port.port}" if d.port else "")
-        if d.kind in LIMIT_EVENTS and key in seen:
-            sink.error(d.span, f"duplicate 'limit {d.kind}'", sink.note(seen[key].span, "first declared here"))
-            continue
-        seen[key] = d
-        if d.kind == "saturation":
-            saturation = _saturation(d, consts, sink) if _no_port(d, sink) else saturation
-        elif d.kind == "velocity":
-            velocity = _velocity(d, robot, consts, sink) if _no_port(d, sink) else velocity
-        elif d.kind == "tracking":
-            t = _tracking(d, modules, consts, sink)
-            tracking += [t] if t is not None else []
-        else:
-            sink.error(d.kind_span, f"unknown limit '{d.kind}', expected 'saturation', 'velocity' or 'tracking'")
+        value = _check_one(d, modules, robot, consts, sink)
+        if d.kind == "saturation" and isinstance(value, int):
+            saturation = value
+        elif d.kind == "velocity" and isinstance(value, tuple):
+            velocity = value
+        elif isinstance(value, ir.TrackingLimit):
+            tracking.append(value)
     return ir.FaultLimits(saturation, velocity, tuple(tracking))
+
+
+def _check_one(d: ast.LimitDecl, modules: dict[str, ir.Module], robot: ir.Robot, consts: Consts,
+               sink: DiagnosticSink) -> int | tuple[float, ...] | ir.TrackingLimit | None:
+    """One declaration's value (us, speeds, a tracking limit), or None after diagnostics."""
+    if d.kind == "saturation":
+        return _saturation(d, consts, sink) if _no_port(d, sink) else None
+    if d.kind == "velocity":
+        return _velocity(d, robot, consts, sink) if _no_port(d, sink) else None
+    if d.kind == "tracking":
+        return _tracking(d, modules, consts, sink)
+    sink.error(d.kind_span, f"unknown limit '{d.kind}', expected 'saturation', 'velocity' or 'tracking'")
+    return None
 
 
 def _no_port(d: ast.LimitDecl, sink: DiagnosticSink) -> bool:
@@ -157,16 +191,19 @@ def _tracking(d: ast.LimitDecl, modules: dict[str, ir.Module], consts: Consts,
     return ir.TrackingLimit(m.name, port.name, bound, d.span)
 
 
-def task_faults(items: Sequence[object], modules: dict[str, ir.Module], robot: ir.Robot, consts: Consts,
+def task_faults(chain: Sequence[ast.TaskDecl], modules: dict[str, ir.Module], robot: ir.Robot, consts: Consts,
                 events: dict[str, ir.Event], span: Span, sink: DiagnosticSink
                 ) -> tuple[ir.FaultLimits, dict[str, ir.Event], set[str]]:
-    """The task's limits and fault events (added to `events`), and the names of unarmed faults
-    an exception names (reported here, so that the exception check stays silent on them)."""
-    limits = check_limits([i for i in items if isinstance(i, ast.LimitDecl)], modules, robot, consts, sink)
+    """The task's limits (its chain's, root first: effective_limits) and fault events (added to
+    `events`), and the names of unarmed faults an exception names (reported here, so that the
+    exception check stays silent on them)."""
+    levels = [[i for i in d.items if isinstance(i, ast.LimitDecl)] for d in chain]
+    chosen, replaced = effective_limits(levels, sink)
+    limits = check_limits(chosen, modules, robot, consts, sink, replaced)
     faults = fault_events(modules, limits, span)
     events.update(faults)
     silent: set[str] = set()
-    for e in items:
+    for e in (i for d in chain for i in d.items):
         if isinstance(e, ast.ExceptionDecl) and e.event.name not in events:
             why = unarmed_fault(e.event.name)
             if why is not None:
@@ -175,14 +212,18 @@ def task_faults(items: Sequence[object], modules: dict[str, ir.Module], robot: i
     return limits, faults, silent
 
 
-def check_horizon_decl(items: Sequence[object], consts: Consts, sink: DiagnosticSink) -> int | None:
-    """A task's `horizon D;` (the derived task's wins over its base's), in microseconds."""
-    decls = [i for i in items if isinstance(i, ast.HorizonDecl)]
+def check_horizon_decl(chain: Sequence[ast.TaskDecl], consts: Consts, sink: DiagnosticSink) -> int | None:
+    """A task's `horizon D;` in microseconds: a derived task's replaces its base's (as a limit
+    does); twice in one task declaration is an error."""
     horizon = None
-    for d in decls:
-        us = _us(d.value, consts, sink, "'horizon'")
-        if us is not None and us <= 0:
-            sink.error(d.value.span, "'horizon' must be a positive duration")
-        elif us is not None:
-            horizon = us
+    for level in chain:
+        decls = [i for i in level.items if isinstance(i, ast.HorizonDecl)]
+        for d in decls[1:]:
+            sink.error(d.span, "duplicate 'horizon'", sink.note(decls[0].span, "first declared here"))
+        for d in decls[:1]:
+            us = _us(d.value, consts, sink, "'horizon'")
+            if us is not None and us <= 0:
+                sink.error(d.value.span, "'horizon' must be a positive duration")
+            elif us is not None:
+                horizon = us
     return horizon

@@ -101,7 +101,7 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
     events = collect_events(modules, decls, sink)
     events.update(deadline_events(items, modules, events))  # `M.deadline_miss` (docs/timing.md)
     silent = declared_events(decls) - set(events)  # declared, but with errors reported
-    limits, faults, unarmed = task_faults(items, modules, robot, env.consts, events, decl.span, sink)
+    limits, faults, unarmed = task_faults(chain, modules, robot, env.consts, events, decl.span, sink)
     silent |= unarmed
     pre = check_event_refs([i for i in items if isinstance(i, ast.Precondition)], events, silent, sink)
     post = check_event_refs([i for i in items if isinstance(i, ast.Postcondition)], events, silent, sink)
@@ -115,6 +115,7 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
     warn_unhandled(events, pre + post + tuple(sorted(handled)), behaviors, sink)
     if len(behaviors) > 1:
         sink.error(behaviors[1].span, "a robot task has at most one 'behavior' block")
+    horizon_us = check_horizon_decl(chain, env.consts, sink)  # reported with the other errors
     tick_us, processors = check_timing_globals(blocks, env, sink)
     if sink.has_errors:
         return None
@@ -125,7 +126,7 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
         behaviors[0].mode if behaviors else "parallel", decl.span, decl.span.path,
         tuple(p.module for p in items if isinstance(p, ast.PropertyDecl)),
         _check_trace([i for i in items if isinstance(i, ast.TraceDecl)], modules, sink),
-        limits, check_horizon_decl(items, env.consts, sink))
+        limits, horizon_us)
     _check_runnable(decl, task, sink)
     if not sink.has_errors:
         check_schedule(task, overloaded(items), sink)  # utilisation, response times, latency
