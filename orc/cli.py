@@ -184,6 +184,7 @@ def main(argv: list[str] | None = None) -> int:
     # Loaded once the arguments are parsed: the handlers import the whole compiler (lark, numpy,
     # jinja2: about 0.25 s), which `orc --help` and usage errors do without.
     from .commands import HANDLERS
+    from .sim.cache_root import CacheError
 
     try:
         return HANDLERS[args.command](args)
@@ -192,6 +193,8 @@ def main(argv: list[str] | None = None) -> int:
     except RecursionError:  # the parsers bound nesting (parser.check_depth); this is the last net
         return terminal.error("the input nests too deeply for orc (Python's recursion limit); "
                               "split it into smaller modules or expressions")
+    except CacheError as err:  # ORC_CACHE_DIR a file, not writable: for every command that builds
+        return terminal.error(str(err))
     except BrokenPipeError:  # `orc dump ... | head`: the reader left; not an error of ours
         sys.stderr.close()
         return 0

@@ -19,6 +19,7 @@ from sim_runs import ROOT
 from orc.sim import build as build_mod
 from orc.sim import cache
 from orc.sim.build import build, toolchain
+from orc.sim.cache_root import CacheError
 from orc.sim.commit import trace_matches
 from orc.sim.run import simulate
 
@@ -175,5 +176,5 @@ def test_a_damaged_cache_entry_is_reported_and_rebuilt(tmp_path: Path, monkeypat
 def test_a_cache_path_that_is_a_file_is_an_error(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     (tmp_path / "cache").write_text("")
     monkeypatch.setenv("ORC_CACHE_DIR", str(tmp_path / "cache"))
-    with pytest.raises(build_mod.BuildError, match="is not a directory"):
+    with pytest.raises(CacheError, match="is not a directory"):
         build(TINY)

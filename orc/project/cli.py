@@ -114,6 +114,8 @@ def cmd_test(args: argparse.Namespace) -> int:
         if args.report:
             Path(args.report).mkdir(parents=True, exist_ok=True)
         if args.junit:
+            if Path(args.junit).is_dir():  # touch() accepts a folder; the report's write would not
+                return _usage(f"--junit {args.junit}: is a folder, give a FILE.xml")
             Path(args.junit).touch()
     except OSError as err:
         return _usage(f"cannot write '{err.filename}': {err.strerror or err}")
@@ -124,7 +126,10 @@ def cmd_test(args: argparse.Namespace) -> int:
     if args.junit:
         from .report import junit_xml
 
-        Path(args.junit).write_text(junit_xml(results, f"orc test {project.file.parent.name}"))
+        try:
+            Path(args.junit).write_text(junit_xml(results, f"orc test {project.file.parent.name}"))
+        except OSError as err:  # removed or made read-only while the runs ran
+            return _usage(f"cannot write '{args.junit}': {err.strerror or err}")
     return 1 if failed else 0
 
 

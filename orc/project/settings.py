@@ -26,7 +26,8 @@ class UseSettings:
 
 
 class RobotsOptionError(Exception):
-    """A `--robots DIR` that is not a folder, or lies outside the project root."""
+    """A `--robots DIR` that is not a folder, or lies outside the project root; a `--root DIR`
+    that is not a folder."""
 
 
 def _shown(path: Path) -> str:
@@ -36,6 +37,8 @@ def _shown(path: Path) -> str:
 
 def use_settings(top: str, root: str | None = None, robots: Sequence[str] | None = None) -> UseSettings:
     """The settings for spec `top`; ProjectError (orc.toml's mistakes), RobotsOptionError."""
+    if root is not None and not os.path.isdir(root):  # not "outside the project root" on every use
+        raise RobotsOptionError(f"--root '{root}' is not a folder")
     base = project_root(top, root)
     if robots is not None:
         for d in robots:

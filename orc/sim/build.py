@@ -26,6 +26,7 @@ from ..progress import elapsed
 from . import cache, precompiled
 from . import proc as proc_mod
 from .cache import cache_root
+from .cache_root import CacheError
 
 LAYOUT = "\ncache layout 2: manifest.json"  # in the key: entries of another layout never meet
 # Generated files a build does not read: the run-time values (orc/codegen/runtime_params.py) and
@@ -98,13 +99,13 @@ def build(files: dict[str, str], tc: Toolchain | None = None,
     key = content_hash(files, tc.describe() + LAYOUT + ("\nprecompiled part" if pre else ""))
     root = cache_root()
     if root.exists() and not root.is_dir():
-        raise BuildError(f"the build cache '{root}' is not a directory (ORC_CACHE_DIR)")
+        raise CacheError(f"the build cache '{root}' is not a directory (ORC_CACHE_DIR)")
     try:
         with cache.entry_lock(root, key):  # a concurrent build of the same code waits, then reuses
             path, reused = _reuse_or_make(files, tc, key, root, progress, pre)
             return Binary(path).with_params(params, described), reused
     except OSError as err:  # _make reports its own; this is the cache folder itself
-        raise BuildError(f"cannot use the build cache '{root}': {err.strerror or err}") from None
+        raise CacheError(f"cannot use the build cache '{root}': {err.strerror or err}") from None
 
 
 def _reuse_or_make(files: dict[str, str], tc: Toolchain, key: str, root: Path,

@@ -25,7 +25,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 from ..codegen.render import content_hash
-from .cache_root import cache_root
+from .cache_root import CacheError, cache_root
 from .commit import sha256_file
 
 __all__ = ["cache_root", "cmd_cache", "discard", "problem", "write_manifest"]
@@ -122,6 +122,8 @@ def _size(p: Path) -> int:
 def cmd_cache(args: argparse.Namespace) -> int:
     """`orc cache info`: the folder, its entries and their size; `orc cache clean`: remove them."""
     root = cache_root()
+    if root.exists() and not root.is_dir():  # said, not "0 entries" (a build would refuse it too)
+        raise CacheError(f"the build cache '{root}' is not a directory (ORC_CACHE_DIR)")
     entries = _entries(root)
     if args.action == "info":
         total = sum(_size(e) for e in entries)

@@ -6,6 +6,11 @@ import os
 from pathlib import Path
 
 
+class CacheError(Exception):
+    """The cache folder itself is unusable (a file, not writable): a user error of the
+    environment, `orc: error: ...` exit 1 (orc.cli.main), never a build failure."""
+
+
 def cache_root() -> Path:
     """`$ORC_CACHE_DIR`, else `$XDG_CACHE_HOME/orc`, else `~/.cache/orc` (docs/simulation.md)."""
     if os.environ.get("ORC_CACHE_DIR"):

@@ -33,6 +33,11 @@ def _options(args: argparse.Namespace) -> Options | str:
             return str(err)
     if args.random < 0 or not 1 <= args.jobs <= 256:
         return "--random must be at least 0 and --jobs from 1 to 256"
+    if args.t_max is not None and not 0 < args.t_max <= 1e9:  # NaN too: checked before the build
+        return f"--t-max {args.t_max:g}: expected a simulated time in seconds above 0 and at most 1e9"
+    out = Path(args.output or Path("runs") / f"{spec_stem(args.file)}-sweep")
+    if out.exists() and not out.is_dir():
+        return f"-o {out}: is not a folder (the study writes sweep.csv, sweep.json and figures into it)"
     return Options(args.grid, args.random, args.seed, args.metric, args.subject_to, args.axes, args.pareto,
                    args.jobs, args.cluster, traces, args.t_max, inject=list(args.inject))
 
@@ -64,9 +69,11 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     print(f"orc: {'reusing' if cached else 'built'} {binary}; {len(plan.points)} runs", file=sys.stderr)
     try:
         rows = execute(plan, opt, binary, out)
+        top, figures = finish(plan, opt, rows, out)
     except (ChunkError, ClusterError) as err:
         return error(str(err))
-    top, figures = finish(plan, opt, rows, out)
+    except OSError as err:  # the output folder: read-only, full
+        return error(f"cannot write the study in '{out}': {err.strerror or err}")
     _report(top, opt, out, figures, [a.key for a in plan.axes])
     return 0
 

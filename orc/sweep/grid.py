@@ -6,11 +6,14 @@ values are in the spec's language (`200ms`, `0.01`), read by the checker, and ca
 from __future__ import annotations
 
 import itertools
+import math
 import random
 import re
 from dataclasses import dataclass
 
 _TARGET = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)\.([A-Za-z_][A-Za-z0-9_]*)$")
+
+MAX_POINTS = 100_000  # points of one study: each a summary in memory and a run
 
 
 class GridError(Exception):
@@ -48,8 +51,8 @@ def parse_axis(text: str) -> AxisText:
         raise GridError(f"--grid '{text}': expected MODULE.PARAM=A:B:N or MODULE.PARAM=V1,V2,...")
     parts = [p.strip() for p in rest.split(":")]
     if len(parts) == 3:
-        if not re.fullmatch(r"[0-9]+", parts[2]) or not 1 <= int(parts[2]) <= 100000:
-            raise GridError(f"--grid '{text}': the count N of A:B:N must be a whole number from 1 to 100000")
+        if not re.fullmatch(r"[0-9]+", parts[2]) or not 1 <= int(parts[2]) <= MAX_POINTS:
+            raise GridError(f"--grid '{text}': the count N of A:B:N must be a whole number from 1 to {MAX_POINTS}")
         if not parts[0] or not parts[1]:
             raise GridError(f"--grid '{text}': A:B:N needs both ends")
         return AxisText(text, m.group(1), m.group(2), (parts[0], parts[1]), int(parts[2]))
@@ -71,6 +74,15 @@ def axis_values(a: AxisText, si: list[float]) -> Axis:
             vals = vals[:-1] + (hi,)  # the stated end exactly
         return Axis(a.key, vals, min(lo, hi), max(lo, hi), True)
     return Axis(a.key, tuple(si), min(si), max(si), False)
+
+
+def too_many_points(axes: list[Axis], random_count: int) -> str | None:
+    """Why a study is refused for its size (every point is held in memory and run), or None."""
+    n = random_count or math.prod(len(a.values) for a in axes)
+    if n <= MAX_POINTS:
+        return None
+    what = f"--random {random_count}" if random_count else " x ".join(str(len(a.values)) for a in axes) + " grid values"
+    return f"a study of {n} points ({what}) is more than the {MAX_POINTS} orc runs at once; split it or use fewer values"
 
 
 def grid_points(axes: list[Axis]) -> list[dict[str, float]]:

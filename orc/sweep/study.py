@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .grid import Axis, GridError, grid_points, parse_axis, random_points
+from .grid import Axis, GridError, grid_points, parse_axis, random_points, too_many_points
 from .local import Chunk, run_chunk
 from .points import Study
 from .results import Condition, Stream, metric_keys, parse_condition, row, write_results
@@ -81,8 +81,9 @@ def prepare(study: Study, opt: Options) -> Plan | list[str]:
         if bad or (what != "--metric" and len(keys) != 2):
             errors.append(f"{what} '{','.join(keys)}': expected {'one' if what == '--metric' else 'two'} of "
                           f"{', '.join(names)}")
-    if errors:
-        return errors
+    size = too_many_points(axes, opt.random)
+    if errors or size:
+        return errors + ([size] if size else [])
     points = random_points(axes, opt.random, opt.seed) if opt.random else grid_points(axes)
     blocks = []
     for p in points:

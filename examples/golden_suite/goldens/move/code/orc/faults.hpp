@@ -1,7 +1,8 @@
 // orc runtime: numerical-fault guards and fault injection (issue 10; docs/simulation.md,
 // "Numerical faults"). The generator decides which guard watches what (orc/codegen/faults.py);
 // here: the checks, their per-run state and the injections given on the simulator's command
-// line (`--inject KIND:...`, numbers only, written by orc from a validated `orc run --inject`).
+// line (`--inject KIND:...` up to kMaxInjections times, numbers only, written by orc from
+// validated `orc run --inject`s).
 // Fixed-size, no allocation. Units: us, N*m (N), rad/s (m/s), the ports' SI units.
 #pragma once
 #include <array>
@@ -64,12 +65,47 @@ struct Injection {
     from_us = b;
     to_us = c;
     amount = x;
-    return a >= 0 && b >= 0;
+    return a >= 0 && a <= 1000000 && b >= 0 && (c < 0 ? c == -1 : c > b);
   }
   bool due(Kind k, int index, Micros t) noexcept {
     if (kind != k || index != target || t < from_us || done) return false;
     if (to_us < 0) return done = true;  // one release, the first at or after from_us
     return t < to_us;
+  }
+};
+
+/// The most injections of one run (orc/sim/inject.py MAX_INJECTIONS: more are refused there).
+constexpr int kMaxInjections = 8;
+
+/// The injections of one run (`--inject` given up to kMaxInjections times): fixed-size, each
+/// acting on its own (a one-release NaN keeps its own `done`).
+struct Injections {
+  std::array<Injection, kMaxInjections> items{};
+  int count = 0;
+
+  Injections() = default;
+  // One injection, or none (the real-time target's kNoInjection): implicit on purpose.
+  Injections(const Injection& one) noexcept : count(one.kind == Injection::None ? 0 : 1) { items[0] = one; }
+
+  /// One more `--inject` value; false when it is malformed or the table is full.
+  bool add(const char* text) noexcept { return count < kMaxInjections && items[count].parse(text) && ++count; }
+  /// Whether an injection of kind k on `index` acts at t (every one due is marked, none skipped).
+  bool due(Injection::Kind k, int index, Micros t) noexcept {
+    bool any = false;
+    for (int i = 0; i < count; ++i) any |= items[i].due(k, index, t);
+    return any;
+  }
+  /// The torque added to joint j at t (N*m, N): the sum of the pulses due.
+  double pulse(int j, Micros t) noexcept {
+    double sum = 0.0;
+    for (int i = 0; i < count; ++i)
+      if (items[i].due(Injection::TorquePulse, j, t)) sum += items[i].amount;
+    return sum;
+  }
+  bool any(Injection::Kind k) const noexcept {
+    for (int i = 0; i < count; ++i)
+      if (items[i].kind == k) return true;
+    return false;
   }
 };
 
@@ -79,7 +115,7 @@ class FaultGuards {
  public:
   using Vec = Eigen::Matrix<double, NQ, 1>;
 
-  FaultGuards(const Injection& inj, Micros saturation_us, Micros command_period_us,
+  FaultGuards(const Injections& inj, Micros saturation_us, Micros command_period_us,
               const std::array<double, NQ>& speed_limit, bool speed_armed) noexcept
       : inj_(inj), saturation_us_(saturation_us), period_us_(command_period_us),
         speed_(speed_limit), speed_armed_(speed_armed) {}
@@ -99,11 +135,11 @@ class FaultGuards {
     int i = first;
     ((inj_.due(Injection::SensorDropout, i++, t) ? fill(ports, 0.0) : void()), ...);
   }
-  /// The command the plant receives: the held one plus an injected torque pulse.
+  /// The command the plant receives: the held one plus the injected torque pulses.
   const Vec& command(const Vec& cmd, Micros t) noexcept {
     cmd_ = cmd;
-    if (inj_.kind == Injection::TorquePulse && inj_.target < NQ && inj_.due(Injection::TorquePulse, inj_.target, t))
-      cmd_(inj_.target) += inj_.amount;
+    if (pulses_)
+      for (int j = 0; j < NQ; ++j) cmd_(j) += inj_.pulse(j, t);
     return cmd_;
   }
   /// At each command instant: per joint, is the applied torque cut by the saturation?
@@ -156,7 +192,8 @@ class FaultGuards {
     if (bad && nan_port_ < 0) nan_port_ = index;
     return bad;
   }
-  Injection inj_;
+  Injections inj_;
+  bool pulses_ = inj_.any(Injection::TorquePulse);
   Micros saturation_us_, period_us_;
   std::array<double, NQ> speed_;
   bool speed_armed_;

@@ -61,7 +61,8 @@ class EventList {
 
 /// Command line of a generated simulator: --params F --trace F --summary F [--aux F] [--quiet]
 /// [--t-max SECONDS] (an earlier time limit than the task's own; end reason `time_limit`)
-/// [--max-trace-bytes N] (end reason `trace_limit` past N bytes) [--inject SPEC] (faults.hpp)
+/// [--max-trace-bytes N] (end reason `trace_limit` past N bytes) [--inject SPEC]... (faults.hpp, at most
+/// kMaxInjections)
 /// [--timeline F] [--seed N] (a timed simulation, docs/timing.md);
 /// or --batch TABLE --out DIR [--jobs N]: every run of the table (orc/codegen/runtime_params.py)
 /// on N threads, DIR/<index>.summary.json per run, DIR/<index>.trace.csv for the runs marked.
@@ -78,7 +79,7 @@ struct SimArgs {
   const char* timeline = nullptr;  // timed simulation: one row per job (orc/timing, docs/timing.md)
   unsigned long long seed = 1;     // timed simulation: the generator of durations drawn in a range
   long long max_trace_bytes = -1;  // -1: no cap
-  Injection inject{};
+  Injections inject{};  // every --inject (fixed-size)
   bool parse(int argc, char** argv) noexcept {
     for (int i = 1; i < argc; ++i) {
       const bool has = i + 1 < argc;
@@ -94,7 +95,7 @@ struct SimArgs {
       else if (!std::strcmp(argv[i], "--timeline") && has) timeline = argv[++i];
       else if (!std::strcmp(argv[i], "--seed") && has) seed = std::strtoull(argv[++i], nullptr, 10);
       else if (!std::strcmp(argv[i], "--max-trace-bytes") && has && bytes_arg(argv[++i], max_trace_bytes)) continue;
-      else if (!std::strcmp(argv[i], "--inject") && has && inject.parse(argv[++i])) continue;
+      else if (!std::strcmp(argv[i], "--inject") && has && inject.add(argv[++i])) continue;
       else {
         std::fprintf(stderr, "usage: %s --params F [--trace F] [--summary F] [--aux F] [--quiet] [--t-max S] "
                              "[--timeline F] [--seed N] [--max-trace-bytes N] [--inject SPEC]\n"

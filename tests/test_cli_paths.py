@@ -1,0 +1,83 @@
+"""Issue 10's audit, the other members of its classes (docs/reliability.md, "User errors"): CLI
+paths that take a folder, a file or a number give an `orc: error:` line before any work (no
+traceback, no build, nothing left behind); a study's size is bounded; the build cache's folder
+being a file is said as such by every command that uses it. No C++ build here."""
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from sim_runs import ROOT
+
+SPEC = "specs/wrist_2.rt"
+
+
+def orc(*args: str, cwd: Path = ROOT, env: dict[str, str] | None = None) -> subprocess.CompletedProcess[str]:
+    full = {**os.environ, "PYTHONPATH": str(ROOT), **(env or {})}
+    return subprocess.run([sys.executable, "-m", "orc", *args], cwd=cwd, capture_output=True, text=True, env=full)
+
+
+def _refused(r: subprocess.CompletedProcess[str], message: str, code: int = 1) -> None:
+    assert r.returncode == code, r.stderr
+    assert "Traceback" not in r.stderr and f"orc: error: {message}" in r.stderr, r.stderr
+    assert "orc: built" not in r.stderr and "orc: reusing" not in r.stderr  # before any build
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--t-max", "nan"], "--t-max nan: expected a simulated time in seconds above 0"),
+    (["--t-max", "-1"], "--t-max -1: expected"),
+    (["--t-max", "0"], "--t-max 0: expected"),
+    (["--random", "1000000000000"], "a study of 1000000000000 points (--random 1000000000000) is more than the 100000"),
+    (["--grid", "TF.T_lambda=1s:2s:1000", "--grid", "SING.det_s=0:0.1:1000"],
+     "a study of 1000000 points (1000 x 1000 grid values) is more than the 100000"),
+])
+def test_sweep_numbers_are_checked_before_the_build(tmp_path: Path, args: list[str], message: str) -> None:
+    grid = [] if "--grid" in args else ["--grid", "SING.det_s=0:0.1:3"]
+    r = orc("sweep", SPEC, *grid, *args, "-o", str(tmp_path / "out"))
+    _refused(r, message)
+    assert not (tmp_path / "out").exists()
+
+
+def test_sweep_output_that_is_a_file(tmp_path: Path) -> None:
+    (tmp_path / "f").write_text("kept")
+    r = orc("sweep", SPEC, "--grid", "SING.det_s=0.01,0.02", "-o", str(tmp_path / "f"))
+    _refused(r, f"-o {tmp_path / 'f'}: is not a folder")
+    assert (tmp_path / "f").read_text() == "kept"
+
+
+@pytest.mark.parametrize("root", ["file", "missing"])
+def test_root_that_is_not_a_folder(tmp_path: Path, root: str) -> None:
+    (tmp_path / "file").write_text("")
+    for cmd in (["check", SPEC], ["compile", SPEC, "-o", str(tmp_path / "gen")]):
+        r = orc(*cmd, "--root", str(tmp_path / root))
+        _refused(r, f"--root '{tmp_path / root}' is not a folder")
+    assert not (tmp_path / "gen").exists()
+
+
+def test_a_cache_folder_that_is_a_file(tmp_path: Path) -> None:
+    """ORC_CACHE_DIR naming a file: `orc run` says so (exit 1, not a build failure, exit 3);
+    `orc cache info` and `clean` too (not '0 entries'); the file is untouched."""
+    (tmp_path / "cache").write_text("kept")
+    env = {"ORC_CACHE_DIR": str(tmp_path / "cache")}
+    r = orc("run", SPEC, "-o", str(tmp_path / "run"), env=env)
+    assert r.returncode == 1 and "Traceback" not in r.stderr
+    assert f"orc: error: the build cache '{tmp_path / 'cache'}' is not a directory (ORC_CACHE_DIR)" in r.stderr
+    assert "did not build" not in r.stderr and not (tmp_path / "run").exists()
+    for action in ("info", "clean"):
+        r = orc("cache", action, env=env)
+        assert r.returncode == 1 and "is not a directory (ORC_CACHE_DIR)" in r.stderr
+    assert (tmp_path / "cache").read_text() == "kept"
+
+
+def test_orc_test_junit_that_is_a_folder(tmp_path: Path) -> None:
+    """`orc test --junit DIR`: a usage error before any run (was: every run, then a traceback)."""
+    shutil.copytree(ROOT / "examples" / "golden_suite", tmp_path / "suite")
+    (tmp_path / "suite" / "reports").mkdir()
+    r = orc("test", "--junit", "reports", cwd=tmp_path / "suite")
+    assert r.returncode == 2 and "Traceback" not in r.stderr
+    assert "orc: error: --junit reports: is a folder, give a FILE.xml" in r.stderr
+    assert "run(s)" not in r.stdout  # nothing ran
