@@ -224,3 +224,25 @@ def test_the_same_run_gives_the_same_bytes(run_dirs, tmp_path: Path) -> None:
                          for _ in range(2))
         a, b = _save(first, tmp_path / f"a.{fmt}"), _save(second, tmp_path / f"b.{fmt}")
         assert a.read_bytes() == b.read_bytes() and len(a.read_bytes()) > 10_000
+
+
+def test_text_from_paths_is_drawn_literally(run_dirs: tuple[Path, Path], tmp_path: Path) -> None:
+    """A spec path or a run folder holding `$...$` (TeX for matplotlib's mathtext: an unbalanced
+    `\\frac` raised ValueError in every figure) or an escape code: drawn as written, escaped."""
+    import shutil
+    import warnings
+
+    folder = tmp_path / "r$\\frac$x"
+    shutil.copytree(run_dirs[0], folder)
+    summary = json.loads((folder / "summary.json").read_text())
+    summary["spec"] = "specs/a$\\frac$b\x1b[31m.rt"
+    (folder / "summary.json").write_text(json.dumps(summary))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", UserWarning)  # a glyph the font lacks (ESC) warned before
+        assert main(["plot", str(folder), "-o", str(tmp_path / "figs")]) == 0
+        run = load_run(folder)
+        name, fig = next(iter(figure_set([run], default_axes([run]))))
+        title = fig.texts[0].get_text()
+        fig.canvas.draw()  # mathtext would be parsed here
+    assert "a$\\frac$b\\x1b[31m.rt" in title and "\x1b" not in title
+    assert run.label == "r$\\frac$x"

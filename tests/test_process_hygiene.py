@@ -16,7 +16,6 @@ from pathlib import Path
 import pytest
 from sim_runs import ROOT
 
-from orc.sim import build as build_mod
 from orc.sim import cache
 from orc.sim.build import build, toolchain
 from orc.sim.cache_root import CacheError

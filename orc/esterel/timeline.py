@@ -23,6 +23,8 @@ def draw_counterexample(check: Check, title: str, path: Path):  # -> matplotlib 
     from matplotlib.figure import Figure
     from matplotlib.patches import Rectangle
 
+    from ..plot import mpl  # noqa: F401  (no mathtext: orc/plot/mpl.py)
+
     rows = signal_rows(check)
     n = len(check.steps)
     fig = Figure(figsize=(5.5 + 0.9 * n, 1.6 + 0.32 * len(rows)), dpi=100)  # inches

@@ -13,6 +13,7 @@ from collections.abc import Callable
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from . import mpl  # noqa: F401  (no mathtext: orc/plot/mpl.py)
 from .runs import Run
 
 DPI = 100

@@ -47,7 +47,13 @@ class Run:
         return [b for b in self.described.get("bands", []) if b.get("column") in self.trace]
 
     def title(self) -> str:
-        return f"{self.summary.get('task', '') or self.folder.name} ({self.summary.get('spec', '?')})"
+        return _figure_text(f"{self.summary.get('task', '') or self.folder.name} ({self.summary.get('spec', '?')})")
+
+
+def _figure_text(text: str) -> str:
+    from .mpl import figure_text  # a spec path or a folder name: any text a file name holds
+
+    return figure_text(text)
 
 
 def _json(path: Path) -> dict[str, Any]:
@@ -75,7 +81,7 @@ def load_run(folder: Path) -> Run:
         columns.setdefault(name, {"name": name, "unit": ""})
     joints = [n[1:] for n in trace if n.startswith("q") and n[1:].isdigit()]
     return Run(folder, trace, columns, described, _json(folder / "summary.json"),
-               label=folder.name, joints=joints)
+               label=_figure_text(folder.name), joints=joints)
 
 
 def label_runs(runs: list[Run]) -> None:

@@ -5,6 +5,7 @@ import io
 
 from matplotlib.figure import Figure
 
+from . import mpl  # noqa: F401  (no mathtext: orc/plot/mpl.py)
 from .figures import COLOURS, DPI
 from .runs import Run
 

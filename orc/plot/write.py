@@ -4,12 +4,9 @@ from __future__ import annotations
 import io
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")  # before any canvas is made: no display, no GUI toolkit
-matplotlib.rcParams["svg.hashsalt"] = "orc"  # SVG element ids from a fixed salt: the same bytes each time
 from matplotlib.figure import Figure  # noqa: E402
 
+from . import mpl  # noqa: F401  (Agg, a fixed SVG salt, no mathtext: orc/plot/mpl.py)
 from .figures import DPI, figure_set  # noqa: E402
 from .runs import Run, default_axes, label_runs, load_run  # noqa: E402
 from .save import write_atomic  # noqa: E402

@@ -34,6 +34,8 @@ def _plot(path: Path, run: str, d: Difference) -> Path:
     # no pyplot state (as orc/plot); matplotlib is imported only when a report is asked for
     from matplotlib.figure import Figure
 
+    from ..plot import mpl  # noqa: F401  (no mathtext: orc/plot/mpl.py)
+
     assert d.series is not None
     t, golden, new, unit = d.series
     fig = Figure(figsize=(7, 5))

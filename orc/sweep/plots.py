@@ -11,10 +11,9 @@ import math
 from pathlib import Path
 from typing import Any
 
-import matplotlib
-
-matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from ..plot import mpl  # noqa: F401  (Agg, no mathtext: orc/plot/mpl.py)
 
 
 def _finite(v: Any) -> bool:

@@ -87,10 +87,9 @@ def _rows(jobs: list[Job]) -> list[tuple[int, str]]:
 
 
 def _draw(jobs: list[Job], window: tuple[float, float], path: pathlib.Path, title: str) -> pathlib.Path:
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+
+    from ..plot import mpl  # noqa: F401  (Agg, no mathtext: orc/plot/mpl.py)
 
     lo, hi = window
     rows = _rows(jobs)
