@@ -81,3 +81,29 @@ def test_orc_test_junit_that_is_a_folder(tmp_path: Path) -> None:
     assert r.returncode == 2 and "Traceback" not in r.stderr
     assert "orc: error: --junit reports: is a folder, give a FILE.xml" in r.stderr
     assert "run(s)" not in r.stdout  # nothing ran
+
+
+def test_plot_does_not_wait_on_a_pipe(tmp_path: Path) -> None:
+    """A run folder whose summary.json and trace.json are named pipes: read as missing (the
+    figures lose their titles' task), never waited on (was: `orc plot` hung)."""
+    run = tmp_path / "run"
+    run.mkdir()
+    (run / "trace.csv").write_text("t,q1,qd1,state,events\n0,0,0,S,\n0.5,0.1,0.2,S,\n1,0.2,0.1,S,\n")
+    for name in ("summary.json", "trace.json"):
+        os.mkfifo(run / name)
+    r = subprocess.run([sys.executable, "-m", "orc", "plot", str(run), "-o", str(tmp_path / "figs")], cwd=ROOT,
+                       capture_output=True, text=True, timeout=120, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert r.returncode in (0, 1) and "Traceback" not in r.stderr
+
+
+def test_orc_test_does_not_wait_on_a_golden_pipe(tmp_path: Path) -> None:
+    """A golden trace that is a named pipe fails its run with the reason (was: a hang)."""
+    shutil.copytree(ROOT / "examples" / "golden_suite", tmp_path / "suite")
+    golden = tmp_path / "suite" / "goldens" / "move" / "trace.csv"
+    golden.unlink()
+    os.mkfifo(golden)
+    r = subprocess.run([sys.executable, "-m", "orc", "test"], cwd=tmp_path / "suite", capture_output=True, text=True,
+                       timeout=600, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert r.returncode == 1 and "Traceback" not in r.stderr
+    assert "FAIL move\n" in r.stdout and "not a regular file (a pipe, a device or a socket)" in r.stdout
+    assert "PASS move_tight" in r.stdout

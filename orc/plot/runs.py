@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from ..files import ReadError, read_text_file
 from ..sim.trace import read_trace
 
 
@@ -56,10 +57,15 @@ def _figure_text(text: str) -> str:
     return figure_text(text)
 
 
+JSON_LIMIT = 64 * 1024 * 1024  # bytes of a run's summary.json or trace.json
+
+
 def _json(path: Path) -> dict[str, Any]:
+    """A run's JSON file, {} when it is missing or unreadable (a named pipe is refused, not
+    waited on: orc/files.py read_text_file)."""
     try:
-        data = json.loads(path.read_text())
-    except (OSError, ValueError):
+        data = json.loads(read_text_file(str(path), JSON_LIMIT))
+    except (ReadError, ValueError):
         return {}
     return data if isinstance(data, dict) else {}
 

@@ -22,7 +22,7 @@ from ..codegen.names import CodegenError
 from ..codegen.render import content_hash
 from ..compiler import TaskChoiceError, compile_file
 from ..diagnostics import CompileError, render_all
-from ..files import write_tree
+from ..files import ReadError, read_text_file, write_tree
 from ..sim.build import BuildError, build
 from ..sim.run import RunError, simulate
 from .compare import (
@@ -123,12 +123,24 @@ def _shown(project: Project, p: Path) -> str:
         return str(p)
 
 
+GOLDEN_LIMIT = 1024 * 1024 * 1024  # bytes of one golden file
+
+
+def _text(p: Path) -> str:
+    """A golden's text; ReadError for a named pipe, a device, a folder, a file too large or not
+    UTF-8 (refused before reading: orc/files.py read_text_file, never waited on)."""
+    try:
+        return read_text_file(str(p), GOLDEN_LIMIT)
+    except ReadError as err:
+        raise ReadError(f"'{p}': {err}") from None
+
+
 def _read(p: Path | None) -> str | None:
-    return p.read_text().strip() if p is not None and p.is_file() else None
+    return _text(p).strip() if p is not None and p.is_file() else None
 
 
 def _code(p: Path) -> dict[str, str]:
-    return {f.relative_to(p).as_posix(): f.read_text() for f in sorted(p.rglob("*")) if f.is_file()}
+    return {f.relative_to(p).as_posix(): _text(f) for f in sorted(p.rglob("*")) if f.is_file()}
 
 
 def check(project: Project, o: Outcome) -> list[Difference]:
@@ -143,17 +155,27 @@ def check(project: Project, o: Outcome) -> list[Difference]:
                if p is not None and not p.exists()]
     if missing:
         return [Difference(m, "no golden recorded (run `orc test --update` and review it)") for m in missing]
+    try:
+        out += _compare_goldens(project, o, parts, units, tol)
+    except (ReadError, ValueError) as err:  # a golden that is a pipe, a folder, not JSON
+        return [Difference(name, f"cannot read a golden: {err}")]
+    return [d for d in out if d.message.strip()]
+
+
+def _compare_goldens(project: Project, o: Outcome, parts: dict[str, Path | None], units: dict[str, str],
+                     tol: Callable[[str, str], Any]) -> list[Difference]:
+    out: list[Difference] = []
     if (p := parts["trace"]) is not None:
-        out += compare_trace(p.read_text(), o.trace, units, tol, _shown(project, p))
+        out += compare_trace(_text(p), o.trace, units, tol, _shown(project, p))
         events = p.with_name("events.csv")
-        if p.name == "trace.csv" and events.is_file():
-            out += compare_events(events.read_text(), o.events, _shown(project, events))
+        if p.name == "trace.csv" and events.exists():
+            out += compare_events(_text(events), o.events, _shown(project, events))
     if (p := parts["summary"]) is not None:
-        out += compare_summary(json.loads(p.read_text()), o.summary, o.described, tol, _shown(project, p))
+        out += compare_summary(json.loads(_text(p)), o.summary, o.described, tol, _shown(project, p))
     if (p := parts["code"]) is not None:
         out += compare_code(_code(p), o.files, _read(p.with_name(p.name + ".sha256")),
                             o.code_hash, _shown(project, p))
-    return [d for d in out if d.message.strip()]
+    return out
 
 
 def record(project: Project, o: Outcome) -> list[str]:
