@@ -107,3 +107,22 @@ def test_orc_test_does_not_wait_on_a_golden_pipe(tmp_path: Path) -> None:
     assert r.returncode == 1 and "Traceback" not in r.stderr
     assert "FAIL move\n" in r.stdout and "not a regular file (a pipe, a device or a socket)" in r.stdout
     assert "PASS move_tight" in r.stdout
+
+
+def test_init_writes_toml_for_any_file_name(tmp_path: Path) -> None:
+    """`orc init` on specs named alike in folders named with a quote, a backslash, DEL and a
+    character beyond U+FFFF: an orc.toml a TOML reader takes, naming each spec exactly, one run
+    name each (was: JSON escapes TOML refuses, and `[run.move]` twice); a folder name that is
+    not UTF-8 cannot be named in orc.toml and is left out."""
+    import tomllib
+
+    folders = ['q"\\', "d\x7f", "\U0001f600"]
+    for f in folders:
+        shutil.copytree(ROOT / "examples" / "golden_suite" / "specs", tmp_path / f / "specs")
+    os.mkdir(os.fsencode(tmp_path) + b"/\xff")
+    shutil.copytree(ROOT / "examples" / "golden_suite" / "specs", os.fsdecode(os.fsencode(tmp_path) + b"/\xff/specs"))
+    r = orc("init", str(tmp_path))
+    assert r.returncode == 0 and "Traceback" not in r.stderr, r.stderr
+    runs = tomllib.loads((tmp_path / "orc.toml").read_text(encoding="utf-8"))["run"]
+    assert sorted(v["spec"] for v in runs.values()) == sorted(f"{f}/specs/move.rt" for f in folders)
+    assert sorted(runs) == ["move", "move_2", "move_3"]

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import json
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -52,14 +51,44 @@ task = {task}
 """
 
 
+def toml_string(text: str) -> str:
+    """A TOML basic string of `text` (UTF-8, as orc.toml is): `"` and `\\` escaped, control
+    characters (U+0000..U+001F, U+007F) as \\uXXXX; json.dumps is not TOML (its surrogate-pair
+    escapes of a character beyond U+FFFF are refused by TOML readers)."""
+    body = "".join(f"\\u{ord(c):04x}" if ord(c) < 0x20 or ord(c) == 0x7F else "\\" + c if c in '"\\' else c
+                   for c in text)
+    return f'"{body}"'
+
+
+def _undecodable(path: str) -> bool:
+    """A file name holding bytes that are not UTF-8 (Python's surrogate escapes)."""
+    try:
+        path.encode("utf-8")
+    except UnicodeEncodeError:
+        return True
+    return False
+
+
+def _unique(name: str, taken: set[str]) -> str:
+    """A run name not yet used (two specs `a/move.rt`, `b/move.rt`: `move`, `move_2`)."""
+    k, out = 2, name
+    while out in taken:
+        out, k = f"{name}_{k}", k + 1
+    taken.add(out)
+    return out
+
+
 def find_runs(folder: Path, robots: Sequence[str] = ()) -> list[tuple[str, str, str]]:
     """(run name, spec relative to folder, task) for each robot task a spec declares itself;
     robots: the robot library folders the file will declare (relative to folder)."""
     out = []
+    taken: set[str] = set()
     for spec in sorted(folder.rglob("*.rt")):
         rel = spec.relative_to(folder)
         if any(part in SKIP or part.startswith(".") for part in rel.parts[:-1]):
             continue
+        if _undecodable(rel.as_posix()):
+            continue  # no orc.toml (UTF-8) can name it
         with contextlib.chdir(folder):
             program, _, diagnostics = check_file(rel.as_posix(), (), ".", robots=robots)
         if any(d.severity is Severity.ERROR for d in diagnostics):
@@ -68,7 +97,7 @@ def find_runs(folder: Path, robots: Sequence[str] = ()) -> list[tuple[str, str, 
         for task in own:
             name = spec.stem if len(own) == 1 else f"{spec.stem}.{task.name}"
             if RUN_NAME.match(name) and choose_task(program, str(spec), task.name):
-                out.append((name, rel.as_posix(), task.name))
+                out.append((_unique(name, taken), rel.as_posix(), task.name))
     return out
 
 
@@ -76,9 +105,9 @@ def project_text(folder: Path) -> tuple[str, int]:
     robots = sorted({p.parent.relative_to(folder).as_posix() for p in folder.rglob("*.robot")
                      if not any(s.startswith(".") for s in p.relative_to(folder).parts)})
     runs = find_runs(folder, robots)
-    text = HEAD.format(robots=json.dumps(robots), decimation=DEFAULT_DECIMATION)
+    text = HEAD.format(robots=f"[{', '.join(toml_string(r) for r in robots)}]", decimation=DEFAULT_DECIMATION)
     for name, spec, task in runs:
-        text += RUN.format(name=name, spec=json.dumps(spec), task=json.dumps(task))
+        text += RUN.format(name=name, spec=toml_string(spec), task=toml_string(task))
     return text, len(runs)
 
 
