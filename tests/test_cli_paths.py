@@ -126,3 +126,10 @@ def test_init_writes_toml_for_any_file_name(tmp_path: Path) -> None:
     runs = tomllib.loads((tmp_path / "orc.toml").read_text(encoding="utf-8"))["run"]
     assert sorted(v["spec"] for v in runs.values()) == sorted(f"{f}/specs/move.rt" for f in folders)
     assert sorted(runs) == ["move", "move_2", "move_3"]
+
+
+def test_report_output_that_is_a_file(tmp_path: Path) -> None:
+    (tmp_path / "f").write_text("kept")
+    r = orc("report", SPEC, "-o", str(tmp_path / "f"))
+    _refused(r, f"-o {tmp_path / 'f'}: is not a folder")
+    assert (tmp_path / "f").read_text() == "kept"

@@ -119,8 +119,10 @@ def _run_one(args: argparse.Namespace, name: str, sets: list[str], out: Path) ->
         simulate(binary, out / name, quiet=True, t_max=args.t_max)
     except BuildError as err:
         return terminal.error(f"the generated code did not build: {str(err)[:2000]}")
-    except (RunError, OSError) as err:
+    except RunError as err:
         return terminal.error(f"run '{name}': {err}")
+    except OSError as err:  # the output folder: read-only, full
+        return terminal.error(f"cannot write the run '{name}' in '{terminal.field(str(out))}': {err.strerror or err}")
     return RunPage(name, compiled, out / name, sets)
 
 
@@ -129,6 +131,8 @@ def run_report(args: argparse.Namespace) -> int:
     from .save import write_atomic
 
     out = Path(args.output or Path("runs") / spec_stem(args.file) / "report")
+    if out.exists() and not out.is_dir():  # said before anything is built
+        return terminal.error(f"-o {terminal.field(str(out))}: is not a folder (the report writes its pages into it)")
     wanted = [("run", list(args.set))] + ([("compare", list(args.set) + list(args.compare))] if args.compare else [])
     pages = []
     for name, sets in wanted:
