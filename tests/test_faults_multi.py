@@ -114,7 +114,24 @@ def test_two_faults_on_one_target_at_once_are_refused(faults_bin: tuple[Any, Pat
     assert d.notes[0].span.path == "--inject[1]"
 
 
+@pytest.mark.parametrize("text, who", [
+    ("nan:TF.e@1.0003s..1.0006s", "'TF' is released (every 10000 us from 0 us)"),
+    ("torque_pulse:3:5Nm@1.0001s..1.0002s", "the plant 'PR' takes its command (every 1000 us"),
+    ("sensor_dropout:q@1.0001s..1.0002s", "the plant is sampled (every 1000 us"),
+])
+def test_an_interval_where_the_fault_cannot_act_is_refused(faults_bin: tuple[Any, Path], text: str, who: str) -> None:
+    """An interval between two releases of the module (two instants of the plant): the
+    injection would never act; said at its interval, from the task's periods (TF every 10 ms)."""
+    c = faults_bin[0]
+    assert c.task.module("TF").timing.period_us == 10_000 and c.task.base_tick_us == 1000
+    sink = DiagnosticSink()
+    assert parse_injections([text], c.context, sink, {}) is None
+    (d,) = sink.items
+    assert f"no instant of the interval is one where {who}" in d.message and d.span.col == text.index("@") + 2
+
+
 @pytest.mark.parametrize("texts", [
+    ["nan:TF.e@1.2s", "nan:TF.e@1.2004s"],  # TF's releases at 1.2 s and 1.21 s: two of them
     ["torque_pulse:3:50Nm@1s..2s", "torque_pulse:3:20Nm@2s..3s"],  # [from, to): apart
     ["torque_pulse:3:50Nm@1s..2s", "torque_pulse:4:20Nm@1s..2s"],  # two joints
     ["nan:TF.e@1s", "nan:TF.e@1.5s"],

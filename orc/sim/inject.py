@@ -121,14 +121,32 @@ def parse_injection(text: str, ctx: TaskContext, sink: DiagnosticSink,
     if kind == "torque_pulse" and times[1] < 0:
         sink.error(_span(len(what) + 1, len(text), source), "a torque pulse lasts an interval: @1.0s..1.1s")
         return None
-    window = (times[0], times[1] if times[1] >= 0 else times[0] + _period_of(target[2], ctx))
+    period, offset, who = _acting(kind, target[2], ctx)
+    if times[1] >= 0 and _first_at(times[0], period, offset) >= times[1]:
+        sink.error(_span(len(what) + 1, len(text), source),
+                   f"no instant of the interval is one where {who} (every {period} us from {offset} us): "
+                   "the fault would change nothing; widen it, or give one instant")
+        return None
+    window = (times[0], times[1] if times[1] >= 0 else _first_at(times[0], period, offset) + 1)
     return Injection(kind, target[0], times[0], times[1], target[1], target[2], source, window)
 
 
-def _period_of(port: str, ctx: TaskContext) -> int:
-    """us between two releases of the module of `port` (a one-release NaN acts within it)."""
-    module = port.partition(".")[0]
-    return next((m.period_us for m in ctx.modules if m.name == module), ctx.plant.period_us)
+def _acting(kind: str, target: str, ctx: TaskContext) -> tuple[int, int, str]:
+    """(period us, offset us, what) of the instants where an injection on `target` acts: the
+    releases of the port's module (nan), every instant (sensor_dropout, after the plant's
+    sample), the plant's command instants (torque_pulse)."""
+    if kind == "sensor_dropout":
+        return ctx.base_tick_us, 0, "the plant is sampled"
+    if kind == "torque_pulse":
+        return ctx.plant.period_us, 0, f"the plant '{ctx.plant.name}' takes its command"
+    module = target.partition(".")[0]
+    m = next((m for m in ctx.modules if m.name == module), None)
+    return (m.period_us, m.offset_us, f"'{module}' is released") if m else (ctx.base_tick_us, 0, "the plant is sampled")
+
+
+def _first_at(t_us: int, period_us: int, offset_us: int) -> int:
+    """The first instant offset + k * period (k >= 0) at or after t_us."""
+    return offset_us + max(0, -(-(t_us - offset_us) // period_us)) * period_us
 
 
 def _when(text: str, col: int, sink: DiagnosticSink, source: str) -> tuple[int, int] | None:
