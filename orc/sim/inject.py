@@ -44,7 +44,7 @@ class Injection:
     amount: float = 0.0  # N*m or N
     label: str = ""  # what is injected, for reports (`TF.e`, `joint 3`)
     source: str = SOURCE  # the diagnostics' file name of its text (`--inject[2]`)
-    window_us: tuple[int, int] = (0, 0)  # [from, to) it acts in (one release: within a period)
+    window_us: tuple[int, int] = (0, 0)  # [from, to) it acts in (one release: [r, r + 1 us), r the release)
 
     def argument(self) -> str:
         """The simulator's `--inject` value: numbers only (templates/runtime/orc/faults.hpp)."""
