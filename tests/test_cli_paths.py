@@ -133,3 +133,77 @@ def test_report_output_that_is_a_file(tmp_path: Path) -> None:
     r = orc("report", SPEC, "-o", str(tmp_path / "f"))
     _refused(r, f"-o {tmp_path / 'f'}: is not a folder")
     assert (tmp_path / "f").read_text() == "kept"
+
+
+DOC = ROOT / "docs" / "reliability.md"
+BEGIN, END = "<!-- user errors: tests/test_cli_paths.py -->", "<!-- end of user errors -->"
+# (what, orc arguments, ORC_CACHE_DIR): each run in a scratch copy of specs/, nothing built
+TABLE = [
+    ("a run far past the horizon", ["run", SPEC, "--set", "TG.durations=[1e9 s, 1e9 s]"], None),
+    ("200 nested brackets in Esterel", ["esterel", "deep.strl", "--inputs", ";"], None),
+    ("a huge delay count", ["esterel", "count.strl", "--inputs", ";"], None),
+    ("a handler of an undeclared trap", ["esterel", "trap.strl", "--inputs", ";"], None),
+    ("a spec that is a named pipe", ["check", "fifo.rt"], None),
+    ("a spec that is a device", ["check", "/dev/zero"], None),
+    ("NaN in `orc model --q`", ["model", "specs/robots/aid_v5.robot", "--q", "nan,0,0,0,0,0", "--json"], None),
+    ("non-ASCII digits in --set", ["dump", "--stage", "ir", SPEC, "--set", "CO.k=\u0661\u0665"], None),
+    ("a number that underflows", ["dump", "--stage", "ir", SPEC, "--set", "CO.k=1e-400"], None),
+    ("a cache folder that is a file", ["run", SPEC, "-o", "out"], "afile"),
+    ("`orc cache info` on it", ["cache", "info"], "afile"),
+    ("a study into a file", ["sweep", SPEC, "--grid", "SING.det_s=0.01", "-o", "afile"], None),
+    ("a study's --t-max NaN", ["sweep", SPEC, "--grid", "SING.det_s=0.01", "--t-max", "nan"], None),
+    ("a study of 10^12 points", ["sweep", SPEC, "--grid", "SING.det_s=0:0.1:2", "--random", "1000000000000"], None),
+    ("a report into a file", ["report", SPEC, "-o", "afile"], None),
+    ("--root that is a file", ["check", SPEC, "--root", "afile"], None),
+    ("two pulses on one joint at once", ["run", SPEC, "--inject", "torque_pulse:3:50Nm@1s..2s",
+                                         "--inject", "torque_pulse:3:9Nm@1.5s..3s"], None),
+    ("nine injections", ["run", SPEC] + [a for k in range(9) for a in ("--inject", f"nan:TF.e@{k + 1}s")], None),
+    ("a NaN between two releases", ["run", SPEC, "--inject", "nan:TF.e@1.0003s..1.0006s"], None),
+    ("an injection into the real-time target", ["run", SPEC, "--realtime", "--inject", "nan:TF.e@1s"], None),
+]
+
+
+def _first_error(argv: list[str], cache: str | None, where: Path, monkeypatch: pytest.MonkeyPatch) -> tuple[int, str]:
+    import contextlib
+    import io
+
+    from orc.cli import main
+
+    err = io.StringIO()
+    monkeypatch.chdir(where)
+    if cache is not None:
+        monkeypatch.setenv("ORC_CACHE_DIR", cache)
+    else:
+        monkeypatch.setenv("ORC_CACHE_DIR", os.environ.get("ORC_CACHE_DIR", str(where / "cache")))
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        code = main(argv)
+    line = next((x for x in err.getvalue().splitlines() if "error:" in x), "")
+    return code, line
+
+
+def test_reliability_doc_user_errors_table(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """docs/reliability.md's table of user errors is what these commands print (the first error
+    line, exit status; ORC_WRITE_DOCS=1 rewrites it: review with git diff). None builds."""
+    shutil.copytree(ROOT / "specs", tmp_path / "specs")
+    (tmp_path / "afile").write_text("")
+    (tmp_path / "deep.strl").write_text("module D:\noutput O;\n" + "[" * 200 + "emit O" + "]" * 200 + "\nend module\n")
+    (tmp_path / "count.strl").write_text("module A:\ninput S;\noutput O;\nawait 99999999999999999999 S;\nemit O\nend module\n")
+    (tmp_path / "trap.strl").write_text("module T:\noutput O;\ntrap T in exit T handle U do emit O end\nend module\n")
+    os.mkfifo(tmp_path / "fifo.rt")
+    rows = ["| case | command | exit | what orc prints (first error line) |", "|---|---|---|---|"]
+    for what, argv, cache in TABLE:
+        code, line = _first_error(argv, cache, tmp_path, monkeypatch)
+        assert code in (1, 2) and line, (what, code)
+        shown = " ".join(a if a.isprintable() and " " not in a else repr(a) for a in argv)
+        shown = ("ORC_CACHE_DIR=afile " if cache else "") + "orc " + (shown if len(shown) < 90 else shown[:87] + "...")
+        rows.append(f"| {what} | `{shown}` | {code} | {line.replace('|', '/')} |")
+    table = "\n".join(rows)
+    text = DOC.read_text()
+    head, _, rest = text.partition(BEGIN)
+    _, _, tail = rest.partition(END)
+    fresh = f"{head}{BEGIN}\n{table}\n{END}{tail}"
+    if os.environ.get("ORC_WRITE_DOCS") == "1":
+        DOC.write_text(fresh)
+        text = fresh
+    assert BEGIN in text and END in text, "docs/reliability.md lacks the user errors table's markers"
+    assert text == fresh, "docs/reliability.md's user errors table differs (ORC_WRITE_DOCS=1 to rewrite)"
