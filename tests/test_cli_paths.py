@@ -173,8 +173,6 @@ def _first_error(argv: list[str], cache: str | None, where: Path, monkeypatch: p
     monkeypatch.chdir(where)
     if cache is not None:
         monkeypatch.setenv("ORC_CACHE_DIR", cache)
-    else:
-        monkeypatch.setenv("ORC_CACHE_DIR", os.environ.get("ORC_CACHE_DIR", str(where / "cache")))
     with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
         code = main(argv)
     line = next((x for x in err.getvalue().splitlines() if "error:" in x), "")
