@@ -60,7 +60,9 @@ def check_horizon(task: ir.RobotTask, sink: DiagnosticSink, horizon_us: int | No
     p = m.param(param or "")
     assert p is not None and param is not None
     total = (end - MOTION_MARGIN_US) / 1e6
+    declared_here = ([sink.note(task.horizon_span, f"the horizon of {horizon / 1e6:g} s is declared here")]
+                     if horizon_us is None and task.horizon_span is not None else [])
     sink.error(p.span, f"'{m.name}.{param}' add up to {total:.6g} s: the run (the motion and "
                        f"{MOTION_MARGIN_US / 1e6:g} s after it) would end after the horizon of "
                        f"{horizon / 1e6:g} s; shorten the motion, or give a longer horizon with "
-                       "`horizon DURATION;` in the task or `orc run --horizon DURATION`")
+                       "`horizon DURATION;` in the task or `orc run --horizon DURATION`", *declared_here)

@@ -212,10 +212,11 @@ def task_faults(chain: Sequence[ast.TaskDecl], modules: dict[str, ir.Module], ro
     return limits, faults, silent
 
 
-def check_horizon_decl(chain: Sequence[ast.TaskDecl], consts: Consts, sink: DiagnosticSink) -> int | None:
-    """A task's `horizon D;` in microseconds: a derived task's replaces its base's (as a limit
-    does); twice in one task declaration is an error."""
-    horizon = None
+def check_horizon_decl(chain: Sequence[ast.TaskDecl], consts: Consts, sink: DiagnosticSink
+                       ) -> tuple[int | None, Span | None]:
+    """A task's `horizon D;` in microseconds, and its span: a derived task's replaces its base's
+    (as a limit does); twice in one task declaration is an error."""
+    horizon, where = None, None
     for level in chain:
         decls = [i for i in level.items if isinstance(i, ast.HorizonDecl)]
         for d in decls[1:]:
@@ -225,5 +226,5 @@ def check_horizon_decl(chain: Sequence[ast.TaskDecl], consts: Consts, sink: Diag
             if us is not None and us <= 0:
                 sink.error(d.value.span, "'horizon' must be a positive duration")
             elif us is not None:
-                horizon = us
-    return horizon
+                horizon, where = us, d.span
+    return horizon, where

@@ -115,7 +115,7 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
     warn_unhandled(events, pre + post + tuple(sorted(handled)), behaviors, sink)
     if len(behaviors) > 1:
         sink.error(behaviors[1].span, "a robot task has at most one 'behavior' block")
-    horizon_us = check_horizon_decl(chain, env.consts, sink)  # reported with the other errors
+    horizon_us, horizon_span = check_horizon_decl(chain, env.consts, sink)  # reported with the other errors
     tick_us, processors = check_timing_globals(blocks, env, sink)
     if sink.has_errors:
         return None
@@ -126,7 +126,7 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
         behaviors[0].mode if behaviors else "parallel", decl.span, decl.span.path,
         tuple(p.module for p in items if isinstance(p, ast.PropertyDecl)),
         _check_trace([i for i in items if isinstance(i, ast.TraceDecl)], modules, sink),
-        limits, horizon_us)
+        limits, horizon_us, horizon_span)
     _check_runnable(decl, task, sink)
     if not sink.has_errors:
         check_schedule(task, overloaded(items), sink)  # utilisation, response times, latency

@@ -237,6 +237,7 @@ class RobotTask:
     trace: tuple[TracePort, ...] = ()  # `trace` declarations, in order
     limits: FaultLimits = FaultLimits()  # `limit` declarations
     horizon_us: int | None = None  # `horizon` declaration
+    horizon_span: Span | None = None  # where that declaration is (a base's, or the task's own)
 
     def module(self, name: str) -> Module | None:
         return next((m for m in self.modules if m.name == name), None)

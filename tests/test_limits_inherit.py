@@ -86,6 +86,10 @@ def test_a_longer_derived_horizon_is_accepted_where_the_base_refuses(tmp_path: P
     template = "template robot_task Base extends Wrist2 { horizon 4 s; }\n"
     refused = _errors(_spec(tmp_path, template + "robot_task D extends Base { }\n"))
     assert len(refused) == 1 and "after the horizon of 4 s" in refused[0]
+    (d,) = [d for d in check_file("specs/d.rt")[2] if d.severity is Severity.ERROR]
+    (note,) = d.notes  # the error is at the motion (wrist_2.rt); the note at the base's horizon
+    assert (note.span.path, note.span.line, note.span.col) == ("specs/d.rt", 3, 43)
+    assert note.message == "the horizon of 4 s is declared here"
     assert _errors(_spec(tmp_path, template + "robot_task D extends Base { horizon 6 s; }\n")) == []
     shorter = _errors(_spec(tmp_path, "robot_task Base extends Wrist2 { horizon 6 s; }\n"
                                       "robot_task D extends Base { horizon 4 s; }\n"))
