@@ -11,6 +11,7 @@ counting that option from 1, like `--set[k]`).
 from __future__ import annotations
 
 import itertools
+import math
 import random
 import re
 from dataclasses import dataclass
@@ -26,6 +27,8 @@ _INDEX = re.compile(r"\[\s*([0-9]+)\s*\]")
 
 class Located(str):
     """A rendered diagnostic about an option's text (printed as it is, not after `orc: error:`)."""
+
+MAX_POINTS = 100_000  # points of one study: each a summary in memory and a run
 
 
 class GridError(Exception):
@@ -179,8 +182,8 @@ def parse_axis(text: str, number: int = 1, option: str = "--grid") -> AxisText:
     fields = [_piece(text, eq + 1 + a, eq + 1 + b) for a, b in split_top(text[eq + 1:], ":")]
     if len(fields) == 3:
         a, b, n = fields
-        if not re.fullmatch(r"[0-9]+", n.text) or not 1 <= int(n.text) <= 100000:
-            raise GridError(opt.diagnostic(n.start, n.end, "the count N of A:B:N must be a whole number from 1 to 100000"))
+        if not re.fullmatch(r"[0-9]+", n.text) or not 1 <= int(n.text) <= MAX_POINTS:
+            raise GridError(opt.diagnostic(n.start, n.end, f"the count N of A:B:N must be a whole number from 1 to {MAX_POINTS}"))
         for p in (a, b):
             if not p.text:
                 raise GridError(opt.diagnostic(p.start, p.end, "A:B:N needs both ends"))
@@ -212,6 +215,15 @@ def axis_values(a: AxisText, si: list[Value], whole: bool = False, param: str = 
         return Axis(a.key, param, index, nums, min(lo, hi), max(lo, hi), True)
     nums = tuple(float(v) for v in si)
     return Axis(a.key, param, index, nums, min(nums), max(nums), False)
+
+
+def too_many_points(axes: list[Axis], random_count: int) -> str | None:
+    """Why a study is refused for its size (every point is held in memory and run), or None."""
+    n = random_count or math.prod(len(a.values) for a in axes)
+    if n <= MAX_POINTS:
+        return None
+    what = f"--random {random_count}" if random_count else " x ".join(str(len(a.values)) for a in axes) + " grid values"
+    return f"a study of {n} points ({what}) is more than the {MAX_POINTS} orc runs at once; split it or use fewer values"
 
 
 def grid_points(axes: list[Axis]) -> list[dict[str, Value]]:

@@ -11,10 +11,9 @@ import math
 from pathlib import Path
 from typing import Any
 
-import matplotlib
-
-matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from ..plot import mpl  # noqa: F401  (Agg, no mathtext: orc/plot/mpl.py)
 
 _MARGINS = {"left": 0.17, "right": 0.98, "bottom": 0.2, "top": 0.92}  # of the 6 x 4.5 in figure
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .grid import Axis, GridError, grid_points, parse_axis, random_points
+from .grid import Axis, GridError, grid_points, parse_axis, random_points, too_many_points
 from .local import Chunk, run_chunk
 from .perturb import Perturbation, parse_perturb
 from .points import Dim, Study
@@ -45,6 +45,8 @@ class Options:
     t_max: float | None = None
     chunk: int = 0  # points per chunk (0: from the number of points and workers)
     perturb: list[str] = field(default_factory=list)  # --perturb M.P=normal(S) (with --random)
+    inject: list[str] = field(default_factory=list)  # `--inject` texts, for sweep.json
+    sim_args: tuple[str, ...] = ()  # their simulator arguments (orc/sim/bounds.py inject_arguments)
 
 
 @dataclass
@@ -131,8 +133,9 @@ def prepare(study: Study, opt: Options) -> Plan | list[str]:
     names = plan.columns + ["end_reason", "t_end", "t_event", "end_by", "warnings"] + metrics
     plan.conditions, more = _criteria(opt, names)
     errors += more
-    if errors:
-        return errors
+    size = too_many_points(axes, opt.random)
+    if errors or size:
+        return errors + ([size] if size else [])
     dims = plan.dims
     plan.points = random_points(axes, opt.random, opt.seed, perturbations) if opt.random else grid_points(axes)
     for i, p in enumerate(plan.points):
@@ -189,11 +192,11 @@ def execute(plan: Plan, opt: Options, binary: Path, out: Path,
 
             with client_for(opt.cluster) as client:
                 workers = max(1, len(client.scheduler_info().get("workers", {})))
-                run_on_cluster(client, binary, chunks(plan, opt, workers), opt.t_max, take)
+                run_on_cluster(client, binary, chunks(plan, opt, workers), opt.t_max, take, opt.sim_args)
         else:
             traces = str(out / "traces")
             for c in chunks(plan, opt, opt.jobs):
-                take(run_chunk(str(binary), c, opt.jobs, opt.t_max, traces))
+                take(run_chunk(str(binary), c, opt.jobs, opt.t_max, traces, opt.sim_args))
     finally:
         bar.close()
         stream.close(keep=len(stream.rows) < len(plan.points))  # a partial study keeps its record
@@ -213,7 +216,7 @@ def finish(plan: Plan, opt: Options, rows: list[dict[str, Any]], out: Path) -> t
                          "spread": [s for _, s in p.spreads]} for p in plan.perturbations],
             "refused": len(plan.refused),
             "random": opt.random, "seed": opt.seed, "metric": opt.metric, "subject_to": opt.subject_to,
-            "best": top}
+            "inject": opt.inject, "best": top}
     write_results(out, rows, columns, meta)
     figures: list[Path] = []
     primary = [d.columns[0] for d in plan.dims]  # each axis's own column first, then the others
