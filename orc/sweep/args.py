@@ -13,12 +13,12 @@ def add_parser(sub: Any, command: Any, set_help: str, root: Any) -> None:
     s.add_argument("file", metavar="SPEC", help="the spec")
     s.add_argument("--grid", action="append", default=[], metavar="M.P=A:B:N|M.P=V1,V2",
                    help="an axis: N values from A to B, or a list (values as in the spec: 200ms, 0.01; a "
-                        "vector's number M.P[i]=..., whole vectors M.P=[..],[..]; repeatable)")
+                        "vector's number M.P[i]=..., whole vectors M.P=[..],[..]; repeatable; default: none)")
     s.add_argument("--random", type=int, default=0, metavar="N",
                    help="N random draws over the axes' ranges instead of the grid (default: the grid)")
     s.add_argument("--perturb", action="append", default=[], metavar="M.P=normal(S)|M.P=uniform(H)",
                    help="with --random: each draw moves every number of M.P (or M.P[i]) from its spec value "
-                        "by N(0, S^2) or U(-H, H), S/H in its unit: 'PR.q0=normal(0.05 rad)' (repeatable)")
+                        "by N(0, S^2) or U(-H, H), S/H in its unit: 'PR.q0=normal(0.05 rad)' (repeatable; default: none)")
     s.add_argument("--seed", type=int, default=0, help="seed of --random (default: 0)")
     s.add_argument("--metric", default="max_pos_err", help="the metric to minimise (default: max_pos_err)")
     s.add_argument("--subject-to", action="append", default=[], metavar="COND",
