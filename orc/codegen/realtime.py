@@ -9,6 +9,15 @@ the logical scheduler become `S.dst.in = V.src.out;`. The plant's thread reads e
 queue per module; the automaton's statements that set a module's parameter (T1 actions,
 `S.m_X.p = v;`) are sent back as commands through one SPSC queue per module and run by the
 module's own thread before its next job. Generic over the class units: nothing names a class.
+
+Numerical faults (docs/reliability.md) are raised where the logical scheduler raises them, each
+in the thread that computes the value: a module's guards (NaN or infinity in an output, a
+class's own fault, `limit tracking`) after its job, the plant's (NaN in its sample, `limit
+velocity`, `limit saturation`) in the plant's thread, which has its own event queue. Every
+thread has its own guard object (orc/faults.hpp FaultGuards: per-thread state, the run's
+`--inject`); a deadline miss (a job completing after its next release) raises `M.deadline_miss`
+from the module's thread when the task names it, at the logical instant of the release it
+overran, as the timed simulation does.
 """
 from __future__ import annotations
 
@@ -16,9 +25,11 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .. import ir
+from ..check_faults import NAN
+from ..timing.events import DEADLINE_SUFFIX
 from ..timing.taskset import task_set
 from . import faults, names
-from .model import Step, TaskContext
+from .model import EventHook, Step, TaskContext
 
 
 @dataclass
@@ -43,6 +54,7 @@ class RtJob:
     writes: list[str] = field(default_factory=list)  # buffers its job end writes
     copies: list[str] = field(default_factory=list)
     commands: list[tuple[int, str]] = field(default_factory=list)  # (id, statement) it runs
+    miss_bit: int = -1  # the bit of its `M.deadline_miss` event (-1: the task names none)
 
 
 @dataclass
@@ -61,8 +73,35 @@ class RtContext:
     plant_writes: list[str]  # the buffers the plant's object goes to (the modules reading it)
     plant_fifo_priority: int
     outputs: list[RtOutput]
-    event_bits: dict[int, list[tuple[int, Any]]]  # job -> (bit, EventHook)
-    fault_args: str  # each module thread's fault guards: no injection in the real-time target
+    event_bits: dict[int, list[tuple[int, Any]]]  # thread (a job, the plant: len(jobs)) -> (bit, EventHook)
+    nan_bits: dict[int, int]  # thread -> mask of its bits that are NaN guards (orc_nan): `nan_port`
+
+
+def _bits(task: ir.RobotTask, ctx: TaskContext, jobs: list[RtJob]) -> dict[int, list[tuple[int, Any]]]:
+    """The events of each thread, numbered: a module's (its observers', its guards', then its
+    deadline miss when the task names it, raised by the thread's loop: no condition), then the
+    plant thread's guards (ctx.faults["instant"])."""
+    index = {e: i for i, e in enumerate(ctx.event_names)}
+    bits: dict[int, list[tuple[int, Any]]] = {}
+    for j, s in zip(jobs, ctx.steps):
+        hooks = list(s.events)
+        ev = task.event(j.name + DEADLINE_SUFFIX)
+        if ev is not None:
+            j.miss_bit = len(hooks)
+            hooks.append(EventHook("", names.ident(ev.ident, "event identifier"), names.event_text(ev.name),
+                                   index[names.event_text(ev.name)]))
+        bits[j.index] = list(enumerate(hooks))
+    bits[len(jobs)] = list(enumerate(ctx.faults.get("instant", [])))
+    return bits
+
+
+def _nan_bits(task: ir.RobotTask, ctx: TaskContext, bits: dict[int, list[tuple[int, Any]]]) -> dict[int, int]:
+    """Per thread, the mask of the bits its NaN guards raise (the guard whose event the automaton
+    takes first names `nan_port` in the summary)."""
+    index = {e: i for i, e in enumerate(ctx.event_names)}
+    nan = set(faults.raised(task, index, NAN))
+    return {t: sum(1 << b for b, e in hooks if e.name in nan)
+            for t, hooks in bits.items()}
 
 
 def _copy(c: ir.Connection) -> str:
@@ -136,8 +175,7 @@ def realtime_context(task: ir.RobotTask, ctx: TaskContext) -> RtContext:
     plant_reads = [f"{buffers.get(j.var, plant_i).name}, V.{j.var}, -1" for j in jobs]
     _module_reads(task, buffers, plant_i)
     plant_copies = [_copy(c) for c in task.connections if c.sync != "event" and c.dst_module == plant.name]
-    bits = {j.index: list(enumerate(s.events)) for j, s in zip(jobs, steps)}
+    bits = _bits(task, ctx, jobs)
     plant_writes = [b.name for b in buffers.all if b.writer == plant.var]
     return RtContext(jobs, buffers.all, plant_reads, plant_copies, plant_writes, 11 + len(steps),
-                     _outputs(ctx, buffers.index, jobs), bits,
-                     faults.guard_args(task, ctx.plant, "kNoInjection"))
+                     _outputs(ctx, buffers.index, jobs), bits, _nan_bits(task, ctx, bits))

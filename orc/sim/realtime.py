@@ -2,7 +2,9 @@
 
 The same compilation as `orc run`; task.cpp is replaced by the real-time entry point
 (templates/task/realtime.cpp.j2, orc/codegen/realtime.py) and built with -pthread; the run's
-trace and summary are written as the simulator's are, and its jitter is printed.
+trace and summary are written as the simulator's are, and its jitter is printed. `--inject`
+is checked as for `orc run` (orc/sim/bounds.py, orc/sim/inject.py) before the build, and the
+exit code is `orc run`'s (orc/sim/outcome.py: 8 for a fault orc's default T3 stopped).
 """
 from __future__ import annotations
 
@@ -16,8 +18,9 @@ from ..codegen.realtime import realtime_context
 from ..codegen.render import _env
 from ..compile_cli import compile_args, error, spec_stem
 from ..compiler import Compilation
+from .bounds import sim_arguments
 from .build import BuildError, build, toolchain
-from .outcome import EXIT_BUILD, end_line
+from .outcome import EXIT_BUILD, FailOnError, end_line, exit_code, parse_fail_on
 from .run import RunError, read_description, simulate, summary_table
 
 
@@ -43,9 +46,17 @@ def cmd_run_realtime(args: argparse.Namespace) -> int:
     duration = getattr(args, "duration", None)
     if duration is not None and not 0 < duration <= 3600:
         return error(f"--duration: {duration:g} is not a time in seconds above 0 and at most 3600")
+    try:
+        fail_on = parse_fail_on(getattr(args, "fail_on", None))
+    except FailOnError as err:
+        print(f"orc: error: {err}", file=sys.stderr)
+        return 2
     compiled = compile_args(args)
     if isinstance(compiled, int):
         return compiled
+    extra = sim_arguments(getattr(args, "inject", None), compiled)  # checked before the build
+    if isinstance(extra, int):
+        return extra
     out = Path(args.output or Path("runs") / (spec_stem(args.file) + "_rt"))
     ld = (os.environ.get("LDFLAGS", "") + " -pthread").strip()
     try:
@@ -57,7 +68,7 @@ def cmd_run_realtime(args: argparse.Namespace) -> int:
     if not args.quiet:
         print(f"orc: {'reusing' if cached else 'built'} {binary}", file=sys.stderr)
     try:
-        summary = simulate(binary, out, quiet=True, t_max=duration)
+        summary = simulate(binary, out, quiet=True, t_max=duration, extra=extra)
     except RunError as err:
         return error(f"{err}; previous results in {out} left as they were")
     except OSError as err:
@@ -69,4 +80,14 @@ def cmd_run_realtime(args: argparse.Namespace) -> int:
         print(jitter_table(summary))
         print(f"orc: wrote {out / 'trace.csv'} and {out / 'summary.json'}")
         print(f"orc: real-time run: {end_line(summary)}; events lost {summary['events_lost']}", file=sys.stderr)
-    return 0
+    return _exit_code(summary, compiled, fail_on)
+
+
+def _exit_code(summary: dict[str, Any], compiled: Compilation, fail_on: frozenset[str]) -> int:
+    """`orc run`'s exit code for the run (orc/sim/cli.py does the same for the simulators)."""
+    t1 = frozenset(h.event for h in compiled.task.exceptions if h.kind == "T1")
+    defaults = frozenset(h.event for h in compiled.task.exceptions if h.default)
+    code = exit_code(summary, fail_on, t1, defaults)
+    if code:
+        print(f"orc: the run failed (exit {code}): {end_line(summary)}", file=sys.stderr)
+    return code
