@@ -1,0 +1,199 @@
+"""The numerical-fault guards and `--inject` in the real-time target (`orc run --realtime`,
+docs/timing.md "Real-time target", docs/reliability.md), and a deadline miss as the event
+`M.deadline_miss`: the same events, semantics and exit codes as the logical-time target
+(tests/test_faults.py) and the timed simulation (tests/test_timing_sim.py).
+
+Two variants are built once each (the build cache): tests/specs/rt_faults.rt (tests/specs/
+faults.rt's limits, orc's default T3, and a module SPIN whose job at `SPIN.spin_at` busy-waits
+2.5 periods) and tests/specs/faults_t1.rt. Each run lasts 1 to 4 s of wall time. These are
+wall-clock runs on a loaded machine, so what is asserted is what does not depend on the load:
+which event ends the run, the end reason, the exit code, the trace up to the end; an instant
+exactly where the guard runs in logical time whatever the load (the plant's thread never skips
+a tick, so its guards fire at the logical instant), and otherwise within a tolerance derived
+from the run's own periods, skipped releases and measured jitter (as tests/test_realtime.py).
+"""
+from __future__ import annotations
+
+import csv
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from orc.compiler import compile_file
+from orc.sim.outcome import EXIT_FAIL_ON, EXIT_FAULT, EXIT_OK
+
+ROOT = Path(__file__).resolve().parents[1]
+FAULTS = "tests/specs/rt_faults.rt"
+T1 = "tests/specs/faults_t1.rt"
+
+
+def _orc_run(spec: str, out: Path, *options: str) -> tuple[int, str, dict[str, Any], list[dict[str, str]]]:
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.run([sys.executable, "-m", "orc", "run", spec, "--realtime", "--duration", "4",
+                           "-o", str(out), "--quiet", *options],
+                          capture_output=True, text=True, env=env, timeout=600, cwd=ROOT)
+    if not (out / "summary.json").exists():
+        pytest.fail(f"no summary (exit {proc.returncode}): {proc.stderr}")
+    with open(out / "trace.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    return proc.returncode, proc.stderr, json.loads((out / "summary.json").read_text()), rows
+
+
+@pytest.fixture(scope="module")
+def task() -> Any:
+    return compile_file(str(ROOT / FAULTS), root=str(ROOT)).task
+
+
+def _us(t: float | str) -> int:
+    return round(float(t) * 1e6)
+
+
+def _period(task: Any, module: str) -> int:
+    return int(task.module(module).timing.period_us)
+
+
+def _path_us(task: Any, dst: str) -> int:
+    """The longest sum of periods (us) over the modules of a data-flow path from the plant to
+    `dst` (dst included): how long a value of the plant's sample may take to reach dst's job in
+    real time, each module reading its producer's value of the previous release."""
+    plant = next(m.name for m in task.modules if m.role == "plant")
+    into: dict[str, set[str]] = {}
+    for c in task.connections:
+        if c.sync != "event":
+            into.setdefault(c.dst_module, set()).add(c.src_module)
+
+    def longest(node: str, seen: frozenset[str]) -> int:
+        if node == plant:
+            return 0
+        best = [longest(s, seen | {node}) for s in into.get(node, ()) if s not in seen]
+        reachable = [b for b in best if b >= 0]
+        return _period(task, node) + max(reachable) if reachable else -1
+
+    return longest(dst, frozenset())
+
+
+def _jitter_us(summary: dict[str, Any], modules: list[str]) -> int:
+    return max(int(summary["release_jitter_us"][m][2]) for m in modules)
+
+
+def _on_grid(t_us: int, period_us: int) -> bool:
+    return t_us % period_us == 0
+
+
+def _assert_stopped(code: int, summary: dict[str, Any], rows: list[dict[str, str]], event: str,
+                    exit_expected: int = EXIT_FAULT) -> None:
+    """The fault's event ended the run by a T3: the reason and instant in the summary, the
+    trace kept from 0 to the end of the safe stop, nothing lost between the threads."""
+    assert summary["end_reason"] == f"T3:{event}", summary["end_reason"]
+    assert code == exit_expected
+    assert summary["events"][event] == pytest.approx(summary["t_event"])
+    times = [_us(r["t"]) for r in rows]
+    assert times[0] == 0 and times[-1] == _us(summary["t_end"]) and times == sorted(times)
+    assert summary["t_event"] <= summary["t_end"]
+    hit = [r for r in rows if _us(r["t"]) == _us(summary["t_event"])]
+    if hit:  # the event's instant is a trace instant: the row lists it and the safe stop
+        assert event in hit[0]["events"].split() and "SafeStop" in hit[0]["events"].split()
+    assert summary["events_lost"] == 0
+    assert summary["events_emitted"] == summary["events_received"]
+
+
+def test_nan_in_a_module_output(task: Any, tmp_path: Path) -> None:
+    """nan:TF.e@1.2s: TF's thread writes the NaN into its port at its first release from 1.2 s
+    and its guard raises orc_nan through TF's queue: T3 by default, exit 8, nan_port TF.e.
+    The instant is TF's release at 1.2 s, or a later one when the releases were skipped."""
+    code, stderr, s, rows = _orc_run(FAULTS, tmp_path, "--inject", "nan:TF.e@1.2s")
+    _assert_stopped(code, s, rows, "orc_nan")
+    t, period = _us(s["t_event"]), _period(task, "TF")
+    assert _on_grid(t, period) and 1_200_000 <= t <= 1_200_000 + period * s["skipped_releases"]["TF"]
+    assert s["nan_port"] == "TF.e"
+    assert f"T3:orc_nan at t = {t / 1e6:.3f} s (not finite: TF.e)" in stderr
+
+
+def test_torque_saturation_for_the_declared_duration(task: Any, tmp_path: Path) -> None:
+    """torque_pulse:3:300Nm@1.0s..1.1s: the plant's thread adds the pulse to joint 3's command
+    (tau_max 80 N*m) from 1.0 s; `limit saturation = 50 ms` raises orc_saturation from the
+    plant's queue 50 ms later: the same instant as in logical time (the plant never skips),
+    within one base tick and CO's period as tests/test_faults.py."""
+    code, _, s, rows = _orc_run(FAULTS, tmp_path, "--inject", "torque_pulse:3:300Nm@1.0s..1.1s")
+    _assert_stopped(code, s, rows, "orc_saturation")
+    assert abs(_us(s["t_event"]) - 1_050_000) <= task.base_tick_us + _period(task, "CO")
+    assert s["end_by"] == "PR"
+    assert s["saturation_count"][2] >= round(0.1e6 / _period(task, "PR"))
+    assert s["saturation_count"][:2] == [0, 0]
+    assert s["events_emitted"]["PR"] >= 1
+
+
+def test_sensor_dropout_trips_the_tracking_bound(task: Any, tmp_path: Path) -> None:
+    """sensor_dropout:q@1.5s..1.6s: the plant's thread publishes q = 0 from 1.5 s; TF.e, two
+    modules downstream, passes `limit tracking TF.e = 0.2` at a release of TF no later than
+    the longest plant -> TF path of periods, plus the largest jitter on it, plus the releases
+    TF skipped."""
+    code, _, s, rows = _orc_run(FAULTS, tmp_path, "--inject", "sensor_dropout:q@1.5s..1.6s")
+    _assert_stopped(code, s, rows, "orc_tracking")
+    t, period = _us(s["t_event"]), _period(task, "TF")
+    bound = _path_us(task, "TF") + _jitter_us(s, ["KIN", "TF"]) + period * s["skipped_releases"]["TF"]
+    assert _on_grid(t, period) and 1_500_000 <= t <= 1_500_000 + bound, (t, bound)
+    assert all(float(r["q1"]) == float(r["q1"]) for r in rows)  # the plant's own state stays finite
+
+
+def test_a_pulse_within_the_limits_changes_nothing(tmp_path: Path) -> None:
+    """torque_pulse:3:50Nm (below tau_max, not saturated for 50 ms): no fault event, good_end,
+    exit 0, as in logical time."""
+    code, _, s, _ = _orc_run(FAULTS, tmp_path, "--inject", "torque_pulse:3:50Nm@1.0s..1.1s")
+    assert (s["end_reason"], code) == ("good_end", EXIT_OK)
+    assert all(v is None for k, v in s["events"].items() if k.startswith("orc_"))
+    assert s["nan_port"] is None
+
+
+def test_velocity_bound(tmp_path: Path) -> None:
+    """faults_t1.rt bounds joint 4 at 3 rad/s, which the motion crosses: the plant's thread
+    raises orc_velocity at the first tick past it. Its own trace (the plant's state at logical
+    instants) places it: after the last row under the bound, at the latest the first row over."""
+    code, _, s, rows = _orc_run(T1, tmp_path)
+    _assert_stopped(code, s, rows, "orc_velocity")
+    t = _us(s["t_event"])
+    k = next(i for i, r in enumerate(rows) if abs(float(r["qd4"])) > 3.0)
+    assert _us(rows[k - 1]["t"]) < t <= _us(rows[k]["t"])
+    assert all(abs(float(r["qd4"])) <= 3.0 for r in rows if _us(r["t"]) < t)
+
+
+def test_cholesky_pivot_and_a_t1_override(tmp_path: Path) -> None:
+    """faults_t1.rt, nan:JD.dedq@0.5s: orc_nan is the spec's T1 (the run goes on), JL_SE3's
+    own guard meets the NaN pivot at a release of JL after it (JL reads JD's last published
+    value: one JL period, more if JD was late or JL skipped) and orc's T3 stops the run."""
+    task = compile_file(str(ROOT / T1), root=str(ROOT)).task
+    code, _, s, rows = _orc_run(T1, tmp_path, "--inject", "nan:JD.dedq@0.5s")
+    _assert_stopped(code, s, rows, "orc_pivot")
+    t_nan, t = _us(s["events"]["orc_nan"]), _us(s["t_event"])
+    jd, jl = _period(task, "JD"), _period(task, "JL")
+    assert _on_grid(t_nan, jd) and 500_000 <= t_nan <= 500_000 + jd * s["skipped_releases"]["JD"]
+    late = -(-int(s["release_jitter_us"]["JD"][2]) // jl)  # JL releases JD's lateness may span
+    assert _on_grid(t, jl) and t_nan <= t <= t_nan + jl * (1 + late + s["skipped_releases"]["JL"])
+    assert s["nan_port"] == "JD.dedq"
+
+
+def test_deadline_miss_is_the_event_the_task_handles(task: Any, tmp_path: Path) -> None:
+    """--set SPIN.spin_at=0.5: SPIN's job released at 0.5 s busy-waits 25 ms, past its next
+    release at 0.51 s: a deadline miss, raised as SPIN.deadline_miss at the instant of the
+    release it overran (the timed simulation's instant), handled by the spec's T3; so
+    `--fail-on T3` exits 7 (a handled T3, not orc's default)."""
+    code, _, s, rows = _orc_run(FAULTS, tmp_path, "--set", "SPIN.spin_at=0.5", "--fail-on", "T3")
+    _assert_stopped(code, s, rows, "SPIN.deadline_miss", EXIT_FAIL_ON)
+    assert _us(s["t_event"]) == 500_000 + _period(task, "SPIN")
+    assert s["deadline_misses"]["SPIN"] >= 1 and s["skipped_releases"]["SPIN"] >= 1
+    assert s["end_by"] == "SPIN"
+
+
+def test_a_wrong_injection_is_a_diagnostic_before_the_build(tmp_path: Path) -> None:
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    proc = subprocess.run([sys.executable, "-m", "orc", "run", FAULTS, "--realtime", "-o", str(tmp_path / "x"),
+                           "--inject", "torque_pulse:9:50Nm@1s..2s"],
+                          capture_output=True, text=True, env=env, timeout=120, cwd=ROOT)
+    assert proc.returncode == 1
+    assert "--inject:1:14: error: '9' is not a joint: 1 to 6" in proc.stderr
+    assert "built" not in proc.stderr and not (tmp_path / "x").exists()
