@@ -136,7 +136,8 @@ def test_sensor_dropout_trips_the_tracking_bound(task: Any, tmp_path: Path) -> N
     code, _, s, rows = _orc_run(FAULTS, tmp_path, "--inject", "sensor_dropout:q@1.5s..1.6s")
     _assert_stopped(code, s, rows, "orc_tracking")
     t, period = _us(s["t_event"]), _period(task, "TF")
-    bound = _path_us(task, "TF") + _jitter_us(s, ["KIN", "TF"]) + period * s["skipped_releases"]["TF"]
+    modules = [m.name for m in task.modules if m.role != "plant"]
+    bound = _path_us(task, "TF") + _jitter_us(s, modules) + period * s["skipped_releases"]["TF"]
     assert _on_grid(t, period) and 1_500_000 <= t <= 1_500_000 + bound, (t, bound)
     assert all(float(r["q1"]) == float(r["q1"]) for r in rows)  # the plant's own state stays finite
 
