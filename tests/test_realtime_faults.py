@@ -198,3 +198,30 @@ def test_a_wrong_injection_is_a_diagnostic_before_the_build(tmp_path: Path) -> N
     assert proc.returncode == 1
     assert "--inject:1:14: error: '9' is not a joint: 1 to 6" in proc.stderr
     assert "built" not in proc.stderr and not (tmp_path / "x").exists()
+
+
+def test_each_guard_is_in_the_thread_that_computes_its_value() -> None:
+    """The real-time context (no build): the plant's thread holds the plant's guards (NaN in
+    its sample, `limit velocity`, `limit saturation`), each module's thread its own NaN guard
+    and its class's fault, TF's the tracking bound, SPIN's its deadline miss, raised by the
+    thread's loop (no condition); a NaN guard's bit is in its thread's NaN mask."""
+    from orc.codegen.realtime import realtime_context
+
+    c = compile_file(str(ROOT / FAULTS), root=str(ROOT))
+    rt = realtime_context(c.task, c.context)
+    plant = len(rt.jobs)
+    by_name = {j.name: j.index for j in rt.jobs}
+    events = {t: [e.name for _, e in bits] for t, bits in rt.event_bits.items()}
+    assert events[plant] == ["orc_nan", "orc_velocity", "orc_saturation"]
+    assert all("S.m_PR." in e.cond or "saturated_long" in e.cond for _, e in rt.event_bits[plant])
+    assert "orc_nan" in events[by_name["TF"]] and "orc_tracking" in events[by_name["TF"]]
+    assert "orc_pivot" in events[by_name["JL"]] and "orc_tracking" not in events[by_name["JL"]]
+    spin = rt.jobs[by_name["SPIN"]]
+    assert events[spin.index][spin.miss_bit] == "SPIN.deadline_miss"
+    assert rt.event_bits[spin.index][spin.miss_bit][1].cond == ""
+    assert all(j.miss_bit == -1 for j in rt.jobs if j.name != "SPIN")
+    assert rt.nan_bits[plant] == 1  # the plant's NaN guard first, as in logical time
+    for t, names in events.items():  # one NaN guard in each thread with numeric outputs, none in an observer's
+        mask = rt.nan_bits[t]
+        assert mask == (1 << names.index("orc_nan") if "orc_nan" in names else 0) and names.count("orc_nan") <= 1
+    assert rt.nan_bits[by_name["PREC"]] == 0 and rt.nan_bits[by_name["TF"]] != 0
