@@ -5,7 +5,7 @@ docs/timing.md "Real-time target", docs/reliability.md), and a deadline miss as 
 
 Two variants are built once each (the build cache): tests/specs/rt_faults.rt (tests/specs/
 faults.rt's limits, orc's default T3, and a module SPIN whose job at `SPIN.spin_at` busy-waits
-2.5 periods) and tests/specs/faults_t1.rt. Each run lasts 1 to 4 s of wall time. These are
+2.4 periods) and tests/specs/faults_t1.rt. Each run lasts 1 to 4 s of wall time. These are
 wall-clock runs on a loaded machine, so what is asserted is what does not depend on the load:
 which event ends the run, the end reason, the exit code, the trace up to the end; an instant
 exactly where the guard runs in logical time whatever the load (the plant's thread never skips
@@ -24,6 +24,7 @@ from typing import Any
 
 import pytest
 
+from orc.check_schedule import analyse
 from orc.compiler import compile_file
 from orc.sim.outcome import EXIT_FAIL_ON, EXIT_FAULT, EXIT_OK
 
@@ -151,16 +152,39 @@ def test_a_pulse_within_the_limits_changes_nothing(tmp_path: Path) -> None:
     assert s["nan_port"] is None
 
 
+def _logical(spec: str, out: Path) -> tuple[dict[str, Any], list[dict[str, str]]]:
+    """The logical-time run of `spec` (`orc run`, the build tests/test_faults.py shares)."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    subprocess.run([sys.executable, "-m", "orc", "run", spec, "-o", str(out), "--quiet"],
+                   capture_output=True, text=True, env=env, timeout=600, cwd=ROOT)
+    with open(out / "trace.csv", newline="") as f:
+        return json.loads((out / "summary.json").read_text()), list(csv.DictReader(f))
+
+
+def _activation_us(rows: list[dict[str, str]]) -> int:
+    return next(_us(r["t"]) for r in rows if "Activate" in r["events"].split())
+
+
 def test_velocity_bound(tmp_path: Path) -> None:
     """faults_t1.rt bounds joint 4 at 3 rad/s, which the motion crosses: the plant's thread
-    raises orc_velocity at the first tick past it. Its own trace (the plant's state at logical
-    instants) places it: after the last row under the bound, at the latest the first row over."""
-    code, _, s, rows = _orc_run(T1, tmp_path)
+    raises orc_velocity at the first tick past it. Not late, exactly: every row of its own
+    trace before it (the plant's state at logical instants, whatever the load) is under the
+    bound. Where the motion crosses: the logical-time run's instant, after the activation's
+    shift, within the real-time lag of tests/test_realtime.py (the longest sensing-to-command
+    chain's periods, the plant's period and the largest jitter measured)."""
+    task = compile_file(str(ROOT / T1), root=str(ROOT)).task
+    code, _, s, rows = _orc_run(T1, tmp_path / "rt")
     _assert_stopped(code, s, rows, "orc_velocity")
     t = _us(s["t_event"])
-    k = next(i for i, r in enumerate(rows) if abs(float(r["qd4"])) > 3.0)
-    assert _us(rows[k - 1]["t"]) < t <= _us(rows[k]["t"])
-    assert all(abs(float(r["qd4"])) <= 3.0 for r in rows if _us(r["t"]) < t)
+    before = [abs(float(r["qd4"])) for r in rows if _us(r["t"]) < t]
+    assert len(before) > 100 and max(before) <= 3.0
+    logical, logical_rows = _logical(T1, tmp_path / "logical")
+    assert logical["end_reason"] == "T3:orc_velocity"
+    shift = _activation_us(rows) - _activation_us(logical_rows)
+    chain = max(analyse(task).chains, key=lambda c: len(c.modules)).modules
+    lag = sum(_period(task, m) for m in chain) + _period(task, "PR") + _jitter_us(s, list(chain))
+    print(f"velocity: rt {t} us, shift {shift} us, logical {_us(logical['t_event'])} us, lag {lag} us")
+    assert 0 <= shift <= lag and abs(t - shift - _us(logical["t_event"])) <= lag, (t, shift, lag)
 
 
 def test_cholesky_pivot_and_a_t1_override(tmp_path: Path) -> None:
@@ -179,15 +203,22 @@ def test_cholesky_pivot_and_a_t1_override(tmp_path: Path) -> None:
 
 
 def test_deadline_miss_is_the_event_the_task_handles(task: Any, tmp_path: Path) -> None:
-    """--set SPIN.spin_at=0.5: SPIN's job released at 0.5 s busy-waits 25 ms, past its next
-    release at 0.51 s: a deadline miss, raised as SPIN.deadline_miss at the instant of the
-    release it overran (the timed simulation's instant), handled by the spec's T3; so
-    `--fail-on T3` exits 7 (a handled T3, not orc's default)."""
-    code, _, s, rows = _orc_run(FAULTS, tmp_path, "--set", "SPIN.spin_at=0.5", "--fail-on", "T3")
-    _assert_stopped(code, s, rows, "SPIN.deadline_miss", EXIT_FAIL_ON)
-    assert _us(s["t_event"]) == 500_000 + _period(task, "SPIN")
+    """--set SPIN.spin_at=0.5: SPIN's job released at 0.5 s busy-waits 120 ms, past its next
+    release (50 ms period): a deadline miss, raised as SPIN.deadline_miss at the instant of the
+    first release it overran (the timed simulation's instant), with the spec's T1 at that
+    instant, whose action (SPIN.spin_s = 0, a command to SPIN's thread) the trace shows; the run
+    goes on to good_end and `--fail-on T1` exits 7. (A miss the load causes may come earlier:
+    the first instant is at most this one.)"""
+    code, _, s, rows = _orc_run(FAULTS, tmp_path, "--set", "SPIN.spin_at=0.5", "--fail-on", "T1")
+    assert (s["end_reason"], code) == ("good_end", EXIT_FAIL_ON)
+    missed = 500_000 + _period(task, "SPIN")
+    hit = next(r for r in rows if _us(r["t"]) == missed)
+    assert {"SPIN.deadline_miss", "T1_SPIN_deadline_miss"} <= set(hit["events"].split())
+    assert _us(s["events"]["SPIN.deadline_miss"]) <= missed
     assert s["deadline_misses"]["SPIN"] >= 1 and s["skipped_releases"]["SPIN"] >= 1
-    assert s["end_by"] == "SPIN"
+    assert all(float(r["SPIN.busy"]) == 0.12 for r in rows if 0 < _us(r["t"]) < 500_000)
+    assert float(rows[-1]["SPIN.busy"]) == 0.0
+    assert s["events_lost"] == 0 and s["events_emitted"] == s["events_received"]
 
 
 def test_a_wrong_injection_is_a_diagnostic_before_the_build(tmp_path: Path) -> None:
