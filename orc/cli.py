@@ -84,9 +84,10 @@ def _compile_run(sub: Any) -> None:
             r.add_argument("--fail-on", metavar="KINDS",
                            help="exit 7 when a handled exception of these kinds fired, e.g. T3,T2 "
                                 "(default: handled exceptions exit 0)")
-            r.add_argument("--inject", metavar="FAULT",
+            r.add_argument("--inject", action="append", metavar="FAULT",
                            help="inject a fault: nan:TF.e@1.2s, torque_pulse:3:50Nm@1.0s..1.1s, "
-                                "sensor_dropout:q@1.5s..1.6s (default: none; docs/simulation.md)")
+                                "sensor_dropout:q@1.5s..1.6s (repeatable, at most 8; default: none; "
+                                "docs/simulation.md)")
 
 
 def _model_esterel(sub: Any) -> None:
@@ -183,6 +184,7 @@ def main(argv: list[str] | None = None) -> int:
     # Loaded once the arguments are parsed: the handlers import the whole compiler (lark, numpy,
     # jinja2: about 0.25 s), which `orc --help` and usage errors do without.
     from .commands import HANDLERS
+    from .sim.cache_root import CacheError
 
     try:
         return HANDLERS[args.command](args)
@@ -191,6 +193,8 @@ def main(argv: list[str] | None = None) -> int:
     except RecursionError:  # the parsers bound nesting (parser.check_depth); this is the last net
         return terminal.error("the input nests too deeply for orc (Python's recursion limit); "
                               "split it into smaller modules or expressions")
+    except CacheError as err:  # ORC_CACHE_DIR a file, not writable: for every command that builds
+        return terminal.error(str(err))
     except BrokenPipeError:  # `orc dump ... | head`: the reader left; not an error of ours
         sys.stderr.close()
         return 0

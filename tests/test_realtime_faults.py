@@ -163,6 +163,24 @@ def test_sensor_dropout_trips_the_tracking_bound(task: Any, tmp_path: Path) -> N
     assert all(float(r["q1"]) == float(r["q1"]) for r in rows)  # the plant's own state stays finite
 
 
+def test_two_injections_the_first_t3_decides(task: Any, tmp_path: Path) -> None:
+    """Two faults in one real-time run (a pulse from the plant's thread, a NaN from TF's):
+    the one whose event comes first ends the run by orc's T3, whichever is given first."""
+    code, _, s, rows = _orc_run(FAULTS, tmp_path / "pulse", "--inject", "nan:TF.e@1.5s",
+                                "--inject", "torque_pulse:3:300Nm@1.0s..1.1s")
+    _skip_if_disturbed(s, 1_000_000)
+    _assert_stopped(code, s, rows, "orc_saturation")
+    assert abs(_us(s["t_event"]) - 1_050_000) <= task.base_tick_us + _period(task, "CO")
+    assert s["nan_port"] is None  # the NaN at 1.5 s came after the stop had begun: not the end
+    code, _, s, rows = _orc_run(FAULTS, tmp_path / "nan", "--inject", "torque_pulse:3:300Nm@1.0s..1.1s",
+                                "--inject", "nan:TF.e@0.8s")
+    _skip_if_disturbed(s, 800_000)
+    _assert_stopped(code, s, rows, "orc_nan")
+    t, period = _us(s["t_event"]), _period(task, "TF")
+    assert _on_grid(t, period) and 800_000 <= t <= 800_000 + period * s["skipped_releases"]["TF"]
+    assert s["nan_port"] == "TF.e"
+
+
 def test_a_pulse_within_the_limits_changes_nothing(tmp_path: Path) -> None:
     """torque_pulse:3:50Nm (below tau_max, not saturated for 50 ms): no fault event, good_end,
     exit 0, as in logical time, when the controller kept up (every release less than a control

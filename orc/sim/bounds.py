@@ -9,11 +9,13 @@ rows and columns, before the build.
 from __future__ import annotations
 
 import os
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from ..codegen.model import TaskContext
 from ..diagnostics import DiagnosticSink
 from ..source import SourceFile
+
+if TYPE_CHECKING:
+    from ..codegen.model import TaskContext
 
 DEFAULT_MAX_TRACE_BYTES = 4 * 1024**3
 NUMBER_CHARS = 25
@@ -36,29 +38,42 @@ def max_trace_bytes() -> int:
 
 def trace_too_large(ctx: TaskContext) -> str | None:
     """The error message when the trace could exceed the limit, else None."""
-    size, rows, cols = trace_bound(ctx)
+    return bound_too_large(trace_bound(ctx), ctx.t_max_us)
+
+
+def bound_too_large(bound: tuple[int, int, int], t_max_us: int) -> str | None:
+    """trace_too_large from the numbers of trace_bound and the run's time limit (us): what a
+    cached front end keeps of the context (orc/front/plan.py)."""
+    size, rows, cols = bound
     limit = max_trace_bytes()
     if size <= limit:
         return None
     return (f"the trace of this run could take {size / 1e6:.0f} MB ({rows} rows of {cols} numbers, "
-            f"to t = {ctx.t_max_us / 1e6:g} s), more than the limit of {limit / 1e6:.0f} MB "
+            f"to t = {t_max_us / 1e6:g} s), more than the limit of {limit / 1e6:.0f} MB "
             "(ORC_MAX_TRACE_BYTES); shorten the run or lengthen the command's period")
 
 
-def sim_arguments(inject: str | None, compiled: Any) -> list[str] | int:
+def sim_arguments(inject: list[str] | str | None, compiled: Any) -> list[str] | int:
     """The simulator's bounded-run arguments: the trace cap it enforces itself (end reason
-    `trace_limit`), and a validated `--inject` (orc/sim/inject.py); exit status 1 after
-    printing the diagnostics of a bad `--inject`."""
+    `trace_limit`), and the validated `--inject`s (orc/sim/inject.py, one simulator `--inject`
+    each); exit status 1 after printing the diagnostics of a bad `--inject`."""
     out = ["--max-trace-bytes", str(max_trace_bytes())]
-    if inject is None:
-        return out
+    extra = inject_arguments([inject] if isinstance(inject, str) else list(inject or []), compiled)
+    return extra if isinstance(extra, int) else out + extra
+
+
+def inject_arguments(texts: list[str], compiled: Any) -> list[str] | int:
+    """`--inject N` simulator arguments of the `orc run/sweep --inject` texts, or 1 after printing
+    their diagnostics."""
+    if not texts:
+        return []
     from ..pipeline import print_diagnostics
-    from .inject import parse_injection
+    from .inject import parse_injections
 
     sink = DiagnosticSink()
     sources: dict[str, SourceFile] = {}
-    injection = parse_injection(inject, compiled.context, sink, sources)
-    if injection is None:
+    injections = parse_injections(texts, compiled.context, sink, sources)
+    if injections is None:
         print_diagnostics(sink.items, sources)
         return 1
-    return out + ["--inject", injection.argument()]
+    return [a for i in injections for a in ("--inject", i.argument())]
