@@ -176,13 +176,18 @@ class FaultGuards {
   }
   /// summary.json: saturated command instants per joint, the first non-finite port.
   template <class Json>
-  void write(Json& j, const char* const* port_names) const noexcept {
+  void write(Json& j, const char* const* port_names) const noexcept { write(j, port_names, nan_port_); }
+  /// The same, the first non-finite port given (-1: none): in the real-time target each thread
+  /// has its own guards, and the port is that of the NaN event the automaton took first.
+  template <class Json>
+  void write(Json& j, const char* const* port_names, int nan_port) const noexcept {
     std::array<double, NQ> c{};
     for (int i = 0; i < NQ; ++i) c[i] = static_cast<double>(count_[i]);
     j.nums("saturation_count", c.data(), NQ);
-    if (nan_port_ >= 0) j.raw("nan_port", port_names[nan_port_]);
+    if (nan_port >= 0) j.raw("nan_port", port_names[nan_port]);
     else j.num("nan_port", std::numeric_limits<double>::quiet_NaN());  // null
   }
+  int nan_port() const noexcept { return nan_port_; }  // the first non-finite port seen, -1: none
 
  private:
   template <class Port>

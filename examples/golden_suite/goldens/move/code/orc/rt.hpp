@@ -144,10 +144,12 @@ struct PeriodicStats {
 /// until `end_us` or `stop`; body(k, release_us) runs the job. A late job makes the thread skip
 /// the releases it overran (the next job starts at its own release), unless `catch_up` (a
 /// simulated plant, whose time must advance by one step per release): then the overdue
-/// releases run at once, each late by what it waited. No allocation.
-template <class Body>
+/// releases run at once, each late by what it waited. A deadline miss also calls
+/// on_miss(k, overrun_release_us) after the late job, with the first release it overran (a
+/// module's `M.deadline_miss` event). No allocation.
+template <class Body, class Miss>
 void run_periodic(Micros t0_us, Micros period_us, Micros offset_us, Micros end_us, const std::atomic<bool>& stop,
-                  PeriodicStats& st, Body&& body, bool catch_up = false) noexcept {
+                  PeriodicStats& st, Body&& body, Miss&& on_miss, bool catch_up) noexcept {
   const long last = (end_us - t0_us - offset_us + period_us - 1) / period_us;  // releases before end_us
   for (long k = 0; k < last && !stop.load(std::memory_order_acquire);) {
     const Micros release = t0_us + offset_us + k * period_us;
@@ -158,10 +160,19 @@ void run_periodic(Micros t0_us, Micros period_us, Micros offset_us, Micros end_u
     const Micros done = now_us();
     const long after = catch_up ? k + 1 : (done - t0_us - offset_us) / period_us + 1;  // the first release after done
     const long next = std::max(after, k + 1);
-    st.misses += done > release + period_us;
+    if (done > release + period_us) {
+      ++st.misses;
+      on_miss(k, release + period_us);
+    }
     st.skipped += std::min(next, last) - (k + 1);
     k = next;
   }
+}
+
+template <class Body>
+void run_periodic(Micros t0_us, Micros period_us, Micros offset_us, Micros end_us, const std::atomic<bool>& stop,
+                  PeriodicStats& st, Body&& body, bool catch_up = false) noexcept {
+  run_periodic(t0_us, period_us, offset_us, end_us, stop, st, body, [](long, Micros) noexcept {}, catch_up);
 }
 
 /// SCHED_FIFO priorities from ranks (0 first): the plant above every module, then by rank.
