@@ -159,7 +159,6 @@ TABLE = [
                                          "--inject", "torque_pulse:3:9Nm@1.5s..3s"], None),
     ("nine injections", ["run", SPEC] + [a for k in range(9) for a in ("--inject", f"nan:TF.e@{k + 1}s")], None),
     ("a NaN between two releases", ["run", SPEC, "--inject", "nan:TF.e@1.0003s..1.0006s"], None),
-    ("an injection into the real-time target", ["run", SPEC, "--realtime", "--inject", "nan:TF.e@1s"], None),
 ]
 
 

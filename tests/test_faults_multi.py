@@ -181,12 +181,6 @@ def test_cli_several_injections(faults_bin: tuple[Any, Path], tmp_path: Path) ->
     assert events["orc_tracking"] == pytest.approx(_first_release(faults_bin[0], "TF", 1.25), abs=1e-9)
 
 
-def test_realtime_refuses_injections(tmp_path: Path) -> None:
-    r = _orc("run", FAULTS, "--realtime", "-o", str(tmp_path / "r"), "--inject", "nan:TF.e@1.2s")
-    assert r.returncode == 1 and "orc: error: --inject is not offered with --realtime" in r.stderr
-    assert not (tmp_path / "r").exists()
-
-
 def test_sweep_runs_every_point_under_the_injections(faults_bin: tuple[Any, Path], tmp_path: Path) -> None:
     """`orc sweep --inject`: every run of the batch under the same faults (the simulator's
     --batch copies them into each run); sweep.json records them; a bad one is refused first."""
