@@ -47,6 +47,12 @@ class Delay:
     immediate: bool
     count: int
     span: Span
+    count_span: Span | None = None  # where the count is written (its diagnostics point there)
+    count_whole: bool = True  # False: the count was written with a fraction (`await 2.5 S`), refused
+
+    @property
+    def count_at(self) -> Span:
+        return self.count_span or self.span
 
 
 # --------------------------------------------------------------------------- kernel statements

@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from ..files import ReadError, read_text_file
 from ..sim.trace import read_trace
 
 
@@ -47,13 +48,24 @@ class Run:
         return [b for b in self.described.get("bands", []) if b.get("column") in self.trace]
 
     def title(self) -> str:
-        return f"{self.summary.get('task', '') or self.folder.name} ({self.summary.get('spec', '?')})"
+        return _figure_text(f"{self.summary.get('task', '') or self.folder.name} ({self.summary.get('spec', '?')})")
+
+
+def _figure_text(text: str) -> str:
+    from .mpl import figure_text  # a spec path or a folder name: any text a file name holds
+
+    return figure_text(text)
+
+
+JSON_LIMIT = 64 * 1024 * 1024  # bytes of a run's summary.json or trace.json
 
 
 def _json(path: Path) -> dict[str, Any]:
+    """A run's JSON file, {} when it is missing or unreadable (a named pipe is refused, not
+    waited on: orc/files.py read_text_file)."""
     try:
-        data = json.loads(path.read_text())
-    except (OSError, ValueError):
+        data = json.loads(read_text_file(str(path), JSON_LIMIT))
+    except (ReadError, ValueError):
         return {}
     return data if isinstance(data, dict) else {}
 
@@ -75,7 +87,7 @@ def load_run(folder: Path) -> Run:
         columns.setdefault(name, {"name": name, "unit": ""})
     joints = [n[1:] for n in trace if n.startswith("q") and n[1:].isdigit()]
     return Run(folder, trace, columns, described, _json(folder / "summary.json"),
-               label=folder.name, joints=joints)
+               label=_figure_text(folder.name), joints=joints)
 
 
 def label_runs(runs: list[Run]) -> None:

@@ -24,8 +24,8 @@ import sys
 from collections.abc import Iterator
 from pathlib import Path
 
-from ..codegen.render import content_hash
-from .cache_root import cache_root
+from ..digest import content_hash
+from .cache_root import CacheError, cache_root
 from .commit import sha256_file
 
 __all__ = ["cache_root", "cmd_cache", "discard", "problem", "write_manifest"]
@@ -102,7 +102,7 @@ def entry_lock(root: Path, key: str) -> Iterator[None]:
             fcntl.flock(handle, fcntl.LOCK_UN)
 
 
-FRONT = ("grammar", "jinja")  # the front end's caches (orc/grammar_cache.py, orc/templating.py)
+FRONT = ("grammar", "jinja", "front")  # the front end's caches (orc/grammar_cache.py, orc/templating.py, orc/front/)
 
 
 _ENTRY = re.compile(r"[0-9a-f]{8,64}((\.bad)?\.tmp-[0-9]+)?")  # <key>, <key>[.bad].tmp-<pid> (build.py)
@@ -122,6 +122,8 @@ def _size(p: Path) -> int:
 def cmd_cache(args: argparse.Namespace) -> int:
     """`orc cache info`: the folder, its entries and their size; `orc cache clean`: remove them."""
     root = cache_root()
+    if root.exists() and not root.is_dir():  # said, not "0 entries" (a build would refuse it too)
+        raise CacheError(f"the build cache '{root}' is not a directory (ORC_CACHE_DIR)")
     entries = _entries(root)
     if args.action == "info":
         total = sum(_size(e) for e in entries)

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 RUN_COLUMNS = ("end_reason", "t_end", "t_event", "end_by", "warnings")
+NOT_STARTED = "precondition_not_met"  # the pre-conditions never all held: the task never ran
 
 
 def metric_keys(description: dict[str, Any]) -> list[str]:
@@ -31,11 +32,20 @@ def _reduce(v: Any) -> float | None:
     return float(v) if isinstance(v, (int, float)) else None
 
 
-def row(index: int, point: dict[str, float], summary: dict[str, Any], metrics: list[str]) -> dict[str, Any]:
-    out: dict[str, Any] = {"index": index, **point}
+def row(index: int, cells: dict[str, Any], summary: dict[str, Any], metrics: list[str]) -> dict[str, Any]:
+    """A point's row: its sweep columns (SI numbers), then its run's end and metrics (empty for a
+    run whose task never started: its summary's zeros measured nothing, and must not win)."""
+    out: dict[str, Any] = {"index": index, **cells}
     out.update({k: summary.get(k) for k in RUN_COLUMNS})
-    out.update({k: _reduce(summary.get(k)) for k in metrics})
+    started = summary.get("end_reason") != NOT_STARTED
+    out.update({k: _reduce(summary.get(k)) if started else None for k in metrics})
     return out
+
+
+def refused_row(index: int, cells: dict[str, Any], reason: str, why: str) -> dict[str, Any]:
+    """A point not run: end_reason `reason`, end_by `checker`, the checker's message in warnings."""
+    return {"index": index, **cells, "end_reason": reason, "t_end": None, "t_event": None,
+            "end_by": "checker", "warnings": why}
 
 
 @dataclass(frozen=True)
@@ -56,7 +66,8 @@ class Condition:
         return {"<": v < x, "<=": v <= x, ">": v > x, ">=": v >= x}[self.op]
 
 
-_COND = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_.]*)\s*(<=|>=|!=|<|>|=)\s*(\S+)\s*$")
+# a column: a name, or a swept number of a vector (`PR.q0[2]`), or a list position (`PR.q0#`)
+_COND = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_.]*(?:\[[0-9]+\])*#?)\s*(<=|>=|!=|<|>|=)\s*(\S+)\s*$")
 
 
 def parse_condition(text: str, names: list[str]) -> Condition:
