@@ -98,61 +98,18 @@ struct robot_SCARA_RRPR {
  private:
   static double sgn(double x) noexcept { return static_cast<double>((x > 0.0) - (x < 0.0)); }
 
-  // cos and sin of the K revolute joint angles, two per SSE2 packet (GCC/Clang vector types;
-  // scalar code where there is no SIMD): the reduction by pi/2 in two parts and the kernels
-  // of fdlibm (musl's __rem_pio2 medium case, __sin, __cos), branch-free; within 1 ulp of
-  // libm's where the value is not within 1e-6 of 0, within 1e-16 absolute everywhere
-  // (tests/test_model_pinocchio.py). |x| >= 1e5, inf and NaN: std::sin and std::cos.
-  // About 4 times fewer instructions than K calls of libm's sincos (docs/performance.md).
-  // fdlibm: Copyright (C) 1993 by Sun Microsystems, Inc. All rights reserved. Developed at
-  // SunSoft, a Sun Microsystems, Inc. business. Permission to use, copy, modify, and
-  // distribute this software is freely granted, provided that this notice is preserved.
+  // cos and sin of the K revolute joint angles, computed once per state and read by every
+  // expression of the function (libm's; GCC merges each pair into one sincos call).
   template <int K>
   struct SinCos {
     double c[K], s[K];
   };
-  using V2 = double __attribute__((vector_size(16)));
-  using V2i = long long __attribute__((vector_size(16)));
-  static void sincos2_(V2 x, V2& so, V2& co) noexcept {
-    const V2 toint = {6755399441055744.0, 6755399441055744.0};  // 1.5 * 2^52: round to integer
-    const V2 big = x * 6.36619772367581382433e-01 + toint;      // n = round(2 x / pi), low bits
-    const V2 fn = big - toint;
-    const V2i n = reinterpret_cast<V2i>(big);
-    const V2 r = x - fn * 1.57079632673412561417e+00;  // pi/2 = pio2_1 + pio2_1t
-    const V2 w = fn * 6.07710050650619224932e-11;
-    const V2 y = r - w, yt = (r - y) - w;  // x - n pi/2 = y + yt, |y| <= pi/4
-    const V2 z = y * y, zz = z * z, v = z * y;
-    const V2 ps = 8.33333333332248946124e-03 + z * (-1.98412698298579493134e-04 + z * 2.75573137070700676789e-06) +
-                  z * zz * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10);
-    const V2 sn = y - ((z * (0.5 * yt - v * ps) - yt) - v * -1.66666666666666324348e-01);
-    const V2 pc = z * (4.16666666666666019037e-02 + z * (-1.38888888888741095749e-03 + z * 2.48015872894767294178e-05)) +
-                  zz * zz * (-2.75573143513906633035e-07 + z * (2.08757232129817482790e-09 + z * -1.13596475577881948265e-11));
-    const V2 hz = 0.5 * z, one = 1.0 - hz;
-    const V2 cs = one + (((1.0 - one) - hz) + (z * pc - y * yt));
-    const V2i odd = -(n & 1);  // all ones in quadrants 1 and 3: sin and cos swap
-    const V2i sb = reinterpret_cast<V2i>(sn), cb = reinterpret_cast<V2i>(cs);
-    so = reinterpret_cast<V2>(((cb & odd) | (sb & ~odd)) ^ ((n & 2) << 62));        // 2, 3: -sin
-    co = reinterpret_cast<V2>(((sb & odd) | (cb & ~odd)) ^ (((n + 1) & 2) << 62));  // 1, 2: -cos
-  }
   template <int K>
   static SinCos<K> sincos_(const double (&x)[K]) noexcept {
     SinCos<K> out;
-    for (int i = 0; i < K; i += 2) {
-      const V2 xv = {x[i], i + 1 < K ? x[i + 1] : 0.0};
-      V2 sv, cv;
-      sincos2_(xv, sv, cv);
-      out.s[i] = sv[0];
-      out.c[i] = cv[0];
-      if (i + 1 < K) {
-        out.s[i + 1] = sv[1];
-        out.c[i + 1] = cv[1];
-      }
-    }
     for (int i = 0; i < K; ++i) {
-      if (!(std::abs(x[i]) < 1.0e5)) {
-        out.s[i] = std::sin(x[i]);
-        out.c[i] = std::cos(x[i]);
-      }
+      out.s[i] = std::sin(x[i]);
+      out.c[i] = std::cos(x[i]);
     }
     return out;
   }
