@@ -93,10 +93,10 @@ def _skip_if_disturbed(s: dict[str, Any], before_us: int) -> None:
     """Skip when a fault event fired before `before_us` (the injection) although the same run
     in logical time has none: on this shared machine a load spike (jitter of tens of ms seen)
     can make the real-time controller lag until a guard trips, which is the guard's job but
-    not what the test is about; and at the start a module's first job may read the plant's
-    outputs before its first sample (zeros: `limit tracking` tripped at 0.01 s in 3 runs of
-    about 40; docs/timing.md, "Not done"). Then the test says so instead of failing."""
+    not what the test is about. Then the test says so instead of failing. (A module's first
+    job reads the plant's sample at t = 0, not zeros: a guard tripping at 0 is a failure.)"""
     early = {k: v for k, v in s["events"].items() if k.startswith("orc_") and v is not None and _us(v) < before_us}
+    assert not {k for k, v in early.items() if _us(v) <= 10_000}, early  # the start reads the t = 0 sample
     if early:
         jitter = max(v[2] for v in s["release_jitter_us"].values()) / 1000
         pytest.skip(f"a guard tripped before {before_us / 1e6:g} s, by the load or the start race "
