@@ -11,6 +11,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from doc_blocks import check_block
 from sim_runs import ROOT
 
 SPEC = "specs/wrist_2.rt"
@@ -135,8 +136,6 @@ def test_report_output_that_is_a_file(tmp_path: Path) -> None:
     assert (tmp_path / "f").read_text() == "kept"
 
 
-DOC = ROOT / "docs" / "reliability.md"
-BEGIN, END = "<!-- user errors: tests/test_cli_paths.py -->", "<!-- end of user errors -->"
 # (what, orc arguments, ORC_CACHE_DIR): each run in a scratch copy of specs/, nothing built
 TABLE = [
     ("a run far past the horizon", ["run", SPEC, "--set", "TG.durations=[1e9 s, 1e9 s]"], None),
@@ -194,13 +193,4 @@ def test_reliability_doc_user_errors_table(tmp_path: Path, monkeypatch: pytest.M
         shown = " ".join(a if a.isprintable() and " " not in a else repr(a) for a in argv)
         shown = ("ORC_CACHE_DIR=afile " if cache else "") + "orc " + (shown if len(shown) < 90 else shown[:87] + "...")
         rows.append(f"| {what} | `{shown}` | {code} | {line.replace('|', '/')} |")
-    table = "\n".join(rows)
-    text = DOC.read_text()
-    head, _, rest = text.partition(BEGIN)
-    _, _, tail = rest.partition(END)
-    fresh = f"{head}{BEGIN}\n{table}\n{END}{tail}"
-    if os.environ.get("ORC_WRITE_DOCS") == "1":
-        DOC.write_text(fresh)
-        text = fresh
-    assert BEGIN in text and END in text, "docs/reliability.md lacks the user errors table's markers"
-    assert text == fresh, "docs/reliability.md's user errors table differs (ORC_WRITE_DOCS=1 to rewrite)"
+    check_block("user errors", "tests/test_cli_paths.py", "\n".join(rows))

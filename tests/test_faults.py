@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from doc_blocks import check_block
 from sim_runs import ROOT
 
 from orc import compile_file
@@ -199,8 +200,6 @@ def test_fault_paths_clean_under_sanitizers(tmp_path: Path) -> None:
         assert summary["end_reason"] == reason
 
 
-DOC = ROOT / "docs" / "reliability.md"
-BEGIN, END = "<!-- fault table: tests/test_faults.py -->", "<!-- end of fault table -->"
 CASES: list[tuple[str, str | tuple[str, ...] | None]] = [
     (FAULTS, None), (FAULTS, "nan:TF.e@1.2s"), (FAULTS, "torque_pulse:3:300Nm@1.0s..1.1s"),
     (FAULTS, "torque_pulse:3:50Nm@1.0s..1.1s"), (FAULTS, "sensor_dropout:q@1.5s..1.6s"),
@@ -220,13 +219,4 @@ def test_reliability_doc_table(faults_bin: tuple[Any, Path], pivot_bin: tuple[An
         t = "-" if summary["t_event"] is None else f"{summary['t_event']:.3f}"
         rows.append(f"| `{spec}` | {OUTCOMES[-1]['inject']} | `{summary['end_reason']}` | {t} | {fired or '-'} | "
                     f"{OUTCOMES[-1]['exit']} |")
-    table = "\n".join(rows)
-    text = DOC.read_text()
-    head, _, rest = text.partition(BEGIN)
-    _, _, tail = rest.partition(END)
-    fresh = f"{head}{BEGIN}\n{table}\n{END}{tail}"
-    if os.environ.get("ORC_WRITE_DOCS") == "1":
-        DOC.write_text(fresh)
-        text = fresh
-    assert BEGIN in text and END in text, "docs/reliability.md lacks the fault table's markers"
-    assert text == fresh, "docs/reliability.md's fault table differs from the runs (ORC_WRITE_DOCS=1 to rewrite)"
+    check_block("fault table", "tests/test_faults.py", "\n".join(rows))
