@@ -18,6 +18,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from sanitizers import ASAN_UBSAN_ARGS, sanitized
 from test_esterel_atr import make_task
 
 from orc.diagnostics import CompileError, render_all
@@ -257,6 +258,8 @@ def counting_task():
 
 
 @pytest.mark.skipif(GXX is None, reason="g++ not installed")
+@sanitized("address,undefined", "the emitted C++ of six automata with counters (`long long`) and a driver (-O1)",
+           "500 random sequences per automaton give the Python configurations (state and counters), nothing on stderr")
 def test_cpp_counters_follow_the_python_configurations(tmp_path: Path) -> None:
     rng = random.Random(3)
     randoms = [automaton(counted(random_tree(rng, 3))) for _ in range(12)]
@@ -266,8 +269,7 @@ def test_cpp_counters_follow_the_python_configurations(tmp_path: Path) -> None:
     for i, a in enumerate(autos):
         (tmp_path / f"m{i}.hpp").write_text(emit_automaton(a, f"M{i}", "Generated for tests."))
     (tmp_path / "driver.cpp").write_text(driver(autos))
-    cmd = [GXX, "-std=c++17", "-Wall", "-Wextra", "-Werror", "-O1", "-fsanitize=address,undefined",
-           "-fno-sanitize-recover=all", "driver.cpp", "-o", "driver"]
+    cmd = [GXX, "-std=c++17", "-Wall", "-Wextra", "-Werror", "-O1", *ASAN_UBSAN_ARGS, "driver.cpp", "-o", "driver"]
     built = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=300, check=False)
     assert built.returncode == 0, built.stderr[-3000:]
     script, expected = python_side(autos, random.Random(7), 500)

@@ -14,6 +14,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from sanitizers import ASAN_UBSAN_ARGS, sanitized
 from test_esterel_atr import make_task
 from test_esterel_traces import ABRO, automaton, module
 
@@ -82,14 +83,16 @@ def python_side(autos: list[tuple[Automaton, int]], rng: random.Random) -> tuple
 
 
 @pytest.mark.skipif(GXX is None, reason="g++ not installed")
+@sanitized("address,undefined", "the emitted C++ of the test automata and a driver (-O1)",
+           "random input sequences give the outputs and states of the Python automata, nothing on stderr")
 def test_cpp_and_python_automata_agree_on_random_sequences(tmp_path: Path):
     autos = machines()
     for i, (a, _) in enumerate(autos):
         (tmp_path / f"m{i}.hpp").write_text(emit_automaton(a, f"M{i}", BANNER))
     (tmp_path / "driver.cpp").write_text(driver([a for a, _ in autos]))
     exe = tmp_path / "driver"
-    build_cmd = [GXX, "-std=c++17", "-Wall", "-Wextra", "-Werror", "-O1", "-fsanitize=address,undefined",
-                 "-fno-sanitize-recover=all", "-fno-omit-frame-pointer", "driver.cpp", "-o", str(exe)]
+    build_cmd = [GXX, "-std=c++17", "-Wall", "-Wextra", "-Werror", "-O1", *ASAN_UBSAN_ARGS,
+                 "-fno-omit-frame-pointer", "driver.cpp", "-o", str(exe)]
     built = subprocess.run(build_cmd, check=False, cwd=tmp_path, capture_output=True, text=True, timeout=300)
     assert built.returncode == 0, built.stderr[-3000:]
     script, expected = python_side(autos, random.Random(20240613))

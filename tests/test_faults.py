@@ -18,6 +18,7 @@ from typing import Any
 
 import pytest
 from doc_blocks import check_block
+from sanitizers import ASAN_UBSAN_CXXFLAGS, ASAN_UBSAN_LDFLAGS, sanitized
 from sim_runs import ROOT
 
 from orc import compile_file
@@ -183,20 +184,23 @@ def test_inject_diagnostics(faults_bin: tuple[Any, Path], text: str, col: int, m
     assert d.span.col == col and message in d.message
 
 
+@sanitized("address,undefined", "tests/specs/faults.rt (the simulator at -O1, every guard armed)",
+           "a NaN, a torque pulse, a sensor dropout and the three at once each end in their T3 "
+           "(`T3:orc_nan`, `T3:orc_saturation`, `T3:orc_tracking`), no report")
 def test_fault_paths_clean_under_sanitizers(tmp_path: Path) -> None:
     """Every guard and injection path of tests/specs/faults.rt built with ASan and UBSan (a
     NaN written into a port, a pulse, a dropout, a T3 stop from each, and three at once, the
     simulator's table of several injections): no report, same ends."""
-    tc = toolchain("-fsanitize=address,undefined -fno-sanitize-recover=all -g", "-fsanitize=address,undefined")
+    tc = toolchain(ASAN_UBSAN_CXXFLAGS, ASAN_UBSAN_LDFLAGS)
     tc = type(tc)(tc.cxx, tc.cxxflags.replace("-O2", "-O1"), tc.ldflags, tc.eigen)
     c = _compiled(FAULTS)
-    sanitized = (c, build(c.files, tc)[0])
+    asan_bin = (c, build(c.files, tc)[0])
     for i, (inject, reason) in enumerate((("nan:TF.e@1.2s", "T3:orc_nan"),
                                           ("torque_pulse:3:300Nm@1.0s..1.1s", "T3:orc_saturation"),
                                           ("sensor_dropout:q@1.5s..1.6s", "T3:orc_tracking"),
                                           (("torque_pulse:3:300Nm@1.0s..1.1s", "sensor_dropout:q@1.02s..1.2s",
                                             "nan:TF.e@1.03s"), "T3:orc_tracking"))):
-        summary, _ = _run(sanitized, tmp_path / str(i), inject)
+        summary, _ = _run(asan_bin, tmp_path / str(i), inject)
         assert summary["end_reason"] == reason
 
 

@@ -13,6 +13,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from sanitizers import TSAN_ARGS, sanitized
 
 from orc.sim.build import toolchain
 
@@ -31,11 +32,14 @@ def _build(out: Path, flags: list[str]) -> subprocess.CompletedProcess[str]:
 
 
 @pytest.fixture(scope="module")
+@sanitized("thread", "tests/rt_driver.cpp: the real-time primitives, three periodic threads and a plant (-O1), "
+           "when the compiler's TSan starts on this kernel (else the plain build)",
+           "no data race (a race ends the run with exit 66), no torn or older value, no event lost or reordered")
 def driver(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """The ThreadSanitizer build when it builds and its runtime starts on this kernel (TSan of
     older compilers aborts on some memory layouts before main), else the plain one."""
     out = tmp_path_factory.mktemp("rt_driver")
-    if _build(out / "rt_tsan", ["-fsanitize=thread"]).returncode == 0:
+    if _build(out / "rt_tsan", TSAN_ARGS).returncode == 0:
         smoke = subprocess.run([str(out / "rt_tsan"), "0.01", "1", "1000"], capture_output=True, text=True, timeout=60)
         if smoke.returncode == 0 or "data race" in smoke.stderr:
             return out / "rt_tsan"  # a race fails the test below, with its report

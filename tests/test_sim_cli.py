@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from sanitizers import ASAN_UBSAN_CXXFLAGS, ASAN_UBSAN_LDFLAGS, sanitized
 from sim_runs import ROOT, files
 
 from orc.sim.build import build, toolchain
@@ -79,8 +80,11 @@ def test_no_heap_allocation_in_the_control_loop(tmp_path: Path) -> None:
     assert s["allocations_in_loop"] == 0
 
 
+@sanitized("address,undefined", "wrist 3 without the singularity treatment (the simulator at -O1)",
+           "the run (the wrist through its singular configuration, untreated) ends with an end reason, "
+           "no report (any report aborts it)")
 def test_clean_under_address_and_undefined_sanitizers(tmp_path: Path) -> None:
-    tc = toolchain("-fsanitize=address,undefined -fno-sanitize-recover=all -g", "-fsanitize=address,undefined")
+    tc = toolchain(ASAN_UBSAN_CXXFLAGS, ASAN_UBSAN_LDFLAGS)
     tc = type(tc)(tc.cxx, tc.cxxflags.replace("-O2", "-O1"), tc.ldflags, tc.eigen)
     binary, _ = build(files("wrist_3", "_untreated"), tc)
     s = simulate(binary, tmp_path, quiet=True)
