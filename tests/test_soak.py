@@ -3,7 +3,7 @@ and forth through its via frames (60 segments of 60 s), built and run like `orc 
 exactly at the end: logical time is integer microseconds, so the run ends at t = 3600 s to the
 bit and the trace has one row per 10 ms control instant; the simulator's memory high-water
 mark (wait4 rusage) stays that of a short run. Part of `make test` (about a minute with the
-build), alone as `make soak`; the measurements go to build/soak.txt for docs/reliability.md."""
+build), alone as `make soak`; the measurements go to build/soak.txt and docs/reliability.md's soak block."""
 from __future__ import annotations
 
 import json
@@ -13,6 +13,7 @@ import time
 from pathlib import Path
 
 import pytest
+from doc_blocks import check_block
 from sim_runs import ROOT
 
 from orc import compile_file
@@ -20,6 +21,7 @@ from orc.sim.build import build
 
 SEGMENTS, SEGMENT_S = 60, 60
 MAX_RSS_MB = 64
+SHORT_SLACK_MB = 8  # the soak's RSS above the 3 s run's, at most
 TIME = "/usr/bin/time"
 
 
@@ -55,10 +57,25 @@ def test_one_hour_of_simulated_time(tmp_path: Path) -> None:
         last = f.read().splitlines()[-1].decode()
     assert last.split(",")[0] == str(hour) or float(last.split(",")[0]) == float(hour)
     assert rows == hour * 100 + 1  # t = 0, 0.01, ..., 3600 s
-    assert rss < MAX_RSS_MB and rss < short_rss + 8, (rss, short_rss)
+    assert rss < MAX_RSS_MB and rss < short_rss + SHORT_SLACK_MB, (rss, short_rss)
+    mb = trace.stat().st_size / 1e6
     (ROOT / "build").mkdir(exist_ok=True)
     (ROOT / "build" / "soak.txt").write_text(
-        f"{hour} s simulated in {wall:.1f} s wall, {rows} trace rows ({trace.stat().st_size / 1e6:.0f} MB), "
+        f"{hour} s simulated in {wall:.1f} s wall, {rows} trace rows ({mb:.0f} MB), "
         f"max RSS {rss:.1f} MB (a 3 s run: {short_rss:.1f} MB), end at t = {s['t_end']!r} s exactly, "
         f"{s['warnings']} warnings\n")
     trace.unlink()
+    _check_doc(s, rows, {"wall": f"{wall:.0f}", "mb": f"{mb:.0f}", "rss": f"{rss:.1f}", "short_rss": f"{short_rss:.1f}"})
+
+
+def _check_doc(summary: dict, rows: int, measured: dict[str, str]) -> None:
+    """docs/reliability.md's soak block: the simulated length, segments, rows and end exactly;
+    the wall time, trace size and memory high-water marks, which depend on the machine, written
+    only under ORC_WRITE_DOCS=1 and otherwise held to the bounds this test asserts."""
+    body = (f"{SEGMENTS} segments of {SEGMENT_S} s: {SEGMENTS * SEGMENT_S} s of simulated time, {rows:,} trace rows, "
+            f"the end `{summary['end_reason']}` at t = {summary['t_end']!r} s exactly (integer logical time), "
+            f"{summary['warnings']} warnings. On the machine that last wrote this page: {{wall}} s of wall time, "
+            f"a {{mb}} MB trace, the simulator's maximum RSS {{rss}} MB against {{short_rss}} MB for the 3 s run "
+            f"(GNU time's wait4); every run asserts below {MAX_RSS_MB} MB and within {SHORT_SLACK_MB} MB of the 3 s run.")
+    recorded = check_block("soak", "tests/test_soak.py", body, measured)
+    assert float(recorded["rss"]) < MAX_RSS_MB and float(recorded["rss"]) < float(recorded["short_rss"]) + SHORT_SLACK_MB
