@@ -57,6 +57,11 @@ fuzz: $(STAMP)
 soak: $(STAMP)
 	$(PY) -m pytest tests/test_soak.py
 
+## Rewrite the blocks of docs/ that the test run produces (tests/doc_blocks.py); review with `git diff`.
+.PHONY: write-docs
+write-docs: $(STAMP)
+	ORC_WRITE_DOCS=1 $(PY) -m pytest -n $(TEST_JOBS) --dist loadfile $$(grep -l '^from doc_blocks import' tests/test_*.py)
+
 ## Rewrite every golden file (generated C++, diagnostics, traces); review with `git diff`.
 golden: $(STAMP)
 	@for s in $(sort $(wildcard scripts/golden_*.py)); do echo "== $$s"; $(PY) $$s || exit 1; done
