@@ -202,8 +202,9 @@ def _sinks() -> list[tuple[str, str, Any, Any, str]]:
          lambda t, o: o.isprintable() and ("$" in o) == ("$" in t), "printable; `$` kept (no mathtext)"),
         ("DOT labels (`orc graph`)", "`plot.graph._html`", _html, _html_text,
          "no `<` or `\"`; unescapes to the input, control characters as spaces"),
-        ("HTML report (`orc report`)", "jinja2 autoescape (`plot.report._environment`)", _report,
-         lambda t, o: "<" not in o and '"' not in o, "no `<` or `\"`: no element, no attribute"),
+        ("HTML report (`orc report`)", "jinja2 autoescape, `plot.report._visible` (its `finalize`)", _report,
+         lambda t, o: "<" not in o and '"' not in o and all(c.isprintable() or c in "\n\t" for c in o),
+         "no `<` or `\"` (no element, no attribute); no control character but line breaks and tabs"),
     ]
 
 

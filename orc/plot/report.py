@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 import jinja2
+import markupsafe
 
 from .. import resources, terminal
 from ..compiler import Compilation
@@ -28,9 +29,18 @@ class RunPage:
     sets: list[str]
 
 
+def _visible(value: Any) -> Any:
+    """Each expression's text before autoescape: control characters and bidi overrides (a spec
+    path with ESC or U+202E reordered the text shown) as `\\xNN`/`\\uNNNN`, line breaks and
+    tabs kept; markup the page builds itself (`Markup`) untouched."""
+    if isinstance(value, str) and not isinstance(value, markupsafe.Markup) and not value.isprintable():
+        return "".join(c if c.isprintable() or c in "\n\t" else terminal.field(c) for c in value)
+    return value
+
+
 def _environment() -> jinja2.Environment:
     return jinja2.Environment(loader=jinja2.FileSystemLoader(str(resources.TEMPLATES / "report")),
-                              autoescape=True, undefined=jinja2.StrictUndefined)
+                              autoescape=True, undefined=jinja2.StrictUndefined, finalize=_visible)
 
 
 def _uri(data: bytes, mime: str) -> str:
