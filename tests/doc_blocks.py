@@ -38,8 +38,8 @@ def _block(text: str, begin: str, end: str) -> str | None:
 
 
 def _rewrite(doc: Path, begin: str, end: str, body: str) -> None:
-    """Replace the block under a lock: under pytest-xdist several workers rewrite blocks of one
-    document at once."""
+    """Replace the block in place under an exclusive lock: under pytest-xdist several workers
+    rewrite blocks of one document at once."""
     with open(doc, "r+", encoding="utf-8") as f:
         fcntl.flock(f, fcntl.LOCK_EX)
         text = f.read()
@@ -63,7 +63,9 @@ def check_block(name: str, source: str, body: str, measured: dict[str, str] | No
         for key, value in measured.items():
             filled = filled.replace("{" + key + "}", value)
         _rewrite(doc, begin, end, filled)
-    found = _block(doc.read_text(encoding="utf-8"), begin, end)
+    with open(doc, encoding="utf-8") as f:
+        fcntl.flock(f, fcntl.LOCK_SH)  # not while another worker rewrites it
+        found = _block(f.read(), begin, end)
     assert found is not None, f"{doc.name} lacks the markers {begin} ... {end}"
     pattern = re.escape(body)
     for key in measured:
