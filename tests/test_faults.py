@@ -17,6 +17,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from doc_blocks import check_block
+from sanitizers import ASAN_UBSAN_CXXFLAGS, ASAN_UBSAN_LDFLAGS, sanitized
 from sim_runs import ROOT
 
 from orc import compile_file
@@ -182,25 +184,26 @@ def test_inject_diagnostics(faults_bin: tuple[Any, Path], text: str, col: int, m
     assert d.span.col == col and message in d.message
 
 
+@sanitized("address,undefined", "tests/specs/faults.rt (the simulator at -O1, every guard armed)",
+           "a NaN, a torque pulse, a sensor dropout and the three at once each end in their T3 "
+           "(`T3:orc_nan`, `T3:orc_saturation`, `T3:orc_tracking`), no report")
 def test_fault_paths_clean_under_sanitizers(tmp_path: Path) -> None:
     """Every guard and injection path of tests/specs/faults.rt built with ASan and UBSan (a
     NaN written into a port, a pulse, a dropout, a T3 stop from each, and three at once, the
     simulator's table of several injections): no report, same ends."""
-    tc = toolchain("-fsanitize=address,undefined -fno-sanitize-recover=all -g", "-fsanitize=address,undefined")
+    tc = toolchain(ASAN_UBSAN_CXXFLAGS, ASAN_UBSAN_LDFLAGS)
     tc = type(tc)(tc.cxx, tc.cxxflags.replace("-O2", "-O1"), tc.ldflags, tc.eigen)
     c = _compiled(FAULTS)
-    sanitized = (c, build(c.files, tc)[0])
+    asan_bin = (c, build(c.files, tc)[0])
     for i, (inject, reason) in enumerate((("nan:TF.e@1.2s", "T3:orc_nan"),
                                           ("torque_pulse:3:300Nm@1.0s..1.1s", "T3:orc_saturation"),
                                           ("sensor_dropout:q@1.5s..1.6s", "T3:orc_tracking"),
                                           (("torque_pulse:3:300Nm@1.0s..1.1s", "sensor_dropout:q@1.02s..1.2s",
                                             "nan:TF.e@1.03s"), "T3:orc_tracking"))):
-        summary, _ = _run(sanitized, tmp_path / str(i), inject)
+        summary, _ = _run(asan_bin, tmp_path / str(i), inject)
         assert summary["end_reason"] == reason
 
 
-DOC = ROOT / "docs" / "reliability.md"
-BEGIN, END = "<!-- fault table: tests/test_faults.py -->", "<!-- end of fault table -->"
 CASES: list[tuple[str, str | tuple[str, ...] | None]] = [
     (FAULTS, None), (FAULTS, "nan:TF.e@1.2s"), (FAULTS, "torque_pulse:3:300Nm@1.0s..1.1s"),
     (FAULTS, "torque_pulse:3:50Nm@1.0s..1.1s"), (FAULTS, "sensor_dropout:q@1.5s..1.6s"),
@@ -220,13 +223,4 @@ def test_reliability_doc_table(faults_bin: tuple[Any, Path], pivot_bin: tuple[An
         t = "-" if summary["t_event"] is None else f"{summary['t_event']:.3f}"
         rows.append(f"| `{spec}` | {OUTCOMES[-1]['inject']} | `{summary['end_reason']}` | {t} | {fired or '-'} | "
                     f"{OUTCOMES[-1]['exit']} |")
-    table = "\n".join(rows)
-    text = DOC.read_text()
-    head, _, rest = text.partition(BEGIN)
-    _, _, tail = rest.partition(END)
-    fresh = f"{head}{BEGIN}\n{table}\n{END}{tail}"
-    if os.environ.get("ORC_WRITE_DOCS") == "1":
-        DOC.write_text(fresh)
-        text = fresh
-    assert BEGIN in text and END in text, "docs/reliability.md lacks the fault table's markers"
-    assert text == fresh, "docs/reliability.md's fault table differs from the runs (ORC_WRITE_DOCS=1 to rewrite)"
+    check_block("fault table", "tests/test_faults.py", "\n".join(rows))
