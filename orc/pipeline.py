@@ -150,13 +150,21 @@ def print_diagnostics(diagnostics: list[Diagnostic], sources: dict[str, SourceFi
 
 # ---------------------------------------------------------------- commands
 def cmd_check(args: argparse.Namespace) -> int:
+    from .check_bounds import parse_duration
+
+    try:
+        horizon = parse_duration(args.horizon) if getattr(args, "horizon", None) else None
+    except ValueError as err:
+        print(f"orc: error: --horizon: {err}", file=sys.stderr)
+        return 1
     status = 0
     for path in args.files:
         use = settings_of(args, path)
         if isinstance(use, int):
             status = 1
             continue
-        program, sources, diagnostics = check_file(path, (), use.root, robots=use.robots)
+        program, sources, diagnostics = check_file(path, getattr(args, "set", ()), use.root, horizon,
+                                                   robots=use.robots)
         print_diagnostics(diagnostics, sources)
         if any(d.severity is Severity.ERROR for d in diagnostics):
             status = 1

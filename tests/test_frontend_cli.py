@@ -105,6 +105,21 @@ def test_bad_set_is_a_diagnostic_and_exit_1(value: str) -> None:
     assert err.startswith("--set[1]:1:") and ": error: " in err and "Traceback" not in err
 
 
+def test_check_takes_set_and_horizon_as_run_does(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """`orc check --set/--horizon`: a value checked before a run or a study, with the run's
+    diagnostics; the front-end cache tells the settings apart (a good value after a bad one)."""
+    monkeypatch.setenv("ORC_CACHE_DIR", str(tmp_path / "cache"))
+    for _ in range(2):  # the second round answered from the cache
+        code, out, err = orc("check", "specs/wrist_2.rt", "--set", "SING.det_s=-1")
+        assert code == 1 and err.startswith("--set[1]:1:12: error: 'SING.det_s' must not be negative"), err
+        assert orc("check", "specs/wrist_2.rt", "--set", "SING.det_s=0.02")[0] == 0
+        code, _, err = orc("check", "specs/wrist_2.rt", "--horizon", "1 s")
+        assert code == 1 and "would end after the horizon of 1 s" in err, err
+        assert orc("check", "specs/wrist_2.rt", "--horizon", "1 h")[0] == 0
+    code, _, err = orc("check", "specs/wrist_2.rt", "--horizon", "soon")
+    assert code == 1 and err.startswith("orc: error: --horizon: 'soon' is not a duration"), err
+
+
 def test_a_derived_task_overrides_its_template() -> None:
     code, out, err = orc("dump", "--stage", "ir", "specs/shoulder_2.rt")
     assert code == 0, err

@@ -18,7 +18,8 @@ def cmd_check(args: argparse.Namespace) -> int:
     if not cached.enabled() or "-" in args.files:  # the standard input: read once, not cached
         return _full(args)
     options = {"schedule": bool(getattr(args, "schedule", False)), "root": getattr(args, "root", None),
-               "robots": getattr(args, "robots", None)}
+               "robots": getattr(args, "robots", None), "set": list(getattr(args, "set", None) or []),
+               "horizon": getattr(args, "horizon", None)}
     key = cached.key_or_none(lambda: front_key("check", options, args.files))
     payload = cached.lookup(key) if key is not None else None
     if payload is not None:
