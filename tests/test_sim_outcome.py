@@ -50,6 +50,10 @@ def test_a_run_that_never_starts_ends_precondition_not_met_and_exits_5(tmp_path:
     assert s["preconditions"] == {"start": 0.0, "init_ok": None}
     assert "pre-condition events never emitted: init_ok" in r.stdout
     assert "the run failed (exit 5)" in r.stderr
+    # nothing was measured: the metrics are null, not the zeros of a robot held still
+    assert s["max_qd"] == [None] * 6 and s["max_tau"] == [None] * 6
+    assert s["max_pos_err"] is None and s["final_ori_err"] is None
+    assert "max position error          - (the task never ran)" in r.stdout
 
 
 def test_the_trace_keeps_a_row_at_the_end_instant(tmp_path: Path) -> None:

@@ -14,6 +14,7 @@ EXIT_OK = 0
 EXIT_BUILD = 3  # the generated code did not build
 EXIT_DIVERGED = 4  # the simulation diverged
 EXIT_NOT_STARTED = 5  # the pre-conditions never held: the task never started
+NOT_STARTED = "precondition_not_met"  # its end reason: the metrics of such a run are null
 EXIT_TIME_LIMIT = 6  # the run reached its time limit
 EXIT_FAIL_ON = 7  # a handled exception listed in `--fail-on`
 EXIT_FAULT = 8  # a numerical fault the spec does not handle stopped the run (orc's default T3)

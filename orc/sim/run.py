@@ -9,7 +9,7 @@ from typing import Any
 
 from . import proc as proc_mod
 from .commit import commit
-from .outcome import end_line
+from .outcome import NOT_STARTED, end_line
 
 
 class RunError(Exception):
@@ -79,32 +79,34 @@ _RUN_KEYS = ("spec", "task", "end_reason", "t_end", "t_event", "end_by", "warnin
              "saturation_count", "nan_port")
 
 
-def _scaled(value: float | list[float] | None, unit: str) -> str:
+def _scaled(value: float | list[float] | None, unit: str, null: str = "none") -> str:
     """A metric for reading: mm and mrad for small lengths and angles, else SI; a per-joint
-    metric (a list, unit "joint": each joint's own unit) as its values."""
+    metric (a list, unit "joint": each joint's own unit) as its values; `null` for a null."""
     if value is None:
-        return "none"
+        return null
     if isinstance(value, list):
-        return " ".join(f"{v:.4g}" if isinstance(v, (int, float)) else "nan" for v in value) + ("" if unit in ("", "1", "joint") else f" {unit}")
+        return " ".join(f"{v:.4g}" if isinstance(v, (int, float)) else null for v in value) + ("" if unit in ("", "1", "joint") else f" {unit}")
     if unit in ("m", "rad") and abs(value) < 1.0:
         return f"{1e3 * value:.2f} m{unit}"
     return f"{value:.4g} {unit}" if unit not in ("", "1") else f"{value:.4g}"
 
 
-def _cell(v: float | None, digits: int) -> str:
-    """A per-joint value; null in the summary (a non-finite value: a diverged run) as `nan`."""
-    return f"{v:9.{digits}f}" if isinstance(v, (int, float)) else f"{'nan':>9}"
+def _cell(v: float | None, digits: int, null: str = "nan") -> str:
+    """A per-joint value; null in the summary (a non-finite value: a diverged run) as `nan`,
+    or `-` when the task never ran (nothing measured)."""
+    return f"{v:9.{digits}f}" if isinstance(v, (int, float)) else f"{null:>9}"
 
 
 def _joint_rows(s: dict[str, Any], joints: list[dict[str, str]]) -> list[str]:
+    null = "-" if s.get("end_reason") == NOT_STARTED else "nan"
     n = len(s["max_qd"])
     units = [j["unit"] for j in joints] if len(joints) == n else ["rad"] * n
     speed = ["rad/s" if u == "rad" else "m/s" for u in units]
     force = ["N m" if u == "rad" else "N" for u in units]
     return ["  joint                       " + "".join(f"{i + 1:>9d}" for i in range(n)),
-            "  max |qdot|                  " + "".join(_cell(v, 3) for v in s["max_qd"])
+            "  max |qdot|                  " + "".join(_cell(v, 3, null) for v in s["max_qd"])
             + "   " + " ".join(sorted(set(speed))),
-            "  max |torque|                " + "".join(_cell(v, 2) for v in s["max_tau"])
+            "  max |torque|                " + "".join(_cell(v, 2, null) for v in s["max_tau"])
             + "   " + " ".join(sorted(set(force))),
             "  joint units                 " + "".join(f"{u:>9}" for u in units)] + (
             ["  saturated (plant steps)     " + "".join(f"{int(v):>9d}" for v in s["saturation_count"])]
@@ -118,12 +120,14 @@ def summary_table(s: dict[str, Any], described: dict[str, Any] | None = None) ->
                                    "unit": "s" if k.startswith("t_") else "1", "label": ""}
                                   for k, v in s.items() if k not in _RUN_KEYS and not isinstance(v, (dict, list, str))]}
     rows = [end_line(s)]
+    ran = s.get("end_reason") != NOT_STARTED  # else the metrics are null: nothing was measured
     rows += _joint_rows(s, d.get("joints", []))
     for m in d.get("metrics", []):
         if m["key"] in ("max_qd", "max_tau") or m["key"] not in s:
             continue
         value = s[m["key"]]
-        shown = _scaled(value, "s") if m["kind"] == "first_event" else _scaled(value, m["unit"])
+        null = "none" if ran else "- (the task never ran)"
+        shown = _scaled(value, "s") if m["kind"] == "first_event" else _scaled(value, m["unit"], null)
         rows.append(f"  {m['label'] or m['key']:<28}{shown}")
     for name, t in (s.get("events") or {}).items():
         rows.append(f"  event {name:<22}{'never' if t is None else f'first at {t:.3f} s'}")

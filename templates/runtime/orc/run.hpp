@@ -3,6 +3,7 @@
 #include <cmath>
 #include <array>
 #include <cstdio>
+#include <limits>
 
 #include "csv.hpp"
 #include "types.hpp"
@@ -27,7 +28,8 @@ struct MetricTable {
     size[metrics++] = static_cast<int>(sizeof...(cols));
     for (int c : {static_cast<int>(cols)...}) {
       column[accumulators] = c;
-      kind[accumulators++] = k;
+      values[accumulators] = std::numeric_limits<double>::quiet_NaN();  // null until the task runs:
+      kind[accumulators++] = k;  // a task that never started measured nothing (fmax(NaN, x) = x)
     }
   }
   void skip() noexcept {
