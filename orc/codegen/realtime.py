@@ -75,6 +75,7 @@ class RtContext:
     outputs: list[RtOutput]
     event_bits: dict[int, list[tuple[int, Any]]]  # thread (a job, the plant: len(jobs)) -> (bit, EventHook)
     nan_bits: dict[int, int]  # thread -> mask of its bits that are NaN guards (orc_nan): `nan_port`
+    stop_bits: dict[int, int] = field(default_factory=dict)  # thread -> its NaN bits handled by a T3: held back
 
 
 def _bits(task: ir.RobotTask, ctx: TaskContext, jobs: list[RtJob]) -> dict[int, list[tuple[int, Any]]]:
@@ -102,6 +103,16 @@ def _nan_bits(task: ir.RobotTask, ctx: TaskContext, bits: dict[int, list[tuple[i
     nan = set(faults.raised(task, index, NAN))
     return {t: sum(1 << b for b, e in hooks if e.name in nan)
             for t, hooks in bits.items()}
+
+
+def _stop_bits(task: ir.RobotTask, ctx: TaskContext, bits: dict[int, list[tuple[int, Any]]],
+               nan_bits: dict[int, int]) -> dict[int, int]:
+    """Per thread, its NaN bits whose event the task handles by a T3 (orc's default or its own):
+    a job that raises one does not publish its outputs. In logical time the T3 stops the robot
+    in the same instant, before any value reaches the plant; in real time the readers would
+    run before the automaton's reaction arrives (a NaN command in the plant: `diverged`)."""
+    t3 = {h.event for h in task.exceptions if h.kind == "T3"}
+    return {t: sum(1 << b for b, e in hooks if e.name in t3 and nan_bits[t] >> b & 1) for t, hooks in bits.items()}
 
 
 def _copy(c: ir.Connection) -> str:
@@ -176,6 +187,7 @@ def realtime_context(task: ir.RobotTask, ctx: TaskContext) -> RtContext:
     _module_reads(task, buffers, plant_i)
     plant_copies = [_copy(c) for c in task.connections if c.sync != "event" and c.dst_module == plant.name]
     bits = _bits(task, ctx, jobs)
+    nan = _nan_bits(task, ctx, bits)
     plant_writes = [b.name for b in buffers.all if b.writer == plant.var]
     return RtContext(jobs, buffers.all, plant_reads, plant_copies, plant_writes, 11 + len(steps),
-                     _outputs(ctx, buffers.index, jobs), bits, _nan_bits(task, ctx, bits))
+                     _outputs(ctx, buffers.index, jobs), bits, nan, _stop_bits(task, ctx, bits, nan))
