@@ -5,6 +5,8 @@ from __future__ import annotations
 import functools
 import json
 import os
+import subprocess
+import sys
 from pathlib import Path
 
 try:
@@ -97,3 +99,12 @@ def run_variant(exp: str, sets: tuple[str, ...]) -> Path:
 def run_with(exp: str, sets: list[str]) -> dict:
     """The summary of a run with extra `--set` overrides."""
     return json.loads((run_variant(exp, tuple(sets)) / "summary.json").read_text())
+
+
+def orc_sweep(spec: str, args: list[str], cache: Path | None = None) -> subprocess.CompletedProcess[str]:
+    """`orc sweep SPEC ARGS` in a process from the repository root (its own build cache if given)."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    if cache is not None:
+        env["ORC_CACHE_DIR"] = str(cache)
+    return subprocess.run([sys.executable, "-m", "orc", "sweep", spec, *args], cwd=ROOT, env=env,
+                          capture_output=True, text=True, timeout=900)

@@ -197,25 +197,25 @@ def test_the_printed_automaton_shows_counters_and_tests() -> None:
 
 
 # --------------------------------------------------------------------------- diagnostics
+def _count_diagnostics(count: str) -> str:
+    """The rendered diagnostics of `await COUNT A` in a .strl module (it must not build)."""
+    text = f"module M:\ninput A;\noutput O;\nawait {count} A; emit O\nend module\n"
+    src = SourceFile("t.strl", text)
+    with pytest.raises(CompileError) as err:
+        build(parse_module_file(src)[0])
+    return render_all(err.value.diagnostics, {"t.strl": src})
+
+
 def test_a_count_past_64_bits_is_a_diagnostic_at_the_count() -> None:
     assert automaton(f"await {2**63 - 1} A").counters[0].init == 2**63 - 1
     for count in (str(2**63), "99999999999999999999", "1e400"):
-        text = f"module M:\ninput A;\noutput O;\nawait {count} A; emit O\nend module\n"
-        src = SourceFile("t.strl", text)
-        with pytest.raises(CompileError) as err:
-            build(parse_module_file(src)[0])
-        out = render_all(err.value.diagnostics, {"t.strl": src})
+        out = _count_diagnostics(count)
         assert "t.strl:4:7: error: a delay count must fit in a 64-bit counter (at most 9223372036854775807)" in out
 
 
 def test_a_fractional_count_is_refused_at_the_count_not_truncated() -> None:
     for count in ("2.5", "1e-1", "3.000001"):
-        text = f"module M:\ninput A;\noutput O;\nawait {count} A; emit O\nend module\n"
-        src = SourceFile("t.strl", text)
-        with pytest.raises(CompileError) as err:
-            build(parse_module_file(src)[0])
-        out = render_all(err.value.diagnostics, {"t.strl": src})
-        assert "t.strl:4:7: error: a delay count must be a whole number" in out
+        assert "t.strl:4:7: error: a delay count must be a whole number" in _count_diagnostics(count)
     assert automaton("await 3.0 A").counters[0].init == 3  # a whole number written with a point
 
 

@@ -7,11 +7,10 @@ import csv
 import json
 import os
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
-from sim_runs import ROOT
+from sim_runs import ROOT, orc_sweep
 
 from orc.sim.cache import FRONT
 
@@ -19,11 +18,7 @@ SPEC = "specs/shoulder_2.rt"
 
 
 def _orc(args: list[str], cache: Path | None = None) -> subprocess.CompletedProcess:
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    if cache is not None:
-        env["ORC_CACHE_DIR"] = str(cache)
-    return subprocess.run([sys.executable, "-m", "orc", "sweep", SPEC, *args], cwd=ROOT, env=env,
-                          capture_output=True, text=True, timeout=900)
+    return orc_sweep(SPEC, args, cache)
 
 
 @pytest.mark.parametrize("grid,message", [

@@ -14,11 +14,10 @@ import json
 import math
 import os
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
-from sim_runs import ROOT
+from sim_runs import ROOT, orc_sweep
 
 from orc.sim.cache import FRONT
 
@@ -29,11 +28,7 @@ COMPARED = ("end_reason", "max_pos_err", "max_ori_err", "final_pos_err", "final_
 
 
 def _orc(args: list[str], cache: Path | None = None) -> subprocess.CompletedProcess:
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    if cache is not None:
-        env["ORC_CACHE_DIR"] = str(cache)
-    return subprocess.run([sys.executable, "-m", "orc", "sweep", SPEC, *args], cwd=ROOT, env=env,
-                          capture_output=True, text=True, timeout=900)
+    return orc_sweep(SPEC, args, cache)
 
 
 def _rows(out: Path) -> list[dict[str, str]]:
