@@ -158,6 +158,9 @@ TABLE = [
                                          "--inject", "torque_pulse:3:9Nm@1.5s..3s"], None),
     ("nine injections", ["run", SPEC] + [a for k in range(9) for a in ("--inject", f"nan:TF.e@{k + 1}s")], None),
     ("a NaN between two releases", ["run", SPEC, "--inject", "nan:TF.e@1.0003s..1.0006s"], None),
+    ("a negative seed", ["run", SPEC, "--timed", "--seed", "-1"], None),
+    ("a seed without --timed", ["run", SPEC, "--seed", "3"], None),
+    ("a study's negative seed", ["sweep", SPEC, "--grid", "SING.det_s=0.01", "--random", "2", "--seed", "-1"], None),
 ]
 
 

@@ -16,8 +16,23 @@ from .build import BuildError, build
 from .outcome import EXIT_BUILD, FailOnError, end_line, exit_code, joints_at_bounds, parse_fail_on
 from .run import RunError, read_description, simulate, summary_table
 
+SEED_MAX = 2**63 - 1  # the simulator reads a seed as a 64-bit number: a negative one would wrap
+
+
+def _seed_problem(args: argparse.Namespace) -> str | None:
+    """Why `--seed` cannot be taken (said, not wrapped or ignored), or None."""
+    seed = getattr(args, "seed", None)
+    if seed is None:
+        return None
+    if not (getattr(args, "timed", False) or getattr(args, "timeline", False)):
+        return "--seed draws the durations of --timed: give --timed (or --timeline) with it"
+    return None if 0 <= seed <= SEED_MAX else f"--seed {seed}: expected a whole number from 0 to {SEED_MAX}"
+
 
 def cmd_run(args: argparse.Namespace) -> int:
+    seed_problem = _seed_problem(args)
+    if seed_problem:
+        return error(seed_problem)
     if getattr(args, "realtime", False):  # the real-time target (orc/sim/realtime.py)
         from .realtime import cmd_run_realtime
 

@@ -32,6 +32,8 @@ def _options(args: argparse.Namespace) -> Options | str:
             parse_address(args.cluster)
         except ClusterError as err:
             return str(err)
+    if not 0 <= args.seed <= 2**63 - 1:
+        return f"--seed {args.seed}: expected a whole number from 0 to {2**63 - 1}"
     if args.random < 0 or not 1 <= args.jobs <= 256:
         return "--random must be at least 0 and --jobs from 1 to 256"
     if args.t_max is not None and not 0 < args.t_max <= 1e9:  # NaN too: checked before the build
