@@ -7,6 +7,8 @@ import contextlib
 from collections.abc import Sequence
 from pathlib import Path
 
+import tomli_w
+
 from .. import terminal
 from ..compiler import choose_task
 from ..diagnostics import Severity
@@ -51,13 +53,10 @@ task = {task}
 """
 
 
-def toml_string(text: str) -> str:
-    """A TOML basic string of `text` (UTF-8, as orc.toml is): `"` and `\\` escaped, control
-    characters (U+0000..U+001F, U+007F) as \\uXXXX; json.dumps is not TOML (its surrogate-pair
+def toml_value(value: str) -> str:
+    """`value` as a TOML value, escaped by tomli-w (json.dumps is not TOML: its surrogate-pair
     escapes of a character beyond U+FFFF are refused by TOML readers)."""
-    body = "".join(f"\\u{ord(c):04x}" if ord(c) < 0x20 or ord(c) == 0x7F else "\\" + c if c in '"\\' else c
-                   for c in text)
-    return f'"{body}"'
+    return tomli_w.dumps({"v": value}).split("=", 1)[1].strip()
 
 
 def _undecodable(path: str) -> bool:
@@ -105,9 +104,9 @@ def project_text(folder: Path) -> tuple[str, int]:
     robots = sorted({p.parent.relative_to(folder).as_posix() for p in folder.rglob("*.robot")
                      if not any(s.startswith(".") for s in p.relative_to(folder).parts)})
     runs = find_runs(folder, robots)
-    text = HEAD.format(robots=f"[{', '.join(toml_string(r) for r in robots)}]", decimation=DEFAULT_DECIMATION)
+    text = HEAD.format(robots=f"[{', '.join(toml_value(r) for r in robots)}]", decimation=DEFAULT_DECIMATION)
     for name, spec, task in runs:
-        text += RUN.format(name=name, spec=toml_string(spec), task=toml_string(task))
+        text += RUN.format(name=name, spec=toml_value(spec), task=toml_value(task))
     return text, len(runs)
 
 

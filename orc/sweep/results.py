@@ -17,7 +17,6 @@ from pathlib import Path
 from typing import Any
 
 RUN_COLUMNS = ("end_reason", "t_end", "t_event", "end_by", "warnings")
-NOT_STARTED = "precondition_not_met"  # the pre-conditions never all held: the task never ran
 
 
 def metric_keys(description: dict[str, Any]) -> list[str]:
@@ -33,12 +32,11 @@ def _reduce(v: Any) -> float | None:
 
 
 def row(index: int, cells: dict[str, Any], summary: dict[str, Any], metrics: list[str]) -> dict[str, Any]:
-    """A point's row: its sweep columns (SI numbers), then its run's end and metrics (empty for a
-    run whose task never started: its summary's zeros measured nothing, and must not win)."""
+    """A point's row: its sweep columns (SI numbers), then its run's end and metrics (empty where
+    the summary has null: a diverged run, or one whose task never started and measured nothing)."""
     out: dict[str, Any] = {"index": index, **cells}
     out.update({k: summary.get(k) for k in RUN_COLUMNS})
-    started = summary.get("end_reason") != NOT_STARTED
-    out.update({k: _reduce(summary.get(k)) if started else None for k in metrics})
+    out.update({k: _reduce(summary.get(k)) for k in metrics})
     return out
 
 
