@@ -40,6 +40,17 @@ class RtBuffer:
     reader: int  # the reading thread (a job index, or the plant's index = len(jobs))
 
 
+@dataclass(frozen=True)
+class RtRead:
+    """A buffer read at a job's start: `buffer.read(member)`. first >= 0: the job waits for a
+    first value of buffer `first` (its writer comes earlier in the data flow, as the timed
+    simulation's kFirst); -1: the latest value, whatever it is."""
+
+    buffer: str
+    member: str
+    first: int = -1
+
+
 @dataclass
 class RtJob:
     index: int
@@ -48,9 +59,7 @@ class RtJob:
     period_us: int
     offset_us: int
     fifo_priority: int
-    # "buffer, member, k": what its job start reads; k >= 0: the job waits for a first value of
-    # buffer k (its writer comes earlier in the data flow, as the timed simulation's kFirst)
-    reads: list[str] = field(default_factory=list)
+    reads: list[RtRead] = field(default_factory=list)  # what its job start reads
     writes: list[str] = field(default_factory=list)  # buffers its job end writes
     copies: list[str] = field(default_factory=list)
     commands: list[tuple[int, str]] = field(default_factory=list)  # (id, statement) it runs
@@ -68,7 +77,7 @@ class RtOutput:
 class RtContext:
     jobs: list[RtJob]
     buffers: list[RtBuffer]
-    plant_reads: list[str]  # "buffer, member, -1" of every module, for the command and the trace
+    plant_reads: list[RtRead]  # every module's buffer, for the command and the trace
     plant_copies: list[str]
     plant_writes: list[str]  # the buffers the plant's object goes to (the modules reading it)
     plant_fifo_priority: int
@@ -166,7 +175,7 @@ def _module_reads(task: ir.RobotTask, buffers: _Buffers, plant_i: int) -> None:
         reader = index.get(dst, plant_i)
         b = buffers.get(src, reader)
         wait = src in index and index[src] < reader  # an earlier producer: its first value is awaited
-        read = f"{b.name}, V.{src}, {buffers.all.index(b) if wait else -1}"
+        read = RtRead(b.name, f"V.{src}", buffers.all.index(b) if wait else -1)
         if reader != plant_i:
             j = jobs[reader]
             if read not in j.reads:
@@ -183,7 +192,7 @@ def realtime_context(task: ir.RobotTask, ctx: TaskContext) -> RtContext:
     buffers = _Buffers({m.var: m.cpp_class for m in ctx.modules}, jobs)
     plant_i = len(jobs)
     # the plant reads every module: the command, and the trace's columns
-    plant_reads = [f"{buffers.get(j.var, plant_i).name}, V.{j.var}, -1" for j in jobs]
+    plant_reads = [RtRead(buffers.get(j.var, plant_i).name, f"V.{j.var}") for j in jobs]
     _module_reads(task, buffers, plant_i)
     plant_copies = [_copy(c) for c in task.connections if c.sync != "event" and c.dst_module == plant.name]
     bits = _bits(task, ctx, jobs)
