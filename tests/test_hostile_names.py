@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -58,7 +59,7 @@ def test_sinks_escape_everything() -> None:
         for sink in (names.cpp_comment, names.make_comment):
             out = sink(text)
             assert out.isprintable() and "\n" not in out and not out.endswith("\\")
-            assert "\\" not in out.replace("\\x", "")  # every backslash starts an escape
+            assert _comment_readback(text, out)  # every backslash starts an escape that reads back
         lit = names.c_string(text)
         assert lit.isprintable() and lit.startswith('"') and '"' not in lit[1:-1].replace('\\"', "")
         assert json.loads(names.json_string(text)) == text
@@ -149,9 +150,19 @@ PIECES = {"newline": "\n", "`$(...)`": "$(error PWNED)", "`\"`": '"', "`\\`": "\
           "`&`": "&", "`$\\frac$`": "$\\frac$"}
 
 
+COMMENT_ESCAPE = re.compile(r"\\x([0-9a-f]{2})|\\u([0-9a-f]{4})|\\U([0-9a-f]{8})")
+
+
 def _one_line(out: str) -> bool:
-    """Printable, one line, every backslash the start of a `\\xNN` (no splice, no continuation)."""
-    return out.isprintable() and not out.endswith("\\") and "\\" not in out.replace("\\x", "")
+    """Printable, one line, every backslash the start of a fixed-width `\\xNN`, `\\uNNNN` or
+    `\\UNNNNNNNN` (no splice, no continuation)."""
+    return out.isprintable() and not out.endswith("\\") and "\\" not in COMMENT_ESCAPE.sub("", out)
+
+
+def _comment_readback(text: str, out: str) -> bool:
+    """A comment sink's output: one line, and its escapes decode back to exactly the input (a
+    variable-width escape such as `\\x202e` would read back as a space and `2e`)."""
+    return _one_line(out) and COMMENT_ESCAPE.sub(lambda m: chr(int(next(g for g in m.groups() if g), 16)), out) == text
 
 
 def _c_literal(out: str) -> bool:
@@ -185,9 +196,9 @@ def _sinks() -> list[tuple[str, str, Any, Any, str]]:
     from orc.plot.graph import _html
     from orc.plot.mpl import figure_text
     return [
-        ("C++ `//` comment", "`names.cpp_comment`", names.cpp_comment, lambda t, o: _one_line(o),
-         "printable, one line, no `\\` but `\\xNN`"),
-        ("Makefile `#` comment", "`names.make_comment`", names.make_comment, lambda t, o: _one_line(o),
+        ("C++ `//` comment", "`names.cpp_comment`", names.cpp_comment, _comment_readback,
+         "printable, one line, no `\\` but a fixed-width `\\xNN`/`\\uNNNN`/`\\UNNNNNNNN`; decodes back to the input"),
+        ("Makefile `#` comment", "`names.make_comment`", names.make_comment, _comment_readback,
          "the same (no continuation; `$` is inert in a comment)"),
         ("C++ string literal", "`names.c_string`", names.c_string,
          lambda t, o: _c_literal(o) and _c_bytes(o) == t.encode("utf-8"),

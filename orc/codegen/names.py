@@ -90,8 +90,14 @@ def boolean(b: bool) -> str:
 
 def comment_text(text: str) -> str:
     """Text for a one-line comment: no line break, control character or backslash survives
-    (each becomes `\\xNN`, so the text cannot end the comment or splice the next line)."""
-    return "".join(c if c.isprintable() and c != "\\" else f"\\x{ord(c):02x}" for c in text)
+    (each becomes Python's escape of it, `\\xNN`, `\\uNNNN` or `\\UNNNNNNNN`: fixed width, so
+    the text cannot end the comment or splice the next line and reads back unambiguously)."""
+    return "".join(c if c.isprintable() and c != "\\" else _escape(c) for c in text)
+
+
+def _escape(c: str) -> str:
+    code = ord(c)
+    return f"\\x{code:02x}" if code < 0x100 else f"\\u{code:04x}" if code < 0x10000 else f"\\U{code:08x}"
 
 
 def cpp_comment(text: str) -> str:
