@@ -30,8 +30,12 @@ def _rows(path: Path) -> list[dict[str, str]]:
 
 
 @pytest.fixture(scope="module")
-def run(tmp_path_factory: pytest.TempPathFactory) -> tuple[dict[str, Any], list[dict[str, str]], str]:
-    out = tmp_path_factory.mktemp("rt") / "run"
+def out(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    return tmp_path_factory.mktemp("rt") / "run"
+
+
+@pytest.fixture(scope="module")
+def run(out: Path) -> tuple[dict[str, Any], list[dict[str, str]], str]:
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
     proc = subprocess.run([sys.executable, "-m", "orc", "run", str(SPEC), "--realtime", "--duration", "3.5",
                            "-o", str(out), "--quiet"], capture_output=True, text=True, env=env, timeout=600, cwd=ROOT)
@@ -114,3 +118,36 @@ def test_a_bad_duration_is_an_error_before_anything_is_built(tmp_path: Path, dur
                            "-o", str(tmp_path / "out")], capture_output=True, text=True, env=env, timeout=120, cwd=ROOT)
     assert proc.returncode == 1 and proc.stderr.startswith("orc: error: --duration:"), proc.stderr
     assert not (tmp_path / "out").exists()
+
+
+def test_a_trace_past_its_size_limit_is_refused_before_the_build(tmp_path: Path) -> None:
+    """ORC_MAX_TRACE_BYTES bounds the real-time trace as it bounds `orc run`'s, over the
+    `--duration` (shoulder 2's trace: 43 numbers a row every 10 ms, at most 1.5 kB a row)."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "ORC_MAX_TRACE_BYTES": "100000"}
+    proc = subprocess.run([sys.executable, "-m", "orc", "run", str(SPEC), "--realtime", "--duration", "2.5",
+                           "-o", str(tmp_path / "r")], capture_output=True, text=True, env=env, timeout=120, cwd=ROOT)
+    assert proc.returncode == 1, proc.stderr
+    assert "orc: error: the trace of this run could take" in proc.stderr and "(251 rows of 43 numbers, to t = 2.5 s)" in proc.stderr
+    assert "built" not in proc.stderr and "reusing" not in proc.stderr and not (tmp_path / "r").exists()
+
+
+def test_the_binary_keeps_its_trace_under_max_trace_bytes(run: tuple[dict[str, Any], list[dict[str, str]], str],
+                                                         out: Path, tmp_path: Path) -> None:
+    """The built real-time simulator run by hand with --max-trace-bytes: the rows after the one
+    that crossed the cap are not written, and summary.json's trace_rows counts the rows kept."""
+    from orc.sim.build import build
+    from orc.sim.realtime import realtime_files, realtime_toolchain
+
+    binary, cached = build(realtime_files(compile_file(str(SPEC))), tc=realtime_toolchain(), progress=False)
+    assert cached  # the module's run built it
+    cap = 20000
+    proc = subprocess.run([str(binary), "--trace", str(tmp_path / "t.csv"), "--summary", str(tmp_path / "s.json"),
+                           "--params", str(out / "params.txt"), "--t-max", "1.0", "--quiet", "--max-trace-bytes", str(cap)],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    lines = (tmp_path / "t.csv").read_text().splitlines(keepends=True)
+    written = sum(len(x) for x in lines)
+    assert cap < written <= cap + max(len(x) for x in lines)  # stopped at the row that crossed it
+    assert sum(len(x) for x in lines[:-1]) <= cap
+    assert json.loads((tmp_path / "s.json").read_text())["trace_rows"] == len(lines) - 1 < 101
+    assert "of 101 rows written" in proc.stderr

@@ -18,8 +18,8 @@ from ..codegen.realtime import realtime_context
 from ..codegen.render import _env
 from ..compile_cli import compile_args, error, spec_stem
 from ..compiler import Compilation
-from .bounds import sim_arguments
-from .build import BuildError, build, toolchain
+from .bounds import sim_arguments, trace_too_large
+from .build import BuildError, Toolchain, build, toolchain
 from .outcome import EXIT_BUILD, FailOnError, end_line, exit_code, parse_fail_on
 from .run import RunError, read_description, simulate, summary_table
 
@@ -31,6 +31,11 @@ def realtime_files(compiled: Compilation) -> dict[str, str]:
     text = _env().get_template("task/realtime.cpp.j2").render(**vars(ctx), rt=realtime_context(compiled.task, ctx))
     files["task.cpp"] = text
     return files
+
+
+def realtime_toolchain() -> Toolchain:
+    """The simulators' toolchain with -pthread (and the user's LDFLAGS)."""
+    return toolchain("-pthread", (os.environ.get("LDFLAGS", "") + " -pthread").strip())
 
 
 def jitter_table(summary: dict[str, Any]) -> str:
@@ -54,13 +59,15 @@ def cmd_run_realtime(args: argparse.Namespace) -> int:
     compiled = compile_args(args)
     if isinstance(compiled, int):
         return compiled
+    too_large = trace_too_large(compiled.context, None if duration is None else round(duration * 1e6))
+    if too_large:
+        return error(too_large)
     extra = sim_arguments(getattr(args, "inject", None), compiled)  # checked before the build
     if isinstance(extra, int):
         return extra
     out = Path(args.output or Path("runs") / (spec_stem(args.file) + "_rt"))
-    ld = (os.environ.get("LDFLAGS", "") + " -pthread").strip()
     try:
-        binary, cached = build(realtime_files(compiled), tc=toolchain("-pthread", ld), progress=not args.quiet)
+        binary, cached = build(realtime_files(compiled), tc=realtime_toolchain(), progress=not args.quiet)
     except BuildError as err:
         print(str(err), file=sys.stderr)
         error(f"the real-time target of '{args.file}' did not build (output above)")
