@@ -71,23 +71,34 @@ def sort_key(d: Diagnostic) -> tuple[str, int, int]:
     return (d.span.path, d.span.line, d.span.col)
 
 
+MAX_SPAN_LINES = 3  # a span over more lines shows its first three
+
+
 def render(d: Diagnostic, sources: dict[str, SourceFile]) -> str:
     """`path:line:col: severity: message`, then the source line and a caret under the span."""
     out = [f"{term(str(d.span))}: {d.severity.value}: {term(d.message)}"]
     src = sources.get(d.span.path)
-    if src is not None and d.span.line >= 1:
-        text = src.line_text(d.span.line).expandtabs(1)
-        if d.span.line <= len(src.lines):
-            width = (d.span.end_col - d.span.col) if d.span.end_line == d.span.line else len(text) - d.span.col + 1
-            width = max(1, width)
-            before = term(text[:d.span.col - 1])  # escapes widen the text: the caret follows
-            under = term(text[d.span.col - 1:d.span.col - 1 + width])
-            gutter = f"{d.span.line:5d} | "
-            out.append(gutter + term(text))
-            out.append(" " * (len(gutter) - 2) + "| " + " " * len(before) + "^" * max(1, len(under)))
+    if src is not None and 1 <= d.span.line <= len(src.lines):
+        last = min(d.span.end_line, d.span.line + MAX_SPAN_LINES - 1, len(src.lines))
+        for line in range(d.span.line, max(last, d.span.line) + 1):
+            text = src.line_text(line).expandtabs(1)
+            col = d.span.col if line == d.span.line else len(text) - len(text.lstrip()) + 1  # from its first non-blank
+            end = d.span.end_col if line == d.span.end_line else len(text) + 1
+            out.extend(_caret_lines(line, text, col, end, first=line == d.span.line))
     for n in d.notes:
         out.append(render(n, sources))
     return "\n".join(out)
+
+
+def _caret_lines(line: int, text: str, col: int, end_col: int, first: bool) -> list[str]:
+    """One source line and the carets under columns [col, end_col) of it (at least one caret
+    on the span's first line; none under an empty rest of a later line)."""
+    before = term(text[:col - 1])  # escapes widen the text: the caret follows
+    under = term(text[col - 1:max(end_col, col + 1 if first else col) - 1])
+    gutter = f"{line:5d} | "
+    if not under and not first:
+        return [gutter + term(text)]
+    return [gutter + term(text), " " * (len(gutter) - 2) + "| " + " " * len(before) + "^" * max(1, len(under))]
 
 
 def render_all(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> str:

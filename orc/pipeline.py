@@ -20,7 +20,7 @@ from .loader import Loaded, load, project_root, read_source
 from .parser import _lark, parse
 from .procedure.stages import check_procedure_automata, dump_procedures
 from .project.settings import settings_of
-from .source import SourceFile, Span
+from .source import SourceFile, Span, blanked
 from .to_ast import value_to_ast
 
 
@@ -37,7 +37,7 @@ def parse_set(text: str, index: int, sink: DiagnosticSink,
         sink.error(whole, "expected MODULE.PARAM=VALUE")
         return None
     offset = len(target) + 1
-    value_src = SourceFile(path, " " * offset + value_text)
+    value_src = SourceFile(path, blanked(text[:offset]) + value_text)
     try:
         value = value_to_ast(parse(value_src, start="set_value"), value_src)
     except CompileError as err:

@@ -25,6 +25,12 @@ class Span:
 NO_SPAN = Span("<builtin>", 0, 0, 0, 0)
 
 
+def blanked(text: str) -> str:
+    """`text` with every character but its line breaks replaced by a space: put before a part of
+    a text parsed alone, it keeps the part's lines and columns those of the whole."""
+    return "".join(c if c == "\n" else " " for c in text)
+
+
 @dataclass(frozen=True, slots=True)
 class SourceFile:
     """The text of one file, with the path as the user gave it (never made absolute)."""
@@ -40,6 +46,22 @@ class SourceFile:
         if 1 <= line <= len(self.lines):
             return self.lines[line - 1].rstrip("\r")
         return ""
+
+    def span_at(self, start: int, end: int) -> Span:
+        """The span of text[start:end] (0-based character offsets; at least one character), its
+        line and column counted as the renderer counts them: a command-line value holding a line
+        break is shown at the right line."""
+        return Span(self.path, *self._position(start), *self._position(max(end, start + 1)))
+
+    def offset(self, line: int, col: int) -> int:
+        """The 0-based character offset of (line, col), the inverse of span_at's positions."""
+        starts = [0, *(k + 1 for k, c in enumerate(self.text) if c == "\n")]
+        return starts[min(max(line, 1), len(starts)) - 1] + col - 1
+
+    def _position(self, offset: int) -> tuple[int, int]:
+        offset = max(0, offset)
+        line_start = self.text.rfind("\n", 0, offset) + 1
+        return self.text.count("\n", 0, offset) + 1, offset - line_start + 1
 
     def span_of(self, meta: object) -> Span:
         """Span from a lark node or token's position attributes."""

@@ -53,8 +53,9 @@ class Injection:
         return f"{self.kind}:{self.target}:{self.from_us}:{self.to_us}"
 
 
-def _span(col: int, end: int, source: str = SOURCE) -> Span:
-    return Span(source, 1, col + 1, 1, max(end, col + 1) + 1)
+def _span(col: int, end: int, src: SourceFile) -> Span:
+    """text[col:end] of the option's text `src` (0-based offsets)."""
+    return src.span_at(col, end)
 
 
 def parse_injections(texts: list[str], ctx: TaskContext, sink: DiagnosticSink,
@@ -65,7 +66,7 @@ def parse_injections(texts: list[str], ctx: TaskContext, sink: DiagnosticSink,
     if len(texts) > MAX_INJECTIONS:  # the simulator holds MAX_INJECTIONS (fixed-size storage)
         extra = names[MAX_INJECTIONS]
         sources[extra] = SourceFile(extra, texts[MAX_INJECTIONS])
-        sink.error(_span(0, len(texts[MAX_INJECTIONS]), extra),
+        sink.error(_span(0, len(texts[MAX_INJECTIONS]), sources[extra]),
                    f"at most {MAX_INJECTIONS} --inject per run (here {len(texts)})")
         return None
     parsed = [parse_injection(t, ctx, sink, sources, n) for t, n in zip(texts, names)]
@@ -76,7 +77,7 @@ def parse_injections(texts: list[str], ctx: TaskContext, sink: DiagnosticSink,
         for earlier in done[:k]:
             clash = _clash(earlier, later)
             if clash:
-                whole = [_span(0, len(sources[i.source].text), i.source) for i in (later, earlier)]
+                whole = [_span(0, len(sources[i.source].text), sources[i.source]) for i in (later, earlier)]
                 sink.error(whole[0], clash, sink.note(whole[1], "the other one"))
     return None if sink.has_errors else done
 
@@ -100,30 +101,30 @@ def parse_injection(text: str, ctx: TaskContext, sink: DiagnosticSink,
                     sources: dict[str, SourceFile], source: str = SOURCE) -> Injection | None:
     """The injection `text` asks for in the task of `ctx`, or None after diagnostics (pointing
     into the text, as the file `source`)."""
-    sources[source] = SourceFile(source, text)
+    src = sources[source] = SourceFile(source, text)
     what, at, when = text.partition("@")
     kind, _, rest = what.partition(":")
     if kind not in KINDS:
-        sink.error(_span(0, len(kind), source), f"unknown fault '{kind}', expected one of {', '.join(KINDS)} "
+        sink.error(_span(0, len(kind), src), f"unknown fault '{kind}', expected one of {', '.join(KINDS)} "
                                         "(KIND:TARGET@WHEN, e.g. nan:TF.e@1.2s)")
         return None
     if not at:
-        sink.error(_span(0, len(text), source), f"'{kind}' needs an instant: {kind}:...@1.2s or @1.0s..1.1s")
+        sink.error(_span(0, len(text), src), f"'{kind}' needs an instant: {kind}:...@1.2s or @1.0s..1.1s")
         return None
-    times = _when(when, len(what) + 1, sink, source)
+    times = _when(when, len(what) + 1, sink, src)
     head = len(kind) + 1
     if kind == "torque_pulse":
-        target = _pulse(rest, head, ctx, sink, source)
+        target = _pulse(rest, head, ctx, sink, src)
     else:
-        target = _port(rest, head, kind, ctx, sink, source)
+        target = _port(rest, head, kind, ctx, sink, src)
     if times is None or target is None:
         return None
     if kind == "torque_pulse" and times[1] < 0:
-        sink.error(_span(len(what) + 1, len(text), source), "a torque pulse lasts an interval: @1.0s..1.1s")
+        sink.error(_span(len(what) + 1, len(text), src), "a torque pulse lasts an interval: @1.0s..1.1s")
         return None
     period, offset, who = _acting(kind, target[2], ctx)
     if times[1] >= 0 and _first_at(times[0], period, offset) >= times[1]:
-        sink.error(_span(len(what) + 1, len(text), source),
+        sink.error(_span(len(what) + 1, len(text), src),
                    f"no instant of the interval is one where {who} (every {period} us from {offset} us): "
                    "the fault would change nothing; widen it, or give one instant")
         return None
@@ -149,21 +150,21 @@ def _first_at(t_us: int, period_us: int, offset_us: int) -> int:
     return offset_us + max(0, -(-(t_us - offset_us) // period_us)) * period_us
 
 
-def _when(text: str, col: int, sink: DiagnosticSink, source: str) -> tuple[int, int] | None:
+def _when(text: str, col: int, sink: DiagnosticSink, src: SourceFile) -> tuple[int, int] | None:
     m = _WHEN.match(text)
     if not m:
-        sink.error(_span(col, col + len(text), source), f"'{text}' is not an instant or an interval "
+        sink.error(_span(col, col + len(text), src), f"'{text}' is not an instant or an interval "
                                                "(1.2s, 1.0s..1.1s; units us, ms, s)")
         return None
     start = float(m.group(1)) * _TIME_UNITS[m.group(2)]
     end = float(m.group(3)) * _TIME_UNITS[m.group(4)] if m.group(3) else None
     if not 0 <= start <= 1e9 or (end is not None and not start < end <= 1e9):
-        sink.error(_span(col, col + len(text), source), "the instants must satisfy 0 <= FROM < TO <= 1e9 s")
+        sink.error(_span(col, col + len(text), src), "the instants must satisfy 0 <= FROM < TO <= 1e9 s")
         return None
     return int(round(start * 1e6)), (int(round(end * 1e6)) if end is not None else -1)
 
 
-def _port(text: str, col: int, kind: str, ctx: TaskContext, sink: DiagnosticSink, source: str
+def _port(text: str, col: int, kind: str, ctx: TaskContext, sink: DiagnosticSink, src: SourceFile
           ) -> tuple[int, float, str] | None:
     """nan: any guarded output port `M.p`; sensor_dropout: a plant output (`q` or `PR.q`)."""
     plant = ctx.plant.name
@@ -173,25 +174,25 @@ def _port(text: str, col: int, kind: str, ctx: TaskContext, sink: DiagnosticSink
     allowed = [n for n in index if kind == "nan" or n.startswith(plant + ".")]
     if name not in allowed:
         which = "a numeric output port" if kind == "nan" else f"an output port of the plant '{plant}'"
-        sink.error(_span(col, col + len(text), source), f"'{text}' is not {which}; one of: {', '.join(allowed)}")
+        sink.error(_span(col, col + len(text), src), f"'{text}' is not {which}; one of: {', '.join(allowed)}")
         return None
     return index[name], 0.0, name
 
 
-def _pulse(text: str, col: int, ctx: TaskContext, sink: DiagnosticSink, source: str
+def _pulse(text: str, col: int, ctx: TaskContext, sink: DiagnosticSink, src: SourceFile
            ) -> tuple[int, float, str] | None:
     joint, colon, amount = text.partition(":")
     n = int(ctx.robot["nq"])
     if not (joint.isascii() and joint.isdigit() and 1 <= int(joint) <= n):
-        sink.error(_span(col, col + len(joint), source), f"'{joint}' is not a joint: 1 to {n}")
+        sink.error(_span(col, col + len(joint), src), f"'{joint}' is not a joint: 1 to {n}")
         return None
     m = _AMOUNT.match(amount) if colon else None
     if m is None:
         at = col + len(joint) + 1
-        sink.error(_span(at, at + len(amount), source), f"'{amount}' is not a torque (50Nm, 50 N*m; N for a prismatic joint)")
+        sink.error(_span(at, at + len(amount), src), f"'{amount}' is not a torque (50Nm, 50 N*m; N for a prismatic joint)")
         return None
     value = float(m.group(1)) * _FORCE_UNITS[m.group(2)]
     if not abs(value) <= 1e9:
-        sink.error(_span(col, col + len(text), source), "the torque is out of range")
+        sink.error(_span(col, col + len(text), src), "the torque is out of range")
         return None
     return int(joint) - 1, value, f"joint {joint}"

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..diagnostics import Diagnostic, Severity, render
-from ..source import SourceFile, Span
+from ..source import SourceFile
 from .leaves import Value, index_text, interpolate, leaf, paths
 
 _TARGET = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_]*)\.([A-Za-z_][A-Za-z0-9_]*)((?:\s*\[\s*[0-9]+\s*\])*)\s*$")
@@ -53,9 +53,8 @@ class Option:
 
     def diagnostic(self, start: int, end: int, message: str) -> Located:
         """An error under text[start:end] (0-based offsets), rendered with the option's line."""
-        end = max(end, start + 1)
-        d = Diagnostic(Severity.ERROR, Span(self.path, 1, start + 1, 1, end + 1), message)
-        return Located(render(d, {self.path: SourceFile(self.path, self.text)}))
+        src = SourceFile(self.path, self.text)
+        return Located(render(Diagnostic(Severity.ERROR, src.span_at(start, end), message), {self.path: src}))
 
 
 @dataclass(frozen=True)

@@ -19,7 +19,7 @@ from typing import Any
 
 from ..diagnostics import CompileError, DiagnosticSink
 from ..parser import parse
-from ..source import SourceFile
+from ..source import SourceFile, blanked
 from ..to_ast import value_to_ast
 from ..units import parse_unit_string
 from ..values import Q, fold
@@ -89,14 +89,15 @@ def parse_perturb(text: str, number: int) -> PerturbText:
 def _fold(p: PerturbText) -> tuple[Q | None, list[str]]:
     """The spread's text folded (units to SI), its diagnostics mapped into the option."""
     opt, piece = p.option, p.spread
-    src = SourceFile(opt.path, " " * piece.start + piece.text)
+    src = SourceFile(opt.path, blanked(opt.text[:piece.start]) + piece.text)
     sink = DiagnosticSink()
     try:
         q = fold(value_to_ast(parse(src, start="set_value"), src), {}, sink)
     except CompileError as err:
         sink.extend(err.diagnostics)
         q = None
-    problems: list[str] = [opt.diagnostic(d.span.col - 1, d.span.end_col - 1, d.message) for d in sink.items]
+    problems: list[str] = [opt.diagnostic(src.offset(d.span.line, d.span.col), src.offset(d.span.end_line, d.span.end_col),
+                                          d.message) for d in sink.items]
     return (q if not problems else None), problems
 
 
