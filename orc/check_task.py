@@ -112,6 +112,7 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
     handled = {e.event.name for e in items if isinstance(e, ast.ExceptionDecl)}  # even failed ones
     exceptions += default_handlers(faults, handled, decl.span)
     handled |= set(faults)
+    handled |= {f"{c.src_module}.{c.src_port}" for c in connections if c.sync == "event"}  # read by a module
     warn_unhandled(events, pre + post + tuple(sorted(handled)), behaviors, sink)
     if len(behaviors) > 1:
         sink.error(behaviors[1].span, "a robot task has at most one 'behavior' block")

@@ -17,6 +17,7 @@ from ..check_bounds import run_end_us
 from ..classes import COLUMN_GROUPS, Column, Contribution, Metric, unit_of
 from ..classes.base import joint_unit
 from . import atr, faults, names, runtime_params
+from .event_links import event_links, posts, takes
 from .model import (
     EventHook,
     MetricContext,
@@ -81,7 +82,7 @@ def _order(task: ir.RobotTask, plant: str) -> list[ir.Module]:
 def _copies(task: ir.RobotTask, dst: ir.Module) -> list[str]:
     return [f"S.{names.module_var(dst.name)}.{names.port_member('in', c.dst_port)} = "
             f"S.{names.module_var(c.src_module)}.{names.port_member('out', c.src_port)};"
-            for c in task.connections if c.dst_module == dst.name and c.sync != "event"]
+            for c in task.connections if c.dst_module == dst.name and c.sync != "event"] + takes(task, dst.name)
 
 
 def _event_hooks(task: ir.RobotTask, m: ir.Module, mc: ModuleContext,
@@ -94,7 +95,7 @@ def _event_hooks(task: ir.RobotTask, m: ir.Module, mc: ModuleContext,
         port = ev.name.split(".", 1)[1] if ev.name.startswith(m.name + ".") else None
         if port and port in mc.io:
             out.append(EventHook(f"S.{mc.var}.{mc.io[port]}", names.ident(ev.ident, "event"),
-                                 names.event_text(ev.name), event_index[ev.name]))
+                                 names.event_text(ev.name), event_index[ev.name], posts(task, m.name, port)))
     return out
 
 
@@ -243,7 +244,8 @@ def build_context(task: ir.RobotTask, timed: bool = False) -> TaskContext:
                        for e in task.preconditions],
         extra_files=extra,
         timed=timed_context(task, steps, mods, event_index) if timed else None,
-        faults=faults.fault_context(task, mods, plant, ports, event_index, faults.event_chars(events, outputs)))
+        faults=faults.fault_context(task, mods, plant, ports, event_index, faults.event_chars(events, outputs)),
+        event_links=len(event_links(task)))
 
 
 def dump_context(task: ir.RobotTask) -> str:

@@ -75,6 +75,7 @@ class EventHook:
     ident: str
     name: str
     index: int  # position in TaskContext.event_names (first-instant table)
+    posts: tuple[str, ...] = ()  # when it fires: posts to the event connections it writes (event_links.py)
 
 
 @dataclass
@@ -150,6 +151,7 @@ class TaskContext:
     atr_after: list[str] = field(default_factory=list)  # and after
     timed: Any = None  # orc/codegen/timed.py TimedContext: the timed simulation, else None
     faults: dict[str, Any] = field(default_factory=dict)  # orc/codegen/faults.py fault_context
+    event_links: int = 0  # module-to-module event connections: latches (orc/codegen/event_links.py)
 
 
 def to_json(ctx: TaskContext) -> str:
@@ -158,6 +160,8 @@ def to_json(ctx: TaskContext) -> str:
     for key in ("loop_decls", "step_t_act", "atr_before", "atr_after"):  # a procedure's only
         if not data[key]:
             data.pop(key)
+    if not data["event_links"]:
+        data.pop("event_links")  # a task without event connections: its context as before
     if data["timed"] is None:
         data.pop("timed")  # the logical-time simulation: its context as before
     return json.dumps(data, indent=1, sort_keys=True) + "\n"

@@ -29,6 +29,7 @@ from ..check_faults import NAN
 from ..timing.events import DEADLINE_SUFFIX
 from ..timing.taskset import task_set
 from . import faults, names
+from .event_links import takes
 from .model import EventHook, Step, TaskContext
 
 
@@ -194,6 +195,8 @@ def realtime_context(task: ir.RobotTask, ctx: TaskContext) -> RtContext:
     # the plant reads every module: the command, and the trace's columns
     plant_reads = [RtRead(buffers.get(j.var, plant_i).name, f"V.{j.var}") for j in jobs]
     _module_reads(task, buffers, plant_i)
+    for j in jobs:
+        j.copies += takes(task, j.name)  # the event connections' latches (orc/codegen/event_links.py)
     plant_copies = [_copy(c) for c in task.connections if c.sync != "event" and c.dst_module == plant.name]
     bits = _bits(task, ctx, jobs)
     nan = _nan_bits(task, ctx, bits)

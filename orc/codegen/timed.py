@@ -15,6 +15,7 @@ from .. import ir
 from ..timing.events import DEADLINE_SUFFIX
 from ..timing.taskset import task_set
 from . import names
+from .event_links import takes
 from .model import ModuleContext, Step
 
 
@@ -57,7 +58,7 @@ def _source(task: ir.RobotTask, c: ir.Connection, plant: str) -> str:
 
 def _copies(task: ir.RobotTask, dst: str, plant: str) -> list[str]:
     return [f"S.{names.module_var(dst)}.{names.port_member('in', c.dst_port)} = {_source(task, c, plant)};"
-            for c in task.connections if c.dst_module == dst and c.sync != "event"]
+            for c in task.connections if c.dst_module == dst and c.sync != "event"] + takes(task, dst)
 
 
 def _published(task: ir.RobotTask, mods: dict[str, ModuleContext], plant: str) -> list[PublishedStruct]:

@@ -178,4 +178,13 @@ void run_periodic(Micros t0_us, Micros period_us, Micros offset_us, Micros end_u
 /// SCHED_FIFO priorities from ranks (0 first): the plant above every module, then by rank.
 constexpr int fifo_priority(int rank, int modules) noexcept { return 10 + (modules - rank); }
 
+/// orc::EventLinks shared by threads: the writer's thread posts latch k (release), the reader's
+/// takes it (acquire: what the writer wrote before the post is visible), each exactly once.
+template <int N>
+struct AtomicEventLinks {
+  std::array<std::atomic<bool>, N> pending{};
+  void post(int k) noexcept { pending[static_cast<std::size_t>(k)].store(true, std::memory_order_release); }
+  bool take(int k) noexcept { return pending[static_cast<std::size_t>(k)].exchange(false, std::memory_order_acq_rel); }
+};
+
 }  // namespace orc::rt

@@ -156,4 +156,18 @@ inline void brake_torque(const typename Robot::Vec& q, const typename Robot::Vec
   tau.noalias() += M * qdd;
 }
 
+/// The latches of a task's module-to-module `event` connections (orc/codegen/event_links.py):
+/// the writer's event posts latch k, the reader's next job takes it (true once, then false
+/// until the next post; several posts before that job are one event).
+template <int N>
+struct EventLinks {
+  std::array<bool, N> pending{};
+  void post(int k) noexcept { pending[static_cast<std::size_t>(k)] = true; }
+  bool take(int k) noexcept {
+    const bool posted = pending[static_cast<std::size_t>(k)];
+    pending[static_cast<std::size_t>(k)] = false;
+    return posted;
+  }
+};
+
 }  // namespace orc
