@@ -88,6 +88,9 @@ class RtContext:
     stop_bits: dict[int, int] = field(default_factory=dict)  # thread -> its NaN bits handled by a T3: held back
 
 
+MAX_EVENT_BITS = 64  # a thread's events travel as one std::uint64_t mask (realtime.cpp.j2 EventMask)
+
+
 def _bits(task: ir.RobotTask, ctx: TaskContext, jobs: list[RtJob]) -> dict[int, list[tuple[int, Any]]]:
     """The events of each thread, numbered: a module's (its observers', its guards', then its
     deadline miss when the task names it, raised by the thread's loop: no condition), then the
@@ -103,6 +106,12 @@ def _bits(task: ir.RobotTask, ctx: TaskContext, jobs: list[RtJob]) -> dict[int, 
                                    index[names.event_text(ev.name)]))
         bits[j.index] = list(enumerate(hooks))
     bits[len(jobs)] = list(enumerate(ctx.faults.get("instant", [])))
+    for t, numbered in bits.items():
+        if len(numbered) > MAX_EVENT_BITS:
+            who = f"module '{jobs[t].name}'" if t < len(jobs) else f"the plant '{ctx.plant.name}'"
+            raise names.CodegenError(f"{who} raises {len(numbered)} events (its observers', its guards' and its "
+                                     f"deadline miss): the real-time target carries at most {MAX_EVENT_BITS} "
+                                     "a thread; split the module")
     return bits
 
 

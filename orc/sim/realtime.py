@@ -14,6 +14,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from ..codegen.names import CodegenError
 from ..codegen.realtime import realtime_context
 from ..codegen.render import _env
 from ..compile_cli import compile_args, error, spec_stem
@@ -67,7 +68,11 @@ def cmd_run_realtime(args: argparse.Namespace) -> int:
         return extra
     out = Path(args.output or Path("runs") / (spec_stem(args.file) + "_rt"))
     try:
-        binary, cached = build(realtime_files(compiled), tc=realtime_toolchain(), progress=not args.quiet)
+        files = realtime_files(compiled)
+    except CodegenError as err:
+        return error(str(err))
+    try:
+        binary, cached = build(files, tc=realtime_toolchain(), progress=not args.quiet)
     except BuildError as err:
         print(str(err), file=sys.stderr)
         error(f"the real-time target of '{args.file}' did not build (output above)")
