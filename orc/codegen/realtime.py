@@ -27,7 +27,7 @@ from typing import Any
 from .. import ir
 from ..check_faults import NAN
 from ..timing.events import DEADLINE_SUFFIX
-from ..timing.taskset import task_set
+from ..timing.taskset import processors, task_set
 from . import faults, names
 from .event_links import takes
 from .model import EventHook, Step, TaskContext
@@ -65,6 +65,7 @@ class RtJob:
     copies: list[str] = field(default_factory=list)
     commands: list[tuple[int, str]] = field(default_factory=list)  # (id, statement) it runs
     miss_bit: int = -1  # the bit of its `M.deadline_miss` event (-1: the task names none)
+    processor: int = 0  # its declared processor's index in `processors`: the CPU it is pinned to
 
 
 @dataclass
@@ -86,6 +87,7 @@ class RtContext:
     event_bits: dict[int, list[tuple[int, Any]]]  # thread (a job, the plant: len(jobs)) -> (bit, EventHook)
     nan_bits: dict[int, int]  # thread -> mask of its bits that are NaN guards (orc_nan): `nan_port`
     stop_bits: dict[int, int] = field(default_factory=dict)  # thread -> its NaN bits handled by a T3: held back
+    processors: list[str] = field(default_factory=list)  # C string literals of the declared processors
 
 
 MAX_EVENT_BITS = 64  # a thread's events travel as one std::uint64_t mask (realtime.cpp.j2 EventMask)
@@ -196,9 +198,10 @@ def _module_reads(task: ir.RobotTask, buffers: _Buffers, plant_i: int) -> None:
 def realtime_context(task: ir.RobotTask, ctx: TaskContext) -> RtContext:
     steps: list[Step] = ctx.steps
     plant = ctx.plant
-    ranks = {rt.name: rt.rank for rt in task_set(task, [s.name for s in steps])}
-    jobs = [RtJob(i, s.name, s.var, s.period_us, s.offset_us, 10 + len(steps) - ranks[s.name])
-            for i, s in enumerate(steps)]
+    rts = {rt.name: rt for rt in task_set(task, [s.name for s in steps])}
+    procs = processors(task)
+    jobs = [RtJob(i, s.name, s.var, s.period_us, s.offset_us, 10 + len(steps) - rts[s.name].rank,
+                  processor=procs.index(rts[s.name].processor)) for i, s in enumerate(steps)]
     buffers = _Buffers({m.var: m.cpp_class for m in ctx.modules}, jobs)
     plant_i = len(jobs)
     # the plant reads every module: the command, and the trace's columns
@@ -211,4 +214,5 @@ def realtime_context(task: ir.RobotTask, ctx: TaskContext) -> RtContext:
     nan = _nan_bits(task, ctx, bits)
     plant_writes = [b.name for b in buffers.all if b.writer == plant.var]
     return RtContext(jobs, buffers.all, plant_reads, plant_copies, plant_writes, 11 + len(steps),
-                     _outputs(ctx, buffers.index, jobs), bits, nan, _stop_bits(task, ctx, bits, nan))
+                     _outputs(ctx, buffers.index, jobs), bits, nan, _stop_bits(task, ctx, bits, nan),
+                     [names.c_string(p) for p in procs])

@@ -39,6 +39,15 @@ def realtime_toolchain() -> Toolchain:
     return toolchain("-pthread", (os.environ.get("LDFLAGS", "") + " -pthread").strip())
 
 
+def processor_line(summary: dict[str, Any]) -> str:
+    """Where the module threads ran: each declared processor and the CPU its threads were pinned to."""
+    placed = summary.get("processors", {})
+    cpus = {p["declared"]: p["cpu"] for p in placed.values()}
+    shown = ", ".join(f"{d} -> CPU {c}" if c >= 0 else f"{d} -> not pinned (refused)" for d, c in sorted(cpus.items()))
+    moved = sum(p["off_cpu_jobs"] for p in placed.values())
+    return f"  processors: {shown}" + (f"; {moved} jobs ran on another CPU" if moved else "")
+
+
 def jitter_table(summary: dict[str, Any]) -> str:
     """Release jitter (us: p50, p99, max) and deadline misses per thread."""
     jit, miss, skip = summary["release_jitter_us"], summary["deadline_misses"], summary["skipped_releases"]
@@ -90,6 +99,7 @@ def cmd_run_realtime(args: argparse.Namespace) -> int:
     if not args.quiet:
         print(summary_table(summary, read_description(out)))
         print(jitter_table(summary))
+        print(processor_line(summary))
         print(f"orc: wrote {out / 'trace.csv'} and {out / 'summary.json'}")
         print(f"orc: real-time run: {end_line(summary)}; events lost {summary['events_lost']}", file=sys.stderr)
     return _exit_code(summary, compiled, fail_on)

@@ -132,6 +132,31 @@ inline int start_thread(pthread_t& th, void* (*body)(void*), void* arg, int fifo
   return 0;
 }
 
+/// The CPUs this process may run on (sched_getaffinity), in increasing order; their count.
+inline int allowed_cpus(std::array<int, CPU_SETSIZE>& cpus) noexcept {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) return 0;
+  int n = 0;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &allowed)) cpus[static_cast<std::size_t>(n++)] = c;
+  return n;
+}
+
+/// Pins thread `th` to the CPU of the task's declared processor number `processor` (its index
+/// in `processors`): the processor-th allowed CPU, modulo their count (more declared processors
+/// than CPUs share them). Returns that CPU, or -1 when the system refuses.
+inline int pin_thread(pthread_t th, int processor) noexcept {
+  std::array<int, CPU_SETSIZE> cpus{};
+  const int n = allowed_cpus(cpus);
+  if (n == 0) return -1;
+  const int cpu = cpus[static_cast<std::size_t>(processor % n)];
+  cpu_set_t one;
+  CPU_ZERO(&one);
+  CPU_SET(cpu, &one);
+  return pthread_setaffinity_np(th, sizeof one, &one) == 0 ? cpu : -1;
+}
+
 /// Counts of one periodic thread: releases run; deadline misses (jobs completing after their
 /// next release, the implicit deadline); releases skipped because the job before them was still
 /// running (those before the end of the run); its lateness log.

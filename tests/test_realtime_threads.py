@@ -1,6 +1,6 @@
-"""The real-time target carries up to 64 events per thread (one std::uint64_t mask; it was 32
-bits, so a module raising a 33rd event failed to build or lost it), and refuses more with an
-`orc: error:` line before the build."""
+"""The real-time target's threads: each carries up to 64 events (one std::uint64_t mask; it was
+32 bits, so a module raising a 33rd event failed to build), more is an `orc: error:` line before
+the build; each module's thread is pinned to the CPU of its declared processor."""
 from __future__ import annotations
 
 import json
@@ -9,6 +9,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 from sim_runs import ROOT
 
 
@@ -40,6 +41,25 @@ def test_forty_events_of_one_module_all_arrive(tmp_path: Path) -> None:
     summary = json.loads((tmp_path / "r" / "summary.json").read_text())
     assert {k: summary["events"][f"e{k}"] for k in range(1, 41)} == {k: round(0.01 * k, 2) for k in range(1, 41)}
     assert summary["events_lost"] == 0 and summary["events_emitted"] == summary["events_received"]
+
+
+def test_threads_run_on_their_declared_processors(tmp_path: Path) -> None:
+    """processors cpu0, cpu1, cpu2 (TG on cpu1, KIN on cpu2): processor k is the k-th CPU this
+    process may use, modulo their count (on 2 CPUs cpu2 shares CPU 0 with cpu0)."""
+    spec = tmp_path / "cpus.rt"
+    spec.write_text(f'use "{ROOT}/specs/shoulder_2.rt";\n'
+                    "robot_task Many extends Shoulder2 {\n"
+                    "  timing { processors cpu0, cpu1, cpu2; TG: processor cpu1; KIN: processor cpu2; }\n}\n")
+    proc = _run(spec, tmp_path / "r")
+    assert proc.returncode == 6, proc.stderr
+    placed = json.loads((tmp_path / "r" / "summary.json").read_text())["processors"]
+    cpus = sorted(os.sched_getaffinity(0))
+    declared = {m: "cpu0" for m in placed} | {"TG": "cpu1", "KIN": "cpu2"}
+    assert {m: p["declared"] for m, p in placed.items()} == declared
+    if any(p["cpu"] < 0 for p in placed.values()):
+        pytest.skip("this system refuses pthread_setaffinity_np")
+    assert {m: p["cpu"] for m, p in placed.items()} == {m: cpus[int(d[3:]) % len(cpus)] for m, d in declared.items()}
+    assert all(p["off_cpu_jobs"] == 0 for p in placed.values())
 
 
 def test_more_than_sixty_four_is_an_error_before_the_build(tmp_path: Path) -> None:
