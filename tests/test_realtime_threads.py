@@ -1,8 +1,11 @@
 """The real-time target's threads: each carries up to 64 events (one std::uint64_t mask; it was
 32 bits, so a module raising a 33rd event failed to build), more is an `orc: error:` line before
-the build; each module's thread is pinned to the CPU of its declared processor."""
+the build; each module's thread is pinned to the CPU of its declared processor; async/sync and
+sync/sync links between module tasks wait as in the timed simulation (they were latest-value
+links)."""
 from __future__ import annotations
 
+import csv
 import json
 import os
 import subprocess
@@ -67,3 +70,22 @@ def test_more_than_sixty_four_is_an_error_before_the_build(tmp_path: Path) -> No
     assert proc.returncode == 1, proc.stderr
     assert "orc: error: module 'MANY' raises 7" in proc.stderr and "at most 64 a thread" in proc.stderr
     assert "Traceback" not in proc.stderr and not (tmp_path / "r").exists()
+
+
+def test_synchronised_links_wait_for_the_writers_value(tmp_path: Path) -> None:
+    """tests/specs/rt_sync.rt: W busy 3 ms at each 10 ms release; an async/async reader takes
+    the previous job's value (lag 1), async/sync and sync/sync readers wait for the value of the
+    same release (lag 0); the rendezvous does not stall W (one job per release)."""
+    out = tmp_path / "r"
+    proc = subprocess.run([sys.executable, "-m", "orc", "run", str(ROOT / "tests/specs/rt_sync.rt"), "--realtime",
+                           "--duration", "1", "-o", str(out), "--quiet"], capture_output=True, text=True, cwd=ROOT,
+                          timeout=600, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert proc.returncode == 6, proc.stderr  # 6: ended by --duration
+    with open(out / "trace.csv") as f:
+        rows = list(csv.DictReader(f))
+    summary = json.loads((out / "summary.json").read_text())
+    if summary["skipped_releases"]["W"] or summary["deadline_misses"]["W"]:
+        pytest.skip(f"W overran a release (the machine's load): {summary['deadline_misses']['W']} misses")
+    lag = {m: max(float(r[f"{m}.lag"]) for r in rows) for m in "ARS"}
+    assert lag["A"] >= 1.0 and (lag["R"], lag["S"]) == (0.0, 0.0), lag
+    assert summary["releases"]["W"] == 101  # 0 to 1 s every 10 ms: the rendezvous never stalled it

@@ -66,6 +66,8 @@ class RtJob:
     commands: list[tuple[int, str]] = field(default_factory=list)  # (id, statement) it runs
     miss_bit: int = -1  # the bit of its `M.deadline_miss` event (-1: the task names none)
     processor: int = 0  # its declared processor's index in `processors`: the CPU it is pinned to
+    awaits: list[str] = field(default_factory=list)  # buffers its job waits on for a new value (async/sync, sync/sync)
+    rendezvous: list[str] = field(default_factory=list)  # buffers whose last value its job waits to see taken (sync/sync)
 
 
 @dataclass
@@ -193,6 +195,20 @@ def _module_reads(task: ir.RobotTask, buffers: _Buffers, plant_i: int) -> None:
             if read not in j.reads:
                 j.reads.append(read)
             j.copies.append(_copy(c))
+            _synchronise(c.sync, b.name, j, jobs[index[src]] if src in index else None)
+
+
+def _synchronise(sync: str, buffer: str, reader: RtJob, writer: RtJob | None) -> None:
+    """async/sync: every job of the reader waits for a value the writer wrote since the reader
+    last read (docs/timing.md, the timed simulation's rule); sync/sync: also the writer's next
+    job waits until the reader has taken the previous value. The plant as the writer never
+    waits for anyone, and its readers take its latest sample (as in the timed simulation)."""
+    if writer is None or sync not in ("async/sync", "sync/sync"):
+        return
+    if buffer not in reader.awaits:
+        reader.awaits.append(buffer)
+    if sync == "sync/sync" and buffer not in writer.rendezvous:
+        writer.rendezvous.append(buffer)
 
 
 def realtime_context(task: ir.RobotTask, ctx: TaskContext) -> RtContext:

@@ -45,6 +45,8 @@ class TripleBuffer {
   void reset(const T& v) noexcept {  // before the threads start
     for (T& s : slot_) s = v;
   }
+  /// A value written and not yet read (the reader's async/sync wait; the writer's sync/sync one).
+  bool fresh() const noexcept { return (middle_.load(std::memory_order_acquire) & kFresh) != 0; }
 
  private:
   static constexpr unsigned char kFresh = 4, kIndex = 3;
@@ -53,6 +55,18 @@ class TripleBuffer {
   alignas(64) unsigned char back_ = 0;   // the writer's
   alignas(64) unsigned char front_ = 2;  // the reader's
 };
+
+/// Waits until ready() (polling every 20 us of sleep, so a thread of the same CPU can run) or
+/// until `stop`; returns ready(). A synchronised link's wait: bounded by the end of the run.
+template <class Ready>
+bool wait_until(const std::atomic<bool>& stop, Ready&& ready) noexcept {
+  const timespec pause{0, 20000};
+  while (!ready()) {
+    if (stop.load(std::memory_order_acquire)) return false;
+    nanosleep(&pause, nullptr);
+  }
+  return true;
+}
 
 /// Events to the automaton thread: bounded, single producer, single consumer, ordered. A push
 /// on a full queue fails (the caller counts it as a lost event).
