@@ -138,9 +138,17 @@ class Module:
     user_source: str | None  # user module: C++ body file, relative to the spec
     timing: Timing
     span: Span
+    # `emits` as the spec names them, when they differ: a procedure's merged task prefixes each
+    # task's events (`Move_cut`) while a user body sets the flag of the name it was written
+    # with (`ev_cut`); empty: the same as `emits`
+    emits_as_written: tuple[str, ...] = ()
 
     def port(self, name: str) -> Port | None:
         return next((p for p in self.ports if p.name == name), None)
+
+    def written_name(self, event: str) -> str:
+        """The spec's own name of `event`, one of `emits`."""
+        return dict(zip(self.emits, self.emits_as_written)).get(event, event) if self.emits_as_written else event
 
     def param(self, name: str) -> Param | None:
         return next((p for p in self.params if p.name == name), None)

@@ -250,3 +250,36 @@ def test_timed_procedure_switches(tmp_path):
     assert abs(ev["Track_joint_lim"] - 1.04) <= 0.01
     assert ev["Back_TG.done"] - ev["Track_joint_lim"] == pytest.approx(1.5, abs=0.02)
     assert ev["Retry_TG.done"] - ev["Back_TG.done"] == pytest.approx(1.5, abs=0.02)
+
+
+# ---------------------------------------------------------------- no task drives: brake and hold
+BRAKE = f"{SPECS}/brake_while_waiting.rt"
+
+
+def test_while_no_task_drives_the_plant_brakes_and_holds(tmp_path):
+    """Move is aborted mid-motion at 1.0 s and Wait waits for a pre-condition that never holds.
+    The brake law (run.hpp brake_torque, the safe stop's, once per command period h) asks
+    qdd = -qd / (2 h) on the plant's own dynamics: each period halves every joint's speed, but
+    for the viscous friction, which the law takes at the period's start while the plant's falls
+    with the speed (a ratio a little above 1/2: 0.546 for joint 6 here). So: from the first full
+    period on, every joint's speed falls by at least 40 % a period, and the robot then holds
+    where it stopped. Before, the last command of Move was held (the computed torque of an
+    accelerating motion) until the time limit."""
+    out = tmp_path / "r"
+    res = subprocess.run([sys.executable, "-m", "orc", "run", BRAKE, "-o", str(out), "--quiet"], cwd=ROOT,
+                         capture_output=True, text=True, timeout=600)
+    assert res.returncode == 6, res.stderr  # the time limit: Wait never started
+    with open(out / "trace.csv") as f:
+        rows = list(csv.DictReader(f))
+    cut = _at(rows, "Move_Abort")
+    assert float(rows[cut]["t"]) == 1.0 and not any("Wait_Activate" in r["events"] for r in rows)
+    assert np.abs(_vec(rows[cut], "qd")).max() > 0.3  # mid-motion: the law has something to stop
+    speeds = [np.abs(_vec(r, "qd")) for r in rows[cut:cut + 30]]  # every 10 ms (the command period)
+    for before, after in zip(speeds[1:], speeds[2:]):
+        assert np.all(after <= 0.6 * before + 1e-12), (before, after)
+    stopped = _vec(rows[cut + 50], "q")  # 0.5 s later: below 1e-7 rad/s
+    # held to the end (8 s): the law damps the speed and compensates gravity, it has no position
+    # term, so Coulomb friction's sign flips at rest let a joint creep (45 urad on joint 5 here)
+    assert np.abs(_vec(rows[-1], "q") - stopped).max() < 1e-4
+    assert np.abs(_vec(rows[-1], "qd")).max() < 1e-6
+    assert float(rows[-1]["t"]) == 8.0

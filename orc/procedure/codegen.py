@@ -40,7 +40,8 @@ def _rename_task(task: ir.RobotTask, plant: str) -> tuple[list[ir.Module], list[
     mod = {m: task_signal(tp, m) for m in own}
     ev = {e.name: (f"{mod[e.name.split('.')[0]]}.{e.name.split('.', 1)[1]}" if "." in e.name
                    else task_signal(tp, e.name)) for e in task.events}
-    modules = [dataclasses.replace(m, name=mod[m.name], emits=tuple(ev.get(e, e) for e in m.emits))
+    modules = [dataclasses.replace(m, name=mod[m.name], emits=tuple(ev.get(e, e) for e in m.emits),
+                                   emits_as_written=tuple(m.written_name(e) for e in m.emits))
                for m in task.modules if m.name in own]
     conns = [dataclasses.replace(c, src_module=mod.get(c.src_module, plant), dst_module=mod.get(c.dst_module, plant))
              for c in task.connections]
@@ -169,10 +170,15 @@ def _value(v: object) -> str:
     return names.dbl(float(v))
 
 
-def _plant_copies(proc: Procedure, copies: list[str]) -> list[str]:
+def _plant_copies(proc: Procedure, copies: list[str], ctx: TaskContext) -> list[str]:
     """The plant's inputs from the driving task's modules only (`S.`: the modules, `P.`: their
-    published outputs in the timed simulation)."""
-    out = []
+    published outputs in the timed simulation); while no task drives (one run waits for its
+    pre-conditions), the safe stop's law at the command period, as a T3's: brake to rest within
+    the joints' decelerations, then hold against gravity (the plant's `brake`), not the last
+    command held."""
+    plant = ctx.plant
+    out = [f"if (proc_driver < 0 && orc::released(t, {ctx.trace_period_us}, 0)) {{  // no task drives: brake, hold",
+           f"  S.{plant.var}.brake({ctx.brake_h}, S.{plant.var}.{plant.command});", "}"]
     for k, t in enumerate(proc.tasks):
         own = {f"= {s}.{names.module_var(m)}." for m in _owned(t) for s in ("S", "P")}
         mine = [c for c in copies if any(o in c for o in own)]
@@ -190,9 +196,9 @@ def _owned(task: ir.RobotTask) -> list[str]:
 
 def procedure_context(proc: Procedure, merged: ir.RobotTask, timed: bool = False) -> TaskContext:
     ctx = build_context(merged, timed=timed)
-    ctx.plant.copies = _plant_copies(proc, ctx.plant.copies)
+    ctx.plant.copies = _plant_copies(proc, ctx.plant.copies, ctx)
     if ctx.timed is not None:
-        ctx.timed.plant_copies = _plant_copies(proc, ctx.timed.plant_copies)
+        ctx.timed.plant_copies = _plant_copies(proc, ctx.timed.plant_copies, ctx)
     ctx.atr = {"cls": names.task_class(proc.name), "var": "atr", "header": "atr.hpp",
                "outputs": _outputs(proc, merged)}
     ctx.loop_decls = ["int proc_driver = -1;  // the task driving the plant (procedure order), -1: none",

@@ -108,7 +108,7 @@ def adapt(task: ir.RobotTask, m: ir.Module, mc: ModuleContext) -> ModuleContext:
         (mc.consts if const else mc.tunables).append(pm)
         mc.p[prm.name] = pm.member
     own = {f"{m.name}.{q.name}" for q in m.ports if q.type.kind == "event" and q.direction == "out"}
-    mc.events = [ModuleEvent(i, e.event, e.ident, "ev_" + names.ident(e.event, "event name"))
+    mc.events = [ModuleEvent(i, e.event, e.ident, "ev_" + names.ident(m.written_name(e.event), "event name"))
                  for i, e in enumerate(e for e in mc.events if e.event not in own)]
     mc.doc = names.cpp_comment(f"user {m.role}, body {user_body(m)[0]}")
     return mc
