@@ -177,6 +177,37 @@ def test_scenario_a_velocity_continuous(retry_run):
             assert np.all(jump <= h * np.maximum(acc[0], acc[1]) * 1.5 + 1e-3), (output, k, jump)
 
 
+def test_scenario_a_back_takes_over_the_velocity(retry_run):
+    """Back's TG_JOINT reads qd (its optional port): its first segment starts from the state
+    measured at activation, so the reference velocity there is the robot's and joint 6 slows
+    down along the segment instead of braking (before: from 1.14 rad/s to rest in 60 ms). The
+    reference is checked against the quintic solved here from its six boundary conditions
+    (numpy), at every row of the segment."""
+    rows, _ = retry_run
+    i = _at(rows, "Back_Activate")
+    t_a, q_a, v_a = float(rows[i]["t"]), _vec(rows[i], "q"), _vec(rows[i], "qd")  # read in the instant, before the switch
+    program, _, _ = check_file(str(ROOT / RETRY))
+    back = next(t for t in program.tasks if t.name == "Back")
+    tg = next(m for m in back.modules if m.cls == "TG_JOINT")
+    T = float(tg.param("durations").value[0])
+    goal = np.array(tg.param("via").value[0], dtype=float)
+    assert np.abs(v_a).max() > 1.0  # joint 6 moving fast when Track is killed
+    powers = lambda t, d: [math.factorial(k) / math.factorial(k - d) * t ** (k - d) if k >= d else 0.0
+                           for k in range(6)]
+    A = np.array([powers(0.0, 0), powers(0.0, 1), powers(0.0, 2), powers(T, 0), powers(T, 1), powers(T, 2)])
+    coef = np.linalg.solve(A, np.array([q_a, v_a, np.zeros(6), goal, np.zeros(6), np.zeros(6)]))
+    checked = 0
+    for r in rows[i:]:
+        tau = float(r["t"]) - t_a
+        if tau > T:
+            break
+        assert np.allclose(_vec(r, "qr"), np.array(powers(tau, 0)) @ coef, atol=1e-9)
+        assert np.allclose(_vec(r, "dqr"), np.array(powers(tau, 1)) @ coef, atol=1e-9)
+        checked += 1
+    assert checked >= 100
+    assert np.abs(_vec(rows[i + 6], "qd") - v_a).max() < 0.1  # 60 ms on: still at speed (it stopped before)
+
+
 # ---------------------------------------------------------------- scenario (c), simulated
 @pytest.fixture(scope="module")
 def collision_run(tmp_path_factory):

@@ -4,7 +4,10 @@
 from p_{k-1} (p_0 = q_a) to the via configuration p_k in durations[k] seconds,
     qr = p_{k-1} + (p_k - p_{k-1}) s(tau),  tau = (t - t_{k-1}) / T_k,  s = 10 tau^3 - 15 tau^4 + 6 tau^5,
 at rest at every via point (s' = s'' = 0 at tau = 0 and 1); after the last segment qr = p_n and
-`done` is raised. `mode = hold`: qr = q_a, dqr = ddqr = 0, never done. t is the time since
+`done` is raised. With the optional port `in qd` connected, the first segment starts from the
+state measured at activation instead of rest: per joint the quintic from (q_a, qd_a, 0) to
+(p_1, 0, 0) in durations[0] (orc::quintic_to_rest), so a task switched to while the robot moves
+takes over its velocity (a bumpless transfer) instead of braking it. `mode = hold`: qr = q_a, dqr = ddqr = 0, never done. t is the time since
 activation (s); the robot is held still before it, so q_a is the last q read before it.
 """
 from __future__ import annotations
@@ -61,7 +64,8 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
         mc.tunables.append(runtime_params.array(m.name, "trajectory", block,
                                                 f"via configurations and durations of {m.name}"))
     return {"nseg": len(dur), "block": mc.tunables[-1].member if dur else "",
-            "start": "start", "via_fn": "via", "seg_fn": "segment",
+            "from_velocity": m.port("qd") is not None,  # the spec declares (so connects) `in qd`
+            "start": "start", "start_v": "start_v", "via_fn": "via", "seg_fn": "segment", "first_fn": "first_segment",
             "kvia": "kVia", "kt0": "kT0", "kT": "kT", "ktotal": "kTotal"}
 
 
@@ -80,7 +84,7 @@ def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
 
 UNIT = ClassUnit(
     "TG_JOINT", "module",
-    (PortSpec("q", "in", "jointvec"), PortSpec("qr", "out", "jointvec"),
+    (PortSpec("q", "in", "jointvec"), PortSpec("qd", "in", "jointvec", False), PortSpec("qr", "out", "jointvec"),
      PortSpec("dqr", "out", "jointvec"), PortSpec("ddqr", "out", "jointvec", False),
      PortSpec("done", "out", "event", False)),
     (ParamSpec("via", "configs", "rad", default=(), size="dof", runtime="derived"),
@@ -88,4 +92,5 @@ UNIT = ClassUnit(
      ParamSpec("mode", "word", default="quintic", words=("quintic", "hold"))),
     "joint-space reference: rest-to-rest quintics from the configuration at activation through "
     "via configurations, or a hold of it",
-    "TG_JOINT.hpp.j2", check=_check, build=_build, contribute=_contribute, motion="durations")
+    "TG_JOINT.hpp.j2", runtime=("poly.hpp",), check=_check, build=_build, contribute=_contribute,
+    motion="durations")

@@ -3,6 +3,7 @@
 // Period 1000 us.
 struct MT_TG {
   Robot::Vec in_q{};  // in q
+  Robot::Vec in_qd{};  // in qd
   Robot::Vec out_qr{};  // out qr
   Robot::Vec out_dqr{};  // out dqr
   Robot::Vec out_ddqr{};  // out ddqr

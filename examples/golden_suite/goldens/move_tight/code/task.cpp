@@ -21,6 +21,7 @@
 #include "orc/faults.hpp"
 #include "orc/params.hpp"
 #include "orc/plant.hpp"
+#include "orc/poly.hpp"
 #include "orc/run.hpp"
 #include "orc/sched.hpp"
 #include "orc/se3.hpp"
