@@ -1,6 +1,8 @@
 """Module parameters (library table or user modules), T1 actions and port shapes."""
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
 from . import ast, ir
@@ -59,7 +61,8 @@ def convert(q: Q, spec: ParamSpec, robot: ir.Robot, sink: DiagnosticSink, what: 
         if not isinstance(q.data, list) or len(q.data) < 2:
             sink.error(q.span, f"{what} must be a list of at least 2 frames")
             return None
-        frames = [as_frame(f, sink, f"{what} frame {i}") for i, f in enumerate(q.data, start=1)]
+        # the declared unit is the positions' (a length); the rotations are dimensionless
+        frames = [as_frame(f, sink, f"{what} frame {i}", spec.unit) for i, f in enumerate(q.data, start=1)]
         return None if any(f is None for f in frames) else tuple(frames)  # type: ignore[return-value]
     raise ValueError(f"unknown parameter kind {spec.kind}")  # a bug in the library table
 
@@ -81,7 +84,7 @@ def _convert_configs(q: Q, spec: ParamSpec, robot: ir.Robot, sink: DiagnosticSin
     if not isinstance(q.data, list):
         sink.error(q.span, f"{what} must be a list of joint configurations, found a single value")
         return None
-    row_spec = ParamSpec(spec.name, "vector", spec.unit, size="dof")
+    row_spec = replace(spec, kind="vector", size="dof", default=None)
     rows = [_convert_vector(r, row_spec, robot, sink, f"{what} configuration {i}")
             for i, r in enumerate(q.data, start=1)]
     return None if any(r is None for r in rows) else tuple(rows)  # type: ignore[return-value]

@@ -249,9 +249,11 @@ def as_matrix(q: Q, unit: str, sink: DiagnosticSink, rows: int, cols: int,
     return None if any(r is None for r in out) else tuple(out)  # type: ignore[arg-type]
 
 
-def as_frame(q: Q, sink: DiagnosticSink, what: str = "frame") -> tuple[tuple[float, ...], ...] | None:
-    """A 3x4 [R | p] frame; R within FRAME_TOLERANCE of a rotation is projected onto SO(3)."""
-    m = _frame_matrix(q, sink, what)
+def as_frame(q: Q, sink: DiagnosticSink, what: str = "frame",
+             position: str = "m") -> tuple[tuple[float, ...], ...] | None:
+    """A 3x4 [R | p] frame; R within FRAME_TOLERANCE of a rotation is projected onto SO(3).
+    `position`: the unit of p (a length), R being dimensionless."""
+    m = _frame_matrix(q, sink, what, position)
     if m is None:
         return None
     rot = np.array([r[:3] for r in m])
@@ -264,22 +266,39 @@ def as_frame(q: Q, sink: DiagnosticSink, what: str = "frame") -> tuple[tuple[flo
     return tuple(tuple(float(x) for x in proj[i]) + (float(m[i][3]),) for i in range(3))
 
 
-def _frame_matrix(q: Q, sink: DiagnosticSink, what: str) -> tuple[tuple[float, ...], ...] | None:
-    """3 rows [r1, r2, r3, p]: rotation entries are numbers, the position a length (bare: m)."""
+def _frame_matrix(q: Q, sink: DiagnosticSink, what: str,
+                  position: str = "m") -> tuple[tuple[float, ...], ...] | None:
+    """3 rows [r1, r2, r3, p]: rotation entries are numbers, the position in `position` (a
+    length; a bare number is in its SI unit, m)."""
     rows = q.data if isinstance(q.data, list) else None
     if rows is None or len(rows) != 3 or any(not isinstance(r.data, list) or len(r.data) != 4
                                              for r in rows):
         sink.error(q.span, f"{what} must be a 3x4 matrix [R | p], found {describe(q)}")
         return None
+    if not _dimensionless_rotation(rows, sink, what):
+        return None
     out: list[tuple[float, ...]] = []
     for r in rows:
         entries = r.data if isinstance(r.data, list) else []
-        items = [as_scalar(x, "1" if i < 3 else "m", sink, what) for i, x in enumerate(entries)]
+        items = [as_scalar(x, "1", sink, what) if i < 3 else as_scalar(x, position, sink, f"{what}: its position p")
+                 for i, x in enumerate(entries)]
         values = [x for x in items if x is not None]
         if len(values) != len(items):
             return None
         out.append(tuple(values))
     return tuple(out)
+
+
+def _dimensionless_rotation(rows: list[Q], sink: DiagnosticSink, what: str) -> bool:
+    """One error for a rotation entry with a unit (`[[...]] mm` puts it on all twelve numbers):
+    the unit of a frame belongs on its positions, the fourth column."""
+    wrong = [x for r in rows for x in r.data[:3]  # type: ignore[index]
+             if isinstance(x.data, float) and x.dim is not None and x.dim != DIMLESS]
+    if not wrong:
+        return True
+    sink.error(wrong[0].span, f"{what}: its rotation R is dimensionless, found '{format_dim(wrong[0].dim)}' "
+                              "(a length unit goes on each position p, the fourth column)")
+    return False
 
 
 def as_word(q: Q, sink: DiagnosticSink, words: tuple[str, ...], what: str = "value") -> str | None:

@@ -1,7 +1,7 @@
 """The reference tables of docs/language.md, generated from the code that enforces them.
 
 Tables: units (orc.units), joint properties (orc.check_robot), port types (orc.ir), and every
-library class with its ports and parameters (orc/classes). They sit in docs/language.md between
+library class with its ports and parameters, each with what it is (their `doc`, orc/classes). They sit in docs/language.md between
 the BEGIN/END markers below; tests/test_frontend_docs.py fails when they are out of date.
 
     python scripts/language_tables.py          # print the tables
@@ -87,22 +87,34 @@ def _param_kind(p: ParamSpec) -> str:
     return kind
 
 
+def _cell(text: str) -> str:
+    """Text in a Markdown table cell: '|' would end the cell, '*' pair into emphasis."""
+    return text.replace("|", "\\|").replace("*", "\\*")
+
+
+def _param_unit(p: ParamSpec) -> str:
+    if p.kind == "frames":  # the unit of each frame's position; its rotation is dimensionless
+        return f"`{p.unit}` (positions; rotations `1`)"
+    return f"`{p.unit}`"
+
+
 def class_section(c: ClassSpec) -> list[str]:
     out = [f"#### {c.name} ({c.role})", "", c.doc[0].upper() + c.doc[1:] + "." if c.doc else "", ""]
     if c.role == "observer":
         count = str(c.min_events) if c.min_events == c.max_events else f"{c.min_events} to {c.max_events}"
         out += [f"Emits {count} event(s), named by `emits`.", ""]
-    out += ["| port | direction | type | required |", "|---|---|---|---|"]
-    out += [f"| `{p.name}` | {p.direction} | `{p.kind}` | {'yes' if p.required else 'no'} |"
+    out += ["| port | direction | type | required | what it carries |", "|---|---|---|---|---|"]
+    out += [f"| `{p.name}` | {p.direction} | `{p.kind}` | {'yes' if p.required else 'no'} | {_cell(p.doc)} |"
             for p in c.ports]
     out.append("")
     if c.params:
-        out += ["| parameter | kind | unit | default | tunable (T1) | run time |", "|---|---|---|---|---|---|"]
+        out += ["| parameter | kind | unit | default | tunable (T1) | run time | what it is |",
+                "|---|---|---|---|---|---|---|"]
         for p in c.params:
             default = "zeros" if p.default == "zeros" else _value(p.default)
             runtime = "yes" if p.tunable or p.runtime else "no (structural)"
-            out.append(f"| `{p.name}` | {_param_kind(p)} | `{p.unit}` | {default} | "
-                       f"{'yes' if p.tunable else 'no'} | {runtime} |")
+            out.append(f"| `{p.name}` | {_param_kind(p)} | {_param_unit(p)} | {default} | "
+                       f"{'yes' if p.tunable else 'no'} | {runtime} | {_cell(p.doc)} |")
     else:
         out.append("No parameters.")
     out.append("")

@@ -28,6 +28,9 @@ class PortSpec:
     direction: str  # "in" | "out"
     kind: str  # an ir.PORT_SHAPES entry
     required: bool = True
+    # what the port carries, one line without a final period, its unit in words (the editor's
+    # hover, docs/language.md's class tables); required, never empty (tests/test_class_docs.py)
+    doc: str = field(kw_only=True)
 
 
 Default = Any  # a value, "zeros" (a joint vector of zeros), or a function of the robot
@@ -38,7 +41,9 @@ class ParamSpec:
     name: str
     kind: str  # "scalar" | "bool" | "word" | "string" | "vector" | "matrix" | "frames" | "int"
     #             | "configs" (a list of joint configurations, each one value per joint)
-    unit: str = "1"  # SI unit; in a joint vector "rad" reads "m" for prismatic joints
+    # SI unit; in a joint vector "rad" reads "m" for prismatic joints; of "frames", the unit of
+    # each frame's position p, a length (its rotation R is dimensionless; orc/check_params.py)
+    unit: str = "1"
     default: Default = None  # None: required
     tunable: bool = False  # changed by T1 actions; read at run time (implies `runtime`)
     words: tuple[str, ...] = ()  # allowed values of a "word" parameter
@@ -50,6 +55,10 @@ class ParamSpec:
     # unit's `build` adds a block it computes from it (runtime_params.array); "": structural (a
     # word choosing code, a size, a period, a value folded into the generated code)
     runtime: str = ""
+    # what the parameter is, one line without a final period, with its unit in words (the
+    # editor's hover, docs/language.md's class tables); required, never empty
+    # (tests/test_class_docs.py)
+    doc: str = field(kw_only=True)
 
     def default_for(self, robot: ir.Robot) -> ir.Value:
         if callable(self.default):

@@ -60,7 +60,7 @@ def complete(before: str, modules: dict[str, str]) -> list[Item]:
     if at_member:
         cls = modules.get(at_member.group(1), "")
         unit = CLASSES.get(cls)
-        ports = [Item(p.name, "port", f"{p.direction} {p.kind}", f"{p.direction} port of `{cls}`")
+        ports = [Item(p.name, "port", f"{p.direction} {p.kind}", f"{p.direction} port of `{cls}`: {p.doc}")
                  for p in unit.ports] if unit is not None else []
         return ports + _params(cls)
     enclosing = enclosing_class(before) if _BODY_START.match(line) else None

@@ -14,8 +14,18 @@ _TUNABLE = "tunable: a T1 exception may change it while the task runs"
 _MAX_VALUE_CHARS = 120  # a hover shows the start of a long matrix, not all of it
 
 
-def unit_text(unit: str) -> str:
+def unit_text(unit: str, kind: str = "") -> str:
+    """A declared unit in words; of a list of frames it is the unit of their positions."""
+    if kind == "frames":
+        return f"`{unit}` for each frame's position p (its rotation R is dimensionless)"
     return "`1` (dimensionless)" if unit == "1" else f"`{unit}`"
+
+
+def _value_unit(checked: ir.Param) -> str:
+    """What follows a parameter's value in this task: its SI unit, if any."""
+    if checked.kind == "frames":
+        return f" (positions in {checked.unit})"
+    return "" if checked.unit == "1" else f" {checked.unit}"
 
 
 def value_text(value: object) -> str:
@@ -39,7 +49,7 @@ def _short(text: str) -> str:
 
 def param_facts(p: ParamSpec) -> list[str]:
     """kind, SI unit, default, allowed words, size, bound, tunability: one fact a line."""
-    facts = [f"kind: {p.kind}", f"SI unit: {unit_text(p.unit)}",
+    facts = [f"kind: {p.kind}", f"SI unit: {unit_text(p.unit, p.kind)}",
              f"default: {_short(value_text(p.default))}"]
     if p.words:
         facts.append("one of: " + ", ".join(f"`{w}`" for w in p.words))
@@ -53,11 +63,10 @@ def param_facts(p: ParamSpec) -> list[str]:
 
 
 def param_hover(unit: ClassUnit, p: ParamSpec, checked: ir.Param | None) -> str:
-    lines = [f"**{p.name}**: parameter of `{unit.name}` ({unit.doc})", ""]
+    lines = [f"**{p.name}**: parameter of `{unit.name}` ({unit.doc})", "", f"{p.doc}.", ""]
     lines += [f"- {fact}" for fact in param_facts(p)]
     if checked is not None:
-        si = "" if checked.unit == "1" else f" {checked.unit}"
-        lines.append(f"- value in this task: {_short(value_text(checked.value))}{si}")
+        lines.append(f"- value in this task: {_short(value_text(checked.value))}{_value_unit(checked)}")
     return "\n".join(lines)
 
 
@@ -85,7 +94,8 @@ def port_hover(module: str, cls: str, direction: str, port: str, type_name: str)
     unit = CLASSES.get(cls)
     spec = next((p for p in unit.ports if p.name == port), None) if unit is not None else None
     note = "" if spec is None or spec.required else " (optional for the class)"
-    return f"{direction} port **{module}.{port}**: {type_name}{note}"
+    doc = "" if spec is None else f"\n\n{spec.doc}."
+    return f"{direction} port **{module}.{port}**: {type_name}{note}{doc}"
 
 
 def event_hover(name: str, emitters: tuple[str, ...]) -> str:

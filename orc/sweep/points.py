@@ -127,7 +127,8 @@ class Study:
         prm, problems = self._target(p.option, p.target, "perturbed (--perturb)")
         if prm is None:
             return None, problems
-        units = (prm.unit, "m") if prm.kind == "frames" else (prm.unit,)  # a frame's position is a length
+        # a frame's rotation is dimensionless, its position in the declared unit (a length)
+        units = ("1", prm.unit) if prm.kind == "frames" else (prm.unit,)
         return spreads(p, leaf(prm.value, p.target.index), units)
 
     def assignments(self, point: dict[str, Value], dims: Sequence[Dim]) -> dict[str, Value]:

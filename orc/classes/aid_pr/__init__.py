@@ -58,25 +58,46 @@ def _pulse(m: ir.Module, step_us: int) -> dict[str, Any]:
 
 UNIT = ClassUnit(
     "AID_PR", "plant",
-    (PortSpec("Gamma", "in", "jointvec"), PortSpec("q", "out", "jointvec"), PortSpec("qd", "out", "jointvec")),
-    (ParamSpec("q0", "vector", "rad", size="dof", runtime="member"),
-     ParamSpec("qd0", "vector", "rad/s", default="zeros", size="dof", runtime="member"),
-     ParamSpec("integrator", "word", default="rk4", words=("rk4", "euler")),
-     ParamSpec("step", "scalar", "s", default=0.001, bound="positive"),
+    (PortSpec("Gamma", "in", "jointvec", doc="the commanded joint torques, N*m (N on a prismatic joint), "
+              "saturated at the robot file's tau_max"),
+     PortSpec("q", "out", "jointvec", doc="the joint positions, rad (m on a prismatic joint)"),
+     PortSpec("qd", "out", "jointvec", doc="the joint velocities, rad/s (m/s on a prismatic joint)")),
+    (ParamSpec("q0", "vector", "rad", size="dof", runtime="member",
+               doc="the initial joint configuration, rad (m on a prismatic joint), within the robot "
+                   "file's joint ranges; the robot is held there until activation"),
+     ParamSpec("qd0", "vector", "rad/s", default="zeros", size="dof", runtime="member",
+               doc="the initial joint velocities, rad/s (m/s on a prismatic joint)"),
+     ParamSpec("integrator", "word", default="rk4", words=("rk4", "euler"),
+               doc="the integrator of the forward dynamics: classical Runge-Kutta 4 or explicit Euler"),
+     ParamSpec("step", "scalar", "s", default=0.001, bound="positive",
+               doc="the integration step in seconds, a whole number of microseconds; every "
+                   "module's period is a multiple of it"),
      # safe stop: |qdd_i| bound while braking; at rest below rest_speed on every joint
      ParamSpec("brake_decel", "vector", "rad/s^2", default=per_joint(50.0, 5.0), size="dof", bound="positive",
-               runtime="member"),
+               runtime="member",
+               doc="the safe stop's bound on each joint's deceleration while braking after a T3, "
+                   "rad/s^2 (m/s^2 on a prismatic joint)"),
      ParamSpec("rest_speed", "vector", "rad/s", default=per_joint(0.02, 0.002), size="dof", bound="positive",
-               runtime="member"),
+               runtime="member",
+               doc="the speed below which every joint counts as at rest, ending the safe stop, "
+                   "rad/s (m/s on a prismatic joint)"),
      # a run above this speed on any joint has diverged
      ParamSpec("diverge_speed", "vector", "rad/s", default=per_joint(1e3, 1e2), size="dof", bound="positive",
-               runtime="member"),
+               runtime="member",
+               doc="the joint speed above which the run has diverged and ends, rad/s (m/s on a "
+                   "prismatic joint)"),
      # an external torque pulse (a simulated collision): `disturbance` on each joint from
      # `disturbance_at` for `disturbance_duration`, in the plant's own time (s since it first moved);
      # structural: the pulse's steps are constants of the generated plant
-     ParamSpec("disturbance", "vector", "N*m", default="zeros", size="dof"),
-     ParamSpec("disturbance_at", "scalar", "s", default=0.0, bound="nonnegative"),
-     ParamSpec("disturbance_duration", "scalar", "s", default=0.0, bound="nonnegative")),
+     ParamSpec("disturbance", "vector", "N*m", default="zeros", size="dof",
+               doc="an external torque pulse added to the applied torque (a simulated collision), "
+                   "N*m (N on a prismatic joint); zeros: none"),
+     ParamSpec("disturbance_at", "scalar", "s", default=0.0, bound="nonnegative",
+               doc="the start of the disturbance pulse in seconds of the plant's own time (since "
+                   "it first moved)"),
+     ParamSpec("disturbance_duration", "scalar", "s", default=0.0, bound="nonnegative",
+               doc="the length of the disturbance pulse in seconds, rounded to whole plant steps; "
+                   "0: no pulse")),
     "the simulated robot: forward dynamics integrated between control instants",
     "AID_PR.hpp.j2", runtime=("plant.hpp",), check=_check, build=_build,
     plant=PlantInterface(command="Gamma", position="q", velocity="qd", initial="q0"))

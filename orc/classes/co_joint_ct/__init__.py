@@ -27,10 +27,18 @@ def _uniform(value: float) -> Any:
 
 UNIT = ClassUnit(
     "CO_JOINT_CT", "module",
-    (PortSpec("q", "in", "jointvec"), PortSpec("qd", "in", "jointvec"),
-     PortSpec("qr", "in", "jointvec"), PortSpec("dqr", "in", "jointvec"),
-     PortSpec("ddqr", "in", "jointvec"), PortSpec("Gamma", "out", "jointvec")),
-    (ParamSpec("Kp", "vector", "1/s^2", default=_uniform(100.0), size="dof", bound="nonnegative", runtime="member"),
-     ParamSpec("Kd", "vector", "1/s", default=_uniform(20.0), size="dof", bound="nonnegative", runtime="member")),
+    (PortSpec("q", "in", "jointvec", doc="the measured joint positions, rad (m on a prismatic joint)"),
+     PortSpec("qd", "in", "jointvec", doc="the measured joint velocities, rad/s (m/s on a prismatic joint)"),
+     PortSpec("qr", "in", "jointvec", doc="the reference joint positions, rad (m on a prismatic joint)"),
+     PortSpec("dqr", "in", "jointvec", doc="the reference joint velocities, rad/s (m/s on a prismatic joint)"),
+     PortSpec("ddqr", "in", "jointvec",
+              doc="the reference joint accelerations, rad/s^2 (m/s^2 on a prismatic joint)"),
+     PortSpec("Gamma", "out", "jointvec", doc="the joint torques, N*m (N on a prismatic joint)")),
+    (ParamSpec("Kp", "vector", "1/s^2", default=_uniform(100.0), size="dof", bound="nonnegative", runtime="member",
+               doc="the position gain of each joint's error dynamics e'' + Kd e' + Kp e = 0, in "
+                   "1/s^2 for both joint types (w^2 for a natural frequency w)"),
+     ParamSpec("Kd", "vector", "1/s", default=_uniform(20.0), size="dof", bound="nonnegative", runtime="member",
+               doc="the velocity gain of each joint's error dynamics, in 1/s for both joint types "
+                   "(2 w: critically damped)")),
     "joint computed torque: M(q) (ddqr + Kd (dqr - qd) + Kp (qr - q)) + N(q, qd)",
     "CO_JOINT_CT.hpp.j2", build=_build)

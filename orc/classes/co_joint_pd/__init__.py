@@ -18,10 +18,15 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
 
 UNIT = ClassUnit(
     "CO_JOINT_PD", "module",
-    (PortSpec("q", "in", "jointvec"), PortSpec("qd", "in", "jointvec"),
-     PortSpec("qr", "in", "jointvec"), PortSpec("dqr", "in", "jointvec"),
-     PortSpec("Gamma", "out", "jointvec")),
-    (ParamSpec("Kp", "vector", "N*m/rad", default=per_joint(100.0, 1000.0), size="dof", bound="nonnegative", runtime="member"),
-     ParamSpec("Kd", "vector", "N*m*s/rad", default=per_joint(20.0, 200.0), size="dof", bound="nonnegative", runtime="member")),
+    (PortSpec("q", "in", "jointvec", doc="the measured joint positions, rad (m on a prismatic joint)"),
+     PortSpec("qd", "in", "jointvec", doc="the measured joint velocities, rad/s (m/s on a prismatic joint)"),
+     PortSpec("qr", "in", "jointvec", doc="the reference joint positions, rad (m on a prismatic joint)"),
+     PortSpec("dqr", "in", "jointvec", doc="the reference joint velocities, rad/s (m/s on a prismatic joint)"),
+     PortSpec("Gamma", "out", "jointvec", doc="the joint torques, N*m (N on a prismatic joint)")),
+    (ParamSpec("Kp", "vector", "N*m/rad", default=per_joint(100.0, 1000.0), size="dof", bound="nonnegative", runtime="member",
+               doc="the proportional gain on qr - q of each joint, N*m/rad (N/m on a prismatic joint)"),
+     ParamSpec("Kd", "vector", "N*m*s/rad", default=per_joint(20.0, 200.0), size="dof", bound="nonnegative", runtime="member",
+               doc="the derivative gain on dqr - qd of each joint, N*m*s/rad (N*s/m on a prismatic "
+                   "joint)")),
     "joint PD plus gravity compensation: Kp (qr - q) + Kd (dqr - qd) + g(q)",
     "CO_JOINT_PD.hpp.j2", build=_build)

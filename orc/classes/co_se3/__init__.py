@@ -54,15 +54,31 @@ def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
 
 UNIT = ClassUnit(
     "CO_SE3", "module",
-    (PortSpec("e", "in", "vec6"), PortSpec("dedq", "in", "mat6"), PortSpec("L", "in", "mat6"),
-     PortSpec("dedt", "in", "vec6"), PortSpec("q", "in", "jointvec"), PortSpec("qd", "in", "jointvec"),
-     PortSpec("Gamma", "out", "jointvec")),
-    (ParamSpec("k", "scalar", default=15.0, tunable=True, bound="nonnegative"),
-     ParamSpec("mu", "scalar", default=17.0, tunable=True, bound="nonnegative"),
-     ParamSpec("G", "matrix", default=I6, size="6x6", runtime="member"),
-     ParamSpec("D", "matrix", default=I6, size="6x6", runtime="member"),
-     ParamSpec("model", "word", default="exact", words=("exact", "perturbed")),
-     ParamSpec("perturbation", "scalar", default=0.0)),
+    (PortSpec("e", "in", "vec6", doc="the task function e of eq. (27)"),
+     PortSpec("dedq", "in", "mat6", doc="the task Jacobian de/dq, eq. (31)"),
+     PortSpec("L", "in", "mat6", doc="the Cholesky factor of de/dq, with which the law solves instead of inverting"),
+     PortSpec("dedt", "in", "vec6", doc="the partial time derivative de/dt of the task function, eq. (30)"),
+     PortSpec("q", "in", "jointvec", doc="the measured joint positions, rad"),
+     PortSpec("qd", "in", "jointvec", doc="the measured joint velocities, rad/s"),
+     PortSpec("Gamma", "out", "jointvec", doc="the joint torques of eq. (4), N*m")),
+    (ParamSpec("k", "scalar", default=15.0, tunable=True, bound="nonnegative",
+               doc="the scalar gain k of eq. (4): with the exact model e'' = -k G (D e' + mu e), "
+                   "so k is a rate in 1/s, written bare (the paper: 15)"),
+     ParamSpec("mu", "scalar", default=17.0, tunable=True, bound="nonnegative",
+               doc="the scalar gain mu of eq. (4), read on the error e (D e' + mu e), a rate in "
+                   "1/s written bare (the paper: 17)"),
+     ParamSpec("G", "matrix", default=I6, size="6x6", runtime="member",
+               doc="the constant symmetric positive definite gain matrix G of eq. (4), "
+                   "dimensionless (the paper: the identity)"),
+     ParamSpec("D", "matrix", default=I6, size="6x6", runtime="member",
+               doc="the constant symmetric positive definite matrix D of eq. (4) on edot, "
+                   "dimensionless (the paper: the identity)"),
+     ParamSpec("model", "word", default="exact", words=("exact", "perturbed"),
+               doc="the dynamic model M, N of the control law: the robot's own, or one with its "
+                   "dynamic parameters scaled by 1 +- perturbation"),
+     ParamSpec("perturbation", "scalar", default=0.0,
+               doc="the relative scaling p of the perturbed model, dimensionless in (-1, 1): link "
+                   "parameters times 1 + p on odd joints, 1 - p on even ones")),
     "computed-torque control law, eq. (4)",
     "CO_SE3.hpp.j2", runtime=("chol.hpp", "control.hpp"), check=_check, build=_build,
     contribute=_contribute)

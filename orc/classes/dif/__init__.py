@@ -25,8 +25,11 @@ def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
 
 UNIT = ClassUnit(
     "DIF", "module",
-    (PortSpec("q", "in", "jointvec"), PortSpec("J", "out", "mat6"),
-     PortSpec("detJ", "out", "scalar", False), PortSpec("sigma_min", "out", "scalar", False)),
+    (PortSpec("q", "in", "jointvec", doc="the joint positions, rad"),
+     PortSpec("J", "out", "mat6", doc="the base-frame Jacobian of the tool frame: linear rows in m "
+              "(per rad), angular rows dimensionless"),
+     PortSpec("detJ", "out", "scalar", False, doc="det J, m^3 for a 6R arm (three linear rows)"),
+     PortSpec("sigma_min", "out", "scalar", False, doc="the smallest singular value of J")),
     (),
     "differential model: base-frame Jacobian of the tool frame",
     "DIF.hpp.j2", runtime=("se3.hpp",), check=check_six_joints, build=_build, contribute=_contribute)

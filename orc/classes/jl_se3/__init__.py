@@ -9,7 +9,8 @@ from ..dif import check_six_joints
 
 UNIT = ClassUnit(
     "JL_SE3", "module",
-    (PortSpec("dedq", "in", "mat6"), PortSpec("L", "out", "mat6")),
+    (PortSpec("dedq", "in", "mat6", doc="the task Jacobian de/dq, symmetric positive definite"),
+     PortSpec("L", "out", "mat6", doc="the lower Cholesky factor of de/dq (L L^T = de/dq)")),
     (),
     "inverse of the task Jacobian, as its Cholesky factor (never an explicit inverse)",
     "JL_SE3.hpp.j2", runtime=("chol.hpp",), check=check_six_joints,

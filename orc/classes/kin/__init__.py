@@ -34,7 +34,12 @@ def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
 
 UNIT = ClassUnit(
     "KIN", "module",
-    (PortSpec("q", "in", "jointvec"), PortSpec("x", "out", "frame"), PortSpec("o4", "out", "vec3", False)),
-    (ParamSpec("frame", "int", default=0),),
+    (PortSpec("q", "in", "jointvec", doc="the joint positions, rad (m on a prismatic joint)"),
+     PortSpec("x", "out", "frame", doc="the pose of the frame of interest in the base frame, "
+              "position in m"),
+     PortSpec("o4", "out", "vec3", False, doc="the origin O4 of frame 4 (the wrist centre of a 6R "
+              "arm) in the base frame, m")),
+    (ParamSpec("frame", "int", default=0,
+               doc="the frame of interest: 0 the tool frame, k in 1..joints the frame of link k"),),
     "geometric model: pose of the frame of interest (0: the tool frame)",
     "KIN.hpp.j2", runtime=("se3.hpp",), check=_check, build=_build, contribute=_contribute)

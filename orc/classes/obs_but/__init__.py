@@ -15,7 +15,9 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
 
 UNIT = ClassUnit(
     "OBS_BUT", "observer",
-    (PortSpec("q", "in", "jointvec"),),
-    (ParamSpec("margin", "scalar", "rad", default=0.001, bound="nonnegative", runtime="member"),),
+    (PortSpec("q", "in", "jointvec", doc="the joint positions, rad"),),
+    (ParamSpec("margin", "scalar", "rad", default=0.001, bound="nonnegative", runtime="member",
+               doc="the distance to a joint's range limit, in rad, within which the event is "
+                   "emitted (the paper: 0.001)"),),
     "joint limits: a joint within `margin` of its range",
     "OBS_BUT.hpp.j2", min_events=1, max_events=1, build=_build)

@@ -35,10 +35,16 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
 
 UNIT = ClassUnit(
     "OBS_LIMITS", "observer",
-    (PortSpec("q", "in", "jointvec"), PortSpec("qd", "in", "jointvec", False)),
+    (PortSpec("q", "in", "jointvec", doc="the joint positions, rad (m on a prismatic joint)"),
+     PortSpec("qd", "in", "jointvec", False,
+              doc="the joint velocities, rad/s (m/s on a prismatic joint); required by the speed event")),
     (ParamSpec("margin", "vector", "rad", default=per_joint(0.01, 0.001), size="dof", bound="nonnegative",
-               runtime="member"),
+               runtime="member",
+               doc="per joint, the distance to its range limit within which the limit event is "
+                   "emitted, rad (m on a prismatic joint), below half the range"),
      ParamSpec("qd_max", "vector", "rad/s", default=per_joint(3.0, 0.5), size="dof", bound="positive",
-               runtime="member")),
+               runtime="member",
+               doc="per joint, the speed above which the speed event is emitted, rad/s (m/s on a "
+                   "prismatic joint)")),
     "joint range and speed bounds: a joint within `margin` of its range; a joint faster than `qd_max`",
     "OBS_LIMITS.hpp.j2", min_events=1, max_events=2, check=_check, build=_build)

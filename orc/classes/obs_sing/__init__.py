@@ -29,9 +29,13 @@ def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
 
 UNIT = ClassUnit(
     "OBS_SING", "observer",
-    (PortSpec("J", "in", "mat6"),),
-    (ParamSpec("measure", "word", default="det", words=("det", "sigma_min")),
-     ParamSpec("det_s", "scalar", default=0.0, tunable=True, bound="nonnegative")),
+    (PortSpec("J", "in", "mat6", doc="the base-frame Jacobian of the tool frame"),),
+    (ParamSpec("measure", "word", default="det", words=("det", "sigma_min"),
+               doc="the measure of proximity to a singularity: |det J| (the paper's choice) or the "
+                   "smallest singular value of J"),
+     ParamSpec("det_s", "scalar", default=0.0, tunable=True, bound="nonnegative",
+               doc="the detection threshold on the measure: the region |det J| < det_s (or "
+                   "sigma_min < det_s) is singular (m^3 for det J of the AID-V5); 0: never")),
     "singular region: |det J| < det_s (or sigma_min < det_s); enter, leave",
     "OBS_SING.hpp.j2", runtime=("se3.hpp",), min_events=1, max_events=2,
     check=check_six_joints, build=_build, contribute=_contribute)

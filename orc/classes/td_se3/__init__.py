@@ -14,11 +14,19 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
 
 UNIT = ClassUnit(
     "TD_SE3", "module",
-    (PortSpec("J", "in", "mat6"), PortSpec("x", "in", "frame"), PortSpec("Rd", "in", "frame"),
-     PortSpec("dRd", "in", "twist"), PortSpec("q", "in", "jointvec", False),
-     PortSpec("lambda", "in", "scalar", False), PortSpec("dlambda", "in", "scalar", False),
-     PortSpec("y", "in", "jointvec", False), PortSpec("dy", "in", "jointvec", False),
-     PortSpec("dedt", "out", "vec6")),
-    (ParamSpec("model", "word", default="simplified", words=("simplified", "full")),),
+    (PortSpec("J", "in", "mat6", doc="the base-frame Jacobian of the tool frame"),
+     PortSpec("x", "in", "frame", doc="the measured frame, position in m"),
+     PortSpec("Rd", "in", "frame", doc="the reference frame, position in m"),
+     PortSpec("dRd", "in", "twist", doc="the reference's velocity: linear in m/s, then angular in rad/s"),
+     PortSpec("q", "in", "jointvec", False, doc="the joint positions, rad, for the full model"),
+     PortSpec("lambda", "in", "scalar", False, doc="lambda(t) of eq. (33), for the full model"),
+     PortSpec("dlambda", "in", "scalar", False, doc="the rate of lambda(t), 1/s, for the full model"),
+     PortSpec("y", "in", "jointvec", False, doc="the filtered joint positions y of eq. (13), rad, "
+              "for the full model"),
+     PortSpec("dy", "in", "jointvec", False, doc="the rate of y, rad/s, for the full model"),
+     PortSpec("dedt", "out", "vec6", doc="the partial time derivative de/dt of the task function")),
+    (ParamSpec("model", "word", default="simplified", words=("simplified", "full"),
+               doc="simplified is eq. (30) without its last two terms; full adds "
+                   "dlambda (q - y) - lambda dy"),),
     "partial time derivative of the task function, eq. (30)",
     "TD_SE3.hpp.j2", runtime=("se3.hpp", "control.hpp"), check=check_six_joints, build=_build)

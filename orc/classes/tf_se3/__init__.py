@@ -92,19 +92,39 @@ def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
 
 UNIT = ClassUnit(
     "TF_SE3", "module",
-    (PortSpec("x", "in", "frame"), PortSpec("Rd", "in", "frame"), PortSpec("J", "in", "mat6"),
-     PortSpec("q", "in", "jointvec"), PortSpec("e", "out", "vec6"),
-     PortSpec("lambda", "out", "scalar", False), PortSpec("dlambda", "out", "scalar", False),
-     PortSpec("y", "out", "jointvec", False), PortSpec("dy", "out", "jointvec", False)),
-    (ParamSpec("lambda_max", "scalar", default=0.0, tunable=True, bound="nonnegative"),
-     ParamSpec("T_lambda", "scalar", "s", default=0.1, tunable=True, bound="positive"),
-     ParamSpec("v_max", "scalar", "rad", default=0.0015, tunable=True, bound="nonnegative"),
-     ParamSpec("singular", "bool", default=False, tunable=True),
-     ParamSpec("y_filter", "word", default="plant", words=("tick", "plant", "continuous", "off")),
-     ParamSpec("posture", "vector", "rad", default="zeros", size="dof"),
-     ParamSpec("posture_weight", "vector", "1", default="zeros", size="dof", bound="nonnegative"),
-     ParamSpec("posture_from", "scalar", "s", default=0.0, bound="nonnegative"),
-     ParamSpec("posture_until", "scalar", "s", default=0.0, bound="nonnegative")),
+    (PortSpec("x", "in", "frame", doc="the measured frame, position in m"),
+     PortSpec("Rd", "in", "frame", doc="the reference frame, position in m"),
+     PortSpec("J", "in", "mat6", doc="the base-frame Jacobian of the tool frame"),
+     PortSpec("q", "in", "jointvec", doc="the joint positions, rad, the y filter's input"),
+     PortSpec("e", "out", "vec6", doc="the task function e = J^T (x - x_d ; sin theta u) + lambda (q - y), eq. (27)"),
+     PortSpec("lambda", "out", "scalar", False, doc="lambda(t) of eq. (33), dimensionless"),
+     PortSpec("dlambda", "out", "scalar", False, doc="the rate of lambda(t), 1/s"),
+     PortSpec("y", "out", "jointvec", False, doc="the filtered joint positions y of eq. (13), rad"),
+     PortSpec("dy", "out", "jointvec", False, doc="the rate of y over the last period, rad/s")),
+    (ParamSpec("lambda_max", "scalar", default=0.0, tunable=True, bound="nonnegative",
+               doc="the value lambda(t) ramps to inside a singular region, eq. (33), dimensionless "
+                   "(the paper: 0.001 to 0.05); 0: no treatment"),
+     ParamSpec("T_lambda", "scalar", "s", default=0.1, tunable=True, bound="positive",
+               doc="the duration in seconds of lambda(t)'s ramp to lambda_max or back to 0, "
+                   "eq. (33)"),
+     ParamSpec("v_max", "scalar", "rad", default=0.0015, tunable=True, bound="nonnegative",
+               doc="the y filter's bound on one step ||q - y||, rad (the paper: 0.0015 per 10 ms; "
+                   "per plant step in the plant mode)"),
+     ParamSpec("singular", "bool", default=False, tunable=True,
+               doc="the indicator of a singular region, set by T1 actions: true ramps lambda(t) "
+                   "to lambda_max, false back to 0"),
+     ParamSpec("y_filter", "word", default="plant", words=("tick", "plant", "continuous", "off"),
+               doc="when the y filter of eq. (13) steps: once per release, after every plant "
+                   "step, continuously, or off (y = q)"),
+     ParamSpec("posture", "vector", "rad", default="zeros", size="dof",
+               doc="a joint posture the regularising term draws the weighted joints toward, rad"),
+     ParamSpec("posture_weight", "vector", "1", default="zeros", size="dof", bound="nonnegative",
+               doc="per joint, the weight w in [0, 1] of the posture in the y filter's input "
+                   "q + w (posture - q); all 0: no effect"),
+     ParamSpec("posture_from", "scalar", "s", default=0.0, bound="nonnegative",
+               doc="the start of the posture window, in seconds of TF's time"),
+     ParamSpec("posture_until", "scalar", "s", default=0.0, bound="nonnegative",
+               doc="the end of the posture window, in seconds of TF's time, after posture_from")),
     "task function eq. (27) with lambda(t) eq. (33) and y(t) eq. (13)",
     "TF_SE3.hpp.j2", runtime=("se3.hpp", "control.hpp", "lambda.hpp", "filters.hpp"),
     check=_check, build=_build, contribute=_contribute)

@@ -80,12 +80,21 @@ def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
 
 UNIT = ClassUnit(
     "TG_JOINT", "module",
-    (PortSpec("q", "in", "jointvec"), PortSpec("qr", "out", "jointvec"),
-     PortSpec("dqr", "out", "jointvec"), PortSpec("ddqr", "out", "jointvec", False),
-     PortSpec("done", "out", "event", False)),
-    (ParamSpec("via", "configs", "rad", default=(), size="dof", runtime="derived"),
-     ParamSpec("durations", "vector", "s", default=(), bound="positive", runtime="derived"),
-     ParamSpec("mode", "word", default="quintic", words=("quintic", "hold"))),
+    (PortSpec("q", "in", "jointvec", doc="the measured joint positions, rad (m on a prismatic "
+              "joint): the start q_a is the last read before activation"),
+     PortSpec("qr", "out", "jointvec", doc="the reference joint positions, rad (m on a prismatic joint)"),
+     PortSpec("dqr", "out", "jointvec", doc="the reference joint velocities, rad/s (m/s on a prismatic joint)"),
+     PortSpec("ddqr", "out", "jointvec", False,
+              doc="the reference joint accelerations, rad/s^2 (m/s^2 on a prismatic joint)"),
+     PortSpec("done", "out", "event", False, doc="raised at every release after the last segment")),
+    (ParamSpec("via", "configs", "rad", default=(), size="dof", runtime="derived",
+               doc="the via configurations the quintic segments end at, one value per joint "
+                   "each, rad (m on a prismatic joint)"),
+     ParamSpec("durations", "vector", "s", default=(), bound="positive", runtime="derived",
+               doc="the duration in seconds of each segment, one per via configuration"),
+     ParamSpec("mode", "word", default="quintic", words=("quintic", "hold"),
+               doc="quintic moves through the via configurations, hold keeps the configuration "
+                   "at activation")),
     "joint-space reference: rest-to-rest quintics from the configuration at activation through "
     "via configurations, or a hold of it",
     "TG_JOINT.hpp.j2", check=_check, build=_build, contribute=_contribute, motion="durations")

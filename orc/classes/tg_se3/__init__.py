@@ -56,13 +56,29 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
 
 UNIT = ClassUnit(
     "TG_SE3", "module",
-    (PortSpec("Rd", "out", "frame"), PortSpec("dRd", "out", "twist"),
-     PortSpec("ddRd", "out", "twist", False), PortSpec("done", "out", "event", False),
-     PortSpec("x", "in", "frame", False)),
-    (ParamSpec("via", "frames", runtime="derived"), ParamSpec("durations", "vector", "s", runtime="derived"),
-     ParamSpec("interpolation", "word", default="auto", words=("auto", "quintic", "spline44", "spline434")),
-     ParamSpec("path", "word", default="scalar", words=("scalar", "coordinates")),
-     ParamSpec("anchor", "word", default="spec", words=("spec", "activation"))),
+    (PortSpec("Rd", "out", "frame", doc="the reference frame of eq. (32), position in m"),
+     PortSpec("dRd", "out", "twist", doc="the reference's velocity: linear in m/s, then angular in rad/s"),
+     PortSpec("ddRd", "out", "twist", False,
+              doc="the reference's acceleration: linear in m/s^2, then angular in rad/s^2"),
+     PortSpec("done", "out", "event", False, doc="raised at every release after the last segment"),
+     PortSpec("x", "in", "frame", False,
+              doc="the measured frame, position in m: with anchor = activation, the trajectory "
+                  "starts on it")),
+    (ParamSpec("via", "frames", "m", runtime="derived",
+               doc="the frames the trajectory passes through, at least 2, each 3x4 [R | p]: "
+                   "rotation dimensionless, position in m"),
+     ParamSpec("durations", "vector", "s", runtime="derived",
+               doc="the duration in seconds of each segment, one per pair of consecutive via frames"),
+     ParamSpec("interpolation", "word", default="auto", words=("auto", "quintic", "spline44", "spline434"),
+               doc="quintic rests at every via frame; spline44 and spline434 (one scheme) pass them "
+                   "C2, quartic end and cubic inner segments; auto: quintic for one segment, else "
+                   "the spline"),
+     ParamSpec("path", "word", default="scalar", words=("scalar", "coordinates"),
+               doc="scalar splines one path parameter (eq. 32 per segment); coordinates splines each "
+                   "position coordinate, the attitude still on the scalar path"),
+     ParamSpec("anchor", "word", default="spec", words=("spec", "activation"),
+               doc="spec keeps the via frames as written; activation moves the whole trajectory "
+                   "rigidly onto the frame x measured at activation")),
     "reference trajectory in SE(3), eq. (32), through via frames",
     "TG_SE3.hpp.j2", runtime=("se3.hpp", "poly.hpp", "trajectory.hpp"),
     check=_check, check_task=check_start, build=_build, motion="durations")
