@@ -292,12 +292,14 @@ def _frame_matrix(q: Q, sink: DiagnosticSink, what: str,
 def _dimensionless_rotation(rows: list[Q], sink: DiagnosticSink, what: str) -> bool:
     """One error for a rotation entry with a unit (`[[...]] mm` puts it on all twelve numbers):
     the unit of a frame belongs on its positions, the fourth column."""
-    wrong = [x for r in rows for x in r.data[:3]  # type: ignore[index]
+    entries = [x for r in rows if isinstance(r.data, list) for x in r.data[:3]]
+    wrong = [(x.span, x.dim) for x in entries
              if isinstance(x.data, float) and x.dim is not None and x.dim != DIMLESS]
     if not wrong:
         return True
-    sink.error(wrong[0].span, f"{what}: its rotation R is dimensionless, found '{format_dim(wrong[0].dim)}' "
-                              "(a length unit goes on each position p, the fourth column)")
+    span, dim = wrong[0]
+    sink.error(span, f"{what}: its rotation R is dimensionless, found '{format_dim(dim)}' "
+                     "(a length unit goes on each position p, the fourth column)")
     return False
 
 

@@ -165,6 +165,7 @@ async def test_hover_parameter_meaning_and_unit(client: LanguageClient, workspac
     spec_p = next(p for p in CLASSES["TF_SE3"].params if p.name == "T_lambda")
     text = hover.contents.value
     assert f"SI unit: `{spec_p.unit}`" in text and CLASSES["TF_SE3"].doc in text
+    assert f"\n{spec_p.doc}\n" in text  # what the parameter is, from its class unit
     program = check_file(str(spec))[0]
     checked = program.tasks[0].module("TF").param("T_lambda")  # 600 ms in the spec: SI seconds
     assert f"value in this task: {checked.value:g} {checked.unit}" in text

@@ -63,7 +63,7 @@ def param_facts(p: ParamSpec) -> list[str]:
 
 
 def param_hover(unit: ClassUnit, p: ParamSpec, checked: ir.Param | None) -> str:
-    lines = [f"**{p.name}**: parameter of `{unit.name}` ({unit.doc})", "", f"{p.doc}.", ""]
+    lines = [f"**{p.name}**: parameter of `{unit.name}` ({unit.doc})", "", p.doc, ""]
     lines += [f"- {fact}" for fact in param_facts(p)]
     if checked is not None:
         lines.append(f"- value in this task: {_short(value_text(checked.value))}{_value_unit(checked)}")
@@ -94,7 +94,7 @@ def port_hover(module: str, cls: str, direction: str, port: str, type_name: str)
     unit = CLASSES.get(cls)
     spec = next((p for p in unit.ports if p.name == port), None) if unit is not None else None
     note = "" if spec is None or spec.required else " (optional for the class)"
-    doc = "" if spec is None else f"\n\n{spec.doc}."
+    doc = "" if spec is None else f"\n\n{spec.doc}"
     return f"{direction} port **{module}.{port}**: {type_name}{note}{doc}"
 
 
