@@ -108,8 +108,8 @@ UNIT = ClassUnit(
                doc="the duration in seconds of lambda(t)'s ramp to lambda_max or back to 0, "
                    "eq. (33)"),
      ParamSpec("v_max", "scalar", "rad", default=0.0015, tunable=True, bound="nonnegative",
-               doc="the y filter's bound on one step ||q - y||, rad (the paper: 0.0015 per 10 ms; "
-                   "per plant step in the plant mode)"),
+               doc="the y filter's bound v_max on one step of y, ||q - y|| in rad, alpha = v_max / "
+                   "||q - y|| above it (the paper: 0.0015)"),
      ParamSpec("singular", "bool", default=False, tunable=True,
                doc="the indicator of a singular region, set by T1 actions: true ramps lambda(t) "
                    "to lambda_max, false back to 0"),
@@ -122,9 +122,10 @@ UNIT = ClassUnit(
                doc="per joint, the weight w in [0, 1] of the posture in the y filter's input "
                    "q + w (posture - q); all 0: no effect"),
      ParamSpec("posture_from", "scalar", "s", default=0.0, bound="nonnegative",
-               doc="the start of the posture window, in seconds of TF's time"),
+               doc="the start of the posture window, in seconds since the run began"),
      ParamSpec("posture_until", "scalar", "s", default=0.0, bound="nonnegative",
-               doc="the end of the posture window, in seconds of TF's time, after posture_from")),
+               doc="the end of the posture window, in seconds since the run began, after "
+                   "posture_from")),
     "task function eq. (27) with lambda(t) eq. (33) and y(t) eq. (13)",
     "TF_SE3.hpp.j2", runtime=("se3.hpp", "control.hpp", "lambda.hpp", "filters.hpp"),
     check=_check, build=_build, contribute=_contribute)
