@@ -42,7 +42,7 @@ def _value(x: object) -> str:
     if x == ir.IDENTITY_FRAME:
         return "identity"
     if isinstance(x, tuple) and x and isinstance(x[0], tuple):
-        return f"identity({len(x)})" if all(r[i] == (1.0 if i == j else 0.0) for i, r in enumerate(x)
+        return f"identity({len(x)})" if all(r[j] == (1.0 if i == j else 0.0) for i, r in enumerate(x)
                                             for j in range(len(r))) else "a matrix"
     if isinstance(x, tuple):
         return "[" + ", ".join(_value(v) for v in x) + "]"

@@ -139,3 +139,9 @@ def test_a_wrong_unit_in_a_via_frame_is_refused_where_it_is_written(
     [d] = [d for d in diagnostics if d.severity.name == "ERROR"]
     assert d.message == message
     assert (d.span.path, d.span.line, d.span.col) == ("--set[1]", 1, text.index(at) + 1)
+
+
+def test_a_default_matrix_is_named_when_it_is_the_identity() -> None:
+    eye = tuple(tuple(1.0 if i == j else 0.0 for j in range(3)) for i in range(3))
+    assert tables._value(eye) == "identity(3)"
+    assert tables._value(((2.0, 0.0), (0.0, 2.0))) == "a matrix"
