@@ -2,11 +2,13 @@
 from __future__ import annotations
 
 from . import ast, ir
+from .check_events import unhandled_message
 from .check_robot import check_robot
 from .check_task import TaskEnv, check_task
 from .diagnostics import DiagnosticSink
 from .names import check_identifier
 from .procedure.check import check_procedure
+from .procedure.check import events as procedure_events
 from .procedure.model import Procedure
 from .source import Span
 from .values import BROKEN, Consts, Q, fold
@@ -60,7 +62,22 @@ def check_program(files: list[ast.File], sink: DiagnosticSink,
             if task is not None:
                 tasks.append(task)
     procedures = check_procedures(files, robots, {t.name: t for t in tasks}, decls, seen, sink)
+    sink.withdraw_warnings(_tested_by_procedures(files, {t.name: t for t in tasks}))
     return ir.Program(tuple(robots.values()), tuple(tasks), procedures)
+
+
+def _tested_by_procedures(files: list[ast.File], tasks: dict[str, ir.RobotTask]) -> set[tuple[Span, str]]:
+    """The "handled nowhere" warnings of task events a procedure tests (`abort run Move when
+    Move.cut`): the procedure handles them."""
+    out = set()
+    for f in files:
+        for p in f.procedures:
+            for e in procedure_events(p.body):
+                task_name, _, name = e.name.partition(".")
+                event = tasks[task_name].event(name) if task_name in tasks else None
+                if event is not None:
+                    out.add((event.span, unhandled_message(event.name)))
+    return out
 
 
 def check_procedures(files: list[ast.File], robots: dict[str, ir.Robot], tasks: dict[str, ir.RobotTask],

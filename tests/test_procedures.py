@@ -314,3 +314,19 @@ def test_while_no_task_drives_the_plant_brakes_and_holds(tmp_path):
     assert np.abs(_vec(rows[-1], "q") - stopped).max() < 1e-4
     assert np.abs(_vec(rows[-1], "qd")).max() < 1e-6
     assert float(rows[-1]["t"]) == 8.0
+
+
+def test_an_event_a_procedure_tests_is_handled(tmp_path):
+    """`abort run Move when Move.cut`: the procedure handles `cut`, so no "handled nowhere"
+    warning; the same task in a file without the procedure still gets it."""
+    def warnings(path):
+        _, _, diags = check_file(str(path), root="/")
+        assert not [d for d in diags if d.severity.name == "ERROR"], diags
+        return [d.message for d in diags if d.severity.name == "WARNING"]
+
+    assert not [w for w in warnings(ROOT / BRAKE) if "handled nowhere" in w]
+    text = (ROOT / BRAKE).read_text()
+    alone = tmp_path / "alone.rt"
+    alone.write_text(text[:text.rindex("\nprocedure ")].replace('"../../../specs/', f'"{ROOT}/specs/')
+                     .replace('"brake_', f'"{ROOT}/{SPECS}/brake_'))
+    assert "event 'cut' is emitted but handled nowhere" in warnings(alone)
