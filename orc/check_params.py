@@ -1,11 +1,10 @@
 """Module parameters (library table or user modules), T1 actions and port shapes."""
 from __future__ import annotations
 
-import numpy as np
-
 from . import ast, ir
 from .classes import CLASSES, USER, ParamSpec
 from .diagnostics import DiagnosticSink
+from .front.memo import memoized
 from .names import check_identifier
 from .units import format_dim
 from .values import (
@@ -92,11 +91,18 @@ def _convert_matrix(q: Q, spec: ParamSpec, sink: DiagnosticSink, what: str) -> i
     m = as_matrix(q, spec.unit, sink, rows, cols, what)
     if m is None:
         return None
-    a = np.array(m)
-    if np.max(np.abs(a - a.T)) > 1e-12 or np.min(np.linalg.eigvalsh(a)) <= 0:
+    if not memoized(symmetric_positive_definite, m):
         sink.error(q.span, f"{what} must be symmetric positive definite")
         return None
     return m
+
+
+def symmetric_positive_definite(m: tuple[tuple[float, ...], ...]) -> bool:
+    """A kernel of the checker (orc/front/memo.py): numpy only here."""
+    import numpy as np
+
+    a = np.array(m)
+    return not (np.max(np.abs(a - a.T)) > 1e-12 or np.min(np.linalg.eigvalsh(a)) <= 0)
 
 
 def _infer_user_param(q: Q, sink: DiagnosticSink, what: str) -> tuple[str, ir.Value, str] | None:

@@ -4,10 +4,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
 from . import ast, ir
 from .diagnostics import DiagnosticSink
+from .front.memo import memoized
 from .names import check_identifier
 from .values import Consts, as_frame, as_matrix, as_scalar, as_vector, fold
 
@@ -102,19 +101,10 @@ def _validated_joint(j: ast.JointDecl, index: int, v: dict[str, object], props: 
         if v[name] < 0:  # type: ignore[operator]
             sink.error(props[name].value.span, f"'{name}' must not be negative")
             ok = False
-    inertia = np.array(v["inertia"])
-    if "inertia" in props and np.any(inertia != 0.0):  # all zero: a point mass, or no link
-        span = props["inertia"].value.span
-        moments = np.linalg.eigvalsh((inertia + inertia.T) / 2)
-        if np.max(np.abs(inertia - inertia.T)) > 1e-12 * max(1.0, np.max(np.abs(inertia))):
-            sink.error(span, "inertia tensor is not symmetric")
-            ok = False
-        elif moments[0] <= 0.0:
-            sink.error(span, "inertia tensor is not positive definite")
-            ok = False
-        elif moments[0] + moments[1] < moments[2] * (1 - 1e-9):  # a real body: I1 + I2 >= I3
-            sink.error(span, "inertia tensor is not physical: its principal moments break the "
-                             "triangle inequality")
+    if "inertia" in props:
+        problem = memoized(inertia_problem, v["inertia"])
+        if problem is not None:
+            sink.error(props["inertia"].value.span, problem)
             ok = False
     if not ok:
         return None
@@ -164,10 +154,42 @@ def check_robot(r: ast.RobotDecl, consts: Consts, sink: DiagnosticSink) -> ir.Ro
     return robot if _mass_matrix_regular(robot, r, sink) else None
 
 
+def inertia_problem(inertia: tuple[tuple[float, ...], ...]) -> str | None:
+    """What is wrong with a link's inertia tensor (kg m^2), or None. All zero: a point mass, or
+    no link. A kernel of the checker (orc/front/memo.py): numpy only here."""
+    import numpy as np
+
+    a = np.array(inertia)
+    if not np.any(a != 0.0):
+        return None
+    moments = np.linalg.eigvalsh((a + a.T) / 2)
+    if np.max(np.abs(a - a.T)) > 1e-12 * max(1.0, np.max(np.abs(a))):
+        return "inertia tensor is not symmetric"
+    if moments[0] <= 0.0:
+        return "inertia tensor is not positive definite"
+    if moments[0] + moments[1] < moments[2] * (1 - 1e-9):  # a real body: I1 + I2 >= I3
+        return "inertia tensor is not physical: its principal moments break the triangle inequality"
+    return None
+
+
 def _mass_matrix_regular(robot: ir.Robot, r: ast.RobotDecl, sink: DiagnosticSink) -> bool:
     """M(q) must be invertible for forward dynamics: a joint that moves no inertia at all (a
-    point mass on its axis, no rotor inertia) makes it singular for every q. Sampled at three
-    configurations inside the ranges; singular at all of them is an error at that joint."""
+    point mass on its axis, no rotor inertia) makes it singular for every q."""
+    worst, weak = memoized(weakest_inertia, robot)
+    if worst > 1e-12:
+        return True
+    sink.error(r.joints[weak].name_span, f"robot '{robot.name}': its mass matrix is singular: joint "
+                                         f"'{robot.joints[weak].name}' moves no inertia (give it a "
+                                         "rotor_inertia, or a link with mass off its axis or an inertia)")
+    return False
+
+
+def weakest_inertia(robot: ir.Robot) -> tuple[float, int]:
+    """(the smallest eigenvalue of M(q) over its largest diagonal entry, the joint that moves
+    its eigenvector most), worst of M sampled at three configurations inside the ranges. A
+    kernel of the checker (orc/front/memo.py)."""
+    import numpy as np
+
     from .model.numeric import mass_matrix
 
     rng = np.random.default_rng(0)  # deterministic samples
@@ -182,9 +204,4 @@ def _mass_matrix_regular(robot: ir.Robot, r: ast.RobotDecl, sink: DiagnosticSink
         w, v = np.linalg.eigh(M)
         if w[0] / diag_scale < worst:
             worst, weak = w[0] / diag_scale, int(np.argmax(np.abs(v[:, 0])))
-    if worst > 1e-12:
-        return True
-    sink.error(r.joints[weak].name_span, f"robot '{robot.name}': its mass matrix is singular: joint "
-                                         f"'{robot.joints[weak].name}' moves no inertia (give it a "
-                                         "rotor_inertia, or a link with mass off its axis or an inertia)")
-    return False
+    return float(worst), weak

@@ -9,8 +9,6 @@ from __future__ import annotations
 import difflib
 from dataclasses import dataclass, field
 
-import numpy as np
-
 from . import ast, ir
 from .check_events import (
     check_duplicate_handlers,
@@ -26,8 +24,8 @@ from .check_schedule import check_schedule
 from .check_timing import check_timing, tick_and_processors
 from .classes import CLASSES, USER, unit_of
 from .diagnostics import DiagnosticSink
-from .frame_values import START, frame_q
-from .model.numeric import forward_kinematics
+from .frame_values import START, forward_frames, frame_q
+from .front.memo import memoized
 from .names import check_identifier
 from .source import Span
 from .timing.events import deadline_events, overloaded
@@ -141,7 +139,7 @@ def with_start(plant: ir.Module, robot: ir.Robot, consts: Consts) -> Consts:
     q0 = plant.param(iface.initial) if iface is not None and iface.initial else None
     if q0 is None or START in consts:
         return consts
-    T = forward_kinematics(robot, np.asarray(q0.value, dtype=float))[-1]
+    T = memoized(forward_frames, robot, q0.value)[-1]
     return {**consts, START: frame_q(T, q0.span)}
 
 

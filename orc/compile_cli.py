@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 from . import terminal
 
 if TYPE_CHECKING:
-    from .compiler import Compilation
+    from .compiler import Compilation, Generator
 
 
 def spec_stem(file: str) -> str:
@@ -21,8 +21,9 @@ def error(msg: str) -> int:
     return terminal.error(msg)
 
 
-def compile_args(args: argparse.Namespace) -> Compilation | int:
+def compile_args(args: argparse.Namespace, generate: Generator | None = None) -> Compilation | int:
     """The compilation of `args.file` (with --set, --task, --root, --robots); its warnings printed.
+    generate: how the files are made from the context (default: the templates).
 
     An exit status instead when it failed, its diagnostics or error printed.
     """
@@ -30,7 +31,7 @@ def compile_args(args: argparse.Namespace) -> Compilation | int:
     # needs `spec_stem` and `error` only
     from .check_bounds import parse_duration
     from .codegen.names import CodegenError
-    from .compiler import TaskChoiceError, compile_file
+    from .compiler import TaskChoiceError, compile_file, generate_files
     from .diagnostics import CompileError
     from .pipeline import print_diagnostics
     from .project.settings import settings_of
@@ -47,7 +48,7 @@ def compile_args(args: argparse.Namespace) -> Compilation | int:
     try:
         compiled = compile_file(args.file, args.set, args.task, use.root, horizon,
                                 timed=getattr(args, "timed", False) or getattr(args, "timeline", False),
-                                robots=use.robots)
+                                robots=use.robots, generate=generate or generate_files)
     except CompileError as err:
         print_diagnostics(err.diagnostics, err.sources)
         return 1

@@ -8,15 +8,13 @@
 """
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from . import ir
-from .codegen.atr import automaton_files
 from .codegen.context import build_context
 from .codegen.model import TaskContext
-from .codegen.render import render_files
 from .diagnostics import CompileError, Diagnostic, Severity
 from .esterel import ast as esterel_ast
 from .esterel.atr import generate_atr
@@ -46,9 +44,21 @@ class Compilation:
     sources: dict[str, SourceFile]  # every file read, to render the warnings with
 
 
+def generate_files(task: ir.RobotTask, context: TaskContext, esterel: esterel_ast.Module,
+                   automaton: Automaton) -> dict[str, str]:
+    """The generated files of a task from its context and its ATR (the templates, jinja2)."""
+    from .codegen.atr import automaton_files
+    from .codegen.render import render_files
+
+    return render_files(task, context, automaton_files(task, context.banner, esterel, automaton))
+
+
+Generator = Callable[[ir.RobotTask, TaskContext, esterel_ast.Module, Automaton], dict[str, str]]
+
+
 def compile_file(path: str, overrides: Sequence[str] = (), task: str | None = None,
                  root: str | None = None, horizon_us: int | None = None, timed: bool = False,
-                 robots: Sequence[str] = ()) -> Compilation:
+                 robots: Sequence[str] = (), generate: Generator = generate_files) -> Compilation:
     """Compile robot task `task` (default: the file's only one) of `path`.
 
     overrides: `MODULE.PARAM=VALUE` texts, as `--set` takes them. root: the project root
@@ -56,7 +66,8 @@ def compile_file(path: str, overrides: Sequence[str] = (), task: str | None = No
     (orc/loader.py; orc.toml's `[project] robots`). horizon_us: the longest run allowed (orc/check_bounds.py). timed: generate
     the timed simulation of the implementation (docs/timing.md). Raises CompileError (with `.sources`) when the program has errors,
     TaskChoiceError when there is no task to choose, CodegenError when the generator rejects
-    the task.
+    the task. generate: the files from the context (orc/front/structure.py reuses those of a
+    task of the same structure).
     """
     program, sources, diagnostics = check_file(path, overrides, root, horizon_us, robots=robots)
     if any(d.severity is Severity.ERROR for d in diagnostics):
@@ -75,7 +86,7 @@ def compile_file(path: str, overrides: Sequence[str] = (), task: str | None = No
     except CompileError as err:  # the stages after the checker do not know the sources
         raise CompileError(err.diagnostics, sources) from None
     context = build_context(chosen, timed=timed)
-    files = render_files(chosen, context, automaton_files(chosen, context.banner, esterel, automaton))
+    files = generate(chosen, context, esterel, automaton)
     return Compilation(program, chosen, esterel, automaton, context, files, tuple(diagnostics), sources)
 
 

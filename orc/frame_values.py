@@ -8,10 +8,11 @@ Every result is an ordinary folded value (3 rows [r1, r2, r3, p], p in m), check
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
-import numpy as np
-
+from . import ir
 from .diagnostics import DiagnosticSink
+from .front.memo import memoized
 from .source import Span
 from .units import UNITS
 from .values import Q, Word, _frame_matrix, as_scalar, describe
@@ -20,7 +21,7 @@ FRAME_FUNCTIONS = ("translate", "rotx", "roty", "rotz")
 START = "start"  # the name of the start pose in a task's values (orc/check_task.py)
 
 
-def frame_q(T: np.ndarray, span: Span) -> Q:
+def frame_q(T: Sequence[Sequence[float]], span: Span) -> Q:
     """A 3x4 (or 4x4) matrix as a folded frame value (rotation bare, position in m)."""
     length = UNITS["m"].dim
     rows = [Q([Q(float(T[i][j]), None, span) for j in range(3)] + [Q(float(T[i][3]), length, span)], None, span)
@@ -33,19 +34,24 @@ def is_frame(q: Q) -> bool:
             and all(isinstance(r.data, list) and len(r.data) == 4 for r in q.data))
 
 
-def _matrix(q: Q, sink: DiagnosticSink, what: str) -> np.ndarray | None:
-    m = _frame_matrix(q, sink, what)
-    if m is None:
-        return None
-    T = np.eye(4)
-    T[:3, :] = np.asarray(m)
-    return T
+def _identity() -> list[list[float]]:
+    return [[1.0 if i == j else 0.0 for j in range(4)] for i in range(4)]
+
+
+def frame_product(a: tuple[tuple[float, ...], ...], b: tuple[tuple[float, ...], ...]) -> list[list[float]]:
+    """[A | 0 0 0 1] @ [B | 0 0 0 1] of two 3x4 frames (numpy's product, the first three rows).
+    A kernel of the checker (orc/front/memo.py): numpy only here."""
+    import numpy as np
+
+    A, B = np.eye(4), np.eye(4)
+    A[:3, :], B[:3, :] = np.asarray(a), np.asarray(b)
+    return (A @ B)[:3].tolist()  # type: ignore[no-any-return]
 
 
 def product(a: Q, b: Q, span: Span, sink: DiagnosticSink) -> Q | None:
     """A * B of two frames: B expressed in A (the pose of B's frame in A's reference)."""
-    A, B = _matrix(a, sink, "the left operand of '*'"), _matrix(b, sink, "the right operand of '*'")
-    return None if A is None or B is None else frame_q(A @ B, span)
+    A, B = _frame_matrix(a, sink, "the left operand of '*'"), _frame_matrix(b, sink, "the right operand of '*'")
+    return None if A is None or B is None else frame_q(memoized(frame_product, A, B), span)
 
 
 def call(func: str, args: list[Q], span: Span, sink: DiagnosticSink) -> Q | None:
@@ -58,20 +64,31 @@ def call(func: str, args: list[Q], span: Span, sink: DiagnosticSink) -> Q | None
         word = next(a for a in args if isinstance(a.data, Word))
         sink.error(word.span, f"unknown name '{word.data.name}'")  # type: ignore[union-attr]
         return None
-    T = np.eye(4)
+    T = _identity()  # filled with the same numbers numpy's did: no arithmetic
     if func == "translate":
         p = [as_scalar(a, "m", sink, f"argument of '{func}'") for a in args]
         if any(x is None for x in p):
             return None
-        T[:3, 3] = p
+        for i in range(3):
+            T[i][3] = float(p[i])  # type: ignore[arg-type]
         return frame_q(T, span)
     angle = as_scalar(args[0], "rad", sink, f"argument of '{func}'")
     if angle is None:
         return None
     c, s = math.cos(angle), math.sin(angle)
     i, j = {"rotx": (1, 2), "roty": (2, 0), "rotz": (0, 1)}[func]
-    T[i, i], T[i, j], T[j, i], T[j, j] = c, -s, s, c
+    T[i][i], T[i][j], T[j][i], T[j][j] = c, -s, s, c
     return frame_q(T, span)
+
+
+def forward_frames(robot: ir.Robot, q: tuple[float, ...]) -> list[list[list[float]]]:
+    """FK at q (orc.model.numeric.forward_kinematics): frames 1..N then the tool frame, each
+    4x4. A kernel of the checker (orc/front/memo.py): numpy only here."""
+    import numpy as np
+
+    from .model.numeric import forward_kinematics
+
+    return forward_kinematics(robot, np.asarray(q, dtype=float)).tolist()  # type: ignore[no-any-return]
 
 
 def not_a_frame(q: Q, sink: DiagnosticSink) -> None:

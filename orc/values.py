@@ -10,10 +10,9 @@ import math
 from dataclasses import dataclass
 from typing import Union
 
-import numpy as np
-
 from . import ast
 from .diagnostics import DiagnosticSink
+from .front.memo import memoized
 from .source import Span
 from .units import DIMLESS, UNITS, Dim, Unit, combine, format_dim, parse_unit_string, power
 
@@ -254,14 +253,25 @@ def as_frame(q: Q, sink: DiagnosticSink, what: str = "frame") -> tuple[tuple[flo
     m = _frame_matrix(q, sink, what)
     if m is None:
         return None
-    rot = np.array([r[:3] for r in m])
-    if np.max(np.abs(rot.T @ rot - np.eye(3))) > FRAME_TOLERANCE or np.linalg.det(rot) <= 0:
+    proj = memoized(nearest_rotation, [r[:3] for r in m])
+    if proj is None:
         sink.error(q.span, f"{what}: its rotation is not a rotation matrix (columns not "
                            f"orthonormal within {FRAME_TOLERANCE}, or determinant not +1)")
         return None
-    u, _, vt = np.linalg.svd(rot)  # nearest rotation: the printed numbers are rounded
-    proj = u @ vt
     return tuple(tuple(float(x) for x in proj[i]) + (float(m[i][3]),) for i in range(3))
+
+
+def nearest_rotation(rows: list[tuple[float, ...]]) -> list[list[float]] | None:
+    """The rotation nearest to a 3x3 matrix (rows), or None when it is farther than
+    FRAME_TOLERANCE from one or mirrors. A kernel of the checker (orc/front/memo.py): numpy only
+    here."""
+    import numpy as np
+
+    rot = np.array(rows)
+    if np.max(np.abs(rot.T @ rot - np.eye(3))) > FRAME_TOLERANCE or np.linalg.det(rot) <= 0:
+        return None
+    u, _, vt = np.linalg.svd(rot)  # nearest rotation: the printed numbers are rounded
+    return (u @ vt).tolist()  # type: ignore[no-any-return]
 
 
 def _frame_matrix(q: Q, sink: DiagnosticSink, what: str) -> tuple[tuple[float, ...], ...] | None:

@@ -10,8 +10,6 @@ from typing import Any
 from .. import ir
 from ..esterel import atr as e_atr
 from ..esterel import automaton as e_aut
-from ..esterel import cpp as e_cpp
-from ..esterel import printer as e_pr
 from . import names
 
 
@@ -67,6 +65,9 @@ def _value(v: object) -> str:
 def automaton_files(task: ir.RobotTask, banner: str, module: Any = None, aut: Any = None) -> dict[str, str]:
     """atr.hpp (C++ class), atr.strl (Esterel) and atr.txt (states) from orc.esterel; `module`
     and `aut`: the task's ATR and automaton when the caller has built them already."""
+    from ..esterel import cpp as e_cpp  # jinja2: only when the files are written (orc/front/structure.py)
+    from ..esterel import printer as e_pr
+
     module = module if module is not None else e_atr.generate_atr(task)
     aut = aut if aut is not None else e_aut.build(module)
     return {"atr.hpp": e_cpp.emit_automaton(aut, names.task_class(task.name), banner.removeprefix("// ")),

@@ -4,14 +4,16 @@ from __future__ import annotations
 import json
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-import jinja2
-
-from .. import classes, ir, resources, templating
+from .. import classes, ir, resources
 from ..digest import content_hash
 from ..files import write_tree
 from . import atr, context, names, plotinfo, runtime_params
 from .model import TaskContext, to_json
+
+if TYPE_CHECKING:
+    import jinja2
 
 __all__ = ["content_hash", "generate", "render_files", "runtime_files", "write_tree"]
 
@@ -21,6 +23,8 @@ CLASS_DIR = Path(classes.__file__).resolve().parent  # class templates: "classes
 
 
 def _env() -> jinja2.Environment:
+    from .. import templating  # jinja2: not for trace.json and params.txt alone (orc/front/structure.py)
+
     return templating.environment(CLASS_DIR.parent)
 
 

@@ -11,8 +11,8 @@ import sys
 from collections.abc import Callable, Iterator
 from typing import Any, TypeVar
 
-from . import record, store
-from .key import orc_folders
+from . import memo, record, store
+from .key import context_digest, front_key, orc_folders
 
 T = TypeVar("T")
 SYSTEM_FOLDERS = ("/proc", "/sys", "/dev")
@@ -76,15 +76,18 @@ def replay(payload: dict[str, Any]) -> int:
     return int(payload.get("status", 1))
 
 
-def compute(key: str | None, run: Callable[[], tuple[int, dict[str, Any] | None, T]]) -> T:
+def compute(key: str | None, run: Callable[[], tuple[int, dict[str, Any] | None, T]],
+            context: str | None = None) -> T:
     """Run the front end (`run` -> (exit status, the JSON the entry keeps, its result)),
     recording its reads and output, and store them under `key` when it succeeded. A failure is
     not kept: its user is editing the spec, and an error may come from a bound that is not an
     input (the automaton's construction time, orc/esterel/automaton.py Limits). An exception
-    stores nothing; key None: no cache (run only)."""
+    stores nothing; key None: no cache (run only). `context` (key.context_digest()): the
+    checker's numeric kernels are memoized under it (orc/front/memo.py)."""
     if key is None:
         return run()[2]
-    with record.recording(ignored_folders()) as reads, _captured() as output:
+    kernels = memo.MemoStore(store.folder() / "memo", context) if context is not None else None
+    with record.recording(ignored_folders()) as reads, _captured() as output, memo.active(kernels):
         status, data, result = run()
     if status == 0:
         store.write(key, {"reads": reads.to_json(), "output": [list(c) for c in output], "status": status,
@@ -92,10 +95,11 @@ def compute(key: str | None, run: Callable[[], tuple[int, dict[str, Any] | None,
     return result
 
 
-def key_or_none(make: Callable[[], str]) -> str | None:
-    """The entry's key, or None when it cannot be made (the current folder deleted, an
-    unreadable orc file): then the command runs without the cache."""
+def keys(command: str, options: dict[str, Any], tops: list[str]) -> tuple[str | None, str | None]:
+    """(the entry's key, the context digest), or Nones when they cannot be made (the current
+    folder deleted, an unreadable orc file): then the command runs without the cache."""
     try:
-        return make()
+        context = context_digest()
+        return front_key(command, options, tops, context), context
     except (OSError, ValueError):
-        return None
+        return None, None

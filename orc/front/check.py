@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 
 from . import cached
-from .key import front_key
 
 
 def _full(args: argparse.Namespace) -> int:
@@ -20,7 +19,7 @@ def cmd_check(args: argparse.Namespace) -> int:
     options = {"schedule": bool(getattr(args, "schedule", False)), "root": getattr(args, "root", None),
                "robots": getattr(args, "robots", None), "set": list(getattr(args, "set", None) or []),
                "horizon": getattr(args, "horizon", None)}
-    key = cached.key_or_none(lambda: front_key("check", options, args.files))
+    key, context = cached.keys("check", options, list(args.files))
     payload = cached.lookup(key) if key is not None else None
     if payload is not None:
         return cached.replay(payload)
@@ -29,4 +28,4 @@ def cmd_check(args: argparse.Namespace) -> int:
         status = _full(args)
         return status, None, status
 
-    return cached.compute(key, run)
+    return cached.compute(key, run, context)

@@ -100,8 +100,15 @@ def top_digests(tops: Sequence[str]) -> list[str | None]:
     return [file_digest(t) for t in tops]
 
 
-def front_key(command: str, options: dict[str, Any], tops: Sequence[str]) -> str:
-    """The entry's name: sha256 of everything above."""
-    blob = json.dumps([FORMAT, __version__, orc_digest(), installed(), os.getcwd(), environment(),
+def context_digest() -> str:
+    """orc and the Python it runs in: what every result of orc's code depends on (the memo of
+    the checker's numeric kernels is named under it, orc/front/memo.py)."""
+    blob = json.dumps([FORMAT, __version__, orc_digest(), installed()], sort_keys=True, default=str)
+    return hashlib.sha256(blob.encode()).hexdigest()
+
+
+def front_key(command: str, options: dict[str, Any], tops: Sequence[str], context: str | None = None) -> str:
+    """The entry's name: sha256 of everything above (`context`: context_digest(), if known)."""
+    blob = json.dumps([FORMAT, context or context_digest(), os.getcwd(), environment(),
                        command, options, list(tops), top_digests(tops)], sort_keys=True, default=str)
     return hashlib.sha256(blob.encode()).hexdigest()

@@ -13,7 +13,6 @@ from dataclasses import dataclass
 from typing import Any, NamedTuple
 
 from . import cached, store
-from .key import front_key
 
 NOT_BUILT_KEPT = ("params.txt", "trace.json")  # generated, not built, read by the run (orc/sim/build.py)
 
@@ -86,11 +85,18 @@ def from_compilation(compiled: Any, sets: list[str] | None) -> RunPlan:
         (rebuild_reason(task, sets, True), rebuild_reason(task, sets, False)), compiled)
 
 
-def _full(args: argparse.Namespace, keep: bool) -> tuple[int, dict[str, Any] | None, RunPlan | int]:
-    """The full front end; `keep`: also the JSON of its entry (its code stored)."""
+def _full(args: argparse.Namespace, keep: bool,
+          context: str | None = None) -> tuple[int, dict[str, Any] | None, RunPlan | int]:
+    """The full front end; `keep`: also the JSON of its entry (its code stored); `context`
+    (the cache on): the code of a task of the same structure is reused (orc/front/structure.py)."""
     from ..compile_cli import compile_args
 
-    compiled = compile_args(args)
+    if context is None:
+        compiled = compile_args(args)
+    else:
+        from .structure import generator
+
+        compiled = compile_args(args, generator(context))
     if isinstance(compiled, int):
         return compiled, None, compiled
     plan = from_compilation(compiled, args.set)
@@ -105,11 +111,11 @@ def run_plan(args: argparse.Namespace) -> RunPlan | int:
     options = {"task": args.task, "set": list(args.set or []), "horizon": getattr(args, "horizon", None),
                "root": getattr(args, "root", None), "robots": getattr(args, "robots", None),
                "timed": bool(getattr(args, "timed", False) or getattr(args, "timeline", False))}
-    key = cached.key_or_none(lambda: front_key("run", options, [args.file]))
+    key, context = cached.keys("run", options, [args.file])
     payload = cached.lookup(key) if key is not None else None
     data = payload.get("data") if payload is not None else None
     plan = from_json(data) if payload is not None and isinstance(data, dict) and payload.get("status") == 0 else None
     if payload is not None and plan is not None:
         cached.replay(payload)  # the checker's warnings
         return plan
-    return cached.compute(key, lambda: _full(args, key is not None))
+    return cached.compute(key, lambda: _full(args, key is not None, context), context)

@@ -51,8 +51,13 @@ def _write_atomic(path: Path, text: str) -> None:
 
 def read(key: str) -> dict[str, Any] | None:
     """The payload stored under `key`, or None (missing, damaged, foreign)."""
+    return read_in(folder(), key)
+
+
+def read_in(where: Path, key: str) -> dict[str, Any] | None:
+    """The payload stored under `key` in folder `where` (entries, orc/front/memo.py's results)."""
     try:
-        stored = json.loads((folder() / f"{key}.json").read_text())
+        stored = json.loads((where / f"{key}.json").read_text())
         if not isinstance(stored, dict) or stored.get("format") != FORMAT or stored.get("key") != key:
             return None
         payload = stored.get("payload")
@@ -64,9 +69,13 @@ def read(key: str) -> dict[str, Any] | None:
 
 
 def write(key: str, payload: dict[str, Any]) -> None:
+    write_in(folder(), key, payload, MAX_ENTRIES)
+
+
+def write_in(where: Path, key: str, payload: dict[str, Any], most: int) -> None:
     entry = {"format": FORMAT, "key": key, "sha256": _checksum(payload), "payload": payload}
-    _write_atomic(folder() / f"{key}.json", json.dumps(entry, sort_keys=True))
-    _prune(folder(), MAX_ENTRIES)
+    _write_atomic(where / f"{key}.json", json.dumps(entry, sort_keys=True))
+    _prune(where, most)
 
 
 def _prune(where: Path, most: int) -> None:

@@ -3,13 +3,11 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
-
 from ... import ir
 from ...codegen import runtime_params
+from ...front.memo import memoized
 from ..base import ClassUnit, ParamSpec, PortSpec, floats, param_value
 from .start import check_start, start_frame
-from .trajectory import segments
 
 
 def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
@@ -33,25 +31,36 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
     durations, trajectory.py) are a run-time block `M.trajectory`, in the order of
     orc::TrajectorySE3::unpack: per segment t0, T, r[6], pc[3][6], A0 (row by row), u[3],
     theta; then T_total."""
-    via = [np.asarray(f, dtype=float) for f in param_value(m, "via")]
     dur = floats(m, "durations")
-    segs = segments(via, dur, str(param_value(m, "interpolation")), str(param_value(m, "path")))
+    nseg, block = memoized(coefficient_block, param_value(m, "via"), dur, str(param_value(m, "interpolation")),
+                           str(param_value(m, "path")))
+    mc.tunables.append(runtime_params.array(m.name, "trajectory", block,
+                                            f"segment coefficients from {m.name}.via and {m.name}.durations"))
+    k = {"nseg": nseg, "traj": "traj", "block": mc.tunables[-1].member, "anchor": False}
+    if param_value(m, "anchor") == "activation":
+        # Xs = FK(q0), from which the via frames are written: a run-time block as well (q0 is)
+        Xs = start_frame(task, m)
+        mc.tunables.append(runtime_params.array(
+            m.name, "anchor_start", [float(x) for row in Xs[:3] for x in row[:3]] + [float(row[3]) for row in Xs[:3]],
+            f"the start frame of {m.name}'s via frames: R row by row, then p (m)"))
+        k.update(anchor=True, start=mc.tunables[-1].member, A_R="anchor_R", A_p="anchor_p")
+    return k
+
+
+def coefficient_block(via: Any, dur: list[float], interpolation: str, path: str) -> tuple[int, list[float]]:
+    """(segments, their coefficients as the block lists them, T_total last). A kernel of the
+    generator (orc/front/memo.py): numpy only here (trajectory.py)."""
+    import numpy as np
+
+    from .trajectory import segments
+
+    segs = segments([np.asarray(f, dtype=float) for f in via], dur, interpolation, path)
     block: list[float] = []
     for s in segs:
         block += [s.t0, s.T, *s.r, *(x for row in s.pc for x in row), *(x for row in s.A0 for x in row),
                   *s.u, s.theta]
     block.append(sum(dur))
-    mc.tunables.append(runtime_params.array(m.name, "trajectory", block,
-                                            f"segment coefficients from {m.name}.via and {m.name}.durations"))
-    k = {"nseg": len(segs), "traj": "traj", "block": mc.tunables[-1].member, "anchor": False}
-    if param_value(m, "anchor") == "activation":
-        # Xs = FK(q0), from which the via frames are written: a run-time block as well (q0 is)
-        Xs = start_frame(task, m)
-        mc.tunables.append(runtime_params.array(
-            m.name, "anchor_start", [float(x) for x in Xs[:3, :3].ravel()] + [float(x) for x in Xs[:3, 3]],
-            f"the start frame of {m.name}'s via frames: R row by row, then p (m)"))
-        k.update(anchor=True, start=mc.tunables[-1].member, A_R="anchor_R", A_p="anchor_p")
-    return k
+    return len(segs), block
 
 
 UNIT = ClassUnit(

@@ -7,12 +7,14 @@ says so, with both poses (issue 9, item 1).
 """
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Any
 
-import numpy as np
-
 from ... import ir
-from ...model.numeric import forward_kinematics
+from ...frame_values import forward_frames
+from ...front.memo import memoized
+
+Rows = Sequence[Sequence[float]]
 
 
 def _tracked_frame(task: ir.RobotTask, tg: ir.Module) -> int:
@@ -40,16 +42,20 @@ def _eps(task: ir.RobotTask) -> tuple[str, float, str] | None:
     return None
 
 
-def start_error(T: np.ndarray, via0: np.ndarray) -> float:
-    """||e|| at t = 0: position error and sin(theta) u = vex(R Rd^T) (eq. 29)."""
-    A = T[:3, :3] @ via0[:3, :3].T
+def start_error(frame: Rows, via0: Rows) -> float:
+    """||e|| at t = 0: position error and sin(theta) u = vex(R Rd^T) (eq. 29), of two frames
+    (rows [R | p], 3x4 or 4x4). A kernel of the checker (orc/front/memo.py): numpy only here."""
+    import numpy as np
+
+    T, V = np.asarray(frame, dtype=float), np.asarray(via0, dtype=float)
+    A = T[:3, :3] @ V[:3, :3].T
     w = 0.5 * np.array([A[2, 1] - A[1, 2], A[0, 2] - A[2, 0], A[1, 0] - A[0, 1]])
-    return float(np.sqrt(np.sum((T[:3, 3] - via0[:3, 3]) ** 2) + w @ w))
+    return float(np.sqrt(np.sum((T[:3, 3] - V[:3, 3]) ** 2) + w @ w))
 
 
-def pose_text(T: np.ndarray) -> str:
+def pose_text(T: Rows) -> str:
     """A frame as the language writes it: [[r11, r12, r13, px], ...] (m)."""
-    return "[" + ", ".join("[" + ", ".join(f"{x:.4g}" for x in row) + "]" for row in T[:3, :4]) + "]"
+    return "[" + ", ".join("[" + ", ".join(f"{float(x):.4g}" for x in row[:4]) + "]" for row in T[:3]) + "]"
 
 
 def check_start(task: ir.RobotTask, sink: Any) -> None:
@@ -63,10 +69,9 @@ def check_start(task: ir.RobotTask, sink: Any) -> None:
         via = tg.param("via")
         if via is None or not via.value:
             continue
-        v0 = np.eye(4)
-        v0[:3, :] = np.asarray(via.value[0], dtype=float)  # type: ignore[index]
-        T = forward_kinematics(task.robot, np.asarray(q0.value, dtype=float))[_tracked_frame(task, tg)]
-        err = start_error(T, v0)
+        v0 = [[float(x) for x in row] for row in via.value[0]]  # type: ignore[index, union-attr]
+        T = memoized(forward_frames, task.robot, q0.value)[_tracked_frame(task, tg)]
+        err = memoized(start_error, T, v0)
         if err >= eps:
             sink.warning(via.span, f"the robot does not start on '{tg.name}.via[0]': ||e(q0, 0)|| = "
                          f"{err:.4g} > '{observer}.eps' = {eps:g}, so the pre-condition '{event}' never "
@@ -75,10 +80,10 @@ def check_start(task: ir.RobotTask, sink: Any) -> None:
                          sink.note(q0.span, "q0 is set here"))
 
 
-def start_frame(task: ir.RobotTask, tg: ir.Module) -> np.ndarray:
+def start_frame(task: ir.RobotTask, tg: ir.Module) -> list[list[float]]:
     """FK(q0) of the frame TG's reference is compared with (4x4): `start`, the pose the via
     frames are written from; `anchor = activation` moves it onto the frame measured then."""
     plant = next(m for m in task.modules if m.role == "plant")
     q0 = plant.param("q0")
     assert q0 is not None  # required by the plant class (checked)
-    return forward_kinematics(task.robot, np.asarray(q0.value, dtype=float))[_tracked_frame(task, tg)]
+    return memoized(forward_frames, task.robot, q0.value)[_tracked_frame(task, tg)]  # type: ignore[no-any-return]
