@@ -45,13 +45,13 @@ def _encode(x: Any) -> Any:
     raise TypeError(f"cannot store {type(x).__name__} in a grammar table")
 
 
-def _decode(x: Any) -> Any:
-    if isinstance(x, list):
-        return [_decode(v) for v in x]
-    if isinstance(x, dict):
-        if "t" in x:
-            return tuple(_decode(v) for v in x["t"])
-        return {_decode(k): _decode(v) for k, v in x["d"]}
+def _decode_object(x: dict[str, Any]) -> Any:
+    """The inverse of _encode as json's object_hook: called on every JSON object of the file,
+    innermost first (its items already decoded); the file's own record is left a dict."""
+    if len(x) == 1 and "t" in x:
+        return tuple(x["t"])
+    if len(x) == 1 and "d" in x:
+        return {k: v for k, v in x["d"]}
     return x
 
 
@@ -61,10 +61,10 @@ def _path(key: str) -> Path:
 
 def _read(key: str) -> lark.Lark | None:
     try:
-        stored = json.loads(_path(key).read_text())
-        if stored.get("key") != key:
+        stored = json.loads(_path(key).read_text(), object_hook=_decode_object)
+        if not isinstance(stored, dict) or stored.get("key") != key:
             return None
-        return lark.Lark._load_from_dict(_decode(stored["data"]), _decode(stored["memo"]))
+        return lark.Lark._load_from_dict(stored["data"], stored["memo"])
     except Exception:  # noqa: BLE001 - any damage means: build it again
         return None
 
