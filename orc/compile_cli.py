@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from . import terminal
 
 if TYPE_CHECKING:
-    from .compiler import Compilation, Generator
+    from .compiler import Compilation
 
 
 def spec_stem(file: str) -> str:
@@ -21,9 +21,9 @@ def error(msg: str) -> int:
     return terminal.error(msg)
 
 
-def compile_args(args: argparse.Namespace, generate: Generator | None = None) -> Compilation | int:
+def compile_args(args: argparse.Namespace, compile_file: Any = None) -> Compilation | int:
     """The compilation of `args.file` (with --set, --task, --root, --robots); its warnings printed.
-    generate: how the files are made from the context (default: the templates).
+    compile_file: orc.compiler.compile_file or a function like it (orc/front/structure.py).
 
     An exit status instead when it failed, its diagnostics or error printed.
     """
@@ -31,7 +31,8 @@ def compile_args(args: argparse.Namespace, generate: Generator | None = None) ->
     # needs `spec_stem` and `error` only
     from .check_bounds import parse_duration
     from .codegen.names import CodegenError
-    from .compiler import TaskChoiceError, compile_file, generate_files
+    from .compiler import TaskChoiceError
+    from .compiler import compile_file as compile_spec
     from .diagnostics import CompileError
     from .pipeline import print_diagnostics
     from .project.settings import settings_of
@@ -46,9 +47,9 @@ def compile_args(args: argparse.Namespace, generate: Generator | None = None) ->
     if isinstance(use, int):
         return use
     try:
-        compiled = compile_file(args.file, args.set, args.task, use.root, horizon,
-                                timed=getattr(args, "timed", False) or getattr(args, "timeline", False),
-                                robots=use.robots, generate=generate or generate_files)
+        compiled = (compile_file or compile_spec)(
+            args.file, args.set, args.task, use.root, horizon,
+            timed=getattr(args, "timed", False) or getattr(args, "timeline", False), robots=use.robots)
     except CompileError as err:
         print_diagnostics(err.diagnostics, err.sources)
         return 1

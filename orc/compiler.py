@@ -8,9 +8,10 @@
 """
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from . import ir
 from .codegen.context import build_context
@@ -18,12 +19,12 @@ from .codegen.model import TaskContext
 from .diagnostics import CompileError, Diagnostic, Severity
 from .esterel import ast as esterel_ast
 from .esterel.atr import generate_atr
-from .esterel.automaton import Automaton
-from .esterel.automaton import build as build_automaton
 from .pipeline import check_file
-from .procedure.codegen import generate_procedure
 from .procedure.model import Procedure
 from .source import SourceFile
+
+if TYPE_CHECKING:  # the automaton, the templates and jinja2 are imported when a task is generated
+    from .esterel.automaton import Automaton
 
 
 class TaskChoiceError(Exception):
@@ -44,21 +45,9 @@ class Compilation:
     sources: dict[str, SourceFile]  # every file read, to render the warnings with
 
 
-def generate_files(task: ir.RobotTask, context: TaskContext, esterel: esterel_ast.Module,
-                   automaton: Automaton) -> dict[str, str]:
-    """The generated files of a task from its context and its ATR (the templates, jinja2)."""
-    from .codegen.atr import automaton_files
-    from .codegen.render import render_files
-
-    return render_files(task, context, automaton_files(task, context.banner, esterel, automaton))
-
-
-Generator = Callable[[ir.RobotTask, TaskContext, esterel_ast.Module, Automaton], dict[str, str]]
-
-
 def compile_file(path: str, overrides: Sequence[str] = (), task: str | None = None,
                  root: str | None = None, horizon_us: int | None = None, timed: bool = False,
-                 robots: Sequence[str] = (), generate: Generator = generate_files) -> Compilation:
+                 robots: Sequence[str] = ()) -> Compilation:
     """Compile robot task `task` (default: the file's only one) of `path`.
 
     overrides: `MODULE.PARAM=VALUE` texts, as `--set` takes them. root: the project root
@@ -66,14 +55,31 @@ def compile_file(path: str, overrides: Sequence[str] = (), task: str | None = No
     (orc/loader.py; orc.toml's `[project] robots`). horizon_us: the longest run allowed (orc/check_bounds.py). timed: generate
     the timed simulation of the implementation (docs/timing.md). Raises CompileError (with `.sources`) when the program has errors,
     TaskChoiceError when there is no task to choose, CodegenError when the generator rejects
-    the task. generate: the files from the context (orc/front/structure.py reuses those of a
-    task of the same structure).
+    the task.
     """
+    program, sources, diagnostics = checked_file(path, overrides, root, horizon_us, robots)
+    return compile_checked(program, sources, diagnostics, path, task, timed)
+
+
+def checked_file(path: str, overrides: Sequence[str], root: str | None, horizon_us: int | None,
+                 robots: Sequence[str]) -> tuple[ir.Program, dict[str, SourceFile], list[Diagnostic]]:
+    """compile_file's check: its program, or CompileError when it has errors."""
     program, sources, diagnostics = check_file(path, overrides, root, horizon_us, robots=robots)
     if any(d.severity is Severity.ERROR for d in diagnostics):
         raise CompileError(diagnostics, sources)
+    return program, sources, diagnostics
+
+
+def compile_checked(program: ir.Program, sources: dict[str, SourceFile], diagnostics: list[Diagnostic],
+                    path: str, task: str | None, timed: bool) -> Compilation:
+    """compile_file after its check (orc/front/structure.py checks first, then compiles only a
+    task whose structure it has not seen)."""
+    from .esterel.automaton import build as build_automaton
+
     proc = choose_procedure(program, path, task)
     if proc is not None:  # docs/procedures.md: one controller for the procedure and its tasks
+        from .procedure.codegen import generate_procedure
+
         try:
             merged, module, aut, ctx, files = generate_procedure(proc, timed)
         except CompileError as err:
@@ -86,8 +92,17 @@ def compile_file(path: str, overrides: Sequence[str] = (), task: str | None = No
     except CompileError as err:  # the stages after the checker do not know the sources
         raise CompileError(err.diagnostics, sources) from None
     context = build_context(chosen, timed=timed)
-    files = generate(chosen, context, esterel, automaton)
+    files = generate_files(chosen, context, esterel, automaton)
     return Compilation(program, chosen, esterel, automaton, context, files, tuple(diagnostics), sources)
+
+
+def generate_files(task: ir.RobotTask, context: TaskContext, esterel: esterel_ast.Module,
+                   automaton: Automaton) -> dict[str, str]:
+    """The generated files of a task from its context and its ATR (the templates, jinja2)."""
+    from .codegen.atr import automaton_files
+    from .codegen.render import render_files
+
+    return render_files(task, context, automaton_files(task, context.banner, esterel, automaton))
 
 
 def choose_procedure(program: ir.Program, path: str, name: str | None) -> Procedure | None:

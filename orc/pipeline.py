@@ -14,8 +14,9 @@ from .checker import check_program
 from .classes.user import check_body
 from .diagnostics import CompileError, Diagnostic, DiagnosticSink, Severity, render, sort_key
 from .dump import dump
+from .esterel import ast as esterel_ast
 from .esterel.atr import generate_atr
-from .esterel.automaton import build as build_automaton
+from .front.memo import memoized
 from .loader import Loaded, load, project_root, read_source
 from .parser import _lark, parse
 from .procedure.stages import check_procedure_automata, dump_procedures
@@ -121,9 +122,19 @@ def _check_behaviors(program: ir.Program, sink: DiagnosticSink) -> None:
     so that what checks also compiles. Tasks without one get the generated ATR, always valid."""
     for task in program.tasks:  # the generated ATR too: its size is bounded (automaton.Limits)
         try:
-            build_automaton(generate_atr(task))
+            memoized(automaton_builds, generate_atr(task))
         except CompileError as err:
             sink.extend(err.diagnostics)
+
+
+def automaton_builds(module: esterel_ast.Module) -> bool:
+    """True when the module's automaton builds; CompileError (its diagnostics) otherwise. A kernel
+    of the checker (orc/front/memo.py): a module that built once is not built again by a rerun
+    (an error raises, so it is never kept)."""
+    from .esterel.automaton import build
+
+    build(module)
+    return True
 
 
 def _check_user_bodies(program: ir.Program, root: str, sink: DiagnosticSink) -> None:

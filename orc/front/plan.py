@@ -94,9 +94,9 @@ def _full(args: argparse.Namespace, keep: bool,
     if context is None:
         compiled = compile_args(args)
     else:
-        from .structure import generator
+        from .structure import compiler
 
-        compiled = compile_args(args, generator(context))
+        compiled = compile_args(args, compiler(context))
     if isinstance(compiled, int):
         return compiled, None, compiled
     plan = from_compilation(compiled, args.set)

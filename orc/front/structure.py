@@ -18,11 +18,15 @@ from __future__ import annotations
 
 import hashlib
 import json
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 from .. import ir
 from ..codegen.model import TaskContext, to_json
+from ..diagnostics import Diagnostic
 from ..esterel import ast as esterel_ast
+from ..source import SourceFile
 from . import memo, store
 from .key import environment
 
@@ -43,10 +47,12 @@ def _masked(x: Any) -> Any:
     return {k: _masked(v) for k, v in x.items()}
 
 
-def structure_key(task: ir.RobotTask, ctx: TaskContext, esterel: esterel_ast.Module, context: str) -> str | None:
-    """The name of the task's code, or None when an input has no exact canonical text."""
+def structure_key(task: ir.RobotTask, ctx: TaskContext, described: str, esterel: esterel_ast.Module,
+                  context: str) -> str | None:
+    """The name of the task's code (`described`: to_json(ctx)), or None when an input has no
+    exact canonical text."""
     try:
-        blob = json.dumps([FORMAT, context, environment(), _masked(json.loads(to_json(ctx))),
+        blob = json.dumps([FORMAT, context, environment(), _masked(json.loads(described)),
                            sorted(ctx.extra_files.items()), task.name, memo.canonical(task.robot),
                            memo.canonical(esterel)], sort_keys=True)
     except (TypeError, ValueError):
@@ -54,30 +60,68 @@ def structure_key(task: ir.RobotTask, ctx: TaskContext, esterel: esterel_ast.Mod
     return hashlib.sha256(blob.encode()).hexdigest()
 
 
-def value_files(task: ir.RobotTask, ctx: TaskContext) -> dict[str, str]:
+def value_files(task: ir.RobotTask, ctx: TaskContext, described: str) -> dict[str, str]:
     """The generated files that hold run-time values, as orc.codegen.render writes them."""
     from ..codegen import runtime_params
     from ..codegen.render import trace_description
 
-    return {"context.json": to_json(ctx), "trace.json": trace_description(task, ctx),
+    return {"context.json": described, "trace.json": trace_description(task, ctx),
             runtime_params.PARAMS_FILE: runtime_params.file_text(ctx.params, ctx.params_shape)}
 
 
-def generator(context: str | None) -> Any:
-    """compile_file's `generate`: the code of a known structure, or the templates (and the code
-    kept for the next value)."""
-    def generate(task: ir.RobotTask, ctx: TaskContext, esterel: esterel_ast.Module, automaton: Any) -> dict[str, str]:
-        key = structure_key(task, ctx, esterel, context) if context is not None else None
-        known = store.read_in(store.folder() / "structure", key) if key is not None else None
-        code = store.read_code(str(known.get("code"))) if known is not None else None
-        if code is not None and not any(name in code for name in VALUE_FILES):
-            return dict(sorted({**code, **value_files(task, ctx)}.items()))
-        from ..compiler import generate_files
+@dataclass(frozen=True)
+class Reused:
+    """What `orc run` reads of a compilation (orc/front/plan.py from_compilation), its code reused."""
 
-        files = generate_files(task, ctx, esterel, automaton)
+    task: ir.RobotTask
+    context: TaskContext
+    files: dict[str, str]
+    warnings: tuple[Diagnostic, ...]
+    sources: dict[str, SourceFile]
+
+
+def compiler(context: str) -> Callable[..., Any]:
+    """orc.compiler.compile_file for `orc run` through the cache: the spec checked, then the code
+    of a task of the same structure reused, or the task compiled (and its code kept)."""
+    def compile_file(path: str, overrides: Sequence[str] = (), task: str | None = None, root: str | None = None,
+                     horizon_us: int | None = None, timed: bool = False, robots: Sequence[str] = ()) -> Any:
+        from ..compiler import checked_file, choose_procedure, choose_task, compile_checked
+
+        program, sources, diagnostics = checked_file(path, overrides, root, horizon_us, robots)
+        key = None
+        if choose_procedure(program, path, task) is None:
+            chosen = choose_task(program, path, task)
+            reused, key = _reused(chosen, timed, context)
+            if reused is not None:
+                return Reused(chosen, reused[0], reused[1], tuple(diagnostics), sources)
+        compiled = compile_checked(program, sources, diagnostics, path, task, timed)
         if key is not None:
-            name = store.write_code({k: v for k, v in files.items() if k not in VALUE_FILES})
-            store.write_in(store.folder() / "structure", key, {"code": name}, MAX_STRUCTURES)
-        return files
+            _keep(key, compiled.files)
+        return compiled
 
-    return generate
+    return compile_file
+
+
+def _reused(task: ir.RobotTask, timed: bool, context: str) -> tuple[tuple[TaskContext, dict[str, str]] | None, str | None]:
+    """((the task's context, its files) when its structure's code is kept, else None; the key)."""
+    from ..codegen.context import build_context
+    from ..diagnostics import CompileError
+    from ..esterel.atr import generate_atr
+
+    try:
+        esterel = generate_atr(task)
+    except CompileError:  # compile_checked reports it
+        return None, None
+    ctx = build_context(task, timed=timed)
+    described = to_json(ctx)
+    key = structure_key(task, ctx, described, esterel, context)
+    known = store.read_in(store.folder() / "structure", key) if key is not None else None
+    code = store.read_code(str(known.get("code"))) if known is not None else None
+    if code is None or any(name in code for name in VALUE_FILES):
+        return None, key
+    return (ctx, dict(sorted({**code, **value_files(task, ctx, described)}.items()))), key
+
+
+def _keep(key: str, files: dict[str, str]) -> None:
+    name = store.write_code({k: v for k, v in files.items() if k not in VALUE_FILES})
+    store.write_in(store.folder() / "structure", key, {"code": name}, MAX_STRUCTURES)

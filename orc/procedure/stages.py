@@ -7,13 +7,15 @@ from pathlib import Path
 
 from .. import ir
 from ..diagnostics import CompileError, DiagnosticSink
-from ..esterel.automaton import build
-from ..esterel.printer import print_module
-from .compose import compose
 from .model import Procedure
 
 
 def check_procedure_automata(program: ir.Program, sink: DiagnosticSink) -> None:
+    if not program.procedures:  # the automaton's modules are imported for a procedure only
+        return
+    from ..esterel.automaton import build
+    from .compose import compose
+
     for proc in program.procedures:
         try:
             build(compose(proc))
@@ -34,7 +36,10 @@ def dump_procedures(stage: str, program: ir.Program, path: str, name: str | None
     if not procs or stage not in ("esterel", "automaton", "context"):
         return False
     from ..codegen.model import to_json
+    from ..esterel.automaton import build
+    from ..esterel.printer import print_module
     from .codegen import merged_task, procedure_context
+    from .compose import compose
     for proc in procs:
         module = compose(proc)
         if stage == "esterel":
