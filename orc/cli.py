@@ -142,19 +142,40 @@ class _Version(argparse.Action):
         parser.exit()
 
 
-def build_parser() -> argparse.ArgumentParser:
+def _pictures(sub: Any) -> None:
+    add_picture_commands(sub, _command)  # plot, graph, report (orc/plot/args.py)
+
+
+def _sweep(sub: Any) -> None:
+    from .sweep.args import add_parser as add_sweep  # orc/sweep/: `orc sweep`
+
+    add_sweep(sub, _command, SET_HELP, _root)
+
+
+ADDERS = (_check_dump, _compile_run, _model_esterel, _verify_cache, _test_init, _pictures, _sweep)
+# the commands each adder declares: `orc run ...` builds the parser of `compile` and `run` only
+ADDED_BY = {"check": _check_dump, "dump": _check_dump, "compile": _compile_run, "run": _compile_run,
+            "model": _model_esterel, "esterel": _model_esterel, "verify": _verify_cache,
+            "cache": _verify_cache, "lsp": _verify_cache, "test": _test_init, "init": _test_init,
+            "plot": _pictures, "graph": _pictures, "report": _pictures, "sweep": _sweep}
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The parser of every command; with `command` (one of ADDED_BY), of that command only (the
+    others' parsers cost a few ms of a run: docs/performance.md)."""
     p = _Parser(prog="orc", description="orc: Robot-task compiler (ORCCAD rebuilt). Colours: none "
                                         "(NO_COLOR is honoured trivially).")
     p.add_argument("--version", action=_Version, nargs=0, help="print the version, the C++ compiler "
                                                                 "and Eigen, and exit")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    for add in (_check_dump, _compile_run, _model_esterel, _verify_cache, _test_init):
+    for add in ADDERS if command not in ADDED_BY else (ADDED_BY[command],):
         add(sub)
-    add_picture_commands(sub, _command)  # plot, graph, report (orc/plot/args.py)
-    from .sweep.args import add_parser as add_sweep  # orc/sweep/: `orc sweep`
-
-    add_sweep(sub, _command, SET_HELP, _root)
     return p
+
+
+def _command_of(argv: list[str]) -> str | None:
+    """The command `argv` names when it starts with one (no top-level option before it)."""
+    return argv[0] if argv and argv[0] in ADDED_BY else None
 
 
 VALUE_OPTIONS = ("--q", "--qd")  # their value may start with '-': `--q -0.1,0,...`
@@ -179,8 +200,9 @@ def main(argv: list[str] | None = None) -> int:
     terminal.guard()  # no escape code from a spec reaches the terminal (orc/terminal.py)
     for sig in (signal.SIGTERM, signal.SIGHUP):  # as Ctrl-C: `finally` blocks clean up, children die
         signal.signal(sig, _exit_on_signal)
-    parser = build_parser()
-    args = parser.parse_args(_join_values(sys.argv[1:] if argv is None else argv))
+    argv = _join_values(sys.argv[1:] if argv is None else argv)
+    parser = build_parser(_command_of(argv))
+    args = parser.parse_args(argv)
     if not args.command:
         parser.print_help()
         return 2

@@ -93,18 +93,25 @@ def write_code(files: dict[str, str]) -> str:
     """Keep a task's generated files; their name (content hash)."""
     name = content_hash(files)
     path = folder() / "code" / f"{name}.json"
-    if read_code(name) is None:
+    if (path, name) not in _verified and read_code(name) is None:
         _write_atomic(path, json.dumps(files, sort_keys=True))
         _prune(path.parent, MAX_CODES)
     return name
 
 
+_verified: set[tuple[Path, str]] = set()  # code files this process read and checked (write_code skips them)
+
+
 def read_code(name: str) -> dict[str, str] | None:
     """The generated files kept under `name`, if they are there and hash to it."""
+    path = folder() / "code" / f"{name}.json"
     try:
-        files = json.loads((folder() / "code" / f"{name}.json").read_text())
+        files = json.loads(path.read_text())
     except (OSError, ValueError):
         return None
     if not isinstance(files, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in files.items()):
         return None
-    return files if content_hash(files) == name else None
+    if content_hash(files) != name:
+        return None
+    _verified.add((path, name))
+    return files
