@@ -105,6 +105,7 @@ _verified: set[tuple[Path, str]] = set()  # code files this process read and che
 def read_code(name: str) -> dict[str, str] | None:
     """The generated files kept under `name`, if they are there and hash to it."""
     path = folder() / "code" / f"{name}.json"
+    _verified.discard((path, name))
     try:
         files = json.loads(path.read_text())
     except (OSError, ValueError):
