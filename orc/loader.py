@@ -27,9 +27,8 @@ from dataclasses import dataclass, field
 from . import ast, resources
 from .diagnostics import CompileError, DiagnosticSink
 from .files import ReadError, read_text_file
-from .parser import parse
+from .front.syntax import syntax_tree
 from .source import SourceFile, Span
-from .to_ast import to_ast
 
 MAX_FILE_BYTES = 4 * 1024 * 1024
 LIBRARY_PREFIX = "orc:"
@@ -233,7 +232,7 @@ class _Loader:
             return
         self.out.sources[name] = src
         try:
-            file = to_ast(parse(src), src)
+            file = syntax_tree(src)  # to_ast(parse(src), src), memoized by content (orc/front/syntax.py)
         except CompileError as err:
             self.sink.extend(err.diagnostics)
             self.done.add(real)

@@ -37,20 +37,37 @@ class _NotCanonical(TypeError):
 
 
 def canonical(x: Any) -> Any:
-    """`x` as JSON data that tells apart every two different inputs (types included)."""
-    if x is None or isinstance(x, (str, bool, int, float)):
+    """`x` as JSON data that tells apart every two different inputs (types included: a str or
+    float subclass, a lark Token, is refused). Every JSON object it makes is one of
+    {"t": [items]} (a tuple), {"d": [[key, value], ...]} (a dict), {"c": class, "f": [fields]}
+    (a dataclass, its fields in order)."""
+    kind = type(x)
+    if x is None or kind in (str, bool, int, float):
         return x
-    if isinstance(x, list):
+    if kind is list:
         return [canonical(v) for v in x]
-    if isinstance(x, tuple):
+    if kind is tuple:
         return {"t": [canonical(v) for v in x]}
-    if isinstance(x, dict) and all(isinstance(k, str) for k in x):
-        return {"d": {k: canonical(v) for k, v in x.items()}}
+    if kind is dict:
+        return {"d": [[canonical(k), canonical(v)] for k, v in x.items()]}
     if dataclasses.is_dataclass(x) and not isinstance(x, type):
-        kind = type(x)
         return {"c": f"{kind.__module__}.{kind.__qualname__}",
                 "f": [canonical(getattr(x, f.name)) for f in dataclasses.fields(x)]}
-    raise _NotCanonical(type(x).__name__)
+    raise _NotCanonical(kind.__name__)
+
+
+def _decoder(classes: dict[str, type]) -> Callable[[dict[str, Any]], Any]:
+    """json's object_hook inverting `canonical` for dataclasses of `classes` (name -> class,
+    built with their fields in order) only: any other object is a damaged text (ValueError)."""
+    def decode(x: dict[str, Any]) -> Any:
+        if len(x) == 1 and "t" in x:
+            return tuple(x["t"])
+        if len(x) == 1 and "d" in x:
+            return {k: v for k, v in x["d"]}
+        if len(x) == 2 and "c" in x and "f" in x and x["c"] in classes:
+            return classes[x["c"]](*x["f"])
+        raise ValueError("not a canonical text")
+    return decode
 
 
 def _through_json(value: Any) -> Any:
@@ -119,3 +136,28 @@ def memoized(kernel: Callable[..., T], *args: Any) -> T:
     if memo is not None and key is not None:
         memo.put(key, result)
     return result  # type: ignore[no-any-return]
+
+
+def memoized_tree(classes: dict[str, type], kernel: Callable[..., T], *args: Any) -> T:
+    """kernel(*args) for a kernel whose result is a tree of the dataclasses `classes` (the syntax
+    tree of a file), through its canonical text: read from the active memo when it holds it. A
+    result that is no such tree is returned as computed, and not kept."""
+    decode = _decoder(classes)
+    memo = _active[-1] if _active else None
+    key = memo.key(f"{kernel.__module__}.{kernel.__qualname__}", canonical(list(args))) if memo is not None else None
+    if memo is not None and key is not None:
+        found, text = memo.get(key)
+        if found and isinstance(text, str):
+            with contextlib.suppress(ValueError):
+                return json.loads(text, object_hook=decode)  # type: ignore[no-any-return]
+    result = kernel(*args)
+    try:
+        text = json.dumps(canonical(result))
+        tree = json.loads(text, object_hook=decode)
+    except ValueError:  # _NotCanonical is a TypeError, a class outside `classes` a ValueError
+        return result
+    except TypeError:
+        return result
+    if memo is not None and key is not None:
+        memo.put(key, text)
+    return tree  # type: ignore[no-any-return]
