@@ -11,30 +11,40 @@ from .source import Span
 # ---------------------------------------------------------------- values
 @dataclass(frozen=True, slots=True)
 class Number:
+    """A number as written (before its unit applies)."""
+
     value: float
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Bool:
+    """`true` or `false`."""
+
     value: bool
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class String:
+    """A string literal, unescaped."""
+
     value: str
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class NameRef:
+    """A bare name: a constant, or a word such as `auto` (orc/values.py tells)."""
+
     name: str
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class BinOp:
+    """`left op right` of two expressions."""
+
     op: str  # + - * /
     left: Expr
     right: Expr
@@ -43,18 +53,24 @@ class BinOp:
 
 @dataclass(frozen=True, slots=True)
 class Neg:
+    """`-operand`."""
+
     operand: Expr
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class ListExpr:
+    """`[a, b, ...]`: a vector, a matrix (a list of rows) or a list of frames."""
+
     items: tuple[Value, ...]
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Call:
+    """`func(args)`: a frame function (orc/frame_values.py)."""
+
     func: str
     args: tuple[Value, ...]
     span: Span
@@ -62,6 +78,8 @@ class Call:
 
 @dataclass(frozen=True, slots=True)
 class UnitFactor:
+    """One factor of a unit, `name^power`."""
+
     name: str
     power: int
     span: Span
@@ -69,12 +87,16 @@ class UnitFactor:
 
 @dataclass(frozen=True, slots=True)
 class UnitExpr:
+    """A unit as written, e.g. `N*m/rad`."""
+
     factors: tuple[tuple[str, UnitFactor], ...]  # (operator "*" or "/", factor); first operator "*"
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Value:
+    """An expression with its optional unit: what a property, a constant or `--set` gives."""
+
     expr: Expr
     unit: UnitExpr | None
     span: Span
@@ -86,6 +108,8 @@ Expr = Number | Bool | String | NameRef | BinOp | Neg | ListExpr | Call
 # ---------------------------------------------------------------- declarations
 @dataclass(frozen=True, slots=True)
 class Prop:
+    """`name = value` in a robot, joint or module block."""
+
     name: str
     value: Value
     span: Span
@@ -94,12 +118,16 @@ class Prop:
 
 @dataclass(frozen=True, slots=True)
 class Use:
+    """A `use` of another file, read first."""
+
     path: str
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Const:
+    """A named constant."""
+
     name: str
     value: Value
     span: Span
@@ -108,6 +136,8 @@ class Const:
 
 @dataclass(frozen=True, slots=True)
 class JointDecl:
+    """A joint of a robot: its kind as written and its properties."""
+
     name: str
     kind: str  # as written: revolute | prismatic (checked later)
     props: tuple[Prop, ...]
@@ -118,6 +148,8 @@ class JointDecl:
 
 @dataclass(frozen=True, slots=True)
 class RobotDecl:
+    """A robot: its joints and properties."""
+
     name: str
     joints: tuple[JointDecl, ...]
     props: tuple[Prop, ...]
@@ -127,6 +159,8 @@ class RobotDecl:
 
 @dataclass(frozen=True, slots=True)
 class PortDecl:
+    """A port a module declares: direction, name and type as written."""
+
     direction: str
     name: str
     type_name: str
@@ -137,12 +171,16 @@ class PortDecl:
 
 @dataclass(frozen=True, slots=True)
 class Emits:
+    """The events a module declares it may emit."""
+
     events: tuple[tuple[str, Span], ...]
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class ModuleDecl:
+    """A module, observer or plant instance of a class, with its ports, properties and events."""
+
     role: str  # module | observer | plant
     name: str
     cls: str  # library class name, or "USER"
@@ -157,6 +195,8 @@ class ModuleDecl:
 
 @dataclass(frozen=True, slots=True)
 class Endpoint:
+    """`module.port`."""
+
     module: str
     port: str
     span: Span
@@ -164,6 +204,8 @@ class Endpoint:
 
 @dataclass(frozen=True, slots=True)
 class ConnectionDecl:
+    """A connection from an output port to an input port, its synchronisation as written."""
+
     src: Endpoint
     dst: Endpoint
     sync: str  # as written, e.g. "async/sync" or "event"
@@ -173,6 +215,8 @@ class ConnectionDecl:
 
 @dataclass(frozen=True, slots=True)
 class Override:
+    """`M.p = value`: in an extending task, a T1 action, or from `--set`."""
+
     target: Endpoint
     value: Value
     span: Span
@@ -180,18 +224,24 @@ class Override:
 
 @dataclass(frozen=True, slots=True)
 class EventRef:
+    """An event named in a condition or a handler."""
+
     name: str  # "sing_in" or "TG.done"
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Precondition:
+    """The events of a task's pre-condition."""
+
     events: tuple[EventRef, ...]
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Postcondition:
+    """The events of a task's post-condition."""
+
     events: tuple[EventRef, ...]
     span: Span
 
@@ -225,6 +275,8 @@ class HorizonDecl:
 
 @dataclass(frozen=True, slots=True)
 class ExceptionDecl:
+    """An exception handler: its event, its kind as written (T1, T2, T3), T1 actions, T2 recovery."""
+
     event: EventRef
     kind: str  # as written: T1 | T2 | T3
     actions: tuple[Override, ...]
@@ -235,6 +287,8 @@ class ExceptionDecl:
 
 @dataclass(frozen=True, slots=True)
 class TimingAttr:
+    """`name = value` of a module's timing."""
+
     name: str
     value: Value
     span: Span
@@ -242,6 +296,8 @@ class TimingAttr:
 
 @dataclass(frozen=True, slots=True)
 class ModuleTiming:
+    """The timing attributes of one module (or `default`)."""
+
     module: str  # a module name, or "default"
     attrs: tuple[TimingAttr, ...]
     span: Span
@@ -250,6 +306,8 @@ class ModuleTiming:
 
 @dataclass(frozen=True, slots=True)
 class TimingBlock:
+    """A timing block: tick, processors and per-module attributes (docs/timing.md)."""
+
     tick: Value | None
     processors: tuple[tuple[str, Span], ...]
     modules: tuple[ModuleTiming, ...]
@@ -258,6 +316,8 @@ class TimingBlock:
 
 @dataclass(frozen=True, slots=True)
 class Behavior:
+    """A `behavior` block: Esterel statements beside or instead of the generated ATR."""
+
     mode: str  # parallel | replace
     body: es.Stmt
     span: Span
@@ -265,6 +325,8 @@ class Behavior:
 
 @dataclass(frozen=True, slots=True)
 class PropertyDecl:
+    """A `property`: an Esterel observer emitting `violation`, checked by `orc verify`."""
+
     module: es.Module  # an observer emitting `violation`
     span: Span
 
@@ -275,6 +337,8 @@ TaskItem = (PropertyDecl | ModuleDecl | ConnectionDecl | Override | Precondition
 
 @dataclass(frozen=True, slots=True)
 class TaskDecl:
+    """A robot task (or a template): its robot, the task it extends, its items."""
+
     name: str
     template: bool
     robot: tuple[str, Span] | None
@@ -286,6 +350,8 @@ class TaskDecl:
 
 @dataclass(frozen=True, slots=True)
 class File:
+    """One source file: its uses, constants, robots, tasks and procedures."""
+
     path: str
     uses: tuple[Use, ...]
     consts: tuple[Const, ...]

@@ -57,6 +57,8 @@ class Joint:
 
 @dataclass(frozen=True, slots=True)
 class Robot:
+    """A checked robot: its joints in chain order, base and tool frames, gravity."""
+
     name: str
     joints: tuple[Joint, ...]
     base: Frame  # T_world_0
@@ -87,6 +89,8 @@ class PortType:
 
 @dataclass(frozen=True, slots=True)
 class Port:
+    """A port of a module with its resolved type."""
+
     name: str
     direction: str  # "in" | "out"
     type: PortType
@@ -100,6 +104,8 @@ Value = Union[float, bool, str, Vector, Matrix, tuple[Frame, ...]]
 
 @dataclass(frozen=True, slots=True)
 class Param:
+    """A parameter's checked value, in SI units."""
+
     name: str
     kind: str  # "scalar" | "bool" | "word" | "string" | "vector" | "matrix" | "frames" | "int"
     value: Value
@@ -110,6 +116,8 @@ class Param:
 
 @dataclass(frozen=True, slots=True)
 class Timing:
+    """When and where a module runs (docs/timing.md)."""
+
     period_us: int  # release period, integer microseconds
     duration_us: int  # estimated execution duration, integer microseconds
     processor: str
@@ -151,6 +159,8 @@ SYNC_KINDS = ("async/async", "async/sync", "sync/sync", "event")
 
 @dataclass(frozen=True, slots=True)
 class Connection:
+    """A checked connection from an output port to an input port."""
+
     src_module: str
     src_port: str
     dst_module: str
@@ -181,6 +191,8 @@ class ParamAction:
 
 @dataclass(frozen=True, slots=True)
 class ExceptionHandler:
+    """What a task does when an event occurs: T1 actions, a T2 recovery, a T3 stop."""
+
     event: str  # Event.name
     kind: str  # "T1" | "T2" | "T3"
     actions: tuple[ParamAction, ...]  # T1 only
@@ -219,6 +231,8 @@ class FaultLimits:
 
 @dataclass(frozen=True, slots=True)
 class RobotTask:
+    """A checked robot task: its robot, modules, connections, events and handlers."""
+
     name: str
     robot: Robot
     modules: tuple[Module, ...]  # declaration order

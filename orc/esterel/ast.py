@@ -14,24 +14,32 @@ from ..source import Span
 # --------------------------------------------------------------------------- signal expressions
 @dataclass(frozen=True, slots=True)
 class SigRef:
+    """A signal's presence."""
+
     name: str
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class SigNot:
+    """`not e`."""
+
     arg: SigExpr
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class SigAnd:
+    """`e1 and e2 ...`."""
+
     args: tuple[SigExpr, ...]
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class SigOr:
+    """`e1 or e2 ...`."""
+
     args: tuple[SigExpr, ...]
     span: Span
 
@@ -58,22 +66,30 @@ class Delay:
 # --------------------------------------------------------------------------- kernel statements
 @dataclass(frozen=True, slots=True)
 class Nothing:
+    """`nothing`: terminates at once."""
+
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Pause:
+    """`pause`: waits for the next instant."""
+
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Emit:
+    """`emit S`."""
+
     signal: str
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Present:
+    """`present e then p else q end`."""
+
     test: SigExpr
     then: Stmt | None
     orelse: Stmt | None
@@ -82,6 +98,8 @@ class Present:
 
 @dataclass(frozen=True, slots=True)
 class Suspend:
+    """`suspend p when d`."""
+
     body: Stmt
     delay: Delay
     span: Span
@@ -89,6 +107,8 @@ class Suspend:
 
 @dataclass(frozen=True, slots=True)
 class Handler:
+    """`handle T do p` of a trap."""
+
     trap: str
     body: Stmt
     span: Span
@@ -96,6 +116,8 @@ class Handler:
 
 @dataclass(frozen=True, slots=True)
 class Trap:
+    """`trap T1, T2 in p handle ... end trap`."""
+
     names: tuple[str, ...]
     body: Stmt
     handlers: tuple[Handler, ...]
@@ -104,30 +126,40 @@ class Trap:
 
 @dataclass(frozen=True, slots=True)
 class Exit:
+    """`exit T`."""
+
     trap: str
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Loop:
+    """`loop p end`."""
+
     body: Stmt
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Seq:
+    """`p; q; ...`."""
+
     items: tuple[Stmt, ...]
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Par:
+    """`p || q || ...`."""
+
     branches: tuple[Stmt, ...]
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Signal:
+    """`signal S1, S2 in p end`: local signals."""
+
     names: tuple[str, ...]
     body: Stmt
     span: Span
@@ -136,17 +168,23 @@ class Signal:
 # --------------------------------------------------------------------------- derived statements
 @dataclass(frozen=True, slots=True)
 class Halt:
+    """`halt`: never terminates."""
+
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Sustain:
+    """`sustain S`: emits S at every instant."""
+
     signal: str
     span: Span
 
 
 @dataclass(frozen=True, slots=True)
 class Await:
+    """`await d [do p end await]`."""
+
     delay: Delay
     body: Stmt | None  # `await S do p end await`
     span: Span
@@ -154,6 +192,8 @@ class Await:
 
 @dataclass(frozen=True, slots=True)
 class Abort:
+    """`[weak] abort p when d [do q end abort]`."""
+
     body: Stmt
     delay: Delay
     weak: bool
@@ -163,6 +203,8 @@ class Abort:
 
 @dataclass(frozen=True, slots=True)
 class LoopEach:
+    """`loop p each d`."""
+
     body: Stmt
     delay: Delay
     span: Span
@@ -170,6 +212,8 @@ class LoopEach:
 
 @dataclass(frozen=True, slots=True)
 class Every:
+    """`every d do p end every`."""
+
     delay: Delay
     body: Stmt
     span: Span
@@ -182,6 +226,8 @@ Stmt = (Nothing | Pause | Emit | Present | Suspend | Trap | Exit | Loop | Seq | 
 # --------------------------------------------------------------------------- modules
 @dataclass(frozen=True, slots=True)
 class SignalDecl:
+    """An input or output signal of a module."""
+
     name: str
     span: Span
 
