@@ -22,8 +22,8 @@ from orc import cli, compiler
 from orc.compile_cli import compile_args
 from orc.diagnostics import DiagnosticSink, render
 from orc.front import memo, store
-from orc.front import syntax as front_syntax
 from orc.front import plan as front_plan
+from orc.front import syntax as front_syntax
 from orc.front.syntax import syntax_tree
 from orc.loader import load
 from orc.pipeline import check_file
@@ -195,7 +195,6 @@ def test_memoized_equals_the_kernel_and_refuses_inexact_inputs(kept: memo.MemoSt
     from orc.check_robot import inertia_problem
     from orc.frame_values import frame_product
 
-    a = ((1.0, 0.0, 0.5), (0.0, 2.0, 0.0), (0.5, 0.0, 3.0))
     b = ((0.0, -1.0, 0.0, 0.1), (1.0, 0.0, 0.0, 0.2), (0.0, 0.0, 1.0, 0.3))
     square = np.vstack([np.array(b), [0.0, 0.0, 0.0, 1.0]])
     with memo.active(kept):

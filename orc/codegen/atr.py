@@ -64,8 +64,9 @@ def _value(v: object) -> str:
 def automaton_files(task: ir.RobotTask, banner: str, module: Any = None, aut: Any = None) -> dict[str, str]:
     """atr.hpp (C++ class), atr.strl (Esterel) and atr.txt (states) from orc.esterel; `module`
     and `aut`: the task's ATR and automaton when the caller has built them already."""
-    from ..esterel import automaton as e_aut  # only when the files are written (orc/front/structure.py)
-    from ..esterel import cpp as e_cpp  # (jinja2)
+    # imported only when the files are written (orc/front/structure.py): the automaton, jinja2
+    from ..esterel import automaton as e_aut
+    from ..esterel import cpp as e_cpp
     from ..esterel import printer as e_pr
 
     module = module if module is not None else e_atr.generate_atr(task)

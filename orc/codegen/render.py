@@ -23,7 +23,8 @@ CLASS_DIR = Path(classes.__file__).resolve().parent  # class templates: "classes
 
 
 def _env() -> jinja2.Environment:
-    from .. import templating  # jinja2: not for trace.json and params.txt alone (orc/front/structure.py)
+    # jinja2: not imported for trace.json and params.txt alone (orc/front/structure.py)
+    from .. import templating
 
     return templating.environment(CLASS_DIR.parent)
 
