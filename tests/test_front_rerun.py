@@ -85,7 +85,11 @@ def _random_sets(rng: random.Random) -> list[str]:
            "[[0.0, -1.0, 0.0, 0.13], [0.0, 0.0, 1.0, 0.399], [-1.0, 0.0, 0.0, 0.449]]]")
     sets = [f"SING.det_s={rng.uniform(0.005, 0.04)!r}", f"TF.lambda_max={rng.uniform(0.0005, 0.05)!r}",
             f"TF.T_lambda={rng.randint(100, 900)} ms"]
-    return sets + ([f"TG.via={via}"] if rng.random() < 0.5 else [])
+    if rng.random() < 0.5:
+        sets.append(f"TG.via={via}")
+    if rng.random() < 0.5:  # the run's time limit changes with them
+        sets.append(f"TG.durations=[{rng.uniform(1.2, 1.8)!r} s, {rng.uniform(1.2, 1.8)!r} s]")
+    return sets
 
 
 def test_new_run_time_values_reuse_the_code_and_equal_the_full_path(project: Path,
@@ -102,6 +106,20 @@ def test_new_run_time_values_reuse_the_code_and_equal_the_full_path(project: Pat
         assert compiled.calls - before == (i == 0), (i, sets)  # the first value compiled, the others reused
         assert plan.files == _full_files(sets, monkeypatch), sets
         assert plan.rebuild_reason(True) == " (--set of run-time parameters only: no rebuild)"
+
+
+def test_no_template_reads_the_time_limit(project: Path) -> None:
+    """The structure's key leaves the context's t_max_us out (orc/front/structure.py): the code
+    generated with another one is the same."""
+    import dataclasses
+
+    from orc.front.structure import VALUE_FILES
+
+    c = compiler.compile_file(SPEC)
+    other = dataclasses.replace(c.context, t_max_us=c.context.t_max_us * 3 + 12345)
+    files = compiler.generate_files(c.task, other, c.esterel, c.automaton)
+    assert {k: v for k, v in files.items() if k not in VALUE_FILES} == {
+        k: v for k, v in c.files.items() if k not in VALUE_FILES}
 
 
 STRUCTURAL = "JD.model=full"  # a word choosing the code

@@ -47,12 +47,21 @@ def _masked(x: Any) -> Any:
     return {k: _masked(v) for k, v in x.items()}
 
 
+def _structure(described: str) -> Any:
+    """What of the context (its JSON) the code depends on: the slots' values masked, and the
+    run's time limit `t_max_us`, which reaches the run only as the slot `run.time_limit`
+    (orc/codegen/runtime_params.py; no template reads it: tests/test_front_rerun.py)."""
+    data = json.loads(described)
+    data.pop("t_max_us", None)
+    return _masked(data)
+
+
 def structure_key(task: ir.RobotTask, ctx: TaskContext, described: str, esterel: esterel_ast.Module,
                   context: str) -> str | None:
     """The name of the task's code (`described`: to_json(ctx)), or None when an input has no
     exact canonical text."""
     try:
-        blob = json.dumps([FORMAT, context, environment(), _masked(json.loads(described)),
+        blob = json.dumps([FORMAT, context, environment(), _structure(described),
                            sorted(ctx.extra_files.items()), task.name, memo.canonical(task.robot),
                            memo.canonical(esterel)], sort_keys=True)
     except (TypeError, ValueError):
