@@ -7,9 +7,12 @@ on a shared machine; wall as seen):
   orc check       `orc check specs/shoulder_2.rt`: now (the front-end cache answers, orc/front/)
                   vs this tree with ORC_FRONT_CACHE=0 vs BASELINE
   cached orc run  `orc run specs/shoulder_2.rt --quiet`, binary built, simulation included
-  new value       `orc run ... --set SING.det_s=<a value never run before>`: now (front end
-                  computed, binary reused: run-time parameter) vs ORC_FRONT_CACHE=0 vs BASELINE,
-                  where the value is compiled in: the rebuild path
+  new value       `orc run ... --set SING.det_s=<a value never run before>`: now (the whole
+                  checker, its numeric kernels and the files' syntax trees read from the memo, the
+                  code of the same structure reused, binary reused: run-time parameter) vs
+                  ORC_FRONT_CACHE=0 vs BASELINE, where the value is compiled in: the rebuild path
+  new q0          `orc run ... --set PR.q0=<a configuration never run before>`: a value whose checks
+                  need numpy (FK of q0: a memo miss); now vs ORC_FRONT_CACHE=0
   simulator alone the built binary run by itself with the same files: what the rows above spend
                   after the front end ("before the simulation starts" = row - this)
   build           a new task (shoulder 2 with a fresh comment in task.cpp) built with the cached
@@ -72,12 +75,17 @@ def baseline_tree(tmp: Path) -> tuple[Path, dict[str, str]]:
 Side = tuple[Path, dict[str, str]]  # the tree to run from, its extra environment
 
 
-def side_by_side(label: str, cmd: list[str], sides: list[Side], fresh: bool = False) -> list[float]:
+NEW_DET_S = "SING.det_s=0.01{}"  # `fresh` values: a front-end miss each
+NEW_Q0 = "PR.q0=[0.0, -1.57, 1.57, 0.0, -1.57, 0.000{}] rad"
+
+
+def side_by_side(label: str, cmd: list[str], sides: list[Side], fresh: str = "") -> list[float]:
     """Print one row: CPU and wall of each side (best of REPEAT) and the ratios to the first;
-    `fresh`: each run gets a value of SING.det_s never run before (a front-end miss). The
-    best wall times, first side first."""
+    `fresh`: each run sets `--set fresh.format(n)`, a value never run before (a front-end miss).
+    The best wall times, first side first."""
     best = [(1e9, 1e9) for _ in sides]
-    values = iter(f"SING.det_s=0.0{12000 + i}" for i in range(1, 1000))
+    tag = uuid.uuid4().int % 10**6  # values this benchmark never ran before, even in a kept cache
+    values = iter(fresh.format(f"{tag:06d}{i:03d}") for i in range(1, 1000))
 
     def once(i: int) -> tuple[float, float]:
         tree, extra = sides[i]
@@ -162,7 +170,8 @@ def main() -> int:
               f"{'now':>8s} {'cache=0':>8s} {'before':>8s} {'ratio':>8s} {'ratio':>8s}")
         side_by_side("orc check", [py, "-m", "orc", "check", SPEC], sides)
         side_by_side("cached orc run", [py, "-m", "orc", "run", SPEC, "-o", str(out), "--quiet"], sides)
-        side_by_side("new value", [py, "-m", "orc", "run", SPEC, "-o", str(out), "--quiet"], sides, fresh=True)
+        side_by_side("new value", [py, "-m", "orc", "run", SPEC, "-o", str(out), "--quiet"], sides, NEW_DET_S)
+        side_by_side("new q0", [py, "-m", "orc", "run", SPEC, "-o", str(out), "--quiet"], sides[:2], NEW_Q0)
         simulator_row(py, out)
         startup_row(py)
         build_row()

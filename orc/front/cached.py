@@ -11,7 +11,7 @@ import sys
 from collections.abc import Callable, Iterator
 from typing import Any, TypeVar
 
-from . import memo, record, store
+from . import record, store
 from .key import context_digest, front_key, orc_folders
 
 T = TypeVar("T")
@@ -86,6 +86,8 @@ def compute(key: str | None, run: Callable[[], tuple[int, dict[str, Any] | None,
     checker's numeric kernels are memoized under it (orc/front/memo.py)."""
     if key is None:
         return run()[2]
+    from . import memo  # a hit replays without it
+
     kernels = memo.MemoStore(store.folder() / "memo", context) if context is not None else None
     with record.recording(ignored_folders()) as reads, _captured() as output, memo.active(kernels):
         status, data, result = run()
