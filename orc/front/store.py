@@ -80,10 +80,10 @@ def write_in(where: Path, key: str, payload: dict[str, Any], most: int) -> None:
 
 def _prune(where: Path, most: int) -> None:
     with contextlib.suppress(OSError):
-        entries = list(where.glob("*.json"))
-        if len(entries) <= most:
+        names = [n for n in os.listdir(where) if n.endswith(".json")]  # no stat below the bound
+        if len(names) <= most:
             return
-        entries.sort(key=lambda p: p.stat().st_mtime)
+        entries = sorted((where / n for n in names), key=lambda p: p.stat().st_mtime)
         for p in entries[: len(entries) // 2]:
             with contextlib.suppress(OSError):
                 p.unlink()

@@ -16,6 +16,7 @@ ATR's canonical text (orc/front/memo.py).
 """
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 from collections.abc import Callable, Sequence
@@ -23,58 +24,55 @@ from dataclasses import dataclass
 from typing import Any
 
 from .. import ir
-from ..codegen.model import TaskContext, to_json
+from ..codegen.model import ParamMember, TaskContext
 from ..diagnostics import Diagnostic
 from ..esterel import ast as esterel_ast
 from ..source import SourceFile
 from . import memo, store
 from .key import environment
 
-FORMAT = "orc-structure 1"
+FORMAT = "orc-structure 2"
 MAX_STRUCTURES = 1000
 VALUE_FILES = ("params.txt", "trace.json", "context.json")  # written per run-time value
-SLOT_FIELDS = {"member", "ctype", "literal", "comment", "key", "kind", "values", "owner"}  # a ParamMember
+# not in the key: the time limit, which reaches the run only as the slot `run.time_limit`
+# (orc/codegen/runtime_params.py; no template reads it: tests/test_front_rerun.py)
+UNKEYED = {"TaskContext": ("t_max_us",)}
 
 
-def _masked(x: Any) -> Any:
-    """The context's JSON with every run-time slot's values replaced by their count."""
-    if isinstance(x, list):
-        return [_masked(v) for v in x]
-    if not isinstance(x, dict):
-        return x
-    if set(x) == SLOT_FIELDS and x["key"]:
-        return {**x, "values": len(x["values"])}
-    return {k: _masked(v) for k, v in x.items()}
+def _structure(x: Any) -> Any:
+    """memo.canonical of the context with every run-time slot's values replaced by their count
+    (a ParamMember with a key) and the UNKEYED fields left out."""
+    if dataclasses.is_dataclass(x) and not isinstance(x, type):
+        kind = type(x)
+        if isinstance(x, ParamMember) and x.key:
+            x = dataclasses.replace(x, values=[str(len(x.values))])
+        left_out = UNKEYED.get(kind.__name__, ())
+        return {"c": f"{kind.__module__}.{kind.__qualname__}",
+                "f": [_structure(getattr(x, f.name)) for f in dataclasses.fields(x) if f.name not in left_out]}
+    if type(x) in (list, tuple):
+        return {"t" if type(x) is tuple else "l": [_structure(v) for v in x]}
+    if type(x) is dict:
+        return {"d": [[_structure(k), _structure(v)] for k, v in x.items()]}
+    return memo.canonical(x)
 
 
-def _structure(described: str) -> Any:
-    """What of the context (its JSON) the code depends on: the slots' values masked, and the
-    run's time limit `t_max_us`, which reaches the run only as the slot `run.time_limit`
-    (orc/codegen/runtime_params.py; no template reads it: tests/test_front_rerun.py)."""
-    data = json.loads(described)
-    data.pop("t_max_us", None)
-    return _masked(data)
-
-
-def structure_key(task: ir.RobotTask, ctx: TaskContext, described: str, esterel: esterel_ast.Module,
-                  context: str) -> str | None:
-    """The name of the task's code (`described`: to_json(ctx)), or None when an input has no
-    exact canonical text."""
+def structure_key(task: ir.RobotTask, ctx: TaskContext, esterel: esterel_ast.Module, context: str) -> str | None:
+    """The name of the task's code, or None when an input has no exact canonical text."""
     try:
-        blob = json.dumps([FORMAT, context, environment(), _structure(described),
-                           sorted(ctx.extra_files.items()), task.name, memo.canonical(task.robot),
+        blob = json.dumps([FORMAT, context, environment(), _structure(ctx), task.name, memo.canonical(task.robot),
                            memo.canonical(esterel)], sort_keys=True)
     except (TypeError, ValueError):
         return None
     return hashlib.sha256(blob.encode()).hexdigest()
 
 
-def value_files(task: ir.RobotTask, ctx: TaskContext, described: str) -> dict[str, str]:
-    """The generated files that hold run-time values, as orc.codegen.render writes them."""
+def value_files(task: ir.RobotTask, ctx: TaskContext) -> dict[str, str]:
+    """The generated files that hold run-time values and that `orc run` reads, as
+    orc.codegen.render writes them (context.json, for `orc compile`, is not)."""
     from ..codegen import runtime_params
     from ..codegen.render import trace_description
 
-    return {"context.json": described, "trace.json": trace_description(task, ctx),
+    return {"trace.json": trace_description(task, ctx),
             runtime_params.PARAMS_FILE: runtime_params.file_text(ctx.params, ctx.params_shape)}
 
 
@@ -122,13 +120,12 @@ def _reused(task: ir.RobotTask, timed: bool, context: str) -> tuple[tuple[TaskCo
     except CompileError:  # compile_checked reports it
         return None, None
     ctx = build_context(task, timed=timed)
-    described = to_json(ctx)
-    key = structure_key(task, ctx, described, esterel, context)
+    key = structure_key(task, ctx, esterel, context)
     known = store.read_in(store.folder() / "structure", key) if key is not None else None
     code = store.read_code(str(known.get("code"))) if known is not None else None
     if code is None or any(name in code for name in VALUE_FILES):
         return None, key
-    return (ctx, dict(sorted({**code, **value_files(task, ctx, described)}.items()))), key
+    return (ctx, dict(sorted({**code, **value_files(task, ctx)}.items()))), key
 
 
 def _keep(key: str, files: dict[str, str]) -> None:
