@@ -278,3 +278,13 @@ def test_the_cached_runs_of_the_goldens_print_them(tmp_path: Path, monkeypatch: 
         assert golden.run_case(case)[0] == expected
         puts = Counter(monkeypatch, memo.MemoStore, "put")
         assert golden.run_case(case)[0] == expected and puts.calls == 0, case.name
+
+
+def test_the_automaton_limits_of_the_environment_are_not_forgotten(project: Path, monkeypatch: pytest.MonkeyPatch,
+                                                                    capsys: pytest.CaptureFixture[str]) -> None:
+    """The behaviour check is memoized when it builds; a smaller ORC_MAX_STATES (an input of
+    that check) is checked again, and refused."""
+    assert cli.main(["check", SPEC]) == 0
+    monkeypatch.setenv("ORC_MAX_STATES", "2")
+    assert cli.main(["check", SPEC, "--set", "SING.det_s=0.02"]) == 1
+    assert "more than 2 states" in capsys.readouterr().err

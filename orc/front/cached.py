@@ -12,7 +12,7 @@ from collections.abc import Callable, Iterator
 from typing import Any, TypeVar
 
 from . import record, store
-from .key import context_digest, front_key, orc_folders
+from .key import context_digest, environment, front_key, orc_folders
 
 T = TypeVar("T")
 SYSTEM_FOLDERS = ("/proc", "/sys", "/dev")
@@ -88,7 +88,8 @@ def compute(key: str | None, run: Callable[[], tuple[int, dict[str, Any] | None,
         return run()[2]
     from . import memo  # a hit replays without it
 
-    kernels = memo.MemoStore(store.folder() / "memo", context) if context is not None else None
+    # the ORC_* environment too: the automaton's limits (ORC_MAX_STATES ...) bound a kernel's result
+    kernels = memo.MemoStore(store.folder() / "memo", f"{context} {environment()}") if context is not None else None
     with record.recording(ignored_folders()) as reads, _captured() as output, memo.active(kernels):
         status, data, result = run()
     if status == 0:
