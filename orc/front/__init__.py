@@ -11,4 +11,9 @@ path whose existence it tested and every folder it listed is recorded while it r
 file, robot library, orc.toml or user module body, or a file that appeared where the loader
 looked, sends the command down the full path, which rewrites the entry. `ORC_FRONT_CACHE=0`
 turns the cache off (the baseline of bench/bench_front.py). docs/performance.md.
+
+A command the cache cannot answer (a new `--set` value) is computed with three memos that skip
+what its new inputs do not reach: the checker's numeric kernels and each file's syntax tree,
+by the content of their inputs (orc/front/memo.py, orc/front/syntax.py), and, for `orc run`,
+the generated code of a task of the same structure (orc/front/structure.py).
 """

@@ -4,15 +4,15 @@ The generated files are a function of the template context, the robot (its model
 the task's ATR (atr.hpp, atr.strl, atr.txt), and of orc's templates. A run-time parameter
 reaches the context only as the values of its slot (orc/codegen/runtime_params.py: written
 into params.txt, never into the code), so the context with every slot's values replaced by
-their count names the code of every run-time value of a task. `generate` (the generator of
-`orc run` through the front-end cache, orc/front/plan.py) looks that structure up in
-`<cache>/front/structure/<sha256>.json`, which names the code kept once per content in
-`<cache>/front/code/` (orc/front/store.py), and writes only the files that hold values:
-params.txt, trace.json (its bands' labels quote values) and context.json. Anything else in the
-context that depends on a value (a unit's constant folded from it) changes the key: then the
-templates run, as they do for a structure never seen. The key also names orc and the Python
-(key.context_digest), the `ORC_*` environment (the automaton's limits) and the robot's and the
-ATR's canonical text (orc/front/memo.py).
+their count names the code of every run-time value of a task. `compiler` (compile_file for
+`orc run` through the front-end cache, orc/front/plan.py) checks the spec as compile_file does,
+looks its task's structure up in `<cache>/front/structure/<sha256>.json`, which names the code
+kept once per content in `<cache>/front/code/` (orc/front/store.py), and writes only the files
+`orc run` reads that hold values: params.txt and trace.json (its bands' labels quote values).
+Anything else in the context that depends on a value (a unit's constant folded from it)
+changes the key: then the task is compiled, as a structure never seen is, and its code kept.
+The key also names orc and the Python (key.context_digest), the `ORC_*` environment (the
+automaton's limits) and the robot's and the ATR's canonical text (orc/front/memo.py).
 """
 from __future__ import annotations
 
