@@ -29,7 +29,8 @@ from typing import Any, TypeVar
 
 T = TypeVar("T")
 FORMAT = "orc-memo 1"
-MAX_MEMOS = 5000  # about 1 kB each
+MAX_MEMOS = 5000  # a kernel's result: about 1 kB each
+MAX_TREES = 500  # a file's syntax tree (orc/front/syntax.py): 20-100 kB each, in trees/
 
 
 class _NotCanonical(TypeError):
@@ -85,22 +86,24 @@ class MemoStore:
         blob = json.dumps([FORMAT, self.context, name, args], sort_keys=True)
         return hashlib.sha256(blob.encode()).hexdigest()
 
-    def get(self, key: str) -> tuple[bool, Any]:
+    def get(self, key: str, kind: str = "") -> tuple[bool, Any]:
+        """(found, the result kept under `key`); `kind` "trees": the syntax trees' folder."""
         from . import store
 
         if key in self.seen:
             return True, self.seen[key]
-        payload = store.read_in(self.folder, key)
+        payload = store.read_in(self.folder / kind if kind else self.folder, key)
         if payload is None or "result" not in payload:
             return False, None
         self.seen[key] = payload["result"]
         return True, payload["result"]
 
-    def put(self, key: str, result: Any) -> None:
+    def put(self, key: str, result: Any, kind: str = "") -> None:
         from . import store
 
         self.seen[key] = result
-        store.write_in(self.folder, key, {"result": result}, MAX_MEMOS)
+        store.write_in(self.folder / kind if kind else self.folder, key, {"result": result},
+                       MAX_TREES if kind else MAX_MEMOS)
 
 
 _active: list[MemoStore] = []
@@ -146,7 +149,7 @@ def memoized_tree(classes: dict[str, type], kernel: Callable[..., T], *args: Any
     memo = _active[-1] if _active else None
     key = memo.key(f"{kernel.__module__}.{kernel.__qualname__}", canonical(list(args))) if memo is not None else None
     if memo is not None and key is not None:
-        found, text = memo.get(key)
+        found, text = memo.get(key, "trees")
         if found and isinstance(text, str):
             with contextlib.suppress(ValueError):
                 return json.loads(text, object_hook=decode)  # type: ignore[no-any-return]
@@ -159,5 +162,5 @@ def memoized_tree(classes: dict[str, type], kernel: Callable[..., T], *args: Any
     except TypeError:
         return result
     if memo is not None and key is not None:
-        memo.put(key, text)
+        memo.put(key, text, "trees")
     return tree  # type: ignore[no-any-return]
