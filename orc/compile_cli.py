@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from . import terminal
 
@@ -21,8 +21,9 @@ def error(msg: str) -> int:
     return terminal.error(msg)
 
 
-def compile_args(args: argparse.Namespace) -> Compilation | int:
+def compile_args(args: argparse.Namespace, compile_file: Any = None) -> Compilation | int:
     """The compilation of `args.file` (with --set, --task, --root, --robots); its warnings printed.
+    compile_file: orc.compiler.compile_file or a function like it (orc/front/structure.py).
 
     An exit status instead when it failed, its diagnostics or error printed.
     """
@@ -30,7 +31,8 @@ def compile_args(args: argparse.Namespace) -> Compilation | int:
     # needs `spec_stem` and `error` only
     from .check_bounds import parse_duration
     from .codegen.names import CodegenError
-    from .compiler import TaskChoiceError, compile_file
+    from .compiler import TaskChoiceError
+    from .compiler import compile_file as compile_spec
     from .diagnostics import CompileError
     from .pipeline import print_diagnostics
     from .project.settings import settings_of
@@ -45,9 +47,9 @@ def compile_args(args: argparse.Namespace) -> Compilation | int:
     if isinstance(use, int):
         return use
     try:
-        compiled = compile_file(args.file, args.set, args.task, use.root, horizon,
-                                timed=getattr(args, "timed", False) or getattr(args, "timeline", False),
-                                robots=use.robots)
+        compiled = (compile_file or compile_spec)(
+            args.file, args.set, args.task, use.root, horizon,
+            timed=getattr(args, "timed", False) or getattr(args, "timeline", False), robots=use.robots)
     except CompileError as err:
         print_diagnostics(err.diagnostics, err.sources)
         return 1

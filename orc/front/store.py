@@ -51,8 +51,13 @@ def _write_atomic(path: Path, text: str) -> None:
 
 def read(key: str) -> dict[str, Any] | None:
     """The payload stored under `key`, or None (missing, damaged, foreign)."""
+    return read_in(folder(), key)
+
+
+def read_in(where: Path, key: str) -> dict[str, Any] | None:
+    """The payload stored under `key` in folder `where` (entries, orc/front/memo.py's results)."""
     try:
-        stored = json.loads((folder() / f"{key}.json").read_text())
+        stored = json.loads((where / f"{key}.json").read_text())
         if not isinstance(stored, dict) or stored.get("format") != FORMAT or stored.get("key") != key:
             return None
         payload = stored.get("payload")
@@ -64,17 +69,21 @@ def read(key: str) -> dict[str, Any] | None:
 
 
 def write(key: str, payload: dict[str, Any]) -> None:
+    write_in(folder(), key, payload, MAX_ENTRIES)
+
+
+def write_in(where: Path, key: str, payload: dict[str, Any], most: int) -> None:
     entry = {"format": FORMAT, "key": key, "sha256": _checksum(payload), "payload": payload}
-    _write_atomic(folder() / f"{key}.json", json.dumps(entry, sort_keys=True))
-    _prune(folder(), MAX_ENTRIES)
+    _write_atomic(where / f"{key}.json", json.dumps(entry, sort_keys=True))
+    _prune(where, most)
 
 
 def _prune(where: Path, most: int) -> None:
     with contextlib.suppress(OSError):
-        entries = list(where.glob("*.json"))
-        if len(entries) <= most:
+        names = [n for n in os.listdir(where) if n.endswith(".json")]  # no stat below the bound
+        if len(names) <= most:
             return
-        entries.sort(key=lambda p: p.stat().st_mtime)
+        entries = sorted((where / n for n in names), key=lambda p: p.stat().st_mtime)
         for p in entries[: len(entries) // 2]:
             with contextlib.suppress(OSError):
                 p.unlink()
@@ -84,18 +93,26 @@ def write_code(files: dict[str, str]) -> str:
     """Keep a task's generated files; their name (content hash)."""
     name = content_hash(files)
     path = folder() / "code" / f"{name}.json"
-    if read_code(name) is None:
+    if (path, name) not in _verified and read_code(name) is None:
         _write_atomic(path, json.dumps(files, sort_keys=True))
         _prune(path.parent, MAX_CODES)
     return name
 
 
+_verified: set[tuple[Path, str]] = set()  # code files this process read and checked (write_code skips them)
+
+
 def read_code(name: str) -> dict[str, str] | None:
     """The generated files kept under `name`, if they are there and hash to it."""
+    path = folder() / "code" / f"{name}.json"
+    _verified.discard((path, name))
     try:
-        files = json.loads((folder() / "code" / f"{name}.json").read_text())
+        files = json.loads(path.read_text())
     except (OSError, ValueError):
         return None
     if not isinstance(files, dict) or not all(isinstance(k, str) and isinstance(v, str) for k, v in files.items()):
         return None
-    return files if content_hash(files) == name else None
+    if content_hash(files) != name:
+        return None
+    _verified.add((path, name))
+    return files
