@@ -53,9 +53,24 @@ def _graph(task: ir.RobotTask) -> tuple[dict[str, list[str]], list[str], set[str
     return edges, sources, sinks
 
 
+def synchronised_waits(tasks: list[RtTask], task: ir.RobotTask) -> dict[str, list[str]]:
+    """reader -> the writers whose value of the same release each of its jobs waits for: an
+    `async/sync` or `sync/sync` link between two modules released together (equal periods and
+    offsets). With a longer reader period, a writer meeting its deadlines has published since
+    the reader's last job, so the reader does not wait."""
+    by_name = {t.name: t for t in tasks}
+    waits: dict[str, list[str]] = {}
+    for c in task.connections:
+        w, r = by_name.get(c.src_module), by_name.get(c.dst_module)
+        if (c.sync in ("async/sync", "sync/sync") and w is not None and r is not None and w is not r
+                and (w.period, w.offset) == (r.period, r.offset) and w.name not in waits.get(r.name, [])):
+            waits.setdefault(r.name, []).append(w.name)
+    return waits
+
+
 def analyse(task: ir.RobotTask) -> Schedule:
     tasks = task_set(task, data_flow_order(task))
-    responses = response_times(tasks)
+    responses = response_times(tasks, synchronised_waits(tasks, task))
     by_name = {t.name: t for t in tasks}
     resp = {r.task.name: r.response for r in responses}
     plant = next(m for m in task.modules if m.role == "plant")

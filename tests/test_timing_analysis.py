@@ -92,3 +92,27 @@ def test_chains_are_bounded_on_a_dense_graph() -> None:
     assert len(chains(edges, ["M0"], {"M23"})) == MAX_CHAINS
     # no way to the sink: the search stops after MAX_STEPS extensions all the same
     assert chains(edges, ["M0"], {"nowhere"}) == []
+
+
+def _waiting(waits: dict[str, list[str]], *tasks: tuple[str, int, int]) -> dict[str, int | None]:
+    return {r.task.name: r.response for r in response_times(rm(*tasks), waits)}
+
+
+def test_a_synchronised_reader_waits_for_its_writer() -> None:
+    """R (rank 0, C 1 ms) reads W (rank 1, C 3 ms) through async/sync, both every 10 ms. By
+    hand: with no wait R = 1 ms, W = 3 + 1 = 4 ms; R's jitter J = R_W = 4 ms, then W's window
+    w = 3 + ceil((w + 4) / 10) 1 = 4 ms (stable) and R = J + 1 = 5 ms. (The timed simulation
+    gives R 4 ms: waiting, R does not preempt W; the analysis bounds it.)"""
+    assert _waiting({}, ("R", 1, 10), ("W", 3, 10)) == {"R": 1000, "W": 4000}
+    assert _waiting({"R": ["W"]}, ("R", 1, 10), ("W", 3, 10)) == {"R": 5000, "W": 4000}
+    # a chain of two waits, every 20 ms: R = 4 + 1 = 5 ms as above; S (rank 2, C 1 ms) waits for
+    # R: J = 5 ms, w = 1 + ceil((w + 4) / 20) 1 + ceil(w / 20) 3 = 5 ms, S = 10 ms
+    assert _waiting({"R": ["W"], "S": ["R"]}, ("R", 1, 20), ("W", 3, 20), ("S", 1, 20)) == {
+        "R": 5000, "W": 4000, "S": 10000}
+    # the same with 10 ms periods: R's jitter makes it hit S's window twice: w = 7 ms, S = 12 ms > 10
+    assert _waiting({"R": ["W"], "S": ["R"]}, ("R", 1, 10), ("W", 3, 10), ("S", 2, 10))["S"] is None
+
+
+def test_a_reader_of_an_unschedulable_writer_or_a_wait_cycle_is_unschedulable() -> None:
+    assert _waiting({"R": ["W"]}, ("R", 1, 10), ("W", 12, 10)) == {"R": None, "W": None}
+    assert _waiting({"A": ["B"], "B": ["A"]}, ("A", 1, 10), ("B", 1, 10)) == {"A": None, "B": None}

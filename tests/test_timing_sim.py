@@ -90,3 +90,29 @@ def test_cli_timeline(zero: Path, tmp_path: Path) -> None:
     assert (out / "trace_timeline.csv").read_text() == (zero / "trace_timeline.csv").read_text()
     assert f"orc: wrote {out / 'timeline.png'}" in proc.stdout
     assert (out / "timeline.png").read_bytes()[:4] == b"\x89PNG"
+
+
+def test_synchronised_waits_are_in_the_analysis(tmp_path: Path) -> None:
+    """tests/specs/rt_sync.rt: R and S wait (async/sync, sync/sync) for W's 3 ms job of the same
+    release. In the timed simulation their worst responses include that wait; the analysis
+    (orc/timing/analysis.py, holistic) bounds every module's, R's and S's above W's, where the
+    analysis without the waits (Joseph & Pandya alone) gave them a tenth of what they take."""
+    from orc.check_schedule import analyse
+    from orc.timing.analysis import response_times
+
+    s = run_timed("tests/specs/rt_sync.rt", tmp_path, t_max=1.0)
+    with open(tmp_path / "trace_timeline.csv") as f:
+        jobs = list(csv.DictReader(f))
+    # the jobs after each module's first: a first job also waits for the first value of every
+    # async/async writer earlier in the data flow (docs/timing.md), a start-up the analysis of
+    # the periodic regime leaves out (A's first job: 3.1 ms, waiting for W's)
+    measured: dict[str, int] = {}
+    for m in s["worst_response"]:
+        mine = [j for j in jobs if j["module"] == m]
+        measured[m] = max(round((float(j["completion"]) - float(j["release"])) * 1e6) for j in mine[1:])
+    c = compile_file(str(ROOT / "tests/specs/rt_sync.rt"), root=str(ROOT))
+    bound = {r.task.name: r.response for r in analyse(c.task).responses}
+    assert all(bound[m] is not None and measured[m] <= bound[m] for m in measured), (measured, bound)
+    assert measured["R"] >= 3000 and measured["S"] >= 3000 and bound["R"] >= bound["W"]
+    alone = {r.task.name: r.response for r in response_times(analyse(c.task).tasks)}
+    assert alone["R"] is not None and alone["R"] < measured["R"] / 10  # what the analysis said before

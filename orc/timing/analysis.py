@@ -6,11 +6,19 @@ n tasks is guaranteed when U <= n (2^(1/n) - 1)). Exact response times (Joseph &
 R_i = C_i + sum_{j in hp(i)} ceil(R_i / T_j) C_j, iterated from R_i = C_i until it is stable or
 exceeds the deadline D_i = T_i; tasks are independent and released together at the critical
 instant. All times are integer microseconds, so the recurrence is exact.
+
+A module whose every job waits for a value its writer computes in the same release (an
+`async/sync` or `sync/sync` link between modules of equal periods: docs/timing.md) starts at
+most R_w after its release: that wait is a release jitter J (Tindell & Clark's holistic
+analysis, 1994): R_i = J_i + w_i, w_i = C_i + sum_{j in hp(i)} ceil((w_i + J_j) / T_j) C_j, the
+jitters J_r = max over its writers of R_w iterated to a fixed point (they only grow; a response
+past its deadline stops the iteration: unschedulable). Without such links J = 0 and this is
+Joseph & Pandya's recurrence.
 """
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from .taskset import RtTask
@@ -44,21 +52,49 @@ def higher_priority(tasks: Sequence[RtTask], t: RtTask) -> list[RtTask]:
     return [o for o in tasks if o.processor == t.processor and o.rank < t.rank]
 
 
-def response_time(t: RtTask, hp: Sequence[RtTask], limit: int | None = None) -> Response:
-    """Joseph & Pandya's recurrence for `t` below the tasks `hp`, up to `limit` (default D)."""
+def response_time(t: RtTask, hp: Sequence[RtTask], limit: int | None = None,
+                  jitter: Mapping[str, int] | None = None) -> Response:
+    """Joseph & Pandya's recurrence for `t` below the tasks `hp`, up to `limit` (default D),
+    with the release jitters `jitter` (us, by name; default none)."""
     cap = t.deadline if limit is None else limit
-    r = t.wcet
+    j = jitter or {}
+    own = j.get(t.name, 0)
+    w = t.wcet
     while True:
-        nxt = t.wcet + sum(math.ceil(r / h.period) * h.wcet for h in hp)
-        if nxt > cap:
-            return Response(t, None, nxt)
-        if nxt == r:
-            return Response(t, r, r)
-        r = nxt
+        nxt = t.wcet + sum(math.ceil((w + j.get(h.name, 0)) / h.period) * h.wcet for h in hp)
+        if own + nxt > cap:
+            return Response(t, None, own + nxt)
+        if nxt == w:
+            return Response(t, own + w, own + w)
+        w = nxt
 
 
-def response_times(tasks: Sequence[RtTask]) -> list[Response]:
-    return [response_time(t, higher_priority(tasks, t)) for t in tasks]
+def response_times(tasks: Sequence[RtTask], waits: Mapping[str, Sequence[str]] | None = None) -> list[Response]:
+    """Every task's response (us); `waits`: reader -> the writers whose same-release value each
+    of its jobs waits for (their response is its release jitter, module docstring). A reader
+    of an unschedulable writer is unschedulable too. The jitters only grow and every response
+    is bounded by its deadline, so the iteration ends."""
+    waits = {r: [w for w in ws if w != r] for r, ws in (waits or {}).items()}
+    jitter = {t.name: 0 for t in tasks}
+    while True:
+        out = {t.name: response_time(t, higher_priority(tasks, t), jitter=jitter) for t in tasks}
+        unbounded = _unbounded(out, waits)
+        grown = {n: max([j] + [out[w].response or 0 for w in waits.get(n, ()) if w in out])
+                 if n not in unbounded else j for n, j in jitter.items()}
+        if grown == jitter:
+            return [out[t.name] if t.name not in unbounded else Response(t, None, out[t.name].bound)
+                    for t in tasks]
+        jitter = grown
+
+
+def _unbounded(out: Mapping[str, Response], waits: Mapping[str, Sequence[str]]) -> set[str]:
+    """The tasks without a bounded response: unschedulable, or waiting (transitively) on one."""
+    found = {n for n, r in out.items() if r.response is None}
+    while True:
+        more = {r for r, ws in waits.items() if r in out and r not in found and any(w in found for w in ws)}
+        if not more:
+            return found
+        found |= more
 
 
 @dataclass(frozen=True)
