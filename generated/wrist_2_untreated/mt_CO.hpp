@@ -11,8 +11,8 @@ struct MT_CO {
   Robot::Vec out_Gamma{};  // out Gamma
   Eigen::Matrix<double, 6, 6> p_D{};  // run-time: D (1), parameter file key CO.D
   Eigen::Matrix<double, 6, 6> p_G{};  // run-time: G (1), parameter file key CO.G
-  double p_k{};  // run-time: k (1), parameter file key CO.k
-  double p_mu{};  // run-time: mu (1), parameter file key CO.mu
+  double p_k{};  // run-time: k (1/s), parameter file key CO.k
+  double p_mu{};  // run-time: mu (1/s), parameter file key CO.mu
   Robot::Data data{};
   Robot::Mat M{};
   Robot::Vec N{};

@@ -61,12 +61,12 @@ UNIT = ClassUnit(
      PortSpec("q", "in", "jointvec", doc="the measured joint positions, rad"),
      PortSpec("qd", "in", "jointvec", doc="the measured joint velocities, rad/s"),
      PortSpec("Gamma", "out", "jointvec", doc="the joint torques of eq. (4), N*m")),
-    (ParamSpec("k", "scalar", default=15.0, tunable=True, bound="nonnegative",
+    (ParamSpec("k", "scalar", "1/s", default=15.0, tunable=True, bound="nonnegative",
                doc="the scalar gain k of eq. (4): with the exact model e'' = -k G (D e' + mu e), "
-                   "so k is a rate in 1/s, written bare (the paper: 15)"),
-     ParamSpec("mu", "scalar", default=17.0, tunable=True, bound="nonnegative",
+                   "so k is a rate in 1/s (the paper: 15)"),
+     ParamSpec("mu", "scalar", "1/s", default=17.0, tunable=True, bound="nonnegative",
                doc="the scalar gain mu of eq. (4), read on the error e (D e' + mu e), a rate in "
-                   "1/s written bare (the paper: 17)"),
+                   "1/s (the paper: 17)"),
      ParamSpec("G", "matrix", default=I6, size="6x6", runtime="member",
                doc="the constant symmetric positive definite gain matrix G of eq. (4), "
                    "dimensionless (the paper: the identity)"),
