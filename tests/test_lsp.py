@@ -122,7 +122,7 @@ async def test_an_unsaved_template_error_reaches_its_own_file(client: LanguageCl
     await _open(client, spec)
     broken = template.read_text().replace("k = 15;", "k = 15 s;")
     await _open(client, template, broken)
-    message = "'CO.k' must be in '1', found 's'"
+    message = "'CO.k' must be in '1/s', found 's'"
     line = next(i for i, t in enumerate(broken.splitlines(), 1) if "k = 15 s;" in t)
     assert [(ln, m) for ln, _, m in _diags(client, template)] == [(line, message)]
     await _change(client, template, template.read_text(), 2)  # the spec is re-checked too
