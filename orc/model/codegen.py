@@ -7,9 +7,10 @@ gravity vector. The formulations (link frames, Khalil-Kleinfinger modified DH):
 
 * FK: R_i = R_{i-1} R_{i-1,i}, p_i = p_{i-1} + R_{i-1} P_i (world, base applied);
 * Jacobian of a point o: column k = [z_k x (o - o_k); z_k] (revolute) or [z_k; 0] (prismatic);
-* M(q): composite rigid bodies with the standard parameters (m, MS = m c, J about the origin);
-* N(q, qd): Newton-Euler in link frames with qdd = 0, gravity as a base acceleration, plus
-  viscous qd + Coulomb sign(qd);
+* M(q): composite rigid bodies with the base inertial parameters (orc.model.regroup: the
+  standard m, MS = m c, J about the origin, regrouped so that what no torque sees is zero);
+* N(q, qd): Newton-Euler in link frames with qdd = 0, gravity as a base acceleration, the same
+  base parameters, plus viscous qd + Coulomb sign(qd);
 * forward dynamics: the same M and N in one body, then an unrolled L D L^T solve (no sqrt).
 """
 from __future__ import annotations
@@ -21,8 +22,10 @@ import numpy as np
 
 from .. import templating
 from ..codegen import names
-from ..ir import Joint, Robot
+from ..ir import Robot
+from . import regroup
 from . import scalar as s
+from .regroup import Inertial
 from .scalar import Block, Mat3, Sym, Vec3
 
 
@@ -125,23 +128,20 @@ def gen_jacobian(robot: Robot, frames, target: int) -> list[str]:
 
 
 # --------------------------------------------------------------------------- dynamics
-def _standard_params(j: Joint) -> tuple[float, list[float], np.ndarray]:
-    """(m, MS = m c, J_O = I_c + m (|c|^2 1 - c c^T)): inertia about the frame origin."""
-    c = np.asarray(j.com, dtype=float)
-    J_o = np.asarray(j.inertia, dtype=float) + j.mass * (c @ c * np.eye(3) - np.outer(c, c))
-    return j.mass, list(j.mass * c), J_o
+def _params(robot: Robot, params: list[Inertial] | None) -> list[Inertial]:
+    """The inertial parameters the dynamics are generated from: the base ones unless given."""
+    return regroup.base_parameters(robot) if params is None else params
 
 
-def _crba(b: Block, robot: Robot, loc: list[Local]) -> list[list[Sym]]:
+def _crba(b: Block, robot: Robot, loc: list[Local], params: list[Inertial]) -> list[list[Sym]]:
     n = robot.dof
-    params = [_standard_params(j) for j in robot.joints]
     mc: list[float] = [0.0] * n
     MS: list[Vec3] = [s.vec([0.0] * 3)] * n  # composite first moments, frame i
     J: list[Mat3] = [s.sym_mat(np.zeros((3, 3)))] * n  # composite inertias about O_i
-    mc[-1], MS[-1], J[-1] = params[-1][0], s.vec(params[-1][1]), s.sym_mat(params[-1][2])
+    mc[-1], MS[-1], J[-1] = params[-1].m, s.vec(params[-1].ms), s.sym_mat(params[-1].J)
     for i in range(n - 2, -1, -1):  # composite of links i..n-1 in frame i (0-based)
         R, P = loc[i + 1].R, loc[i + 1].P
-        m_i, ms_i, J_i = params[i]
+        m_i, ms_i, J_i = params[i].m, params[i].ms, params[i].J
         sv = s.mv(b, R, MS[i + 1])
         mc[i] = m_i + mc[i + 1]
         MS[i] = [b.lin([(1.0, sv[k]), (mc[i + 1], P[k])], ms_i[k]) for k in range(3)]
@@ -174,7 +174,7 @@ def _crba(b: Block, robot: Robot, loc: list[Local]) -> list[list[Sym]]:
     return M
 
 
-def _rnea(b: Block, robot: Robot, loc: list[Local]) -> list[Sym]:
+def _rnea(b: Block, robot: Robot, loc: list[Local], params: list[Inertial]) -> list[Sym]:
     """N(q, qd) = RNEA(q, qd, qdd = 0) + friction."""
     n = robot.dof
     R0 = np.asarray(robot.base, dtype=float)[:, :3]
@@ -193,8 +193,7 @@ def _rnea(b: Block, robot: Robot, loc: list[Local]) -> list[Sym]:
             w = wp
             vd = [b.lin([(1.0, vd[0]), (2.0, w[1], qds[i])]),  # + 2 w x (qd z), Coriolis
                   b.lin([(1.0, vd[1]), (-2.0, w[0], qds[i])]), vd[2]]
-        m, ms, J_o = _standard_params(jt)
-        MS, Jm = s.vec(ms), s.sym_mat(J_o)
+        m, MS, Jm = params[i].m, s.vec(params[i].ms), s.sym_mat(params[i].J)
         F.append(s.add(b, s.scale(b, m, vd), s.cross(b, wd, MS), s.cross(b, w, s.cross(b, w, MS))))
         Nm.append(s.add(b, s.mv(b, Jm, wd), s.cross(b, w, s.mv(b, Jm, w)), s.cross(b, MS, vd)))
     tau: list[Sym] = [s.ZERO] * n
@@ -235,26 +234,26 @@ def _ldlt_solve(b: Block, M: list[list[Sym]], rhs: list[Sym]) -> list[Sym]:
     return x
 
 
-def gen_mass_matrix(robot: Robot) -> list[str]:
+def gen_mass_matrix(robot: Robot, params: list[Inertial] | None = None) -> list[str]:
     b = Block()
-    M = _crba(b, robot, _locals(b, robot))
+    M = _crba(b, robot, _locals(b, robot), _params(robot, params))
     for i in range(robot.dof):
         for j in range(robot.dof):
             b.output(f"M({i}, {j})", M[i][j])
     return b.render()
 
 
-def gen_nonlinear(robot: Robot) -> list[str]:
+def gen_nonlinear(robot: Robot, params: list[Inertial] | None = None) -> list[str]:
     b = Block()
-    for i, t in enumerate(_rnea(b, robot, _locals(b, robot))):
+    for i, t in enumerate(_rnea(b, robot, _locals(b, robot), _params(robot, params))):
         b.output(f"n({i})", t)
     return b.render()
 
 
-def gen_forward_dynamics(robot: Robot) -> list[str]:
+def gen_forward_dynamics(robot: Robot, params: list[Inertial] | None = None) -> list[str]:
     b = Block()
-    loc = _locals(b, robot)
-    M, nl = _crba(b, robot, loc), _rnea(b, robot, loc)
+    loc, inertial = _locals(b, robot), _params(robot, params)
+    M, nl = _crba(b, robot, loc, inertial), _rnea(b, robot, loc, inertial)
     rhs = [b.lin([(1.0, b.atom(f"tau({i})")), (-1.0, nl[i])]) for i in range(robot.dof)]
     for i, x in enumerate(_ldlt_solve(b, M, rhs)):
         b.output(f"qdd({i})", x)

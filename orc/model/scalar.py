@@ -3,7 +3,8 @@
 A `Sym` is either a number known now (`const`) or a C++ expression (`code`: a temporary, an input
 such as `q(2)`, or a field such as `d.R[1](0, 2)`). `Block.lin` builds sums of products: factors
 known now are multiplied into the coefficient, zero terms vanish, a lone `1 * x` is `x` itself, and
-only what is left becomes one `const double tN = ...;` line. `Block.render` keeps only the lines
+only what is left becomes one `const double tN = ...;` line, made once per block for every sum
+of the same terms (whatever their order and sign). `Block.render` keeps only the lines
 some output needs (dead-code elimination), so the emitted code does no work a symbolic model
 would not do and compiles warning-free under -Wall -Wextra (no unused temporaries).
 """
@@ -67,6 +68,7 @@ class Block:
     def __init__(self) -> None:
         self._lines: list[tuple[str | None, str]] = []  # (temporary name or None for output, text)
         self._count = 0
+        self._known: dict[tuple, str] = {}  # a sum's canonical form -> the temporary holding it
 
     # ---------------------------------------------------------------- building
     def atom(self, code: str) -> Sym:
@@ -102,7 +104,18 @@ class Block:
             return const(acc)
         if len(parts) == 1 and acc == 0.0 and len(parts[0][1]) == 1:
             return Sym(None, parts[0][1][0], parts[0][0])
-        return self.temp(_sum_text(parts, acc))
+        return self._shared(parts, acc)
+
+    def _shared(self, parts: list[tuple[float, tuple[str, ...]]], acc: float) -> Sym:
+        """One temporary per sum, whatever the order of its terms and its sign: the composite
+        inertias and M's columns meet the same sums from several sides (-x is x's temporary
+        with coefficient -1, so it costs no line)."""
+        canon = sorted((k, c) for c, k in parts)
+        sign = -1.0 if canon[0][1] < 0.0 else 1.0
+        key = (tuple((k, sign * c) for k, c in canon), sign * acc)
+        if key not in self._known:
+            self._known[key] = self.temp(_sum_text([(sign * c, k) for c, k in parts], sign * acc)).code
+        return Sym(None, self._known[key], sign)
 
     def call(self, fn: str, x: Sym, fold=None) -> Sym:
         if x.known and fold is not None:
