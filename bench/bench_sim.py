@@ -87,6 +87,12 @@ struct @NAME@ {
   static void forward_dynamics(const Vec& q, const Vec& qd, const Vec& tau, Data&, Vec& qdd) noexcept {
     qdd = pinocchio::aba(model(), pdata(), q, qd, Vec(tau - friction(qd)));
   }
+  struct Trig {};  // Pinocchio computes its own trigonometry
+  static Trig trig(const Vec&) noexcept { return {}; }
+  static Trig trig_shift(const Trig&, const Vec&, const Vec&) noexcept { return {}; }
+  static void forward_dynamics(const Vec& q, const Trig&, const Vec& qd, const Vec& tau, Data& d, Vec& qdd) noexcept {
+    forward_dynamics(q, qd, tau, d, qdd);
+  }
 };
 }  // namespace orc::robots
 """

@@ -11,7 +11,7 @@ gravity vector. The formulations (link frames, Khalil-Kleinfinger modified DH):
   standard m, MS = m c, J about the origin, regrouped so that what no torque sees is zero);
 * N(q, qd): Newton-Euler in link frames with qdd = 0, gravity as a base acceleration, the same
   base parameters, plus viscous qd + Coulomb sign(qd);
-* forward dynamics: the same M and N in one body, then an unrolled L D L^T solve (no sqrt).
+* forward dynamics: the same N and M in one body, then an unrolled L D L^T solve (no sqrt).
 """
 from __future__ import annotations
 
@@ -46,12 +46,17 @@ def _cs(angle: float) -> tuple[float, float]:
     return s.snap(math.cos(angle)), s.snap(math.sin(angle))
 
 
-def _locals(b: Block, robot: Robot) -> list[Local]:
+def _locals(b: Block, robot: Robot, given: str | None = None) -> list[Local]:
     """cos/sin of every joint angle (theta offsets folded into the combination) and T_{i-1,i}.
 
-    The revolute joints' cos/sin come from one call (`sincos_` of the header), once per state."""
+    The revolute joints' cos/sin come from one call (`sincos_` of the header), once per state,
+    or from the argument `given` (a `Trig`: `given.c[k]`, `given.s[k]` of revolute joint k)."""
     revolute = [i for i, j in enumerate(robot.joints) if j.revolute]
-    trig = dict(zip(revolute, b.sincos([b.atom(f"q({i})") for i in revolute]))) if revolute else {}
+    if given is not None:
+        pairs = [(b.atom(f"{given}.c[{k}]"), b.atom(f"{given}.s[{k}]")) for k in range(len(revolute))]
+    else:
+        pairs = b.sincos([b.atom(f"q({i})") for i in revolute]) if revolute else []
+    trig = dict(zip(revolute, pairs))
     out = []
     for i, j in enumerate(robot.joints):
         q = b.atom(f"q({i})")
@@ -210,12 +215,12 @@ def _rnea(b: Block, robot: Robot, loc: list[Local], params: list[Inertial]) -> l
     return tau
 
 
-def _ldlt_solve(b: Block, M: list[list[Sym]], rhs: list[Sym]) -> list[Sym]:
-    """x with M x = rhs, M = L D L^T unrolled (M symmetric positive definite, L unit lower).
+def _ldlt(b: Block, M: list[list[Sym]]) -> tuple[list[list[Sym]], list[Sym]]:
+    """(L, 1 / D) with M = L D L^T unrolled (M symmetric positive definite, L unit lower).
 
     No square roots: one division per column (1 / D_j) on the factorisation's critical path,
     where L L^T has a square root and then a division."""
-    n = len(rhs)
+    n = len(M)
     L: list[list[Sym]] = [[s.ZERO] * n for _ in range(n)]
     E: list[list[Sym]] = [[s.ZERO] * n for _ in range(n)]  # E_ij = L_ij D_j (i >= j), E_jj = D_j
     inv: list[Sym] = [s.ZERO] * n  # 1 / D_j
@@ -225,6 +230,12 @@ def _ldlt_solve(b: Block, M: list[list[Sym]], rhs: list[Sym]) -> list[Sym]:
         inv[j] = b.recip(E[j][j])
         for i in range(j + 1, n):
             L[i][j] = b.lin([(1.0, E[i][j], inv[j])])
+    return L, inv
+
+
+def _ldlt_solve(b: Block, L: list[list[Sym]], inv: list[Sym], rhs: list[Sym]) -> list[Sym]:
+    """x with L D L^T x = rhs (L, inv = 1 / D from _ldlt)."""
+    n = len(rhs)
     y: list[Sym] = [s.ZERO] * n  # L y = rhs
     for i in range(n):
         y[i] = b.lin([(1.0, rhs[i])] + [(-1.0, L[i][k], y[k]) for k in range(i)])
@@ -250,12 +261,17 @@ def gen_nonlinear(robot: Robot, params: list[Inertial] | None = None) -> list[st
     return b.render()
 
 
-def gen_forward_dynamics(robot: Robot, params: list[Inertial] | None = None) -> list[str]:
+def gen_forward_dynamics(robot: Robot, params: list[Inertial] | None = None,
+                         trig: str | None = None) -> list[str]:
+    """The body of forward_dynamics; `trig`: the name of its `Trig` argument (None: sincos_)."""
     b = Block()
-    loc, inertial = _locals(b, robot), _params(robot, params)
-    M, nl = _crba(b, robot, loc, inertial), _rnea(b, robot, loc, inertial)
+    loc, inertial = _locals(b, robot, trig), _params(robot, params)
+    # N first: its six results are all that is live while M is built and factorised (4 % faster
+    # than M, N, then the factorisation; M, its factorisation, then N: 2 % slower)
+    nl = _rnea(b, robot, loc, inertial)
+    L, inv = _ldlt(b, _crba(b, robot, loc, inertial))
     rhs = [b.lin([(1.0, b.atom(f"tau({i})")), (-1.0, nl[i])]) for i in range(robot.dof)]
-    for i, x in enumerate(_ldlt_solve(b, M, rhs)):
+    for i, x in enumerate(_ldlt_solve(b, L, inv, rhs)):
         b.output(f"qdd({i})", x)
     return b.render()
 
@@ -300,7 +316,7 @@ def generate_header(robot: Robot) -> str:
         "jacobian": gen_jacobian(robot, frames, n),
         "mass_matrix": gen_mass_matrix(robot),
         "nonlinear": gen_nonlinear(robot),
-        "forward_dynamics": gen_forward_dynamics(robot),
+        "forward_dynamics": gen_forward_dynamics(robot, trig="t"),
     }
     cases = [(f, gen_jacobian(robot, frames, f - 1)) for f in range(1, n + 1)]
     return templating.environment(trim=True).get_template("robot/robot.hpp.j2").render(
@@ -310,6 +326,7 @@ def generate_header(robot: Robot) -> str:
         q_max=", ".join(s.num(j.q_max) for j in robot.joints),
         tau_max=", ".join(s.num(j.tau_max) for j in robot.joints),
         sigma=", ".join(str(j.sigma) for j in robot.joints),
+        revolute=[i for i, j in enumerate(robot.joints) if j.revolute],
         names=", ".join(names.c_string(j.name) for j in robot.joints),
         folded=folded_terms(robot),
         ops={k: s.op_count(v) for k, v in bodies.items()},
