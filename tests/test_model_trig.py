@@ -5,7 +5,7 @@ and the forward dynamics taking it against the one computing its own.
 trig_shift(trig(q0), q, dq) gives cos/sin at q0 + dq; the plant passes q = fl(q0 + dq), the
 stage angle it always had. Against the exact sum the error must be at the rounding of the sums
 (<= 2 ulp of 1); against libm at q it may also differ by the rounding of q0 + dq itself (half an
-ulp of q). A step past the series' range (|dq| > 1/16) or a NaN takes libm's at q: identical.
+ulp of q). A step past the series' range (|dq| > 1/32) or a NaN takes libm's at q: identical.
 """
 from __future__ import annotations
 
@@ -72,7 +72,7 @@ def test_trig_shift_is_at_rounding(driver: Path) -> None:
     rng = np.random.default_rng(3)
     rows = 3000
     q0 = rng.uniform(-4.0, 4.0, (rows, 6))
-    dq = rng.uniform(-1.0, 1.0, (rows, 6)) * 10.0 ** rng.uniform(-8.0, np.log10(0.0625), (rows, 6))
+    dq = rng.uniform(-1.0, 1.0, (rows, 6)) * 10.0 ** rng.uniform(-8.0, np.log10(0.03125), (rows, 6))
     out = _run(driver, q0, dq)
     q, s, c, fd = out[:, 0:18:3], out[:, 1:18:3], out[:, 2:18:3], out[:, 18]
     exact = q0.astype(np.longdouble) + dq.astype(np.longdouble)  # the sum, not rounded
@@ -88,7 +88,7 @@ def test_trig_shift_is_at_rounding(driver: Path) -> None:
 
 def test_trig_shift_takes_libm_past_its_range(driver: Path) -> None:
     q0 = np.array([[0.3, -1.2, 2.0, 0.0, 3.1, -3.0]])
-    dq = np.array([[0.07, -0.5, 3.0, np.nan, 1e3, -0.0625]])
+    dq = np.array([[0.04, -0.5, 3.0, np.nan, 1e3, -0.03125]])
     out = _run(driver, q0, dq)[0]
     q, s, c = out[0:18:3], out[1:18:3], out[2:18:3]
     far = [0, 1, 2, 4]  # libm's at q: the same as math.sin (libm's, not numpy's own kernels)
