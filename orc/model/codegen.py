@@ -16,6 +16,7 @@ gravity vector. The formulations (link frames, Khalil-Kleinfinger modified DH):
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -138,12 +139,18 @@ def _params(robot: Robot, params: list[Inertial] | None) -> list[Inertial]:
     return regroup.base_parameters(robot) if params is None else params
 
 
-def _crba(b: Block, robot: Robot, loc: list[Local], params: list[Inertial]) -> list[list[Sym]]:
+def _crba(b: Block, robot: Robot, loc: list[Local], params: list[Inertial],
+          column: Callable[[int, list[list[Sym]]], None] | None = None) -> list[list[Sym]]:
+    """M(q); `column(j, M)` is called as soon as column j (rows 0..j) is known, last first."""
     n = robot.dof
     mc: list[float] = [0.0] * n
     MS: list[Vec3] = [s.vec([0.0] * 3)] * n  # composite first moments, frame i
     J: list[Mat3] = [s.sym_mat(np.zeros((3, 3)))] * n  # composite inertias about O_i
     mc[-1], MS[-1], J[-1] = params[-1].m, s.vec(params[-1].ms), s.sym_mat(params[-1].J)
+    M: list[list[Sym]] = [[s.ZERO] * n for _ in range(n)]
+    _crba_column(b, robot, loc, mc, MS, J, M, n - 1)
+    if column is not None:
+        column(n - 1, M)
     for i in range(n - 2, -1, -1):  # composite of links i..n-1 in frame i (0-based)
         R, P = loc[i + 1].R, loc[i + 1].P
         m_i, ms_i, J_i = params[i].m, params[i].ms, params[i].J
@@ -161,22 +168,28 @@ def _crba(b: Block, robot: Robot, loc: list[Local], params: list[Inertial]) -> l
                     + [(mc[i + 1] * dl, PP), (-mc[i + 1], P[a], P[c]), (2.0 * dl, Ps),
                        (-1.0, P[a], sv[c]), (-1.0, sv[a], P[c])], J_i[a][c])
         J[i] = Jn
-    M: list[list[Sym]] = [[s.ZERO] * n for _ in range(n)]
-    for j in range(n - 1, -1, -1):
-        jt = robot.joints[j]
-        if jt.revolute:
-            h = [b.lin([(-1.0, MS[j][1])]), MS[j][0], s.ZERO]
-            k = [J[j][0][2], J[j][1][2], J[j][2][2]]
-        else:
-            h = [s.ZERO, s.ZERO, s.const(mc[j])]
-            k = [MS[j][1], b.lin([(-1.0, MS[j][0])]), s.ZERO]
-        M[j][j] = b.lin([(1.0, k[2] if jt.revolute else h[2])], jt.rotor_inertia)
-        for i in range(j - 1, -1, -1):  # carry the force of a unit qdd_j down to joint i
-            R, P = loc[i + 1].R, loc[i + 1].P
-            h = s.mv(b, R, h)
-            k = s.add(b, s.mv(b, R, k), s.cross(b, P, h))
-            M[i][j] = M[j][i] = k[2] if robot.joints[i].revolute else h[2]
+        _crba_column(b, robot, loc, mc, MS, J, M, i)
+        if column is not None:
+            column(i, M)
     return M
+
+
+def _crba_column(b: Block, robot: Robot, loc: list[Local], mc: list[float], MS: list[Vec3],
+                 J: list[Mat3], M: list[list[Sym]], j: int) -> None:
+    """Column j of M (and its transpose) from the composite body j."""
+    jt = robot.joints[j]
+    if jt.revolute:
+        h = [b.lin([(-1.0, MS[j][1])]), MS[j][0], s.ZERO]
+        k = [J[j][0][2], J[j][1][2], J[j][2][2]]
+    else:
+        h = [s.ZERO, s.ZERO, s.const(mc[j])]
+        k = [MS[j][1], b.lin([(-1.0, MS[j][0])]), s.ZERO]
+    M[j][j] = b.lin([(1.0, k[2] if jt.revolute else h[2])], jt.rotor_inertia)
+    for i in range(j - 1, -1, -1):  # carry the force of a unit qdd_j down to joint i
+        R, P = loc[i + 1].R, loc[i + 1].P
+        h = s.mv(b, R, h)
+        k = s.add(b, s.mv(b, R, k), s.cross(b, P, h))
+        M[i][j] = M[j][i] = k[2] if robot.joints[i].revolute else h[2]
 
 
 def _rnea(b: Block, robot: Robot, loc: list[Local], params: list[Inertial]) -> list[Sym]:
@@ -215,22 +228,34 @@ def _rnea(b: Block, robot: Robot, loc: list[Local], params: list[Inertial]) -> l
     return tau
 
 
-def _ldlt(b: Block, M: list[list[Sym]]) -> tuple[list[list[Sym]], list[Sym]]:
-    """(L, 1 / D) with M = L D L^T unrolled (M symmetric positive definite, L unit lower).
+class _Ldlt:
+    """M = L D L^T of M with its joints in reverse order (L unit lower in that order: U D U^T in
+    joint order), unrolled, built one column at a time as the CRBA hands M's columns over (last
+    joint first), so that the factorisation's divisions start while M is still being built.
 
     No square roots: one division per column (1 / D_j) on the factorisation's critical path,
     where L L^T has a square root and then a division."""
-    n = len(M)
-    L: list[list[Sym]] = [[s.ZERO] * n for _ in range(n)]
-    E: list[list[Sym]] = [[s.ZERO] * n for _ in range(n)]  # E_ij = L_ij D_j (i >= j), E_jj = D_j
-    inv: list[Sym] = [s.ZERO] * n  # 1 / D_j
-    for j in range(n):
+
+    def __init__(self, b: Block, n: int) -> None:
+        self.b, self.n = b, n
+        self.L: list[list[Sym]] = [[s.ZERO] * n for _ in range(n)]
+        self.E: list[list[Sym]] = [[s.ZERO] * n for _ in range(n)]  # E_ij = L_ij D_j, E_jj = D_j
+        self.inv: list[Sym] = [s.ZERO] * n  # 1 / D_j
+
+    def column(self, joint: int, M: list[list[Sym]]) -> None:
+        """Factor column j = n-1-joint of the reversed M: rows i >= j are M[n-1-i][joint]."""
+        b, n, L, E = self.b, self.n, self.L, self.E
+        j = n - 1 - joint
         for i in range(j, n):
-            E[i][j] = b.lin([(1.0, M[i][j])] + [(-1.0, E[i][k], L[j][k]) for k in range(j)])
-        inv[j] = b.recip(E[j][j])
+            E[i][j] = b.lin([(1.0, M[n - 1 - i][joint])] + [(-1.0, E[i][k], L[j][k]) for k in range(j)])
+        self.inv[j] = b.recip(E[j][j])
         for i in range(j + 1, n):
-            L[i][j] = b.lin([(1.0, E[i][j], inv[j])])
-    return L, inv
+            L[i][j] = b.lin([(1.0, E[i][j], self.inv[j])])
+
+    def solve(self, rhs: list[Sym]) -> list[Sym]:
+        """x with M x = rhs."""
+        x = _ldlt_solve(self.b, self.L, self.inv, rhs[::-1])
+        return x[::-1]
 
 
 def _ldlt_solve(b: Block, L: list[list[Sym]], inv: list[Sym], rhs: list[Sym]) -> list[Sym]:
@@ -269,9 +294,10 @@ def gen_forward_dynamics(robot: Robot, params: list[Inertial] | None = None,
     # N first: its six results are all that is live while M is built and factorised (4 % faster
     # than M, N, then the factorisation; M, its factorisation, then N: 2 % slower)
     nl = _rnea(b, robot, loc, inertial)
-    L, inv = _ldlt(b, _crba(b, robot, loc, inertial))
+    fact = _Ldlt(b, robot.dof)
+    _crba(b, robot, loc, inertial, fact.column)
     rhs = [b.lin([(1.0, b.atom(f"tau({i})")), (-1.0, nl[i])]) for i in range(robot.dof)]
-    for i, x in enumerate(_ldlt_solve(b, L, inv, rhs)):
+    for i, x in enumerate(fact.solve(rhs)):
         b.output(f"qdd({i})", x)
     return b.render()
 
