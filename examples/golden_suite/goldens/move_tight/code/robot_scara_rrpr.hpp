@@ -19,6 +19,12 @@
 //   nonlinear_effects(q, qd, d, n)  N(q, qd) = Coriolis + centrifugal + gravity + friction
 //                                   (viscous qd + Coulomb sign(qd), sign(0) = 0).
 //   forward_dynamics(q, qd, tau, d, qdd)  qdd = M^-1 (tau - N) by an unrolled L D L^T solve.
+//   Trig, trig(q)                   cos/sin of the revolute joint angles (nr of them; libm's).
+//   trig_shift(t0, q, dq)           the same at q = q0 + dq (up to the rounding of that sum) from
+//                                   t0 = trig(q0) by angle addition, cos/sin of dq by their
+//                                   series (|dq| <= 1/32 rad; libm's at q beyond): the RK4
+//                                   stages of a step from the step's start (AID_PR's plant).
+//   forward_dynamics(q, t, qd, tau, d, qdd)  the same with t = the trigonometry of q.
 //   The dynamic functions keep everything in registers and do not touch d.
 //   The model functions are defined after the struct, inline; with ORC_ROBOT_EXTERN they are
 //   only declared, and linked from this header compiled once with ORC_ROBOT_OBJECT (orc's build
@@ -34,8 +40,8 @@
 //   fk: 30 mul, 17 add
 //   jacobian: 0 mul, 4 add
 //   mass_matrix: 6 mul, 9 add
-//   nonlinear: 34 mul, 21 add
-//   forward_dynamics: 61 mul, 44 add
+//   nonlinear: 22 mul, 12 add
+//   forward_dynamics: 42 mul, 35 add
 #ifndef ORC_ROBOTS_SCARA_RRPR_HPP
 #define ORC_ROBOTS_SCARA_RRPR_HPP
 
@@ -72,6 +78,15 @@ struct robot_SCARA_RRPR {
   static void forward_dynamics(const Vec& q, const Vec& qd, const Vec& tau, Data& d,
                                Vec& qdd) noexcept;
 
+  static constexpr int nr = 3;  // revolute joints
+  struct Trig {
+    double c[nr > 0 ? nr : 1], s[nr > 0 ? nr : 1];  // of revolute joint k (k-th in chain order)
+  };
+  static Trig trig(const Vec& q) noexcept;
+  static Trig trig_shift(const Trig& t0, const Vec& q, const Vec& dq) noexcept;
+  static void forward_dynamics(const Vec& q, const Trig& t, const Vec& qd, const Vec& tau,
+                               Data& d, Vec& qdd) noexcept;
+
   static double det6(const Eigen::Matrix<double, 6, 6>& A) noexcept {
     Eigen::Matrix<double, 6, 6> a = A;  // fixed size: on the stack
     double det = 1.0;
@@ -100,6 +115,48 @@ struct robot_SCARA_RRPR {
 
   // cos and sin of the K revolute joint angles, computed once per state and read by every
   // expression of the function (libm's; GCC merges each pair into one sincos call).
+  // sin(q0 + x) = s0 + (s0 (cos x - 1) + c0 sin x), cos(q0 + x) = c0 + (c0 (cos x - 1) - s0 sin x),
+  // sin x and cos x - 1 by their Taylor series to x^7 and x^8: for |x| <= 1/32 the first term
+  // left out is below 3e-18 of its sum, so the roundings are the only error (tests/
+  // test_model_trig.py: within half an ulp of 1 of the exact value). A step of 1 ms moves a
+  // joint by at most 1/32 rad below 31 rad/s; a longer step, or a NaN: libm's at q itself.
+  // Two angles at a time in one SSE2 register (GCC's and Clang's vector extension): the same
+  // operations per lane as the scalar shift_, so the same results.
+  typedef double pair_ __attribute__((vector_size(16)));
+  static void shift2_(int k, const Trig& t0, double q0, double q1, double x0, double x1,
+                      Trig& t) noexcept {
+    const pair_ x = {x0, x1}, s0 = {t0.s[k], t0.s[k + 1]}, c0 = {t0.c[k], t0.c[k + 1]};
+    const pair_ x2 = x * x;
+    const pair_ sx = x + x * x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0)));
+    const pair_ cm = x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0))));
+    const pair_ s = s0 + (s0 * cm + c0 * sx), c = c0 + (c0 * cm - s0 * sx);
+    t.s[k] = s[0];
+    t.s[k + 1] = s[1];
+    t.c[k] = c[0];
+    t.c[k + 1] = c[1];
+    if (!(std::abs(x0) <= 0.03125)) {
+      t.s[k] = std::sin(q0);
+      t.c[k] = std::cos(q0);
+    }
+    if (!(std::abs(x1) <= 0.03125)) {
+      t.s[k + 1] = std::sin(q1);
+      t.c[k + 1] = std::cos(q1);
+    }
+  }
+
+  static void shift_(int k, const Trig& t0, double q, double x, Trig& t) noexcept {
+    if (!(std::abs(x) <= 0.03125)) {
+      t.s[k] = std::sin(q);
+      t.c[k] = std::cos(q);
+      return;
+    }
+    const double x2 = x * x;
+    const double sx = x + x * x2 * (-1.0 / 6.0 + x2 * (1.0 / 120.0 + x2 * (-1.0 / 5040.0)));
+    const double cm = x2 * (-0.5 + x2 * (1.0 / 24.0 + x2 * (-1.0 / 720.0 + x2 * (1.0 / 40320.0))));
+    t.s[k] = t0.s[k] + (t0.s[k] * cm + t0.c[k] * sx);  // sin x = sx, cos x - 1 = cm
+    t.c[k] = t0.c[k] + (t0.c[k] * cm - t0.s[k] * sx);
+  }
+
   template <int K>
   struct SinCos {
     double c[K], s[K];
@@ -130,23 +187,23 @@ ORC_ROBOT_FN void robot_SCARA_RRPR::forward_kinematics(const Vec& q, Data& d) no
   const auto t0 = sincos_<3>({q(0), q(1), q(3)});
   const double t1 = q(2) + 0.05;
   const double t2 = 0.8660254037844388 * t0.c[0] - 0.5 * t0.s[0];
-  const double t3 = -0.8660254037844388 * t0.s[0] - 0.5 * t0.c[0];
+  const double t3 = 0.8660254037844388 * t0.s[0] + 0.5 * t0.c[0];
   const double t4 = 0.5 * t0.c[0] + 0.8660254037844386 * t0.s[0];
   const double t5 = -0.5 * t0.s[0] + 0.8660254037844386 * t0.c[0];
-  const double t6 = t0.c[1] * t2 + t0.s[1] * t3;
-  const double t7 = -t0.s[1] * t2 + t0.c[1] * t3;
+  const double t6 = t0.c[1] * t2 - t0.s[1] * t3;
+  const double t7 = t0.s[1] * t2 + t0.c[1] * t3;
   const double t8 = t0.c[1] * t4 + t0.s[1] * t5;
   const double t9 = -t0.s[1] * t4 + t0.c[1] * t5;
   const double t10 = 0.35 * t2 + 0.3 * t6;
   const double t11 = 0.35 * t4 + 0.3 * t8;
-  const double t12 = -t1 + 0.4;
-  const double t13 = t0.c[2] * t6 - t0.s[2] * t7;
-  const double t14 = -t0.s[2] * t6 - t0.c[2] * t7;
+  const double t12 = t1 - 0.4;
+  const double t13 = t0.c[2] * t6 + t0.s[2] * t7;
+  const double t14 = -t0.s[2] * t6 + t0.c[2] * t7;
   const double t15 = t0.c[2] * t8 - t0.s[2] * t9;
-  const double t16 = -t0.s[2] * t8 - t0.c[2] * t9;
-  const double t17 = t12 - 0.08;
+  const double t16 = t0.s[2] * t8 + t0.c[2] * t9;
+  const double t17 = t12 + 0.08;
   d.R[0](0, 0) = t2;
-  d.R[0](0, 1) = t3;
+  d.R[0](0, 1) = -t3;
   d.R[0](0, 2) = 0.0;
   d.p[0](0) = 0.0;
   d.R[0](1, 0) = t4;
@@ -158,7 +215,7 @@ ORC_ROBOT_FN void robot_SCARA_RRPR::forward_kinematics(const Vec& q, Data& d) no
   d.R[0](2, 2) = 1.0;
   d.p[0](2) = 0.4;
   d.R[1](0, 0) = t6;
-  d.R[1](0, 1) = t7;
+  d.R[1](0, 1) = -t7;
   d.R[1](0, 2) = 0.0;
   d.p[1](0) = 0.35 * t2;
   d.R[1](1, 0) = t8;
@@ -170,7 +227,7 @@ ORC_ROBOT_FN void robot_SCARA_RRPR::forward_kinematics(const Vec& q, Data& d) no
   d.R[1](2, 2) = 1.0;
   d.p[1](2) = 0.4;
   d.R[2](0, 0) = t6;
-  d.R[2](0, 1) = -t7;
+  d.R[2](0, 1) = t7;
   d.R[2](0, 2) = 0.0;
   d.p[2](0) = t10;
   d.R[2](1, 0) = t8;
@@ -180,31 +237,31 @@ ORC_ROBOT_FN void robot_SCARA_RRPR::forward_kinematics(const Vec& q, Data& d) no
   d.R[2](2, 0) = 0.0;
   d.R[2](2, 1) = 0.0;
   d.R[2](2, 2) = -1.0;
-  d.p[2](2) = t12;
+  d.p[2](2) = -t12;
   d.R[3](0, 0) = t13;
   d.R[3](0, 1) = t14;
   d.R[3](0, 2) = 0.0;
   d.p[3](0) = t10;
   d.R[3](1, 0) = t15;
-  d.R[3](1, 1) = t16;
+  d.R[3](1, 1) = -t16;
   d.R[3](1, 2) = 0.0;
   d.p[3](1) = t11;
   d.R[3](2, 0) = 0.0;
   d.R[3](2, 1) = 0.0;
   d.R[3](2, 2) = -1.0;
-  d.p[3](2) = t12;
+  d.p[3](2) = -t12;
   d.R[4](0, 0) = t13;
   d.R[4](0, 1) = t14;
   d.R[4](0, 2) = 0.0;
   d.p[4](0) = t10;
   d.R[4](1, 0) = t15;
-  d.R[4](1, 1) = t16;
+  d.R[4](1, 1) = -t16;
   d.R[4](1, 2) = 0.0;
   d.p[4](1) = t11;
   d.R[4](2, 0) = 0.0;
   d.R[4](2, 1) = 0.0;
   d.R[4](2, 2) = -1.0;
-  d.p[4](2) = t17;
+  d.p[4](2) = -t17;
 }
 
 ORC_ROBOT_FN void robot_SCARA_RRPR::jacobian(const Data& d, Jac& J) noexcept {
@@ -215,10 +272,10 @@ ORC_ROBOT_FN void robot_SCARA_RRPR::jacobian(const Data& d, Jac& J) noexcept {
   J(3, 0) = 0.0;
   J(4, 0) = 0.0;
   J(5, 0) = 1.0;
-  const double t1 = d.p[4](0) - d.p[1](0);
-  const double t2 = d.p[4](1) - d.p[1](1);
-  J(0, 1) = -t2;
-  J(1, 1) = t1;
+  const double t1 = -d.p[4](0) + d.p[1](0);
+  const double t2 = -d.p[4](1) + d.p[1](1);
+  J(0, 1) = t2;
+  J(1, 1) = -t1;
   J(2, 1) = 0.0;
   J(3, 1) = 0.0;
   J(4, 1) = 0.0;
@@ -229,10 +286,10 @@ ORC_ROBOT_FN void robot_SCARA_RRPR::jacobian(const Data& d, Jac& J) noexcept {
   J(3, 2) = 0.0;
   J(4, 2) = 0.0;
   J(5, 2) = 0.0;
-  const double t4 = d.p[4](0) - d.p[3](0);
-  const double t5 = d.p[4](1) - d.p[3](1);
-  J(0, 3) = t5;
-  J(1, 3) = -t4;
+  const double t3 = -d.p[4](0) + d.p[3](0);
+  const double t4 = -d.p[4](1) + d.p[3](1);
+  J(0, 3) = -t4;
+  J(1, 3) = t3;
   J(2, 3) = 0.0;
   J(3, 3) = 0.0;
   J(4, 3) = 0.0;
@@ -303,10 +360,10 @@ ORC_ROBOT_FN void robot_SCARA_RRPR::jacobian_frame(const Data& d, int frame, Jac
       J(3, 0) = 0.0;
       J(4, 0) = 0.0;
       J(5, 0) = 1.0;
-      const double t1 = d.p[2](0) - d.p[1](0);
-      const double t2 = d.p[2](1) - d.p[1](1);
-      J(0, 1) = -t2;
-      J(1, 1) = t1;
+      const double t1 = -d.p[2](0) + d.p[1](0);
+      const double t2 = -d.p[2](1) + d.p[1](1);
+      J(0, 1) = t2;
+      J(1, 1) = -t1;
       J(2, 1) = 0.0;
       J(3, 1) = 0.0;
       J(4, 1) = 0.0;
@@ -332,10 +389,10 @@ ORC_ROBOT_FN void robot_SCARA_RRPR::jacobian_frame(const Data& d, int frame, Jac
       J(3, 0) = 0.0;
       J(4, 0) = 0.0;
       J(5, 0) = 1.0;
-      const double t1 = d.p[3](0) - d.p[1](0);
-      const double t2 = d.p[3](1) - d.p[1](1);
-      J(0, 1) = -t2;
-      J(1, 1) = t1;
+      const double t1 = -d.p[3](0) + d.p[1](0);
+      const double t2 = -d.p[3](1) + d.p[1](1);
+      J(0, 1) = t2;
+      J(1, 1) = -t1;
       J(2, 1) = 0.0;
       J(3, 1) = 0.0;
       J(4, 1) = 0.0;
@@ -364,18 +421,18 @@ ORC_ROBOT_FN void robot_SCARA_RRPR::mass_matrix(const Vec& q, Data& d, Mat& M) n
   static_cast<void>(q);
   const auto t0 = sincos_<3>({q(0), q(1), q(3)});
   const double t1 = q(2) + 0.05;
-  const double t5 = t1 * t1 + 0.09;
-  const double t9 = 1.4 * t5 - 1.4 * t1 * t1 + 0.0912888;
-  const double t21 = t9 + 0.6089999999999999 * t0.c[1] + 0.7451667;
-  const double t23 = t9 + 0.03;
-  const double t26 = t9 + 0.30449999999999994 * t0.c[1];
-  const double t27 = t21 + 0.05;
-  M(0, 0) = t27;
-  M(0, 1) = t26;
+  const double t4 = t1 * t1 + 0.09;
+  const double t8 = -1.4 * t4 + 1.4 * t1 * t1 - 0.0912888;
+  const double t9 = t8 - 0.03;
+  const double t12 = -t8 + 0.30449999999999994 * t0.c[1];
+  const double t22 = -t8 + 0.6089999999999999 * t0.c[1] + 0.7451667;
+  const double t23 = t22 + 0.05;
+  M(0, 0) = t23;
+  M(0, 1) = t12;
   M(0, 2) = 0.0;
   M(0, 3) = -0.00032;
-  M(1, 0) = t26;
-  M(1, 1) = t23;
+  M(1, 0) = t12;
+  M(1, 1) = -t9;
   M(1, 2) = 0.0;
   M(1, 3) = -0.00032;
   M(2, 0) = 0.0;
@@ -393,100 +450,108 @@ ORC_ROBOT_FN void robot_SCARA_RRPR::nonlinear_effects(const Vec& q, const Vec& q
   static_cast<void>(q);
   static_cast<void>(qd);
   const auto t0 = sincos_<3>({q(0), q(1), q(3)});
-  const double t3 = -0.35 * qd(0) * qd(0);
+  const double t3 = 0.35 * qd(0) * qd(0);
   const double t4 = t0.c[1] * t3;
-  const double t5 = -t0.s[1] * t3;
+  const double t5 = t0.s[1] * t3;
   const double t6 = qd(0) + qd(1);
-  const double t7 = -0.44999999999999996 * t6 * t6;
-  const double t8 = 3.0 * t4 + t7;
-  const double t9 = -0.3 * t6 * t6;
-  const double t10 = t4 + t9;
-  const double t11 = t0.c[2] * t10 - t0.s[2] * t5;
-  const double t12 = -t0.s[2] * t10 - t0.c[2] * t5;
-  const double t14 = sgn(qd(3));
-  const double t15 = 0.1 * qd(3) + 0.05 * t14;
-  const double t16 = 0.4 * t0.c[2] * t11 - 0.4 * t0.s[2] * t12;
-  const double t17 = 0.4 * t0.s[2] * t11 + 0.4 * t0.c[2] * t12;
-  const double t18 = t10 + t16;
-  const double t19 = -t5 + t17;
-  const double t24 = sgn(qd(2));
-  const double t25 = 20.0 * qd(2) + 5.0 * t24 - 13.734000000000002;
-  const double t26 = t8 + t18;
-  const double t27 = 3.0 * t5 - t19;
-  const double t32 = 0.44999999999999996 * t5 - 0.3 * t19;
-  const double t33 = sgn(qd(1));
-  const double t34 = t32 + 0.8 * qd(1) + 0.4 * t33;
-  const double t36 = t0.s[1] * t26 + t0.c[1] * t27;
-  const double t41 = t32 + 0.35 * t36;
-  const double t42 = sgn(qd(0));
-  const double t43 = t41 + qd(0) + 0.5 * t42;
-  n(0) = t43;
-  n(1) = t34;
-  n(2) = t25;
-  n(3) = t15;
+  const double t7 = 0.44999999999999996 * t6 * t6;
+  const double t8 = 0.3 * t6 * t6;
+  const double t9 = t4 + t8;
+  const double t13 = sgn(qd(3));
+  const double t14 = 0.1 * qd(3) + 0.05 * t13;
+  const double t15 = sgn(qd(2));
+  const double t16 = 20.0 * qd(2) + 5.0 * t15 - 13.734;
+  const double t17 = t7 + 1.4 * t9;
+  const double t22 = sgn(qd(1));
+  const double t23 = 0.8699999999999999 * t5 + 0.8 * qd(1) + 0.4 * t22;
+  const double t25 = -t0.s[1] * t17 + 1.4 * t0.c[1] * t5;
+  const double t30 = 0.8699999999999999 * t5 + 0.35 * t25;
+  const double t31 = sgn(qd(0));
+  const double t32 = t30 + qd(0) + 0.5 * t31;
+  n(0) = t32;
+  n(1) = t23;
+  n(2) = t16;
+  n(3) = t14;
+}
+
+ORC_ROBOT_FN void robot_SCARA_RRPR::forward_dynamics(const Vec& q, const Trig& t, const Vec& qd,
+                                          const Vec& tau, Data& d, Vec& qdd) noexcept {
+  static_cast<void>(d);
+  static_cast<void>(q);
+  static_cast<void>(t);
+  static_cast<void>(qd);
+  const double t0 = q(2) + 0.05;
+  const double t2 = 0.35 * qd(0) * qd(0);
+  const double t3 = t.c[1] * t2;
+  const double t4 = t.s[1] * t2;
+  const double t5 = qd(0) + qd(1);
+  const double t6 = 0.44999999999999996 * t5 * t5;
+  const double t7 = 0.3 * t5 * t5;
+  const double t8 = t3 + t7;
+  const double t12 = sgn(qd(3));
+  const double t13 = 0.1 * qd(3) + 0.05 * t12;
+  const double t14 = sgn(qd(2));
+  const double t15 = 20.0 * qd(2) + 5.0 * t14 - 13.734;
+  const double t16 = t6 + 1.4 * t8;
+  const double t21 = sgn(qd(1));
+  const double t22 = 0.8699999999999999 * t4 + 0.8 * qd(1) + 0.4 * t21;
+  const double t24 = -t.s[1] * t16 + 1.4 * t.c[1] * t4;
+  const double t29 = 0.8699999999999999 * t4 + 0.35 * t24;
+  const double t30 = sgn(qd(0));
+  const double t31 = t29 + qd(0) + 0.5 * t30;
+  const double t34 = t0 * t0 + 0.09;
+  const double t38 = -1.4 * t34 + 1.4 * t0 * t0 - 0.0912888;
+  const double t39 = t38 - 0.03;
+  const double t42 = -t38 + 0.30449999999999994 * t.c[1];
+  const double t43 = t39 + 1.9248120300751883e-05;
+  const double t44 = t42 - 1.9248120300751883e-05;
+  const double t45 = 1.0 / (-t43);
+  const double t46 = t44 * t45;
+  const double t56 = -t38 + 0.6089999999999999 * t.c[1] + 0.7451667;
+  const double t57 = t56 + 0.05;
+  const double t58 = -t57 + t44 * t46 + 1.9248120300751883e-05;
+  const double t59 = 1.0 / (-t58);
+  const double t60 = -tau(0) + t31;
+  const double t61 = -tau(1) + t22;
+  const double t62 = -tau(2) + t15;
+  const double t63 = -tau(3) + t13;
+  const double t64 = t61 + 0.060150375939849635 * t63;
+  const double t65 = -t60 - 0.060150375939849635 * t63 + t46 * t64;
+  const double t66 = t59 * t65;
+  const double t67 = t45 * t64 + t46 * t66;
+  const double t68 = 187.9699248120301 * t63 + 0.060150375939849635 * t67 - 0.060150375939849635 * t66;
+  qdd(0) = t66;
+  qdd(1) = -t67;
+  qdd(2) = -0.5263157894736842 * t62;
+  qdd(3) = -t68;
 }
 
 ORC_ROBOT_FN void robot_SCARA_RRPR::forward_dynamics(const Vec& q, const Vec& qd, const Vec& tau,
                                           Data& d, Vec& qdd) noexcept {
-  static_cast<void>(d);
+  forward_dynamics(q, trig(q), qd, tau, d, qdd);
+}
+
+ORC_ROBOT_FN robot_SCARA_RRPR::Trig robot_SCARA_RRPR::trig(const Vec& q) noexcept {
+  Trig t{};
+  t.s[0] = std::sin(q(0));
+  t.c[0] = std::cos(q(0));
+  t.s[1] = std::sin(q(1));
+  t.c[1] = std::cos(q(1));
+  t.s[2] = std::sin(q(3));
+  t.c[2] = std::cos(q(3));
   static_cast<void>(q);
-  static_cast<void>(qd);
-  const auto t0 = sincos_<3>({q(0), q(1), q(3)});
-  const double t1 = q(2) + 0.05;
-  const double t5 = t1 * t1 + 0.09;
-  const double t9 = 1.4 * t5 - 1.4 * t1 * t1 + 0.0912888;
-  const double t21 = t9 + 0.6089999999999999 * t0.c[1] + 0.7451667;
-  const double t23 = t9 + 0.03;
-  const double t26 = t9 + 0.30449999999999994 * t0.c[1];
-  const double t27 = t21 + 0.05;
-  const double t29 = -0.35 * qd(0) * qd(0);
-  const double t30 = t0.c[1] * t29;
-  const double t31 = -t0.s[1] * t29;
-  const double t32 = qd(0) + qd(1);
-  const double t33 = -0.44999999999999996 * t32 * t32;
-  const double t34 = 3.0 * t30 + t33;
-  const double t35 = -0.3 * t32 * t32;
-  const double t36 = t30 + t35;
-  const double t37 = t0.c[2] * t36 - t0.s[2] * t31;
-  const double t38 = -t0.s[2] * t36 - t0.c[2] * t31;
-  const double t40 = sgn(qd(3));
-  const double t41 = 0.1 * qd(3) + 0.05 * t40;
-  const double t42 = 0.4 * t0.c[2] * t37 - 0.4 * t0.s[2] * t38;
-  const double t43 = 0.4 * t0.s[2] * t37 + 0.4 * t0.c[2] * t38;
-  const double t44 = t36 + t42;
-  const double t45 = -t31 + t43;
-  const double t50 = sgn(qd(2));
-  const double t51 = 20.0 * qd(2) + 5.0 * t50 - 13.734000000000002;
-  const double t52 = t34 + t44;
-  const double t53 = 3.0 * t31 - t45;
-  const double t58 = 0.44999999999999996 * t31 - 0.3 * t45;
-  const double t59 = sgn(qd(1));
-  const double t60 = t58 + 0.8 * qd(1) + 0.4 * t59;
-  const double t62 = t0.s[1] * t52 + t0.c[1] * t53;
-  const double t67 = t58 + 0.35 * t62;
-  const double t68 = sgn(qd(0));
-  const double t69 = t67 + qd(0) + 0.5 * t68;
-  const double t70 = tau(0) - t69;
-  const double t71 = tau(1) - t60;
-  const double t72 = tau(2) - t51;
-  const double t73 = tau(3) - t41;
-  const double t74 = 1.0 / (t27);
-  const double t75 = t26 * t74;
-  const double t76 = t23 - t26 * t75;
-  const double t77 = 0.00032 * t75 - 0.00032;
-  const double t78 = 1.0 / (t76);
-  const double t79 = t77 * t78;
-  const double t80 = -1.0240000000000002e-07 * t74 - t77 * t79 + 0.00532;
-  const double t81 = 1.0 / (t80);
-  const double t82 = t71 - t70 * t75;
-  const double t83 = t73 + 0.00032 * t70 * t74 - t79 * t82;
-  const double t84 = t81 * t83;
-  const double t85 = t78 * t82 - t79 * t84;
-  const double t86 = t70 * t74 - t75 * t85 + 0.00032 * t74 * t84;
-  qdd(0) = t86;
-  qdd(1) = t85;
-  qdd(2) = 0.5263157894736842 * t72;
-  qdd(3) = t84;
+  return t;
+}
+
+ORC_ROBOT_FN robot_SCARA_RRPR::Trig robot_SCARA_RRPR::trig_shift(const Trig& t0, const Vec& q,
+                                                         const Vec& dq) noexcept {
+  Trig t{};
+  static_cast<void>(t0);
+  static_cast<void>(q);
+  static_cast<void>(dq);
+  shift2_(0, t0, q(0), q(1), dq(0), dq(1), t);
+  shift_(2, t0, q(3), dq(3), t);
+  return t;
 }
 
 #undef ORC_ROBOT_FN

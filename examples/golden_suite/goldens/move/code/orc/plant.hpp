@@ -35,15 +35,21 @@ class Plant {
       qd += h * a;
       return;
     }
-    Vec k1v, k1a, k2v, k2a, k3v, k3a, k4v, k4a;
+    // The stages' cos/sin from the step's start by angle addition (Robot::trig_shift), the
+    // stage angles q + dq as before.
+    Vec k1v, k1a, k2v, k2a, k3v, k3a, k4v, k4a, dq;
+    const typename Robot::Trig t1 = Robot::trig(q);
     k1v = qd;
-    accel(q, qd, tau_applied, k1a);
+    Robot::forward_dynamics(q, t1, qd, tau_applied, data_, k1a);
     k2v = qd + 0.5 * h * k1a;
-    accel(q + 0.5 * h * k1v, k2v, tau_applied, k2a);
+    dq = 0.5 * h * k1v;
+    stage(t1, dq, k2v, tau_applied, k2a);
     k3v = qd + 0.5 * h * k2a;
-    accel(q + 0.5 * h * k2v, k3v, tau_applied, k3a);
+    dq = 0.5 * h * k2v;
+    stage(t1, dq, k3v, tau_applied, k3a);
     k4v = qd + h * k3a;
-    accel(q + h * k3v, k4v, tau_applied, k4a);
+    dq = h * k3v;
+    stage(t1, dq, k4v, tau_applied, k4a);
     q += (h / 6.0) * (k1v + 2.0 * k2v + 2.0 * k3v + k4v);
     qd += (h / 6.0) * (k1a + 2.0 * k2a + 2.0 * k3a + k4a);
   }
@@ -51,6 +57,12 @@ class Plant {
  private:
   void accel(const Vec& qq, const Vec& vv, const Vec& tau, Vec& a) noexcept {
     Robot::forward_dynamics(qq, vv, tau, data_, a);
+  }
+
+  void stage(const typename Robot::Trig& t1, const Vec& dq, const Vec& vv, const Vec& tau,
+             Vec& a) noexcept {
+    const Vec qq = q + dq;
+    Robot::forward_dynamics(qq, Robot::trig_shift(t1, qq, dq), vv, tau, data_, a);
   }
 
   typename Robot::Data data_{};
