@@ -9,7 +9,7 @@ process on the same 1000 random states, best of 5 passes. Rows:
   FK+J    orc forward_kinematics + jacobian            | pin computeFrameJacobian (LOCAL_WORLD_ALIGNED)
   M       orc mass_matrix (full, + rotor inertia)      | pin crba (upper triangle, + armature)
   N       orc nonlinear_effects (incl. friction)       | pin nonLinearEffects (no friction model)
-  FD      orc forward_dynamics (CRBA+RNEA+Cholesky)    | pin aba (articulated body, + armature)
+  FD      orc forward_dynamics (CRBA+RNEA+L D L^T)     | pin aba (articulated body, + armature)
 
 ratio = pin / orc (above 1: the generated code is faster). Also prints the closed-loop budget the
 simulator needs: >= 700 simulated s per wall s with RK4 at 1 ms = 4 forward dynamics per ms.

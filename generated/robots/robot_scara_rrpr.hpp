@@ -18,7 +18,9 @@
 //   mass_matrix(q, d, M)            M(q), composite rigid bodies, rotor inertias on the diagonal.
 //   nonlinear_effects(q, qd, d, n)  N(q, qd) = Coriolis + centrifugal + gravity + friction
 //                                   (viscous qd + Coulomb sign(qd), sign(0) = 0).
-//   forward_dynamics(q, qd, tau, d, qdd)  qdd = M^-1 (tau - N) by an unrolled L D L^T solve.
+//   forward_dynamics(q, qd, tau, d, qdd)  qdd = M^-1 (tau - N) by an unrolled L D L^T solve
+//                                   (joints in reverse order), M and N from the base inertial
+//                                   parameters (orc/model/regroup.py).
 //   Trig, trig(q)                   cos/sin of the revolute joint angles (nr of them; libm's).
 //   trig_shift(t0, q, dq)           the same at q = q0 + dq (up to the rounding of that sum) from
 //                                   t0 = trig(q0) by angle addition, cos/sin of dq by their
