@@ -25,7 +25,7 @@
 //   trig_shift(t0, q, dq)           the same at q = q0 + dq (up to the rounding of that sum) from
 //                                   t0 = trig(q0) by angle addition, cos/sin of dq by their
 //                                   series (|dq| <= 1/32 rad; libm's at q beyond): the RK4
-//                                   stages of a step from the step's start (AID_PR's plant).
+//                                   stages of a plant's step from the step's start.
 //   forward_dynamics(q, t, qd, tau, d, qdd)  the same with t = the trigonometry of q.
 //   The dynamic functions keep everything in registers and do not touch d.
 //   The model functions are defined after the struct, inline; with ORC_ROBOT_EXTERN they are
