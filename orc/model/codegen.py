@@ -7,22 +7,26 @@ gravity vector. The formulations (link frames, Khalil-Kleinfinger modified DH):
 
 * FK: R_i = R_{i-1} R_{i-1,i}, p_i = p_{i-1} + R_{i-1} P_i (world, base applied);
 * Jacobian of a point o: column k = [z_k x (o - o_k); z_k] (revolute) or [z_k; 0] (prismatic);
-* M(q): composite rigid bodies with the standard parameters (m, MS = m c, J about the origin);
-* N(q, qd): Newton-Euler in link frames with qdd = 0, gravity as a base acceleration, plus
-  viscous qd + Coulomb sign(qd);
-* forward dynamics: the same M and N in one body, then an unrolled L D L^T solve (no sqrt).
+* M(q): composite rigid bodies with the base inertial parameters (orc.model.regroup: the
+  standard m, MS = m c, J about the origin, regrouped so that what no torque sees is zero);
+* N(q, qd): Newton-Euler in link frames with qdd = 0, gravity as a base acceleration, the same
+  base parameters, plus viscous qd + Coulomb sign(qd);
+* forward dynamics: the same N and M in one body, then an unrolled L D L^T solve (no sqrt).
 """
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
 from .. import templating
 from ..codegen import names
-from ..ir import Joint, Robot
+from ..ir import Robot
+from . import regroup
 from . import scalar as s
+from .regroup import Inertial
 from .scalar import Block, Mat3, Sym, Vec3
 
 
@@ -43,12 +47,17 @@ def _cs(angle: float) -> tuple[float, float]:
     return s.snap(math.cos(angle)), s.snap(math.sin(angle))
 
 
-def _locals(b: Block, robot: Robot) -> list[Local]:
+def _locals(b: Block, robot: Robot, given: str | None = None) -> list[Local]:
     """cos/sin of every joint angle (theta offsets folded into the combination) and T_{i-1,i}.
 
-    The revolute joints' cos/sin come from one call (`sincos_` of the header), once per state."""
+    The revolute joints' cos/sin come from one call (`sincos_` of the header), once per state,
+    or from the argument `given` (a `Trig`: `given.c[k]`, `given.s[k]` of revolute joint k)."""
     revolute = [i for i, j in enumerate(robot.joints) if j.revolute]
-    trig = dict(zip(revolute, b.sincos([b.atom(f"q({i})") for i in revolute]))) if revolute else {}
+    if given is not None:
+        pairs = [(b.atom(f"{given}.c[{k}]"), b.atom(f"{given}.s[{k}]")) for k in range(len(revolute))]
+    else:
+        pairs = b.sincos([b.atom(f"q({i})") for i in revolute]) if revolute else []
+    trig = dict(zip(revolute, pairs))
     out = []
     for i, j in enumerate(robot.joints):
         q = b.atom(f"q({i})")
@@ -125,23 +134,26 @@ def gen_jacobian(robot: Robot, frames, target: int) -> list[str]:
 
 
 # --------------------------------------------------------------------------- dynamics
-def _standard_params(j: Joint) -> tuple[float, list[float], np.ndarray]:
-    """(m, MS = m c, J_O = I_c + m (|c|^2 1 - c c^T)): inertia about the frame origin."""
-    c = np.asarray(j.com, dtype=float)
-    J_o = np.asarray(j.inertia, dtype=float) + j.mass * (c @ c * np.eye(3) - np.outer(c, c))
-    return j.mass, list(j.mass * c), J_o
+def _params(robot: Robot, params: list[Inertial] | None) -> list[Inertial]:
+    """The inertial parameters the dynamics are generated from: the base ones unless given."""
+    return regroup.base_parameters(robot) if params is None else params
 
 
-def _crba(b: Block, robot: Robot, loc: list[Local]) -> list[list[Sym]]:
+def _crba(b: Block, robot: Robot, loc: list[Local], params: list[Inertial],
+          column: Callable[[int, list[list[Sym]]], None] | None = None) -> list[list[Sym]]:
+    """M(q); `column(j, M)` is called as soon as column j (rows 0..j) is known, last first."""
     n = robot.dof
-    params = [_standard_params(j) for j in robot.joints]
     mc: list[float] = [0.0] * n
     MS: list[Vec3] = [s.vec([0.0] * 3)] * n  # composite first moments, frame i
     J: list[Mat3] = [s.sym_mat(np.zeros((3, 3)))] * n  # composite inertias about O_i
-    mc[-1], MS[-1], J[-1] = params[-1][0], s.vec(params[-1][1]), s.sym_mat(params[-1][2])
+    mc[-1], MS[-1], J[-1] = params[-1].m, s.vec(params[-1].ms), s.sym_mat(params[-1].J)
+    M: list[list[Sym]] = [[s.ZERO] * n for _ in range(n)]
+    _crba_column(b, robot, loc, mc, MS, J, M, n - 1)
+    if column is not None:
+        column(n - 1, M)
     for i in range(n - 2, -1, -1):  # composite of links i..n-1 in frame i (0-based)
         R, P = loc[i + 1].R, loc[i + 1].P
-        m_i, ms_i, J_i = params[i]
+        m_i, ms_i, J_i = params[i].m, params[i].ms, params[i].J
         sv = s.mv(b, R, MS[i + 1])
         mc[i] = m_i + mc[i + 1]
         MS[i] = [b.lin([(1.0, sv[k]), (mc[i + 1], P[k])], ms_i[k]) for k in range(3)]
@@ -156,25 +168,31 @@ def _crba(b: Block, robot: Robot, loc: list[Local]) -> list[list[Sym]]:
                     + [(mc[i + 1] * dl, PP), (-mc[i + 1], P[a], P[c]), (2.0 * dl, Ps),
                        (-1.0, P[a], sv[c]), (-1.0, sv[a], P[c])], J_i[a][c])
         J[i] = Jn
-    M: list[list[Sym]] = [[s.ZERO] * n for _ in range(n)]
-    for j in range(n - 1, -1, -1):
-        jt = robot.joints[j]
-        if jt.revolute:
-            h = [b.lin([(-1.0, MS[j][1])]), MS[j][0], s.ZERO]
-            k = [J[j][0][2], J[j][1][2], J[j][2][2]]
-        else:
-            h = [s.ZERO, s.ZERO, s.const(mc[j])]
-            k = [MS[j][1], b.lin([(-1.0, MS[j][0])]), s.ZERO]
-        M[j][j] = b.lin([(1.0, k[2] if jt.revolute else h[2])], jt.rotor_inertia)
-        for i in range(j - 1, -1, -1):  # carry the force of a unit qdd_j down to joint i
-            R, P = loc[i + 1].R, loc[i + 1].P
-            h = s.mv(b, R, h)
-            k = s.add(b, s.mv(b, R, k), s.cross(b, P, h))
-            M[i][j] = M[j][i] = k[2] if robot.joints[i].revolute else h[2]
+        _crba_column(b, robot, loc, mc, MS, J, M, i)
+        if column is not None:
+            column(i, M)
     return M
 
 
-def _rnea(b: Block, robot: Robot, loc: list[Local]) -> list[Sym]:
+def _crba_column(b: Block, robot: Robot, loc: list[Local], mc: list[float], MS: list[Vec3],
+                 J: list[Mat3], M: list[list[Sym]], j: int) -> None:
+    """Column j of M (and its transpose) from the composite body j."""
+    jt = robot.joints[j]
+    if jt.revolute:
+        h = [b.lin([(-1.0, MS[j][1])]), MS[j][0], s.ZERO]
+        k = [J[j][0][2], J[j][1][2], J[j][2][2]]
+    else:
+        h = [s.ZERO, s.ZERO, s.const(mc[j])]
+        k = [MS[j][1], b.lin([(-1.0, MS[j][0])]), s.ZERO]
+    M[j][j] = b.lin([(1.0, k[2] if jt.revolute else h[2])], jt.rotor_inertia)
+    for i in range(j - 1, -1, -1):  # carry the force of a unit qdd_j down to joint i
+        R, P = loc[i + 1].R, loc[i + 1].P
+        h = s.mv(b, R, h)
+        k = s.add(b, s.mv(b, R, k), s.cross(b, P, h))
+        M[i][j] = M[j][i] = k[2] if robot.joints[i].revolute else h[2]
+
+
+def _rnea(b: Block, robot: Robot, loc: list[Local], params: list[Inertial]) -> list[Sym]:
     """N(q, qd) = RNEA(q, qd, qdd = 0) + friction."""
     n = robot.dof
     R0 = np.asarray(robot.base, dtype=float)[:, :3]
@@ -193,8 +211,7 @@ def _rnea(b: Block, robot: Robot, loc: list[Local]) -> list[Sym]:
             w = wp
             vd = [b.lin([(1.0, vd[0]), (2.0, w[1], qds[i])]),  # + 2 w x (qd z), Coriolis
                   b.lin([(1.0, vd[1]), (-2.0, w[0], qds[i])]), vd[2]]
-        m, ms, J_o = _standard_params(jt)
-        MS, Jm = s.vec(ms), s.sym_mat(J_o)
+        m, MS, Jm = params[i].m, s.vec(params[i].ms), s.sym_mat(params[i].J)
         F.append(s.add(b, s.scale(b, m, vd), s.cross(b, wd, MS), s.cross(b, w, s.cross(b, w, MS))))
         Nm.append(s.add(b, s.mv(b, Jm, wd), s.cross(b, w, s.mv(b, Jm, w)), s.cross(b, MS, vd)))
     tau: list[Sym] = [s.ZERO] * n
@@ -211,21 +228,39 @@ def _rnea(b: Block, robot: Robot, loc: list[Local]) -> list[Sym]:
     return tau
 
 
-def _ldlt_solve(b: Block, M: list[list[Sym]], rhs: list[Sym]) -> list[Sym]:
-    """x with M x = rhs, M = L D L^T unrolled (M symmetric positive definite, L unit lower).
+class _Ldlt:
+    """M = L D L^T of M with its joints in reverse order (L unit lower in that order: U D U^T in
+    joint order), unrolled, built one column at a time as the CRBA hands M's columns over (last
+    joint first), so that the factorisation's divisions start while M is still being built.
 
     No square roots: one division per column (1 / D_j) on the factorisation's critical path,
     where L L^T has a square root and then a division."""
-    n = len(rhs)
-    L: list[list[Sym]] = [[s.ZERO] * n for _ in range(n)]
-    E: list[list[Sym]] = [[s.ZERO] * n for _ in range(n)]  # E_ij = L_ij D_j (i >= j), E_jj = D_j
-    inv: list[Sym] = [s.ZERO] * n  # 1 / D_j
-    for j in range(n):
+
+    def __init__(self, b: Block, n: int) -> None:
+        self.b, self.n = b, n
+        self.L: list[list[Sym]] = [[s.ZERO] * n for _ in range(n)]
+        self.E: list[list[Sym]] = [[s.ZERO] * n for _ in range(n)]  # E_ij = L_ij D_j, E_jj = D_j
+        self.inv: list[Sym] = [s.ZERO] * n  # 1 / D_j
+
+    def column(self, joint: int, M: list[list[Sym]]) -> None:
+        """Factor column j = n-1-joint of the reversed M: rows i >= j are M[n-1-i][joint]."""
+        b, n, L, E = self.b, self.n, self.L, self.E
+        j = n - 1 - joint
         for i in range(j, n):
-            E[i][j] = b.lin([(1.0, M[i][j])] + [(-1.0, E[i][k], L[j][k]) for k in range(j)])
-        inv[j] = b.recip(E[j][j])
+            E[i][j] = b.lin([(1.0, M[n - 1 - i][joint])] + [(-1.0, E[i][k], L[j][k]) for k in range(j)])
+        self.inv[j] = b.recip(E[j][j])
         for i in range(j + 1, n):
-            L[i][j] = b.lin([(1.0, E[i][j], inv[j])])
+            L[i][j] = b.lin([(1.0, E[i][j], self.inv[j])])
+
+    def solve(self, rhs: list[Sym]) -> list[Sym]:
+        """x with M x = rhs."""
+        x = _ldlt_solve(self.b, self.L, self.inv, rhs[::-1])
+        return x[::-1]
+
+
+def _ldlt_solve(b: Block, L: list[list[Sym]], inv: list[Sym], rhs: list[Sym]) -> list[Sym]:
+    """x with L D L^T x = rhs (L, inv = 1 / D from _ldlt)."""
+    n = len(rhs)
     y: list[Sym] = [s.ZERO] * n  # L y = rhs
     for i in range(n):
         y[i] = b.lin([(1.0, rhs[i])] + [(-1.0, L[i][k], y[k]) for k in range(i)])
@@ -235,28 +270,34 @@ def _ldlt_solve(b: Block, M: list[list[Sym]], rhs: list[Sym]) -> list[Sym]:
     return x
 
 
-def gen_mass_matrix(robot: Robot) -> list[str]:
+def gen_mass_matrix(robot: Robot, params: list[Inertial] | None = None) -> list[str]:
     b = Block()
-    M = _crba(b, robot, _locals(b, robot))
+    M = _crba(b, robot, _locals(b, robot), _params(robot, params))
     for i in range(robot.dof):
         for j in range(robot.dof):
             b.output(f"M({i}, {j})", M[i][j])
     return b.render()
 
 
-def gen_nonlinear(robot: Robot) -> list[str]:
+def gen_nonlinear(robot: Robot, params: list[Inertial] | None = None) -> list[str]:
     b = Block()
-    for i, t in enumerate(_rnea(b, robot, _locals(b, robot))):
+    for i, t in enumerate(_rnea(b, robot, _locals(b, robot), _params(robot, params))):
         b.output(f"n({i})", t)
     return b.render()
 
 
-def gen_forward_dynamics(robot: Robot) -> list[str]:
+def gen_forward_dynamics(robot: Robot, params: list[Inertial] | None = None,
+                         trig: str | None = None) -> list[str]:
+    """The body of forward_dynamics; `trig`: the name of its `Trig` argument (None: sincos_)."""
     b = Block()
-    loc = _locals(b, robot)
-    M, nl = _crba(b, robot, loc), _rnea(b, robot, loc)
+    loc, inertial = _locals(b, robot, trig), _params(robot, params)
+    # N first: its six results are all that is live while M is built and factorised (4 % faster
+    # than M, N, then the factorisation; M, its factorisation, then N: 2 % slower)
+    nl = _rnea(b, robot, loc, inertial)
+    fact = _Ldlt(b, robot.dof)
+    _crba(b, robot, loc, inertial, fact.column)
     rhs = [b.lin([(1.0, b.atom(f"tau({i})")), (-1.0, nl[i])]) for i in range(robot.dof)]
-    for i, x in enumerate(_ldlt_solve(b, M, rhs)):
+    for i, x in enumerate(fact.solve(rhs)):
         b.output(f"qdd({i})", x)
     return b.render()
 
@@ -301,7 +342,7 @@ def generate_header(robot: Robot) -> str:
         "jacobian": gen_jacobian(robot, frames, n),
         "mass_matrix": gen_mass_matrix(robot),
         "nonlinear": gen_nonlinear(robot),
-        "forward_dynamics": gen_forward_dynamics(robot),
+        "forward_dynamics": gen_forward_dynamics(robot, trig="t"),
     }
     cases = [(f, gen_jacobian(robot, frames, f - 1)) for f in range(1, n + 1)]
     return templating.environment(trim=True).get_template("robot/robot.hpp.j2").render(
@@ -311,6 +352,7 @@ def generate_header(robot: Robot) -> str:
         q_max=", ".join(s.num(j.q_max) for j in robot.joints),
         tau_max=", ".join(s.num(j.tau_max) for j in robot.joints),
         sigma=", ".join(str(j.sigma) for j in robot.joints),
+        revolute=[i for i, j in enumerate(robot.joints) if j.revolute],
         names=", ".join(names.c_string(j.name) for j in robot.joints),
         folded=folded_terms(robot),
         ops={k: s.op_count(v) for k, v in bodies.items()},
