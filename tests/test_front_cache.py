@@ -13,6 +13,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+from front_projects import shoulder_project
 
 from orc import cli, resources
 from orc.front import check as front_check
@@ -22,22 +23,11 @@ from orc.front import record, store
 
 ROOT = Path(__file__).resolve().parent.parent
 SPEC = "specs/shoulder_2.rt"
-COPIED = ("specs/shoulder_2.rt", "specs/common/se3_tracking.rt", "specs/robots/aid_v5.robot")
 
 
 @pytest.fixture()
 def project(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    """A project folder holding shoulder 2 and what it uses; the current directory; a front
-    cache of its own (the build cache stays the shared one: the binary is built once)."""
-    proj = tmp_path / "proj"
-    for rel in COPIED:
-        (proj / rel).parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy(ROOT / rel, proj / rel)
-    (proj / ".orc-project").write_text("")
-    monkeypatch.chdir(proj)
-    monkeypatch.delenv("ORC_FRONT_CACHE", raising=False)
-    monkeypatch.setattr(store, "folder", lambda: tmp_path / "cache" / "front")
-    return proj
+    return shoulder_project(tmp_path, monkeypatch)
 
 
 class Spy:

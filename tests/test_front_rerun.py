@@ -10,13 +10,13 @@ import importlib.util
 import json
 import os
 import random
-import shutil
 import subprocess
 import sys
 from pathlib import Path
 from typing import Any
 
 import pytest
+from front_projects import shoulder_project
 
 from orc import cli, compiler
 from orc.compile_cli import compile_args
@@ -31,22 +31,11 @@ from orc.source import SourceFile
 
 ROOT = Path(__file__).resolve().parent.parent
 SPEC = "specs/shoulder_2.rt"
-COPIED = ("specs/shoulder_2.rt", "specs/common/se3_tracking.rt", "specs/robots/aid_v5.robot")
 
 
 @pytest.fixture()
 def project(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    """Shoulder 2 in a project folder of its own, the current directory, with a front cache of
-    its own (the build cache stays the shared one)."""
-    proj = tmp_path / "proj"
-    for rel in COPIED:
-        (proj / rel).parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy(ROOT / rel, proj / rel)
-    (proj / ".orc-project").write_text("")
-    monkeypatch.chdir(proj)
-    monkeypatch.delenv("ORC_FRONT_CACHE", raising=False)
-    monkeypatch.setattr(store, "folder", lambda: tmp_path / "cache" / "front")
-    return proj
+    return shoulder_project(tmp_path, monkeypatch)
 
 
 class Counter:
