@@ -89,3 +89,31 @@ def test_synchronised_links_wait_for_the_writers_value(tmp_path: Path) -> None:
     lag = {m: max(float(r[f"{m}.lag"]) for r in rows) for m in "ARS"}
     assert lag["A"] >= 1.0 and (lag["R"], lag["S"]) == (0.0, 0.0), lag
     assert summary["releases"]["W"] == 101  # 0 to 1 s every 10 ms: the rendezvous never stalled it
+
+
+def test_the_allocation_counter_counts_every_thread(tmp_path: Path) -> None:
+    """The positive control of every "allocations_in_loop == 0": the counter sees each of two
+    threads' 10000 allocations (atomics: a plain counter loses increments to the race)."""
+    from orc.sim.build import toolchain
+
+    tc = toolchain()
+    out = tmp_path / "count"
+    built = subprocess.run([tc.cxx, "-std=c++17", "-O2", "-Wall", "-Wextra", "-Werror", "-pthread",
+                            f"-I{ROOT / 'templates' / 'runtime'}", str(ROOT / "tests" / "alloc_count_driver.cpp"),
+                            "-o", str(out)], capture_output=True, text=True)
+    assert built.returncode == 0, built.stderr
+    assert [subprocess.run([str(out)], capture_output=True, text=True, timeout=60).stdout.strip()
+            for _ in range(3)] == ["20000"] * 3
+
+
+def test_the_real_time_threads_allocate_nothing(tmp_path: Path) -> None:
+    """An ORC_COUNT_ALLOC build of shoulder 2's real-time target: no operator new from instant 0
+    (every thread created, waiting) to the last join, in any thread."""
+    env = {**os.environ, "PYTHONPATH": str(ROOT),
+           "CXXFLAGS": os.environ.get("CXXFLAGS", "-O2 -Wall -Wextra -Werror") + " -DORC_COUNT_ALLOC"}
+    proc = subprocess.run([sys.executable, "-m", "orc", "run", str(ROOT / "specs/shoulder_2.rt"), "--realtime",
+                           "--duration", "0.5", "-o", str(tmp_path / "r"), "--quiet"], capture_output=True, text=True,
+                          cwd=ROOT, timeout=900, env=env)
+    assert proc.returncode == 6, proc.stderr  # 6: ended by --duration
+    summary = json.loads((tmp_path / "r" / "summary.json").read_text())
+    assert summary["allocations_in_loop"] == 0
