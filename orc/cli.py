@@ -82,6 +82,8 @@ def _compile_run(sub: Any) -> None:
                            "real time, the plant simulated (docs/timing.md; default: off)")
             r.add_argument("--duration", type=float, metavar="S", help="--realtime: stop after S seconds "
                            "(default: the task's own limit)")
+            r.add_argument("--pin", action="store_true", help="--realtime: pin each module's thread to its "
+                           "declared processor's CPU (default: the threads float)")
             r.add_argument("--quiet", action="store_true", help="no progress, no summary table (default: off)")
             r.add_argument("--plots", action="store_true", help="also write PNG plots (default: off)")
             r.add_argument("--fail-on", metavar="KINDS",

@@ -160,6 +160,8 @@ TABLE = [
     ("a NaN between two releases", ["run", SPEC, "--inject", "nan:TF.e@1.0003s..1.0006s"], None),
     ("a negative seed", ["run", SPEC, "--timed", "--seed", "-1"], None),
     ("a seed without --timed", ["run", SPEC, "--seed", "3"], None),
+    ("a real-time duration without --realtime", ["run", SPEC, "--duration", "1"], None),
+    ("--pin without --realtime", ["run", SPEC, "--pin"], None),
     ("a study's negative seed", ["sweep", SPEC, "--grid", "SING.det_s=0.01", "--random", "2", "--seed", "-1"], None),
 ]
 

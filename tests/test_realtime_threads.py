@@ -31,9 +31,9 @@ def _spec(tmp: Path, events: int) -> Path:
     return tmp / "many.rt"
 
 
-def _run(spec: Path, out: Path) -> subprocess.CompletedProcess[str]:
+def _run(spec: Path, out: Path, *options: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-m", "orc", "run", str(spec), "--task", "Many", "--realtime",
-                           "--duration", "0.6", "-o", str(out), "--quiet", "--root", "/"],
+                           "--duration", "0.6", "-o", str(out), "--quiet", "--root", "/", *options],
                           capture_output=True, text=True, cwd=spec.parent, timeout=600,
                           env={**os.environ, "PYTHONPATH": str(ROOT)})
 
@@ -47,13 +47,13 @@ def test_forty_events_of_one_module_all_arrive(tmp_path: Path) -> None:
 
 
 def test_threads_run_on_their_declared_processors(tmp_path: Path) -> None:
-    """processors cpu0, cpu1, cpu2 (TG on cpu1, KIN on cpu2): processor k is the k-th CPU this
-    process may use, modulo their count (on 2 CPUs cpu2 shares CPU 0 with cpu0)."""
+    """processors cpu0, cpu1, cpu2 (TG on cpu1, KIN on cpu2), `--pin`: processor k is the k-th
+    CPU this process may use, modulo their count (on 2 CPUs cpu2 shares CPU 0 with cpu0)."""
     spec = tmp_path / "cpus.rt"
     spec.write_text(f'use "{ROOT}/specs/shoulder_2.rt";\n'
                     "robot_task Many extends Shoulder2 {\n"
                     "  timing { processors cpu0, cpu1, cpu2; TG: processor cpu1; KIN: processor cpu2; }\n}\n")
-    proc = _run(spec, tmp_path / "r")
+    proc = _run(spec, tmp_path / "r", "--pin")
     assert proc.returncode == 6, proc.stderr
     placed = json.loads((tmp_path / "r" / "summary.json").read_text())["processors"]
     cpus = sorted(os.sched_getaffinity(0))
@@ -63,6 +63,16 @@ def test_threads_run_on_their_declared_processors(tmp_path: Path) -> None:
         pytest.skip("this system refuses pthread_setaffinity_np")
     assert {m: p["cpu"] for m, p in placed.items()} == {m: cpus[int(d[3:]) % len(cpus)] for m, d in declared.items()}
     assert all(p["off_cpu_jobs"] == 0 for p in placed.values())
+
+
+def test_without_pin_the_threads_float(tmp_path: Path) -> None:
+    """By default the module threads are not pinned: on a machine shared with other work, a
+    module overrunning on a pinned CPU delays every module pinned with it (a 200 ms busy job on
+    CPU 0 let the controller lag into orc_tracking once, tests/test_realtime_faults.py)."""
+    proc = _run(_spec(tmp_path, 1), tmp_path / "r")
+    assert proc.returncode == 6, proc.stderr
+    placed = json.loads((tmp_path / "r" / "summary.json").read_text())["processors"]
+    assert {p["cpu"] for p in placed.values()} == {-1} and {p["off_cpu_jobs"] for p in placed.values()} == {0}
 
 
 def test_more_than_sixty_four_is_an_error_before_the_build(tmp_path: Path) -> None:

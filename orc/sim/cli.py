@@ -29,8 +29,17 @@ def _seed_problem(args: argparse.Namespace) -> str | None:
     return None if 0 <= seed <= SEED_MAX else f"--seed {seed}: expected a whole number from 0 to {SEED_MAX}"
 
 
+def _realtime_problem(args: argparse.Namespace) -> str | None:
+    """Why an option of the real-time target cannot be taken without --realtime, or None."""
+    if getattr(args, "realtime", False):
+        return None
+    given = [o for o, v in (("--duration", getattr(args, "duration", None) is not None),
+                            ("--pin", getattr(args, "pin", False))) if v]
+    return f"{given[0]} is an option of the real-time target: give --realtime with it" if given else None
+
+
 def cmd_run(args: argparse.Namespace) -> int:
-    seed_problem = _seed_problem(args)
+    seed_problem = _seed_problem(args) or _realtime_problem(args)
     if seed_problem:
         return error(seed_problem)
     if getattr(args, "realtime", False):  # the real-time target (orc/sim/realtime.py)

@@ -43,7 +43,9 @@ def processor_line(summary: dict[str, Any]) -> str:
     """Where the module threads ran: each declared processor and the CPU its threads were pinned to."""
     placed = summary.get("processors", {})
     cpus = {p["declared"]: p["cpu"] for p in placed.values()}
-    shown = ", ".join(f"{d} -> CPU {c}" if c >= 0 else f"{d} -> not pinned (refused)" for d, c in sorted(cpus.items()))
+    shown = ", ".join(f"{d} -> CPU {c}" if c >= 0 else f"{d} -> not pinned" for d, c in sorted(cpus.items()))
+    if not any(c >= 0 for c in cpus.values()):
+        shown += " (the threads float: --pin pins them)"
     moved = sum(p["off_cpu_jobs"] for p in placed.values())
     return f"  processors: {shown}" + (f"; {moved} jobs ran on another CPU" if moved else "")
 
@@ -75,6 +77,8 @@ def cmd_run_realtime(args: argparse.Namespace) -> int:
     extra = sim_arguments(getattr(args, "inject", None), compiled)  # checked before the build
     if isinstance(extra, int):
         return extra
+    if getattr(args, "pin", False):
+        extra = [*extra, "--pin"]
     out = Path(args.output or Path("runs") / (spec_stem(args.file) + "_rt"))
     try:
         files = realtime_files(compiled)

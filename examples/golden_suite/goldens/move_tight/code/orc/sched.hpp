@@ -80,6 +80,7 @@ struct SimArgs {
   unsigned long long seed = 1;     // timed simulation: the generator of durations drawn in a range
   long long max_trace_bytes = -1;  // -1: no cap
   Injections inject{};  // every --inject (fixed-size)
+  bool pin = false;  // the real-time target: pin the module threads to their processors' CPUs
   bool parse(int argc, char** argv) noexcept {
     for (int i = 1; i < argc; ++i) {
       const bool has = i + 1 < argc;
@@ -91,6 +92,7 @@ struct SimArgs {
       else if (!std::strcmp(argv[i], "--summary") && has) summary = argv[++i];
       else if (!std::strcmp(argv[i], "--aux") && has) aux = argv[++i];
       else if (!std::strcmp(argv[i], "--quiet")) quiet = true;
+      else if (!std::strcmp(argv[i], "--pin")) pin = true;
       else if (!std::strcmp(argv[i], "--t-max") && has && seconds_arg(argv[++i], t_max_us)) continue;
       else if (!std::strcmp(argv[i], "--timeline") && has) timeline = argv[++i];
       else if (!std::strcmp(argv[i], "--seed") && has) seed = std::strtoull(argv[++i], nullptr, 10);
@@ -98,7 +100,7 @@ struct SimArgs {
       else if (!std::strcmp(argv[i], "--inject") && has && inject.add(argv[++i])) continue;
       else {
         std::fprintf(stderr, "usage: %s --params F [--trace F] [--summary F] [--aux F] [--quiet] [--t-max S] "
-                             "[--timeline F] [--seed N] [--max-trace-bytes N] [--inject SPEC]\n"
+                             "[--timeline F] [--seed N] [--max-trace-bytes N] [--inject SPEC] [--pin]\n"
                              "       %s --batch TABLE --out DIR [--jobs N] [--t-max S]\n", argv[0], argv[0]);
         return false;
       }
