@@ -162,6 +162,7 @@ TABLE = [
     ("a seed without --timed", ["run", SPEC, "--seed", "3"], None),
     ("a real-time duration without --realtime", ["run", SPEC, "--duration", "1"], None),
     ("--pin without --realtime", ["run", SPEC, "--pin"], None),
+    ("--timed with --realtime", ["run", SPEC, "--realtime", "--timed"], None),
     ("a study's negative seed", ["sweep", SPEC, "--grid", "SING.det_s=0.01", "--random", "2", "--seed", "-1"], None),
 ]
 

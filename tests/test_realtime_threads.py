@@ -127,3 +127,22 @@ def test_the_real_time_threads_allocate_nothing(tmp_path: Path) -> None:
     assert proc.returncode == 6, proc.stderr  # 6: ended by --duration
     summary = json.loads((tmp_path / "r" / "summary.json").read_text())
     assert summary["allocations_in_loop"] == 0
+
+
+def test_plots_of_a_real_time_run(tmp_path: Path) -> None:
+    """`--plots` with --realtime draws the run's figures from its trace (it was ignored): the
+    same set as a logical run of the task draws (orc/plot/write.py), each a PNG."""
+    from orc.plot.write import write_run_plots
+
+    out = tmp_path / "r"
+    proc = subprocess.run([sys.executable, "-m", "orc", "run", str(ROOT / "specs/shoulder_2.rt"), "--realtime",
+                           "--duration", "0.3", "--plots", "-o", str(out), "--quiet"], capture_output=True, text=True,
+                          cwd=ROOT, timeout=900, env={**os.environ, "PYTHONPATH": str(ROOT)})
+    assert proc.returncode == 6, proc.stderr
+    drawn = sorted(p.name for p in out.glob("*.png"))
+    assert drawn and all((out / n).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" for n in drawn)
+    again = tmp_path / "again"
+    again.mkdir()
+    for name in ("trace.csv", "trace.json", "summary.json"):
+        (again / name).write_bytes((out / name).read_bytes())
+    assert sorted(p.name for p in write_run_plots(again)) == drawn

@@ -30,9 +30,13 @@ def _seed_problem(args: argparse.Namespace) -> str | None:
 
 
 def _realtime_problem(args: argparse.Namespace) -> str | None:
-    """Why an option of the real-time target cannot be taken without --realtime, or None."""
+    """Why an option of the real-time target cannot be taken without --realtime (or one of the
+    timed simulation with it), or None."""
     if getattr(args, "realtime", False):
-        return None
+        timed = [o for o, v in (("--timed", getattr(args, "timed", False)),
+                                ("--timeline", getattr(args, "timeline", False))) if v]
+        return (f"{timed[0]} simulates the implementation in logical time and --realtime runs it in real "
+                "time: give one of them") if timed else None
     given = [o for o, v in (("--duration", getattr(args, "duration", None) is not None),
                             ("--pin", getattr(args, "pin", False))) if v]
     return f"{given[0]} is an option of the real-time target: give --realtime with it" if given else None

@@ -106,6 +106,11 @@ def cmd_run_realtime(args: argparse.Namespace) -> int:
         print(processor_line(summary))
         print(f"orc: wrote {out / 'trace.csv'} and {out / 'summary.json'}")
         print(f"orc: real-time run: {end_line(summary)}; events lost {summary['events_lost']}", file=sys.stderr)
+    if getattr(args, "plots", False):  # the trace and trace.json are the simulators': the same figures
+        from ..plot.write import write_run_plots
+
+        for p in write_run_plots(out):
+            print(f"orc: wrote {p}")
     return _exit_code(summary, compiled, fail_on)
 
 
