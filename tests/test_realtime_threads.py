@@ -17,10 +17,13 @@ from sim_runs import ROOT
 
 
 def _spec(tmp: Path, events: int) -> Path:
-    """Shoulder 2 plus an observer MANY raising event e<k> at its job at t = 10 k ms."""
+    """Shoulder 2 plus an observer MANY raising event e<k> once, at its first job at or after
+    t = 10 k ms (a job may wait, under load, for TF's first value)."""
     names = [f"e{k}" for k in range(1, events + 1)]
-    (tmp / "many.hpp").write_text("int compute(orc::Micros t_us) noexcept {\n" + "".join(
-        f"  if (t_us == {10_000 * k}) ev_e{k} = true;\n" for k in range(1, events + 1)) + "  return orc::kOk;\n}\n")
+    body = "".join(f"bool raised_{k}_ = false;\n" for k in range(1, events + 1))
+    body += "int compute(orc::Micros t_us) noexcept {\n" + "".join(
+        f"  if (!raised_{k}_ && t_us >= {10_000 * k}) ev_e{k} = raised_{k}_ = true;\n" for k in range(1, events + 1))
+    (tmp / "many.hpp").write_text(body + "  return orc::kOk;\n}\n")
     (tmp / "many.rt").write_text(
         f'use "{ROOT}/specs/shoulder_2.rt";\n'
         "robot_task Many extends Shoulder2 {\n"
@@ -42,7 +45,11 @@ def test_forty_events_of_one_module_all_arrive(tmp_path: Path) -> None:
     proc = _run(_spec(tmp_path, 40), tmp_path / "r")
     assert proc.returncode == 6, proc.stderr  # 6: ended by --duration
     summary = json.loads((tmp_path / "r" / "summary.json").read_text())
-    assert {k: summary["events"][f"e{k}"] for k in range(1, 41)} == {k: round(0.01 * k, 2) for k in range(1, 41)}
+    first = [summary["events"][f"e{k}"] for k in range(1, 41)]
+    assert None not in first, first  # bits 0 to 39 of MANY's mask: those past 31 too
+    assert all(t >= round(0.01 * k, 2) for k, t in enumerate(first, 1)) and first == sorted(first)
+    waited = summary["waited_releases"]["MANY"] + summary["skipped_releases"]["MANY"]
+    assert sum(t == round(0.01 * k, 2) for k, t in enumerate(first, 1)) >= 40 - waited  # on time unless held back
     assert summary["events_lost"] == 0 and summary["events_emitted"] == summary["events_received"]
 
 
