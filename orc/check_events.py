@@ -123,8 +123,4 @@ def warn_unhandled(events: dict[str, ir.Event], handled: tuple[str, ...],
         tested |= signals_tested(b.body)
     for ev in events.values():
         if ev.name not in handled and ev.ident not in tested and ev.name not in tested:
-            sink.warning(ev.span, unhandled_message(ev.name))
-
-
-def unhandled_message(event: str) -> str:
-    return f"event '{event}' is emitted but handled nowhere"
+            sink.warning(ev.span, f"event '{ev.name}' is emitted but handled nowhere")

@@ -43,6 +43,7 @@ class TaskEnv:
     consts: Consts
     set_overrides: list[ast.Override] = field(default_factory=list)
     broken_robots: set[str] = field(default_factory=set)  # declared, but with errors reported
+    tested_elsewhere: frozenset[str] = frozenset()  # `TASK.EVENT` a procedure of the program tests
 
 
 def resolve_chain(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> list[ast.TaskDecl] | None:
@@ -111,6 +112,7 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
     exceptions += default_handlers(faults, handled, decl.span)
     handled |= set(faults)
     handled |= {f"{c.src_module}.{c.src_port}" for c in connections if c.sync == "event"}  # read by a module
+    handled |= {e.partition(".")[2] for e in env.tested_elsewhere if e.partition(".")[0] == decl.name}
     warn_unhandled(events, pre + post + tuple(sorted(handled)), behaviors, sink)
     if len(behaviors) > 1:
         sink.error(behaviors[1].span, "a robot task has at most one 'behavior' block")

@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 from . import ast, ir
-from .check_events import unhandled_message
 from .check_robot import check_robot
 from .check_task import TaskEnv, check_task
 from .diagnostics import DiagnosticSink
@@ -49,9 +48,10 @@ def check_program(files: list[ast.File], sink: DiagnosticSink,
         for t in f.tasks:
             if _declare("robot task", t.name, t.name_span, seen, sink):
                 decls[t.name] = t
-    env = TaskEnv(robots, decls, consts, broken_robots=broken)
+    tested = _tested_by_procedures(files)
+    env = TaskEnv(robots, decls, consts, broken_robots=broken, tested_elsewhere=tested)
     top = files[-1].path if files else ""
-    with_set = TaskEnv(robots, decls, consts, list(set_overrides or ()), broken)
+    with_set = TaskEnv(robots, decls, consts, list(set_overrides or ()), broken, tested)
     if set_overrides and not any(not t.template and t.span.path == top for t in decls.values()):
         sink.error(set_overrides[0].span, f"'--set' applies to the robot tasks of '{top}', "
                                           "and it declares none")
@@ -62,22 +62,13 @@ def check_program(files: list[ast.File], sink: DiagnosticSink,
             if task is not None:
                 tasks.append(task)
     procedures = check_procedures(files, robots, {t.name: t for t in tasks}, decls, seen, sink)
-    sink.withdraw_warnings(_tested_by_procedures(files, {t.name: t for t in tasks}))
     return ir.Program(tuple(robots.values()), tuple(tasks), procedures)
 
 
-def _tested_by_procedures(files: list[ast.File], tasks: dict[str, ir.RobotTask]) -> set[tuple[Span, str]]:
-    """The "handled nowhere" warnings of task events a procedure tests (`abort run Move when
-    Move.cut`): the procedure handles them."""
-    out = set()
-    for f in files:
-        for p in f.procedures:
-            for e in procedure_events(p.body):
-                task_name, _, name = e.name.partition(".")
-                event = tasks[task_name].event(name) if task_name in tasks else None
-                if event is not None:
-                    out.add((event.span, unhandled_message(event.name)))
-    return out
+def _tested_by_procedures(files: list[ast.File]) -> frozenset[str]:
+    """`TASK.EVENT` of every event a procedure of the program tests (`abort run Move when
+    Move.cut`): handled there, so its task does not warn that nothing handles it."""
+    return frozenset(e.name for f in files for p in f.procedures for e in procedure_events(p.body))
 
 
 def check_procedures(files: list[ast.File], robots: dict[str, ir.Robot], tasks: dict[str, ir.RobotTask],

@@ -58,10 +58,6 @@ class DiagnosticSink:
     def extend(self, diagnostics: list[Diagnostic]) -> None:
         self.items.extend(diagnostics)
 
-    def withdraw_warnings(self, withdrawn: set[tuple[Span, str]]) -> None:
-        """Drop the warnings at these (span, message): a later stage found them unfounded."""
-        self.items[:] = [d for d in self.items if d.severity is not Severity.WARNING or (d.span, d.message) not in withdrawn]
-
     @property
     def has_errors(self) -> bool:
         return any(d.severity is Severity.ERROR for d in self.items)

@@ -24,7 +24,7 @@ NUMBER_CHARS = 25
 def trace_bound(ctx: TaskContext, t_max_us: int | None = None) -> tuple[int, int, int]:
     """(bytes at most, rows, numeric columns) of the trace of a run to its time limit (or to
     `t_max_us` if that is shorter: the real-time target's `--duration`)."""
-    rows = min(ctx.t_max_us, ctx.t_max_us if t_max_us is None else t_max_us) // ctx.trace_period_us + 1
+    rows = _limit_us(ctx, t_max_us) // ctx.trace_period_us + 1
     text = sum(len(e) + 1 for e in ctx.event_names) + sum(len(o["name"]) + 1 for o in ctx.atr["outputs"])
     row = len(ctx.columns) * NUMBER_CHARS + 64 + text  # 64: the state's name
     return rows * row, rows, len(ctx.columns)
@@ -39,8 +39,12 @@ def max_trace_bytes() -> int:
 
 def trace_too_large(ctx: TaskContext, t_max_us: int | None = None) -> str | None:
     """The error message when the trace could exceed the limit, else None."""
-    limit_us = ctx.t_max_us if t_max_us is None else min(ctx.t_max_us, t_max_us)
-    return bound_too_large(trace_bound(ctx, limit_us), limit_us)
+    return bound_too_large(trace_bound(ctx, t_max_us), _limit_us(ctx, t_max_us))
+
+
+def _limit_us(ctx: TaskContext, t_max_us: int | None) -> int:
+    """The run's end (us): the task's limit, or t_max_us when that is shorter."""
+    return ctx.t_max_us if t_max_us is None else min(ctx.t_max_us, t_max_us)
 
 
 def bound_too_large(bound: tuple[int, int, int], t_max_us: int) -> str | None:

@@ -43,9 +43,9 @@ def _realtime_problem(args: argparse.Namespace) -> str | None:
 
 
 def cmd_run(args: argparse.Namespace) -> int:
-    seed_problem = _seed_problem(args) or _realtime_problem(args)
-    if seed_problem:
-        return error(seed_problem)
+    problem = _seed_problem(args) or _realtime_problem(args)
+    if problem:
+        return error(problem)
     if getattr(args, "realtime", False):  # the real-time target (orc/sim/realtime.py)
         from .realtime import cmd_run_realtime
 
