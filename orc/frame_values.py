@@ -7,10 +7,9 @@ Every result is an ordinary folded value (3 rows [r1, r2, r3, p], p in m), check
 """
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 
-from . import ir
+from . import ir, portable
 from .diagnostics import DiagnosticSink
 from .front.memo import memoized
 from .source import Span
@@ -39,13 +38,9 @@ def _identity() -> list[list[float]]:
 
 
 def frame_product(a: tuple[tuple[float, ...], ...], b: tuple[tuple[float, ...], ...]) -> list[list[float]]:
-    """[A | 0 0 0 1] @ [B | 0 0 0 1] of two 3x4 frames (numpy's product, the first three rows).
-    A kernel of the checker (orc/front/memo.py): numpy only here."""
-    import numpy as np
-
-    A, B = np.eye(4), np.eye(4)
-    A[:3, :], B[:3, :] = np.asarray(a), np.asarray(b)
-    return (A @ B)[:3].tolist()  # type: ignore[no-any-return]
+    """[A | 0 0 0 1] [B | 0 0 0 1] of two 3x4 frames, the first three rows. A kernel of the
+    checker (orc/front/memo.py), in orc.portable's arithmetic (the product reaches the output)."""
+    return portable.matmul(portable.homogeneous(a), portable.homogeneous(b))[:3]
 
 
 def product(a: Q, b: Q, span: Span, sink: DiagnosticSink) -> Q | None:
@@ -64,7 +59,7 @@ def call(func: str, args: list[Q], span: Span, sink: DiagnosticSink) -> Q | None
         word = next(a for a in args if isinstance(a.data, Word))
         sink.error(word.span, f"unknown name '{word.data.name}'")  # type: ignore[union-attr]
         return None
-    T = _identity()  # filled with the same numbers numpy's did: no arithmetic
+    T = _identity()
     if func == "translate":
         p = [as_scalar(a, "m", sink, f"argument of '{func}'") for a in args]
         if any(x is None for x in p):
@@ -75,20 +70,19 @@ def call(func: str, args: list[Q], span: Span, sink: DiagnosticSink) -> Q | None
     angle = as_scalar(args[0], "rad", sink, f"argument of '{func}'")
     if angle is None:
         return None
-    c, s = math.cos(angle), math.sin(angle)
-    i, j = {"rotx": (1, 2), "roty": (2, 0), "rotz": (0, 1)}[func]
-    T[i][i], T[i][j], T[j][i], T[j][j] = c, -s, s, c
+    R = portable.rot_axis(func[-1], angle)  # exactly rounded cos and sin
+    for i in range(3):
+        T[i][:3] = R[i]
     return frame_q(T, span)
 
 
 def forward_frames(robot: ir.Robot, q: tuple[float, ...]) -> list[list[list[float]]]:
-    """FK at q (orc.model.numeric.forward_kinematics): frames 1..N then the tool frame, each
-    4x4. A kernel of the checker (orc/front/memo.py): numpy only here."""
-    import numpy as np
+    """FK at q (orc.model.folded.forward_frames): frames 1..N then the tool frame, each 4x4. A
+    kernel of the checker (orc/front/memo.py), in orc.portable's arithmetic (FK(q0) reaches the
+    output as `start` and as a run-time block)."""
+    from .model.folded import forward_frames as fk
 
-    from .model.numeric import forward_kinematics
-
-    return forward_kinematics(robot, np.asarray(q, dtype=float)).tolist()  # type: ignore[no-any-return]
+    return fk(robot, [float(x) for x in q])
 
 
 def not_a_frame(q: Q, sink: DiagnosticSink) -> None:

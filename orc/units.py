@@ -8,6 +8,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from .portable import ipow
+
 BASES = ("m", "kg", "s", "rad")
 Dim = tuple[int, int, int, int]
 DIMLESS: Dim = (0, 0, 0, 0)
@@ -32,11 +34,12 @@ UNITS: dict[str, Unit] = {
 def combine(a: Unit, b: Unit, op: str, power: int = 1) -> Unit:
     sign = 1 if op == "*" else -1
     dim = tuple(x + sign * power * y for x, y in zip(a.dim, b.dim))
-    return Unit(a.scale * (b.scale ** (sign * power)), dim)  # type: ignore[arg-type]
+    factor = ipow(b.scale, power)  # not `**`: the C library's pow may round differently per CPU
+    return Unit(a.scale * factor if op == "*" else a.scale / factor, dim)  # type: ignore[arg-type]
 
 
 def power(u: Unit, n: int) -> Unit:
-    return Unit(u.scale**n, tuple(n * x for x in u.dim))  # type: ignore[arg-type]
+    return Unit(ipow(u.scale, n), tuple(n * x for x in u.dim))  # type: ignore[arg-type]
 
 
 def format_dim(dim: Dim) -> str:

@@ -265,15 +265,13 @@ def as_frame(q: Q, sink: DiagnosticSink, what: str = "frame",
 
 def nearest_rotation(rows: list[tuple[float, ...]]) -> list[list[float]] | None:
     """The rotation nearest to a 3x3 matrix (rows), or None when it is farther than
-    FRAME_TOLERANCE from one or mirrors. A kernel of the checker (orc/front/memo.py): numpy only
-    here."""
-    import numpy as np
+    FRAME_TOLERANCE from one or mirrors. A kernel of the checker (orc/front/memo.py), in
+    orc.portable's arithmetic: the projected frame reaches the generated files."""
+    from . import portable
 
-    rot = np.array(rows)
-    if np.max(np.abs(rot.T @ rot - np.eye(3))) > FRAME_TOLERANCE or np.linalg.det(rot) <= 0:
+    if portable.orthonormality_error(rows) > FRAME_TOLERANCE or portable.det3(rows) <= 0:
         return None
-    u, _, vt = np.linalg.svd(rot)  # nearest rotation: the printed numbers are rounded
-    return (u @ vt).tolist()  # type: ignore[no-any-return]
+    return portable.nearest_rotation(rows)  # the printed numbers are rounded
 
 
 def _frame_matrix(q: Q, sink: DiagnosticSink, what: str,

@@ -15,13 +15,12 @@ gravity vector. The formulations (link frames, Khalil-Kleinfinger modified DH):
 """
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
-from .. import templating
+from .. import portable, templating
 from ..codegen import names
 from ..ir import Robot
 from . import regroup
@@ -44,7 +43,7 @@ def header_name(robot: Robot) -> str:
 
 # --------------------------------------------------------------------------- shared pieces
 def _cs(angle: float) -> tuple[float, float]:
-    return s.snap(math.cos(angle)), s.snap(math.sin(angle))
+    return s.snap(portable.cos(angle)), s.snap(portable.sin(angle))  # exactly rounded: folded
 
 
 def _locals(b: Block, robot: Robot, given: str | None = None) -> list[Local]:
@@ -195,9 +194,10 @@ def _crba_column(b: Block, robot: Robot, loc: list[Local], mc: list[float], MS: 
 def _rnea(b: Block, robot: Robot, loc: list[Local], params: list[Inertial]) -> list[Sym]:
     """N(q, qd) = RNEA(q, qd, qdd = 0) + friction."""
     n = robot.dof
-    R0 = np.asarray(robot.base, dtype=float)[:, :3]
+    R0 = [row[:3] for row in robot.base]
     w, wd = s.vec([0.0] * 3), s.vec([0.0] * 3)
-    vd = s.vec(-R0.T @ np.asarray(robot.gravity, dtype=float))  # gravity as base acceleration
+    g0 = portable.matvec(portable.transpose(R0), [float(x) for x in robot.gravity])
+    vd = s.vec([-x for x in g0])  # gravity as base acceleration
     F, Nm, qds = [], [], [b.atom(f"qd({i})") for i in range(n)]
     for i, jt in enumerate(robot.joints):
         R, P = loc[i].R, loc[i].P

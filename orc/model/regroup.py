@@ -26,8 +26,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import portable as pt
 from ..ir import Joint, Robot
-from .numeric import joint_matrix
+from .folded import joint_matrix
 from .scalar import snap
 
 
@@ -48,9 +49,15 @@ class Inertial:
 
 def standard(j: Joint) -> Inertial:
     """(m, MS = m c, J_O = I_c + m (|c|^2 1 - c c^T)) from the robot file's mass, com, inertia."""
-    c = np.asarray(j.com, dtype=float)
-    J_o = np.asarray(j.inertia, dtype=float) + j.mass * (c @ c * np.eye(3) - np.outer(c, c))
-    return Inertial(float(j.mass), j.mass * c, J_o)
+    c = [float(x) for x in j.com]
+    J_o = np.asarray(j.inertia, dtype=float) + j.mass * _parallel_axis(c)
+    return Inertial(float(j.mass), j.mass * np.asarray(c), J_o)
+
+
+def _parallel_axis(c: list[float]) -> np.ndarray:
+    """|c|^2 1 - c c^T (orc.portable's dot: the result reaches the generated header)."""
+    cc = pt.dot(c, c)
+    return np.array([[(cc if a == b else 0.0) - c[a] * c[b] for b in range(3)] for a in range(3)])
 
 
 def movable(j: Joint, p: Inertial) -> Inertial:
@@ -63,12 +70,14 @@ def movable(j: Joint, p: Inertial) -> Inertial:
 def to_parent(j: Joint, p: Inertial) -> Inertial:
     """Parameters `p` of a body fixed in frame j, expressed about O_{j-1} in frame j-1 axes
     (T_{j-1,j} at q_j = 0: see the module for why q does not matter)."""
-    T = np.vectorize(snap)(joint_matrix(j, 0.0))  # cos(pi/2) = 0 exactly: it folds away
-    R, P = T[:3, :3], T[:3, 3]
-    s = R @ p.ms
-    J = R @ p.J @ R.T + p.m * (P @ P * np.eye(3) - np.outer(P, P)) \
-        + 2.0 * (P @ s) * np.eye(3) - np.outer(P, s) - np.outer(s, P)
-    return Inertial(p.m, s + p.m * P, J)
+    T = [[snap(x) for x in row] for row in joint_matrix(j, 0.0)]  # cos(pi/2) = 0 exactly: it folds away
+    R, P = [row[:3] for row in T[:3]], [row[3] for row in T[:3]]
+    s = pt.matvec(R, p.ms.tolist())
+    RJRt = np.array(pt.matmul(pt.matmul(R, p.J.tolist()), pt.transpose(R)))
+    Ps = pt.dot(P, s)
+    J = RJRt + p.m * _parallel_axis(P) + np.array(
+        [[(2.0 * Ps if a == b else 0.0) - P[a] * s[b] - s[a] * P[b] for b in range(3)] for a in range(3)])
+    return Inertial(p.m, np.asarray(s) + p.m * np.asarray(P), J)
 
 
 def base_parameters(robot: Robot) -> list[Inertial]:

@@ -12,6 +12,7 @@ activation (s); the robot is held still before it, so q_a is the last q read bef
 """
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from ... import ir
@@ -58,9 +59,9 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
     segments' times are a run-time block `M.trajectory`: the via rows, then t0[k], then T[k],
     then the total (s)."""
     via, dur = _segments(m)
-    t0 = [sum(dur[:k]) for k in range(len(dur))]
+    t0 = [math.fsum(dur[:k]) for k in range(len(dur))]  # `sum` rounds differently from 3.12 on
     if dur:
-        block = [x for row in via for x in row] + t0 + dur + [sum(dur)]
+        block = [x for row in via for x in row] + t0 + dur + [math.fsum(dur)]
         mc.tunables.append(runtime_params.array(m.name, "trajectory", block,
                                                 f"via configurations and durations of {m.name}"))
     return {"nseg": len(dur), "block": mc.tunables[-1].member if dur else "",

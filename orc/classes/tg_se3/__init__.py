@@ -49,17 +49,16 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
 
 def coefficient_block(via: Any, dur: list[float], interpolation: str, path: str) -> tuple[int, list[float]]:
     """(segments, their coefficients as the block lists them, T_total last). A kernel of the
-    generator (orc/front/memo.py): numpy only here (trajectory.py)."""
-    import numpy as np
-
+    generator (orc/front/memo.py), in orc.portable's arithmetic (trajectory.py)."""
+    from ...portable import fsum
     from .trajectory import segments
 
-    segs = segments([np.asarray(f, dtype=float) for f in via], dur, interpolation, path)
+    segs = segments([[[float(x) for x in row] for row in f] for f in via], dur, interpolation, path)
     block: list[float] = []
     for s in segs:
         block += [s.t0, s.T, *s.r, *(x for row in s.pc for x in row), *(x for row in s.A0 for x in row),
                   *s.u, s.theta]
-    block.append(sum(dur))
+    block.append(fsum(dur))  # `sum` rounds differently from Python 3.12 on
     return len(segs), block
 
 

@@ -7,6 +7,7 @@ says so, with both poses (issue 9, item 1).
 """
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -44,13 +45,14 @@ def _eps(task: ir.RobotTask) -> tuple[str, float, str] | None:
 
 def start_error(frame: Rows, via0: Rows) -> float:
     """||e|| at t = 0: position error and sin(theta) u = vex(R Rd^T) (eq. 29), of two frames
-    (rows [R | p], 3x4 or 4x4). A kernel of the checker (orc/front/memo.py): numpy only here."""
-    import numpy as np
+    (rows [R | p], 3x4 or 4x4). A kernel of the checker (orc/front/memo.py), in orc.portable's
+    arithmetic (the number reaches a warning's text)."""
+    from ...portable import dot, matmul, transpose, vex_of_antisymmetric
 
-    T, V = np.asarray(frame, dtype=float), np.asarray(via0, dtype=float)
-    A = T[:3, :3] @ V[:3, :3].T
-    w = 0.5 * np.array([A[2, 1] - A[1, 2], A[0, 2] - A[2, 0], A[1, 0] - A[0, 1]])
-    return float(np.sqrt(np.sum((T[:3, 3] - V[:3, 3]) ** 2) + w @ w))
+    R, Rd = [row[:3] for row in frame[:3]], [row[:3] for row in via0[:3]]
+    w = vex_of_antisymmetric(matmul(R, transpose(Rd)))
+    dp = [float(frame[i][3]) - float(via0[i][3]) for i in range(3)]
+    return math.sqrt(dot(dp, dp) + dot(w, w))
 
 
 def pose_text(T: Rows) -> str:
