@@ -199,10 +199,21 @@ def _exit_on_signal(signum: int, _frame: object) -> NoReturn:
 
 
 def main(argv: list[str] | None = None) -> int:
-    terminal.guard()  # no escape code from a spec reaches the terminal (orc/terminal.py)
+    terminal.open_standard_descriptors()  # `orc ... >&-`: no file of orc's takes descriptor 1
+    terminal.guard()  # no escape code from a spec reaches the terminal; EPIPE survived (orc/terminal.py)
     for sig in (signal.SIGTERM, signal.SIGHUP):  # as Ctrl-C: `finally` blocks clean up, children die
         signal.signal(sig, _exit_on_signal)
-    argv = _join_values(sys.argv[1:] if argv is None else argv)
+    try:
+        code = _dispatch(_join_values(sys.argv[1:] if argv is None else argv))
+    except SystemExit as exit_:  # argparse: --help (0), a usage error (2); a signal (128 + N)
+        code = exit_.code if isinstance(exit_.code, int) else 1
+    lost = terminal.finish_output()  # the reader that left costs nothing; a full disk fails
+    if lost and code == 0:
+        code = terminal.error(lost)
+    return code
+
+
+def _dispatch(argv: list[str]) -> int:
     parser = build_parser(_command_of(argv))
     args = parser.parse_args(argv)
     if not args.command:
@@ -222,10 +233,8 @@ def main(argv: list[str] | None = None) -> int:
                               "split it into smaller modules or expressions")
     except CacheError as err:  # ORC_CACHE_DIR a file, not writable: for every command that builds
         return terminal.error(str(err))
-    except BrokenPipeError:  # `orc dump ... | head`: the reader left; not an error of ours
-        sys.stderr.close()
-        return 0
-
+    except BrokenPipeError as err:  # not orc's output (guarded): a child's pipe, e.g. Graphviz's input
+        return terminal.error(f"a program orc feeds closed its input before the end ({err.strerror or err})")
 
 if __name__ == "__main__":
     sys.exit(main())

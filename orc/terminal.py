@@ -6,9 +6,16 @@ neither colour the terminal nor forge a `file:line:col: error:` line. `guard` wr
 output streams (installed by orc.cli.main) so that no escape code reaches the terminal even
 from a message built without `field`: control characters other than line breaks and tabs are
 escaped there too.
+
+The guarded streams also outlive their reader: when it goes away (`orc ... | head -1`, a
+closed pipe) a write or flush gets EPIPE; the stream is then pointed at /dev/null and the
+command runs on, so that its exit status is that of what it did (a fault stays exit 8), never
+a traceback or a 0 made up by the broken pipe. Any other failure to write (a full disk,
+`> /dev/full`) is remembered: orc.cli.main reports it and fails the command (`lost_output`).
 """
 from __future__ import annotations
 
+import os
 import sys
 from typing import Any, TextIO
 
@@ -34,15 +41,47 @@ def _stream_text(text: str) -> str:
     return "".join(c if c.isprintable() or c in _KEEP else _escape(c) for c in text)
 
 
-class _Guarded:
-    """A text stream whose writes lose their control characters (line breaks and tabs kept)."""
+_LOST: dict[str, str] = {}  # stream name -> why its output could not be written (not EPIPE)
 
-    def __init__(self, inner: TextIO) -> None:
+
+def _discard(inner: TextIO, name: str, err: OSError) -> None:
+    """From now on `inner`'s bytes, those still buffered too, go to /dev/null."""
+    if not isinstance(err, BrokenPipeError):  # the reader is there: the output is lost
+        _LOST.setdefault(name, err.strerror or str(err))
+    try:
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, inner.fileno())
+        os.close(null)
+    except (OSError, ValueError):  # no descriptor (a test's StringIO): nothing to point elsewhere
+        pass
+
+
+class _Guarded:
+    """A text stream whose writes lose their control characters (line breaks and tabs kept),
+    and that survives its reader going away (see the module's docstring)."""
+
+    def __init__(self, inner: TextIO, name: str = "stdout") -> None:
         self._inner = inner
+        self._name = name
 
     def write(self, text: str) -> int:
-        self._inner.write(_stream_text(text))
+        try:
+            self._inner.write(_stream_text(text))
+        except OSError as err:
+            _discard(self._inner, self._name, err)
         return len(text)
+
+    def flush(self) -> None:
+        try:
+            self._inner.flush()
+        except OSError as err:
+            _discard(self._inner, self._name, err)
+            try:  # the bytes still buffered now go to /dev/null
+                self._inner.flush()
+            except (OSError, ValueError):
+                pass
+        except ValueError:  # closed
+            pass
 
     def __getattr__(self, name: str) -> Any:
         return getattr(self._inner, name)
@@ -53,7 +92,35 @@ def guard() -> None:
     for name in ("stdout", "stderr"):
         stream = getattr(sys, name)
         if stream is not None and not isinstance(stream, _Guarded):
-            setattr(sys, name, _Guarded(stream))
+            setattr(sys, name, _Guarded(stream, name))
+
+
+def open_standard_descriptors() -> None:
+    """/dev/null on descriptors 0, 1 and 2 when they are closed (`orc ... >&-`): else the first
+    file orc opens would take the number, and a child's output (the compiler's, the
+    simulator's) would be written into it."""
+    for fd in (0, 1, 2):
+        try:
+            os.fstat(fd)
+        except OSError:
+            null = os.open(os.devnull, os.O_RDWR)
+            if null != fd:  # the lowest free number: fd itself, as the lower ones are open
+                os.dup2(null, fd)
+                os.close(null)
+
+
+def finish_output() -> str | None:
+    """Flush stdout and stderr; why the output could not be written (not EPIPE: a reader that
+    left is no failure of the command), or None."""
+    for name in ("stdout", "stderr"):
+        stream = getattr(sys, name)
+        if stream is not None:
+            try:
+                stream.flush()
+            except (OSError, ValueError):  # an unguarded stream (a test's own)
+                pass
+    names = {"stdout": "standard output", "stderr": "standard error"}
+    return next((f"cannot write the {names[n]}: {why}" for n, why in _LOST.items()), None)
 
 
 def error(message: str) -> int:

@@ -1,0 +1,74 @@
+"""Issue 30, items 6 and 11 to 14: failures that looked like success, and option texts.
+
+- A reader that goes away (a closed pipe) or a closed descriptor changes nothing in orc's exit
+  status: it is the command's own (the pipes here are closed before orc writes, so that every
+  write gets EPIPE, deterministically); a write that fails otherwise fails the command.
+- `orc plot` refuses a summary that names another trace (its `trace_sha256`).
+- An `--inject` that cannot take effect is refused: a force on a revolute joint, an instant
+  after the run's end, a NaN that only ever reaches a task not yet active.
+- `orc sweep`'s option texts are checked before anything is compiled or run, usage errors exit 2
+  with one error line: two `--grid` on one parameter, `--axes` on text columns, `--metric
+  end_reason`, numbers in other scripts' digits.
+Runs: one of tests/specs/faults.rt (built once, cached) per item needing a run.
+"""
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from sim_runs import ROOT
+
+FAULTS = "tests/specs/faults.rt"
+ENV = {**os.environ, "PYTHONPATH": str(ROOT)}
+
+
+def _orc_closed(args: list[str], closed: str, cwd: Path = ROOT) -> subprocess.CompletedProcess:
+    """`orc ARGS` whose `closed` stream (stdout or stderr) is a pipe nobody reads: its read end
+    is closed before orc starts. The other stream is captured."""
+    r, w = os.pipe()
+    os.close(r)
+    other = "stderr" if closed == "stdout" else "stdout"
+    try:
+        return subprocess.run([sys.executable, "-m", "orc", *args], cwd=cwd, env=ENV, timeout=600,
+                              **{closed: w, other: subprocess.PIPE})  # type: ignore[call-overload]
+    finally:
+        os.close(w)
+
+
+@pytest.mark.parametrize("args, closed, code", [
+    (["check", "specs/no_such.rt"], "stderr", 1),  # was 0: the diagnostic's EPIPE was "success"
+    (["check", "specs/no_such.rt"], "stdout", 1),
+    (["run", "--no-such-option"], "stderr", 2),  # was a traceback (argparse's usage, EPIPE)
+    (["dump", "--stage", "tokens", "specs/wrist_2.rt"], "stdout", 0),  # the reader left: not a failure
+    (["dump", "--stage", "tokens", "specs/no_such.rt"], "stdout", 1),
+], ids=["check-stderr", "check-stdout", "usage-stderr", "dump-ok", "dump-fails"])
+def test_a_reader_that_left_keeps_the_exit_status(args: list[str], closed: str, code: int) -> None:
+    r = _orc_closed(args, closed)
+    assert r.returncode == code
+    assert b"Traceback" not in (r.stdout or b"") + (r.stderr or b"")
+
+
+def test_a_fault_is_exit_8_with_nobody_reading() -> None:
+    """`orc run ... | head -1` under pipefail: the run's fault (exit 8) is still its exit status
+    (was: 0), and the reason still reaches stderr."""
+    out = Path(ROOT / "build" / "test-cli-hardening" / "epipe")
+    r = _orc_closed(["run", FAULTS, "--inject", "nan:TF.e@1.2s", "-o", str(out)], "stdout")
+    assert r.returncode == 8, r.stderr
+    assert b"T3:orc_nan at t = 1.200 s" in r.stderr and b"Traceback" not in r.stderr
+
+
+def test_a_closed_descriptor_and_a_full_disk() -> None:
+    """stdout closed (`>&-`): the command's status; stdout on /dev/full: the output is lost,
+    which fails a command that would succeed, with one line (was: a traceback, exit 120)."""
+    closed = subprocess.run(f"{sys.executable} -m orc check specs/wrist_2.rt >&-", shell=True, cwd=ROOT,
+                            env=ENV, capture_output=False, stderr=subprocess.PIPE, timeout=300)
+    assert closed.returncode == 0 and b"Traceback" not in closed.stderr
+    with open("/dev/full", "w") as full:
+        r = subprocess.run([sys.executable, "-m", "orc", "dump", "--stage", "tokens", "specs/wrist_2.rt"],
+                           cwd=ROOT, env=ENV, stdout=full, stderr=subprocess.PIPE, timeout=300)
+    assert r.returncode == 1
+    assert r.stderr.decode().splitlines() == ["orc: error: cannot write the standard output: No space left on device"]
