@@ -73,7 +73,8 @@ def test_recorded_goldens_pass_and_hold_every_part(recorded: Path, capsys: pytes
     g = recorded / "goldens" / "move_tight"
     assert (g / "events.csv").read_text().splitlines()[-1].endswith("track_err T3_track_err SafeStop KillRT")
     assert '"end_reason": "T3:track_err"' in (g / "summary.json").read_text()
-    assert (g / "code" / "task.cpp").is_file() and len((g / "code.sha256").read_text().strip()) == 20
+    assert (g / "code" / "task.cpp").is_file() and not (g / "code" / "orc").exists()  # orc's headers are orc's
+    assert "  task.cpp" in (g / "code.sha256").read_text() and (g / "orc-version").read_text().startswith("orc ")
     rows = (g / "trace.csv").read_text().splitlines()
     assert rows[0].startswith("t,q1,") and [r.split(",")[0] for r in rows[1:3]] == ["0", "0.01"]  # every 10th ms
 

@@ -17,6 +17,7 @@ from ..diagnostics import render_all
 from .compare import Difference
 from .config import PROJECT_FILE, Project, ProjectError, RunConfig, find_project, load_project
 from .runner import Outcome, check, execute, record, temporary_work
+from .store import GoldenError
 
 USAGE = 2
 
@@ -137,8 +138,14 @@ def _run_all(project: Project, runs: list[RunConfig], args: argparse.Namespace
              ) -> list[tuple[str, list[Difference], float]]:
     results: list[tuple[str, list[Difference], float]] = []
     def done(o: Outcome) -> None:
-        diffs = check(project, o)  # with --update: what changed, listed as the goldens are written
-        changed = record(project, o) if args.update else None
+        diffs = check(project, o, args.update)  # with --update: what changed, listed as written
+        changed = None
+        if args.update:
+            try:
+                changed = record(project, o)
+            except GoldenError as err:  # a path not the project's to write: nothing written
+                o.error = f"cannot record the goldens: {err}"
+                diffs = [Difference(o.run.name, o.error)]
         _print_result(o, diffs, changed)
         if args.update:
             diffs = [d for d in diffs if o.error]  # recorded: only a run that failed fails

@@ -1,8 +1,10 @@
 """Comparing a run with its goldens: pure functions of texts and dicts, returning Differences.
 
 Numbers pass when |new - golden| <= abs + rel |golden| (the column's Tolerance; NaN equals NaN);
-the `state` and `events` columns, the event sequence, the summary's texts and nulls and the
-generated files are compared exactly (an automaton change is never within tolerance).
+the `state` and `events` columns, the event sequence, the summary's texts and nulls are compared
+exactly (an automaton change is never within tolerance). Generated files are compared as text
+with their numbers within a few units in the last place (orc.toml's `[goldens] ulps`): the
+text around the numbers exactly, so a structural change always shows.
 """
 from __future__ import annotations
 
@@ -10,6 +12,8 @@ import csv
 import difflib
 import io
 import math
+import re
+import struct
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -62,12 +66,32 @@ def event_sequence(trace: str, until_s: float | None = None) -> str:
 
 
 def _table(text: str) -> tuple[list[str], list[list[str]]]:
-    rows = list(csv.reader(io.StringIO(text)))
+    """ValueError for what csv refuses (a NUL, a field past its limit) and for uneven rows."""
+    try:
+        rows = list(csv.reader(io.StringIO(text)))
+    except csv.Error as err:
+        raise ValueError(f"not a trace: {err}") from None
+    width = len(rows[0]) if rows else 0
+    bad = next((i for i, r in enumerate(rows) if len(r) != width), None)
+    if bad is not None:
+        raise ValueError(f"not a trace: line {bad + 1} has {len(rows[bad])} fields, the header {width}")
     return (rows[0], rows[1:]) if rows else ([], [])
 
 
-def _numbers(rows: list[list[str]], i: int) -> np.ndarray:
-    return np.array([float(r[i]) if i < len(r) and r[i] else math.nan for r in rows])
+_DECIMAL = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|[+-]?(?:inf|nan)", re.ASCII)
+
+
+def _number(cell: str, row: int, column: str) -> float:
+    """A trace cell as the simulator writes it (float() alone would take '1_0', ' 1' or '５')."""
+    if not cell:
+        return math.nan
+    if not _DECIMAL.fullmatch(cell):
+        raise ValueError(f"line {row + 2}, column {column}: {cell[:40]!r} is not a number")
+    return float(cell)
+
+
+def _numbers(rows: list[list[str]], i: int, column: str = "") -> np.ndarray:
+    return np.array([_number(r[i], k, column) for k, r in enumerate(rows)])
 
 
 def beyond(golden: np.ndarray, new: np.ndarray, tol: Tolerance) -> np.ndarray:
@@ -122,14 +146,14 @@ def compare_trace(golden: str, new: str, units: dict[str, str], tol: ToleranceOf
     gr, nr = gr[:m], nr[:m]
     if "t" not in gh or "t" not in nh:
         return out
-    t = _numbers(gr, gh.index("t"))
+    t = _numbers(gr, gh.index("t"), "t")
     for name in (c for c in gh if c in nh):
         gi, ni = gh.index(name), nh.index(name)
         if name in TEXT_COLUMNS:
             d = _text_column(name, t, [r[gi] for r in gr], [r[ni] for r in nr], file)
         else:
             unit = units.get(name, "")
-            d = _column(name, unit, t, _numbers(gr, gi), _numbers(nr, ni), tol(name, unit), file)
+            d = _column(name, unit, t, _numbers(gr, gi, name), _numbers(nr, ni, name), tol(name, unit), file)
         if d is not None:
             out.append(d)
     return out
@@ -195,24 +219,64 @@ def _value(file: str, key: str, a: Any, b: Any, unit: str, tol: ToleranceOf) -> 
     if not numeric and a == b:
         return None
     how = f" beyond tolerance (deviation {abs(float(b) - float(a)):.3g}{_fmt_unit(unit)})" if numeric else ""
-    return Difference(file, f"{key}: golden {a!r}, new {b!r}{how}", key)
+    return Difference(file, f"{key}: golden {_short(a)}, new {_short(b)}{how}", key)
 
 
-def compare_code(golden: dict[str, str], new: dict[str, str], golden_hash: str | None,
-                 new_hash: str, folder: str) -> list[Difference]:
-    """The generated files: the content hash, the file set, a unified diff per changed file."""
+def _short(value: Any, limit: int = 80) -> str:
+    """A value as shown in one line (a golden may hold a large list where a number was)."""
+    text = repr(value)
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+def compare_code(golden: dict[str, str], new: dict[str, str], folder: str, ulps: int) -> list[Difference]:
+    """The generated files: the file set, and per file its text exactly around its numbers and
+    its numbers within `ulps` units in the last place; a unified diff per changed file."""
     out = []
     only_g, only_n = sorted(set(golden) - set(new)), sorted(set(new) - set(golden))
     if only_g or only_n:
         out.append(Difference(folder, f"generated files differ: only golden {only_g}, only new {only_n}"))
     for name in sorted(set(golden) & set(new)):
-        if golden[name] != new[name]:
-            diff = difflib.unified_diff(golden[name].splitlines(), new[name].splitlines(),
-                                        f"golden/{name}", f"new/{name}", lineterm="", n=2)
-            text = "\n".join(diff)
-            changed = sum(1 for line in text.splitlines() if line[:1] in "+-") - 2
-            out.append(Difference(f"{folder}/{name}", f"generated file {name} changed ({changed} lines)",
-                                  detail=text))
-    if not out and golden_hash != new_hash:
-        out.append(Difference(folder, f"content hash {new_hash} is not the recorded {golden_hash}"))
+        if golden[name] == new[name]:
+            continue
+        number = number_difference(golden[name], new[name], ulps)
+        if number == "":
+            continue  # the same text, its numbers within tolerance
+        diff = difflib.unified_diff(golden[name].splitlines(), new[name].splitlines(),
+                                    f"golden/{name}", f"new/{name}", lineterm="", n=2)
+        text = "\n".join(diff)
+        changed = sum(1 for line in text.splitlines() if line[:1] in "+-") - 2
+        what = f"{changed} lines" + (f"; {number}" if number else "")
+        out.append(Difference(f"{folder}/{name}", f"generated file {name} changed ({what})", detail=text))
     return out
+
+
+# A number of a generated file: digits not part of a name (`q1`, `mt_CO2`, `0x1F`'s `1F`); its
+# sign is text (compared exactly), as are `inf` and `nan`
+_NUMBER = re.compile(r"(?<![\w.])(?:\d+\.\d*|\.\d+|\d+)(?:[eE][+-]?\d+)?", re.ASCII)
+
+
+def number_difference(golden: str, new: str, ulps: int) -> str | None:
+    """"" when the texts are the same but for numbers within `ulps` units in the last place;
+    the first number beyond that ("line L: golden X, new Y (N ulps)") when only numbers differ;
+    None when the text around the numbers differs."""
+    if _NUMBER.split(golden) != _NUMBER.split(new):
+        return None
+    for g, n in zip(_NUMBER.finditer(golden), _NUMBER.finditer(new)):
+        a, b = g.group(), n.group()
+        if a != b and (d := ulp_distance(a, b)) > ulps:
+            line = golden.count("\n", 0, g.start()) + 1
+            far = "an integer" if d == INTEGER_CHANGED else f"{d} ulps" if d < 1 << 60 else "far"
+            return f"line {line}: golden {a[:40]}, new {b[:40]} ({far}; tolerance {ulps} ulps)"
+    return ""
+
+
+INTEGER_CHANGED = 1 << 64  # integers are compared exactly: counts, sizes, indices
+
+
+def ulp_distance(a: str, b: str) -> int:
+    """Units in the last place between two decimal texts of non-negative numbers, as doubles
+    (both integers: 0 when equal, INTEGER_CHANGED when not; a digits-only text never raises)."""
+    if not any(c in a + b for c in ".eE"):
+        return 0 if a.lstrip("0") == b.lstrip("0") else INTEGER_CHANGED
+    x, y = (struct.unpack("<q", struct.pack("<d", float(v)))[0] for v in (a, b))
+    return abs(x - y)  # both >= 0 (the sign is text): their bit patterns are ordered as they are

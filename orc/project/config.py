@@ -15,18 +15,21 @@ from typing import Any
 from ..check_bounds import parse_duration
 from ..diagnostics import CompileError, DiagnosticSink, sort_key
 from ..source import SourceFile, Span
+from . import layout as lay
 from .locate import locate
 
 PROJECT_FILE = "orc.toml"
-RUN_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*\Z")  # a folder name under goldens/
+RUN_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,127}\Z", re.ASCII)  # a folder name under goldens/
 DEFAULT_DECIMATION = 10
 # |new - golden| <= abs + rel |golden|, per unit of trace.json (a space in a unit: `N m` = `N*m`)
 DEFAULT_TOLERANCES: dict[str, tuple[float, float]] = {
     "rad": (1e-6, 1e-6), "m": (1e-6, 1e-6), "N*m": (1e-4, 1e-6), "s": (1e-9, 0.0),
     "default": (1e-6, 1e-6)}
-GOLDEN_PARTS = ("trace", "summary", "code")
+GOLDEN_PARTS = ("trace", "summary", "code", "version")
 DEFAULT_LAYOUT = {"trace": "goldens/{run}/trace.csv", "summary": "goldens/{run}/summary.json",
                   "code": "goldens/{run}/code"}
+DEFAULT_ULPS = 4  # numbers of generated files: a few units in the last place (docs/testing.md)
+ULPS_LIMIT = 1 << 52
 
 
 class ProjectError(CompileError):
@@ -62,10 +65,13 @@ class Project:
     units: dict[str, Tolerance]  # per unit, and "default"
     layout: dict[str, str | None]  # part -> path template relative to the file's folder (None: off)
     runs: tuple[RunConfig, ...]
+    ulps: int = DEFAULT_ULPS  # numbers in generated files: at most this many units in the last place
 
     def golden(self, part: str, run: str) -> Path | None:
+        """The golden file or folder of `part` ("trace", "summary", "code", "version") for `run`:
+        inside the project's folder by the layout's checks (orc/project/layout.py)."""
         template = self.layout[part]
-        return None if template is None else self.file.parent / template.format(run=run)
+        return None if template is None else self.file.parent / lay.expand(template, run)
 
     def use_robots(self) -> tuple[str, ...]:
         """The robot libraries relative to the root (compiles run there: names stay relative)."""
@@ -185,11 +191,12 @@ def _project(r: _Reader, file: Path, data: dict[str, Any]) -> Project | None:
     robots = _robots(r, file.parent, root, head.get("robots", []))
     decimation = _decimation(r, head, ("project", "decimation")) or DEFAULT_DECIMATION
     units = _units(r, data.get("tolerance", {}))
-    layout = _layout(r, data.get("goldens", {}))
+    layout, ulps = _layout(r, data.get("goldens", {}))
     runs = _runs(r, file.parent, root, data.get("run", {}), decimation)
     if root is None:
         return None
-    return Project(file, root, robots, units, layout, runs)
+    _check_paths(r, file, root, layout, runs, robots)
+    return Project(file, root, robots, units, layout, runs, ulps)
 
 
 def _robots(r: _Reader, base: Path, root: Path | None, value: Any) -> tuple[Path, ...]:
@@ -228,16 +235,70 @@ def _units(r: _Reader, data: Any) -> dict[str, Tolerance]:
     return out
 
 
-def _layout(r: _Reader, data: Any) -> dict[str, str | None]:
+def _layout(r: _Reader, data: Any) -> tuple[dict[str, str | None], int]:
+    """The layout of each golden part (validated templates, None: not kept) and `ulps`."""
     out: dict[str, str | None] = dict(DEFAULT_LAYOUT)
-    for part, value in r.table(data, ("goldens",), GOLDEN_PARTS).items():
-        if value is False:
-            out[part] = None
-        elif isinstance(value, str) and "{run}" in value:
-            out[part] = value
-        else:
-            r.error(("goldens", part), f"'{part}' must be a path with {{run}} in it, or false")
+    table = r.table(data, ("goldens",), GOLDEN_PARTS + ("ulps",))
+    for part, value in table.items():
+        if part == "ulps":
+            continue
+        problem = None if value is False else "must be a path (text) or false" if not isinstance(value, str) \
+            else lay.template_error(value)
+        if problem is not None:
+            r.error(("goldens", part), f"'{part}' {problem}")
+        out[part] = None if value is False or problem is not None else value
+    if "version" not in table:
+        out["version"] = lay.default_version(out["code"])
+    ulps = r.typed(table, ("goldens", "ulps"), int, "a whole number of units in the last place")
+    if ulps is not None and not 0 <= ulps <= ULPS_LIMIT:
+        r.error(("goldens", "ulps"), f"'ulps' must be between 0 and {ULPS_LIMIT}")
+        ulps = None
+    return out, DEFAULT_ULPS if ulps is None else ulps
+
+
+def _golden_paths(layout: dict[str, str | None], run: str) -> list[tuple[str, str, str]]:
+    """(layout key, what, path relative to orc.toml's folder) of every file and folder a run's
+    goldens write: the parts and the files beside them (events.csv, code.sha256)."""
+    out = []
+    for part, template in layout.items():
+        if template is None:
+            continue
+        path = lay.expand(template, run)
+        out.append((part, part, path))
+        if part == "trace" and path.rpartition("/")[2] == "trace.csv":
+            out.append((part, "events", path.rpartition("/")[0] + "/events.csv" if "/" in path else "events.csv"))
+        if part == "code":
+            out.append((part, "code hash", path + ".sha256"))
     return out
+
+
+def _check_paths(r: _Reader, file: Path, root: Path, layout: dict[str, str | None],
+                 runs: tuple[RunConfig, ...], robots: tuple[Path, ...]) -> None:
+    """Each run's golden paths: a bounded length, no symbolic link on the way (orc never writes
+    through one), no two the same, none in a code folder but its own (--update prunes it)."""
+    base, paths, code, reported = file.parent, [], {}, set()
+    def report(part: str, message: str) -> None:
+        if (part, message) not in reported:  # one line per problem, not one per run
+            reported.add((part, message))
+            r.error(("goldens", part), message)
+    for run in runs:
+        for part, what, path in _golden_paths(layout, run.name):
+            if (problem := lay.expansion_error(path)) is not None:
+                report(part, f"'{part}' for run '{run.name}' {problem}")
+            elif (link := lay.symlink_on(base, path)) is not None:
+                report(part, f"'{part}' for run '{run.name}' passes through '{link}', a symbolic link: "
+                             "orc writes goldens only into real folders of the project")
+            paths.append((what, run.name, path))
+            if what == "code":
+                code[run.name] = path
+    inside = [("orc.toml", file), ("the project root", root)] + \
+        [("the spec", root / run.spec) for run in runs] + [("the robot library", p) for p in robots]
+    others = [(what, rel) for what, p in inside if (rel := lay.relative_to(base, p)) not in (None, ".")]
+    lay.overlaps(paths, code, others, lambda what, msg: report(_part_of(what), msg))
+
+
+def _part_of(what: str) -> str:
+    return {"events": "trace", "code hash": "code"}.get(what, what)
 
 
 RUN_KEYS = ("spec", "task", "set", "horizon", "until", "decimation", "tolerance")

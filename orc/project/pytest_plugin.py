@@ -58,12 +58,17 @@ class OrcRun(pytest.Item):
 
     def runtest(self) -> None:
         from .runner import check, compile_run, record, simulate_run
+        from .store import GoldenError
 
+        update = self.config.getoption("orc_update")
         with tempfile.TemporaryDirectory(prefix="orc-test-") as work:
             outcome = simulate_run(compile_run(self.project, self.run), Path(work))
-            diffs = check(self.project, outcome)
-            if self.config.getoption("orc_update") and not outcome.error:
-                record(self.project, outcome)
+            diffs = check(self.project, outcome, update)
+            if update and not outcome.error:
+                try:
+                    record(self.project, outcome)
+                except GoldenError as err:  # a path not the project's to write: nothing written
+                    raise OrcDifference(f"cannot record the goldens: {err}") from None
                 return
         if diffs:
             raise OrcDifference("\n".join(f"{d.file}: {d.message}" for d in diffs))

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import os
 import tempfile
 import threading
 import time
@@ -18,11 +19,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .. import __version__
 from ..codegen.names import CodegenError
 from ..codegen.render import content_hash
 from ..compiler import TaskChoiceError, compile_file
 from ..diagnostics import CompileError, render_all
-from ..files import ReadError, read_text_file, write_tree
+from ..files import ReadError
 from ..sim.build import BuildError, build
 from ..sim.run import RunError, simulate
 from .compare import (
@@ -35,7 +37,8 @@ from .compare import (
     event_sequence,
     summary_view,
 )
-from .config import Project, RunConfig
+from . import store
+from .config import GOLDEN_PARTS, Project, RunConfig
 
 
 @dataclass
@@ -116,86 +119,132 @@ def execute(project: Project, runs: list[RunConfig], work: Path, jobs: int = 1,
     return out
 
 
+ORC_OWN = "orc/"  # orc's runtime folder in the generated tree: its headers and the classes' verbatim copies
+
+
+def user_files(files: dict[str, str]) -> dict[str, str]:
+    """The generated files that are the project's: orc's own runtime headers (`orc/*.hpp`,
+    orc/codegen/render.py runtime_files) change with orc, not with the project, and are left
+    out of the goldens."""
+    return {n: t for n, t in files.items() if not n.startswith(ORC_OWN)}
+
+
+def version_line() -> str:
+    return f"orc {__version__}"
+
+
 def _shown(project: Project, p: Path) -> str:
-    try:
-        return p.relative_to(project.file.parent).as_posix()
-    except ValueError:
-        return str(p)
+    return store.shown(project.file.parent, p)
 
 
-GOLDEN_LIMIT = 1024 * 1024 * 1024  # bytes of one golden file
-
-
-def _text(p: Path) -> str:
-    """A golden's text; ReadError for a named pipe, a device, a folder, a file too large or not
-    UTF-8 (refused before reading: orc/files.py read_text_file, never waited on)."""
-    try:
-        return read_text_file(str(p), GOLDEN_LIMIT)
-    except ReadError as err:
-        raise ReadError(f"'{p}': {err}") from None
-
-
-def _read(p: Path | None) -> str | None:
-    return _text(p).strip() if p is not None and p.is_file() else None
-
-
-def _code(p: Path) -> dict[str, str]:
-    return {f.relative_to(p).as_posix(): _text(f) for f in sorted(p.rglob("*")) if f.is_file()}
-
-
-def check(project: Project, o: Outcome) -> list[Difference]:
-    """Every difference between a run's outcome and its goldens (empty: it passes)."""
+def check(project: Project, o: Outcome, update: bool = False) -> list[Difference]:
+    """Every difference between a run's outcome and its goldens (empty: it passes). Goldens of
+    another orc version: one line saying so, and with `update` (listing what changed) the rest."""
     if o.error:
         return [Difference(o.run.spec, o.error)]
-    name, out = o.run.name, []
-    tol = lambda col, unit: project.tolerance(o.run, col, unit)
-    units = {c["name"]: c["unit"] for c in o.described.get("columns", [])}
-    parts = {part: project.golden(part, name) for part in ("trace", "summary", "code")}
-    missing = [(_shown(project, p)) for p in parts.values()
-               if p is not None and not p.exists()]
-    if missing:
-        return [Difference(m, "no golden recorded (run `orc test --update` and review it)") for m in missing]
-    try:
-        out += _compare_goldens(project, o, parts, units, tol)
-    except (ReadError, ValueError) as err:  # a golden that is a pipe, a folder, not JSON
-        return [Difference(name, f"cannot read a golden: {err}")]
+    parts = {k: p for k in GOLDEN_PARTS if (p := project.golden(k, o.run.name)) is not None}
+    for p in parts.values():  # not even whether it exists through a link
+        if (unsafe := _part(project, p, lambda: store.check_path(project.file.parent, p) or [])):
+            return unsafe
+    missing = {k: p for k, p in parts.items() if not os.path.lexists(p)}
+    if missing and len(missing) == len(parts):  # a first recording
+        return [Difference(_shown(project, p), NO_GOLDEN) for p in missing.values()]
+    out = _part(project, parts["version"], lambda: _version(project, parts["version"])) \
+        if "version" in parts else []
+    if out and not update:
+        return out
+    out += [Difference(_shown(project, p), NO_GOLDEN) for k, p in missing.items() if k != "version"]
+    out += _compare_goldens(project, o, {k: p for k, p in parts.items() if k not in missing})
     return [d for d in out if d.message.strip()]
 
 
-def _compare_goldens(project: Project, o: Outcome, parts: dict[str, Path | None], units: dict[str, str],
-                     tol: Callable[[str, str], Any]) -> list[Difference]:
-    out: list[Difference] = []
-    if (p := parts["trace"]) is not None:
-        out += compare_trace(_text(p), o.trace, units, tol, _shown(project, p))
+NO_GOLDEN = "no golden recorded (run `orc test --update` and review it)"
+
+
+def _version(project: Project, p: Path | None) -> list[Difference]:
+    """One line when the goldens were recorded by another orc (or one before versions were kept)."""
+    if p is None:
+        return []
+    base, now = project.file.parent, version_line()
+    recorded = store.read(base, p, store.SMALL_LIMIT).strip() if os.path.lexists(p) else ""
+    if recorded == now:
+        return []
+    was = recorded.splitlines()[0][:60] if recorded else "an orc that kept no version"
+    return [Difference(_shown(project, p), f"recorded with {was}, now {now}: review with --update")]
+
+
+def _compare_goldens(project: Project, o: Outcome, parts: dict[str, Path]) -> list[Difference]:
+    base, out = project.file.parent, []
+    tol = lambda col, unit: project.tolerance(o.run, col, unit)
+    units = {c["name"]: c["unit"] for c in o.described.get("columns", [])}
+    if (p := parts.get("trace")) is not None:
+        out += _part(project, p, lambda: compare_trace(store.read(base, p), o.trace, units, tol, _shown(project, p)))
         events = p.with_name("events.csv")
-        if p.name == "trace.csv" and events.exists():
-            out += compare_events(_text(events), o.events, _shown(project, events))
-    if (p := parts["summary"]) is not None:
-        out += compare_summary(json.loads(_text(p)), o.summary, o.described, tol, _shown(project, p))
-    if (p := parts["code"]) is not None:
-        out += compare_code(_code(p), o.files, _read(p.with_name(p.name + ".sha256")),
-                            o.code_hash, _shown(project, p))
+        if p.name == "trace.csv" and os.path.lexists(events):
+            out += _part(project, events, lambda: compare_events(store.read(base, events), o.events,
+                                                                _shown(project, events)))
+    if (p := parts.get("summary")) is not None:
+        out += _part(project, p, lambda: compare_summary(store.read_json(base, p), o.summary, o.described,
+                                                         tol, _shown(project, p)))
+    if (p := parts.get("code")) is not None:
+        out += _part(project, p, lambda: compare_code(_golden_code(base, p), user_files(o.files),
+                                                      _shown(project, p), project.ulps))
     return out
 
 
+def _part(project: Project, p: Path, compare: Callable[[], list[Difference]]) -> list[Difference]:
+    """One part's differences, or one line naming its file when it cannot be read."""
+    try:
+        return compare()
+    except (ReadError, ValueError) as err:
+        message = str(err)
+        prefix = f"'{_shown(project, p)}': "  # store's messages name the file already
+        return [Difference(_shown(project, p), f"cannot read the golden: {message.removeprefix(prefix)}")]
+
+
+def _golden_code(base: Path, folder: Path) -> dict[str, str]:
+    """The files a code golden's manifest lists; before manifests, every file but orc's own."""
+    store.check_path(base, folder)
+    if not folder.is_dir():
+        raise store.GoldenError(f"'{store.shown(base, folder)}' is not a folder")
+    names = store.listed(base, folder.with_name(folder.name + ".sha256"))
+    if names is None:
+        names = [n for n in store.legacy_names(base, folder, "") if not n.startswith(ORC_OWN)]
+    return store.read_code(base, folder, names)
+
+
 def record(project: Project, o: Outcome) -> list[str]:
-    """Write a run's goldens; the names of the files that changed (nothing when it failed)."""
+    """Write a run's goldens; the names of the files that changed (nothing when it failed).
+    GoldenError, before anything is written, when a path is not the project's to write."""
     if o.error:
         return []
-    changed: list[str] = []
-    texts: dict[Path, str] = {}
+    base, texts = project.file.parent, {}
     if (p := project.golden("trace", o.run.name)) is not None:
         texts[p] = o.trace
         if p.name == "trace.csv":  # a folder of its own: the event sequence beside the trace
             texts[p.with_name("events.csv")] = o.events
     if (p := project.golden("summary", o.run.name)) is not None:
         texts[p] = json.dumps(summary_view(o.summary), indent=1) + "\n"
-    if (p := project.golden("code", o.run.name)) is not None:
-        changed += [_shown(project, p / n) for n in write_tree(o.files, p, prune=True)]
-        texts[p.with_name(p.name + ".sha256")] = o.code_hash + "\n"
-    for path, text in texts.items():
-        changed += [_shown(project, path)] if write_tree({path.name: text}, path.parent) else []
-    return changed
+    code = project.golden("code", o.run.name)
+    files = user_files(o.files)
+    if code is not None:
+        texts[code.with_name(code.name + ".sha256")] = store.manifest(files)
+    if (p := project.golden("version", o.run.name)) is not None:
+        texts[p] = version_line() + "\n"
+    for path in [*texts, *([] if code is None else [code])]:
+        store.check_path(base, path)
+    changed = [] if code is None else [_shown(project, code / n)
+                                       for n in store.write_code(base, code, files, _previous(base, code))]
+    return changed + [_shown(project, path) for path, text in texts.items() if store.write(base, path, text)]
+
+
+def _previous(base: Path, code: Path) -> list[str]:
+    """What the code golden's previous recording wrote (its manifest; before manifests: orc's
+    runtime headers, now left out)."""
+    names = store.listed(base, code.with_name(code.name + ".sha256"))
+    if names is not None:
+        return names
+    return store.legacy_names(base, code, ORC_OWN) if os.path.isdir(code) else []
 
 
 def temporary_work() -> tempfile.TemporaryDirectory[str]:
