@@ -67,7 +67,7 @@ def cmd_compile(args: argparse.Namespace) -> int:
         return compiled
     out = Path(args.output or Path("generated") / spec_stem(args.file))
     try:
-        changed = write_tree(compiled.files, out)
+        changed = write_tree(compiled.files, out, manifest=True)  # only over files orc wrote there
     except OSError as err:
         return error(f"cannot write the generated files in '{out}': {err.strerror or err}")
     print(f"orc: {len(compiled.files)} files in {out} ({len(changed)} changed)")

@@ -10,6 +10,8 @@ parser is built as before and the file rewritten.
 A file is named by the sha256 of the grammar text, the Lark options and lark's version, and
 names that key inside: a changed grammar or another lark never meets an old table.
 `ORC_FRONT_CACHE=0` turns the cache off (the benchmark's baseline, bench/bench_front.py).
+Tables are written only into a `grammar/` folder that is orc's (orc/sim/cache.py front_folder:
+made and marked by orc), through a scratch folder of its own (orc/files.py).
 """
 from __future__ import annotations
 
@@ -71,16 +73,18 @@ def _read(key: str) -> lark.Lark | None:
 
 def _write(key: str, parser: lark.Lark) -> None:
     """Atomically (a concurrent reader sees the old file or the new one); failures are silent:
-    a read-only cache only costs the build next time."""
-    path = _path(key)
-    tmp = path.with_name(f"{path.name}.tmp-{os.getpid()}")
+    a read-only cache, or a `grammar` folder that is not orc's, only costs the build next time."""
+    from . import files
+    from .sim.cache import front_folder
+
     with contextlib.suppress(OSError, TypeError, ValueError):
+        where = front_folder("grammar")
+        if where is None:
+            return
         data, memo = parser.memo_serialize([lark.lexer.TerminalDef, lark.grammar.Rule])
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp.write_text(json.dumps({"key": key, "data": _encode(data), "memo": _encode(memo)}))
-        os.replace(tmp, path)
-    with contextlib.suppress(OSError):
-        tmp.unlink()
+        with files.scratch(where) as tmp:
+            (tmp / "new").write_text(json.dumps({"key": key, "data": _encode(data), "memo": _encode(memo)}))
+            os.replace(tmp / "new", where / f"{key}.json")
 
 
 def cached_lark(text: str, **options: Any) -> lark.Lark:

@@ -16,6 +16,7 @@ from pathlib import Path
 import pytest
 from sim_runs import ROOT
 
+from orc.files import TEMP_PREFIX
 from orc.sim import cache
 from orc.sim.build import build, toolchain
 from orc.sim.cache_root import CacheError
@@ -27,7 +28,7 @@ SLEEPER = f"""#!{PY}
 import os, sys, time
 args = sys.argv[1:]
 trace = args[args.index("--trace") + 1]
-with open(os.path.join(os.path.dirname(trace), "sim.pid"), "w") as f:
+with open(os.path.join(os.path.dirname(os.path.dirname(trace)), "sim.pid"), "w") as f:  # out/, beside orc's scratch folder
     f.write(str(os.getpid()))
 with open(trace, "w") as f:
     f.write("t\\n")
@@ -78,8 +79,8 @@ def _orc_simulating(binary: Path, out: Path) -> subprocess.Popen:
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT, signal.SIGKILL])
 def test_the_simulator_dies_with_orc_and_leaves_no_temporary_file(tmp_path: Path, sig: int) -> None:
     out = tmp_path / "out"
-    out.mkdir()
-    (out / "trace.csv").write_text("previous")
+    simulate(_script(tmp_path / "ok", FAKE_SIM_OK), out, quiet=True)  # a previous run: orc's trace.csv
+    previous = (out / "trace.csv").read_text()
     orc = _orc_simulating(_script(tmp_path / "sim", SLEEPER), out)
     _wait_for(out / "sim.pid")
     sim = int((out / "sim.pid").read_text())
@@ -89,13 +90,12 @@ def test_the_simulator_dies_with_orc_and_leaves_no_temporary_file(tmp_path: Path
     while _alive(sim) and time.monotonic() < end:
         time.sleep(0.05)
     assert not _alive(sim)
-    assert (out / "trace.csv").read_text() == "previous"
-    left = sorted(p.name for p in out.iterdir() if ".tmp-" in p.name)
+    assert (out / "trace.csv").read_text() == previous
+    left = sorted(p.name for p in out.iterdir() if p.name.startswith(TEMP_PREFIX))
     if sig == signal.SIGKILL:  # nothing could clean up: the next run does
         assert left
-        _script(tmp_path / "ok", FAKE_SIM_OK)
         simulate(tmp_path / "ok", out, quiet=True)
-        left = sorted(p.name for p in out.iterdir() if ".tmp-" in p.name)
+        left = sorted(p.name for p in out.iterdir() if p.name.startswith(TEMP_PREFIX))
     assert left == []
 
 
@@ -142,8 +142,9 @@ def test_an_interrupted_build_leaves_no_temporary_folder_and_no_make(tmp_path: P
     assert orc.wait(timeout=20) == 128 + signal.SIGTERM
     time.sleep(0.2)
     assert not _alive(make)
-    # nothing but the entry's advisory lock file (orc/sim/cache.py entry_lock): no tmp folder
-    assert [p.name for p in cache_dir.iterdir() if not p.name.endswith(".lock")] == []
+    # nothing but the entry's advisory lock file (orc/sim/cache.py entry_lock) and the mark of a
+    # cache folder orc made: no scratch folder
+    assert [p.name for p in cache_dir.iterdir() if not p.name.endswith(".lock")] == [cache.ROOT_MARK]
 
 
 def test_a_damaged_cache_entry_is_reported_and_rebuilt(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
@@ -160,7 +161,8 @@ def test_a_damaged_cache_entry_is_reported_and_rebuilt(tmp_path: Path, monkeypat
                "swapped": lambda: binary.write_bytes(other_binary.read_bytes()),
                "no manifest": lambda: (binary.parent / cache.MANIFEST).unlink(),
                "moved": lambda: (binary.parent / cache.MANIFEST).write_text(
-                   (other_binary.parent / cache.MANIFEST).read_text())}
+                   (other_binary.parent / cache.MANIFEST).read_text()),
+               "not executable": lambda: binary.chmod(0o644)}  # issue 30, finding 10
     for what, damage in damages.items():
         damage()
         capsys.readouterr()

@@ -7,17 +7,22 @@ ignored (the command takes the full path and writes it again). The generated fil
 compiled task are kept once per content in `<cache>/front/code/<hash>.json` (every run-time
 value of one task shares them), named by orc.digest.content_hash of the files and checked
 against it when read. At most MAX_ENTRIES entries and MAX_CODES code files are kept: beyond,
-the oldest half goes (an entry whose code went is recomputed).
+the oldest half goes (an entry whose code went is recomputed). Nothing is written or pruned
+unless `front/` is orc's (made and marked by orc, orc/files.py own_folder; or an earlier orc's
+in a cache folder that is orc's own, orc/sim/cache.py), and its subfolders are reached without
+following a link: a user's folder named `front` in ORC_CACHE_DIR is left alone.
 """
 from __future__ import annotations
 
 import contextlib
+import functools
 import hashlib
 import json
 import os
 from pathlib import Path
 from typing import Any
 
+from .. import files
 from ..digest import content_hash
 from ..sim.cache_root import cache_root
 
@@ -34,19 +39,35 @@ def _checksum(payload: Any) -> str:
     return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()
 
 
+@functools.cache
+def _usable(where: Path) -> bool:
+    """Whether orc may write in `where`: front/ (orc's own) or a folder below it, made here."""
+    from ..sim.cache import front_folder
+
+    front = folder()
+    try:
+        rel = where.relative_to(front)
+    except ValueError:
+        return False
+    if front_folder("front") != front:
+        return False
+    try:
+        if rel.parts:
+            files.inside(front, f"{rel.as_posix()}/-")  # the folders made, no link followed
+    except OSError:
+        return False
+    return True
+
+
 def _write_atomic(path: Path, text: str) -> None:
     """A concurrent reader sees the old file or the new one; a failure (read-only cache, full
-    disk) only costs the full path next time."""
-    tmp = path.with_name(f"{path.name}.tmp-{os.getpid()}")
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        tmp.write_text(text)
-        os.replace(tmp, path)
-    except OSError:
-        pass
-    finally:
-        with contextlib.suppress(OSError):
-            tmp.unlink()
+    disk, a folder that is not orc's) only costs the full path next time."""
+    if not _usable(path.parent):
+        return
+    with contextlib.suppress(OSError):
+        with files.scratch(path.parent) as tmp:
+            (tmp / "new").write_text(text)
+            os.replace(tmp / "new", path)
 
 
 def read(key: str) -> dict[str, Any] | None:
@@ -79,6 +100,8 @@ def write_in(where: Path, key: str, payload: dict[str, Any], most: int) -> None:
 
 
 def _prune(where: Path, most: int) -> None:
+    if not _usable(where):
+        return
     with contextlib.suppress(OSError):
         names = [n for n in os.listdir(where) if n.endswith(".json")]  # no stat below the bound
         if len(names) <= most:

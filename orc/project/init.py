@@ -1,9 +1,13 @@
 """`orc init [DIR]`: a commented orc.toml listing one run per robot task of the specs found
-under DIR (never overwriting an existing file)."""
+under DIR (never overwriting an existing file, never writing through a link: `orc.toml` is
+created with O_CREAT|O_EXCL|O_NOFOLLOW, so a dangling link there is refused, not followed)."""
 from __future__ import annotations
 
 import argparse
 import contextlib
+import errno
+import os
+import sys
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -12,6 +16,7 @@ import tomli_w
 from .. import terminal
 from ..compiler import choose_task
 from ..diagnostics import Severity
+from ..files import NOFOLLOW
 from ..pipeline import check_file
 from .config import DEFAULT_DECIMATION, PROJECT_FILE, RUN_NAME
 
@@ -111,16 +116,40 @@ def project_text(folder: Path) -> tuple[str, int]:
 
 
 def cmd_init(args: argparse.Namespace) -> int:
+    if "\0" in str(args.folder):  # a usage error (exit 2), not a ValueError from the system
+        print(terminal.field(f"orc: error: {str(args.folder)!r}: a path cannot hold a NUL character"),
+              file=sys.stderr)
+        return 2
     folder = Path(args.folder)
     if not folder.is_dir():
         return terminal.error(f"'{folder}' is not a folder")
     target = folder / PROJECT_FILE
-    if target.exists():
+    if os.path.lexists(target):  # a link too, dangling or not: never followed
         return terminal.error(f"'{target}' exists; it was left as it was")
     text, n = project_text(folder)
     if n == 0:
         return terminal.error(f"no spec under '{folder}' declares a robot task")
-    target.write_text(text)
+    why = _create(target, text)
+    if why:
+        return terminal.error(f"cannot write '{target}': {why}")
     print(terminal.field(f"orc: wrote {target} with {n} run(s); record the goldens with "
                          f"`orc test --update` and review them"))
     return 0
+
+
+def _create(target: Path, text: str) -> str | None:
+    """Create `target` holding `text`; the reason it could not be (None: written). Nothing is
+    left behind on failure."""
+    try:
+        fd = os.open(target, os.O_WRONLY | os.O_CREAT | os.O_EXCL | NOFOLLOW, 0o666)
+    except OSError as err:
+        if err.errno in (errno.EEXIST, errno.ELOOP):
+            return "it exists (or is a link); it was left as it was"
+        return (err.strerror or type(err).__name__).lower()
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+    except OSError as err:
+        target.unlink(missing_ok=True)
+        return (err.strerror or type(err).__name__).lower()
+    return None

@@ -2,9 +2,10 @@
 
 Cache layout: orc/sim/cache.py cache_root() ($ORC_CACHE_DIR, else $XDG_CACHE_HOME/orc, else
 ~/.cache/orc) / <key> / with the sources, the `task` binary and `manifest.json` (an entry is
-verified before it is reused, and rebuilt when it fails). A build happens in <key>.tmp-<pid>
-and is renamed into place only when it succeeded, so a failed or interrupted build never leaves
-a half-written entry; make runs in its own process group and dies with orc (orc/sim/proc.py).
+verified before it is reused, and rebuilt when it fails). A build happens in a scratch folder
+of orc's (`.orc-tmp-<token>`, marked: orc/files.py) renamed to <key> only when it succeeded, so
+a failed or interrupted build never leaves a half-written entry, and what a SIGKILL leaves is
+removed by a later build (its marker names a dead process); make runs in its own process group and dies with orc (orc/sim/proc.py).
 The runtime and Eigen are compiled once per toolchain into an entry of their own
 (orc/sim/precompiled.py); the task's build folder then holds only its own files.
 """
@@ -20,7 +21,7 @@ from pathlib import Path, PosixPath
 
 from .. import terminal
 from ..digest import content_hash
-from ..files import write_tree
+from ..files import make_scratch, write_tree
 from ..progress import elapsed
 from . import cache, precompiled
 from . import proc as proc_mod
@@ -120,7 +121,7 @@ def _reuse_or_make(files: dict[str, str], tc: Toolchain, key: str, root: Path,
     proc_mod.clean_stale(root)  # the temporary folders of builds killed with SIGKILL
     shared = precompiled.prepare(files, tc, root, BuildError) if pre else []
     with elapsed("orc: building the simulator (C++)", progress):
-        _make(files, tc, key, root / f"{key}.tmp-{os.getpid()}", final, shared)
+        _make(files, tc, key, make_scratch(root), final, shared)
     return final / "task", False
 
 
@@ -130,7 +131,6 @@ def _make(files: dict[str, str], tc: Toolchain, key: str, tmp: Path, final: Path
     (make variables naming the precompiled parts' entries) the runtime headers are not written:
     they are read there."""
     try:
-        shutil.rmtree(tmp, ignore_errors=True)
         parts = precompiled.split(files) if shared else None
         write_tree(parts[1] if parts else files, tmp)
         cmd = ["make", "-s", f"CXX={tc.cxx}", f"CXXFLAGS={tc.cxxflags}", f"LDFLAGS={tc.ldflags}",

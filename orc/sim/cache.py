@@ -8,8 +8,17 @@ the key, the sha256 and size of the binary and the sha256 of the sources as buil
 entry is reused, its manifest must name its own key (an entry copied or moved under another
 key is refused) and the binary must have the recorded size and checksum (a truncated, empty or
 swapped binary is refused). A refused entry is reported once (`orc: warning: ...`), moved
-aside and rebuilt. The entries of the precompiled part (orc/sim/precompiled.py) are verified
-alike, their precompiled header and object in place of the binary.
+aside and rebuilt; so is a binary that is not executable (`chmod -x`). The entries of the
+precompiled part (orc/sim/precompiled.py) are verified alike, their precompiled header and
+object in place of the binary.
+
+The cache folder may be a user's (`ORC_CACHE_DIR=~/stuff`): orc recognises its own entries by
+its markers, never by their names (orc/files.py): a build entry is a folder orc made (its
+marker `.orc`) or whose manifest names its own key; `front/`, `grammar/`, `jinja/` carry the
+marker of a folder orc made; a lock holds LOCK_MARK. `orc cache clean` removes those and the
+stale scratch folders of dead orc processes, and says what it left. A cache folder orc made
+itself, or the default one (`~/.cache/orc`, the XDG convention: orc's own), is marked as a
+whole (ROOT_MARK): there, the unmarked entries of earlier orc versions are taken as orc's too.
 """
 from __future__ import annotations
 
@@ -18,12 +27,14 @@ import contextlib
 import fcntl
 import json
 import os
-import re
 import shutil
+import stat
 import sys
 from collections.abc import Iterator
 from pathlib import Path
 
+from .. import files as files_mod
+from .. import terminal
 from ..digest import content_hash
 from .cache_root import CacheError, cache_root
 from .commit import sha256_file
@@ -31,12 +42,16 @@ from .commit import sha256_file
 __all__ = ["cache_root", "cmd_cache", "discard", "problem", "write_manifest"]
 
 MANIFEST = "manifest.json"
+ENTRY_FORMAT = "orc cache entry 1"
+LOCK_MARK = b"orc lock 1\n"
+ROOT_MARK = ".orc-cache"  # in a cache folder that is orc's own as a whole
+ROOT_FORMAT = b"orc build cache 1\n"
 
 
 def write_manifest(entry: Path, key: str, files: dict[str, str], artifacts: tuple[str, ...] = ("task",)) -> None:
     """The key, the sources' hash and the sha256 and size of each built file (`task`, or the
     precompiled part's header and object, orc/sim/precompiled.py)."""
-    data: dict[str, object] = {"key": key, "sources_sha256": content_hash(files)}
+    data: dict[str, object] = {"format": ENTRY_FORMAT, "key": key, "sources_sha256": content_hash(files)}
     for name in artifacts:
         path = entry / name
         prefix = "binary" if name == "task" else name
@@ -74,45 +89,119 @@ def _artifact_problem(path: Path, data: dict[str, object], prefix: str) -> str |
         return f"{what} has {size} bytes, {data.get(f'{prefix}_bytes')} were built"
     if sha256_file(path) != data.get(f"{prefix}_sha256"):
         return f"{what}'s checksum differs from the one built"
+    if prefix == "binary" and not (path.stat().st_mode & stat.S_IXUSR and os.access(path, os.X_OK)):
+        return "its binary is not executable"
     return None
 
 
 def discard(entry: Path) -> None:
-    """Move a refused entry aside (atomic for a concurrent reader), then delete it."""
-    aside = entry.with_name(f"{entry.name}.bad.tmp-{os.getpid()}")
-    with contextlib.suppress(OSError):
-        os.replace(entry, aside)
-    shutil.rmtree(aside, ignore_errors=True)
-    if entry.is_file() or entry.is_symlink():
+    """Move a refused entry aside into a scratch folder (atomic for a concurrent reader; what a
+    SIGKILL leaves is a marked temporary, orc/files.py), then delete it. Only an entry of orc's
+    goes (its marker, or its manifest): another folder of that name is an error."""
+    if not is_entry(entry) and not (is_marked_root(entry.parent) and not entry.is_symlink()):
+        raise CacheError(f"the build cache holds {str(entry)!r}, which orc did not make: move it away "
+                         "or give another ORC_CACHE_DIR")
+    with files_mod.scratch(entry.parent) as aside:
         with contextlib.suppress(OSError):
-            entry.unlink()
+            os.replace(entry, aside / "refused")
 
 
 @contextlib.contextmanager
 def entry_lock(root: Path, key: str) -> Iterator[None]:
     """Held while one process checks and builds the entry `key`: a second process building the
     same code (parallel test workers, two terminals) waits, then reuses the first one's build
-    instead of compiling it again. The lock is advisory (flock) and dies with its process."""
-    root.mkdir(parents=True, exist_ok=True)
-    with open(root / f"{key}.lock", "a") as handle:
+    instead of compiling it again. The lock is advisory (flock) and dies with its process; its
+    file holds LOCK_MARK (orc's, for `orc cache clean`) and is never opened through a link."""
+    prepare_root(root)
+    fd = os.open(root / f"{key}.lock", os.O_RDWR | os.O_CREAT | files_mod.NOFOLLOW, 0o666)
+    with os.fdopen(fd, "r+b") as handle:
         fcntl.flock(handle, fcntl.LOCK_EX)
         try:
+            if os.fstat(fd).st_size == 0:
+                handle.write(LOCK_MARK)
+                handle.flush()
             yield
         finally:
             fcntl.flock(handle, fcntl.LOCK_UN)
 
 
+def prepare_root(root: Path) -> None:
+    """Make the cache folder when missing, then marked as orc's own (ROOT_MARK), as is the
+    default folder (~/.cache/orc); a user's folder given as ORC_CACHE_DIR is left unmarked."""
+    made = False
+    if not root.is_dir():
+        root.mkdir(parents=True, exist_ok=True)
+        made = True
+    if (made or not os.environ.get("ORC_CACHE_DIR")) and not (root / ROOT_MARK).exists():
+        with contextlib.suppress(OSError):
+            files_mod.write_new(root / ROOT_MARK, ROOT_FORMAT)
+
+
+def is_marked_root(root: Path) -> bool:
+    return files_mod.read_nofollow(root / ROOT_MARK, 64) == ROOT_FORMAT
+
+
 FRONT = ("grammar", "jinja", "front")  # the front end's caches (orc/grammar_cache.py, orc/templating.py, orc/front/)
 
 
-_ENTRY = re.compile(r"[0-9a-f]{8,64}((\.bad)?\.tmp-[0-9]+)?")  # <key>, <key>[.bad].tmp-<pid> (build.py)
+def front_folder(name: str) -> Path | None:
+    """`<cache>/<name>` (one of FRONT) when orc may keep its files there (orc/files.py
+    own_folder); None: the front end works without that cache."""
+    root = cache_root()
+    try:
+        prepare_root(root)
+    except OSError:
+        return None
+    path = root / name
+    return path if files_mod.own_folder(path, legacy=is_marked_root(root)) else None
 
 
-def _entries(root: Path) -> list[Path]:
-    """The cache's own entries: nothing else in the folder is counted or removed."""
-    if not root.is_dir():
-        return []
-    return sorted(p for p in root.iterdir() if p.is_dir() and (_ENTRY.fullmatch(p.name) or p.name in FRONT))
+def is_entry(p: Path) -> bool:
+    """A folder orc made (its marker) or a build entry whose manifest names its own key."""
+    st = files_mod.lstat(p)
+    if st is None or not stat.S_ISDIR(st.st_mode):
+        return False
+    if files_mod.read_marker(p) is not None:
+        return True
+    try:
+        data = json.loads(files_mod.read_nofollow(p / MANIFEST, 1 << 20) or b"")
+    except ValueError:
+        return False
+    return isinstance(data, dict) and data.get("key") == p.name
+
+
+def _is_lock(p: Path, legacy: bool) -> bool:
+    if not p.name.endswith(".lock"):
+        return False
+    data = files_mod.read_nofollow(p, 64)
+    return data == LOCK_MARK or (legacy and data == b"" and all(c in "0123456789abcdef" for c in p.stem))
+
+
+def _sorted_root(root: Path) -> tuple[list[Path], list[Path], list[Path]]:
+    """(entries, locks, everything else) of the cache folder; scratch folders of live orc
+    processes are in none of them (in use)."""
+    legacy = is_marked_root(root)
+    entries, locks, other = [], [], []
+    for p in sorted(root.iterdir()):
+        if p.name == ROOT_MARK and legacy:
+            continue
+        if p.name.startswith(files_mod.TEMP_PREFIX) and files_mod.read_marker(p) is not None:
+            if files_mod.stale(p):
+                entries.append(p)
+            continue  # else a running orc's: in use
+        if is_entry(p):
+            entries.append(p)
+        elif legacy and p.is_dir() and not p.is_symlink() and (p.name in FRONT or _hex(p.name)):
+            entries.append(p)
+        elif _is_lock(p, legacy):
+            locks.append(p)
+        else:
+            other.append(p)
+    return entries, locks, other
+
+
+def _hex(name: str) -> bool:
+    return 8 <= len(name) <= 64 and all(c in "0123456789abcdef" for c in name)
 
 
 def _size(p: Path) -> int:
@@ -120,20 +209,23 @@ def _size(p: Path) -> int:
 
 
 def cmd_cache(args: argparse.Namespace) -> int:
-    """`orc cache info`: the folder, its entries and their size; `orc cache clean`: remove them."""
+    """`orc cache info`: the folder, its entries and their size; `orc cache clean`: remove them,
+    orc's own only (its markers), saying what it left."""
     root = cache_root()
     if root.exists() and not root.is_dir():  # said, not "0 entries" (a build would refuse it too)
         raise CacheError(f"the build cache '{root}' is not a directory (ORC_CACHE_DIR)")
-    entries = _entries(root)
+    entries, locks, other = _sorted_root(root) if root.is_dir() else ([], [], [])
     if args.action == "info":
         total = sum(_size(e) for e in entries)
         print(f"orc: build cache {root}: {len(entries)} entries, {total / 1e6:.1f} MB")
         return 0
     for e in entries:
         shutil.rmtree(e, ignore_errors=True)
-    for lock in root.glob("*.lock") if root.is_dir() else ():
-        if _ENTRY.fullmatch(lock.stem):
-            with contextlib.suppress(OSError):
-                lock.unlink()
-    print(f"orc: removed {len(entries)} entries from {root}", file=sys.stderr)
+    for lock in locks:
+        with contextlib.suppress(OSError):
+            lock.unlink()
+    print(terminal.field(f"orc: removed {len(entries)} entries from {root}"), file=sys.stderr)
+    if other:
+        names = ", ".join(repr(p.name) for p in other[:10]) + (f" and {len(other) - 10} more" if len(other) > 10 else "")
+        print(terminal.field(f"orc: left {len(other)} that orc did not mark as its own: {names}"), file=sys.stderr)
     return 0

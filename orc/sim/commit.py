@@ -26,16 +26,19 @@ def sha256_file(path: Path) -> str:
 
 def commit(out: Path, trace_tmp: Path, summary_tmp: Path, described: Path | str | None) -> dict[str, Any]:
     """Move the run's files into `out`; returns the summary (with the trace's checksum).
-    `described`: the run's trace.json, as text or as a file to copy."""
+    `described`: the run's trace.json, as text or as a file to copy. The temporaries are in a
+    scratch folder of orc's (orc/files.py, the one of `trace_tmp`); the names in `out` are orc's
+    own (its manifest, orc/sim/run.py): a rename replaces a link there, never writes through it."""
     data = json.loads(summary_tmp.read_text())
     data["trace_sha256"], data["trace_bytes"] = sha256_file(trace_tmp), trace_tmp.stat().st_size
     summary_tmp.write_text(json.dumps(data, indent=1, allow_nan=False) + "\n")
+    units = trace_tmp.parent / "trace.json"
     if isinstance(described, str):
-        tmp = out / f"trace.json.tmp-{os.getpid()}"
-        tmp.write_text(described)
-        os.replace(tmp, out / "trace.json")
+        units.write_text(described)
+        os.replace(units, out / "trace.json")
     elif described is not None and described.is_file():
-        shutil.copyfile(described, out / "trace.json")
+        shutil.copyfile(described, units)
+        os.replace(units, out / "trace.json")
     os.replace(trace_tmp, out / "trace.csv")
     try:
         os.replace(summary_tmp, out / "summary.json")

@@ -36,7 +36,7 @@ from typing import TYPE_CHECKING
 
 from .. import terminal
 from ..digest import content_hash
-from ..files import write_tree
+from ..files import make_scratch, write_tree
 from . import cache
 from . import proc as proc_mod
 
@@ -155,9 +155,8 @@ def _locked_entry(root: Path, key: str, src: dict[str, str], artifacts: tuple[st
     if why != "missing":
         print(terminal.field(f"orc: warning: cache entry {final} refused: {why}; rebuilding"), file=sys.stderr)
         cache.discard(final)
-    tmp = root / f"{key}.tmp-{os.getpid()}"
+    tmp = make_scratch(root)  # marked: what a SIGKILL leaves goes with the next build
     try:
-        shutil.rmtree(tmp, ignore_errors=True)
         write_tree(src, tmp)
         for cmd in commands:
             proc = proc_mod.run(cmd, cwd=tmp, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)

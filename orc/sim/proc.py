@@ -4,24 +4,26 @@
 the parent-death signal set (Linux prctl PR_SET_PDEATHSIG: SIGKILL when orc dies, even by
 SIGKILL); when orc leaves `run` by an exception (Ctrl-C, SIGTERM turned into SystemExit by
 orc.cli.main, any error) the whole group is killed and reaped before the exception goes on.
-`clean_stale` removes the `NAME.tmp-PID` files and folders of processes that no longer exist
-(a run or build killed with SIGKILL), so that they do not pile up.
+`clean_stale` (orc/files.py) removes the scratch folders that orc made and marked for its
+temporaries (`.orc-tmp-<token>` holding the marker `.orc` with the pid and start time) whose
+process no longer exists (a run or build killed with SIGKILL), so that they do not pile up; a
+user's file never matches it, whatever its name (`x.tmp-1` is left alone).
 """
 from __future__ import annotations
 
 import contextlib
 import ctypes
 import os
-import re
-import shutil
 import signal
 import subprocess
 import sys
-from pathlib import Path
 from typing import Any
 
+from ..files import clean_stale
+
+__all__ = ["clean_stale", "kill_group", "run"]
+
 _PR_SET_PDEATHSIG = 1
-_TMP = re.compile(r"\.tmp-(\d+)$")
 
 
 def _die_with_parent(parent: int) -> None:  # runs in the child, between fork and exec
@@ -50,27 +52,3 @@ def kill_group(proc: subprocess.Popen) -> None:
     with contextlib.suppress(ProcessLookupError, PermissionError):
         os.killpg(proc.pid, signal.SIGKILL)
     proc.wait()
-
-
-def _alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
-
-
-def clean_stale(folder: Path) -> None:
-    """Remove the `*.tmp-PID` entries of `folder` whose process is gone."""
-    if not folder.is_dir():
-        return
-    for p in folder.iterdir():
-        m = _TMP.search(p.name)
-        if m and int(m.group(1)) != os.getpid() and not _alive(int(m.group(1))):
-            if p.is_dir() and not p.is_symlink():
-                shutil.rmtree(p, ignore_errors=True)
-            else:
-                with contextlib.suppress(OSError):
-                    p.unlink()

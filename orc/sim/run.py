@@ -7,6 +7,7 @@ import subprocess
 from pathlib import Path
 from typing import Any
 
+from .. import files
 from . import proc as proc_mod
 from .commit import commit
 from .outcome import NOT_STARTED, end_line
@@ -26,46 +27,68 @@ def simulate(binary: Path, out: Path, quiet: bool = False, aux: bool = False,
     `timeline`: a timed simulator's out/trace_timeline.csv too, `seed` its generator of durations
     (docs/timing.md). `params`: the parameter file's text (orc/codegen/runtime_params.py), by
     default the one `build` attached to the binary; written to out/params.txt, the run's record
-    of its values."""
-    out.mkdir(parents=True, exist_ok=True)
-    proc_mod.clean_stale(out)  # the temporary files of a run killed with SIGKILL
-    tag = f".tmp-{os.getpid()}"
-    trace, summary = out / ("trace.csv" + tag), out / ("summary.json" + tag)
+    of its values.
+
+    The simulator writes into a scratch folder of orc's in `out` (orc/files.py); its files are
+    renamed into `out` only over files orc wrote there (out/.orc-files): a user's `trace.csv` in
+    `out` is refused (RunError) before the run, and left as it was."""
     params = params if params is not None else getattr(binary, "params", None)
-    values = out / ("params.txt" + tag)
-    cmd = [str(binary.resolve()), "--trace", str(trace), "--summary", str(summary)]
-    if params is not None:
-        values.write_text(params)
-        cmd += ["--params", str(values)]
-    if aux:
-        cmd += ["--aux", str(out / "aux.csv")]
+    names = ["trace.csv", "summary.json", "trace.json"] + (["params.txt"] if params is not None else []) \
+        + (["aux.csv"] if aux else []) + (["trace_timeline.csv"] if timeline else [])
+    owned = _output_folder(out, names)
+    with files.scratch(out) as tmp:
+        cmd = [str(binary.resolve()), "--trace", str(tmp / "trace.csv"), "--summary", str(tmp / "summary.json")]
+        if params is not None:
+            (tmp / "params.txt").write_text(params)
+            cmd += ["--params", str(tmp / "params.txt")]
+        cmd += _options(tmp, quiet, aux, t_max, timeline, seed) + (extra or [])
+        _execute(cmd, binary, quiet)
+        owned.save(add=names)  # before the renames: a file orc moved in is always listed
+        # trace.json: the columns' units, written by the generator beside the binary
+        described = getattr(binary, "described", None)  # trace.json of the program built
+        result = commit(out, tmp / "trace.csv", tmp / "summary.json",
+                        described if described is not None else binary.parent / "trace.json")
+        for name in names[3:]:
+            os.replace(tmp / name, out / name)
+        return result
+
+
+def _output_folder(out: Path, names: list[str]) -> files.Manifest:
+    """The run's folder, made when missing, its stale scratch folders removed; RunError when a
+    file the run would write there is not orc's."""
+    try:
+        files.check_path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        files.clean_stale(out)  # the temporaries of a run killed with SIGKILL
+        owned = files.Manifest(out)
+        owned.check(names)
+    except files.UnsafePath as err:
+        raise RunError(err.strerror) from None
+    return owned
+
+
+def _options(tmp: Path, quiet: bool, aux: bool, t_max: float | None, timeline: bool,
+             seed: int | None) -> list[str]:
+    cmd = ["--aux", str(tmp / "aux.csv")] if aux else []
     if quiet:
         cmd.append("--quiet")
     if t_max is not None:
         cmd += ["--t-max", repr(float(t_max))]
-    jobs = out / ("trace_timeline.csv" + tag)
     if timeline:
-        cmd += ["--timeline", str(jobs)]
+        cmd += ["--timeline", str(tmp / "trace_timeline.csv")]
     if seed is not None:
         cmd += ["--seed", str(seed)]
-    cmd += extra or []
+    return cmd
+
+
+def _execute(cmd: list[str], binary: Path, quiet: bool) -> None:
     try:
         proc = proc_mod.run(cmd, stderr=subprocess.PIPE if quiet else None, text=True)
-        if proc.returncode != 0:
-            raise RunError(f"the simulator exited with status {proc.returncode}"
-                           + (f": {proc.stderr.strip()}" if proc.stderr else ""))
-        # trace.json: the columns' units, written by the generator beside the binary
-        described = getattr(binary, "described", None)  # trace.json of the program built
-        result = commit(out, trace, summary, described if described is not None else binary.parent / "trace.json")
-        if timeline:
-            jobs.replace(out / "trace_timeline.csv")
-        if params is not None:
-            os.replace(values, out / "params.txt")
-        return result
-    finally:
-        for p in (trace, summary, jobs, values):
-            if p.exists():
-                p.unlink()
+    except OSError as err:  # the binary itself (not executable, not a program): not the output folder
+        raise RunError(f"cannot execute the simulator {str(binary)!r}: {err.strerror or err}") from None
+    if proc.returncode != 0:
+        raise RunError(f"the simulator exited with status {proc.returncode}"
+                       + (f": {proc.stderr.strip()}" if proc.stderr else ""))
 
 
 def read_description(out: Path) -> dict[str, Any] | None:

@@ -21,6 +21,7 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+from .. import files
 from .local import Chunk, run_chunk
 
 _LOCAL = re.compile(r"^local:([0-9]{1,3})$")
@@ -44,15 +45,21 @@ def parse_address(text: str) -> tuple[str, int]:
 
 
 def _installed(data: bytes, sha: str) -> str:
-    """The simulator on this worker: written once per checksum, atomically."""
-    folder = Path(tempfile.gettempdir()) / "orc-sweep-bin" / sha
+    """The simulator on this worker: written once per checksum, atomically, in a folder of this
+    user's that orc made (its marker, orc/files.py; another user's `/tmp/orc-sweep-bin` is never
+    used: its `task` would run as ours); a `task` whose checksum is not `sha` is replaced."""
+    base = Path(tempfile.gettempdir()) / f"orc-sweep-bin-{os.getuid()}"
+    if not files.own_folder(base) or base.lstat().st_uid != os.getuid():
+        raise ClusterError(f"{str(base)!r} is not a folder orc made for this user: remove it")
+    folder = files.inside(base, f"{sha}/task").parent
     path = folder / "task"
-    if not path.is_file():
-        folder.mkdir(parents=True, exist_ok=True)
-        tmp = folder / f"task.tmp-{os.getpid()}"
-        tmp.write_bytes(data)
-        tmp.chmod(stat.S_IRWXU)
-        os.replace(tmp, path)
+    have = files.read_nofollow(path)
+    if have is None or hashlib.sha256(have).hexdigest()[:len(sha)] != sha:
+        files.clean_stale(folder)
+        with files.scratch(folder) as tmp:
+            (tmp / "task").write_bytes(data)
+            (tmp / "task").chmod(stat.S_IRWXU)
+            os.replace(tmp / "task", path)
     return str(path)
 
 

@@ -2,18 +2,21 @@
 
 A chunk is a list of (index, parameter block, keep the trace); the simulator checks the whole
 table before it runs any of it, runs the points on `jobs` threads and writes one summary per
-point (templates/task/task.cpp.j2 `run_batch`). Works in a temporary folder; traces asked for
-are moved to `traces/<index>/trace.csv` of the study's folder.
+point (templates/task/task.cpp.j2 `run_batch`). Works in a scratch folder of orc's in the
+system's temporary folder (marked with its pid, orc/files.py): what a study killed with SIGKILL
+leaves there is removed by the next study, and nothing else. Traces asked for are moved to
+`traces/<index>/trace.csv` of the study's folder (only over a file orc wrote there).
 """
 from __future__ import annotations
 
+import functools
 import json
-import shutil
 import subprocess
 import tempfile
 from pathlib import Path
 from typing import Any
 
+from .. import files
 from ..sim import proc as proc_mod
 
 Chunk = list[tuple[int, str, bool]]
@@ -27,12 +30,22 @@ def table(chunk: Chunk) -> str:
     return "".join(f"run {i} {int(keep)}\n{block}" for i, block, keep in chunk)
 
 
+@functools.cache
+def _temporary_folder() -> Path:
+    """The system's temporary folder, once per process cleared of the scratch folders of orc
+    processes that are gone (a study killed with SIGKILL)."""
+    folder = Path(tempfile.gettempdir())
+    files.clean_stale(folder)
+    return folder
+
+
 def run_chunk(binary: str, chunk: Chunk, jobs: int = 1, t_max: float | None = None,
               traces: str | None = None, extra: tuple[str, ...] = ()) -> dict[int, dict[str, Any]]:
     """index -> summary of every point of the chunk; `extra`: more simulator arguments (the
     injected faults, applied to every run of the table)."""
-    with tempfile.TemporaryDirectory(prefix="orc-sweep-") as tmp:
-        path = Path(tmp) / "table.txt"
+    with files.scratch(_temporary_folder()) as work:
+        tmp = str(work)
+        path = work / "table.txt"
         path.write_text(table(chunk))
         cmd = [binary, "--batch", str(path), "--out", tmp, "--jobs", str(max(1, jobs))]
         if t_max is not None:
@@ -45,7 +58,6 @@ def run_chunk(binary: str, chunk: Chunk, jobs: int = 1, t_max: float | None = No
         for i, _, keep in chunk:
             out[i] = json.loads((Path(tmp) / f"{i}.summary.json").read_text())
             if keep and traces is not None:
-                dest = Path(traces) / str(i)
-                dest.mkdir(parents=True, exist_ok=True)
-                shutil.move(str(Path(tmp) / f"{i}.trace.csv"), dest / "trace.csv")
+                dest = files.inside(Path(traces), f"{i}/trace.csv")  # no link followed out
+                files.place(work / f"{i}.trace.csv", dest.parent, "trace.csv")
         return out

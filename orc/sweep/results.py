@@ -6,15 +6,17 @@ the largest |qdot| of any joint), an event's first instant is kept as it is (Non
 """
 from __future__ import annotations
 
+import contextlib
 import csv
 import io
 import json
 import math
-import os
 import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
+from .. import files
 
 RUN_COLUMNS = ("end_reason", "t_end", "t_event", "end_by", "warnings")
 
@@ -90,9 +92,8 @@ def best(rows: list[dict[str, Any]], metric: str, conditions: list[Condition]) -
 
 
 def _atomic(path: Path, text: str) -> None:
-    tmp = path.with_name(path.name + f".tmp-{os.getpid()}")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    """Whole, and only over a file orc wrote (the folder's manifest, orc/files.py)."""
+    files.replace_file(path, text.encode())
 
 
 def csv_text(rows: list[dict[str, Any]], columns: list[str]) -> str:
@@ -113,12 +114,18 @@ def write_results(out: Path, rows: list[dict[str, Any]], columns: list[str], met
 
 class Stream:
     """Rows written as they arrive (sweep.partial.jsonl), each grid point once: a point already
-    written (a chunk rerun after a lost worker) is not written again."""
+    written (a chunk rerun after a lost worker) is not written again. The file is orc's (the
+    folder's manifest): a user's file of that name is refused, a link is never written through."""
 
     def __init__(self, path: Path) -> None:
         self.path = path
         self.rows: dict[int, dict[str, Any]] = {}
-        self._f = path.open("w")
+        owned = files.Manifest(path.parent)
+        owned.check([path.name])
+        owned.save(add=[path.name])
+        with contextlib.suppress(FileNotFoundError):
+            path.unlink()  # orc's own, or a link in its place: replaced, not followed
+        self._f = files.open_new(path)
 
     def add(self, r: dict[str, Any]) -> bool:
         if r["index"] in self.rows:
