@@ -72,3 +72,40 @@ def test_a_closed_descriptor_and_a_full_disk() -> None:
                            cwd=ROOT, env=ENV, stdout=full, stderr=subprocess.PIPE, timeout=300)
     assert r.returncode == 1
     assert r.stderr.decode().splitlines() == ["orc: error: cannot write the standard output: No space left on device"]
+
+
+def _run_folder(folder: Path, rows: str = "0,0,0,S,\n0.5,0.1,0.2,S,\n1,0.2,0.1,S,\n") -> Path:
+    """A run folder as orc run commits it (orc/sim/commit.py): the summary names its trace."""
+    from orc.sim.commit import sha256_file
+
+    folder.mkdir(parents=True)
+    (folder / "trace.csv").write_text("t,q1,qd1,state,events\n" + rows)
+    (folder / "trace.json").write_text(json.dumps({"columns": [{"name": n, "unit": u} for n, u in (
+        ("t", "s"), ("q1", "rad"), ("qd1", "rad/s"), ("state", ""), ("events", ""))]}))
+    summary = {"spec": "s.rt", "task": "T", "end_reason": "good_end",
+               "trace_sha256": sha256_file(folder / "trace.csv"), "trace_bytes": (folder / "trace.csv").stat().st_size}
+    (folder / "summary.json").write_text(json.dumps(summary))
+    return folder
+
+
+def _plot(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "orc", "plot", *args], cwd=ROOT, env=ENV, capture_output=True,
+                          text=True, timeout=300)
+
+
+def test_plot_refuses_a_summary_of_another_trace(tmp_path: Path) -> None:
+    """`orc plot`: a summary whose trace_sha256 is not its trace's (another run's trace copied
+    in), or a trace.json of other columns, is one error line, no figure (was: drawn under the
+    other run's title and events). The same folder with its own files draws."""
+    good = _run_folder(tmp_path / "good")
+    assert _plot(str(good), "-o", str(tmp_path / "figs")).returncode == 0
+    swapped = _run_folder(tmp_path / "swapped")
+    (swapped / "trace.csv").write_text("t,q1,qd1,state,events\n0,0,0,S,\n0.5,0.3,0.4,S,\n1,0.2,0.1,S,\n")  # same size
+    r = _plot(str(swapped), "-o", str(tmp_path / "no1"))
+    assert r.returncode == 1 and r.stderr.count("\n") == 1, r.stderr
+    assert r.stderr.startswith(f"orc: error: '{swapped / 'summary.json'}' describes another trace than")
+    assert not (tmp_path / "no1").exists()
+    columns = _run_folder(tmp_path / "columns")
+    (columns / "trace.json").write_text(json.dumps({"columns": [{"name": "t", "unit": "s"}, {"name": "q1", "unit": "m"}]}))
+    r = _plot(str(columns), "-o", str(tmp_path / "no2"))
+    assert r.returncode == 1 and "describes other columns than" in r.stderr and "Traceback" not in r.stderr

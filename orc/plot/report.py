@@ -104,9 +104,11 @@ def _spec_files(c: Compilation) -> list[dict[str, Any]]:
 
 
 def page_html(pages: list[RunPage], index: int) -> str:
+    from .runs import load_run
+
     page = pages[index]
     c = page.compiled
-    summary = json.loads((page.folder / "summary.json").read_text())
+    summary = load_run(page.folder).summary  # checked against its trace (orc/plot/runs.py)
     events, timeline = _timeline(page.folder)
     return _environment().get_template("report.html.j2").render(
         task=c.task.name, spec=c.task.source_path, sets=page.sets, name=page.name,
@@ -138,6 +140,7 @@ def _run_one(args: argparse.Namespace, name: str, sets: list[str], out: Path) ->
 
 def run_report(args: argparse.Namespace) -> int:
     from ..compile_cli import spec_stem
+    from .runs import RunDirError
     from .save import write_atomic
 
     out = Path(args.output or Path("runs") / spec_stem(args.file) / "report")
@@ -156,4 +159,6 @@ def run_report(args: argparse.Namespace) -> int:
             print(f"orc: wrote {terminal.field(str(path))}")
     except OSError as err:
         return terminal.error(f"cannot write the report in '{terminal.field(str(out))}': {err.strerror or err}")
+    except RunDirError as err:  # a run's files read back do not describe one run
+        return terminal.error(str(err))
     return 0

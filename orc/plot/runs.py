@@ -1,5 +1,10 @@
 """A run directory read for the figures: trace.csv, trace.json (units, groups, hints, bands,
-parameters) and summary.json; every figure is chosen from what these declare."""
+parameters) and summary.json; every figure is chosen from what these declare.
+
+The summary names its trace (`trace_sha256`, `trace_bytes`: orc/sim/commit.py) and trace.json
+its columns: a folder whose files come from different runs (a trace copied over, a rename
+that failed half-way) is refused, not drawn with another run's title, events and units.
+"""
 from __future__ import annotations
 
 import json
@@ -85,9 +90,32 @@ def load_run(folder: Path) -> Run:
     columns = {str(c["name"]): c for c in described.get("columns", []) if isinstance(c, dict) and "name" in c}
     for name in trace:  # a trace without trace.json still has its columns, without units
         columns.setdefault(name, {"name": name, "unit": ""})
-    joints = [n[1:] for n in trace if n.startswith("q") and n[1:].isdigit()]
-    return Run(folder, trace, columns, described, _json(folder / "summary.json"),
-               label=_figure_text(folder.name), joints=joints)
+    summary = _json(folder / "summary.json")
+    problem = _mismatch(csv_path, summary, described, list(trace))
+    if problem:
+        raise RunDirError(problem)
+    joints = [n[1:] for n in trace if n.startswith("q") and n[1:].isascii() and n[1:].isdigit()]
+    return Run(folder, trace, columns, described, summary, label=_figure_text(folder.name), joints=joints)
+
+
+def _mismatch(csv_path: Path, summary: dict[str, Any], described: dict[str, Any], header: list[str]) -> str | None:
+    """Why summary.json or trace.json does not describe this trace.csv, or None. A summary
+    without a checksum (written before orc had one) is taken as it is."""
+    from ..sim.commit import sha256_file
+
+    named, size = summary.get("trace_sha256"), summary.get("trace_bytes")
+    where = csv_path.parent
+    if named is not None:
+        actual_size = csv_path.stat().st_size
+        if not isinstance(named, str) or (isinstance(size, int) and size != actual_size) \
+                or sha256_file(csv_path) != named:
+            return (f"'{where / 'summary.json'}' describes another trace than '{csv_path}' (its trace_sha256 "
+                    f"differs): the files come from different runs; run again with -o {where}")
+    names = [c.get("name") for c in described.get("columns", []) if isinstance(c, dict)]
+    if names and names != header:
+        return (f"'{where / 'trace.json'}' describes other columns than '{csv_path}' holds: the files come "
+                f"from different runs; run again with -o {where}")
+    return None
 
 
 def label_runs(runs: list[Run]) -> None:
