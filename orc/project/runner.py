@@ -27,6 +27,7 @@ from ..diagnostics import CompileError, render_all
 from ..files import ReadError
 from ..sim.build import BuildError, build
 from ..sim.run import RunError, simulate
+from . import store
 from .compare import (
     Difference,
     compare_code,
@@ -37,7 +38,6 @@ from .compare import (
     event_sequence,
     summary_view,
 )
-from . import store
 from .config import GOLDEN_PARTS, Project, RunConfig
 
 
@@ -143,14 +143,15 @@ def check(project: Project, o: Outcome, update: bool = False) -> list[Difference
     if o.error:
         return [Difference(o.run.spec, o.error)]
     parts = {k: p for k in GOLDEN_PARTS if (p := project.golden(k, o.run.name)) is not None}
-    for p in parts.values():  # not even whether it exists through a link
-        if (unsafe := _part(project, p, lambda: store.check_path(project.file.parent, p) or [])):
-            return unsafe
+    for p in parts.values():  # not even whether it exists, through a link
+        try:
+            store.check_path(project.file.parent, p)
+        except store.GoldenError as err:
+            return [Difference(_shown(project, p), f"cannot read the golden: {err}")]
     missing = {k: p for k, p in parts.items() if not os.path.lexists(p)}
     if missing and len(missing) == len(parts):  # a first recording
         return [Difference(_shown(project, p), NO_GOLDEN) for p in missing.values()]
-    out = _part(project, parts["version"], lambda: _version(project, parts["version"])) \
-        if "version" in parts else []
+    out = _part(project, parts["version"], lambda p: _version(project, p)) if "version" in parts else []
     if out and not update:
         return out
     out += [Difference(_shown(project, p), NO_GOLDEN) for k, p in missing.items() if k != "version"]
@@ -161,10 +162,8 @@ def check(project: Project, o: Outcome, update: bool = False) -> list[Difference
 NO_GOLDEN = "no golden recorded (run `orc test --update` and review it)"
 
 
-def _version(project: Project, p: Path | None) -> list[Difference]:
+def _version(project: Project, p: Path) -> list[Difference]:
     """One line when the goldens were recorded by another orc (or one before versions were kept)."""
-    if p is None:
-        return []
     base, now = project.file.parent, version_line()
     recorded = store.read(base, p, store.SMALL_LIMIT).strip() if os.path.lexists(p) else ""
     if recorded == now:
@@ -177,25 +176,29 @@ def _compare_goldens(project: Project, o: Outcome, parts: dict[str, Path]) -> li
     base, out = project.file.parent, []
     tol = lambda col, unit: project.tolerance(o.run, col, unit)
     units = {c["name"]: c["unit"] for c in o.described.get("columns", [])}
-    if (p := parts.get("trace")) is not None:
-        out += _part(project, p, lambda: compare_trace(store.read(base, p), o.trace, units, tol, _shown(project, p)))
-        events = p.with_name("events.csv")
-        if p.name == "trace.csv" and os.path.lexists(events):
-            out += _part(project, events, lambda: compare_events(store.read(base, events), o.events,
-                                                                _shown(project, events)))
-    if (p := parts.get("summary")) is not None:
-        out += _part(project, p, lambda: compare_summary(store.read_json(base, p), o.summary, o.described,
-                                                         tol, _shown(project, p)))
-    if (p := parts.get("code")) is not None:
-        out += _part(project, p, lambda: compare_code(_golden_code(base, p), user_files(o.files),
-                                                      _shown(project, p), project.ulps))
+    def trace(p: Path) -> list[Difference]:
+        return compare_trace(store.read(base, p), o.trace, units, tol, _shown(project, p))
+    def events(p: Path) -> list[Difference]:
+        return compare_events(store.read(base, p), o.events, _shown(project, p))
+    def summary(p: Path) -> list[Difference]:
+        return compare_summary(store.read_json(base, p), o.summary, o.described, tol, _shown(project, p))
+    def code(p: Path) -> list[Difference]:
+        return compare_code(_golden_code(base, p), user_files(o.files), _shown(project, p), project.ulps)
+    if "trace" in parts:
+        out += _part(project, parts["trace"], trace)
+        beside = parts["trace"].with_name("events.csv")
+        if parts["trace"].name == "trace.csv" and os.path.lexists(beside):
+            out += _part(project, beside, events)
+    for key, compare in (("summary", summary), ("code", code)):
+        if key in parts:
+            out += _part(project, parts[key], compare)
     return out
 
 
-def _part(project: Project, p: Path, compare: Callable[[], list[Difference]]) -> list[Difference]:
+def _part(project: Project, p: Path, compare: Callable[[Path], list[Difference]]) -> list[Difference]:
     """One part's differences, or one line naming its file when it cannot be read."""
     try:
-        return compare()
+        return compare(p)
     except (ReadError, ValueError) as err:
         message = str(err)
         prefix = f"'{_shown(project, p)}': "  # store's messages name the file already
@@ -231,8 +234,10 @@ def record(project: Project, o: Outcome) -> list[str]:
         texts[code.with_name(code.name + ".sha256")] = store.manifest(files)
     if (p := project.golden("version", o.run.name)) is not None:
         texts[p] = version_line() + "\n"
-    for path in [*texts, *([] if code is None else [code])]:
-        store.check_path(base, path)
+    for path in texts:  # every file checked before any is written
+        store.check_file(base, path)
+    if code is not None:
+        store.check_path(base, code)
     changed = [] if code is None else [_shown(project, code / n)
                                        for n in store.write_code(base, code, files, _previous(base, code))]
     return changed + [_shown(project, path) for path, text in texts.items() if store.write(base, path, text)]

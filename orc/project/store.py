@@ -62,6 +62,18 @@ def check_path(base: Path, target: Path) -> None:
             raise GoldenError(f"'{shown(base, here)}' is not a folder")
 
 
+def check_file(base: Path, p: Path) -> bool:
+    """check_path, and `p` a regular file if it exists; whether it exists."""
+    check_path(base, p)
+    try:
+        st = os.lstat(p)
+    except FileNotFoundError:
+        return False
+    if not stat.S_ISREG(st.st_mode):
+        raise GoldenError(f"'{shown(base, p)}' is not a regular file")
+    return True
+
+
 def read(base: Path, p: Path, limit: int = GOLDEN_LIMIT) -> str:
     """A golden's text; GoldenError for a link, a pipe, a device, a folder, a file too large or
     not UTF-8 (orc/files.py read_text_file refuses them before reading)."""
@@ -97,14 +109,7 @@ def _kind(value: Any) -> str:
 
 def write(base: Path, p: Path, text: str) -> bool:
     """Write `text` to `p` (checked: check_path) unless it holds it already; True when written."""
-    check_path(base, p)
-    try:
-        st = os.lstat(p)
-    except FileNotFoundError:
-        st = None
-    if st is not None and not stat.S_ISREG(st.st_mode):
-        raise GoldenError(f"'{shown(base, p)}' is not a regular file")
-    if st is not None and read(base, p) == text:
+    if check_file(base, p) and read(base, p) == text:
         return False
     _make_folders(base, p.parent)
     tmp = p.with_name(f".{p.name[:200]}{_TMP}-{os.getpid()}-{os.urandom(4).hex()}")
@@ -162,7 +167,7 @@ def legacy_names(base: Path, folder: Path, prefix: str) -> list[str]:
     top = folder / prefix
     check_path(base, top)
     out = []
-    for here, dirs, names in os.walk(top, followlinks=False):
+    for here, _dirs, names in os.walk(top, followlinks=False):
         for n in names:
             p = Path(here) / n
             if stat.S_ISREG(os.lstat(p).st_mode):
@@ -187,7 +192,7 @@ def write_code(base: Path, folder: Path, files: dict[str, str], previous: list[s
     for name in list(files) + previous:
         if not _inside_name(name):
             raise GoldenError(f"'{name}' is not a file name inside the code folder")
-        check_path(base, folder / name)
+        (check_file if name in files else check_path)(base, folder / name)
     changed = [name for name, text in files.items() if write(base, folder / name, text)]
     for name in sorted(set(previous) - set(files)):
         p = folder / name
