@@ -142,7 +142,7 @@ def test_update_removes_only_the_files_orc_recorded(tmp_path: Path) -> None:
     (code / "NOTES.md").write_text("the user's")
     (tmp_path / "p" / "outside.txt").write_text("the user's")
     changed = record(p, outcome(p))
-    assert changed == ["goldens/a/code/old.hpp", "goldens/a/code.sha256"] and not (code / "old.hpp").exists()
+    assert changed == ["goldens/a/code/old.hpp (removed)", "goldens/a/code.sha256"] and not (code / "old.hpp").exists()
     assert (code / "NOTES.md").read_text() == "the user's"
     assert check(p, outcome(p)) == []  # the user's file is not compared either
     sha = code.with_name("code.sha256")
@@ -164,8 +164,8 @@ def test_goldens_of_an_orc_before_manifests_lose_only_orcs_headers(tmp_path: Pat
     (d,) = check(p, outcome(p))
     assert d.message == f"recorded with an orc that kept no version, now orc {__version__}: review with --update"
     changed = record(p, outcome(p))
-    assert sorted(changed)[:3] == ["goldens/a/code.sha256", "goldens/a/code/orc/plant.hpp",
-                                   "goldens/a/code/orc/run.hpp"]
+    assert sorted(changed)[:3] == ["goldens/a/code.sha256", "goldens/a/code/orc/plant.hpp (removed)",
+                                   "goldens/a/code/orc/run.hpp (removed)"]
     assert sorted(n for n in os.listdir(code)) == ["orc", "params.txt", "task.cpp"]
     assert os.listdir(code / "orc") == ["mine"] and (tmp_path / "p" / "specs" / "a.rt").exists()
 

@@ -17,7 +17,7 @@ from ..diagnostics import render_all
 from .compare import Difference
 from .config import PROJECT_FILE, Project, ProjectError, RunConfig, find_project, load_project
 from .runner import Outcome, check, execute, record, temporary_work
-from .store import GoldenError
+from .store import REMOVED, GoldenError
 
 USAGE = 2
 
@@ -83,7 +83,8 @@ def _print_result(o: Outcome, diffs: list[Difference], changed: list[str] | None
         if first:
             return
         for name in changed[:SHOWN_FILES]:
-            print(terminal.field(f"    wrote {name}"))
+            verb = "removed" if name.endswith(REMOVED) else "wrote"
+            print(terminal.field(f"    {verb} {name.removesuffix(REMOVED)}"))
         if len(changed) > SHOWN_FILES:
             print(f"    ... and {len(changed) - SHOWN_FILES} more")
     else:

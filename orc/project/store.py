@@ -28,6 +28,7 @@ GOLDEN_LIMIT = 1024 * 1024 * 1024  # bytes of one golden file
 SMALL_LIMIT = 1024 * 1024  # bytes of a manifest, a version file
 MANIFEST_LIMIT = 100_000  # files listed in a code manifest
 INT_DIGITS = 30  # digits of an integer in a golden JSON (a count; more is not orc's)
+REMOVED = " (removed)"  # after a name record() returns: the file was removed, not written
 _LINE = re.compile(r"([0-9a-f]{64})  (.+)\Z")
 _TMP = ".orc-tmp"  # orc's own temporary names: `.<name>.orc-tmp-<pid>-<n>`, created exclusively
 
@@ -200,7 +201,7 @@ def write_code(base: Path, folder: Path, files: dict[str, str], previous: list[s
         with contextlib.suppress(FileNotFoundError):
             if stat.S_ISREG(os.lstat(p).st_mode):
                 os.unlink(p)
-                changed.append(name)
+                changed.append(name + REMOVED)
                 _remove_empty(folder, p.parent)
     return changed
 
