@@ -4,14 +4,18 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: all setup system-packages demo test property fuzz soak golden bench lint typecheck clean
+.PHONY: all setup system-packages demo test test-deps lock property fuzz soak golden bench lint typecheck clean
 
 all: test
 
-$(STAMP): pyproject.toml
+LOCK   := requirements.lock
+
+## The venv holds the locked versions (requirements.lock: a new release of a dependency cannot
+## change what make test runs), then orc itself, editable, with no dependency resolution of its own.
+$(STAMP): pyproject.toml $(LOCK)
 	$(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -e '.[test,fuzz]'
+	$(PY) -m pip install -q -r $(LOCK)
+	$(PY) -m pip install -q --no-deps --no-build-isolation -e .
 	touch $(STAMP)
 
 setup: $(STAMP) system-packages
@@ -38,6 +42,23 @@ demo: $(STAMP)
 TEST_JOBS ?= auto
 test: $(STAMP) system-packages
 	$(PY) -m pytest -n $(TEST_JOBS) --dist loadfile
+
+## Generated files with the oldest and the newest numpy that pyproject.toml allows, each in a
+## venv of its own, against the locked one (tests/test_portable_output.py; about 3 min).
+test-deps: $(STAMP)
+	ORC_TEST_DEPS=1 $(PY) -m pytest tests/test_portable_output.py
+
+## Rewrite requirements.lock with the newest versions pyproject.toml allows (a fresh venv), then
+## run the whole suite on them from a venv installed from the new lock; review with `git diff`.
+lock:
+	rm -rf .venv-lock
+	$(PYTHON) -m venv .venv-lock
+	.venv-lock/bin/python -m pip install -q --upgrade pip
+	.venv-lock/bin/python -m pip install -q -e '.[test,fuzz]'
+	{ sed -n '1,2p' $(LOCK); .venv-lock/bin/python -m pip freeze --all --exclude-editable | grep -v -i '^orc=='; } > $(LOCK).new
+	mv $(LOCK).new $(LOCK)
+	rm -rf .venv-lock
+	$(MAKE) test
 
 ## The check-implies-compile property test with a larger budget (tasks compiled and run;
 ## PROPERTY_TASKS=N, PROPERTY_CHECKS=N to change it; about 11 min on 2 cores: 12 s per build).
@@ -77,4 +98,4 @@ typecheck: $(STAMP)
 	$(PY) -m mypy orc
 
 clean:
-	rm -rf $(VENV) build runs .pytest_cache .hypothesis
+	rm -rf $(VENV) .venv-lock build runs .pytest_cache .hypothesis

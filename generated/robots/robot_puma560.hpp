@@ -763,7 +763,7 @@ ORC_ROBOT_FN void robot_PUMA560::mass_matrix(const Vec& q, Data& d, Mat& M) noex
   const double t85 = t65 + 0.4318 * t30 - 0.0934 * t64 - 0.23391146599999998;
   const double t86 = t0.s[2] * t80 + t0.c[2] * t81 + 2.0 * t82;
   const double t87 = -t66 + 0.0934 * t63 - 0.0016703999999999998;
-  const double t88 = t61 - 2.0 * t82 + 0.1868 * t30 + 1.748114002;
+  const double t88 = t61 - 2.0 * t82 + 0.1868 * t30 + 1.7481140020000001;
   const double t89 = t88 + 4.75425;
   const double t90 = t0.c[1] * t77 - t0.s[1] * t76;
   const double t93 = t0.s[1] * t85 + t0.c[1] * t87;
@@ -827,7 +827,7 @@ ORC_ROBOT_FN void robot_PUMA560::nonlinear_effects(const Vec& q, const Vec& qd, 
   const double t14 = 0.23391146599999998 * t5 - 0.0016703999999999998 * t6;
   const double t15 = 1.601861202 * t3 + 0.0070992 * t4 + 0.23391146599999998 * qd(1);
   const double t16 = 0.0070992 * t3 + 0.0016703999999999998 * qd(1);
-  const double t17 = -0.23391146599999998 * t3 - 0.0016703999999999998 * t4 + 1.748114002 * qd(1);
+  const double t17 = -0.23391146599999998 * t3 - 0.0016703999999999998 * t4 + 1.7481140020000001 * qd(1);
   const double t18 = t17 * t4 + qd(1) * t16;
   const double t19 = qd(1) * t15 + t17 * t3;
   const double t20 = -t16 * t3 + t15 * t4;
@@ -975,7 +975,7 @@ ORC_ROBOT_FN void robot_PUMA560::forward_dynamics(const Vec& q, const Trig& t, c
   const double t13 = 0.23391146599999998 * t4 - 0.0016703999999999998 * t5;
   const double t14 = 1.601861202 * t2 + 0.0070992 * t3 + 0.23391146599999998 * qd(1);
   const double t15 = 0.0070992 * t2 + 0.0016703999999999998 * qd(1);
-  const double t16 = -0.23391146599999998 * t2 - 0.0016703999999999998 * t3 + 1.748114002 * qd(1);
+  const double t16 = -0.23391146599999998 * t2 - 0.0016703999999999998 * t3 + 1.7481140020000001 * qd(1);
   const double t17 = t16 * t3 + qd(1) * t15;
   const double t18 = qd(1) * t14 + t16 * t2;
   const double t19 = -t15 * t2 + t14 * t3;
@@ -1188,7 +1188,7 @@ ORC_ROBOT_FN void robot_PUMA560::forward_dynamics(const Vec& q, const Trig& t, c
   const double t248 = t222 + 0.4318 * t179 - 0.0934 * t221 - 0.23391146599999998;
   const double t249 = t.s[2] * t243 + t.c[2] * t244 + 2.0 * t245;
   const double t250 = -t223 + 0.0934 * t220 - 0.0016703999999999998;
-  const double t251 = t218 - 2.0 * t245 + 0.1868 * t179 + 1.748114002;
+  const double t251 = t218 - 2.0 * t245 + 0.1868 * t179 + 1.7481140020000001;
   const double t252 = t251 + 4.75425;
   const double t253 = t.c[1] * t240 - t.s[1] * t239;
   const double t256 = t.s[1] * t248 + t.c[1] * t250;

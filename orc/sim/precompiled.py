@@ -107,7 +107,8 @@ def sources(shared: dict[str, str]) -> dict[str, str]:
 
 def flags(tc: Toolchain) -> list[str]:
     """The task's compile flags (templates/task/Makefile.j2: ORC_FLAGS, PRE_FLAGS, CXXFLAGS)."""
-    return ["-std=c++17", "-I.", "-isystem", tc.eigen, "-DORC_PRECOMPILED", *shlex.split(tc.cxxflags)]
+    return ["-std=c++17", "-ffp-contract=off", "-I.", "-isystem", tc.eigen, "-DORC_PRECOMPILED",
+            *shlex.split(tc.cxxflags)]
 
 
 def prepare(files: dict[str, str], tc: Toolchain, root: Path, error: type[Exception]) -> list[str]:
