@@ -9,7 +9,7 @@ CXXFLAGS ?= -O2 -Wall -Wextra -Werror
 LDFLAGS ?=
 EIGEN_INC ?= /usr/include/eigen3
 # -ffp-contract=off: a * b + c is never fused into an FMA where the target has one (aarch64,
-# -march=haswell), so that a trace rounds the same on every machine (docs/reliability.md)
+# -march=haswell), so that a trace rounds the same on every machine (docs/portability.md)
 ORC_FLAGS = -std=c++17 -ffp-contract=off -I. -isystem $(EIGEN_INC)
 TARGET ?= task
 ifdef ORC_PRE

@@ -39,7 +39,7 @@
 //   joint 4 (q4): cos/sin(alpha) = 1/0; d = 0; r = 0; com x,y = 0; inertia products = 0
 //   gravity = [0.0, 0.0, -9.81] m/s^2 (base acceleration in frame 0, constant).
 // Remaining operations (multiplications, additions) per call, trigonometry apart:
-//   fk: 30 mul, 17 add
+//   fk: 18 mul, 11 add
 //   jacobian: 0 mul, 4 add
 //   mass_matrix: 6 mul, 9 add
 //   nonlinear: 22 mul, 12 add
@@ -188,82 +188,76 @@ ORC_ROBOT_FN void robot_SCARA_RRPR::forward_kinematics(const Vec& q, Data& d) no
   static_cast<void>(q);
   const auto t0 = sincos_<3>({q(0), q(1), q(3)});
   const double t1 = q(2) + 0.05;
-  const double t2 = 0.8660254037844388 * t0.c[0] - 0.5 * t0.s[0];
-  const double t3 = 0.8660254037844388 * t0.s[0] + 0.5 * t0.c[0];
-  const double t4 = 0.5 * t0.c[0] + 0.8660254037844386 * t0.s[0];
-  const double t5 = -0.5 * t0.s[0] + 0.8660254037844386 * t0.c[0];
-  const double t6 = t0.c[1] * t2 - t0.s[1] * t3;
-  const double t7 = t0.s[1] * t2 + t0.c[1] * t3;
-  const double t8 = t0.c[1] * t4 + t0.s[1] * t5;
-  const double t9 = -t0.s[1] * t4 + t0.c[1] * t5;
-  const double t10 = 0.35 * t2 + 0.3 * t6;
-  const double t11 = 0.35 * t4 + 0.3 * t8;
-  const double t12 = t1 - 0.4;
-  const double t13 = t0.c[2] * t6 + t0.s[2] * t7;
-  const double t14 = -t0.s[2] * t6 + t0.c[2] * t7;
-  const double t15 = t0.c[2] * t8 - t0.s[2] * t9;
-  const double t16 = t0.s[2] * t8 + t0.c[2] * t9;
-  const double t17 = t12 + 0.08;
+  const double t2 = 0.8660254037844387 * t0.c[0] - 0.5 * t0.s[0];
+  const double t3 = 0.8660254037844387 * t0.s[0] + 0.5 * t0.c[0];
+  const double t4 = t0.c[1] * t2 - t0.s[1] * t3;
+  const double t5 = t0.s[1] * t2 + t0.c[1] * t3;
+  const double t6 = 0.35 * t2 + 0.3 * t4;
+  const double t7 = 0.35 * t3 + 0.3 * t5;
+  const double t8 = t1 - 0.4;
+  const double t9 = t0.c[2] * t4 + t0.s[2] * t5;
+  const double t10 = -t0.s[2] * t4 + t0.c[2] * t5;
+  const double t11 = t8 + 0.08;
   d.R[0](0, 0) = t2;
   d.R[0](0, 1) = -t3;
   d.R[0](0, 2) = 0.0;
   d.p[0](0) = 0.0;
-  d.R[0](1, 0) = t4;
-  d.R[0](1, 1) = t5;
+  d.R[0](1, 0) = t3;
+  d.R[0](1, 1) = t2;
   d.R[0](1, 2) = 0.0;
   d.p[0](1) = 0.0;
   d.R[0](2, 0) = 0.0;
   d.R[0](2, 1) = 0.0;
   d.R[0](2, 2) = 1.0;
   d.p[0](2) = 0.4;
-  d.R[1](0, 0) = t6;
-  d.R[1](0, 1) = -t7;
+  d.R[1](0, 0) = t4;
+  d.R[1](0, 1) = -t5;
   d.R[1](0, 2) = 0.0;
   d.p[1](0) = 0.35 * t2;
-  d.R[1](1, 0) = t8;
-  d.R[1](1, 1) = t9;
+  d.R[1](1, 0) = t5;
+  d.R[1](1, 1) = t4;
   d.R[1](1, 2) = 0.0;
-  d.p[1](1) = 0.35 * t4;
+  d.p[1](1) = 0.35 * t3;
   d.R[1](2, 0) = 0.0;
   d.R[1](2, 1) = 0.0;
   d.R[1](2, 2) = 1.0;
   d.p[1](2) = 0.4;
-  d.R[2](0, 0) = t6;
-  d.R[2](0, 1) = t7;
+  d.R[2](0, 0) = t4;
+  d.R[2](0, 1) = t5;
   d.R[2](0, 2) = 0.0;
-  d.p[2](0) = t10;
-  d.R[2](1, 0) = t8;
-  d.R[2](1, 1) = -t9;
+  d.p[2](0) = t6;
+  d.R[2](1, 0) = t5;
+  d.R[2](1, 1) = -t4;
   d.R[2](1, 2) = 0.0;
-  d.p[2](1) = t11;
+  d.p[2](1) = t7;
   d.R[2](2, 0) = 0.0;
   d.R[2](2, 1) = 0.0;
   d.R[2](2, 2) = -1.0;
-  d.p[2](2) = -t12;
-  d.R[3](0, 0) = t13;
-  d.R[3](0, 1) = t14;
+  d.p[2](2) = -t8;
+  d.R[3](0, 0) = t9;
+  d.R[3](0, 1) = t10;
   d.R[3](0, 2) = 0.0;
-  d.p[3](0) = t10;
-  d.R[3](1, 0) = t15;
-  d.R[3](1, 1) = -t16;
+  d.p[3](0) = t6;
+  d.R[3](1, 0) = t10;
+  d.R[3](1, 1) = -t9;
   d.R[3](1, 2) = 0.0;
-  d.p[3](1) = t11;
+  d.p[3](1) = t7;
   d.R[3](2, 0) = 0.0;
   d.R[3](2, 1) = 0.0;
   d.R[3](2, 2) = -1.0;
-  d.p[3](2) = -t12;
-  d.R[4](0, 0) = t13;
-  d.R[4](0, 1) = t14;
+  d.p[3](2) = -t8;
+  d.R[4](0, 0) = t9;
+  d.R[4](0, 1) = t10;
   d.R[4](0, 2) = 0.0;
-  d.p[4](0) = t10;
-  d.R[4](1, 0) = t15;
-  d.R[4](1, 1) = -t16;
+  d.p[4](0) = t6;
+  d.R[4](1, 0) = t10;
+  d.R[4](1, 1) = -t9;
   d.R[4](1, 2) = 0.0;
-  d.p[4](1) = t11;
+  d.p[4](1) = t7;
   d.R[4](2, 0) = 0.0;
   d.R[4](2, 1) = 0.0;
   d.R[4](2, 2) = -1.0;
-  d.p[4](2) = -t17;
+  d.p[4](2) = -t11;
 }
 
 ORC_ROBOT_FN void robot_SCARA_RRPR::jacobian(const Data& d, Jac& J) noexcept {

@@ -8,7 +8,9 @@ CXX ?= g++
 CXXFLAGS ?= -O2 -Wall -Wextra -Werror
 LDFLAGS ?=
 EIGEN_INC ?= /usr/include/eigen3
-ORC_FLAGS = -std=c++17 -I. -isystem $(EIGEN_INC)
+# -ffp-contract=off: a * b + c is never fused into an FMA where the target has one (aarch64,
+# -march=haswell), so that a trace rounds the same on every machine (docs/portability.md)
+ORC_FLAGS = -std=c++17 -ffp-contract=off -I. -isystem $(EIGEN_INC)
 TARGET ?= task
 ifdef ORC_PRE
 PRE_FLAGS = -I"$(ORC_PRE)" -DORC_PRECOMPILED -include "$(ORC_PRE)/orc_pre.hpp" -Winvalid-pch -Wno-error=invalid-pch
