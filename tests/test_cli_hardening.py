@@ -109,3 +109,71 @@ def test_plot_refuses_a_summary_of_another_trace(tmp_path: Path) -> None:
     (columns / "trace.json").write_text(json.dumps({"columns": [{"name": "t", "unit": "s"}, {"name": "q1", "unit": "m"}]}))
     r = _plot(str(columns), "-o", str(tmp_path / "no2"))
     assert r.returncode == 1 and "describes other columns than" in r.stderr and "Traceback" not in r.stderr
+
+
+@pytest.fixture(scope="module")
+def contexts() -> dict[str, object]:
+    """The task contexts of tests/specs/faults.rt (revolute joints) and of the SCARA example
+    (joint 3 prismatic): compiled, not built."""
+    from orc import compile_file
+
+    cwd = os.getcwd()
+    os.chdir(ROOT)
+    try:
+        return {"faults": compile_file(FAULTS).context, "scara": compile_file("specs/examples/scara_joint_move.rt").context}
+    finally:
+        os.chdir(cwd)
+
+
+@pytest.mark.parametrize("spec, text, col, message", [
+    ("faults", "torque_pulse:3:50N@1s..1.1s", 16, "joint 3 is revolute: its pulse is a torque in N*m"),
+    ("scara", "torque_pulse:3:50Nm@0.5s..0.6s", 16, "joint 3 is prismatic: its pulse is a force in N (50N)"),
+    ("faults", "nan:TF.e@100s", 10, "the run's last instant is t = 5 s"),
+    ("faults", "sensor_dropout:q@5.001s..6s", 18, "the run's last instant is t = 5 s"),
+], ids=["force-on-revolute", "torque-on-prismatic", "nan-after-the-end", "dropout-after-the-end"])
+def test_an_injection_that_cannot_take_effect_is_refused(contexts, spec: str, text: str, col: int, message: str) -> None:
+    """Each was accepted, ran, and changed nothing (exit 0)."""
+    from orc.diagnostics import DiagnosticSink
+    from orc.sim.inject import parse_injection
+
+    sink = DiagnosticSink()
+    assert parse_injection(text, contexts[spec], sink, {}) is None  # type: ignore[arg-type]
+    (d,) = sink.items
+    assert d.span.col == col and message in d.message, d.message
+
+
+def test_the_units_and_instants_that_take_effect_are_accepted(contexts) -> None:
+    from orc.diagnostics import DiagnosticSink
+    from orc.sim.inject import parse_injection
+
+    for spec, text in (("faults", "torque_pulse:3:50 N*m@1s..1.1s"), ("scara", "torque_pulse:3:5N@0.5s..0.6s"),
+                       ("scara", "torque_pulse:2:5Nm@0.5s..0.6s"), ("faults", "nan:TF.e@5s")):
+        sink = DiagnosticSink()
+        assert parse_injection(text, contexts[spec], sink, {}) is not None, (text, sink.items)  # type: ignore[arg-type]
+    sink = DiagnosticSink()  # orc sweep --t-max 1: the last instant is 1 s
+    assert parse_injection("nan:TF.e@1.5s", contexts["faults"], sink, {}, end_us=1_000_000) is None  # type: ignore[arg-type]
+    assert "t = 1 s (orc sweep's --t-max" in sink.items[0].message
+
+
+@pytest.mark.parametrize("text", ["spark:TF.e@1s", "nan:TF.e", "nan:TF.e@1 h", "torque_pulse:x:5Nm@1s..2s",
+                                  "torque_pulse:3:5kg@1s..2s", "torque_pulse:3:5Nm@1s", "nan:TF.e@٣s"])
+def test_a_malformed_injection_is_a_usage_error_before_compiling(text: str) -> None:
+    """Exit 2 (was 1), said before the spec is even read: the spec here does not exist."""
+    r = subprocess.run([sys.executable, "-m", "orc", "run", "specs/no_such.rt", "--inject", text], cwd=ROOT,
+                       env=ENV, capture_output=True, text=True, timeout=300)
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.startswith("--inject:1:") and "no_such" not in r.stderr and "Traceback" not in r.stderr
+
+
+def test_a_nan_before_the_task_is_active_fails_the_run(tmp_path: Path) -> None:
+    """`nan:TF.e@0s`: TF's one release at 0 s is NaN, which keeps PREC's init_ok from holding
+    until TF's next release: the task is active from 0.01 s, the NaN never reaches it. The run
+    ends well, but the fault asked for never happened: exit 1 with the reason (was: 0)."""
+    r = subprocess.run([sys.executable, "-m", "orc", "run", FAULTS, "--quiet", "-o", str(tmp_path / "run"),
+                        "--inject", "nan:TF.e@0s"], cwd=ROOT, env=ENV, capture_output=True, text=True, timeout=600)
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert summary["end_reason"] == "good_end" and summary["preconditions"]["init_ok"] == pytest.approx(0.01)
+    assert r.returncode == 1
+    assert r.stderr.strip() == ("orc: error: --inject 'nan:TF.e@0s' changed nothing: it acted only before the task "
+                                "was active (its preconditions all held at t = 0.010 s); give an instant within "
+                                "the active run")

@@ -280,3 +280,79 @@ def test_a_killed_studys_temporaries_go_with_the_next_study_and_nothing_else(tmp
     assert again.returncode == 0, again.stderr
     assert not left.exists()
     assert _snapshot(temp) == before
+
+
+# ---------------------------------------------------------------- the property: random user trees
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+LOOK_ALIKES = ["x.tmp-1", "front", "grammar", "jinja", "abcdef12", "abcdef12.lock", "trace.json.tmp-99",
+               "summary.json.tmp-1", "0123456789abcdef0123", ".orc-tmp-0011", ".orc", "orc", "orc.toml.tmp-7",
+               "manifest.json", "notes é\tx", "-rf", "a\nb"]
+NAMES = st.one_of(st.sampled_from(LOOK_ALIKES), st.text("abcdefxyz.-_0123456789", min_size=1, max_size=12))
+NODE = st.tuples(st.sampled_from(["file", "dir", "link", "dangling"]), NAMES, st.binary(max_size=40))
+COUNTS = {"trees": 0, "commands": 0, "files": 0}
+
+
+def _plant(folder: Path, nodes: list[tuple[str, str, bytes]], outside: Path) -> None:
+    """The user's tree: files, folders, links into `outside` (a folder of the user's too)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    for i, (kind, name, data) in enumerate(nodes):
+        p = folder / name
+        if p.name in (".", "..") or os.path.lexists(p):
+            continue
+        if kind == "file":
+            p.write_bytes(data)
+        elif kind == "dir":
+            p.mkdir()
+            (p / f"in{i}").write_bytes(data)
+        elif kind == "link":
+            (outside / f"t{i}").write_bytes(data)
+            p.symlink_to(outside / f"t{i}")
+        else:
+            p.symlink_to(outside / f"missing{i}")
+
+
+@settings(max_examples=int(os.environ.get("ORC_USER_TREES", "12")), deadline=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(st.lists(NODE, max_size=8), st.lists(NODE, max_size=6))
+def test_every_user_file_survives_orc_s_commands(tmp_path_factory: pytest.TempPathFactory,
+                                                 top: list[tuple[str, str, bytes]],
+                                                 inner: list[tuple[str, str, bytes]]) -> None:
+    """Around and in every folder orc writes (the project, -o folders, the cache): after orc
+    init, compile -o, run -o and cache clean, each of the user's entries is there, byte for byte
+    (links as links, to the same target); orc may refuse (exit 1), never take."""
+    base = tmp_path_factory.mktemp("tree")
+    project, outside = base / "project", base / "outside"
+    outside.mkdir()
+    (project / "specs").mkdir(parents=True)
+    (project / "specs" / SPEC.name).write_text(SPEC.read_text())
+    for folder in (project, project / "gen", project / "run", project / "cache"):
+        _plant(folder, top if folder == project else inner, outside)
+    before = {f: _snapshot(f) for f in (project, outside)}
+    commands = [["init", str(project)], ["compile", SPEC.name, "-o", str(project / "gen")],
+                ["run", SPEC.name, "-o", str(project / "run"), "--quiet"], ["cache", "clean"]]
+    cwd, env = os.getcwd(), os.environ.get("ORC_CACHE_DIR")
+    try:
+        os.chdir(project / "specs")
+        for argv in commands:
+            if argv[0] == "cache":
+                os.environ["ORC_CACHE_DIR"] = str(project / "cache")
+            assert main(argv) in (0, 1), argv
+    finally:
+        os.chdir(cwd)
+        os.environ.pop("ORC_CACHE_DIR", None) if env is None else os.environ.update(ORC_CACHE_DIR=env)
+    for folder, was in before.items():
+        now = _snapshot(folder)
+        lost = {k: v for k, v in was.items() if now.get(k) != v}
+        assert not lost, f"user entries changed or gone: {sorted(lost)[:5]}"
+        COUNTS["files"] += len(was)
+    COUNTS["trees"] += 1
+    COUNTS["commands"] += len(commands)
+
+
+def test_zz_user_tree_counts() -> None:
+    """The counts of the property test above (run after it in this file), for docs/reliability.md."""
+    if COUNTS["trees"]:
+        print(f"\nuser-file property: {COUNTS['trees']} trees, {COUNTS['commands']} commands, "
+              f"{COUNTS['files']} user entries checked")

@@ -42,14 +42,14 @@ def _checksum(payload: Any) -> str:
 @functools.cache
 def _usable(where: Path) -> bool:
     """Whether orc may write in `where`: front/ (orc's own) or a folder below it, made here."""
-    from ..sim.cache import front_folder
+    from ..sim.cache import cache_folder
 
     front = folder()
     try:
         rel = where.relative_to(front)
     except ValueError:
         return False
-    if front_folder("front") != front:
+    if cache_folder(front) is None:
         return False
     try:
         if rel.parts:

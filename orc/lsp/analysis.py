@@ -2,7 +2,7 @@
 same project-root rule, the open documents read instead of their files."""
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 from ..diagnostics import Diagnostic, DiagnosticSink, Severity
@@ -20,15 +20,25 @@ class Analysis:
     index: Index | None = None  # None when the spec does not parse
 
 
-def analyse(path: str, unsaved: Mapping[str, str], root: str | None = None) -> Analysis:
+class Cancelled(Exception):
+    """The text being checked was replaced: the check stopped between two stages."""
+
+
+def analyse(path: str, unsaved: Mapping[str, str], root: str | None = None,
+            cancelled: Callable[[], bool] = lambda: False) -> Analysis:
     """Check `path` as `orc check PATH` would (`root`: its `--root`); `unsaved` maps the real path
-    of each open document to its text. Diagnostics are grouped by the file they point into."""
+    of each open document to its text. Diagnostics are grouped by the file they point into.
+    `cancelled` is asked between the stages (raising Cancelled)."""
     use = quiet_settings(path, root)  # orc.toml's robot libraries, as `orc check` reads them
     program, sources, diagnostics = check_file(path, (), use.root, unsaved=unsaved, robots=use.robots)
+    if cancelled():
+        raise Cancelled
     out = Analysis(sources=sources)
     for d in diagnostics:
         out.diagnostics.setdefault(d.span.path, []).append(d)
     loaded = load(path, DiagnosticSink(), use.root, unsaved, use.robots)  # the files that parse lead to names
     checked = program if not any(d.severity is Severity.ERROR for d in diagnostics) else None
+    if cancelled():
+        raise Cancelled
     out.index = build_index(loaded.files, checked) if loaded.files else None
     return out

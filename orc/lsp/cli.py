@@ -5,7 +5,8 @@ import argparse
 
 
 def cmd_lsp(args: argparse.Namespace) -> int:
-    from .server import make_server  # pygls loads here: no other command pays for it
+    from .rpc import serve  # pygls loads here: no other command pays for it
+    from .server import make_server
 
-    make_server().start_io()
-    return 0
+    server = make_server()
+    return serve(server, server.checks.stop)

@@ -4,12 +4,16 @@ the encoding it negotiated (UTF-16 by default) from 0; pygls's position codec co
 
 The folder the editor opens is taken as the current directory, so diagnostics are those of
 `orc check FILE` run from that folder (the project-root rule of orc/loader.py, paths relative
-to it in messages).
+to it in messages). Checks run in the background, debounced (checks.py); the messages are read
+and answered by rpc.py.
 """
 from __future__ import annotations
 
 import os
+import threading
+import time
 from dataclasses import dataclass, field
+from typing import Any
 
 from lsprotocol import types as lsp
 from pygls import uris
@@ -18,11 +22,14 @@ from pygls.workspace.position_codec import ServerTextPosition, ServerTextRange
 
 from .. import __version__
 from ..diagnostics import Diagnostic, Severity
-from ..loader import LIBRARY_PREFIX, LibraryError, library_file
+from ..files import ReadError, read_text_file
+from ..loader import LIBRARY_PREFIX, MAX_FILE_BYTES, LibraryError, library_file
 from ..source import SourceFile, Span
-from .analysis import Analysis, analyse
+from .analysis import Analysis, Cancelled, analyse
+from .checks import Scheduler, Work
 from .complete import complete
 from .index import Index, Symbol
+from .rpc import log
 
 _SEVERITY = {Severity.ERROR: lsp.DiagnosticSeverity.Error,
              Severity.WARNING: lsp.DiagnosticSeverity.Warning,
@@ -43,6 +50,8 @@ class OrcServer(LanguageServer):
     def __init__(self) -> None:
         super().__init__("orc", __version__)
         self.state = _State()
+        self.checks = Scheduler(lambda uri: _prepare(self, uri), lambda uri, out: _finish(self, uri, out),
+                                lambda uri: _readers(self, uri))
 
 
 def real_path(span_path: str) -> str:
@@ -83,17 +92,20 @@ def _diagnostic(ls: LanguageServer, d: Diagnostic, sources: dict[str, SourceFile
                           source="orc", related_information=related or None)
 
 
-def _publish(ls: OrcServer, doc_uri: str, result: Analysis) -> None:
-    """Each file's diagnostics to its uri; a file's list joins what every open document's check
-    found in it, and a target this check no longer reaches is cleared of what it put there."""
+def _publish(ls: OrcServer, doc_uri: str, result: Analysis, versions: dict[str, int | None]) -> None:
+    """Each file's diagnostics to its uri, with the version of the text checked; a file's list
+    joins what every open document's check found in it, and a target this check no longer
+    reaches is cleared of what it put there. The checked document's own list comes last: when
+    it is in, so is the rest of its check."""
     fresh = {_uri(path): [_diagnostic(ls, d, result.sources) for d in items]
              for path, items in result.diagnostics.items()}
     fresh.setdefault(doc_uri, [])
     targets = set(fresh) | {t for t, by in ls.state.published.items() if doc_uri in by}
-    for target in sorted(targets):
+    for target in sorted(targets, key=lambda t: (t == doc_uri, t)):
         by = ls.state.published.setdefault(target, {})
         by[doc_uri] = fresh.get(target, [])
-        ls.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(target, _joined(by)))
+        ls.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(
+            target, _joined(by), version=versions.get(target)))
 
 
 def _joined(by: dict[str, list[lsp.Diagnostic]]) -> list[lsp.Diagnostic]:
@@ -118,27 +130,57 @@ def _unsaved(ls: LanguageServer) -> dict[str, str]:
     return out
 
 
-def check_document(ls: OrcServer, uri: str) -> None:
+def _versions(ls: LanguageServer) -> dict[str, int | None]:
+    return {uri: doc.version for uri, doc in ls.workspace.text_documents.items()}
+
+
+def _prepare(ls: OrcServer, uri: str) -> Work | None:
+    """On the event loop: the texts as they are now; the work, run on the checks' thread."""
     path = _doc_path(uri)
-    if path is None:
-        return
-    result = analyse(path, _unsaved(ls))
+    if path is None or uri not in ls.workspace.text_documents:
+        return None
+    unsaved, versions = _unsaved(ls), _versions(ls)
+
+    def work(cancel: threading.Event) -> tuple[Analysis, dict[str, int | None], float] | None:
+        start = time.monotonic()
+        try:
+            result = analyse(path, unsaved, cancelled=cancel.is_set)
+        except Cancelled:
+            return None
+        return result, versions, time.monotonic() - start
+    return work
+
+
+def _finish(ls: OrcServer, uri: str, outcome: Any) -> None:
+    """On the event loop: a check's result is published unless a text it read has changed."""
+    path = _doc_path(uri)
+    if isinstance(outcome, BaseException):
+        return log(f"the check of {path} failed: {type(outcome).__name__}: {outcome}")
+    if outcome is None:
+        return log(f"the check of {path} stopped: a newer text came")
+    result, versions, seconds = outcome
+    now = _versions(ls)
+    read = {_uri(p) for p in result.sources} | {uri}
+    if any(versions.get(u) != now.get(u) for u in read):
+        if uri in now:
+            ls.checks.due.setdefault(uri, None)  # checked again, with the new text
+        return log(f"the check of {path} (version {versions.get(uri)}) dropped: a newer text came")
+    log(f"checked {path} (version {versions.get(uri)}) in {seconds:.2f} s")
     if result.index is not None and path in result.index.modules:
         ls.state.indexes[uri] = result.index
     ls.state.reads[uri] = {real_path(p) for p in result.sources}
-    _publish(ls, uri, result)
+    _publish(ls, uri, result, versions)
 
 
-def check_with_dependents(ls: OrcServer, uri: str) -> None:
-    """Check `uri`, then every other open document whose last check read it (a spec that
-    `use`s the template being edited)."""
-    check_document(ls, uri)
+def _readers(ls: OrcServer, uri: str) -> set[str]:
+    """The other open documents whose last check read uri (a spec that `use`s the template
+    being edited)."""
     changed = uris.to_fs_path(uri)
     if changed is None:
-        return
-    for other, read in list(ls.state.reads.items()):
-        if other != uri and os.path.realpath(changed) in read and other in ls.workspace.text_documents:
-            check_document(ls, other)
+        return set()
+    real = os.path.realpath(changed)
+    return {other for other, read in ls.state.reads.items()
+            if other != uri and real in read and other in ls.workspace.text_documents}
 
 
 def forget_document(ls: OrcServer, uri: str) -> None:
@@ -151,22 +193,22 @@ def forget_document(ls: OrcServer, uri: str) -> None:
 
 
 def _symbol_at(ls: OrcServer, uri: str, pos: lsp.Position) -> Symbol | None:
-    index, path = ls.state.indexes.get(uri), _doc_path(uri)
-    if index is None or path is None:
+    index, path, doc = ls.state.indexes.get(uri), _doc_path(uri), ls.workspace.text_documents.get(uri)
+    if index is None or path is None or doc is None:
         return None
-    at = ls.workspace.get_text_document(uri).position_from_client_units(pos)
+    at = doc.position_from_client_units(pos)
     return index.at(path, at.line + 1, at.character + 1)
 
 
 def _text_of(ls: LanguageServer, real: str) -> str:
-    """An open document's buffer, else the file."""
+    """An open document's buffer, else the file (a regular file within orc's bound: pygls's
+    own reader would read a path that became a pipe or /dev/zero without end)."""
     doc = ls.workspace.text_documents.get(uris.from_fs_path(real) or "")
     if doc is not None:
         return doc.source
     try:
-        with open(real, encoding="utf-8") as f:
-            return f.read()
-    except (OSError, UnicodeDecodeError):
+        return read_text_file(real, MAX_FILE_BYTES)
+    except ReadError:
         return ""
 
 
@@ -185,26 +227,27 @@ def make_server() -> OrcServer:
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_OPEN)
     def did_open(ls: OrcServer, params: lsp.DidOpenTextDocumentParams) -> None:
-        check_with_dependents(ls, params.text_document.uri)
+        ls.checks.touch(params.text_document.uri)
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_CLOSE)
     def did_close(ls: OrcServer, params: lsp.DidCloseTextDocumentParams) -> None:
+        ls.checks.forget(params.text_document.uri)
         forget_document(ls, params.text_document.uri)
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_CHANGE)
     def did_change(ls: OrcServer, params: lsp.DidChangeTextDocumentParams) -> None:
-        check_with_dependents(ls, params.text_document.uri)
+        ls.checks.touch(params.text_document.uri)
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_SAVE)
     def did_save(ls: OrcServer, params: lsp.DidSaveTextDocumentParams) -> None:
-        check_document(ls, params.text_document.uri)
+        ls.checks.touch(params.text_document.uri)
 
     @server.feature(lsp.TEXT_DOCUMENT_HOVER)
     def hover(ls: OrcServer, params: lsp.HoverParams) -> lsp.Hover | None:
         symbol = _symbol_at(ls, params.text_document.uri, params.position)
-        if symbol is None:
+        doc = ls.workspace.text_documents.get(params.text_document.uri)
+        if symbol is None or doc is None:
             return None
-        doc = ls.workspace.get_text_document(params.text_document.uri)
         rng = _range(ls, symbol.span, {symbol.span.path: SourceFile(symbol.span.path, doc.source)})
         return lsp.Hover(lsp.MarkupContent(lsp.MarkupKind.Markdown, symbol.hover), rng)
 
@@ -218,7 +261,9 @@ def make_server() -> OrcServer:
     @server.feature(lsp.TEXT_DOCUMENT_COMPLETION, lsp.CompletionOptions(trigger_characters=[".", ":"]))
     def completion(ls: OrcServer, params: lsp.CompletionParams) -> lsp.CompletionList:
         uri = params.text_document.uri
-        doc = ls.workspace.get_text_document(uri)
+        doc = ls.workspace.text_documents.get(uri)  # a document not open: pygls would read its file
+        if doc is None:
+            return lsp.CompletionList(is_incomplete=False, items=[])
         before = doc.source[:doc.offset_at_position(params.position)]
         index, path = ls.state.indexes.get(uri), _doc_path(uri)
         modules = index.modules.get(path, {}) if index is not None and path is not None else {}

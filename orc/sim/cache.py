@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import fcntl
 import json
 import os
 import shutil
@@ -36,6 +35,7 @@ from pathlib import Path
 from .. import files as files_mod
 from .. import terminal
 from ..digest import content_hash
+from . import lock as lock_mod
 from .cache_root import CacheError, cache_root
 from .commit import sha256_file
 
@@ -111,29 +111,28 @@ def entry_lock(root: Path, key: str) -> Iterator[None]:
     """Held while one process checks and builds the entry `key`: a second process building the
     same code (parallel test workers, two terminals) waits, then reuses the first one's build
     instead of compiling it again. The lock is advisory (flock) and dies with its process; its
-    file holds LOCK_MARK (orc's, for `orc cache clean`) and is never opened through a link."""
+    file holds LOCK_MARK (orc's, for `orc cache clean`), then its holder while held, and is
+    never opened through a link. The wait is bounded and names the holder (orc/sim/lock.py)."""
     prepare_root(root)
-    fd = os.open(root / f"{key}.lock", os.O_RDWR | os.O_CREAT | files_mod.NOFOLLOW, 0o666)
-    with os.fdopen(fd, "r+b") as handle:
-        fcntl.flock(handle, fcntl.LOCK_EX)
-        try:
-            if os.fstat(fd).st_size == 0:
-                handle.write(LOCK_MARK)
-                handle.flush()
-            yield
-        finally:
-            fcntl.flock(handle, fcntl.LOCK_UN)
+    with lock_mod.held(root / f"{key}.lock", LOCK_MARK, "the build lock"):
+        yield
 
 
 def prepare_root(root: Path) -> None:
     """Make the cache folder when missing, then marked as orc's own (ROOT_MARK), as is the
-    default folder (~/.cache/orc); a user's folder given as ORC_CACHE_DIR is left unmarked."""
-    made = False
-    if not root.is_dir():
+    default folder (~/.cache/orc); a user's folder given as ORC_CACHE_DIR is left unmarked.
+    Tried without a stat (mkdir, then an exclusive create): the front end's recording of its
+    reads (orc/front/record.py) must not see a cache folder missing, then there."""
+    try:
+        os.mkdir(root)
+        made = True
+    except FileExistsError:
+        made = False
+    except FileNotFoundError:
         root.mkdir(parents=True, exist_ok=True)
         made = True
-    if (made or not os.environ.get("ORC_CACHE_DIR")) and not (root / ROOT_MARK).exists():
-        with contextlib.suppress(OSError):
+    if made or not os.environ.get("ORC_CACHE_DIR"):
+        with contextlib.suppress(FileExistsError):
             files_mod.write_new(root / ROOT_MARK, ROOT_FORMAT)
 
 
@@ -145,15 +144,19 @@ FRONT = ("grammar", "jinja", "front")  # the front end's caches (orc/grammar_cac
 
 
 def front_folder(name: str) -> Path | None:
-    """`<cache>/<name>` (one of FRONT) when orc may keep its files there (orc/files.py
-    own_folder); None: the front end works without that cache."""
-    root = cache_root()
+    """`<cache>/<name>` (one of FRONT) when orc may keep its files there; None: the front end
+    works without that cache."""
+    return cache_folder(cache_root() / name)
+
+
+def cache_folder(path: Path) -> Path | None:
+    """`path`, a folder of a cache folder, when orc may keep its files there (orc/files.py
+    own_folder: made and marked now, marked earlier, or an earlier orc's in a root of orc's)."""
     try:
-        prepare_root(root)
+        prepare_root(path.parent)
     except OSError:
         return None
-    path = root / name
-    return path if files_mod.own_folder(path, legacy=is_marked_root(root)) else None
+    return path if files_mod.own_folder(path, legacy=is_marked_root(path.parent)) else None
 
 
 def is_entry(p: Path) -> bool:
@@ -173,8 +176,10 @@ def is_entry(p: Path) -> bool:
 def _is_lock(p: Path, legacy: bool) -> bool:
     if not p.name.endswith(".lock"):
         return False
-    data = files_mod.read_nofollow(p, 64)
-    return data == LOCK_MARK or (legacy and data == b"" and all(c in "0123456789abcdef" for c in p.stem))
+    data = files_mod.read_nofollow(p, 4096)  # LOCK_MARK, then its holder's record while held
+    if data is not None and data.startswith(LOCK_MARK):
+        return True
+    return legacy and data == b"" and all(c in "0123456789abcdef" for c in p.stem)
 
 
 def _sorted_root(root: Path) -> tuple[list[Path], list[Path], list[Path]]:

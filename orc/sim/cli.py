@@ -42,10 +42,26 @@ def _realtime_problem(args: argparse.Namespace) -> str | None:
     return f"{given[0]} is an option of the real-time target: give --realtime with it" if given else None
 
 
+def inject_usage(texts: list[str] | None) -> int:
+    """2 after printing the diagnostics of `--inject` texts malformed on their own (a usage
+    error, found before the spec is compiled), else 0."""
+    from ..diagnostics import DiagnosticSink
+    from ..pipeline import print_diagnostics
+    from .inject import usage_errors
+
+    sink, sources = DiagnosticSink(), {}  # type: ignore[var-annotated]
+    if texts and usage_errors(list(texts), sink, sources):
+        print_diagnostics(sink.items, sources)
+        return 2
+    return 0
+
+
 def cmd_run(args: argparse.Namespace) -> int:
     problem = _seed_problem(args) or _realtime_problem(args)
     if problem:
         return error(problem)
+    if inject_usage(getattr(args, "inject", None)):
+        return 2
     if getattr(args, "realtime", False):  # the real-time target (orc/sim/realtime.py)
         from .realtime import cmd_run_realtime
 
@@ -91,7 +107,20 @@ def cmd_run(args: argparse.Namespace) -> int:
     code = exit_code(summary, fail_on, plan.t1, plan.defaults)
     if code:
         print(f"orc: the run failed (exit {code}): {end_line(summary)}", file=sys.stderr)
-    return code
+    return code or _idle_injections(args, plan, summary)
+
+
+def _idle_injections(args: argparse.Namespace, plan: Any, summary: dict[str, Any]) -> int:
+    """1 after naming each --inject that changed nothing (a run that looked fault-free only
+    because its fault came too early or too late), else 0."""
+    if not getattr(args, "inject", None) or plan.compilation is None:
+        return 0
+    from .inject import without_effect
+
+    idle = without_effect(list(args.inject), plan.compilation.context, summary)
+    for line in idle:
+        error(line)
+    return 1 if idle else 0
 
 
 def _report(args: argparse.Namespace, summary: dict[str, Any], joints: Any, out: Path) -> None:

@@ -6,7 +6,7 @@
                                       prismatic joint) in [1.0 s, 1.1 s), before the saturation
     sensor_dropout:q@1.5s..1.6s       the plant's output port q reads zero in [1.5 s, 1.6 s)
 
-Times take us, ms or s; amounts N*m (also `Nm`) or N. `--inject` may be given up to
+Times take us, ms or s; amounts N*m (also `Nm`) on a revolute joint, N on a prismatic one. `--inject` may be given up to
 MAX_INJECTIONS times (any mix, overlapping windows allowed): each fault acts on its own. Two on
 the same target are refused where one would hide or double the other (two NaN or two dropouts
 of one port at once, a NaN and a dropout of one port at once, two pulses on one joint at once).
@@ -15,11 +15,20 @@ several `--inject[2]:1:5: ...`); the simulator receives only numbers (`nan:PORT:
 ports numbered by orc/codegen/faults.py's port table; one `--inject` each, at most
 `orc::kMaxInjections` of templates/runtime/orc/faults.hpp, fixed-size storage), never text
 from the spec or the command line.
+
+An injection that cannot take effect is refused: a force on a revolute joint (a torque on a
+prismatic one), an instant after the run's last (its time limit, or `orc sweep --t-max`), an
+interval without an instant where it acts. What the text alone shows wrong (an unknown kind, no
+instant, a malformed instant or amount) is a usage error (`usage_errors`, exit 2, before the
+spec is compiled); what needs the task (a port, a joint, a unit, the run's end) is exit 1. After a
+run, `without_effect` names those that came only before the task was active or after its end
+(a NaN that kept a precondition from holding: the task started after it).
 """
 from __future__ import annotations
 
 import re
 from dataclasses import dataclass
+from typing import Any
 
 from ..codegen.model import TaskContext
 from ..diagnostics import DiagnosticSink
@@ -59,17 +68,18 @@ def _span(col: int, end: int, src: SourceFile) -> Span:
 
 
 def parse_injections(texts: list[str], ctx: TaskContext, sink: DiagnosticSink,
-                     sources: dict[str, SourceFile]) -> list[Injection] | None:
+                     sources: dict[str, SourceFile], end_us: int | None = None) -> list[Injection] | None:
     """Every injection `texts` ask for (one `--inject` each), or None after diagnostics: each
-    text's own, then the pairs on one target that make no sense together."""
-    names = [SOURCE] if len(texts) == 1 else [f"{SOURCE}[{k + 1}]" for k in range(len(texts))]
+    text's own, then the pairs on one target that make no sense together. `end_us`: the run's
+    last instant (default: the task's time limit)."""
+    names = _names(texts)
     if len(texts) > MAX_INJECTIONS:  # the simulator holds MAX_INJECTIONS (fixed-size storage)
         extra = names[MAX_INJECTIONS]
         sources[extra] = SourceFile(extra, texts[MAX_INJECTIONS])
         sink.error(_span(0, len(texts[MAX_INJECTIONS]), sources[extra]),
                    f"at most {MAX_INJECTIONS} --inject per run (here {len(texts)})")
         return None
-    parsed = [parse_injection(t, ctx, sink, sources, n) for t, n in zip(texts, names)]
+    parsed = [parse_injection(t, ctx, sink, sources, n, end_us) for t, n in zip(texts, names)]
     done = [i for i in parsed if i is not None]
     if len(done) < len(parsed):
         return None
@@ -97,39 +107,106 @@ def _clash(a: Injection, b: Injection) -> str | None:
             "give them disjoint intervals")
 
 
-def parse_injection(text: str, ctx: TaskContext, sink: DiagnosticSink,
-                    sources: dict[str, SourceFile], source: str = SOURCE) -> Injection | None:
-    """The injection `text` asks for in the task of `ctx`, or None after diagnostics (pointing
-    into the text, as the file `source`)."""
+def _names(texts: list[str]) -> list[str]:
+    return [SOURCE] if len(texts) == 1 else [f"{SOURCE}[{k + 1}]" for k in range(len(texts))]
+
+
+@dataclass(frozen=True)
+class _Form:
+    """An injection's text as written, checked without the task: its kind, the target's text,
+    the instants (us, to = -1: one release) and a pulse's amount."""
+
+    kind: str
+    target: str
+    target_col: int
+    times: tuple[int, int]
+    when_col: int
+    amount: float = 0.0
+    unit: str = ""  # the amount's unit as written: N*m, Nm or N
+
+
+def usage_errors(texts: list[str], sink: DiagnosticSink, sources: dict[str, SourceFile]) -> bool:
+    """Whether any text is malformed on its own (diagnostics in `sink`): checked before the
+    spec is compiled, a usage error (exit 2)."""
+    for text, name in zip(texts[:MAX_INJECTIONS], _names(texts)):
+        _form(text, sink, sources, name)
+    return sink.has_errors
+
+
+def _form(text: str, sink: DiagnosticSink, sources: dict[str, SourceFile], source: str) -> _Form | None:
     src = sources[source] = SourceFile(source, text)
     what, at, when = text.partition("@")
     kind, _, rest = what.partition(":")
     if kind not in KINDS:
         sink.error(_span(0, len(kind), src), f"unknown fault '{kind}', expected one of {', '.join(KINDS)} "
-                                        "(KIND:TARGET@WHEN, e.g. nan:TF.e@1.2s)")
+                                             "(KIND:TARGET@WHEN, e.g. nan:TF.e@1.2s)")
         return None
     if not at:
         sink.error(_span(0, len(text), src), f"'{kind}' needs an instant: {kind}:...@1.2s or @1.0s..1.1s")
         return None
     times = _when(when, len(what) + 1, sink, src)
     head = len(kind) + 1
-    if kind == "torque_pulse":
-        target = _pulse(rest, head, ctx, sink, src)
-    else:
-        target = _port(rest, head, kind, ctx, sink, src)
-    if times is None or target is None:
+    amount = _amount(rest, head, sink, src) if kind == "torque_pulse" else (rest, 0.0, "")
+    if times is None or amount is None:
         return None
     if kind == "torque_pulse" and times[1] < 0:
         sink.error(_span(len(what) + 1, len(text), src), "a torque pulse lasts an interval: @1.0s..1.1s")
         return None
-    period, offset, who = _acting(kind, target[2], ctx)
-    if times[1] >= 0 and _first_at(times[0], period, offset) >= times[1]:
-        sink.error(_span(len(what) + 1, len(text), src),
-                   f"no instant of the interval is one where {who} (every {period} us from {offset} us): "
-                   "the fault would change nothing; widen it, or give one instant")
+    return _Form(kind, amount[0], head, times, len(what) + 1, amount[1], amount[2])
+
+
+def _amount(text: str, col: int, sink: DiagnosticSink, src: SourceFile) -> tuple[str, float, str] | None:
+    """A pulse's `JOINT:AMOUNT`: (the joint's text, the amount, its unit)."""
+    joint, colon, amount = text.partition(":")
+    if not (joint.isascii() and joint.isdigit()):
+        sink.error(_span(col, col + len(joint), src), f"'{joint}' is not a joint: a joint's number, from 1")
         return None
-    window = (times[0], times[1] if times[1] >= 0 else _first_at(times[0], period, offset) + 1)
-    return Injection(kind, target[0], times[0], times[1], target[1], target[2], source, window)
+    m = _AMOUNT.match(amount) if colon else None
+    if m is None:
+        at = col + len(joint) + 1
+        sink.error(_span(at, at + len(amount), src),
+                   f"'{amount}' is not a torque or a force (50Nm, 50 N*m; 50N for a prismatic joint)")
+        return None
+    value = float(m.group(1)) * _FORCE_UNITS[m.group(2)]
+    if not abs(value) <= 1e9:
+        sink.error(_span(col, col + len(text), src), "the torque is out of range")
+        return None
+    return joint, value, m.group(2)
+
+
+def parse_injection(text: str, ctx: TaskContext, sink: DiagnosticSink, sources: dict[str, SourceFile],
+                    source: str = SOURCE, end_us: int | None = None) -> Injection | None:
+    """The injection `text` asks for in the task of `ctx`, or None after diagnostics (pointing
+    into the text, as the file `source`); `end_us`: the run's last instant (default: the
+    task's time limit)."""
+    form = _form(text, sink, sources, source)
+    if form is None:
+        return None
+    src = sources[source]
+    if form.kind == "torque_pulse":
+        target = _pulse(form, ctx, sink, src)
+    else:
+        target = _port(form.target, form.target_col, form.kind, ctx, sink, src)
+    if target is None:
+        return None
+    times, whole = form.times, _span(form.when_col, len(text), src)
+    period, offset, who = _acting(form.kind, target[2], ctx)
+    first = _first_at(times[0], period, offset)
+    if times[1] >= 0 and first >= times[1]:
+        sink.error(whole, f"no instant of the interval is one where {who} (every {period} us from {offset} us): "
+                          "the fault would change nothing; widen it, or give one instant")
+        return None
+    end = ctx.t_max_us if end_us is None else end_us
+    if first > end:
+        sink.error(whole, f"the run's last instant is t = {end / 1e6:g} s ({_end_why(end_us)}): the fault "
+                          f"at {times[0] / 1e6:g} s would change nothing; give an earlier instant")
+        return None
+    window = (times[0], times[1] if times[1] >= 0 else first + 1)
+    return Injection(form.kind, target[0], times[0], times[1], target[1], target[2], source, window)
+
+
+def _end_why(end_us: int | None) -> str:
+    return "its time limit: the motion and 2 s after it" if end_us is None else "orc sweep's --t-max or the longest point's time limit"
 
 
 def _acting(kind: str, target: str, ctx: TaskContext) -> tuple[int, int, str]:
@@ -154,7 +231,7 @@ def _when(text: str, col: int, sink: DiagnosticSink, src: SourceFile) -> tuple[i
     m = _WHEN.match(text)
     if not m:
         sink.error(_span(col, col + len(text), src), f"'{text}' is not an instant or an interval "
-                                               "(1.2s, 1.0s..1.1s; units us, ms, s)")
+                                                     "(1.2s, 1.0s..1.1s; units us, ms, s)")
         return None
     start = float(m.group(1)) * _TIME_UNITS[m.group(2)]
     end = float(m.group(3)) * _TIME_UNITS[m.group(4)] if m.group(3) else None
@@ -179,20 +256,44 @@ def _port(text: str, col: int, kind: str, ctx: TaskContext, sink: DiagnosticSink
     return index[name], 0.0, name
 
 
-def _pulse(text: str, col: int, ctx: TaskContext, sink: DiagnosticSink, src: SourceFile
-           ) -> tuple[int, float, str] | None:
-    joint, colon, amount = text.partition(":")
+def _pulse(form: _Form, ctx: TaskContext, sink: DiagnosticSink, src: SourceFile) -> tuple[int, float, str] | None:
+    """The joint of a pulse (from 1) and its amount, in the unit of the joint's kind."""
+    joint, col = form.target, form.target_col
     n = int(ctx.robot["nq"])
-    if not (joint.isascii() and joint.isdigit() and 1 <= int(joint) <= n):
+    if not 1 <= int(joint) <= n:
         sink.error(_span(col, col + len(joint), src), f"'{joint}' is not a joint: 1 to {n}")
         return None
-    m = _AMOUNT.match(amount) if colon else None
-    if m is None:
+    unit = next((c.unit for c in ctx.columns if c.name == f"tau{int(joint)}"), "N*m")  # N*m or N (joint_unit)
+    if (form.unit == "N") != (unit == "N"):
+        kind, wanted = ("prismatic", "a force in N (50N)") if unit == "N" else ("revolute", "a torque in N*m (50Nm, 50 N*m)")
         at = col + len(joint) + 1
-        sink.error(_span(at, at + len(amount), src), f"'{amount}' is not a torque (50Nm, 50 N*m; N for a prismatic joint)")
+        sink.error(_span(at, len(src.text.partition("@")[0]), src),
+                   f"joint {int(joint)} is {kind}: its pulse is {wanted}, not {form.unit}")
         return None
-    value = float(m.group(1)) * _FORCE_UNITS[m.group(2)]
-    if not abs(value) <= 1e9:
-        sink.error(_span(col, col + len(text), src), "the torque is out of range")
-        return None
-    return int(joint) - 1, value, f"joint {joint}"
+    return int(joint) - 1, form.amount, f"joint {int(joint)}"
+
+
+def without_effect(texts: list[str], ctx: TaskContext, summary: dict[str, Any]) -> list[str]:
+    """After a run: why each injection of `texts` changed nothing, if it did not: every instant
+    where it acts came after the run's end, or (a NaN, a pulse) before the task was active
+    (its preconditions all held: a NaN at 0 s that kept `init_ok` from holding); [] when the
+    task never started (that run fails on its own: exit 5)."""
+    done = parse_injections(texts, ctx, DiagnosticSink(), {}) or []
+    held = [t for t in (summary.get("preconditions") or {}).values()]
+    t_end = summary.get("t_end")
+    if any(not isinstance(t, (int, float)) for t in [*held, t_end]):
+        return []
+    active_us, end_us = round(max(held, default=0) * 1e6), round(float(t_end) * 1e6)  # type: ignore[arg-type]
+    out = []
+    for text, i in zip(texts, done):
+        period, offset, _ = _acting(i.kind, i.label, ctx)
+        since = 0 if i.kind == "sensor_dropout" else active_us
+        first = _first_at(i.from_us, period, offset)
+        acts = _first_at(max(i.from_us, since), period, offset) if i.to_us >= 0 else first
+        if acts >= since and acts <= end_us and (i.to_us < 0 or acts < i.to_us):
+            continue
+        why = (f"the run ended at t = {end_us / 1e6:.3f} s ({summary.get('end_reason')}) before it"
+               if acts > end_us or since > end_us else
+               f"it acted only before the task was active (its preconditions all held at t = {active_us / 1e6:.3f} s)")
+        out.append(f"{i.source} '{text}' changed nothing: {why}; give an instant within the active run")
+    return out

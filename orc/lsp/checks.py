@@ -1,0 +1,115 @@
+"""Checks in the background, debounced: the latest text wins.
+
+An edit only marks its document (and the open documents whose last check read it) as due;
+once no edit has come for `DEBOUNCE_S`, the due documents are checked one at a time on a worker
+thread, so that hover, definition and completion are answered on the event loop meanwhile. A
+burst of edits thus costs one check of its last text, plus the one running when it began; that
+one is told to stop at its next stage (`cancel`) and its result, of a text already replaced, is
+dropped (`finish` decides, on the event loop).
+"""
+from __future__ import annotations
+
+import asyncio
+import queue
+import threading
+from collections.abc import Callable
+from typing import Any
+
+DEBOUNCE_S = 0.2  # an editor sends a change per keystroke; a pause this long ends a burst
+
+Work = Callable[[threading.Event], Any]  # runs on the worker; the event: stop, the text is stale
+
+
+class Scheduler:
+    def __init__(self, prepare: Callable[[str], Work | None],
+                 finish: Callable[[str, Any], None],
+                 related: Callable[[str], set[str]], delay: float = DEBOUNCE_S) -> None:
+        """`prepare(uri)` (event loop): the work of checking uri's text as it is now, or None;
+        `finish(uri, result)` (event loop): its result; `related(uri)`: the open documents
+        whose last check read uri (a spec that `use`s the template being edited)."""
+        self.prepare, self.finish, self.related, self.delay = prepare, finish, related, delay
+        self.due: dict[str, None] = {}  # ordered: edited documents first, then their readers
+        self.timer: asyncio.TimerHandle | None = None
+        self.quiet = False  # no edit for `delay`: due documents may be checked
+        self.running: tuple[str, threading.Event] | None = None
+        self.stopped = False
+        self.jobs: queue.SimpleQueue[tuple[str, Work, threading.Event]] = queue.SimpleQueue()
+        self.loop: asyncio.AbstractEventLoop | None = None
+        self.thread: threading.Thread | None = None
+        self.checks_run = 0
+
+    def touch(self, uri: str) -> None:
+        """uri's text changed (or opened, or saved)."""
+        if self.stopped:
+            return
+        self.due[uri] = None
+        readers = self.related(uri)
+        for other in readers:
+            self.due.setdefault(other, None)
+        if self.running is not None and self.running[0] in readers | {uri}:
+            self.running[1].set()
+        self._restart_timer()
+
+    def forget(self, uri: str) -> None:
+        self.due.pop(uri, None)
+        if self.running is not None and self.running[0] == uri:
+            self.running[1].set()
+
+    def stop(self) -> None:
+        """shutdown: no check starts again; the running one is told to stop."""
+        self.stopped = True
+        self.due.clear()
+        if self.timer is not None:
+            self.timer.cancel()
+        if self.running is not None:
+            self.running[1].set()
+
+    def _restart_timer(self) -> None:
+        self.loop = self.loop or asyncio.get_running_loop()
+        self.quiet = False
+        if self.timer is not None:
+            self.timer.cancel()
+        self.timer = self.loop.call_later(self.delay, self._on_quiet)
+
+    def _on_quiet(self) -> None:
+        self.timer, self.quiet = None, True
+        self._next()
+
+    def _next(self) -> None:
+        while self.quiet and self.running is None and self.due and not self.stopped:
+            uri = next(iter(self.due))
+            del self.due[uri]
+            work = self.prepare(uri)
+            if work is None:  # closed, or not a file
+                continue
+            cancel = threading.Event()
+            self.running = (uri, cancel)
+            self._worker()
+            self.jobs.put((uri, work, cancel))
+
+    def _worker(self) -> None:
+        if self.thread is None:
+            # a daemon: `exit` does not wait for a check (one may take a minute: orc/esterel's limits)
+            self.thread = threading.Thread(target=self._work, name="orc-lsp-check", daemon=True)
+            self.thread.start()
+
+    def _work(self) -> None:
+        while True:
+            uri, work, cancel = self.jobs.get()
+            try:
+                result: Any = work(cancel)
+            except BaseException as err:  # a fault of the checker's: said, and the next check runs
+                result = err
+            try:
+                assert self.loop is not None
+                self.loop.call_soon_threadsafe(self._done, uri, result)
+            except RuntimeError:  # the loop is closed: the server exited
+                return
+
+    def _done(self, uri: str, result: Any) -> None:
+        self.running = None
+        self.checks_run += 1
+        try:
+            self.finish(uri, result)
+        finally:
+            self._next()

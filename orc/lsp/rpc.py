@@ -1,0 +1,195 @@
+"""`orc lsp`'s message loop, in place of pygls's (pygls/io_.py `run_async`), which leaves
+malformed messages unanswered: a body that is not JSON or whose params do not fit the method is
+logged and dropped (the request never answered), requests after `shutdown` are dropped, and
+`exit` ends with status 0 whether or not `shutdown` came first (its SystemExit is swallowed).
+
+Here every request gets one answer, a result or a JSON-RPC error: the framing is read by
+`framing.Framer`; the envelope, the lifecycle (initialize, shutdown, exit) and the params are
+checked here before a message reaches pygls's protocol, which then runs the handlers.
+"""
+from __future__ import annotations
+
+import asyncio
+import os
+import sys
+import threading
+from collections.abc import Callable
+from typing import Any
+
+from lsprotocol import types as lsp
+from pygls.exceptions import JsonRpcException
+from pygls.io_ import StdoutWriter
+from pygls.lsp.server import LanguageServer
+
+from .framing import NOT_JSON, Frame, Framer
+
+STALL_S = 0.5  # no byte for this long inside a message: resolve it (framing.Framer.stall)
+CHUNK = 64 * 1024
+PARSE_ERROR, INVALID_REQUEST, METHOD_NOT_FOUND, INVALID_PARAMS = -32700, -32600, -32601, -32602
+NOT_INITIALIZED = -32002  # LSP's ServerNotInitialized
+
+
+def log(message: str) -> None:
+    """A line on stderr (an editor shows the server's stderr in its log)."""
+    print(f"orc lsp: {message}", file=sys.stderr, flush=True)
+
+
+def _valid_id(value: Any) -> bool:
+    return isinstance(value, (int, str)) and not isinstance(value, bool)
+
+
+class Session:
+    """One client's conversation: the lifecycle and the checks of each message's envelope."""
+
+    def __init__(self, server: LanguageServer, on_shutdown: Callable[[], None]) -> None:
+        self.server, self.protocol, self.on_shutdown = server, server.protocol, on_shutdown
+        self.initialized = self.shut_down = False
+        self.exit_code: int | None = None  # set by `exit`
+
+    def error(self, msg_id: int | str | None, code: int, message: str) -> None:
+        # a dict, not lsprotocol's ResponseErrorMessage: its converter drops an id of None,
+        # and JSON-RPC wants `"id": null` when the id could not be read
+        self.protocol._send_data({"jsonrpc": "2.0", "id": msg_id, "error": {"code": code, "message": message}})
+
+    def frame(self, frame: Frame) -> None:
+        if frame.value is None:
+            log(frame.defect or "skipped bytes")
+        elif frame.value is NOT_JSON:
+            why = frame.defect or "the body is not JSON"
+            log(f"not a message: {why}")
+            self.error(None, PARSE_ERROR, f"parse error: {why}")
+        elif frame.defect is not None:
+            value = frame.value
+            msg_id = value.get("id") if isinstance(value, dict) else None
+            log(f"a misframed message refused: {frame.defect}")
+            if _valid_id(msg_id) and isinstance(value, dict) and "method" in value:
+                self.error(msg_id, INVALID_REQUEST, f"malformed framing: {frame.defect}")
+        else:
+            self.message(frame.value)
+
+    def message(self, value: Any) -> None:
+        if not isinstance(value, dict):
+            return self.error(None, INVALID_REQUEST, "a message is one JSON object (LSP sends no batches)")
+        has_id, msg_id = "id" in value, value.get("id")
+        if has_id and not _valid_id(msg_id):
+            return self.error(None, INVALID_REQUEST, "a request's id is an integer or a string")
+        answer = msg_id if has_id else None
+        if value.get("jsonrpc") != "2.0":
+            return self._refuse(answer, INVALID_REQUEST, 'not JSON-RPC 2.0 ("jsonrpc": "2.0" missing)')
+        method = value.get("method")
+        if "method" not in value:
+            if has_id and ("result" in value) != ("error" in value):
+                return self._pass(value)  # a response to a request of the server's
+            return self._refuse(answer, INVALID_REQUEST, "neither a request, a notification nor a response")
+        if not isinstance(method, str):
+            return self._refuse(answer, INVALID_REQUEST, "a method is a string")
+        if self._lifecycle(method, answer, has_id):
+            self._dispatch(value, method, answer)
+
+    def _refuse(self, msg_id: int | str | None, code: int, message: str) -> None:
+        """A request is answered with the error; a notification cannot be: logged."""
+        if msg_id is not None:
+            self.error(msg_id, code, message)
+        else:
+            log(f"a notification ignored: {message}")
+
+    def _lifecycle(self, method: str, msg_id: int | str | None, has_id: bool) -> bool:
+        """The LSP's order: initialize first, nothing but exit after shutdown; False when the
+        message was answered (or dropped) here."""
+        if method == lsp.EXIT:
+            self.exit_code = 0 if self.shut_down else 1  # the protocol: 1 without shutdown
+            return False
+        if self.shut_down:
+            self._refuse(msg_id, INVALID_REQUEST, f"{method}: the server has shut down (only exit is accepted)")
+            return False
+        if not self.initialized and method != lsp.INITIALIZE:
+            if has_id:  # notifications before initialize are dropped, as the protocol says
+                self.error(msg_id, NOT_INITIALIZED, f"{method}: the server is not initialized yet")
+            return False
+        if self.initialized and method == lsp.INITIALIZE:
+            self._refuse(msg_id, INVALID_REQUEST, "initialize: already initialized")
+            return False
+        return True
+
+    def _dispatch(self, value: dict[str, Any], method: str, msg_id: int | str | None) -> None:
+        fm = self.protocol.fm
+        if method not in fm.features and method not in fm.builtin_features and method != lsp.CANCEL_REQUEST:
+            if msg_id is not None:
+                self.error(msg_id, METHOD_NOT_FOUND, f"no method {method[:80]!r}")
+            elif not method.startswith("$/"):  # the protocol: $/ notifications may be ignored
+                log(f"a notification of no method {method[:80]!r} ignored")
+            return
+        value.setdefault("params", None)  # pygls's generic message types require the key
+        try:
+            message = self.protocol.structure_message(value)
+        except JsonRpcException as err:
+            cause = str(err.__cause__ or err).splitlines()[0][:200]
+            return self._refuse(msg_id, INVALID_PARAMS, f"invalid params for {method}: {cause}")
+        self._pass(message)
+        if method == lsp.INITIALIZE:
+            self.initialized = True
+        elif method == lsp.SHUTDOWN:
+            self.shut_down = True
+            self.on_shutdown()
+
+    def _pass(self, message: Any) -> None:
+        if isinstance(message, dict):  # a response from the client
+            try:
+                message = self.protocol.structure_message(message)
+            except JsonRpcException:
+                return log("a response of the client's that does not fit its request ignored")
+        self.protocol.handle_message(message)
+        # pygls keeps the future of every notification with a generator handler (didOpen,
+        # didChange, didClose) in _request_futures and never removes it: 10,000 edits, 10,000
+        # futures. A finished future there is never needed again.
+        futures = self.protocol._request_futures
+        for key in [k for k, f in futures.items() if f.done()]:
+            del futures[key]
+
+
+def serve(server: LanguageServer, on_shutdown: Callable[[], None], stdin_fd: int = 0) -> int:
+    """Run until `exit` or the end of the input; the exit status the protocol asks for."""
+    server.protocol.set_writer(StdoutWriter(sys.stdout.buffer))
+    session = Session(server, on_shutdown)
+    try:
+        asyncio.run(_serve(session, stdin_fd))
+    except BrokenPipeError:
+        log("the client closed the server's output")
+    if session.exit_code is None:
+        log("the input ended without exit")
+        return 0 if session.shut_down else 1
+    return session.exit_code
+
+
+async def _serve(session: Session, fd: int) -> None:
+    loop = asyncio.get_running_loop()
+    chunks: asyncio.Queue[bytes] = asyncio.Queue(maxsize=4)  # the reader waits: memory bounded
+    threading.Thread(target=_read, args=(fd, chunks, loop), name="orc-lsp-read", daemon=True).start()
+    framer = Framer()
+    while session.exit_code is None:
+        try:
+            data = await asyncio.wait_for(chunks.get(), STALL_S if framer.pending else None)
+        except asyncio.TimeoutError:
+            frames, data = framer.stall(), None
+        else:
+            frames = framer.feed(data) if data else framer.eof()
+        for frame in frames:
+            if session.exit_code is None:
+                session.frame(frame)
+        if data == b"":
+            return
+
+
+def _read(fd: int, chunks: asyncio.Queue[bytes], loop: asyncio.AbstractEventLoop) -> None:
+    """The reader thread: blocking reads, handed to the loop one chunk at a time."""
+    while True:
+        try:
+            data = os.read(fd, CHUNK)
+        except OSError:
+            data = b""
+        try:
+            asyncio.run_coroutine_threadsafe(chunks.put(data), loop).result()
+        except Exception:  # the loop has ended
+            return
+        if not data:
+            return
