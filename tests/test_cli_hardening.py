@@ -151,7 +151,7 @@ def test_the_units_and_instants_that_take_effect_are_accepted(contexts) -> None:
         sink = DiagnosticSink()
         assert parse_injection(text, contexts[spec], sink, {}) is not None, (text, sink.items)  # type: ignore[arg-type]
     sink = DiagnosticSink()  # orc sweep --t-max 1: the last instant is 1 s
-    assert parse_injection("nan:TF.e@1.5s", contexts["faults"], sink, {}, end_us=1_000_000) is None  # type: ignore[arg-type]
+    assert parse_injection("nan:TF.e@1.5s", contexts["faults"], sink, {}, end=(1_000_000, "orc sweep's --t-max")) is None  # type: ignore[arg-type]
     assert "t = 1 s (orc sweep's --t-max" in sink.items[0].message
 
 

@@ -68,9 +68,10 @@ def sim_arguments(inject: list[str] | str | None, compiled: Any) -> list[str] | 
     return extra if isinstance(extra, int) else out + extra
 
 
-def inject_arguments(texts: list[str], compiled: Any) -> list[str] | int:
+def inject_arguments(texts: list[str], compiled: Any, end: tuple[int, str] | None = None) -> list[str] | int:
     """`--inject N` simulator arguments of the `orc run/sweep --inject` texts, or 1 after printing
-    their diagnostics."""
+    their diagnostics; `end`: the runs' last instant (us) and what sets it (default: the task's
+    time limit)."""
     if not texts:
         return []
     from ..pipeline import print_diagnostics
@@ -78,7 +79,7 @@ def inject_arguments(texts: list[str], compiled: Any) -> list[str] | int:
 
     sink = DiagnosticSink()
     sources: dict[str, SourceFile] = {}
-    injections = parse_injections(texts, compiled.context, sink, sources)
+    injections = parse_injections(texts, compiled.context, sink, sources, end)
     if injections is None:
         print_diagnostics(sink.items, sources)
         return 1

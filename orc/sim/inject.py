@@ -68,10 +68,10 @@ def _span(col: int, end: int, src: SourceFile) -> Span:
 
 
 def parse_injections(texts: list[str], ctx: TaskContext, sink: DiagnosticSink,
-                     sources: dict[str, SourceFile], end_us: int | None = None) -> list[Injection] | None:
+                     sources: dict[str, SourceFile], end: tuple[int, str] | None = None) -> list[Injection] | None:
     """Every injection `texts` ask for (one `--inject` each), or None after diagnostics: each
-    text's own, then the pairs on one target that make no sense together. `end_us`: the run's
-    last instant (default: the task's time limit)."""
+    text's own, then the pairs on one target that make no sense together. `end`: the runs' last
+    instant (us) and what sets it (default: the task's time limit)."""
     names = _names(texts)
     if len(texts) > MAX_INJECTIONS:  # the simulator holds MAX_INJECTIONS (fixed-size storage)
         extra = names[MAX_INJECTIONS]
@@ -79,7 +79,7 @@ def parse_injections(texts: list[str], ctx: TaskContext, sink: DiagnosticSink,
         sink.error(_span(0, len(texts[MAX_INJECTIONS]), sources[extra]),
                    f"at most {MAX_INJECTIONS} --inject per run (here {len(texts)})")
         return None
-    parsed = [parse_injection(t, ctx, sink, sources, n, end_us) for t, n in zip(texts, names)]
+    parsed = [parse_injection(t, ctx, sink, sources, n, end) for t, n in zip(texts, names)]
     done = [i for i in parsed if i is not None]
     if len(done) < len(parsed):
         return None
@@ -175,10 +175,10 @@ def _amount(text: str, col: int, sink: DiagnosticSink, src: SourceFile) -> tuple
 
 
 def parse_injection(text: str, ctx: TaskContext, sink: DiagnosticSink, sources: dict[str, SourceFile],
-                    source: str = SOURCE, end_us: int | None = None) -> Injection | None:
+                    source: str = SOURCE, end: tuple[int, str] | None = None) -> Injection | None:
     """The injection `text` asks for in the task of `ctx`, or None after diagnostics (pointing
-    into the text, as the file `source`); `end_us`: the run's last instant (default: the
-    task's time limit)."""
+    into the text, as the file `source`); `end`: the run's last instant (us) and what sets it
+    (default: the task's time limit)."""
     form = _form(text, sink, sources, source)
     if form is None:
         return None
@@ -196,17 +196,13 @@ def parse_injection(text: str, ctx: TaskContext, sink: DiagnosticSink, sources: 
         sink.error(whole, f"no instant of the interval is one where {who} (every {period} us from {offset} us): "
                           "the fault would change nothing; widen it, or give one instant")
         return None
-    end = ctx.t_max_us if end_us is None else end_us
-    if first > end:
-        sink.error(whole, f"the run's last instant is t = {end / 1e6:g} s ({_end_why(end_us)}): the fault "
+    end_us, end_why = end or (ctx.t_max_us, "its time limit: the motion and 2 s after it")
+    if first > end_us:
+        sink.error(whole, f"the run's last instant is t = {end_us / 1e6:g} s ({end_why}): the fault "
                           f"at {times[0] / 1e6:g} s would change nothing; give an earlier instant")
         return None
     window = (times[0], times[1] if times[1] >= 0 else first + 1)
     return Injection(form.kind, target[0], times[0], times[1], target[1], target[2], source, window)
-
-
-def _end_why(end_us: int | None) -> str:
-    return "its time limit: the motion and 2 s after it" if end_us is None else "orc sweep's --t-max or the longest point's time limit"
 
 
 def _acting(kind: str, target: str, ctx: TaskContext) -> tuple[int, int, str]:

@@ -12,8 +12,10 @@ from pathlib import Path
 from typing import Any
 
 from ..compile_cli import compile_args, error, spec_stem
+from ..sim.ascii_numbers import parse_int
 from ..sim.bounds import inject_arguments
 from ..sim.build import BuildError, build
+from ..sim.cli import inject_usage
 from ..sim.outcome import EXIT_BUILD
 from .cluster import ClusterError, parse_address
 from .grid import Located
@@ -22,26 +24,46 @@ from .points import Study
 from .study import Options, execute, finish, prepare
 
 
-def _options(args: argparse.Namespace) -> Options | str:
-    try:
-        traces = [int(x) for x in args.trace.split(",") if x.strip()]
-    except ValueError:
-        return f"--trace '{args.trace}': expected point indices, e.g. 0,5"
+def _traces(text: str) -> list[int] | str:
+    """`--trace I,J`: point indices in ASCII digits, or why not."""
+    fields = [x.strip() for x in text.split(",") if x.strip()]
+    traces = [parse_int(x) for x in fields]
+    if any(i is None for i in traces):
+        return f"--trace '{text}': expected point indices, e.g. 0,5"
+    return [i for i in traces if i is not None]
+
+
+def _run_problem(args: argparse.Namespace) -> str | None:
+    """Why the options of the runs cannot be taken (each said, none ignored), or None."""
     if args.cluster:
         try:
             parse_address(args.cluster)
         except ClusterError as err:
             return str(err)
-    if not 0 <= args.seed <= 2**63 - 1:
+        if args.jobs != 1:  # a cluster's workers run one point at a time each: -j would change nothing
+            return "-j sets the threads of a local study: with --cluster, the cluster's workers run the points"
+    if args.seed is not None and not args.random:
+        return "--seed draws the points of --random: give --random N with it"
+    if args.seed is not None and not 0 <= args.seed <= 2**63 - 1:
         return f"--seed {args.seed}: expected a whole number from 0 to {2**63 - 1}"
     if args.random < 0 or not 1 <= args.jobs <= 256:
         return "--random must be at least 0 and --jobs from 1 to 256"
     if args.t_max is not None and not 0 < args.t_max <= 1e9:  # NaN too: checked before the build
         return f"--t-max {args.t_max:g}: expected a simulated time in seconds above 0 and at most 1e9"
+    return None
+
+
+def _options(args: argparse.Namespace) -> Options | str:
+    traces = _traces(args.trace)
+    if isinstance(traces, str):
+        return traces
+    problem = _run_problem(args)
+    if problem:
+        return problem
     out = Path(args.output or Path("runs") / f"{spec_stem(args.file)}-sweep")
     if out.exists() and not out.is_dir():
         return f"-o {out}: is not a folder (the study writes sweep.csv, sweep.json and figures into it)"
-    return Options(args.grid, args.random, args.seed, args.metric, args.subject_to, args.axes, args.pareto,
+    return Options(args.grid, args.random, args.seed or 0, args.metric, args.subject_to, args.axes, args.pareto,
                    args.jobs, args.cluster, traces, args.t_max, perturb=args.perturb, inject=list(args.inject))
 
 
@@ -49,24 +71,20 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     opt = _options(args)
     if isinstance(opt, str):
         return error(opt)
+    if inject_usage(opt.inject):  # a malformed --inject: a usage error, as for orc run
+        return 2
     args.horizon = None
     compiled = compile_args(args)
     if isinstance(compiled, int):
         return compiled
-    injected = inject_arguments(opt.inject, compiled)  # every run of the study under these faults
+    plan = prepare(Study(args.file, compiled, args.set, args.root), opt)
+    if isinstance(plan, list):
+        return _refused(plan)
+    # every run of the study under these faults, each acting before the last instant a run reaches
+    injected = inject_arguments(opt.inject, compiled, plan.last_us(opt.t_max))
     if isinstance(injected, int):
         return injected
     opt.sim_args = tuple(injected)
-    plan = prepare(Study(args.file, compiled, args.set, args.root), opt)
-    if isinstance(plan, list):
-        for e in plan:  # a diagnostic in an option's text is printed as it is rendered
-            if isinstance(e, Located):
-                print(e, file=sys.stderr)
-            else:
-                error(e)
-        if any(isinstance(e, Located) for e in plan):
-            error(f"{len(plan)} error{'s' if len(plan) > 1 else ''} in the study: nothing was built or run")
-        return 1
     out = Path(args.output or Path("runs") / f"{spec_stem(args.file)}-sweep")
     try:
         binary, cached = build(compiled.files)
@@ -87,6 +105,19 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         return error(f"cannot write the study in '{out}': {err.strerror or err}")
     _report(top, opt, out, figures, plan.columns)
     return 0
+
+
+def _refused(problems: list[str]) -> int:
+    """1 after printing every problem of the study (a diagnostic in an option's text as it is
+    rendered, any other as an `orc: error:` line)."""
+    for e in problems:
+        if isinstance(e, Located):
+            print(e, file=sys.stderr)
+        else:
+            error(e)
+    if any(isinstance(e, Located) for e in problems):
+        error(f"{len(problems)} error{'s' if len(problems) > 1 else ''} in the study: nothing was built or run")
+    return 1
 
 
 def _report(top: dict[str, Any] | None, opt: Options, out: Path, figures: list[Path], keys: list[str]) -> None:

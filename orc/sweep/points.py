@@ -169,6 +169,10 @@ class Study:
 
     def block(self, point: dict[str, Value], dims: Sequence[Dim] | None = None) -> str:
         """The parameter block of one point (runtime_params.file_text)."""
+        return self.block_and_end(point, dims)[0]
+
+    def block_and_end(self, point: dict[str, Value], dims: Sequence[Dim] | None = None) -> tuple[str, int]:
+        """The parameter block of one point and its run's time limit (us)."""
         values = self.assignments(point, dims) if dims is not None else dict(point)
         replaced = self.checked_modules(values)
         task = dataclasses.replace(self.task, modules=tuple(replaced.get(m.name, m) for m in self.task.modules))
@@ -178,10 +182,11 @@ class Study:
             for pm in module_context(task, m, text).tunables:
                 if pm.key:
                     slots[pm.key] = pm
-        limit = runtime_params.time_limit(int(round(run_end_us(task)[0])))
+        end_us = int(round(run_end_us(task)[0]))
+        limit = runtime_params.time_limit(end_us)
         slots[limit.key] = limit
         ordered = [slots[s.key] for s in self.base]
-        return runtime_params.file_text(ordered, self.compiled.context.params_shape)
+        return runtime_params.file_text(ordered, self.compiled.context.params_shape), end_us
 
 
 def _size(v: Value) -> str:

@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from .. import files
+from ..sim.ascii_numbers import parse_float
 
 RUN_COLUMNS = ("end_reason", "t_end", "t_event", "end_by", "warnings")
 
@@ -50,39 +51,49 @@ def refused_row(index: int, cells: dict[str, Any], reason: str, why: str) -> dic
 
 @dataclass(frozen=True)
 class Condition:
-    """`NAME<V`, `NAME<=V`, `NAME>V`, `NAME>=V` (numbers), `NAME=TEXT`, `NAME!=TEXT`."""
+    """`NAME<V`, `NAME<=V`, `NAME>V`, `NAME>=V`, `NAME=V`, `NAME!=V` on a column of numbers (V a
+    number: `number`), `NAME=TEXT`, `NAME!=TEXT` on a column of text (end_reason, end_by)."""
 
     name: str
     op: str
     value: str
+    number: float | None = None  # V of a condition on a column of numbers
 
     def holds(self, r: dict[str, Any]) -> bool:
         v = r.get(self.name)
-        if self.op in ("=", "!="):
+        if self.number is None:
             return (str(v) == self.value) == (self.op == "=")
-        if not isinstance(v, (int, float)) or math.isnan(v):
-            return False
-        x = float(self.value)
-        return {"<": v < x, "<=": v <= x, ">": v > x, ">=": v >= x}[self.op]
+        if not isinstance(v, (int, float)) or isinstance(v, bool) or math.isnan(v):
+            return False  # no number there (a diverged run, an event that never came): not met
+        x = self.number
+        return {"<": v < x, "<=": v <= x, ">": v > x, ">=": v >= x, "=": v == x, "!=": v != x}[self.op]
 
 
-# a column: a name, or a swept number of a vector (`PR.q0[2]`), or a list position (`PR.q0#`)
-_COND = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_.]*(?:\[[0-9]+\])*#?)\s*(<=|>=|!=|<|>|=)\s*(\S+)\s*$")
+TEXT_COLUMNS = ("end_reason", "end_by")  # every other column holds numbers (or nothing)
+# a column: a name, or a swept number of a vector (`PR.q0[2]`), or a list position (`PR.q0#`);
+# re.ASCII: `\s` is a space or a tab, not U+3000 (the value's digits are checked by parse_float)
+_COND = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_.]*(?:\[[0-9]+\])*#?)\s*(<=|>=|!=|<|>|=)\s*(\S+)\s*$", re.ASCII)
 
 
-def parse_condition(text: str, names: list[str]) -> Condition:
+def parse_condition(text: str, numeric: list[str], textual: list[str]) -> Condition:
+    """The condition `text` states on one of the columns (`numeric`: of numbers, `textual`: of
+    text); ValueError: why it cannot hold as written (checked before any run)."""
     m = _COND.match(text)
     if m is None:
         raise ValueError(f"--subject-to '{text}': expected NAME<V, NAME<=V, NAME>V, NAME>=V, NAME=TEXT or NAME!=TEXT")
-    c = Condition(m.group(1), m.group(2), m.group(3))
-    if c.name not in names:
-        raise ValueError(f"--subject-to '{text}': '{c.name}' is none of the study's columns ({', '.join(names)})")
-    if c.op not in ("=", "!="):
-        try:
-            float(c.value)
-        except ValueError:
-            raise ValueError(f"--subject-to '{text}': '{c.value}' is not a number") from None
-    return c
+    name, op, value = m.groups()
+    if name in textual:
+        if op not in ("=", "!="):
+            raise ValueError(f"--subject-to '{text}': '{name}' is a column of text: compare it with = or !=")
+        return Condition(name, op, value)
+    if name not in numeric:
+        raise ValueError(f"--subject-to '{text}': '{name}' is none of the study's columns "
+                         f"({', '.join([*numeric, *textual])})")
+    number = parse_float(value)
+    if number is None:
+        raise ValueError(f"--subject-to '{text}': '{value}' is not a number (a finite number in ASCII "
+                         "digits: 5, 0.5, 1e-3; the column's SI unit)")
+    return Condition(name, op, value, number)
 
 
 def best(rows: list[dict[str, Any]], metric: str, conditions: list[Condition]) -> dict[str, Any] | None:

@@ -13,11 +13,21 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .grid import Axis, GridError, grid_points, parse_axis, random_points, too_many_points
+from .grid import (
+    Axis,
+    AxisText,
+    GridError,
+    Target,
+    grid_points,
+    parse_axis,
+    random_points,
+    too_many_points,
+)
 from .local import Chunk, run_chunk
-from .perturb import Perturbation, parse_perturb
+from .perturb import Perturbation, PerturbText, parse_perturb
 from .points import Dim, Study
 from .results import (
+    TEXT_COLUMNS,
     Condition,
     Stream,
     metric_keys,
@@ -61,10 +71,19 @@ class Plan:
     perturbations: list[Perturbation] = field(default_factory=list)
     cells: list[dict[str, Any]] = field(default_factory=list)  # each point's sweep columns
     refused: dict[int, str] = field(default_factory=dict)
+    ends_us: list[int] = field(default_factory=list)  # the time limit of each point run (us)
 
     @property
     def dims(self) -> list[Dim]:
         return [*self.axes, *self.perturbations]
+
+    def last_us(self, t_max: float | None) -> tuple[int, str]:
+        """The last instant any run of the study reaches (us) and what sets it: `--t-max`, or the
+        longest time limit of its points."""
+        longest = max(self.ends_us, default=0)
+        if t_max is not None and round(t_max * 1e6) < longest:
+            return round(t_max * 1e6), "orc sweep's --t-max"
+        return longest, "the longest time limit of the study's points"
 
     @property
     def columns(self) -> list[str]:
@@ -72,51 +91,79 @@ class Plan:
         return [c for d in self.dims for c in d.columns]
 
 
-def _dims(study: Study, opt: Options) -> tuple[list[Axis], list[Perturbation], list[str]]:
+def _texts(opt: Options) -> tuple[list[AxisText | PerturbText], list[str]]:
+    """Every `--grid` and `--perturb` as written (in that order), or the problems of its text."""
+    parsed: list[AxisText | PerturbText] = []
     errors: list[str] = []
+    for options, parse in ((opt.grids, parse_axis), (opt.perturb, parse_perturb)):
+        for k, text in enumerate(options, start=1):
+            try:
+                parsed.append(parse(text, k))
+            except GridError as err:
+                errors.append(err.problem)
+    return parsed, errors
+
+
+def _overlaps(parsed: list[AxisText | PerturbText]) -> list[str]:
+    """One error per option that sets a number an earlier one sets (the same target, the whole
+    parameter and one of its numbers, a row and one of its numbers): the earlier values would
+    never be run, and the points of the later ones would run twice."""
+    errors = []
+    for k, later in enumerate(parsed):
+        earlier = next((e for e in parsed[:k] if _overlap(e.target, later.target)), None)
+        if earlier is not None:
+            errors.append(f"'{earlier.target.key}' and '{later.target.key}' set the same number twice "
+                          f"({earlier.option.path} and {later.option.path}): give each number one option")
+    return errors
+
+
+def _overlap(a: Target, b: Target) -> bool:
+    n = min(len(a.index), len(b.index))
+    return a.param_key == b.param_key and a.index[:n] == b.index[:n]
+
+
+def _dims(study: Study, opt: Options) -> tuple[list[Axis], list[Perturbation], list[str]]:
+    parsed, errors = _texts(opt)
+    errors += _overlaps(parsed)
     axes: list[Axis] = []
     perturbations: list[Perturbation] = []
-    for k, text in enumerate(opt.grids, start=1):
-        try:
-            axis, why = study.axis(parse_axis(text, k))
-        except GridError as err:
-            axis, why = None, [err.problem]
+    for t in parsed:
+        dim, why = study.axis(t) if isinstance(t, AxisText) else study.perturbation(t)
         errors += why
-        axes += [axis] if axis is not None else []
-    for k, text in enumerate(opt.perturb, start=1):
-        try:
-            pert, why = study.perturbation(parse_perturb(text, k))
-        except GridError as err:
-            pert, why = None, [err.problem]
-        errors += why
-        perturbations += [pert] if pert is not None else []
+        if isinstance(dim, Axis):
+            axes.append(dim)
+        elif dim is not None:
+            perturbations.append(dim)
     if not opt.grids and not opt.perturb:
         errors.append("a study needs at least one --grid MODULE.PARAM=... (or --perturb with --random)")
     if opt.perturb and not opt.random:
         errors.append("--perturb draws points: it needs --random N")
-    dims: list[Dim] = [*axes, *perturbations]
-    for d in dims:
-        clash = [e.key for e in dims if e is not d and e.param == d.param
-                 and (e.key == d.key or not e.index or not d.index)]
-        if clash and dims.index(d) < min(dims.index(e) for e in dims if e.key in clash):
-            errors.append(f"'{d.key}' and '{clash[0]}' set the same number twice (--grid, --perturb)")
     return axes, perturbations, errors
 
 
-def _criteria(opt: Options, names: list[str]) -> tuple[list[Condition], list[str]]:
+def _pick(what: str, text: str, among: list[str], count: int) -> str | None:
+    """Why `text` (`--metric`: one column, `--pareto`, `--axes`: two different ones) is not
+    `count` of the columns `among`, or None."""
+    keys = text.split(",")
+    if all(k in among for k in keys) and len(keys) == count == len(set(keys)):
+        return None
+    wanted = "one" if count == 1 else "two different columns"
+    return f"{what} '{text}': expected {wanted} of {', '.join(among)}"
+
+
+def _criteria(opt: Options, plan: Plan) -> tuple[list[Condition], list[str]]:
+    """The conditions, and every problem of the criterion and the figures' columns: checked
+    before any run (a text column as a metric or a heatmap's axis was found only after them)."""
+    numeric = [*plan.columns, "t_end", "t_event", "warnings", *plan.metrics]
     errors, conditions = [], []
     for text in opt.subject_to:
         try:
-            conditions.append(parse_condition(text, names))
+            conditions.append(parse_condition(text, numeric, list(TEXT_COLUMNS)))
         except ValueError as err:
             errors.append(str(err))
-    checks = [("--metric", [opt.metric]), ("--pareto", opt.pareto.split(","))]
-    checks += [("--axes", opt.axes.split(","))] if opt.axes else []
-    for what, keys in checks:
-        bad = [k for k in keys if k not in names]
-        if bad or (what != "--metric" and len(keys) != 2):
-            errors.append(f"{what} '{','.join(keys)}': expected {'one' if what == '--metric' else 'two'} of "
-                          f"{', '.join(names)}")
+    picks = [("--metric", opt.metric, numeric, 1), ("--pareto", opt.pareto, numeric, 2)]
+    picks += [("--axes", opt.axes, plan.columns, 2)] if opt.axes else []
+    errors += [e for e in (_pick(*p) for p in picks) if e]
     return conditions, errors
 
 
@@ -130,8 +177,7 @@ def prepare(study: Study, opt: Options) -> Plan | list[str]:
     description = json.loads(study.compiled.files["trace.json"])
     metrics = metric_keys(description)
     plan = Plan(study, axes, [], [], metrics, [], description, perturbations)
-    names = plan.columns + ["end_reason", "t_end", "t_event", "end_by", "warnings"] + metrics
-    plan.conditions, more = _criteria(opt, names)
+    plan.conditions, more = _criteria(opt, plan)
     errors += more
     size = too_many_points(axes, opt.random)
     if errors or size:
@@ -141,18 +187,30 @@ def prepare(study: Study, opt: Options) -> Plan | list[str]:
     for i, p in enumerate(plan.points):
         plan.cells.append({k: v for d in dims for k, v in d.cells(p[d.key]).items()})
         try:
-            plan.blocks.append(study.block(p, dims))
+            block, end_us = study.block_and_end(p, dims)
+            plan.blocks.append(block)
+            plan.ends_us.append(end_us)
         except GridError as err:
             plan.blocks.append(None)
             if not opt.random:
                 errors.append(err.problem)
             plan.refused[i] = err.problem
-    bad_traces = [i for i in opt.traces if not 0 <= i < len(plan.points)]
-    if bad_traces:
-        errors.append(f"--trace: no point {bad_traces[0]} (points 0 to {len(plan.points) - 1})")
+    errors += _trace_problems(opt.traces, plan)
     if plan.points and len(plan.refused) == len(plan.points) and not errors:
         errors.append(f"every point is refused by the checker, e.g. point 0: {plan.refused[0]}")
     return errors or plan
+
+
+def _trace_problems(traces: list[int], plan: Plan) -> list[str]:
+    """Why a `--trace` point would keep no trace: no such point, or one the checker refused
+    (it is not run)."""
+    missing = [i for i in traces if not 0 <= i < len(plan.points)]
+    if missing:
+        return [f"--trace: no point {missing[0]} (points 0 to {len(plan.points) - 1})"]
+    refused = [i for i in traces if i in plan.refused]
+    if refused:
+        return [f"--trace: point {refused[0]} is refused by the checker, it is not run: {plan.refused[refused[0]]}"]
+    return []
 
 
 def chunks(plan: Plan, opt: Options, workers: int) -> list[Chunk]:
