@@ -17,6 +17,7 @@ import fcntl
 import json
 import math
 import os
+import shlex
 import sys
 import time
 from collections.abc import Iterator
@@ -25,6 +26,7 @@ from typing import IO
 
 from .. import files as files_mod
 from .. import terminal
+from .ascii_numbers import parse_float
 from .cache_root import CacheError
 
 __all__ = ["DEFAULT_TIMEOUT_S", "ENV", "NOTICE_S", "LockTimeout", "held", "holder_text", "timeout_s"]
@@ -42,16 +44,14 @@ class LockTimeout(CacheError):
 
 
 def timeout_s() -> float:
-    """The bound from ORC_LOCK_TIMEOUT (seconds, 0: do not wait), else DEFAULT_TIMEOUT_S."""
+    """The bound from ORC_LOCK_TIMEOUT (seconds in ASCII digits, 0: do not wait), else
+    DEFAULT_TIMEOUT_S."""
     text = os.environ.get(ENV, "").strip()
     if not text:
         return DEFAULT_TIMEOUT_S
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and value >= 0):
-        raise CacheError(f"{ENV}={text[:40]!r} is not a number of seconds (0 or more)")
+    value = parse_float(text)
+    if value is None or value < 0:
+        raise CacheError(f"{ENV}={text[:40]!r} is not a number of seconds (0 or more, ASCII digits)")
     return value
 
 
@@ -99,9 +99,18 @@ def _acquire(handle: IO[bytes], path: Path, mark: bytes, what: str) -> None:
             return
 
 
+def _command() -> str:
+    """This process's command as a user typed it: `orc run ...` (not the path of orc's
+    __main__.py that `python -m orc` puts first), cut to _COMMAND_CHARS."""
+    argv = list(sys.argv) or [sys.executable]
+    head = Path(argv[0])
+    argv[0] = "orc" if head.name == "__main__.py" and head.parent.name == "orc" else head.name
+    return shlex.join(argv)[:_COMMAND_CHARS]
+
+
 def _record() -> bytes:
     me = os.getpid()
-    command = " ".join(sys.argv)[:_COMMAND_CHARS] or sys.executable
+    command = _command()
     data = {"pid": me, "start": _proc(me)[1], "since": round(time.time(), 3), "command": command}
     return (json.dumps(data) + "\n").encode()
 
