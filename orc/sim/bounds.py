@@ -59,12 +59,13 @@ def bound_too_large(bound: tuple[int, int, int], t_max_us: int) -> str | None:
             "(ORC_MAX_TRACE_BYTES); shorten the run or lengthen the command's period")
 
 
-def sim_arguments(inject: list[str] | str | None, compiled: Any) -> list[str] | int:
+def sim_arguments(inject: list[str] | str | None, compiled: Any, end: tuple[int, str] | None = None) -> list[str] | int:
     """The simulator's bounded-run arguments: the trace cap it enforces itself (end reason
     `trace_limit`), and the validated `--inject`s (orc/sim/inject.py, one simulator `--inject`
-    each); exit status 1 after printing the diagnostics of a bad `--inject`."""
+    each; `end`: as inject_arguments'); exit status 1 after printing the diagnostics of a bad
+    `--inject`."""
     out = ["--max-trace-bytes", str(max_trace_bytes())]
-    extra = inject_arguments([inject] if isinstance(inject, str) else list(inject or []), compiled)
+    extra = inject_arguments([inject] if isinstance(inject, str) else list(inject or []), compiled, end)
     return extra if isinstance(extra, int) else out + extra
 
 

@@ -107,17 +107,18 @@ def cmd_run(args: argparse.Namespace) -> int:
     code = exit_code(summary, fail_on, plan.t1, plan.defaults)
     if code:
         print(f"orc: the run failed (exit {code}): {end_line(summary)}", file=sys.stderr)
-    return code or _idle_injections(args, plan, summary)
+    context = plan.compilation.context if plan.compilation is not None else None
+    return code or idle_injections(getattr(args, "inject", None), context, summary)
 
 
-def _idle_injections(args: argparse.Namespace, plan: Any, summary: dict[str, Any]) -> int:
+def idle_injections(texts: list[str] | None, ctx: Any, summary: dict[str, Any]) -> int:
     """1 after naming each --inject that changed nothing (a run that looked fault-free only
     because its fault came too early or too late), else 0."""
-    if not getattr(args, "inject", None) or plan.compilation is None:
+    if not texts or ctx is None:
         return 0
     from .inject import without_effect
 
-    idle = without_effect(list(args.inject), plan.compilation.context, summary)
+    idle = without_effect(list(texts), ctx, summary)
     for line in idle:
         error(line)
     return 1 if idle else 0

@@ -158,7 +158,7 @@ def _form(text: str, sink: DiagnosticSink, sources: dict[str, SourceFile], sourc
 def _amount(text: str, col: int, sink: DiagnosticSink, src: SourceFile) -> tuple[str, float, str] | None:
     """A pulse's `JOINT:AMOUNT`: (the joint's text, the amount, its unit)."""
     joint, colon, amount = text.partition(":")
-    if not (joint.isascii() and joint.isdigit()):
+    if not (joint.isascii() and joint.isdigit() and len(joint) <= 6 and int(joint) >= 1):
         sink.error(_span(col, col + len(joint), src), f"'{joint}' is not a joint: a joint's number, from 1")
         return None
     m = _AMOUNT.match(amount) if colon else None
@@ -168,8 +168,9 @@ def _amount(text: str, col: int, sink: DiagnosticSink, src: SourceFile) -> tuple
                    f"'{amount}' is not a torque or a force (50Nm, 50 N*m; 50N for a prismatic joint)")
         return None
     value = float(m.group(1)) * _FORCE_UNITS[m.group(2)]
-    if not abs(value) <= 1e9:
-        sink.error(_span(col, col + len(text), src), "the torque is out of range")
+    if not 0 < abs(value) <= 1e9:  # 0: a pulse that adds nothing
+        at = col + len(joint) + 1
+        sink.error(_span(at, at + len(amount), src), "a pulse's amount is not 0 and at most 1e9 in size")
         return None
     return joint, value, m.group(2)
 
