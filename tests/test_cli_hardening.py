@@ -156,7 +156,9 @@ def test_the_units_and_instants_that_take_effect_are_accepted(contexts) -> None:
 
 
 @pytest.mark.parametrize("text", ["spark:TF.e@1s", "nan:TF.e", "nan:TF.e@1 h", "torque_pulse:x:5Nm@1s..2s",
-                                  "torque_pulse:3:5kg@1s..2s", "torque_pulse:3:5Nm@1s", "nan:TF.e@٣s"])
+                                  "torque_pulse:3:5kg@1s..2s", "torque_pulse:3:5Nm@1s", "nan:TF.e@٣s",
+                                  "torque_pulse:3:0Nm@1s..2s", "torque_pulse:3:-0.0 N@1s..2s", "torque_pulse:0:5Nm@1s..2s",
+                                  "nan:TF.e@1s..1s", "nan:TF.e@1e10s", "nan:TF.e@1_0s", "nan:TF.e@１s"])
 def test_a_malformed_injection_is_a_usage_error_before_compiling(text: str) -> None:
     """Exit 2 (was 1), said before the spec is even read: the spec here does not exist."""
     r = subprocess.run([sys.executable, "-m", "orc", "run", "specs/no_such.rt", "--inject", text], cwd=ROOT,
@@ -177,3 +179,16 @@ def test_a_nan_before_the_task_is_active_fails_the_run(tmp_path: Path) -> None:
     assert r.stderr.strip() == ("orc: error: --inject 'nan:TF.e@0s' changed nothing: it acted only before the task "
                                 "was active (its preconditions all held at t = 0.010 s); give an instant within "
                                 "the active run")
+
+
+def test_a_fault_after_the_runs_end_fails_the_run(tmp_path: Path) -> None:
+    """`nan:TF.e@4s`: within the task's time limit (5 s), but the run ends well at 3 s (the
+    motion's end): the fault never happened, exit 1 with the reason (was: 0)."""
+    r = subprocess.run([sys.executable, "-m", "orc", "run", FAULTS, "--quiet", "-o", str(tmp_path / "run"),
+                        "--inject", "nan:TF.e@4s", "--inject", "torque_pulse:3:50Nm@1.0s..1.1s"], cwd=ROOT, env=ENV,
+                       capture_output=True, text=True, timeout=600)
+    summary = json.loads((tmp_path / "run" / "summary.json").read_text())
+    assert (summary["end_reason"], summary["t_end"]) == ("good_end", 3)
+    assert r.returncode == 1
+    assert r.stderr.strip() == ("orc: error: --inject[1] 'nan:TF.e@4s' changed nothing: the run ended at t = 3.000 s "
+                                "(good_end) before it; give an instant within the active run")
