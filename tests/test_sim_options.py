@@ -37,8 +37,9 @@ def _problems(study: Any, grids: list[str], **options: Any) -> list[str]:
     return plan if isinstance(plan, list) else []
 
 
-def _sweep(*args: str, cache: Path) -> subprocess.CompletedProcess[str]:
-    env = dict(os.environ, PYTHONPATH=str(ROOT), ORC_CACHE_DIR=str(cache))
+def _sweep(*args: str, cache: Path | None) -> subprocess.CompletedProcess[str]:
+    """`orc sweep ARGS`; `cache`: its own build cache (None: the shared one, a build reused)."""
+    env = dict(os.environ, PYTHONPATH=str(ROOT), **({"ORC_CACHE_DIR": str(cache)} if cache else {}))
     return subprocess.run([sys.executable, "-m", "orc", "sweep", *args], cwd=ROOT, env=env,
                           capture_output=True, text=True, timeout=600)
 
@@ -201,3 +202,18 @@ def test_ascii_numbers_read_as_written() -> None:
     assert [parse_float(t) for t in ("12", "-0.5", ".5", "5.", "1e-3", "2E+2")] == [12.0, -0.5, 0.5, 5.0, 1e-3, 200.0]
     assert parse_int("1.5") is None and parse_int("1e3") is None
     assert argparse_ranged("nan") != argparse_ranged("nan") and argparse_ranged("-inf") == float("-inf")
+
+
+def test_a_study_names_the_injections_that_changed_nothing(tmp_path: Path) -> None:
+    """tests/specs/faults.rt, its first segment 1.5 s or 2.5 s, a NaN at 3.5 s: the short motion
+    ends well before it (a warning: a study's points end at their own instants), the long one
+    ends by the NaN's T3; a NaN at 4.9 s changes nothing in either: the study is exit 1."""
+    args = ["tests/specs/faults.rt", "--grid", "TG.durations[0]=1.5 s,2.5 s", "--metric", "max_qd",
+            "--pareto", "max_qd,max_tau"]
+    r = _sweep(*args, "--inject", "nan:TF.e@3.5s", "-o", str(tmp_path / "some"), cache=None)
+    assert r.returncode == 0, r.stderr
+    assert "orc: warning: --inject 'nan:TF.e@3.5s' changed nothing in 1 of 2 runs (e.g. point 0: the run ended at " \
+           "t = 3.225 s (good_end) before it)" in r.stderr.splitlines()
+    r = _sweep(*args, "--inject", "nan:TF.e@4.9s", "-o", str(tmp_path / "every"), cache=None)
+    assert r.returncode == 1 and "orc: error: --inject 'nan:TF.e@4.9s' changed nothing in 2 of 2 runs" in r.stderr
+    assert (tmp_path / "every" / "sweep.csv").exists()  # the results are the study's: kept, with the error

@@ -271,26 +271,60 @@ def _pulse(form: _Form, ctx: TaskContext, sink: DiagnosticSink, src: SourceFile)
 
 
 def without_effect(texts: list[str], ctx: TaskContext, summary: dict[str, Any]) -> list[str]:
-    """After a run: why each injection of `texts` changed nothing, if it did not: every instant
-    where it acts came after the run's end, or (a NaN, a pulse) before the task was active
-    (its preconditions all held: a NaN at 0 s that kept `init_ok` from holding); [] when the
-    task never started (that run fails on its own: exit 5)."""
+    """After a run: why each injection of `texts` changed nothing, if it did not (idle_reason);
+    [] when the task never started (that run fails on its own: exit 5)."""
     done = parse_injections(texts, ctx, DiagnosticSink(), {}) or []
-    held = [t for t in (summary.get("preconditions") or {}).values()]
+    return [f"{i.source} '{text}' changed nothing: {why}; give an instant within the active run"
+            for text, i in zip(texts, done) if (why := idle_reason(i, ctx, summary))]
+
+
+def idle_reason(i: Injection, ctx: TaskContext, summary: dict[str, Any]) -> str | None:
+    """Why injection `i` changed nothing in the run of `summary`, or None (it acted, or the task
+    never started): every instant where it acts came after the run's end, or (a NaN, a pulse)
+    before the task was active (its preconditions all held: a NaN at 0 s that kept `init_ok`
+    from holding; the plant takes no command before)."""
+    held = list((summary.get("preconditions") or {}).values())
     t_end = summary.get("t_end")
     if any(not isinstance(t, (int, float)) for t in [*held, t_end]):
-        return []
+        return None
     active_us, end_us = round(max(held, default=0) * 1e6), round(float(t_end) * 1e6)  # type: ignore[arg-type]
-    out = []
-    for text, i in zip(texts, done):
-        period, offset, _ = _acting(i.kind, i.label, ctx)
-        since = 0 if i.kind == "sensor_dropout" else active_us
-        first = _first_at(i.from_us, period, offset)
-        acts = _first_at(max(i.from_us, since), period, offset) if i.to_us >= 0 else first
-        if acts >= since and acts <= end_us and (i.to_us < 0 or acts < i.to_us):
-            continue
-        why = (f"the run ended at t = {end_us / 1e6:.3f} s ({summary.get('end_reason')}) before it"
-               if acts > end_us or since > end_us else
-               f"it acted only before the task was active (its preconditions all held at t = {active_us / 1e6:.3f} s)")
-        out.append(f"{i.source} '{text}' changed nothing: {why}; give an instant within the active run")
-    return out
+    period, offset, _ = _acting(i.kind, i.label, ctx)
+    since = 0 if i.kind == "sensor_dropout" else active_us
+    acts = _first_at(max(i.from_us, since), period, offset) if i.to_us >= 0 else _first_at(i.from_us, period, offset)
+    if since <= acts <= end_us and (i.to_us < 0 or acts < i.to_us):
+        return None
+    if acts > end_us or since > end_us:
+        return f"the run ended at t = {end_us / 1e6:.3f} s ({summary.get('end_reason')}) before it"
+    return f"it acted only before the task was active (its preconditions all held at t = {active_us / 1e6:.3f} s)"
+
+
+class IdleInjections:
+    """The runs of a study in which each injection changed nothing (orc sweep --inject)."""
+
+    def __init__(self, texts: list[str], ctx: TaskContext) -> None:
+        self.texts, self.ctx = texts, ctx
+        self.injections = parse_injections(texts, ctx, DiagnosticSink(), {}) or []
+        self.idle: list[dict[int, str]] = [{} for _ in self.injections]  # point -> why, per injection
+        self.seen: set[int] = set()  # the points run (a chunk rerun on a cluster: seen once)
+
+    @property
+    def runs(self) -> int:
+        return len(self.seen)
+
+    def see(self, summaries: dict[int, dict[str, Any]]) -> None:
+        for index, summary in summaries.items():
+            self.seen.add(index)
+            for k, i in enumerate(self.injections):
+                why = idle_reason(i, self.ctx, summary)
+                if why:
+                    self.idle[k][index] = why
+
+    def lines(self) -> list[tuple[str, bool]]:
+        """One line per injection idle in some run, and whether it was idle in every run."""
+        out = []
+        for text, i, idle in zip(self.texts, self.injections, self.idle):
+            if idle:
+                first = min(idle)
+                out.append((f"{i.source} '{text}' changed nothing in {len(idle)} of {self.runs} runs "
+                            f"(e.g. point {first}: {idle[first]})", len(idle) == self.runs))
+        return out

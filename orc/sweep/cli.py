@@ -11,11 +11,13 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from .. import terminal
 from ..compile_cli import compile_args, error, spec_stem
 from ..sim.ascii_numbers import parse_int
 from ..sim.bounds import inject_arguments
 from ..sim.build import BuildError, build
 from ..sim.cli import inject_usage
+from ..sim.inject import IdleInjections
 from ..sim.outcome import EXIT_BUILD
 from .cluster import ClusterError, parse_address
 from .grid import Located
@@ -96,15 +98,26 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     refused = f" ({len(plan.refused)} random points refused by the checker: rows with end_reason=refused)" \
         if plan.refused else ""
     print(f"orc: {'reusing' if cached else 'built'} {binary}; {runs} runs{refused}", file=sys.stderr)
+    idle = IdleInjections(opt.inject, compiled.context)
     try:
-        rows = execute(plan, opt, binary, out)
+        rows = execute(plan, opt, binary, out, on_chunk=idle.see)
         top, figures = finish(plan, opt, rows, out)
     except (ChunkError, ClusterError) as err:
         return error(str(err))
     except OSError as err:  # the output folder: read-only, full
         return error(f"cannot write the study in '{out}': {err.strerror or err}")
     _report(top, opt, out, figures, plan.columns)
-    return 0
+    return _idle_report(idle)
+
+
+def _idle_report(idle: IdleInjections) -> int:
+    """The injections that changed nothing in some runs (a warning: a study's points end at
+    their own instants), 1 when one changed nothing in any run (the study of that fault is
+    void), else 0."""
+    lines = idle.lines()
+    for line, every in lines:
+        print(terminal.field(f"orc: {'error' if every else 'warning'}: {line}"), file=sys.stderr)
+    return 1 if any(every for _, every in lines) else 0
 
 
 def _refused(problems: list[str]) -> int:
