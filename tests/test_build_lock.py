@@ -149,3 +149,34 @@ def test_a_second_orc_run_gives_up_on_a_stopped_one(tmp_path: Path, holders) -> 
     assert [p.name for p in (tmp_path / "cache").iterdir() if len(p.name) > 20 and not p.name.endswith(".lock")] == []
     os.kill(pid, signal.SIGCONT)  # resumed, the first one goes on (and fails as the test made it)
     assert holders[0].wait(timeout=60) == 1
+
+
+def test_threads_of_one_orc_wait_for_each_other_without_naming_themselves(tmp_path: Path, monkeypatch,
+                                                                          capsys) -> None:
+    """`orc test` builds on threads: a thread waiting for another's build of the same code said
+    its own pid held the lock. Now the threads wait in turn, silently, within the same bound."""
+    import threading
+
+    path = tmp_path / "k.lock"
+    monkeypatch.setenv(lock.ENV, "600")
+    inside, release, order = threading.Event(), threading.Event(), []
+
+    def first() -> None:
+        with lock.held(path, LOCK_MARK, "the build lock"):
+            order.append("first")
+            inside.set()
+            release.wait(30)
+
+    thread = threading.Thread(target=first)
+    thread.start()
+    assert inside.wait(30)
+    monkeypatch.setenv(lock.ENV, "0.5")
+    with pytest.raises(lock.LockTimeout, match=r"held by another thread of this orc \(pid \d+\)"):
+        with lock.held(path, LOCK_MARK, "the build lock"):
+            pass
+    monkeypatch.setenv(lock.ENV, "600")
+    threading.Timer(lock.NOTICE_S + 0.5, release.set).start()  # past the notice's delay: no notice
+    with lock.held(path, LOCK_MARK, "the build lock"):
+        order.append("second")
+    thread.join(30)
+    assert order == ["first", "second"] and capsys.readouterr().err == ""

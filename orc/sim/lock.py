@@ -19,6 +19,7 @@ import math
 import os
 import shlex
 import sys
+import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -59,16 +60,38 @@ def timeout_s() -> float:
 def held(path: Path, mark: bytes, what: str) -> Iterator[None]:
     """Hold the lock of file `path` (created, never through a link; its first line `mark`)
     while the block runs. `what` names it in the messages ("the build lock")."""
-    fd = os.open(path, os.O_RDWR | os.O_CREAT | files_mod.NOFOLLOW, 0o666)
-    with os.fdopen(fd, "r+b") as handle:
-        _acquire(handle, path, mark, what)
-        _write(handle, path, mark, _record())  # a user's file of that name: refused, left as it is
-        try:
-            yield
-        finally:
-            with contextlib.suppress(OSError):  # a full disk: the lock still goes with the unlock
-                _write(handle, path, mark, b"")
-            fcntl.flock(handle, fcntl.LOCK_UN)
+    with _thread_held(path, what):
+        fd = os.open(path, os.O_RDWR | os.O_CREAT | files_mod.NOFOLLOW, 0o666)
+        with os.fdopen(fd, "r+b") as handle:
+            _acquire(handle, path, mark, what)
+            _write(handle, path, mark, _record())  # a user's file of that name: refused, left as it is
+            try:
+                yield
+            finally:
+                with contextlib.suppress(OSError):  # a full disk: the lock still goes with the unlock
+                    _write(handle, path, mark, b"")
+                fcntl.flock(handle, fcntl.LOCK_UN)
+
+
+_THREAD_LOCKS: dict[str, threading.Lock] = {}
+_THREAD_LOCKS_GUARD = threading.Lock()
+
+
+@contextlib.contextmanager
+def _thread_held(path: Path, what: str) -> Iterator[None]:
+    """The lock of `path` among this process's threads (orc test runs builds on threads): a
+    flock of another open of the file would make a thread wait for its own process, and name
+    it as the holder. Bounded like the wait for another process, without a notice."""
+    with _THREAD_LOCKS_GUARD:
+        mine = _THREAD_LOCKS.setdefault(os.path.abspath(path), threading.Lock())
+    limit = timeout_s()
+    if not mine.acquire(timeout=limit):
+        raise LockTimeout(f"gave up after {limit:g} s waiting for {what} {str(path)!r}, held by another thread "
+                          f"of this orc (pid {os.getpid()}); wait longer with {ENV}=SECONDS")
+    try:
+        yield
+    finally:
+        mine.release()
 
 
 def _try(handle: IO[bytes]) -> bool:
