@@ -217,3 +217,17 @@ def test_a_study_names_the_injections_that_changed_nothing(tmp_path: Path) -> No
     r = _sweep(*args, "--inject", "nan:TF.e@4.9s", "-o", str(tmp_path / "every"), cache=None)
     assert r.returncode == 1 and "orc: error: --inject 'nan:TF.e@4.9s' changed nothing in 2 of 2 runs" in r.stderr
     assert (tmp_path / "every" / "sweep.csv").exists()  # the results are the study's: kept, with the error
+
+
+@pytest.mark.parametrize("value", ["４", "1_0", "-1", "4 GiB"])
+def test_a_trace_bound_in_other_digits_is_one_error(value: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    """ORC_MAX_TRACE_BYTES=４ read as 4 bytes (every run cut at its first row); a text that is no
+    number fell back to the default without a word."""
+    from orc.sim.bounds import max_trace_bytes
+    from orc.sim.cache_root import CacheError
+
+    monkeypatch.setenv("ORC_MAX_TRACE_BYTES", value)
+    with pytest.raises(CacheError, match=r"ORC_MAX_TRACE_BYTES=.* is not a number of bytes"):
+        max_trace_bytes()
+    monkeypatch.setenv("ORC_MAX_TRACE_BYTES", "100000")
+    assert max_trace_bytes() == 100000
