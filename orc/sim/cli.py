@@ -104,6 +104,12 @@ def cmd_run(args: argparse.Namespace) -> int:
 
         for p in draw_timeline(out, out):
             print(f"orc: wrote {p}")
+    return _outcome(args, plan, summary, fail_on)
+
+
+def _outcome(args: argparse.Namespace, plan: Any, summary: dict[str, Any], fail_on: frozenset[str]) -> int:
+    """The run's exit code (its end line when it failed); a run that ended well fails when an
+    --inject changed nothing."""
     code = exit_code(summary, fail_on, plan.t1, plan.defaults)
     if code:
         print(f"orc: the run failed (exit {code}): {end_line(summary)}", file=sys.stderr)

@@ -74,10 +74,7 @@ def cmd_run_realtime(args: argparse.Namespace) -> int:
     too_large = trace_too_large(compiled.context, None if duration is None else round(duration * 1e6))
     if too_large:
         return error(too_large)
-    stop = None if duration is None else (round(duration * 1e6), "--duration")
-    if stop is not None and stop[0] >= compiled.context.t_max_us:
-        stop = None  # the task's own limit comes first
-    extra = sim_arguments(getattr(args, "inject", None), compiled, stop)  # checked before the build
+    extra = sim_arguments(getattr(args, "inject", None), compiled, _stop(duration, compiled))  # before the build
     if isinstance(extra, int):
         return extra
     if getattr(args, "pin", False):
@@ -114,10 +111,20 @@ def cmd_run_realtime(args: argparse.Namespace) -> int:
 
         for p in write_run_plots(out):
             print(f"orc: wrote {p}")
+    return _exit_code(summary, compiled, fail_on) or _idle(args, compiled, summary)
+
+
+def _stop(duration: float | None, compiled: Compilation) -> tuple[int, str] | None:
+    """The run's last instant (us) when --duration comes before the task's own limit, else None."""
+    if duration is None or round(duration * 1e6) >= compiled.context.t_max_us:
+        return None
+    return round(duration * 1e6), "--duration"
+
+
+def _idle(args: argparse.Namespace, compiled: Compilation, summary: dict[str, Any]) -> int:
     from .cli import idle_injections  # orc/sim/cli.py imports this module when --realtime is given
 
-    return _exit_code(summary, compiled, fail_on) or idle_injections(getattr(args, "inject", None),
-                                                                     compiled.context, summary)
+    return idle_injections(getattr(args, "inject", None), compiled.context, summary)
 
 
 def _exit_code(summary: dict[str, Any], compiled: Compilation, fail_on: frozenset[str]) -> int:
