@@ -58,6 +58,7 @@ def run_chunk(binary: str, chunk: Chunk, jobs: int = 1, t_max: float | None = No
         for i, _, keep in chunk:
             out[i] = json.loads((Path(tmp) / f"{i}.summary.json").read_text())
             if keep and traces is not None:
-                dest = files.inside(Path(traces), f"{i}/trace.csv")  # no link followed out
+                # no link followed out of the study's folder; `traces/` itself made there too
+                dest = files.inside(Path(traces).parent, f"{Path(traces).name}/{i}/trace.csv")
                 files.place(work / f"{i}.trace.csv", dest.parent, "trace.csv")
         return out
