@@ -17,12 +17,15 @@ ports numbered by orc/codegen/faults.py's port table; one `--inject` each, at mo
 from the spec or the command line.
 
 An injection that cannot take effect is refused: a force on a revolute joint (a torque on a
-prismatic one), an instant after the run's last (its time limit, or `orc sweep --t-max`), an
-interval without an instant where it acts. What the text alone shows wrong (an unknown kind, no
-instant, a malformed instant or amount) is a usage error (`usage_errors`, exit 2, before the
-spec is compiled); what needs the task (a port, a joint, a unit, the run's end) is exit 1. After a
-run, `without_effect` names those that came only before the task was active or after its end
-(a NaN that kept a precondition from holding: the task started after it).
+prismatic one), a pulse of 0, an instant after the run's last (its time limit, `--realtime
+--duration`, or a study's `--t-max` or longest point), an interval without an instant where it
+acts. What the text alone shows wrong (an unknown kind, no instant, a malformed instant or
+amount, joint 0, a pulse of 0; numbers in ASCII digits only) is a usage error (`usage_errors`,
+exit 2, before the spec is compiled); what needs the task (a port, a joint, a unit, the run's
+end) is exit 1. After a run, `idle_reason` says why one changed nothing: it came only before the
+task was active (a NaN that kept a precondition from holding: the task started after it) or
+after the run's end; `without_effect` names them for `orc run`, `IdleInjections` counts them
+over a study's runs.
 """
 from __future__ import annotations
 

@@ -8,7 +8,9 @@ it (LOCK_NB) instead of blocking: after NOTICE_S it says once, on stderr, who ho
 when (a holder stopped by Ctrl-Z or SIGSTOP is said to be stopped: it will not let go by
 itself), and after the bound (`ORC_LOCK_TIMEOUT` seconds, DEFAULT_TIMEOUT_S when unset) it gives
 up with one error line (LockTimeout: `orc: error: ...`, exit 1). A build of the same code by a
-running orc takes seconds to minutes, hence a bound of minutes, not seconds.
+running orc takes seconds to minutes, hence a bound of minutes, not seconds. Threads of one
+process (orc test) take turns on a lock of their own first, within the same bound: a flock
+would make one wait for its own process and name it as the holder.
 """
 from __future__ import annotations
 

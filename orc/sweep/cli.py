@@ -1,8 +1,12 @@
 """`orc sweep SPEC --grid M.P=a:b:n ...`: a study over run-time parameters, one build.
 
-Bad grids (syntax, an unknown or structural parameter, a value or a point the checker refuses)
-and bad criteria are `orc: error: ...` lines, all of them, exit 1, before anything is built or
-run; existing results in the output folder are only replaced when the study is complete.
+Bad grids (syntax, an unknown or structural parameter, a value or a point the checker refuses,
+two options on one number) and bad criteria (a column that is not one, or not of numbers, a
+condition's number not in ASCII digits) are `orc: error: ...` lines, all of them, exit 1, before
+anything is built or run; a malformed number of an option (argparse) or `--inject` text is a
+usage error, exit 2, before the spec is read. After the runs, an `--inject` that changed nothing
+in some runs is a warning, in every run an error (exit 1). Existing results in the output folder
+are only replaced when the study is complete.
 """
 from __future__ import annotations
 
