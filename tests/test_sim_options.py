@@ -231,3 +231,18 @@ def test_a_trace_bound_in_other_digits_is_one_error(value: str, monkeypatch: pyt
         max_trace_bytes()
     monkeypatch.setenv("ORC_MAX_TRACE_BYTES", "100000")
     assert max_trace_bytes() == 100000
+
+
+def test_a_real_time_fault_after_the_duration_is_refused(capsys: pytest.CaptureFixture[str]) -> None:
+    """`orc run --realtime --duration 1`: a fault at 1.5 s would never come (was: accepted, ran,
+    exit 0); a --duration past the task's own limit changes nothing of the check."""
+    from orc.compiler import compile_file
+    from orc.sim.bounds import sim_arguments
+    from orc.sim.realtime import _stop
+
+    compiled = compile_file(str(ROOT / "tests" / "specs" / "faults.rt"))
+    assert _stop(1.0, compiled) == (1_000_000, "--duration") and _stop(60.0, compiled) is None and _stop(None, compiled) is None
+    assert sim_arguments(["nan:TF.e@1.5s"], compiled, _stop(1.0, compiled)) == 1
+    assert "--inject:1:10: error: the run's last instant is t = 1 s (--duration)" in capsys.readouterr().err
+    accepted = sim_arguments(["nan:TF.e@0.5s"], compiled, _stop(1.0, compiled))
+    assert isinstance(accepted, list) and "--inject" in accepted
