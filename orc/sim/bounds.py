@@ -13,6 +13,8 @@ from typing import TYPE_CHECKING, Any
 
 from ..diagnostics import DiagnosticSink
 from ..source import SourceFile
+from .ascii_numbers import parse_int
+from .cache_root import CacheError
 
 if TYPE_CHECKING:
     from ..codegen.model import TaskContext
@@ -31,10 +33,17 @@ def trace_bound(ctx: TaskContext, t_max_us: int | None = None) -> tuple[int, int
 
 
 def max_trace_bytes() -> int:
-    try:
-        return int(os.environ.get("ORC_MAX_TRACE_BYTES", DEFAULT_MAX_TRACE_BYTES))
-    except ValueError:
+    """ORC_MAX_TRACE_BYTES (a whole number of bytes in ASCII digits: `int` would read `４` as 4
+    and `1_0` as 10), else DEFAULT_MAX_TRACE_BYTES; another text is one error line (it fell back
+    to the default without a word)."""
+    text = os.environ.get("ORC_MAX_TRACE_BYTES", "").strip()
+    if not text:
         return DEFAULT_MAX_TRACE_BYTES
+    value = parse_int(text)
+    if value is None or value < 0:
+        raise CacheError(f"ORC_MAX_TRACE_BYTES={text[:40]!r} is not a number of bytes (a whole number, "
+                         "0 or more, in ASCII digits)")
+    return value
 
 
 def trace_too_large(ctx: TaskContext, t_max_us: int | None = None) -> str | None:
@@ -59,18 +68,20 @@ def bound_too_large(bound: tuple[int, int, int], t_max_us: int) -> str | None:
             "(ORC_MAX_TRACE_BYTES); shorten the run or lengthen the command's period")
 
 
-def sim_arguments(inject: list[str] | str | None, compiled: Any) -> list[str] | int:
+def sim_arguments(inject: list[str] | str | None, compiled: Any, end: tuple[int, str] | None = None) -> list[str] | int:
     """The simulator's bounded-run arguments: the trace cap it enforces itself (end reason
     `trace_limit`), and the validated `--inject`s (orc/sim/inject.py, one simulator `--inject`
-    each); exit status 1 after printing the diagnostics of a bad `--inject`."""
+    each; `end`: as inject_arguments'); exit status 1 after printing the diagnostics of a bad
+    `--inject`."""
     out = ["--max-trace-bytes", str(max_trace_bytes())]
-    extra = inject_arguments([inject] if isinstance(inject, str) else list(inject or []), compiled)
+    extra = inject_arguments([inject] if isinstance(inject, str) else list(inject or []), compiled, end)
     return extra if isinstance(extra, int) else out + extra
 
 
-def inject_arguments(texts: list[str], compiled: Any) -> list[str] | int:
+def inject_arguments(texts: list[str], compiled: Any, end: tuple[int, str] | None = None) -> list[str] | int:
     """`--inject N` simulator arguments of the `orc run/sweep --inject` texts, or 1 after printing
-    their diagnostics."""
+    their diagnostics; `end`: the runs' last instant (us) and what sets it (default: the task's
+    time limit)."""
     if not texts:
         return []
     from ..pipeline import print_diagnostics
@@ -78,7 +89,7 @@ def inject_arguments(texts: list[str], compiled: Any) -> list[str] | int:
 
     sink = DiagnosticSink()
     sources: dict[str, SourceFile] = {}
-    injections = parse_injections(texts, compiled.context, sink, sources)
+    injections = parse_injections(texts, compiled.context, sink, sources, end)
     if injections is None:
         print_diagnostics(sink.items, sources)
         return 1

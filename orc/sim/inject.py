@@ -17,12 +17,15 @@ ports numbered by orc/codegen/faults.py's port table; one `--inject` each, at mo
 from the spec or the command line.
 
 An injection that cannot take effect is refused: a force on a revolute joint (a torque on a
-prismatic one), an instant after the run's last (its time limit, or `orc sweep --t-max`), an
-interval without an instant where it acts. What the text alone shows wrong (an unknown kind, no
-instant, a malformed instant or amount) is a usage error (`usage_errors`, exit 2, before the
-spec is compiled); what needs the task (a port, a joint, a unit, the run's end) is exit 1. After a
-run, `without_effect` names those that came only before the task was active or after its end
-(a NaN that kept a precondition from holding: the task started after it).
+prismatic one), a pulse of 0, an instant after the run's last (its time limit, `--realtime
+--duration`, or a study's `--t-max` or longest point), an interval without an instant where it
+acts. What the text alone shows wrong (an unknown kind, no instant, a malformed instant or
+amount, joint 0, a pulse of 0; numbers in ASCII digits only) is a usage error (`usage_errors`,
+exit 2, before the spec is compiled); what needs the task (a port, a joint, a unit, the run's
+end) is exit 1. After a run, `idle_reason` says why one changed nothing: it came only before the
+task was active (a NaN that kept a precondition from holding: the task started after it) or
+after the run's end; `without_effect` names them for `orc run`, `IdleInjections` counts them
+over a study's runs.
 """
 from __future__ import annotations
 
@@ -68,10 +71,10 @@ def _span(col: int, end: int, src: SourceFile) -> Span:
 
 
 def parse_injections(texts: list[str], ctx: TaskContext, sink: DiagnosticSink,
-                     sources: dict[str, SourceFile], end_us: int | None = None) -> list[Injection] | None:
+                     sources: dict[str, SourceFile], end: tuple[int, str] | None = None) -> list[Injection] | None:
     """Every injection `texts` ask for (one `--inject` each), or None after diagnostics: each
-    text's own, then the pairs on one target that make no sense together. `end_us`: the run's
-    last instant (default: the task's time limit)."""
+    text's own, then the pairs on one target that make no sense together. `end`: the runs' last
+    instant (us) and what sets it (default: the task's time limit)."""
     names = _names(texts)
     if len(texts) > MAX_INJECTIONS:  # the simulator holds MAX_INJECTIONS (fixed-size storage)
         extra = names[MAX_INJECTIONS]
@@ -79,7 +82,7 @@ def parse_injections(texts: list[str], ctx: TaskContext, sink: DiagnosticSink,
         sink.error(_span(0, len(texts[MAX_INJECTIONS]), sources[extra]),
                    f"at most {MAX_INJECTIONS} --inject per run (here {len(texts)})")
         return None
-    parsed = [parse_injection(t, ctx, sink, sources, n, end_us) for t, n in zip(texts, names)]
+    parsed = [parse_injection(t, ctx, sink, sources, n, end) for t, n in zip(texts, names)]
     done = [i for i in parsed if i is not None]
     if len(done) < len(parsed):
         return None
@@ -158,7 +161,7 @@ def _form(text: str, sink: DiagnosticSink, sources: dict[str, SourceFile], sourc
 def _amount(text: str, col: int, sink: DiagnosticSink, src: SourceFile) -> tuple[str, float, str] | None:
     """A pulse's `JOINT:AMOUNT`: (the joint's text, the amount, its unit)."""
     joint, colon, amount = text.partition(":")
-    if not (joint.isascii() and joint.isdigit()):
+    if not (joint.isascii() and joint.isdigit() and len(joint) <= 6 and int(joint) >= 1):
         sink.error(_span(col, col + len(joint), src), f"'{joint}' is not a joint: a joint's number, from 1")
         return None
     m = _AMOUNT.match(amount) if colon else None
@@ -168,17 +171,18 @@ def _amount(text: str, col: int, sink: DiagnosticSink, src: SourceFile) -> tuple
                    f"'{amount}' is not a torque or a force (50Nm, 50 N*m; 50N for a prismatic joint)")
         return None
     value = float(m.group(1)) * _FORCE_UNITS[m.group(2)]
-    if not abs(value) <= 1e9:
-        sink.error(_span(col, col + len(text), src), "the torque is out of range")
+    if not 0 < abs(value) <= 1e9:  # 0: a pulse that adds nothing
+        at = col + len(joint) + 1
+        sink.error(_span(at, at + len(amount), src), "a pulse's amount is not 0 and at most 1e9 in size")
         return None
     return joint, value, m.group(2)
 
 
 def parse_injection(text: str, ctx: TaskContext, sink: DiagnosticSink, sources: dict[str, SourceFile],
-                    source: str = SOURCE, end_us: int | None = None) -> Injection | None:
+                    source: str = SOURCE, end: tuple[int, str] | None = None) -> Injection | None:
     """The injection `text` asks for in the task of `ctx`, or None after diagnostics (pointing
-    into the text, as the file `source`); `end_us`: the run's last instant (default: the
-    task's time limit)."""
+    into the text, as the file `source`); `end`: the run's last instant (us) and what sets it
+    (default: the task's time limit)."""
     form = _form(text, sink, sources, source)
     if form is None:
         return None
@@ -196,17 +200,13 @@ def parse_injection(text: str, ctx: TaskContext, sink: DiagnosticSink, sources: 
         sink.error(whole, f"no instant of the interval is one where {who} (every {period} us from {offset} us): "
                           "the fault would change nothing; widen it, or give one instant")
         return None
-    end = ctx.t_max_us if end_us is None else end_us
-    if first > end:
-        sink.error(whole, f"the run's last instant is t = {end / 1e6:g} s ({_end_why(end_us)}): the fault "
+    end_us, end_why = end or (ctx.t_max_us, "its time limit: the motion and 2 s after it")
+    if first > end_us:
+        sink.error(whole, f"the run's last instant is t = {end_us / 1e6:g} s ({end_why}): the fault "
                           f"at {times[0] / 1e6:g} s would change nothing; give an earlier instant")
         return None
     window = (times[0], times[1] if times[1] >= 0 else first + 1)
     return Injection(form.kind, target[0], times[0], times[1], target[1], target[2], source, window)
-
-
-def _end_why(end_us: int | None) -> str:
-    return "its time limit: the motion and 2 s after it" if end_us is None else "orc sweep's --t-max or the longest point's time limit"
 
 
 def _acting(kind: str, target: str, ctx: TaskContext) -> tuple[int, int, str]:
@@ -274,26 +274,60 @@ def _pulse(form: _Form, ctx: TaskContext, sink: DiagnosticSink, src: SourceFile)
 
 
 def without_effect(texts: list[str], ctx: TaskContext, summary: dict[str, Any]) -> list[str]:
-    """After a run: why each injection of `texts` changed nothing, if it did not: every instant
-    where it acts came after the run's end, or (a NaN, a pulse) before the task was active
-    (its preconditions all held: a NaN at 0 s that kept `init_ok` from holding); [] when the
-    task never started (that run fails on its own: exit 5)."""
+    """After a run: why each injection of `texts` changed nothing, if it did not (idle_reason);
+    [] when the task never started (that run fails on its own: exit 5)."""
     done = parse_injections(texts, ctx, DiagnosticSink(), {}) or []
-    held = [t for t in (summary.get("preconditions") or {}).values()]
+    return [f"{i.source} '{text}' changed nothing: {why}; give an instant within the active run"
+            for text, i in zip(texts, done) if (why := idle_reason(i, ctx, summary))]
+
+
+def idle_reason(i: Injection, ctx: TaskContext, summary: dict[str, Any]) -> str | None:
+    """Why injection `i` changed nothing in the run of `summary`, or None (it acted, or the task
+    never started): every instant where it acts came after the run's end, or (a NaN, a pulse)
+    before the task was active (its preconditions all held: a NaN at 0 s that kept `init_ok`
+    from holding; the plant takes no command before)."""
+    held = list((summary.get("preconditions") or {}).values())
     t_end = summary.get("t_end")
     if any(not isinstance(t, (int, float)) for t in [*held, t_end]):
-        return []
+        return None
     active_us, end_us = round(max(held, default=0) * 1e6), round(float(t_end) * 1e6)  # type: ignore[arg-type]
-    out = []
-    for text, i in zip(texts, done):
-        period, offset, _ = _acting(i.kind, i.label, ctx)
-        since = 0 if i.kind == "sensor_dropout" else active_us
-        first = _first_at(i.from_us, period, offset)
-        acts = _first_at(max(i.from_us, since), period, offset) if i.to_us >= 0 else first
-        if acts >= since and acts <= end_us and (i.to_us < 0 or acts < i.to_us):
-            continue
-        why = (f"the run ended at t = {end_us / 1e6:.3f} s ({summary.get('end_reason')}) before it"
-               if acts > end_us or since > end_us else
-               f"it acted only before the task was active (its preconditions all held at t = {active_us / 1e6:.3f} s)")
-        out.append(f"{i.source} '{text}' changed nothing: {why}; give an instant within the active run")
-    return out
+    period, offset, _ = _acting(i.kind, i.label, ctx)
+    since = 0 if i.kind == "sensor_dropout" else active_us
+    acts = _first_at(max(i.from_us, since), period, offset) if i.to_us >= 0 else _first_at(i.from_us, period, offset)
+    if since <= acts <= end_us and (i.to_us < 0 or acts < i.to_us):
+        return None
+    if acts > end_us or since > end_us:
+        return f"the run ended at t = {end_us / 1e6:.3f} s ({summary.get('end_reason')}) before it"
+    return f"it acted only before the task was active (its preconditions all held at t = {active_us / 1e6:.3f} s)"
+
+
+class IdleInjections:
+    """The runs of a study in which each injection changed nothing (orc sweep --inject)."""
+
+    def __init__(self, texts: list[str], ctx: TaskContext) -> None:
+        self.texts, self.ctx = texts, ctx
+        self.injections = parse_injections(texts, ctx, DiagnosticSink(), {}) or []
+        self.idle: list[dict[int, str]] = [{} for _ in self.injections]  # point -> why, per injection
+        self.seen: set[int] = set()  # the points run (a chunk rerun on a cluster: seen once)
+
+    @property
+    def runs(self) -> int:
+        return len(self.seen)
+
+    def see(self, summaries: dict[int, dict[str, Any]]) -> None:
+        for index, summary in summaries.items():
+            self.seen.add(index)
+            for k, i in enumerate(self.injections):
+                why = idle_reason(i, self.ctx, summary)
+                if why:
+                    self.idle[k][index] = why
+
+    def lines(self) -> list[tuple[str, bool]]:
+        """One line per injection idle in some run, and whether it was idle in every run."""
+        out = []
+        for text, i, idle in zip(self.texts, self.injections, self.idle):
+            if idle:
+                first = min(idle)
+                out.append((f"{i.source} '{text}' changed nothing in {len(idle)} of {self.runs} runs "
+                            f"(e.g. point {first}: {idle[first]})", len(idle) == self.runs))
+        return out

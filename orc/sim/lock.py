@@ -8,7 +8,9 @@ it (LOCK_NB) instead of blocking: after NOTICE_S it says once, on stderr, who ho
 when (a holder stopped by Ctrl-Z or SIGSTOP is said to be stopped: it will not let go by
 itself), and after the bound (`ORC_LOCK_TIMEOUT` seconds, DEFAULT_TIMEOUT_S when unset) it gives
 up with one error line (LockTimeout: `orc: error: ...`, exit 1). A build of the same code by a
-running orc takes seconds to minutes, hence a bound of minutes, not seconds.
+running orc takes seconds to minutes, hence a bound of minutes, not seconds. Threads of one
+process (orc test) take turns on a lock of their own first, within the same bound: a flock
+would make one wait for its own process and name it as the holder.
 """
 from __future__ import annotations
 
@@ -17,7 +19,9 @@ import fcntl
 import json
 import math
 import os
+import shlex
 import sys
+import threading
 import time
 from collections.abc import Iterator
 from pathlib import Path
@@ -25,6 +29,7 @@ from typing import IO
 
 from .. import files as files_mod
 from .. import terminal
+from .ascii_numbers import parse_float
 from .cache_root import CacheError
 
 __all__ = ["DEFAULT_TIMEOUT_S", "ENV", "NOTICE_S", "LockTimeout", "held", "holder_text", "timeout_s"]
@@ -42,16 +47,14 @@ class LockTimeout(CacheError):
 
 
 def timeout_s() -> float:
-    """The bound from ORC_LOCK_TIMEOUT (seconds, 0: do not wait), else DEFAULT_TIMEOUT_S."""
+    """The bound from ORC_LOCK_TIMEOUT (seconds in ASCII digits, 0: do not wait), else
+    DEFAULT_TIMEOUT_S."""
     text = os.environ.get(ENV, "").strip()
     if not text:
         return DEFAULT_TIMEOUT_S
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and value >= 0):
-        raise CacheError(f"{ENV}={text[:40]!r} is not a number of seconds (0 or more)")
+    value = parse_float(text)
+    if value is None or value < 0:
+        raise CacheError(f"{ENV}={text[:40]!r} is not a number of seconds (0 or more, ASCII digits)")
     return value
 
 
@@ -59,16 +62,38 @@ def timeout_s() -> float:
 def held(path: Path, mark: bytes, what: str) -> Iterator[None]:
     """Hold the lock of file `path` (created, never through a link; its first line `mark`)
     while the block runs. `what` names it in the messages ("the build lock")."""
-    fd = os.open(path, os.O_RDWR | os.O_CREAT | files_mod.NOFOLLOW, 0o666)
-    with os.fdopen(fd, "r+b") as handle:
-        _acquire(handle, path, mark, what)
-        _write(handle, path, mark, _record())  # a user's file of that name: refused, left as it is
-        try:
-            yield
-        finally:
-            with contextlib.suppress(OSError):  # a full disk: the lock still goes with the unlock
-                _write(handle, path, mark, b"")
-            fcntl.flock(handle, fcntl.LOCK_UN)
+    with _thread_held(path, what):
+        fd = os.open(path, os.O_RDWR | os.O_CREAT | files_mod.NOFOLLOW, 0o666)
+        with os.fdopen(fd, "r+b") as handle:
+            _acquire(handle, path, mark, what)
+            _write(handle, path, mark, _record())  # a user's file of that name: refused, left as it is
+            try:
+                yield
+            finally:
+                with contextlib.suppress(OSError):  # a full disk: the lock still goes with the unlock
+                    _write(handle, path, mark, b"")
+                fcntl.flock(handle, fcntl.LOCK_UN)
+
+
+_THREAD_LOCKS: dict[str, threading.Lock] = {}
+_THREAD_LOCKS_GUARD = threading.Lock()
+
+
+@contextlib.contextmanager
+def _thread_held(path: Path, what: str) -> Iterator[None]:
+    """The lock of `path` among this process's threads (orc test runs builds on threads): a
+    flock of another open of the file would make a thread wait for its own process, and name
+    it as the holder. Bounded like the wait for another process, without a notice."""
+    with _THREAD_LOCKS_GUARD:
+        mine = _THREAD_LOCKS.setdefault(os.path.abspath(path), threading.Lock())
+    limit = timeout_s()
+    if not mine.acquire(timeout=limit):
+        raise LockTimeout(f"gave up after {limit:g} s waiting for {what} {str(path)!r}, held by another thread "
+                          f"of this orc (pid {os.getpid()}); wait longer with {ENV}=SECONDS")
+    try:
+        yield
+    finally:
+        mine.release()
 
 
 def _try(handle: IO[bytes]) -> bool:
@@ -99,9 +124,18 @@ def _acquire(handle: IO[bytes], path: Path, mark: bytes, what: str) -> None:
             return
 
 
+def _command() -> str:
+    """This process's command as a user typed it: `orc run ...` (not the path of orc's
+    __main__.py that `python -m orc` puts first), cut to _COMMAND_CHARS."""
+    argv = list(sys.argv) or [sys.executable]
+    head = Path(argv[0])
+    argv[0] = "orc" if head.name == "__main__.py" and head.parent.name == "orc" else head.name
+    return shlex.join(argv)[:_COMMAND_CHARS]
+
+
 def _record() -> bytes:
     me = os.getpid()
-    command = " ".join(sys.argv)[:_COMMAND_CHARS] or sys.executable
+    command = _command()
     data = {"pid": me, "start": _proc(me)[1], "since": round(time.time(), 3), "command": command}
     return (json.dumps(data) + "\n").encode()
 
