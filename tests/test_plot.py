@@ -13,6 +13,7 @@ from matplotlib.colors import to_rgb
 from PIL import Image
 
 from orc.cli import main
+from orc.files import MANIFEST
 from orc.plot.figures import DPI, figure_set
 from orc.plot.runs import default_axes, label_runs, load_run, singular_axes
 from orc.plot.save import write_atomic
@@ -137,7 +138,9 @@ def test_cli_formats_and_errors(run_dirs, tmp_path: Path, capsys) -> None:
     out = tmp_path / "fig"
     assert main(["plot", str(run_dirs[0]), str(run_dirs[1]), "-o", str(out), "--format", "png,svg",
                  "--axes", "2,3"]) == 0
-    assert {p.name for p in out.iterdir()} == {f"{s}.{f}" for s in EXPECTED_PX for f in ("png", "svg")}
+    written = {f"{s}.{f}" for s in EXPECTED_PX for f in ("png", "svg")}
+    assert {p.name for p in out.iterdir()} == written | {MANIFEST}  # orc's list of what it wrote there
+    assert set(json.loads((out / MANIFEST).read_text())["files"]) >= written
     assert "<svg" in (out / "joints.svg").read_text()
     assert Image.open(out / "joints.png").size == (640, 560)  # two axes: the 6.4 in minimum
     capsys.readouterr()

@@ -119,12 +119,15 @@ def test_the_cache_lives_in_the_users_cache_folder(tmp_path: Path, monkeypatch: 
     monkeypatch.setenv("HOME", str(tmp_path / "home"))
     assert cache_root() == tmp_path / "home" / ".cache" / "orc"
     monkeypatch.setenv("ORC_CACHE_DIR", str(tmp_path / "c"))
-    (tmp_path / "c" / "0123456789abcdef0123").mkdir(parents=True)
-    (tmp_path / "c" / "0123456789abcdef0123" / "task").write_bytes(b"x" * 1000)
+    entry = tmp_path / "c" / "0123456789abcdef0123"  # an entry orc built: its manifest names its key
+    entry.mkdir(parents=True)
+    (entry / "task").write_bytes(b"x" * 1000)
+    (entry / "manifest.json").write_text(json.dumps({"format": "orc cache entry 1", "key": entry.name}))
     (tmp_path / "c" / "notes").mkdir()  # not an entry: left alone
+    (tmp_path / "c" / "abcdef0123456789abcd").mkdir()  # a look-alike of the user's, no manifest: left
     assert main(["cache", "info"]) == 0
     assert main(["cache", "clean"]) == 0
-    assert sorted(p.name for p in (tmp_path / "c").iterdir()) == ["notes"]
+    assert sorted(p.name for p in (tmp_path / "c").iterdir()) == ["abcdef0123456789abcd", "notes"]
 
 
 def test_troubleshooting_covers_every_end_and_quotes_real_lines() -> None:

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 from sim_runs import ROOT, orc_sweep
 
-from orc.sim.cache import FRONT
+from orc.sim.cache import FRONT, ROOT_MARK
 
 SPEC = "specs/shoulder_2.rt"
 
@@ -39,8 +39,8 @@ def test_a_bad_study_is_refused_before_anything_runs(tmp_path: Path, grid: list[
     r = _orc([*grid, "-o", str(tmp_path / "out")], cache)
     assert r.returncode == 1 and "orc: error:" in r.stderr and message in r.stderr, r.stderr
     assert "Traceback" not in r.stderr
-    # nothing built (the front end's own caches, grammar/ and jinja/, may be), nothing written
-    built = [p.name for p in cache.iterdir() if p.name not in FRONT] if cache.exists() else []
+    # nothing built (the front end's own caches, grammar/ and jinja/, and the cache root's marker may be), nothing written
+    built = [p.name for p in cache.iterdir() if p.name not in (*FRONT, ROOT_MARK)] if cache.exists() else []
     assert built == [] and not (tmp_path / "out").exists()
 
 

@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 from sim_runs import ROOT, orc_sweep
 
-from orc.sim.cache import FRONT
+from orc.sim.cache import FRONT, ROOT_MARK
 
 SPEC = "specs/shoulder_2.rt"
 T_MAX = 1.0  # s per run: the start and the first approach to the singularity
@@ -245,7 +245,7 @@ def test_a_bad_vector_study_is_refused_before_anything_runs(tmp_path: Path, case
         assert lines[-1] == "orc: error: 1 error in the study: nothing was built or run"
     else:
         assert lines == [f"orc: error: {message}"]
-    built = [p.name for p in cache.iterdir() if p.name not in FRONT] if cache.exists() else []
+    built = [p.name for p in cache.iterdir() if p.name not in (*FRONT, ROOT_MARK)] if cache.exists() else []
     assert built == [] and not (tmp_path / "out").exists()
 
 

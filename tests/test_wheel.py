@@ -19,6 +19,7 @@ from pathlib import Path
 import pytest
 
 from orc.compiler import compile_file
+from orc.files import MANIFEST
 from orc.sim.build import eigen_include
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -109,7 +110,7 @@ def test_installed_orc_compiles_and_runs_a_spec_from_anywhere(venv: Path, work: 
     compiled = run([orc, "compile", "shoulder.rt", "-o", "gen"], work, env)
     assert compiled.returncode == 0, compiled.stderr
     generated = {p.relative_to(work / "gen").as_posix(): p.read_text()
-                 for p in (work / "gen").rglob("*") if p.is_file()}
+                 for p in (work / "gen").rglob("*") if p.is_file() and p.name != MANIFEST}  # orc's list of them
     here = os.getcwd()
     os.chdir(work)
     try:  # the same files as the checkout generates: the wheel ships the same templates

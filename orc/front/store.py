@@ -47,8 +47,8 @@ def _usable(where: Path) -> bool:
     front = folder()
     try:
         rel = where.relative_to(front)
-    except ValueError:
-        return False
+    except ValueError:  # a folder of its own (a memo given by its caller): made and marked by orc
+        return _own_chain(where)
     if cache_folder(front) is None:
         return False
     try:
@@ -57,6 +57,15 @@ def _usable(where: Path) -> bool:
     except OSError:
         return False
     return True
+
+
+def _own_chain(where: Path) -> bool:
+    """Whether `where` is orc's (orc/files.py own_folder), its missing parents made (and marked)
+    first; an existing folder orc did not mark is never written in."""
+    parent = where.parent
+    if parent != where and not os.path.lexists(parent) and not _own_chain(parent):
+        return False
+    return files.own_folder(where)
 
 
 def _write_atomic(path: Path, text: str) -> None:

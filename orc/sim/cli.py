@@ -45,12 +45,14 @@ def _realtime_problem(args: argparse.Namespace) -> str | None:
 def inject_usage(texts: list[str] | None) -> int:
     """2 after printing the diagnostics of `--inject` texts malformed on their own (a usage
     error, found before the spec is compiled), else 0."""
+    if not texts:  # a run without --inject imports nothing of the compiler (a cached run)
+        return 0
     from ..diagnostics import DiagnosticSink
     from ..pipeline import print_diagnostics
     from .inject import usage_errors
 
     sink, sources = DiagnosticSink(), {}  # type: ignore[var-annotated]
-    if texts and usage_errors(list(texts), sink, sources):
+    if usage_errors(list(texts), sink, sources):
         print_diagnostics(sink.items, sources)
         return 2
     return 0
