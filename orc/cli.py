@@ -11,6 +11,7 @@ from typing import Any, NoReturn
 
 from . import __version__, terminal
 from .plot.args import add_picture_commands
+from .sim.ascii_numbers import argparse_int, argparse_ranged
 
 
 class _Parser(argparse.ArgumentParser):
@@ -76,11 +77,11 @@ def _compile_run(sub: Any) -> None:
         if name == "run":
             r.add_argument("--timeline", action="store_true", help="--timed, and draw the Gantt chart "
                            "of trace_timeline.csv (default: off)")
-            r.add_argument("--seed", type=int, metavar="N", help="--timed: the seed of the durations drawn "
+            r.add_argument("--seed", type=argparse_int, metavar="N", help="--timed: the seed of the durations drawn "
                            "in a range (default: 1)")
             r.add_argument("--realtime", action="store_true", help="run the module tasks as POSIX threads in "
                            "real time, the plant simulated (docs/timing.md; default: off)")
-            r.add_argument("--duration", type=float, metavar="S", help="--realtime: stop after S seconds "
+            r.add_argument("--duration", type=argparse_ranged, metavar="S", help="--realtime: stop after S seconds "
                            "(default: the task's own limit)")
             r.add_argument("--pin", action="store_true", help="--realtime: pin each module's thread to its "
                            "declared processor's CPU (default: the threads float)")
@@ -222,6 +223,7 @@ def _dispatch(argv: list[str]) -> int:
     # Loaded once the arguments are parsed: the handlers import the whole compiler (lark, numpy,
     # jinja2: about 0.25 s), which `orc --help` and usage errors do without.
     from .commands import HANDLERS
+    from .envvars import EnvironmentValueError
     from .sim.cache_root import CacheError
 
     try:
@@ -231,7 +233,7 @@ def _dispatch(argv: list[str]) -> int:
     except RecursionError:  # the parsers bound nesting (parser.check_depth); this is the last net
         return terminal.error("the input nests too deeply for orc (Python's recursion limit); "
                               "split it into smaller modules or expressions")
-    except CacheError as err:  # ORC_CACHE_DIR a file, not writable: for every command that builds
+    except (CacheError, EnvironmentValueError) as err:  # ORC_CACHE_DIR a file, ORC_MAX_STATES=abc
         return terminal.error(str(err))
     except BrokenPipeError as err:  # not orc's output (guarded): a child's pipe, e.g. Graphviz's input
         return terminal.error(f"a program orc feeds closed its input before the end ({err.strerror or err})")

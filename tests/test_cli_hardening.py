@@ -192,3 +192,38 @@ def test_a_fault_after_the_runs_end_fails_the_run(tmp_path: Path) -> None:
     assert r.returncode == 1
     assert r.stderr.strip() == ("orc: error: --inject[1] 'nan:TF.e@4s' changed nothing: the run ended at t = 3.000 s "
                                 "(good_end) before it; give an instant within the active run")
+
+
+@pytest.mark.parametrize("value", ["abc", "５", "0", "1_0", " 12x", "1e3"])
+def test_an_automaton_limit_in_the_environment_is_a_number_or_one_error_line(value: str) -> None:
+    """ORC_MAX_STATES=abc was a ValueError traceback, ORC_MAX_STATES=５ a limit of 5 states."""
+    r = subprocess.run([sys.executable, "-m", "orc", "check", FAULTS], cwd=ROOT, capture_output=True, text=True,
+                       env={**ENV, "ORC_MAX_STATES": value, "ORC_FRONT_CACHE": "0"}, timeout=300)
+    assert r.returncode == 1 and "Traceback" not in r.stderr, r.stderr
+    assert r.stderr.strip() == f"orc: error: ORC_MAX_STATES={value.strip()!r} is not a whole number of 1 or more in ASCII digits"
+
+
+def test_the_automaton_limits_read_from_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:
+    from orc.esterel.automaton import Limits
+
+    monkeypatch.setenv("ORC_MAX_STATES", "7")
+    monkeypatch.setenv("ORC_MAX_AUTOMATON_SECONDS", "2.5")
+    assert Limits.current() == Limits(7, 100_000, 2.5)
+    monkeypatch.setenv("ORC_MAX_AUTOMATON_SECONDS", "inf")
+    from orc.envvars import EnvironmentValueError
+
+    with pytest.raises(EnvironmentValueError, match="ORC_MAX_AUTOMATON_SECONDS='inf'"):
+        Limits.current()
+
+
+@pytest.mark.parametrize("argv, option", [
+    (["run", FAULTS, "--timed", "--seed", "５"], "--seed"), (["run", FAULTS, "--realtime", "--duration", "１"], "--duration"),
+    (["report", FAULTS, "--t-max", "nan"], "--t-max"), (["report", FAULTS, "--t-max", "-1"], "--t-max"),
+    (["report", FAULTS, "--t-max", "1_0"], "--t-max"),
+])
+def test_numbers_of_run_and_report_options_are_ascii_and_in_range(argv: list[str], option: str) -> None:
+    """Usage errors (exit 2) before anything is compiled: int() and float() took other scripts'
+    digits, `1_0`, nan; --t-max took -1."""
+    r = subprocess.run([sys.executable, "-m", "orc", *argv], cwd=ROOT, env=ENV, capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 2 and f"argument {option}:" in r.stderr and "Traceback" not in r.stderr, r.stderr

@@ -20,7 +20,6 @@ instant on it. Verification explores configurations (orc/esterel/counters.py).
 from __future__ import annotations
 
 import dataclasses
-import os
 import time
 from collections import deque
 from dataclasses import dataclass, field
@@ -282,9 +281,10 @@ class Limits:
 
     @staticmethod
     def current() -> Limits:
-        env = os.environ.get
-        return Limits(int(env("ORC_MAX_STATES", 20_000)), int(env("ORC_MAX_TRANSITIONS", 100_000)),
-                      float(env("ORC_MAX_AUTOMATON_SECONDS", 60.0)))
+        from ..envvars import env_float, env_int
+
+        return Limits(env_int("ORC_MAX_STATES", 20_000), env_int("ORC_MAX_TRANSITIONS", 100_000),
+                      env_float("ORC_MAX_AUTOMATON_SECONDS", 60.0))
 
     def check(self, prog: KProgram, states: int, transitions: int, seconds: float, mask: int) -> None:
         """Raise past a limit; `mask`: the pauses of the state at hand (named in notes)."""

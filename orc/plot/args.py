@@ -6,6 +6,8 @@ import argparse
 from collections.abc import Callable
 from typing import Any
 
+from ..sim.ascii_numbers import argparse_float
+
 Command = Callable[[Any, str, str, str], argparse.ArgumentParser]
 SET_HELP = "override a parameter at build time, e.g. SING.det_s=0 (repeatable; default: none)"
 
@@ -47,8 +49,17 @@ def add_report(sub: Any, command: Command) -> None:
                    help="also run with this override and overlay both (repeatable: one second run "
                         "with every override; default: one run)")
     r.add_argument("-o", "--output", metavar="DIR", help="output folder (default: runs/<spec name>/report)")
-    r.add_argument("--t-max", type=float, metavar="SECONDS",
+    r.add_argument("--t-max", type=_seconds, metavar="SECONDS",
                    help="end each run at this simulated time (default: the task's own end)")
+
+
+def _seconds(text: str) -> float:
+    """argparse `type=` of --t-max: a finite time above 0 in ASCII digits (was: any float, nan
+    and -1 handed to the simulator)."""
+    value = argparse_float(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"expected a time in seconds above 0, got {text[:40]!r}")
+    return value
 
 
 def add_picture_commands(sub: Any, command: Command) -> None:
