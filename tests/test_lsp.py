@@ -76,10 +76,10 @@ def _orc_check(where: Path, spec: str) -> list[tuple[int, int, str]]:
 
 
 async def _settled(client: LanguageClient, path: Path) -> None:
-    """A request after a notification: the server handles messages in order and writes its
-    answers in order, so when the answer is in, so is every diagnostic of the checks before."""
-    await client.text_document_hover_async(lsp.HoverParams(
-        lsp.TextDocumentIdentifier(path.as_uri()), lsp.Position(0, 0)))
+    """Checks run in the background, debounced: orc's own request `orc/waitForChecks` is
+    answered once the checks of every edit sent before it are published (the server writes in
+    order), so when the answer is in, so is every diagnostic of those checks."""
+    await client.protocol.send_request_async("orc/waitForChecks", None)
 
 
 async def _open(client: LanguageClient, path: Path, text: str | None = None) -> None:

@@ -1,21 +1,24 @@
 """Checks in the background, debounced: the latest text wins.
 
 An edit only marks its document (and the open documents whose last check read it) as due;
-once no edit has come for `DEBOUNCE_S`, the due documents are checked one at a time on a worker
+once no edit has come for `delay`, the due documents are checked one at a time on a worker
 thread, so that hover, definition and completion are answered on the event loop meanwhile. A
 burst of edits thus costs one check of its last text, plus the one running when it began; that
-one is told to stop at its next stage (`cancel`) and its result, of a text already replaced, is
-dropped (`finish` decides, on the event loop).
+one is told to stop at its next stage (`cancel`: orc's pipeline cannot be interrupted inside a
+stage) and its result, of a text already replaced, is dropped (`finish` decides, on the event
+loop).
 """
 from __future__ import annotations
 
 import asyncio
+import os
 import queue
 import threading
 from collections.abc import Callable
 from typing import Any
 
-DEBOUNCE_S = 0.2  # an editor sends a change per keystroke; a pause this long ends a burst
+# an editor sends a change per keystroke; a pause this long ends a burst
+DEBOUNCE_S = float(os.environ.get("ORC_LSP_DEBOUNCE_MS", "200")) / 1000
 
 Work = Callable[[threading.Event], Any]  # runs on the worker; the event: stop, the text is stale
 
@@ -36,7 +39,20 @@ class Scheduler:
         self.jobs: queue.SimpleQueue[tuple[str, Work, threading.Event]] = queue.SimpleQueue()
         self.loop: asyncio.AbstractEventLoop | None = None
         self.thread: threading.Thread | None = None
-        self.checks_run = 0
+        self.idle_waiters: list[asyncio.Future[None]] = []
+        self.checks_run = 0  # checks finished, published or dropped
+
+    @property
+    def idle(self) -> bool:
+        """No check due, waiting for the end of a burst, or running."""
+        return self.stopped or (not self.due and self.timer is None and self.running is None)
+
+    def wait_idle(self) -> asyncio.Future[None]:
+        """A future done once the checks of every edit so far are published (orc/waitForChecks)."""
+        waiter = asyncio.get_running_loop().create_future()
+        self.idle_waiters.append(waiter)
+        self._wake_waiters()
+        return waiter
 
     def touch(self, uri: str) -> None:
         """uri's text changed (or opened, or saved)."""
@@ -51,9 +67,11 @@ class Scheduler:
         self._restart_timer()
 
     def forget(self, uri: str) -> None:
+        """uri was closed: not checked again, and a running check of it is told to stop."""
         self.due.pop(uri, None)
         if self.running is not None and self.running[0] == uri:
             self.running[1].set()
+        self._wake_waiters()
 
     def stop(self) -> None:
         """shutdown: no check starts again; the running one is told to stop."""
@@ -61,8 +79,10 @@ class Scheduler:
         self.due.clear()
         if self.timer is not None:
             self.timer.cancel()
+            self.timer = None
         if self.running is not None:
             self.running[1].set()
+        self._wake_waiters()
 
     def _restart_timer(self) -> None:
         self.loop = self.loop or asyncio.get_running_loop()
@@ -86,6 +106,15 @@ class Scheduler:
             self.running = (uri, cancel)
             self._worker()
             self.jobs.put((uri, work, cancel))
+        self._wake_waiters()
+
+    def _wake_waiters(self) -> None:
+        if not self.idle:
+            return
+        for waiter in self.idle_waiters:
+            if not waiter.done():
+                waiter.set_result(None)
+        self.idle_waiters.clear()
 
     def _worker(self) -> None:
         if self.thread is None:

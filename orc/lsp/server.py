@@ -34,6 +34,7 @@ from .rpc import log
 _SEVERITY = {Severity.ERROR: lsp.DiagnosticSeverity.Error,
              Severity.WARNING: lsp.DiagnosticSeverity.Warning,
              Severity.NOTE: lsp.DiagnosticSeverity.Information}
+WAIT_FOR_CHECKS = "orc/waitForChecks"  # orc's own request (docs/editor.md)
 _KINDS = {"class": lsp.CompletionItemKind.Class, "param": lsp.CompletionItemKind.Property,
           "port": lsp.CompletionItemKind.Field}
 
@@ -241,6 +242,12 @@ def make_server() -> OrcServer:
     @server.feature(lsp.TEXT_DOCUMENT_DID_SAVE)
     def did_save(ls: OrcServer, params: lsp.DidSaveTextDocumentParams) -> None:
         ls.checks.touch(params.text_document.uri)
+
+    @server.feature(WAIT_FOR_CHECKS)
+    async def wait_for_checks(ls: OrcServer, params: Any) -> None:
+        """Answered once the checks of every edit sent before it are published: a client (the
+        tests, a script) waits for the diagnostics of its edits without guessing a delay."""
+        await ls.checks.wait_idle()
 
     @server.feature(lsp.TEXT_DOCUMENT_HOVER)
     def hover(ls: OrcServer, params: lsp.HoverParams) -> lsp.Hover | None:
