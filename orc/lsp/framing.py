@@ -149,10 +149,11 @@ class Framer:
         if len(values) > 1:
             return None, "two different Content-Length headers"
         value = values.pop()
+        shown = value[:30].decode("ascii", "replace")
         if not value.isdigit() or not value.isascii():
-            return None, f"Content-Length {value[:30]!r} is not a number of bytes"
+            return None, f"Content-Length {shown!r} is not a number of bytes"
         if len(value) > 12 or int(value) > self.max_body:
-            return None, f"Content-Length {value[:30].decode()} is above the bound of {self.max_body} bytes"
+            return None, f"Content-Length {shown} is above the bound of {self.max_body} bytes"
         return int(value), defect
 
     # -- bodies ---------------------------------------------------------------------------

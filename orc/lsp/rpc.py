@@ -10,12 +10,16 @@ checked here before a message reaches pygls's protocol, which then runs the hand
 from __future__ import annotations
 
 import asyncio
+import logging
 import os
 import sys
 import threading
 from collections.abc import Callable
 from typing import Any
 
+import attrs
+from cattrs import transform_error
+from cattrs.errors import ClassValidationError
 from lsprotocol import types as lsp
 from pygls.exceptions import JsonRpcException
 from pygls.io_ import StdoutWriter
@@ -36,6 +40,37 @@ def log(message: str) -> None:
 
 def _valid_id(value: Any) -> bool:
     return isinstance(value, (int, str)) and not isinstance(value, bool)
+
+
+def _kind(method: str) -> str | None:
+    """"request" or "notification" for a method of the LSP, None for orc's own."""
+    types = lsp.METHOD_TO_TYPES.get(method)
+    if types is None:
+        return None
+    return "request" if "id" in attrs.fields_dict(types[0]) else "notification"
+
+
+def _why(err: JsonRpcException) -> str:
+    """What does not fit, with where (cattrs' words: `required field missing @ $.params.position`)."""
+    cause = err.__cause__
+    if isinstance(cause, ClassValidationError):
+        return "; ".join(transform_error(cause)[:3])[:300]
+    return str(cause or err).splitlines()[0][:300]
+
+
+class PyglsLog(logging.Handler):
+    """pygls's own log, one line a record on stderr: its tracebacks (a message that does not
+    fit its type) repeat what the answer already says."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        lines = record.getMessage().splitlines()
+        log(f"pygls: {lines[0][:300] if lines else record.levelname}")
+
+
+def quiet_pygls() -> None:
+    pygls_log = logging.getLogger("pygls")
+    pygls_log.handlers[:] = [PyglsLog(logging.WARNING)]
+    pygls_log.propagate = False
 
 
 class Session:
@@ -119,18 +154,35 @@ class Session:
             elif not method.startswith("$/"):  # the protocol: $/ notifications may be ignored
                 log(f"a notification of no method {method[:80]!r} ignored")
             return
+        kind = _kind(method)
+        if kind == "notification" and "id" in value:  # pygls would run it and never answer
+            return self._refuse(msg_id, INVALID_REQUEST, f"{method} is a notification: it takes no id")
+        if kind == "request" and "id" not in value:  # its answer could not be sent
+            return log(f"{method} is a request: sent without an id, ignored")
         value.setdefault("params", None)  # pygls's generic message types require the key
         try:
             message = self.protocol.structure_message(value)
         except JsonRpcException as err:
-            cause = str(err.__cause__ or err).splitlines()[0][:200]
-            return self._refuse(msg_id, INVALID_PARAMS, f"invalid params for {method}: {cause}")
+            return self._refuse(msg_id, INVALID_PARAMS, f"invalid params for {method}: {_why(err)}")
+        if not self._document_known(method, message):
+            return
         self._pass(message)
         if method == lsp.INITIALIZE:
             self.initialized = True
         elif method == lsp.SHUTDOWN:
             self.shut_down = True
             self.on_shutdown()
+
+    def _document_known(self, method: str, message: Any) -> bool:
+        """A change or a close of a document that is not open is the client's mistake (pygls
+        would raise a KeyError and show it to the user as an error of the server's)."""
+        if method not in (lsp.TEXT_DOCUMENT_DID_CHANGE, lsp.TEXT_DOCUMENT_DID_CLOSE):
+            return True
+        uri = message.params.text_document.uri
+        if uri in self.server.workspace.text_documents:
+            return True
+        log(f"{method} of a document that is not open ignored: {uri[:200]}")
+        return False
 
     def _pass(self, message: Any) -> None:
         if isinstance(message, dict):  # a response from the client
@@ -149,6 +201,7 @@ class Session:
 
 def serve(server: LanguageServer, on_shutdown: Callable[[], None], stdin_fd: int = 0) -> int:
     """Run until `exit` or the end of the input; the exit status the protocol asks for."""
+    quiet_pygls()
     server.protocol.set_writer(StdoutWriter(sys.stdout.buffer))
     session = Session(server, on_shutdown)
     try:

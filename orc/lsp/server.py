@@ -12,11 +12,14 @@ from __future__ import annotations
 import os
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+from cattrs import Converter
 from lsprotocol import types as lsp
 from pygls import uris
+from pygls.protocol import default_converter
 from pygls.lsp.server import LanguageServer
 from pygls.workspace.position_codec import ServerTextPosition, ServerTextRange
 
@@ -48,8 +51,9 @@ class _State:
 
 
 class OrcServer(LanguageServer):
-    def __init__(self) -> None:
-        super().__init__("orc", __version__)
+    def __init__(self, converter_factory: Callable[[], Converter] = default_converter) -> None:
+        # converter_factory: many servers in one process (the fuzz target) share one converter
+        super().__init__("orc", __version__, converter_factory=converter_factory)
         self.state = _State()
         self.checks = Scheduler(lambda uri: _prepare(self, uri), lambda uri, out: _finish(self, uri, out),
                                 lambda uri: _readers(self, uri))
@@ -217,8 +221,8 @@ def _target_range(ls: LanguageServer, span: Span) -> lsp.Range:
     return _range(ls, span, {span.path: SourceFile(span.path, _text_of(ls, real_path(span.path)))})
 
 
-def make_server() -> OrcServer:
-    server = OrcServer()
+def make_server(converter_factory: Callable[[], Converter] = default_converter) -> OrcServer:
+    server = OrcServer(converter_factory)
 
     @server.feature(lsp.INITIALIZE)
     def initialize(ls: OrcServer, params: lsp.InitializeParams) -> None:
