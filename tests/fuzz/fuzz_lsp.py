@@ -167,17 +167,22 @@ async def _run(data: bytes) -> list[dict[str, Any]]:
     return messages
 
 
-def run_one(data: bytes) -> None:
+def replay(data: bytes) -> list[dict[str, Any]]:
+    """The server's messages for the stream `data` (the seeds' placeholder uri made the work
+    copy's), checked for faults."""
     data = data.replace(SEED_URI.encode(), SPEC.as_uri().encode())
     data = data.replace(SEED_ROOT.encode(), SPEC.parent.as_uri().encode())
     try:
-        _LOOP.run_until_complete(_run(data))
-        # the JSON bodies only: a body that is not JSON may hold a header the server resumes at
-        bodies = [b for b in _HEADER.split(data) if parse_json(b) is not NOT_JSON]
-        reframed = b"".join(b"Content-Length: %d\r\n\r\n" % len(b) + b for b in bodies)
-        messages = _LOOP.run_until_complete(_run(reframed))
+        return _LOOP.run_until_complete(_run(data))
     finally:
         os.chdir(SPEC.parent)  # initialize moves to the client's root
+
+
+def run_one(data: bytes) -> None:
+    replay(data)
+    # the JSON bodies only: a body that is not JSON may hold a header the server resumes at
+    bodies = [b for b in _HEADER.split(data) if parse_json(b) is not NOT_JSON]
+    messages = replay(b"".join(b"Content-Length: %d\r\n\r\n" % len(b) + b for b in bodies))
     answered = Counter(json.dumps(m["id"]) for m in messages if "method" not in m and m.get("id") is not None)
     expected = _requests(bodies)
     assert answered == expected, (dict(expected), dict(answered))
@@ -203,6 +208,14 @@ def _setup(quiet: bool) -> None:
 def main() -> None:
     import atheris
 
+    # the rest of orc first, not instrumented: the front end has its own target, and
+    # instrumenting its hundred modules costs more than the budget of `make test`
+    import orc.classes
+    import orc.diagnostics
+    import orc.files
+    import orc.loader
+    import orc.pipeline
+    import orc.project.settings  # noqa: F401
     with atheris.instrument_imports(include=["orc.lsp", "pygls"]):
         _imports()
     _setup(quiet=True)

@@ -1,0 +1,15 @@
+Content-Length: 237
+
+{"jsonrpc": "2.0", "id": 1, "method": "initialize", "params": {"processId": null, "rootUri": "file:///orc-fuzz-lsp-work-----------------------------------------------------------------------------------------------", "capabilities": {}}}Content-Length: 57
+
+{"jsonrpc": "2.0", "method": "initialized", "params": {}}Content-Length: 278
+
+{"jsonrpc": "2.0", "method": "textDocument/didChange", "params": {"textDocument": {"uri": "file:///orc-fuzz-lsp-work-----------------------------------------------------------------------------------------------/shoulder_2.rt", "version": 2}, "contentChanges": [{"text": "x"}]}}Content-Length: 228
+
+{"jsonrpc": "2.0", "method": "textDocument/didClose", "params": {"textDocument": {"uri": "file:///orc-fuzz-lsp-work-----------------------------------------------------------------------------------------------/shoulder_2.rt"}}}Content-Length: 74
+
+{"jsonrpc": "2.0", "id": 2, "method": "orc/waitForChecks", "params": null}Content-Length: 66
+
+{"jsonrpc": "2.0", "id": 90, "method": "shutdown", "params": null}Content-Length: 52
+
+{"jsonrpc": "2.0", "method": "exit", "params": null}
