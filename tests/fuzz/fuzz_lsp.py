@@ -16,6 +16,7 @@ tests/test_fuzz_lsp.py to replay tests/fuzz/regressions_lsp/ without atheris.
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import json
 import os
 import re
@@ -23,6 +24,7 @@ import shutil
 import sys
 import tempfile
 from collections import Counter
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -167,15 +169,25 @@ async def _run(data: bytes) -> list[dict[str, Any]]:
     return messages
 
 
+@contextlib.contextmanager
+def _in_work() -> Iterator[None]:
+    """In the work copy, as a client's root makes it; back where it was after (initialize
+    moves to the client's root)."""
+    here = os.getcwd()
+    os.chdir(SPEC.parent)
+    try:
+        yield
+    finally:
+        os.chdir(here)
+
+
 def replay(data: bytes) -> list[dict[str, Any]]:
     """The server's messages for the stream `data` (the seeds' placeholder uri made the work
     copy's), checked for faults."""
     data = data.replace(SEED_URI.encode(), SPEC.as_uri().encode())
     data = data.replace(SEED_ROOT.encode(), SPEC.parent.as_uri().encode())
-    try:
+    with _in_work():
         return _LOOP.run_until_complete(_run(data))
-    finally:
-        os.chdir(SPEC.parent)  # initialize moves to the client's root
 
 
 def run_one(data: bytes) -> None:
@@ -196,13 +208,13 @@ def _setup(quiet: bool) -> None:
 
     from orc.lsp import rpc, server
 
-    os.chdir(SPEC.parent)
     rpc.quiet_pygls()
     if quiet:  # a line per refused message would cost more than the message
         rpc.log = server.log = lambda message: None  # type: ignore[assignment]
     _LOOP = asyncio.new_event_loop()
     _CONVERTER = default_converter()
-    _INDEX = analyse(SPEC.name, {}).index
+    with _in_work():
+        _INDEX = analyse(SPEC.name, {}).index
 
 
 def main() -> None:
