@@ -19,11 +19,11 @@ import subprocess
 import sys
 import threading
 import time
-import tracemalloc
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
+import psutil  # imported here: its import inside the measurement would count as growth
 import pytest
 from doc_blocks import check_block
 
@@ -40,7 +40,8 @@ SPEC = "shoulder_2.rt"
 INVALID_REQUEST, INVALID_PARAMS, METHOD_NOT_FOUND, PARSE_ERROR = -32600, -32602, -32601, -32700
 NOT_INITIALIZED = -32002
 EDITS = 10_000
-MEMORY_BOUND = 1024 * 1024  # bytes the server may grow by between 1,000 and 10,000 edits
+BLOCKS_BOUND = 2000  # memory blocks the server may gain between 1,000 and 10,000 edits
+RSS_BOUND = 8 * 2**20  # bytes of RSS, likewise (freed memory is not always given back)
 
 
 def _project(where: Path) -> Path:
@@ -423,50 +424,51 @@ def test_a_burst_of_edits_costs_one_check_of_the_last_text(tmp_path: Path,
 
 
 # -- memory over 10,000 edits -----------------------------------------------------------------
+def _rss() -> int:
+    return int(psutil.Process().memory_info().rss)
+
+
 def test_memory_is_bounded_over_ten_thousand_edits(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """10,000 whole-text changes of an open spec, a check after every 1,000 (each published):
-    the Python heap the server holds (tracemalloc), after the first 1,000 and after all."""
+    the memory blocks Python holds (sys.getallocatedblocks: cheap, unlike tracemalloc, which
+    made this test take a minute) and the process's RSS, after the first 1,000 edits and after
+    all. A leak of one object an edit (pygls kept the future of every notification) is 9,000
+    blocks."""
     spec = _project(tmp_path) / SPEC
     good, bad = spec.read_text(), _bad(spec.read_text())
 
-    async def run() -> list[int]:
+    async def run() -> list[tuple[int, int]]:
         harness = _session(tmp_path, monkeypatch, checks=True, delay=0.0)
         _open(harness, spec, good)
         await harness.server.checks.wait_idle()
+        _change(harness, spec, bad, 2)  # both kinds of text checked once: the caches are warm
+        await harness.server.checks.wait_idle()
         sizes = []
-        for version in range(2, EDITS + 2):
+        for version in range(3, EDITS + 3):
             _change(harness, spec, (bad if version % 3 else good) + f"\n// edit {version}\n", version)
-            if (version - 1) % 1000 == 0:
+            if (version - 2) % 1000 == 0:
                 await harness.server.checks.wait_idle()
                 harness.out.clear()  # the test's copy of what was sent, not the server's
                 gc.collect()
-                sizes.append(tracemalloc.get_traced_memory()[0])
+                sizes.append((sys.getallocatedblocks(), _rss()))
         assert harness.server.checks.checks_run >= 10
         return sizes
-    tracemalloc.start()
-    try:
-        sizes = asyncio.run(run())
-        peak = tracemalloc.get_traced_memory()[1]
-    finally:
-        tracemalloc.stop()
-    growth = sizes[-1] - sizes[0]
-    assert len(sizes) == 10 and growth < MEMORY_BOUND, sizes
-    _check_memory_doc(growth, sizes[0], peak)
+    sizes = asyncio.run(run())
+    blocks, rss = sizes[-1][0] - sizes[0][0], sizes[-1][1] - sizes[0][1]
+    assert len(sizes) == 10 and blocks < BLOCKS_BOUND and rss < RSS_BOUND, str(sizes)
+    _check_memory_doc(blocks, rss, sizes[0][1])
 
 
-def _check_memory_doc(growth: int, first: int, peak: int) -> None:
+def _check_memory_doc(blocks: int, rss: int, first_rss: int) -> None:
     body = (f"{EDITS:,} whole-text changes of an open `specs/{SPEC}` in one server, a check published "
-            f"after every 1,000 (`tests/test_lsp_hardening.py`, tracemalloc). On the machine that last "
-            f"wrote this page: the heap grew by {{growth}} between the first 1,000 edits and the last "
-            f"({{first}} after the first 1,000, a peak of {{peak}}); every run asserts less than "
-            f"{MEMORY_BOUND // 1024} KiB.")
+            f"after every 1,000 (`tests/test_lsp_hardening.py`). On the machine that last wrote this "
+            f"page, between the first 1,000 edits and the last: {{blocks}} memory blocks more held by "
+            f"Python (`sys.getallocatedblocks`) and an RSS grown by {{rss}} (from {{first}}); every run "
+            f"asserts fewer than {BLOCKS_BOUND:,} blocks (a leak of one object an edit is 9,000) and "
+            f"less than {RSS_BOUND // 2**20} MiB.")
     recorded = check_block("lsp memory", "tests/test_lsp_hardening.py", body,
-                           {"growth": _kib(growth), "first": _kib(first), "peak": _kib(peak)})
-    assert float(recorded["growth"].split()[0]) * 1024 < MEMORY_BOUND
-
-
-def _kib(size: int) -> str:
-    return f"{size / 1024:.0f} KiB"
+                           {"blocks": f"{blocks:,}", "rss": f"{rss // 1024:,} KiB", "first": f"{first_rss / 2**20:.0f} MiB"})
+    assert int(recorded["blocks"].replace(",", "")) < BLOCKS_BOUND
 
 
 # -- the framer, alone ---------------------------------------------------------------------------
