@@ -222,7 +222,7 @@ async def _serve(session: Session, fd: int) -> None:
     while session.exit_code is None:
         try:
             data = await asyncio.wait_for(chunks.get(), STALL_S if framer.pending else None)
-        except asyncio.TimeoutError:
+        except TimeoutError:
             frames, data = framer.stall(), None
         else:
             frames = framer.feed(data) if data else framer.eof()

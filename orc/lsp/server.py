@@ -19,8 +19,8 @@ from typing import Any
 from cattrs import Converter
 from lsprotocol import types as lsp
 from pygls import uris
-from pygls.protocol import default_converter
 from pygls.lsp.server import LanguageServer
+from pygls.protocol import default_converter
 from pygls.workspace.position_codec import ServerTextPosition, ServerTextRange
 
 from .. import __version__
