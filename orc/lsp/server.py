@@ -73,9 +73,16 @@ def _uri(span_path: str) -> str:
     return uris.from_fs_path(real_path(span_path)) or span_path
 
 
+def fs_path(uri: str) -> str | None:
+    """The file a document's uri names, or None: not a file uri, or a path no file can have
+    (a NUL, from `%00`, makes every system call on it raise)."""
+    path = uris.to_fs_path(uri)
+    return None if path is None or "\0" in path else path
+
+
 def _doc_path(uri: str) -> str | None:
     """The path `orc check` would be given: relative to the current directory when inside it."""
-    path = uris.to_fs_path(uri)
+    path = fs_path(uri)
     if path is None:
         return None
     rel = os.path.relpath(path)
@@ -129,7 +136,7 @@ def _joined(by: dict[str, list[lsp.Diagnostic]]) -> list[lsp.Diagnostic]:
 def _unsaved(ls: LanguageServer) -> dict[str, str]:
     out = {}
     for uri, doc in ls.workspace.text_documents.items():
-        path = uris.to_fs_path(uri)
+        path = fs_path(uri)
         if path is not None:
             out[os.path.realpath(path)] = doc.source
     return out
@@ -180,7 +187,7 @@ def _finish(ls: OrcServer, uri: str, outcome: Any) -> None:
 def _readers(ls: OrcServer, uri: str) -> set[str]:
     """The other open documents whose last check read uri (a spec that `use`s the template
     being edited)."""
-    changed = uris.to_fs_path(uri)
+    changed = fs_path(uri)
     if changed is None:
         return set()
     real = os.path.realpath(changed)
@@ -226,8 +233,8 @@ def make_server(converter_factory: Callable[[], Converter] = default_converter) 
 
     @server.feature(lsp.INITIALIZE)
     def initialize(ls: OrcServer, params: lsp.InitializeParams) -> None:
-        root = uris.to_fs_path(params.root_uri) if params.root_uri else params.root_path
-        if root and os.path.isdir(root):
+        root = fs_path(params.root_uri) if params.root_uri else params.root_path
+        if root and "\0" not in root and os.path.isdir(root):
             os.chdir(root)  # as `orc check` run from the folder the editor opened
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_OPEN)
