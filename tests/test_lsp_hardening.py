@@ -237,6 +237,17 @@ def test_requests_after_shutdown_are_refused_then_exit_exits_0(stdio: Stdio) -> 
     assert stdio.exit_code() == 0
 
 
+def test_exit_while_a_check_runs_does_not_wait_for_it(stdio: Stdio, tmp_path: Path) -> None:
+    spec = tmp_path / SPEC
+    stdio.send(frame({"jsonrpc": "2.0", "method": "textDocument/didOpen", "params": {"textDocument": {
+        "uri": spec.as_uri(), "languageId": "orc", "version": 1, "text": spec.read_text()}}}))
+    time.sleep(0.25)  # past the debounce: the check has begun
+    stdio.send(frame({"jsonrpc": "2.0", "id": 2, "method": "shutdown"}))
+    stdio.send(frame({"jsonrpc": "2.0", "method": "exit"}))
+    start = time.monotonic()
+    assert stdio.exit_code() == 0 and time.monotonic() - start < 5
+
+
 # -- malformed requests, in this process -----------------------------------------------------
 MALFORMED: list[tuple[str, bytes, Any, int]] = [  # what, body, the id answered, the error code
     ("no params", b'{"jsonrpc":"2.0","id":3,"method":"textDocument/hover"}', 3, INVALID_PARAMS),
