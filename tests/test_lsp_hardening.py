@@ -482,6 +482,28 @@ def _check_memory_doc(blocks: int, rss: int, first_rss: int) -> None:
     assert int(recorded["blocks"].replace(",", "")) < BLOCKS_BOUND
 
 
+def test_closed_documents_leave_nothing_behind(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """100 distinct documents opened, checked (each a syntax error, published) and closed:
+    the server keeps no entry for any of them."""
+    paths = [tmp_path / f"doc_{i}.rt" for i in range(100)]
+
+    async def run() -> Harness:
+        harness = _session(tmp_path, monkeypatch, checks=True, delay=0.0)
+        for path in paths:
+            _open(harness, path, "robot_task {")
+        await harness.server.checks.wait_idle()
+        assert all(_published(harness, path) for path in paths)
+        for path in paths:
+            harness.notify("textDocument/didClose", {"textDocument": {"uri": path.as_uri()}})
+        await harness.server.checks.wait_idle()
+        return harness
+    harness = asyncio.run(run())
+    state = harness.server.state
+    assert (state.published, state.reads, state.indexes) == ({}, {}, {})
+    assert harness.server.workspace.text_documents == {} and not harness.server.checks.due
+    assert _published(harness, paths[0])[-1] == (None, 0)  # withdrawn on closing
+
+
 # -- the framer, alone ---------------------------------------------------------------------------
 def test_a_body_past_the_bound_is_dropped_in_bounded_memory() -> None:
     """A client that sends more than the bound: the framer keeps at most the bound, says so

@@ -138,6 +138,8 @@ class Scheduler:
     def _done(self, uri: str, result: Any) -> None:
         self.running = None
         self.checks_run += 1
+        if self.stopped:  # after shutdown nothing is published
+            return self._wake_waiters()
         try:
             self.finish(uri, result)
         finally:

@@ -199,9 +199,11 @@ def forget_document(ls: OrcServer, uri: str) -> None:
     """A closed document: what its checks published is withdrawn."""
     ls.state.indexes.pop(uri, None)
     ls.state.reads.pop(uri, None)
-    for target, by in ls.state.published.items():
+    for target, by in list(ls.state.published.items()):
         if by.pop(uri, None) is not None:
             ls.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(target, _joined(by)))
+        if not by:  # else every file ever opened would keep an entry
+            del ls.state.published[target]
 
 
 def _symbol_at(ls: OrcServer, uri: str, pos: lsp.Position) -> Symbol | None:
