@@ -31,6 +31,7 @@ from orc.lsp import server as lsp_server
 from orc.lsp.framing import MAX_BODY, NOT_JSON, Framer
 
 sys.path.insert(0, str(Path(__file__).resolve().parent / "fuzz"))
+import fuzz_lsp as fuzz_target  # noqa: E402
 from fuzz_lsp import Harness, frame  # noqa: E402
 
 sys.path.pop(0)
@@ -274,6 +275,7 @@ MALFORMED: list[tuple[str, bytes, Any, int]] = [  # what, body, the id answered,
     ("bad UTF-8", b'{"jsonrpc":"2.0","id":18,"method":"\xff"}', None, PARSE_ERROR),
     ("a notification sent with an id", b'{"jsonrpc":"2.0","id":19,"method":"$/cancelRequest","params":{"id":3}}',
      19, INVALID_REQUEST),
+    ("a uri urllib cannot split", json.dumps(_hover(21, "file://[x/a.rt")).encode(), 21, INVALID_PARAMS),
     ("didSave sent with an id",
      b'{"jsonrpc":"2.0","id":20,"method":"textDocument/didSave","params":{"textDocument":{"uri":"file:///x"}}}',
      20, INVALID_REQUEST),
@@ -344,6 +346,41 @@ def test_a_change_of_a_document_not_open_is_not_an_error_of_the_server(
         return harness.messages()
     messages = asyncio.run(run())
     assert [m.get("id") for m in messages] == [1, 2] and messages[1]["result"] is None, messages
+
+
+PARAM_SHAPES: list[Any] = [  # what a careless client may send as any method's params
+    None, {}, [], {"textDocument": {"uri": "file:///x.rt"}},
+    {"textDocument": {"uri": "file:///x.rt", "version": 1},
+     "contentChanges": [{"range": {"start": {"line": 9, "character": 9}, "end": {"line": 0, "character": 0}},
+                         "text": "a"}]},
+    {"event": {"added": [{"uri": "file:///a", "name": "a"}], "removed": [{"uri": "file:///z", "name": "z"}]}},
+    {"value": "verbose"}, {"token": "x"}, {"command": "x", "arguments": [1]},
+    {"notebookDocument": {"uri": "file:///n", "notebookType": "x", "version": 1, "cells": []},
+     "cellTextDocuments": []},
+    {"notebookDocument": {"uri": "file:///n", "version": 2},
+     "change": {"cells": {"structure": {"array": {"start": 5, "deleteCount": 3}}}}},
+    {"textDocument": {"uri": "file:///a%00b.rt", "languageId": "orc", "version": 1, "text": "x"}},
+    {"textDocument": {"uri": "file://[x/a.rt", "languageId": "orc", "version": 1, "text": "x"},
+     "position": {"line": 0, "character": 0}},
+]
+
+
+def test_every_method_with_every_shape_of_params_is_answered_once() -> None:
+    """Each method the server knows (pygls's built-in ones too: a notebook change of a notebook
+    not open raised a KeyError shown to the user), with each shape of params, as a request
+    and as a notification, after initialize: the fuzz target's check (every request answered
+    exactly once, no internal error, no "Error in server")."""
+    protocol = Harness().server.protocol
+    methods = sorted(set(protocol.fm.features) | set(protocol.fm.builtin_features) - {"exit"})
+    assert {"textDocument/hover", "notebookDocument/didChange", "orc/waitForChecks"} <= set(methods)
+    init = frame({"jsonrpc": "2.0", "id": 1, "method": "initialize", "params": {"capabilities": {}}})
+    for method in methods:
+        for params in PARAM_SHAPES:
+            for msg_id in (7, None):
+                message = {"jsonrpc": "2.0", "method": method, "params": params}
+                if msg_id is not None:
+                    message["id"] = msg_id
+                fuzz_target.run_one(init + frame(message) + frame({"jsonrpc": "2.0", "id": 8, "method": "shutdown"}))
 
 
 # -- checks: debounced, cancelled, the latest text wins ---------------------------------------

@@ -14,6 +14,7 @@ import logging
 import os
 import sys
 import threading
+import urllib.parse
 from collections.abc import Callable
 from typing import Any
 
@@ -56,6 +57,26 @@ def _why(err: JsonRpcException) -> str:
     if isinstance(cause, ClassValidationError):
         return "; ".join(transform_error(cause)[:3])[:300]
     return str(cause or err).splitlines()[0][:300]
+
+
+def _unparsable_uri(params: Any) -> str | None:
+    """The first value of a `...uri`/`...Uri` member that urllib cannot split (`file://[x`: an
+    unclosed IPv6 host), walked without recursion (the params may nest a thousand deep)."""
+    stack = [params]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, list):
+            stack.extend(item)
+        elif isinstance(item, dict):
+            for key, member in item.items():
+                if isinstance(member, str) and key.lower().endswith("uri"):
+                    try:
+                        urllib.parse.urlsplit(member)
+                    except ValueError:
+                        return member
+                else:
+                    stack.append(member)
+    return None
 
 
 class PyglsLog(logging.Handler):
@@ -147,8 +168,7 @@ class Session:
         return True
 
     def _dispatch(self, value: dict[str, Any], method: str, msg_id: int | str | None) -> None:
-        fm = self.protocol.fm
-        if method not in fm.features and method not in fm.builtin_features and method != lsp.CANCEL_REQUEST:
+        if not self._served(method):
             if msg_id is not None:
                 self.error(msg_id, METHOD_NOT_FOUND, f"no method {method[:80]!r}")
             elif not method.startswith("$/"):  # the protocol: $/ notifications may be ignored
@@ -159,6 +179,9 @@ class Session:
             return self._refuse(msg_id, INVALID_REQUEST, f"{method} is a notification: it takes no id")
         if kind == "request" and "id" not in value:  # its answer could not be sent
             return log(f"{method} is a request: sent without an id, ignored")
+        bad_uri = _unparsable_uri(value.get("params"))
+        if bad_uri is not None:  # pygls's urlparse would raise on it in the middle of a handler
+            return self._refuse(msg_id, INVALID_PARAMS, f"invalid params for {method}: not a URI: {bad_uri[:100]!r}")
         value.setdefault("params", None)  # pygls's generic message types require the key
         try:
             message = self.protocol.structure_message(value)
@@ -172,6 +195,13 @@ class Session:
         elif method == lsp.SHUTDOWN:
             self.shut_down = True
             self.on_shutdown()
+
+    def _served(self, method: str) -> bool:
+        """pygls serves notebooks too; orc has none and does not offer them (a change of a
+        notebook not open raised a KeyError shown to the user)."""
+        fm = self.protocol.fm
+        known = method in fm.features or method in fm.builtin_features or method == lsp.CANCEL_REQUEST
+        return known and not method.startswith("notebookDocument/")
 
     def _document_known(self, method: str, message: Any) -> bool:
         """A change or a close of a document that is not open is the client's mistake (pygls
