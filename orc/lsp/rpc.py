@@ -5,7 +5,9 @@ logged and dropped (the request never answered), requests after `shutdown` are d
 
 Here every request gets one answer, a result or a JSON-RPC error: the framing is read by
 `framing.Framer`; the envelope, the lifecycle (initialize, shutdown, exit) and the params are
-checked here before a message reaches pygls's protocol, which then runs the handlers.
+checked here before a message reaches pygls's protocol, which then runs the handlers. What
+pygls would answer never or with an error of its own is caught here too: a notification sent
+with an id, a uri urllib cannot split, a change of a document (or any notebook) not open.
 """
 from __future__ import annotations
 
