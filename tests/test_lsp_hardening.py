@@ -28,6 +28,7 @@ import pytest
 from doc_blocks import check_block
 
 from orc.lsp import server as lsp_server
+from orc.lsp.checks import debounce_seconds
 from orc.lsp.framing import MAX_BODY, NOT_JSON, Framer
 
 sys.path.insert(0, str(Path(__file__).resolve().parent / "fuzz"))
@@ -469,6 +470,17 @@ def test_a_burst_of_edits_costs_one_check_of_the_last_text(tmp_path: Path,
         return harness
     harness = asyncio.run(run())
     assert checked == [bad] and _published(harness, spec) == [(51, 1)]  # one error: det_z
+
+
+@pytest.mark.parametrize("value,seconds", [("50", 0.05), ("0", 0.0), ("abc", 0.2), ("nan", 0.2), ("-1", 0.2),
+                                           ("1e9", 0.2)])
+def test_the_debounce_setting_is_read_without_a_traceback(monkeypatch: pytest.MonkeyPatch,
+                                                          capsys: pytest.CaptureFixture[str],
+                                                          value: str, seconds: float) -> None:
+    monkeypatch.setenv("ORC_LSP_DEBOUNCE_MS", value)
+    assert debounce_seconds() == seconds
+    said = capsys.readouterr().err
+    assert ("is not 0 to 10000 ms" in said) == (seconds == 0.2)
 
 
 # -- memory over 10,000 edits -----------------------------------------------------------------

@@ -13,12 +13,26 @@ from __future__ import annotations
 import asyncio
 import os
 import queue
+import sys
 import threading
 from collections.abc import Callable
 from typing import Any
 
-# an editor sends a change per keystroke; a pause this long ends a burst
-DEBOUNCE_S = float(os.environ.get("ORC_LSP_DEBOUNCE_MS", "200")) / 1000
+DEBOUNCE_MS = 200  # an editor sends a change per keystroke; a pause this long ends a burst
+
+
+def debounce_seconds() -> float:
+    """ORC_LSP_DEBOUNCE_MS (0 to 10,000), else the default: a wrong value is said, not raised."""
+    text = os.environ.get("ORC_LSP_DEBOUNCE_MS", str(DEBOUNCE_MS))
+    try:
+        ms = float(text)
+    except ValueError:
+        ms = -1.0
+    if not 0 <= ms <= 10_000:  # NaN too
+        print(f"orc lsp: ORC_LSP_DEBOUNCE_MS={text[:40]!r} is not 0 to 10000 ms: {DEBOUNCE_MS} ms",
+              file=sys.stderr, flush=True)
+        return DEBOUNCE_MS / 1000
+    return ms / 1000
 
 Work = Callable[[threading.Event], Any]  # runs on the worker; the event: stop, the text is stale
 
@@ -26,11 +40,12 @@ Work = Callable[[threading.Event], Any]  # runs on the worker; the event: stop, 
 class Scheduler:
     def __init__(self, prepare: Callable[[str], Work | None],
                  finish: Callable[[str, Any], None],
-                 related: Callable[[str], set[str]], delay: float = DEBOUNCE_S) -> None:
+                 related: Callable[[str], set[str]], delay: float | None = None) -> None:
         """`prepare(uri)` (event loop): the work of checking uri's text as it is now, or None;
         `finish(uri, result)` (event loop): its result; `related(uri)`: the open documents
         whose last check read uri (a spec that `use`s the template being edited)."""
-        self.prepare, self.finish, self.related, self.delay = prepare, finish, related, delay
+        self.prepare, self.finish, self.related = prepare, finish, related
+        self.delay = debounce_seconds() if delay is None else delay
         self.due: dict[str, None] = {}  # ordered: edited documents first, then their readers
         self.timer: asyncio.TimerHandle | None = None
         self.quiet = False  # no edit for `delay`: due documents may be checked

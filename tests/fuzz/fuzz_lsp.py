@@ -16,6 +16,7 @@ tests/test_fuzz_lsp.py to replay tests/fuzz/regressions_lsp/ without atheris.
 from __future__ import annotations
 
 import asyncio
+import atexit
 import contextlib
 import json
 import os
@@ -38,6 +39,7 @@ SEED_URI = SEED_ROOT + "/shoulder_2.rt"
 
 def _work_folder() -> Path:
     base = Path(tempfile.mkdtemp(prefix="orc-fuzz-lsp-")).resolve()
+    atexit.register(shutil.rmtree, base, True)
     pad = len(SEED_ROOT) - len((base / "w").as_uri())
     assert pad >= 0 and base.as_uri().isascii(), f"the temporary folder's path is too long: {base}"
     work = base / ("w" + "-" * pad)
