@@ -116,6 +116,17 @@ class Stdio:
                 if message.get("id") == msg_id:
                     return found
 
+    def until(self, msg_id: Any, timeout: float = 60) -> list[tuple[float, dict[str, Any]]]:
+        """(arrival time, message) of every message up to and with the answer to `msg_id`."""
+        found = []
+        end = time.monotonic() + timeout
+        while True:
+            message = self.messages.get(timeout=max(end - time.monotonic(), 0.01))
+            assert message is not None, self.log()
+            found.append((time.monotonic(), message))
+            if "method" not in message and message.get("id") == msg_id:
+                return found
+
     def exit_code(self, timeout: float = 10) -> int:
         return self.proc.wait(timeout)
 
@@ -248,6 +259,45 @@ def test_exit_while_a_check_runs_does_not_wait_for_it(stdio: Stdio, tmp_path: Pa
     stdio.send(frame({"jsonrpc": "2.0", "method": "exit"}))
     start = time.monotonic()
     assert stdio.exit_code() == 0 and time.monotonic() - start < 5
+
+
+def _slow_template(project: Path, observers: int) -> tuple[Path, str]:
+    """The template with `observers` more observers: a check of seconds (issue 30, item 17)."""
+    template = project / "common" / "se3_tracking.rt"
+    text = template.read_text()
+    extra = "".join(f"  observer S{i} : OBS_SING {{ in J: mat6; measure = det; emits a{i}, b{i}; }}\n"
+                    f"  DIF.J -> S{i}.J : async/async;\n" for i in range(observers))
+    at = text.index("  observer SING")
+    return template, text[:at] + extra + text[at:]
+
+
+def test_requests_are_answered_while_a_real_check_runs_and_its_stale_result_is_dropped(
+        stdio: Stdio, tmp_path: Path) -> None:
+    """In the process itself: a check of seconds runs (800 more observers: 2.6 s on the
+    development machine; the test needs more than 0.5 s); hovers are answered before it ends,
+    a newer text replaces it, and only the newer text's diagnostics are published."""
+    template, slow = _slow_template(tmp_path, 800)
+    uri = template.as_uri()
+    stdio.send(frame({"jsonrpc": "2.0", "method": "textDocument/didOpen", "params": {"textDocument": {
+        "uri": uri, "languageId": "orc", "version": 1, "text": slow}}}))
+    time.sleep(0.3)  # past the debounce: the check of version 1 has begun
+    sent = {}
+    for msg_id in (2, 3, 4):
+        sent[msg_id] = time.monotonic()
+        stdio.send(frame(_hover(msg_id, uri, line=8)))
+        time.sleep(0.05)
+    stdio.send(frame({"jsonrpc": "2.0", "method": "textDocument/didChange", "params": {
+        "textDocument": {"uri": uri, "version": 2}, "contentChanges": [{"text": template.read_text()}]}}))
+    stdio.send(frame({"jsonrpc": "2.0", "id": 5, "method": "orc/waitForChecks"}))
+    found = stdio.until(5)
+    order = [m.get("id", m.get("method")) for _, m in found]
+    published = [m["params"].get("version") for _, m in found
+                 if m.get("method") == "textDocument/publishDiagnostics" and m["params"]["uri"] == uri]
+    assert published == [2], (published, order)
+    assert order.index(4) < order.index("textDocument/publishDiagnostics"), order
+    latency = {m["id"]: at - sent[m["id"]] for at, m in found if m.get("id") in sent}
+    assert max(latency.values()) < 1.0, latency
+    assert re.search(r"check of .*se3_tracking.rt (\(version 1\) dropped|stopped)", stdio.log()), stdio.log()
 
 
 # -- malformed requests, in this process -----------------------------------------------------
