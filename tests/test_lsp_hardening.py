@@ -28,8 +28,7 @@ import pytest
 from doc_blocks import check_block
 
 from orc.lsp import server as lsp_server
-from orc.lsp.checks import debounce_seconds
-from orc.lsp.framing import MAX_BODY, NOT_JSON, Framer
+from orc.lsp.framing import MAX_BODY
 
 sys.path.insert(0, str(Path(__file__).resolve().parent / "fuzz"))
 import fuzz_lsp as fuzz_target  # noqa: E402
@@ -522,17 +521,6 @@ def test_a_burst_of_edits_costs_one_check_of_the_last_text(tmp_path: Path,
     assert checked == [bad] and _published(harness, spec) == [(51, 1)]  # one error: det_z
 
 
-@pytest.mark.parametrize("value,seconds", [("50", 0.05), ("0", 0.0), ("abc", 0.2), ("nan", 0.2), ("-1", 0.2),
-                                           ("1e9", 0.2)])
-def test_the_debounce_setting_is_read_without_a_traceback(monkeypatch: pytest.MonkeyPatch,
-                                                          capsys: pytest.CaptureFixture[str],
-                                                          value: str, seconds: float) -> None:
-    monkeypatch.setenv("ORC_LSP_DEBOUNCE_MS", value)
-    assert debounce_seconds() == seconds
-    said = capsys.readouterr().err
-    assert ("is not 0 to 10000 ms" in said) == (seconds == 0.2)
-
-
 # -- memory over 10,000 edits -----------------------------------------------------------------
 def _rss() -> int:
     return int(psutil.Process().memory_info().rss)
@@ -601,29 +589,3 @@ def test_closed_documents_leave_nothing_behind(tmp_path: Path, monkeypatch: pyte
     assert (state.published, state.reads, state.indexes) == ({}, {}, {})
     assert harness.server.workspace.text_documents == {} and not harness.server.checks.due
     assert _published(harness, paths[0])[-1] == (None, 0)  # withdrawn on closing
-
-
-# -- the framer, alone ---------------------------------------------------------------------------
-def test_a_body_past_the_bound_is_dropped_in_bounded_memory() -> None:
-    """A client that sends more than the bound: the framer keeps at most the bound, says so
-    once, and finds the next header after it."""
-    framer = Framer(max_body=1000, max_header=100)
-    frames = framer.feed(b"Content-Length: 99999\r\n\r\n")
-    held = 0
-    for _ in range(200):  # 200 kB of a body
-        frames += framer.feed(b"x" * 1000)
-        held = max(held, len(framer.buf))
-    frames += framer.feed(frame({"jsonrpc": "2.0", "id": 2, "method": "shutdown"}))
-    assert held <= 1000 + 100 + 1000
-    assert frames[0].value is NOT_JSON and "above the bound of 1000 bytes" in (frames[0].defect or "")
-    assert frames[-1].value == {"jsonrpc": "2.0", "id": 2, "method": "shutdown"} and frames[-1].defect is None
-    assert sum(f.value is NOT_JSON for f in frames) == 1
-
-
-def test_a_stream_fed_a_byte_at_a_time_gives_the_same_messages() -> None:
-    stream = b"".join(frame(_hover(i)) for i in range(5)) + b"Content-Length: 3\r\n\r\n" + _body(5) + frame(_hover(6))
-    whole = [(f.value, f.defect) for f in Framer().feed(stream)]
-    framer = Framer()
-    bytewise = [(f.value, f.defect) for i in range(len(stream)) for f in framer.feed(stream[i:i + 1])]
-    assert bytewise == whole and len(whole) == 7
-    assert [v["id"] for v, _ in whole] == list(range(7)) and whole[5][1] is not None

@@ -1,16 +1,21 @@
 """The language server's pure parts, without a client: the bounds of an editor's buffer, the
-module whose braces hold the cursor, the symbol under it."""
+module whose braces hold the cursor, the symbol under it, the framer of its input, the
+debounce setting."""
 from __future__ import annotations
 
+import json
 import os
 from pathlib import Path
+from typing import Any
 
 import pytest
 
 from orc.classes import CLASSES
 from orc.loader import MAX_FILE_BYTES
 from orc.lsp.analysis import analyse
+from orc.lsp.checks import debounce_seconds
 from orc.lsp.complete import complete, enclosing_class
+from orc.lsp.framing import NOT_JSON, Framer
 
 ROOT = Path(__file__).resolve().parent.parent
 SPEC = ROOT / "specs" / "shoulder_2.rt"
@@ -61,3 +66,54 @@ def test_the_symbol_under_the_cursor() -> None:
     on_module = index.at("shoulder_2.rt", line, col - 2)  # on `SING`
     assert on_module is not None and "OBS_SING" in on_module.hover
     assert index.at("shoulder_2.rt", line, 1) is None  # the indentation
+
+
+def frame(value: Any) -> bytes:
+    body = json.dumps(value).encode()
+    return b"Content-Length: %d\r\n\r\n" % len(body) + body
+
+
+def _hover(msg_id: int) -> dict[str, Any]:
+    return {"jsonrpc": "2.0", "id": msg_id, "method": "textDocument/hover",
+            "params": {"textDocument": {"uri": "file:///x.rt"}, "position": {"line": 0, "character": 0}}}
+
+
+def _body(msg_id: int) -> bytes:
+    return json.dumps(_hover(msg_id)).encode()
+
+
+@pytest.mark.parametrize("value,seconds", [("50", 0.05), ("0", 0.0), ("abc", 0.2), ("nan", 0.2), ("-1", 0.2),
+                                           ("1e9", 0.2)])
+def test_the_debounce_setting_is_read_without_a_traceback(monkeypatch: pytest.MonkeyPatch,
+                                                          capsys: pytest.CaptureFixture[str],
+                                                          value: str, seconds: float) -> None:
+    monkeypatch.setenv("ORC_LSP_DEBOUNCE_MS", value)
+    assert debounce_seconds() == seconds
+    said = capsys.readouterr().err
+    assert ("is not 0 to 10000 ms" in said) == (seconds == 0.2)
+
+
+# -- the framer, alone ---------------------------------------------------------------------------
+def test_a_body_past_the_bound_is_dropped_in_bounded_memory() -> None:
+    """A client that sends more than the bound: the framer keeps at most the bound, says so
+    once, and finds the next header after it."""
+    framer = Framer(max_body=1000, max_header=100)
+    frames = framer.feed(b"Content-Length: 99999\r\n\r\n")
+    held = 0
+    for _ in range(200):  # 200 kB of a body
+        frames += framer.feed(b"x" * 1000)
+        held = max(held, len(framer.buf))
+    frames += framer.feed(frame({"jsonrpc": "2.0", "id": 2, "method": "shutdown"}))
+    assert held <= 1000 + 100 + 1000
+    assert frames[0].value is NOT_JSON and "above the bound of 1000 bytes" in (frames[0].defect or "")
+    assert frames[-1].value == {"jsonrpc": "2.0", "id": 2, "method": "shutdown"} and frames[-1].defect is None
+    assert sum(f.value is NOT_JSON for f in frames) == 1
+
+
+def test_a_stream_fed_a_byte_at_a_time_gives_the_same_messages() -> None:
+    stream = b"".join(frame(_hover(i)) for i in range(5)) + b"Content-Length: 3\r\n\r\n" + _body(5) + frame(_hover(6))
+    whole = [(f.value, f.defect) for f in Framer().feed(stream)]
+    framer = Framer()
+    bytewise = [(f.value, f.defect) for i in range(len(stream)) for f in framer.feed(stream[i:i + 1])]
+    assert bytewise == whole and len(whole) == 7
+    assert [v["id"] for v, _ in whole] == list(range(7)) and whole[5][1] is not None
