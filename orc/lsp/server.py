@@ -12,12 +12,15 @@ from __future__ import annotations
 import os
 import threading
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+from cattrs import Converter
 from lsprotocol import types as lsp
 from pygls import uris
 from pygls.lsp.server import LanguageServer
+from pygls.protocol import default_converter
 from pygls.workspace.position_codec import ServerTextPosition, ServerTextRange
 
 from .. import __version__
@@ -34,6 +37,7 @@ from .rpc import log
 _SEVERITY = {Severity.ERROR: lsp.DiagnosticSeverity.Error,
              Severity.WARNING: lsp.DiagnosticSeverity.Warning,
              Severity.NOTE: lsp.DiagnosticSeverity.Information}
+WAIT_FOR_CHECKS = "orc/waitForChecks"  # orc's own request (docs/editor.md)
 _KINDS = {"class": lsp.CompletionItemKind.Class, "param": lsp.CompletionItemKind.Property,
           "port": lsp.CompletionItemKind.Field}
 
@@ -47,8 +51,9 @@ class _State:
 
 
 class OrcServer(LanguageServer):
-    def __init__(self) -> None:
-        super().__init__("orc", __version__)
+    def __init__(self, converter_factory: Callable[[], Converter] = default_converter) -> None:
+        # converter_factory: many servers in one process (the fuzz target) share one converter
+        super().__init__("orc", __version__, converter_factory=converter_factory)
         self.state = _State()
         self.checks = Scheduler(lambda uri: _prepare(self, uri), lambda uri, out: _finish(self, uri, out),
                                 lambda uri: _readers(self, uri))
@@ -68,9 +73,16 @@ def _uri(span_path: str) -> str:
     return uris.from_fs_path(real_path(span_path)) or span_path
 
 
+def fs_path(uri: str) -> str | None:
+    """The file a document's uri names, or None: not a file uri, or a path no file can have
+    (a NUL, from `%00`, makes every system call on it raise)."""
+    path = uris.to_fs_path(uri)
+    return None if path is None or "\0" in path else path
+
+
 def _doc_path(uri: str) -> str | None:
     """The path `orc check` would be given: relative to the current directory when inside it."""
-    path = uris.to_fs_path(uri)
+    path = fs_path(uri)
     if path is None:
         return None
     rel = os.path.relpath(path)
@@ -124,7 +136,7 @@ def _joined(by: dict[str, list[lsp.Diagnostic]]) -> list[lsp.Diagnostic]:
 def _unsaved(ls: LanguageServer) -> dict[str, str]:
     out = {}
     for uri, doc in ls.workspace.text_documents.items():
-        path = uris.to_fs_path(uri)
+        path = fs_path(uri)
         if path is not None:
             out[os.path.realpath(path)] = doc.source
     return out
@@ -175,7 +187,7 @@ def _finish(ls: OrcServer, uri: str, outcome: Any) -> None:
 def _readers(ls: OrcServer, uri: str) -> set[str]:
     """The other open documents whose last check read uri (a spec that `use`s the template
     being edited)."""
-    changed = uris.to_fs_path(uri)
+    changed = fs_path(uri)
     if changed is None:
         return set()
     real = os.path.realpath(changed)
@@ -187,9 +199,11 @@ def forget_document(ls: OrcServer, uri: str) -> None:
     """A closed document: what its checks published is withdrawn."""
     ls.state.indexes.pop(uri, None)
     ls.state.reads.pop(uri, None)
-    for target, by in ls.state.published.items():
+    for target, by in list(ls.state.published.items()):
         if by.pop(uri, None) is not None:
             ls.text_document_publish_diagnostics(lsp.PublishDiagnosticsParams(target, _joined(by)))
+        if not by:  # else every file ever opened would keep an entry
+            del ls.state.published[target]
 
 
 def _symbol_at(ls: OrcServer, uri: str, pos: lsp.Position) -> Symbol | None:
@@ -216,13 +230,13 @@ def _target_range(ls: LanguageServer, span: Span) -> lsp.Range:
     return _range(ls, span, {span.path: SourceFile(span.path, _text_of(ls, real_path(span.path)))})
 
 
-def make_server() -> OrcServer:
-    server = OrcServer()
+def make_server(converter_factory: Callable[[], Converter] = default_converter) -> OrcServer:
+    server = OrcServer(converter_factory)
 
     @server.feature(lsp.INITIALIZE)
     def initialize(ls: OrcServer, params: lsp.InitializeParams) -> None:
-        root = uris.to_fs_path(params.root_uri) if params.root_uri else params.root_path
-        if root and os.path.isdir(root):
+        root = fs_path(params.root_uri) if params.root_uri else params.root_path
+        if root and "\0" not in root and os.path.isdir(root):
             os.chdir(root)  # as `orc check` run from the folder the editor opened
 
     @server.feature(lsp.TEXT_DOCUMENT_DID_OPEN)
@@ -241,6 +255,12 @@ def make_server() -> OrcServer:
     @server.feature(lsp.TEXT_DOCUMENT_DID_SAVE)
     def did_save(ls: OrcServer, params: lsp.DidSaveTextDocumentParams) -> None:
         ls.checks.touch(params.text_document.uri)
+
+    @server.feature(WAIT_FOR_CHECKS)
+    async def wait_for_checks(ls: OrcServer, params: Any) -> None:
+        """Answered once the checks of every edit sent before it are published: a client (the
+        tests, a script) waits for the diagnostics of its edits without guessing a delay."""
+        await ls.checks.wait_idle()
 
     @server.feature(lsp.TEXT_DOCUMENT_HOVER)
     def hover(ls: OrcServer, params: lsp.HoverParams) -> lsp.Hover | None:
