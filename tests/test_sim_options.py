@@ -159,8 +159,11 @@ def test_an_injection_is_checked_against_the_points_last_instant(study: Any, cap
     (["-j", "2", "--cluster", "local:1"], 1, "orc: error: -j sets the threads of a local study: with --cluster"),
     (["--inject", "nan:TF.e@1 h"], 2, "--inject:1:10: error: '1 h' is not an instant or an interval"),
     (["--inject", "torque_pulse:3:0Nm@1s..2s"], 2, "--inject:1:16: error: a pulse's amount is not 0"),
+    (["--grid", LAM, "--grid", "TF.lambda_max=0.02"], 2, "orc: error: 'TF.lambda_max' and 'TF.lambda_max' set the same"),
+    (["--subject-to", "max_qd<５"], 2, "orc: error: --subject-to 'max_qd<５': '５' is not a number"),
+    (["--subject-to", "max_qd<<5"], 2, "orc: error: --subject-to 'max_qd<<5': '<5' is not a number"),
 ], ids=["random", "seed", "jobs", "t-max", "trace", "seed-without-random", "jobs-with-cluster", "inject-instant",
-        "inject-zero"])
+        "inject-zero", "twice", "fullwidth", "no-number"])
 def test_an_option_text_is_refused_before_the_spec_is_read(tmp_path: Path, args: list[str], code: int,
                                                           message: str) -> None:
     """Usage errors (the text alone is wrong) exit 2, before the spec is read: it does not exist."""
@@ -170,13 +173,12 @@ def test_an_option_text_is_refused_before_the_spec_is_read(tmp_path: Path, args:
 
 
 @pytest.mark.parametrize("args, message", [
-    (["--grid", LAM, "--grid", "TF.lambda_max=0.02"], "orc: error: 'TF.lambda_max' and 'TF.lambda_max' set the same"),
     (["--grid", LAM, "--axes", "end_reason,end_by"], "orc: error: --axes 'end_reason,end_by': expected two"),
     (["--grid", LAM, "--metric", "end_reason"], "orc: error: --metric 'end_reason': expected one of"),
-    (["--grid", LAM, "--subject-to", "max_qd<５"], "orc: error: --subject-to 'max_qd<５': '５' is not a number"),
+    (["--grid", LAM, "--subject-to", "max_qd=５"], "orc: error: --subject-to 'max_qd=５': '５' is not a number"),
     (["--grid", LAM, "--inject", "nan:TF.e@1.5s", "--t-max", "1"], "--inject:1:10: error: the run's last instant is "
                                                                    "t = 1 s (orc sweep's --t-max)"),
-], ids=["twice", "axes", "metric", "fullwidth", "inject-after-t-max"])
+], ids=["axes", "metric", "fullwidth-equal", "inject-after-t-max"])
 def test_a_study_option_is_refused_before_anything_is_built(tmp_path: Path, args: list[str], message: str) -> None:
     r = _sweep(SPEC, *args, "-o", str(tmp_path / "out"), cache=tmp_path / "cache")
     assert r.returncode == 1 and message in r.stderr and "Traceback" not in r.stderr, r.stderr

@@ -35,9 +35,12 @@ def _orc(args: list[str], cache: Path | None = None) -> subprocess.CompletedProc
 ], ids=["unknown", "structural", "checker-bound", "checker-positive", "syntax-range", "syntax-count",
         "syntax-target", "condition", "metric", "set-and-swept"])
 def test_a_bad_study_is_refused_before_anything_runs(tmp_path: Path, grid: list[str], message: str) -> None:
+    """A text wrong on its own (syntax, a comparison of none) is a usage error, exit 2; one the
+    task refuses (its parameters, checker, columns) exit 1."""
     cache = tmp_path / "cache"
     r = _orc([*grid, "-o", str(tmp_path / "out")], cache)
-    assert r.returncode == 1 and "orc: error:" in r.stderr and message in r.stderr, r.stderr
+    usage = any(w in message for w in ("a range is", "the count N", "expected MODULE.PARAM", "<<"))
+    assert r.returncode == (2 if usage else 1) and "orc: error:" in r.stderr and message in r.stderr, r.stderr
     assert "Traceback" not in r.stderr
     # nothing built (the front end's own caches, grammar/ and jinja/, and the cache root's marker may be), nothing written
     built = [p.name for p in cache.iterdir() if p.name not in (*FRONT, ROOT_MARK)] if cache.exists() else []

@@ -27,7 +27,7 @@ from .cluster import ClusterError, parse_address
 from .grid import Located
 from .local import ChunkError
 from .points import Study
-from .study import Options, execute, finish, prepare
+from .study import Options, execute, finish, prepare, usage_problems
 
 
 def _traces(text: str) -> list[int] | str:
@@ -79,6 +79,9 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         return error(opt)
     if inject_usage(opt.inject):  # a malformed --inject: a usage error, as for orc run
         return 2
+    usage = usage_problems(opt)  # the options' texts on their own: usage errors, before the spec
+    if usage:
+        return _refused(usage, 2)
     args.horizon = None
     compiled = compile_args(args)
     if isinstance(compiled, int):
@@ -124,9 +127,9 @@ def _idle_report(idle: IdleInjections) -> int:
     return 1 if any(every for _, every in lines) else 0
 
 
-def _refused(problems: list[str]) -> int:
-    """1 after printing every problem of the study (a diagnostic in an option's text as it is
-    rendered, any other as an `orc: error:` line)."""
+def _refused(problems: list[str], code: int = 1) -> int:
+    """`code` (1; 2 for the options' texts alone) after printing every problem of the study (a
+    diagnostic in an option's text as it is rendered, any other as an `orc: error:` line)."""
     for e in problems:
         if isinstance(e, Located):
             print(e, file=sys.stderr)
@@ -134,7 +137,7 @@ def _refused(problems: list[str]) -> int:
             error(e)
     if any(isinstance(e, Located) for e in problems):
         error(f"{len(problems)} error{'s' if len(problems) > 1 else ''} in the study: nothing was built or run")
-    return 1
+    return code
 
 
 def _report(top: dict[str, Any] | None, opt: Options, out: Path, figures: list[Path], keys: list[str]) -> None:

@@ -75,6 +75,23 @@ TEXT_COLUMNS = ("end_reason", "end_by")  # every other column holds numbers (or 
 _COND = re.compile(r"^\s*([A-Za-z_][A-Za-z0-9_.]*(?:\[[0-9]+\])*#?)\s*(<=|>=|!=|<|>|=)\s*(\S+)\s*$", re.ASCII)
 
 
+def condition_shape(text: str) -> str | None:
+    """Why `text` is no comparison at all, or an order (<, <=, >, >=) with no number (a usage
+    error, before the task is known), or None."""
+    m = _COND.match(text)
+    if m is None:
+        return f"--subject-to '{text}': expected NAME<V, NAME<=V, NAME>V, NAME>=V, NAME=TEXT or NAME!=TEXT"
+    _, op, value = m.groups()
+    if op in ("=", "!=") or parse_float(value) is not None:
+        return None
+    return _not_a_number(text, value)
+
+
+def _not_a_number(text: str, value: str) -> str:
+    return (f"--subject-to '{text}': '{value}' is not a number (a finite number in ASCII digits: 5, 0.5, "
+            "1e-3; the column's SI unit)")
+
+
 def parse_condition(text: str, numeric: list[str], textual: list[str]) -> Condition:
     """The condition `text` states on one of the columns (`numeric`: of numbers, `textual`: of
     text); ValueError: why it cannot hold as written (checked before any run)."""
@@ -91,8 +108,7 @@ def parse_condition(text: str, numeric: list[str], textual: list[str]) -> Condit
                          f"({', '.join([*numeric, *textual])})")
     number = parse_float(value)
     if number is None:
-        raise ValueError(f"--subject-to '{text}': '{value}' is not a number (a finite number in ASCII "
-                         "digits: 5, 0.5, 1e-3; the column's SI unit)")
+        raise ValueError(_not_a_number(text, value))
     return Condition(name, op, value, number)
 
 

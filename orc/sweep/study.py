@@ -30,6 +30,7 @@ from .results import (
     TEXT_COLUMNS,
     Condition,
     Stream,
+    condition_shape,
     metric_keys,
     parse_condition,
     refused_row,
@@ -115,6 +116,16 @@ def _overlaps(parsed: list[AxisText | PerturbText]) -> list[str]:
             errors.append(f"'{earlier.target.key}' and '{later.target.key}' set the same number twice "
                           f"({earlier.option.path} and {later.option.path}): give each number one option")
     return errors
+
+
+def usage_problems(opt: Options) -> list[str]:
+    """The problems of the study's option texts on their own (a `--grid` or `--perturb` that
+    does not parse, two options setting one number, a `--subject-to` of no comparison): usage
+    errors, found before the spec is read; what needs the task (its parameters, columns,
+    checker) is prepare's."""
+    parsed, errors = _texts(opt)
+    errors += _overlaps(parsed)
+    return errors + [p for p in (condition_shape(text) for text in opt.subject_to) if p]
 
 
 def _overlap(a: Target, b: Target) -> bool:
