@@ -121,6 +121,7 @@ def warn_unhandled(events: dict[str, ir.Event], handled: tuple[str, ...],
     tested: set[str] = set()
     for b in behaviors:
         tested |= signals_tested(b.body)
+    read = set(handled)  # a set: one lookup per event, not a scan of every handler
     for ev in events.values():
-        if ev.name not in handled and ev.ident not in tested and ev.name not in tested:
+        if ev.name not in read and ev.ident not in tested and ev.name not in tested:
             sink.warning(ev.span, f"event '{ev.name}' is emitted but handled nowhere")

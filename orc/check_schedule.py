@@ -41,15 +41,18 @@ def _graph(task: ir.RobotTask) -> tuple[dict[str, list[str]], list[str], set[str
     edges: dict[str, list[str]] = {}
     sources: list[str] = []
     sinks: set[str] = set()
+    seen: set[tuple[str, str]] = set()  # (writer, reader) met already: lists keep the order, the set the lookups
     for c in task.connections:
         if c.sync == "event":
             continue
-        if c.src_module == plant and c.dst_module != plant and c.dst_module not in sources:
-            sources.append(c.dst_module)
+        if c.src_module == plant and c.dst_module != plant:
+            if (plant, c.dst_module) not in seen:
+                sources.append(c.dst_module)
         elif c.dst_module == plant and c.src_module != plant:
             sinks.add(c.src_module)
-        elif c.dst_module not in edges.setdefault(c.src_module, []):
-            edges[c.src_module].append(c.dst_module)
+        elif (c.src_module, c.dst_module) not in seen:
+            edges.setdefault(c.src_module, []).append(c.dst_module)
+        seen.add((c.src_module, c.dst_module))
     return edges, sources, sinks
 
 
@@ -83,15 +86,18 @@ def analyse(task: ir.RobotTask) -> Schedule:
 def check_schedule(task: ir.RobotTask, overload: frozenset[str], sink: DiagnosticSink) -> None:
     s = analyse(task)
     spans = {m.name: m.timing.span for m in task.modules}
+    ranked: dict[str, list[RtTask]] = {}  # processor -> its tasks by rank: the preempters a prefix
+    for o in sorted(s.tasks, key=lambda o: o.rank):
+        ranked.setdefault(o.processor, []).append(o)
     for r in s.responses:
         if r.schedulable:
             continue
         t = r.task
-        hp = sorted((o for o in s.tasks if o.processor == t.processor and o.rank < t.rank), key=lambda o: o.rank)
+        hp = ranked[t.processor][:min(t.rank, _SHOWN + 1)]  # the message names the first few
         msg = (f"'{t.name}' is not schedulable on '{t.processor}': its worst-case response time "
                f"reaches {r.bound} us, beyond its period {t.period} us (utilisation of "
                f"'{t.processor}' {100 * s.utilisation[t.processor]:.1f} %"
-               + _preempters(hp) + ")")
+               + _preempters(hp, t.rank) + ")")
         if overload:  # the task expects an overload: it handles a deadline miss
             handled = ", ".join(f"'{n}.deadline_miss'" for n in sorted(overload))
             sink.warning(spans[t.name], msg + f"; the task handles {handled}")
@@ -100,21 +106,30 @@ def check_schedule(task: ir.RobotTask, overload: frozenset[str], sink: Diagnosti
     _check_latency(task, s, spans, sink)
 
 
-def _preempters(hp: list[RtTask]) -> str:
+_SHOWN = 3  # preempters named in a message
+
+
+def _preempters(hp: list[RtTask], above: int) -> str:
+    """`hp`: the first preempters by rank; `above`: how many there are."""
     if not hp:
         return ""
-    shown = ", ".join(f"'{o.name}'" for o in hp[:3])
-    return f", below {shown}" + (f" and {len(hp) - 3} more" if len(hp) > 3 else "")
+    shown = ", ".join(f"'{o.name}'" for o in hp[:_SHOWN])
+    return f", below {shown}" + (f" and {above - _SHOWN} more" if above > _SHOWN else "")
 
 
 def _check_latency(task: ir.RobotTask, s: Schedule, spans: dict[str, Span], sink: DiagnosticSink) -> None:
     plant = next(m.name for m in task.modules if m.role == "plant")
+    worst_through: dict[str, Chain] = {}  # module -> the longest chain through it, in one pass
+    for c in s.chains:
+        if c.latency is not None:
+            for name in c.modules:
+                if name not in worst_through or (worst_through[name].latency or 0) < c.latency:
+                    worst_through[name] = c
     for m in task.modules:
         bound = m.timing.latency_us if m.role != "plant" else None
-        through = [c for c in s.chains if m.name in c.modules and c.latency is not None]
-        if bound is None or not through:
+        worst = worst_through.get(m.name)
+        if bound is None or worst is None:
             continue
-        worst = max(through, key=lambda c: c.latency or 0)
         assert worst.latency is not None
         if worst.latency > bound:
             path = " -> ".join((plant, *worst.modules, plant))

@@ -9,7 +9,7 @@ from __future__ import annotations
 import difflib
 from dataclasses import dataclass, field
 
-from . import ast, ir
+from . import ast, check_size, ir  # check_size's bounds read at each check (a test may lower them)
 from .check_events import (
     check_duplicate_handlers,
     check_event_refs,
@@ -99,6 +99,7 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
     _check_inputs_driven(modules, connections, {(c.dst.module, c.dst.port) for c in conn_decls}, sink)
     events = collect_events(modules, decls, sink)
     events.update(deadline_events(items, modules, events))  # `M.deadline_miss` (docs/timing.md)
+    _check_event_count(events, sink)
     silent = declared_events(decls) - set(events)  # declared, but with errors reported
     limits, faults, unarmed = task_faults(chain, modules, robot, env.consts, events, decl.span, sink)
     silent |= unarmed
@@ -134,6 +135,16 @@ def check_task(decl: ast.TaskDecl, env: TaskEnv, sink: DiagnosticSink) -> ir.Rob
     return None if sink.has_errors else task
 
 
+def _check_event_count(events: dict[str, ir.Event], sink: DiagnosticSink) -> None:
+    """At most MAX_EVENTS events: each is a signal of the task's automaton, whose construction
+    grows faster than the number of signals (orc/check_size.py)."""
+    bound = check_size.MAX_EVENTS
+    if len(events) > bound:
+        first = list(events.values())[bound]
+        sink.error(first.span, f"a robot task has at most {bound} events: '{first.name}' is one "
+                               f"more (here {len(events)}; combine them, or split the task)")
+
+
 # ---------------------------------------------------------------- modules
 def with_start(plant: ir.Module, robot: ir.Robot, consts: Consts) -> Consts:
     """The task's values plus `start`: the tool frame at the plant's initial configuration (a
@@ -147,11 +158,12 @@ def with_start(plant: ir.Module, robot: ir.Robot, consts: Consts) -> Consts:
 
 
 
-def _check_case_collision(m: ast.ModuleDecl, seen: dict[str, ast.ModuleDecl], sink: DiagnosticSink) -> None:
+def _check_case_collision(m: ast.ModuleDecl, folded: dict[str, ast.ModuleDecl], sink: DiagnosticSink) -> None:
     """Each module is a generated file `mt_<name>.hpp`: two names differing only by case would
-    be one file on a case-insensitive file system (macOS, Windows), so they are an error."""
-    other = next((d for n, d in seen.items() if n.casefold() == m.name.casefold()), None)
-    if other is not None:
+    be one file on a case-insensitive file system (macOS, Windows), so they are an error.
+    `folded`: the modules so far by case-folded name (one lookup, not a scan of them all)."""
+    other = folded.setdefault(m.name.casefold(), m)
+    if other is not m:
         sink.error(m.name_span, f"module '{m.name}' differs from module '{other.name}' only by case: their "
                                 "generated files would be one file on a case-insensitive file system",
                    sink.note(other.name_span, "the other module is declared here"))
@@ -161,14 +173,22 @@ def _check_module_decls(decls: list[ast.ModuleDecl], robot: ir.Robot,
                         sink: DiagnosticSink) -> tuple[dict[str, ast.ModuleDecl], set[str]]:
     """Modules by name, and those with a class error (kept unbuilt, so that nothing cascades)."""
     out: dict[str, ast.ModuleDecl] = {}
+    folded: dict[str, ast.ModuleDecl] = {}
     plants: list[ast.ModuleDecl] = []
     broken: set[str] = set()  # declared, but not built: references to them report nothing
     for m in decls:
         if m.name in out:
             sink.error(m.name_span, f"duplicate module '{m.name}'", sink.note(out[m.name].name_span, "first declared here"))
             continue
+        if len(out) >= (bound := check_size.MAX_MODULES):  # kept unbuilt: bounded work, no cascade
+            if len(out) == bound:
+                sink.error(m.name_span, f"a robot task has at most {bound} modules: '{m.name}' is "
+                                        f"one more (here {len(decls)}; split the task)")
+            out[m.name] = m
+            broken.add(m.name)
+            continue
         check_identifier(m.name, m.name_span, "module", sink)
-        _check_case_collision(m, out, sink)
+        _check_case_collision(m, folded, sink)
         if m.cls != USER:
             spec = CLASSES.get(m.cls)
             if spec is None:

@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 from typing import Union
 
-from . import ast
+from . import ast, check_size  # check_size's bound read at each fold (a test may lower it)
 from .diagnostics import DiagnosticSink
 from .front.memo import memoized
 from .source import Span
@@ -96,6 +96,10 @@ def fold_expr(e: ast.Expr, consts: Consts, sink: DiagnosticSink) -> Q | None:
             return Q(consts[e.name].data, consts[e.name].dim, e.span)
         return Q(Word(e.name), None, e.span)
     if isinstance(e, ast.ListExpr):
+        if len(e.items) > (bound := check_size.MAX_LIST_ITEMS):
+            sink.error(e.items[bound].span, f"a list holds at most {bound} elements (here "
+                                            f"{len(e.items)}): this is the first one past the bound")
+            return None
         items = [fold(x, consts, sink) for x in e.items]
         return None if any(x is None for x in items) else Q(items, None, e.span)  # type: ignore[arg-type]
     if isinstance(e, ast.Neg):

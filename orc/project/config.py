@@ -16,7 +16,7 @@ from ..check_bounds import parse_duration
 from ..diagnostics import CompileError, DiagnosticSink, sort_key
 from ..source import SourceFile, Span
 from . import layout as lay
-from .locate import locate
+from .locate import Locator
 
 PROJECT_FILE = "orc.toml"
 RUN_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,127}\Z", re.ASCII)  # a folder name under goldens/
@@ -90,9 +90,12 @@ class _Reader:
 
     def __init__(self, path: str, text: str):
         self.path, self.text, self.sink = path, text, DiagnosticSink()
+        self._locator: Locator | None = None  # the text's index, made at the first error
 
     def error(self, keys: tuple[str, ...], message: str) -> None:
-        self.sink.error(locate(self.path, self.text, keys), message)
+        if self._locator is None:
+            self._locator = Locator(self.path, self.text)
+        self.sink.error(self._locator.locate(keys), message)
 
     def table(self, data: Any, keys: tuple[str, ...], allowed: tuple[str, ...] | None) -> dict[str, Any]:
         if not isinstance(data, dict):

@@ -1,6 +1,12 @@
 """Where a key of a TOML file is written: tomllib gives values without positions, so a
 validation error finds its line and column in the text (table headers, then `key =` lines and
-inline tables). A key it cannot find points at its table's header, else at line 1."""
+inline tables). A key it cannot find points at its table's header, else at line 1.
+
+The text is read once into an index (a Locator): the header of each table, and the lines of
+each table by the first key they write. Each error then looks at the few lines that can hold
+its key, so the errors of a file are located in time linear in their number and the file's
+size (issue 30, finding 17: a scan of every line per error was quadratic).
+"""
 from __future__ import annotations
 
 import re
@@ -9,9 +15,12 @@ from ..source import Span
 
 _HEADER = re.compile(r"^\s*\[\[?\s*([^\]]+?)\s*\]\]?\s*(#.*)?$")
 _PART = re.compile(r'"((?:[^"\\]|\\.)*)"|\'([^\']*)\'|([A-Za-z0-9_-]+)')
+_FIRST_KEY = re.compile(r'\s*(?:"((?:[^"\\]|\\.)*)"|\'([^\']*)\'|([A-Za-z0-9_-]+))\s*[=.]')
+
+Table = tuple[str, ...]
 
 
-def _parts(dotted: str) -> tuple[str, ...]:
+def _parts(dotted: str) -> Table:
     """`run."a b".tolerance` -> ('run', 'a b', 'tolerance')."""
     return tuple(m.group(1) or m.group(2) or m.group(3) or "" for m in _PART.finditer(dotted))
 
@@ -25,27 +34,53 @@ def _key_at(line: str, key: str, start: int = 0) -> int | None:
     return None
 
 
-def locate(path: str, text: str, keys: tuple[str, ...]) -> Span:
-    """The span of the innermost of `keys` (a path of table and key names) found in `text`."""
-    lines = text.split("\n")
-    best = (0, 1, 1, 1)  # (components matched, line, col, length)
-    table: tuple[str, ...] = ()
-    for n, line in enumerate(lines, start=1):
-        header = _HEADER.match(line)
-        if header and not line.lstrip().startswith("#"):
-            table = _parts(header.group(1))
-            if keys[:len(table)] == table and len(table) > best[0]:
-                best = (len(table), n, line.index("[") + 1, len(line.rstrip()))
-            continue
-        if keys[:len(table)] != table:
-            continue
-        depth, col = len(table), 0
+class Locator:
+    """The index of one TOML text: built once, asked for the span of each key path."""
+
+    def __init__(self, path: str, text: str):
+        self.path = path
+        self.headers: dict[Table, tuple[int, int, int]] = {}  # table -> its first header (line, col, length)
+        self.lines: dict[tuple[Table, str], list[tuple[int, str]]] = {}  # (table, first key) -> lines
+        table: Table = ()
+        for n, line in enumerate(text.split("\n"), start=1):
+            header = _HEADER.match(line)
+            if header and not line.lstrip().startswith("#"):
+                table = _parts(header.group(1))
+                self.headers.setdefault(table, (n, line.index("[") + 1, len(line.rstrip())))
+                continue
+            first = _FIRST_KEY.match(line)
+            if first is not None:
+                key = first.group(1) or first.group(2) or first.group(3) or ""
+                self.lines.setdefault((table, key), []).append((n, line))
+
+    def locate(self, keys: tuple[str, ...]) -> Span:
+        """The span of the innermost of `keys` (a path of table and key names) found: the most
+        components matched, the first line in the file among equals."""
+        best = (0, 0, 1, 1)  # (components matched, -line, col, length)
+        for size in range(len(keys) + 1):
+            table = keys[:size]
+            if size and table in self.headers:
+                n, col, length = self.headers[table]
+                best = max(best, (size, -n, col, length))
+            if size < len(keys):
+                for n, line in self.lines.get((table, keys[size]), ()):
+                    best = max(best, self._on_line(keys, size, n, line))
+        depth, neg_line, col, length = best
+        line_no = -neg_line if depth else 1
+        return Span(self.path, line_no, col, line_no, col + max(1, length))
+
+    @staticmethod
+    def _on_line(keys: tuple[str, ...], depth: int, n: int, line: str) -> tuple[int, int, int, int]:
+        """How many more of `keys` line `n` writes in sequence (`a.b =`, `a = {b = ...}`)."""
+        start, col = depth, 0
         while depth < len(keys):
             found = _key_at(line, keys[depth], col)
             if found is None:
                 break
             depth, col = depth + 1, found + 1
-        if depth > best[0]:
-            best = (depth, n, col, len(keys[depth - 1]))
-    _, line_no, col, length = best
-    return Span(path, line_no, col, line_no, col + max(1, length))
+        return (depth, -n, col, len(keys[depth - 1])) if depth > start else (0, 0, 1, 1)
+
+
+def locate(path: str, text: str, keys: tuple[str, ...]) -> Span:
+    """One key's span (a Locator for one question; ask a Locator for many)."""
+    return Locator(path, text).locate(keys)

@@ -17,8 +17,7 @@ Joseph & Pandya's recurrence.
 """
 from __future__ import annotations
 
-import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 
 from .taskset import RtTask
@@ -52,21 +51,48 @@ def higher_priority(tasks: Sequence[RtTask], t: RtTask) -> list[RtTask]:
     return [o for o in tasks if o.processor == t.processor and o.rank < t.rank]
 
 
-def response_time(t: RtTask, hp: Sequence[RtTask], limit: int | None = None,
-                  jitter: Mapping[str, int] | None = None) -> Response:
-    """Joseph & Pandya's recurrence for `t` below the tasks `hp`, up to `limit` (default D),
-    with the release jitters `jitter` (us, by name; default none)."""
-    cap = t.deadline if limit is None else limit
-    j = jitter or {}
-    own = j.get(t.name, 0)
+def _ceil_div(a: int, b: int) -> int:
+    return -(-a // b)  # integers throughout: the recurrence is exact
+
+
+def _recurrence(t: RtTask, terms: Iterable[tuple[int, int, int]], own: int, cap: int) -> Response:
+    """R = own + w, w = C + sum ceil((w + J) / T) * C' over `terms` (T, J, C'), iterated from C."""
+    terms = list(terms)
     w = t.wcet
     while True:
-        nxt = t.wcet + sum(math.ceil((w + j.get(h.name, 0)) / h.period) * h.wcet for h in hp)
+        nxt = t.wcet + sum(_ceil_div(w + j, period) * c for period, j, c in terms)
         if own + nxt > cap:
             return Response(t, None, own + nxt)
         if nxt == w:
             return Response(t, own + w, own + w)
         w = nxt
+
+
+def response_time(t: RtTask, hp: Sequence[RtTask], limit: int | None = None,
+                  jitter: Mapping[str, int] | None = None) -> Response:
+    """Joseph & Pandya's recurrence for `t` below the tasks `hp`, up to `limit` (default D),
+    with the release jitters `jitter` (us, by name; default none)."""
+    j = jitter or {}
+    return _recurrence(t, ((h.period, j.get(h.name, 0), h.wcet) for h in hp), j.get(t.name, 0),
+                       t.deadline if limit is None else limit)
+
+
+def _all_responses(tasks: Sequence[RtTask], jitter: Mapping[str, int]) -> dict[str, Response]:
+    """Every task's response under the given jitters. The tasks above one of a processor enter
+    its recurrence as one term per (period, jitter) with their durations summed (ceil((w + J) /
+    T) is the same for each): linear in the tasks for a bounded number of distinct periods,
+    where comparing each task with every one above it was quadratic."""
+    by_processor: dict[str, list[RtTask]] = {}
+    for t in tasks:
+        by_processor.setdefault(t.processor, []).append(t)
+    out: dict[str, Response] = {}
+    for mine in by_processor.values():
+        above: dict[tuple[int, int], int] = {}  # (period, jitter) -> the durations of the tasks so far
+        for t in sorted(mine, key=lambda x: x.rank):
+            out[t.name] = _recurrence(t, ((p, j, c) for (p, j), c in above.items()), jitter[t.name], t.deadline)
+            key = (t.period, jitter[t.name])
+            above[key] = above.get(key, 0) + t.wcet
+    return out
 
 
 def response_times(tasks: Sequence[RtTask], waits: Mapping[str, Sequence[str]] | None = None) -> list[Response]:
@@ -77,7 +103,7 @@ def response_times(tasks: Sequence[RtTask], waits: Mapping[str, Sequence[str]] |
     waits = {r: [w for w in ws if w != r] for r, ws in (waits or {}).items()}
     jitter = {t.name: 0 for t in tasks}
     while True:
-        out = {t.name: response_time(t, higher_priority(tasks, t), jitter=jitter) for t in tasks}
+        out = _all_responses(tasks, jitter)
         unbounded = _unbounded(out, waits)
         grown = {n: max([j] + [out[w].response or 0 for w in waits.get(n, ()) if w in out])
                  if n not in unbounded else j for n, j in jitter.items()}
@@ -88,13 +114,21 @@ def response_times(tasks: Sequence[RtTask], waits: Mapping[str, Sequence[str]] |
 
 
 def _unbounded(out: Mapping[str, Response], waits: Mapping[str, Sequence[str]]) -> set[str]:
-    """The tasks without a bounded response: unschedulable, or waiting (transitively) on one."""
+    """The tasks without a bounded response: unschedulable, or waiting (transitively) on one
+    (a walk from the unschedulable ones along the waits reversed: each wait followed once)."""
+    readers: dict[str, list[str]] = {}
+    for r, ws in waits.items():
+        if r in out:
+            for w in ws:
+                readers.setdefault(w, []).append(r)
     found = {n for n, r in out.items() if r.response is None}
-    while True:
-        more = {r for r, ws in waits.items() if r in out and r not in found and any(w in found for w in ws)}
-        if not more:
-            return found
-        found |= more
+    todo = list(found)
+    while todo:
+        for r in readers.get(todo.pop(), ()):
+            if r not in found:
+                found.add(r)
+                todo.append(r)
+    return found
 
 
 @dataclass(frozen=True)

@@ -26,7 +26,9 @@ def _references(items: Sequence[object]) -> list[tuple[str, object]]:
 def deadline_events(items: Sequence[object], modules: dict[str, ir.Module],
                     known: dict[str, ir.Event]) -> dict[str, ir.Event]:
     """The deadline-miss events `items` refer to, of modules that are scheduled (not the plant)."""
-    refs = _references(items)
+    refs: dict[str, object] = {}
+    for n, s in _references(items):
+        refs.setdefault(n, s)  # the first reference's span, found by name (not a scan per module)
     tested: set[str] = set()
     for b in items:
         if isinstance(b, ast.Behavior):
@@ -37,7 +39,7 @@ def deadline_events(items: Sequence[object], modules: dict[str, ir.Module],
         ident = name.replace(".", "_")
         if m.role == "plant" or name in known:
             continue
-        span = next((s for n, s in refs if n == name), None)
+        span = refs.get(name)
         if span is None and (ident in tested or name in tested):
             span = m.span
         if span is not None:

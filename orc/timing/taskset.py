@@ -35,11 +35,16 @@ def task_set(task: ir.RobotTask, order: Sequence[str]) -> list[RtTask]:
     mods = {m.name: m for m in task.modules if m.role != "plant"}
     index = {name: i for i, name in enumerate(order)}
     key = {n: (-mods[n].timing.priority, mods[n].timing.period_us, index[n]) for n in order}
+    rank: dict[str, int] = {}
+    seen_on: dict[str, int] = {}  # processor -> tasks ranked on it so far
+    for n in sorted(order, key=key.__getitem__):  # the keys are distinct (index): a total order
+        proc = mods[n].timing.processor
+        rank[n] = seen_on.get(proc, 0)
+        seen_on[proc] = rank[n] + 1
     out = []
     for n in order:
         tm = mods[n].timing
-        rank = sum(1 for o in order if mods[o].timing.processor == tm.processor and key[o] < key[n])
-        out.append(RtTask(n, tm.period_us, tm.wcet_us, tm.duration_us, tm.processor, rank, tm.offset_us))
+        out.append(RtTask(n, tm.period_us, tm.wcet_us, tm.duration_us, tm.processor, rank[n], tm.offset_us))
     return out
 
 
