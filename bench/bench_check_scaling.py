@@ -1,28 +1,34 @@
-"""`orc check` against the size of the task (issue 30, finding 17): time per size, and the ratios.
+"""`orc check` against the size of the task (issue 30, finding 17): the growth of its time.
 
-Generates tasks of N extra modules (the SE(3) tracking task of specs/common/se3_tracking.rt
-with N joint-limit observers, each connected to PR.q and emitting an event handled as T3), of N
-via points (TG.via through N frames, TG.durations of N - 1 segments), and an orc.toml with N
-errors, then times `orc check` / `orc test --list` (ORC_FRONT_CACHE=0: the checker itself, not
-the front-end cache) at each N, best of REPEAT in CPU seconds (user + system of the child).
-Linear work shows t(2N)/t(N) near 2; quadratic near 4.
+Generates tasks of N extra modules of a library class fed by the plant (`plain`), of N
+observers each emitting an event handled as a T3 (`events`: the task's automaton grows with
+them), of N via frames (`via`: TG.via through N frames, TG.durations of N - 1 segments), and
+an orc.toml of N runs with an error each (`toml`: validated, located and rendered). For each
+size it checks the text in this process (ORC_FRONT_CACHE=0: the checker itself, not the
+front-end cache; orc/check_size.py's bounds lifted, to see the growth past them) and prints,
+for each doubling N -> 2N, the ratio t(2N) / t(N) of CPU times measured side by side (the two
+sizes alternated, the best of REPEAT each). Linear work gives about 2, quadratic about 4; the
+absolute times depend on the machine and are not the result.
 
-    .venv/bin/python bench/bench_check_scaling.py [--sizes 500,1000,2000,4000] [--repeat 1]
-        [--kinds modules,via,toml]
+    .venv/bin/python bench/bench_check_scaling.py [--sizes 500,1000,2000] [--repeat 3]
+        [--kinds plain,events,via,toml]
 
-tests/test_bounds_scaling.py uses `module_spec`, `via_spec` and `toml_errors` for its counting
-checks (no timing in tests).
+tests/test_check_scaling.py uses `plain_spec`, `module_spec`, `via_spec` and `toml_errors` for
+its counting checks (no timing in tests).
 """
 from __future__ import annotations
 
 import argparse
 import os
-import resource
 import shutil
-import subprocess
 import sys
 import tempfile
+import time
+from collections.abc import Callable
 from pathlib import Path
+
+os.environ["ORC_FRONT_CACHE"] = "0"  # before orc is imported: the checker, not its cache
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 ROOT = Path(__file__).resolve().parents[1]
 TEMPLATE = ROOT / "specs" / "common" / "se3_tracking.rt"
@@ -70,7 +76,7 @@ def via_spec(n: int) -> str:
 
 def toml_errors(n: int) -> str:
     """An orc.toml of n runs, each with an error (an unknown key)."""
-    return "".join(f'[[run]]\nname = "r{i}"\nspec = "task.rt"\nbogus{i} = 1\n' for i in range(n))
+    return "".join(f'[run.r{i}]\nspec = "task.rt"\nbogus{i} = 1\n' for i in range(n))
 
 
 def write_project(folder: Path, spec: str, toml: str | None = None) -> Path:
@@ -82,43 +88,81 @@ def write_project(folder: Path, spec: str, toml: str | None = None) -> Path:
     return folder / "task.rt"
 
 
-def cpu_of(cmd: list[str], cwd: Path) -> tuple[float, subprocess.CompletedProcess]:
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    env = {**os.environ, "ORC_FRONT_CACHE": "0"}
-    r = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, env=env)
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    return (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime), r
+def check_time(folder: Path) -> float:
+    """CPU seconds of `orc check task.rt` in `folder` (load, check, the automaton), diagnostics rendered."""
+    from orc.diagnostics import render_all
+    from orc.pipeline import check_file
+
+    here = os.getcwd()
+    os.chdir(folder)
+    try:
+        start = time.process_time()
+        _program, sources, diagnostics = check_file("task.rt")
+        render_all(diagnostics, sources)
+        return time.process_time() - start
+    finally:
+        os.chdir(here)
 
 
-ORC = [sys.executable, "-m", "orc"]
-KINDS = {
-    "modules": (lambda n: (module_spec(n), None), ORC + ["check", "task.rt"]),
-    "plain": (lambda n: (plain_spec(n), None), ORC + ["check", "task.rt"]),
-    "via": (lambda n: (via_spec(n), None), ORC + ["check", "task.rt"]),
-    "toml": (lambda n: (module_spec(0), toml_errors(n)), ORC + ["test", "--list"]),
+def toml_time(folder: Path) -> float:
+    """CPU seconds of reading orc.toml in `folder` and rendering its errors (`orc test` before any run)."""
+    from orc.diagnostics import render_all
+    from orc.project.config import ProjectError, load_project
+
+    start = time.process_time()
+    try:
+        load_project(folder / "orc.toml")
+    except ProjectError as err:
+        render_all(err.diagnostics, err.sources)
+    return time.process_time() - start
+
+
+Make = Callable[[int], tuple[str, str | None]]
+KINDS: dict[str, tuple[Make, Callable[[Path], float]]] = {
+    "plain": (lambda n: (plain_spec(n), None), check_time),
+    "events": (lambda n: (module_spec(n), None), check_time),
+    "via": (lambda n: (via_spec(n), None), check_time),
+    "toml": (lambda n: (module_spec(0), toml_errors(n)), toml_time),
 }
+
+
+def lift_bounds() -> None:
+    """orc/check_size.py's bounds out of the way: the benchmark measures the growth past them."""
+    from orc import check_size
+
+    check_size.MAX_MODULES = check_size.MAX_EVENTS = check_size.MAX_LIST_ITEMS = 10**9
+    sys.setrecursionlimit(100_000)  # the automaton's BDDs recurse once per signal
+
+
+def ratio(kind: str, n: int, repeat: int, root: Path) -> float:
+    """t(2n) / t(n) for `kind`, the two sizes measured alternately, the best of `repeat` each."""
+    make, measure = KINDS[kind]
+    folders = []
+    for size in (n, 2 * n):
+        spec, toml = make(size)
+        folders.append(write_project(root / f"{kind}-{size}", spec, toml))
+    best = [float("inf"), float("inf")]
+    for _ in range(repeat):
+        for i, task in enumerate(folders):
+            best[i] = min(best[i], measure(task.parent))
+    return best[1] / best[0]
 
 
 def main() -> int:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--sizes", default="500,1000,2000,4000")
-    ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--sizes", help="N of each doubling, for every kind (default: 500,1000,2000; "
+                                    "events: 64,128, up to the bound of 256)")
+    ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--kinds", default=",".join(KINDS))
     args = ap.parse_args()
-    sizes = [int(s) for s in args.sizes.split(",")]
-    for kind in args.kinds.split(","):
-        make, cmd = KINDS[kind]
-        print(f"{kind}: N, CPU s, ratio to the previous N, exit, last stderr line")
-        prev = None
-        for n in sizes:
-            with tempfile.TemporaryDirectory() as tmp:
-                spec, toml = make(n)
-                write_project(Path(tmp), spec, toml)
-                best, r = min((cpu_of(cmd, Path(tmp)) for _ in range(args.repeat)), key=lambda x: x[0])
-            ratio = f"{best / prev:.2f}" if prev else "-"
-            last = (r.stderr.strip().splitlines() or [""])[-1][:100]
-            print(f"  {n:6d} {best:8.2f} {ratio:>6} {r.returncode:3d}  {last}", flush=True)
-            prev = best
+    lift_bounds()
+    print("t(2N) / t(N), CPU time side by side (about 2: linear, 4: quadratic)")
+    with tempfile.TemporaryDirectory() as tmp:
+        for kind in args.kinds.split(","):
+            check_time(write_project(Path(tmp) / "warm", plain_spec(1)).parent)  # imports, grammar
+            sizes = args.sizes or ("64,128" if kind == "events" else "500,1000,2000")
+            cells = [f"{n}->{2 * n}: {ratio(kind, n, args.repeat, Path(tmp)):.2f}" for n in map(int, sizes.split(","))]
+            print(f"  {kind:<7} " + "   ".join(cells), flush=True)
     return 0
 
 
