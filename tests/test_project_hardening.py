@@ -202,18 +202,32 @@ def test_layouts_and_run_names_are_bounded(tmp_path: Path) -> None:
 
 @pytest.mark.parametrize("text, why", [
     ("[]", "not a summary: a JSON array, not an object"), ("null", "not a summary: a JSON null, not an object"),
+    ('"x"', "not a summary: a JSON string, not an object"),
+    ('{"t_end": NaN}', "not a summary: 'NaN' is not JSON (orc writes a number that is not finite as null)"),
+    ('{"t_end": -Infinity}', "not a summary: '-Infinity' is not JSON"),
+    ('{"max_qd": [Infinity]}', "not a summary: 'Infinity' is not JSON"),
+    ('{"end_reason": "' + "x" * (50 * 1024 * 1024) + '"}', "cannot read the golden: larger than 16 MiB"),
+    ("{\"end_reason\": \"good\xff\"}", "cannot read the golden: not a UTF-8 text file"),
     ('{"t_end": ' + "9" * 400 + "}", "not a summary: an integer of 400 digits (at most 30)"),
     ("[" * 100_000 + "]" * 100_000, "nested too deeply"),
     ('{"end_reason": "good_end", "t_end": 0.3, "max_qd": [[' + ",".join(["1"] * 10_000) + "]]}",
      "max_qd[1]: golden [1, 1,"),
     ("{", "not a summary: Expecting property name")])
-def test_a_golden_summary_that_is_not_a_summary_is_one_line_naming_it(text: str, why: str, tmp_path: Path) -> None:
+def test_a_golden_summary_that_is_not_a_summary_is_one_line_naming_it(text: str, why: str, tmp_path: Path,
+                                                                       monkeypatch: pytest.MonkeyPatch,
+                                                                       capsys: pytest.CaptureFixture[str]) -> None:
     p = load_project(project(tmp_path))
     record(p, outcome(p))
-    (tmp_path / "goldens" / "a" / "summary.json").write_text(text)
+    (tmp_path / "goldens" / "a" / "summary.json").write_bytes(text.encode("utf-8", "surrogateescape")
+                                                              .replace("\xff".encode(), b"\xff"))
     (d,) = check(p, outcome(p))
     assert d.file == "goldens/a/summary.json" and why in d.message and "\n" not in d.message
     assert len(d.message) < 300
+    # `orc test` on it (its build and run replaced by the outcome): exit 1, the line, no traceback
+    monkeypatch.setattr("orc.project.cli.execute", lambda project, runs, work, jobs, done: done(outcome(project)))
+    code, out, err = orc(capsys, "test", str(tmp_path / "orc.toml"))
+    assert code == 1 and err == "" and f"FAIL a\n    goldens/a/summary.json: {d.message}\n" in out
+    assert "Traceback" not in out
 
 
 @pytest.mark.parametrize("text, why", [
@@ -244,6 +258,32 @@ def test_golden_files_that_are_pipes_folders_or_not_utf8_are_one_line(tmp_path: 
         "cannot read the golden: not a regular file (a pipe, a device or a socket)"
     assert messages["goldens/a/events.csv"] == "cannot read the golden: not a UTF-8 text file"
     assert messages["goldens/a/code"] == "cannot read the golden: 'goldens/a/code/task.cpp': is a directory"
+
+
+@pytest.mark.parametrize("text, why", [
+    ("[run.a]\nspec = 1" + "0" * 5000 + "\n", "a value orc cannot read: Exceeds the limit (4300 digits)"),
+    ("a = " + "[" * 100_000 + "]" * 100_000 + "\n", "nested too deeply (arrays or inline tables in one another)"),
+    ("a = " + "{b = " * 5000 + "1" + "}" * 5000 + "\n", "nested too deeply"),
+    ('[run.a]\nspec = "s\xff"\n', "not a UTF-8 text file"),
+    ("# " + "x" * (5 * 1024 * 1024) + "\n", "larger than 4 MiB"),
+    ("fifo", "not a regular file (a pipe, a device or a socket)")])
+def test_an_orc_toml_orc_cannot_read_is_one_diagnostic_and_exit_2(text: str, why: str, tmp_path: Path,
+                                                                 capsys: pytest.CaptureFixture[str]) -> None:
+    file = tmp_path / "orc.toml"
+    if text == "fifo":  # read with a plain open, orc would wait for a writer forever
+        os.mkfifo(file)
+        with pytest.raises(ProjectError) as raised:
+            load_project(file)
+        (d,) = raised.value.diagnostics
+        assert d.message == f"cannot read '{file}': {why}"
+        code, _, err = orc(capsys, "test", str(tmp_path))  # not taken for a project file
+        assert code == 2 and err.startswith("orc: error: no orc.toml in ") and len(err.splitlines()) == 1
+        return
+    file.write_bytes(text.encode().replace("\xff".encode(), b"\xff"))
+    code, out, err = orc(capsys, "test", str(tmp_path))
+    assert code == 2 and out == "" and "Traceback" not in err
+    assert err.startswith(f"{file}:") and ": error: " in err and why in err, err[:300]
+    assert len(err.splitlines()[0]) < 300
 
 
 # --- issue 22, item 4: goldens that survive a move and an upgrade ----------------------------

@@ -151,7 +151,8 @@ def memoized_tree(classes: dict[str, type], kernel: Callable[..., T], *args: Any
     if memo is not None and key is not None:
         found, text = memo.get(key, "trees")
         if found and isinstance(text, str):
-            with contextlib.suppress(ValueError):
+            # a damaged entry (not JSON, nested past recursion, a field a class lacks) is recomputed
+            with contextlib.suppress(ValueError, TypeError, KeyError, RecursionError):
                 return json.loads(text, object_hook=decode)  # type: ignore[no-any-return]
     result = kernel(*args)
     try:

@@ -14,6 +14,7 @@ from typing import Any
 
 from ..check_bounds import parse_duration
 from ..diagnostics import CompileError, DiagnosticSink, sort_key
+from ..files import ReadError, read_text_file
 from ..source import SourceFile, Span
 from . import layout as lay
 from .locate import Locator
@@ -30,6 +31,7 @@ DEFAULT_LAYOUT = {"trace": "goldens/{run}/trace.csv", "summary": "goldens/{run}/
                   "code": "goldens/{run}/code"}
 DEFAULT_ULPS = 4  # numbers of generated files: a few units in the last place (docs/testing.md)
 ULPS_LIMIT = 1 << 52
+TOML_LIMIT = 4 * 1024 * 1024  # bytes of an orc.toml (a suite of thousands of runs is far less)
 
 
 class ProjectError(CompileError):
@@ -151,14 +153,18 @@ class _Reader:
 
 def _read(file: Path) -> tuple[_Reader, dict[str, Any]]:
     shown = os.path.relpath(file) if not file.is_absolute() or Path.cwd() in file.parents else str(file)
-    try:
-        text = file.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as err:
-        raise _single(shown, "", f"cannot read '{shown}': {getattr(err, 'strerror', None) or err}") from None
+    try:  # a regular file of bounded size, UTF-8 (a pipe or /dev/zero is refused unread)
+        text = read_text_file(str(file), TOML_LIMIT)
+    except ReadError as err:
+        raise _single(shown, "", f"cannot read '{shown}': {err}") from None
     try:
         return _Reader(shown, text), tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise _decode_error(shown, text, err) from None
+    except RecursionError:  # tomllib recurses once per nested array or inline table
+        raise _single(shown, text, "nested too deeply (arrays or inline tables in one another)") from None
+    except ValueError as err:  # an integer past Python's digit limit for str -> int
+        raise _single(shown, text, f"a value orc cannot read: {err}") from None
 
 
 def _raise_errors(r: _Reader) -> None:

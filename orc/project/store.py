@@ -26,6 +26,7 @@ from .layout import relative_to
 
 GOLDEN_LIMIT = 1024 * 1024 * 1024  # bytes of one golden file
 SMALL_LIMIT = 1024 * 1024  # bytes of a manifest, a version file
+SUMMARY_LIMIT = 16 * 1024 * 1024  # bytes of a summary (orc's are a few kB: per joint, per event)
 MANIFEST_LIMIT = 100_000  # files listed in a code manifest
 INT_DIGITS = 30  # digits of an integer in a golden JSON (a count; more is not orc's)
 REMOVED = " (removed)"  # after a name record() returns: the file was removed, not written
@@ -85,16 +86,23 @@ def read(base: Path, p: Path, limit: int = GOLDEN_LIMIT) -> str:
         raise GoldenError(f"'{shown(base, p)}': {err}") from None
 
 
+def _bounded_int(digits: str) -> int:
+    if len(digits.lstrip("-")) > INT_DIGITS:
+        raise ValueError(f"an integer of {len(digits.lstrip('-'))} digits (at most {INT_DIGITS})")
+    return int(digits)
+
+
+def _no_constant(name: str) -> float:
+    raise ValueError(f"'{name}' is not JSON (orc writes a number that is not finite as null)")
+
+
 def read_json(base: Path, p: Path) -> dict[str, Any]:
-    """A golden JSON object; GoldenError for anything else (a list, null, a 400-digit integer,
-    nesting deeper than Python recurses) instead of a traceback further on."""
-    text = read(base, p)
-    def bounded_int(digits: str) -> int:
-        if len(digits.lstrip("-")) > INT_DIGITS:
-            raise ValueError(f"an integer of {len(digits.lstrip('-'))} digits (at most {INT_DIGITS})")
-        return int(digits)
+    """A golden JSON object; GoldenError for anything else (a list, null, a string, a 400-digit
+    integer, NaN or Infinity, a file past SUMMARY_LIMIT, text not UTF-8, nesting deeper than
+    Python recurses) instead of a traceback further on."""
+    text = read(base, p, SUMMARY_LIMIT)
     try:
-        data = json.loads(text, parse_int=bounded_int)
+        data = json.loads(text, parse_int=_bounded_int, parse_constant=_no_constant)
     except RecursionError:
         raise GoldenError(f"'{shown(base, p)}': nested too deeply") from None
     except ValueError as err:
