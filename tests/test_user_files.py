@@ -4,7 +4,6 @@ never by a name a user's file may have. The stand-in simulators are Python scrip
 runs in about a second; tests/test_user_files_property.py runs the real commands on random trees."""
 from __future__ import annotations
 
-import json
 import os
 import signal
 import subprocess
@@ -285,16 +284,31 @@ def test_a_killed_studys_temporaries_go_with_the_next_study_and_nothing_else(tmp
 # ---------------------------------------------------------------- the property: random user trees
 from hypothesis import HealthCheck, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
+from doc_blocks import check_block, writing  # noqa: E402
 
 LOOK_ALIKES = ["x.tmp-1", "front", "grammar", "jinja", "abcdef12", "abcdef12.lock", "trace.json.tmp-99",
                "summary.json.tmp-1", "0123456789abcdef0123", ".orc-tmp-0011", ".orc", "orc", "orc.toml.tmp-7",
-               "manifest.json", "notes é\tx", "-rf", "a\nb"]
+               "manifest.json", "notes é\tx", "-rf", "a\nb", "trace.csv", "summary.json", "sweep.csv",
+               "index.html", "joints.png", "code.sha256", "task.cpp", "Makefile", ".orc-cache", ".orc-manifest.json"]
 NAMES = st.one_of(st.sampled_from(LOOK_ALIKES), st.text("abcdefxyz.-_0123456789", min_size=1, max_size=12))
 NODE = st.tuples(st.sampled_from(["file", "dir", "link", "dangling"]), NAMES, st.binary(max_size=40))
-COUNTS = {"trees": 0, "commands": 0, "files": 0}
+DEFAULT_TREES = 3  # about 15 s a tree on the development machine (2 shared cores); ORC_USER_TREES for more
+TREES = int(os.environ.get("ORC_USER_TREES", str(DEFAULT_TREES)))
+# every folder orc writes into (the project's own, the goldens', each -o and the cache), relative to the project
+WRITTEN = ("gen", "run", "sweep", "report", "plots", "cache", "goldens", "goldens/move/code")
+COUNTS = {"trees": 0, "commands": 0, "succeeded": 0, "entries": 0}
 
 
-def _plant(folder: Path, nodes: list[tuple[str, str, bytes]], outside: Path) -> None:
+def _commands(project: Path) -> list[list[str]]:
+    """Each command that writes, run from the project's specs/ folder (`orc init` names the run
+    `move` after specs/move.rt)."""
+    p = str(project)
+    return [["init", p], ["compile", SPEC.name, "-o", f"{p}/gen"], ["run", SPEC.name, "-o", f"{p}/run", "--quiet"],
+            ["test", "--update", p], ["sweep", SPEC.name, "--grid", "TRACK.max_pos_err=0.005,0.006", "-o", f"{p}/sweep"],
+            ["report", SPEC.name, "-o", f"{p}/report"], ["plot", f"{p}/run", "-o", f"{p}/plots"], ["cache", "clean"]]
+
+
+def _plant(folder: Path, nodes: list[tuple[str, str, bytes]], outside: Path, tag: str) -> None:
     """The user's tree: files, folders, links into `outside` (a folder of the user's too)."""
     folder.mkdir(parents=True, exist_ok=True)
     for i, (kind, name, data) in enumerate(nodes):
@@ -307,52 +321,73 @@ def _plant(folder: Path, nodes: list[tuple[str, str, bytes]], outside: Path) -> 
             p.mkdir()
             (p / f"in{i}").write_bytes(data)
         elif kind == "link":
-            (outside / f"t{i}").write_bytes(data)
-            p.symlink_to(outside / f"t{i}")
+            (outside / f"{tag}{i}").write_bytes(data)
+            p.symlink_to(outside / f"{tag}{i}")
         else:
-            p.symlink_to(outside / f"missing{i}")
+            p.symlink_to(outside / f"missing{tag}{i}")
 
 
-@settings(max_examples=int(os.environ.get("ORC_USER_TREES", "12")), deadline=None,
-          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
-@given(st.lists(NODE, max_size=8), st.lists(NODE, max_size=6))
-def test_every_user_file_survives_orc_s_commands(tmp_path_factory: pytest.TempPathFactory,
-                                                 top: list[tuple[str, str, bytes]],
-                                                 inner: list[tuple[str, str, bytes]]) -> None:
-    """Around and in every folder orc writes (the project, -o folders, the cache): after orc
-    init, compile -o, run -o and cache clean, each of the user's entries is there, byte for byte
-    (links as links, to the same target); orc may refuse (exit 1), never take."""
-    base = tmp_path_factory.mktemp("tree")
-    project, outside = base / "project", base / "outside"
-    outside.mkdir()
-    (project / "specs").mkdir(parents=True)
-    (project / "specs" / SPEC.name).write_text(SPEC.read_text())
-    for folder in (project, project / "gen", project / "run", project / "cache"):
-        _plant(folder, top if folder == project else inner, outside)
-    before = {f: _snapshot(f) for f in (project, outside)}
-    commands = [["init", str(project)], ["compile", SPEC.name, "-o", str(project / "gen")],
-                ["run", SPEC.name, "-o", str(project / "run"), "--quiet"], ["cache", "clean"]]
+def _run_commands(project: Path, commands: list[list[str]]) -> int:
+    """Run each command in project/specs, the cache command on project/cache; how many exit 0."""
     cwd, env = os.getcwd(), os.environ.get("ORC_CACHE_DIR")
+    succeeded = 0
     try:
         os.chdir(project / "specs")
         for argv in commands:
             if argv[0] == "cache":
                 os.environ["ORC_CACHE_DIR"] = str(project / "cache")
-            assert main(argv) in (0, 1), argv
+            code = main(argv)
+            assert code in (0, 1, 2), argv  # a refusal is allowed, a crash is not
+            succeeded += code == 0
     finally:
         os.chdir(cwd)
         os.environ.pop("ORC_CACHE_DIR", None) if env is None else os.environ.update(ORC_CACHE_DIR=env)
+    return succeeded
+
+
+@settings(max_examples=TREES, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
+@given(st.lists(NODE, max_size=8), st.lists(NODE, max_size=6))
+def test_every_user_file_survives_orc_s_commands(tmp_path_factory: pytest.TempPathFactory,
+                                                 top: list[tuple[str, str, bytes]],
+                                                 inner: list[tuple[str, str, bytes]]) -> None:
+    """Around and in every folder orc writes (the project, its goldens, each -o folder, the
+    cache): after orc init, compile -o, run -o, test --update, sweep -o, report -o, plot -o and
+    cache clean, each of the user's entries is there, byte for byte (links as links, to the
+    same target); orc may refuse (exit 1 or 2), never take."""
+    base = tmp_path_factory.mktemp("tree")
+    project, outside = base / "project", base / "outside"
+    outside.mkdir()
+    (project / "specs").mkdir(parents=True)
+    (project / "specs" / SPEC.name).write_text(SPEC.read_text())
+    _plant(project, top, outside, "top")
+    for i, rel in enumerate(WRITTEN):
+        _plant(project / rel, inner, outside, f"in{i}-")
+    before = {f: _snapshot(f) for f in (project, outside)}
+    commands = _commands(project)
+    succeeded = _run_commands(project, commands)
     for folder, was in before.items():
         now = _snapshot(folder)
         lost = {k: v for k, v in was.items() if now.get(k) != v}
         assert not lost, f"user entries changed or gone: {sorted(lost)[:5]}"
-        COUNTS["files"] += len(was)
+        COUNTS["entries"] += len(was) - (1 if folder == project else 0)  # specs/move.rt is the project's
     COUNTS["trees"] += 1
     COUNTS["commands"] += len(commands)
+    COUNTS["succeeded"] += succeeded
 
 
 def test_zz_user_tree_counts() -> None:
-    """The counts of the property test above (run after it in this file), for docs/reliability.md."""
-    if COUNTS["trees"]:
-        print(f"\nuser-file property: {COUNTS['trees']} trees, {COUNTS['commands']} commands, "
-              f"{COUNTS['files']} user entries checked")
+    """The counts of the property test above (run before this, in file order) in
+    docs/reliability.md's block, at the default budget (ORC_USER_TREES changes it: not the page's)."""
+    if COUNTS["trees"] != DEFAULT_TREES or TREES != DEFAULT_TREES:
+        pytest.skip("the property test did not run at its default budget")
+    names = ", ".join(" ".join(c[:2]) if c[0] in ("test", "cache") else c[0] + (" -o" if "-o" in c else "")
+                      for c in _commands(Path("p")))
+    body = (f"{DEFAULT_TREES} random trees of user files (derandomized: the same on every run; "
+            f"`ORC_USER_TREES=N` for more), each planted in the project and in the {len(WRITTEN)} folders "
+            f"orc writes ({', '.join(f'`{w}/`' for w in WRITTEN)}), with look-alikes of orc's own names, "
+            f"symbolic links out of the tree and dangling ones; {COUNTS['commands']} commands run ({names}), "
+            f"{COUNTS['succeeded']} of them exit 0 (the rest refused in one line); {{entries}} user entries "
+            "checked byte for byte after them, none changed or gone.")
+    recorded = check_block("user files", "tests/test_user_files.py", body, {"entries": str(COUNTS["entries"])})
+    assert int(recorded["entries"]) > 0 and (writing() or COUNTS["entries"] > 0)
