@@ -282,9 +282,9 @@ def test_a_killed_studys_temporaries_go_with_the_next_study_and_nothing_else(tmp
 
 
 # ---------------------------------------------------------------- the property: random user trees
+from doc_blocks import check_block, writing  # noqa: E402
 from hypothesis import HealthCheck, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
-from doc_blocks import check_block, writing  # noqa: E402
 
 LOOK_ALIKES = ["x.tmp-1", "front", "grammar", "jinja", "abcdef12", "abcdef12.lock", "trace.json.tmp-99",
                "summary.json.tmp-1", "0123456789abcdef0123", ".orc-tmp-0011", ".orc", "orc", "orc.toml.tmp-7",
