@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from . import ir
+from . import check_size, ir  # check_size's bound read at each check (a test may lower it)
 from .diagnostics import DiagnosticSink
 from .source import Span
 from .timing.analysis import Chain, Response, chain_latency, chains, response_times, utilisation
@@ -56,18 +56,26 @@ def _graph(task: ir.RobotTask) -> tuple[dict[str, list[str]], list[str], set[str
     return edges, sources, sinks
 
 
-def synchronised_waits(tasks: list[RtTask], task: ir.RobotTask) -> dict[str, list[str]]:
-    """reader -> the writers whose value of the same release each of its jobs waits for: an
+def _wait_links(tasks: list[RtTask], task: ir.RobotTask) -> list[ir.Connection]:
+    """The connections by which a reader waits for its writer's value of the same release: an
     `async/sync` or `sync/sync` link between two modules released together (equal periods and
-    offsets). With a longer reader period, a writer meeting its deadlines has published since
-    the reader's last job, so the reader does not wait."""
+    offsets), each writer-reader pair once. With a longer reader period, a writer meeting its
+    deadlines has published since the reader's last job, so the reader does not wait."""
     by_name = {t.name: t for t in tasks}
-    waits: dict[str, list[str]] = {}
+    links: dict[tuple[str, str], ir.Connection] = {}
     for c in task.connections:
         w, r = by_name.get(c.src_module), by_name.get(c.dst_module)
         if (c.sync in ("async/sync", "sync/sync") and w is not None and r is not None and w is not r
-                and (w.period, w.offset) == (r.period, r.offset) and w.name not in waits.get(r.name, [])):
-            waits.setdefault(r.name, []).append(w.name)
+                and (w.period, w.offset) == (r.period, r.offset)):
+            links.setdefault((w.name, r.name), c)
+    return list(links.values())
+
+
+def synchronised_waits(tasks: list[RtTask], task: ir.RobotTask) -> dict[str, list[str]]:
+    """reader -> the writers whose value of the same release each of its jobs waits for."""
+    waits: dict[str, list[str]] = {}
+    for c in _wait_links(tasks, task):
+        waits.setdefault(c.dst_module, []).append(c.src_module)
     return waits
 
 
@@ -83,7 +91,22 @@ def analyse(task: ir.RobotTask) -> Schedule:
     return Schedule(tasks, responses, utilisation(tasks), found)
 
 
+def _check_wait_count(task: ir.RobotTask, sink: DiagnosticSink) -> bool:
+    """At most MAX_SYNC_WAITS same-release waits: each is a release jitter of the holistic
+    analysis, whose iteration and terms grow with them (orc/check_size.py); False past it."""
+    links = _wait_links(task_set(task, data_flow_order(task)), task)
+    bound = check_size.MAX_SYNC_WAITS
+    if len(links) <= bound:
+        return True
+    sink.error(links[bound].span, f"a robot task has at most {bound} same-release waits ('async/sync' or "
+                                  f"'sync/sync' links between modules of one period and offset): this is one "
+                                  f"more (here {len(links)}; use 'async/async', or split the task)")
+    return False
+
+
 def check_schedule(task: ir.RobotTask, overload: frozenset[str], sink: DiagnosticSink) -> None:
+    if not _check_wait_count(task, sink):
+        return
     s = analyse(task)
     spans = {m.name: m.timing.span for m in task.modules}
     ranked: dict[str, list[RtTask]] = {}  # processor -> its tasks by rank: the preempters a prefix

@@ -171,3 +171,22 @@ def test_a_list_past_the_bound_is_one_error_at_its_first_element_past_it(tmp_pat
         col = frames.index("[[", col + 2)
     assert text.split("\n")[0] == (f"task.rt:{at}:{col + 1}: error: a list holds at most 44 elements "
                                    "(here 45): this is the first one past the bound")
+
+
+def test_a_task_past_the_bound_on_same_release_waits_is_one_error_at_the_first_past_it(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    """Each `async/sync` link between modules of one period is a release jitter of the holistic
+    analysis; three of them with the bound lowered to 2: the error is at the third."""
+    spec = bench.plain_spec(0)
+    for link in ("KIN.x -> TF.x", "KIN.x -> JD.x", "DIF.J -> TF.J"):
+        assert f"  {link} : async/async;" in spec
+        spec = spec.replace(f"  {link} : async/async;", f"  {link} : async/sync;")
+    _program, _sources, diagnostics = _checked(spec, tmp_path / "within")
+    assert not [d for d in diagnostics if d.severity.value == "error"]  # 3 waits, the bound 64
+    monkeypatch.setattr(check_size, "MAX_SYNC_WAITS", 2)
+    text, lines = _first_error(spec, tmp_path / "past")
+    at = next(i for i, t in enumerate(lines, 1) if t.startswith("  DIF.J -> TF.J"))
+    assert text.split("\n")[:2] == [
+        f"task.rt:{at}:3: error: a robot task has at most 2 same-release waits ('async/sync' or 'sync/sync' "
+        "links between modules of one period and offset): this is one more (here 3; use 'async/async', "
+        "or split the task)", f"{at:5d} | {lines[at - 1]}"]
