@@ -72,7 +72,9 @@ def _table(text: str) -> tuple[list[str], list[list[str]]]:
     except csv.Error as err:
         raise ValueError(f"not a trace: {err}") from None
     width = len(rows[0]) if rows else 0
-    bad = next((i for i, r in enumerate(rows) if len(r) != width), None)
+    bad = next((i for i, r in enumerate(rows) if len(r) != width or not r), None)
+    if bad is not None and not rows[bad]:  # the simulator writes no blank line
+        raise ValueError(f"not a trace: line {bad + 1} is empty")
     if bad is not None:
         raise ValueError(f"not a trace: line {bad + 1} has {len(rows[bad])} fields, the header {width}")
     return (rows[0], rows[1:]) if rows else ([], [])
@@ -167,7 +169,7 @@ def compare_events(golden: str, new: str, file: str) -> list[Difference]:
     i = next((k for k, (a, b) in enumerate(zip(g, n)) if a != b), min(len(g), len(n)))
     at = lambda lines: lines[i] if i < len(lines) else "(none: the sequence ended)"
     diff = "\n".join(difflib.unified_diff(g, n, f"golden/{file}", f"new/{file}", lineterm="", n=1))
-    t = next((float(x.split(",", 1)[0]) for x in (at(g), at(n)) if x[:1].isdigit()), None)
+    t = next((float(c) for x in (at(g), at(n)) if _DECIMAL.fullmatch(c := x.split(",", 1)[0])), None)
     return [Difference(file, f"event sequence differs at entry {i} (t,state,events): golden "
                              f"'{at(g)}', new '{at(n)}'", "events", t, detail=diff)]
 
