@@ -235,7 +235,8 @@ def test_a_golden_summary_that_is_not_a_summary_is_one_line_naming_it(text: str,
     ("t,q1,state,events\n0," + "1" * 200_000 + ",s1,\n", "not a trace: field larger than field limit"),
     ("t,q1,state,events\n0,0.5,s1\n", "not a trace: line 2 has 3 fields, the header 4"),
     ("t,q1,state,events\n0,\uff15,s1,\n", "line 2, column q1: '\uff15' is not a number"),
-    ("t,q1,state,events\n0,1_0,s1,\n", "line 2, column q1: '1_0' is not a number")])
+    ("t,q1,state,events\n0,1_0,s1,\n", "line 2, column q1: '1_0' is not a number"),
+    ("\n\n", "not a trace: line 1 is empty"), ("t,q1,state,events\n\n0,0.5,s1,\n", "not a trace: line 2 is empty")])
 def test_a_golden_trace_that_is_not_a_trace_is_one_line_naming_it(text: str, why: str, tmp_path: Path) -> None:
     p = load_project(project(tmp_path))
     record(p, outcome(p))
