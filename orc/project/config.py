@@ -14,9 +14,10 @@ from typing import Any
 
 from ..check_bounds import parse_duration
 from ..diagnostics import CompileError, DiagnosticSink, sort_key
+from ..files import ReadError, read_text_file
 from ..source import SourceFile, Span
 from . import layout as lay
-from .locate import locate
+from .locate import Locator
 
 PROJECT_FILE = "orc.toml"
 RUN_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,127}\Z", re.ASCII)  # a folder name under goldens/
@@ -30,6 +31,7 @@ DEFAULT_LAYOUT = {"trace": "goldens/{run}/trace.csv", "summary": "goldens/{run}/
                   "code": "goldens/{run}/code"}
 DEFAULT_ULPS = 4  # numbers of generated files: a few units in the last place (docs/testing.md)
 ULPS_LIMIT = 1 << 52
+TOML_LIMIT = 4 * 1024 * 1024  # bytes of an orc.toml (a suite of thousands of runs is far less)
 
 
 class ProjectError(CompileError):
@@ -90,9 +92,12 @@ class _Reader:
 
     def __init__(self, path: str, text: str):
         self.path, self.text, self.sink = path, text, DiagnosticSink()
+        self._locator: Locator | None = None  # the text's index, made at the first error
 
     def error(self, keys: tuple[str, ...], message: str) -> None:
-        self.sink.error(locate(self.path, self.text, keys), message)
+        if self._locator is None:
+            self._locator = Locator(self.path, self.text)
+        self.sink.error(self._locator.locate(keys), message)
 
     def table(self, data: Any, keys: tuple[str, ...], allowed: tuple[str, ...] | None) -> dict[str, Any]:
         if not isinstance(data, dict):
@@ -148,14 +153,18 @@ class _Reader:
 
 def _read(file: Path) -> tuple[_Reader, dict[str, Any]]:
     shown = os.path.relpath(file) if not file.is_absolute() or Path.cwd() in file.parents else str(file)
-    try:
-        text = file.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as err:
-        raise _single(shown, "", f"cannot read '{shown}': {getattr(err, 'strerror', None) or err}") from None
+    try:  # a regular file of bounded size, UTF-8 (a pipe or /dev/zero is refused unread)
+        text = read_text_file(str(file), TOML_LIMIT)
+    except ReadError as err:
+        raise _single(shown, "", f"cannot read '{shown}': {err}") from None
     try:
         return _Reader(shown, text), tomllib.loads(text)
     except tomllib.TOMLDecodeError as err:
         raise _decode_error(shown, text, err) from None
+    except RecursionError:  # tomllib recurses once per nested array or inline table
+        raise _single(shown, text, "nested too deeply (arrays or inline tables in one another)") from None
+    except ValueError as err:  # an integer past Python's digit limit for str -> int
+        raise _single(shown, text, f"a value orc cannot read: {err}") from None
 
 
 def _raise_errors(r: _Reader) -> None:
