@@ -248,3 +248,21 @@ def test_a_real_time_fault_after_the_duration_is_refused(capsys: pytest.CaptureF
     assert "--inject:1:10: error: the run's last instant is t = 1 s (--duration)" in capsys.readouterr().err
     accepted = sim_arguments(["nan:TF.e@0.5s"], compiled, _stop(1.0, compiled))
     assert isinstance(accepted, list) and "--inject" in accepted
+
+
+def test_a_study_without_metric_minimises_the_tasks_tracking_error() -> None:
+    """The default metric and Pareto pair come from the task's metrics: `max_pos_err` was the
+    default of every task, and a joint-space task (which has none) had every study refused."""
+    from orc.sweep.study import Options, default_metrics
+
+    joint, task_space = Options([]), Options([])
+    default_metrics(joint, ["max_qd", "max_tau", "max_joint_err", "final_joint_err"])
+    default_metrics(task_space, ["max_qd", "max_tau", "max_pos_err", "max_ori_err", "final_pos_err"])
+    assert (joint.metric, joint.pareto) == ("max_joint_err", "max_qd,max_joint_err")
+    assert (task_space.metric, task_space.pareto) == ("max_pos_err", "max_qd,max_pos_err")
+    given = Options([], metric="max_tau", pareto="max_tau,max_qd")
+    default_metrics(given, ["max_qd", "max_tau", "max_pos_err"])
+    assert (given.metric, given.pareto) == ("max_tau", "max_tau,max_qd")
+    bare = Options([])
+    default_metrics(bare, [])
+    assert (bare.metric, bare.pareto) == ("t_end", "warnings,t_end")  # two different columns

@@ -301,12 +301,10 @@ COUNTS = {"trees": 0, "commands": 0, "succeeded": 0, "entries": 0}
 
 def _commands(project: Path) -> list[list[str]]:
     """Each command that writes, run from the project's specs/ folder (`orc init` names the run
-    `move` after specs/move.rt; the sweep's metrics given: its default, from the grid's
-    parameter, is refused)."""
+    `move` after specs/move.rt; the sweep's metrics the joint-space task's defaults)."""
     p = str(project)
     return [["init", p], ["compile", SPEC.name, "-o", f"{p}/gen"], ["run", SPEC.name, "-o", f"{p}/run", "--quiet"],
-            ["test", "--update", p], ["sweep", SPEC.name, "--grid", "TRACK.max_pos_err=0.005,0.006", "--metric", "max_qd", "--pareto",
-             "max_qd,t_end", "-o", f"{p}/sweep"],
+            ["test", "--update", p], ["sweep", SPEC.name, "--grid", "TRACK.max_pos_err=0.005,0.006", "-o", f"{p}/sweep"],
             ["report", SPEC.name, "-o", f"{p}/report"], ["plot", f"{p}/run", "-o", f"{p}/plots"], ["cache", "clean"]]
 
 

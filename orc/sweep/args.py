@@ -22,13 +22,14 @@ def add_parser(sub: Any, command: Any, set_help: str, root: Any) -> None:
                    help="with --random: each draw moves every number of M.P (or M.P[i]) from its spec value "
                         "by N(0, S^2) or U(-H, H), S/H in its unit: 'PR.q0=normal(0.05 rad)' (repeatable; default: none)")
     s.add_argument("--seed", type=argparse_int, default=None, help="seed of --random (default: 0)")
-    s.add_argument("--metric", default="max_pos_err", help="the metric to minimise (default: max_pos_err)")
+    s.add_argument("--metric", default="", help="the metric to minimise (default: the task's first max_..._err: "
+                   "max_pos_err in task space, max_joint_err in joint space)")
     s.add_argument("--subject-to", action="append", default=[], metavar="COND",
                    help="a condition on a column: 'max_qd<5', 'end_reason=good_end' (repeatable; default: none)")
     s.add_argument("--axes", default="", metavar="C,C",
                    help="the heatmaps' axes, two sweep columns: M.P, M.P[i], M.P# (default: the first two axes)")
-    s.add_argument("--pareto", default="max_qd,max_pos_err", metavar="A,B",
-                   help="smoothness and tracking metrics of the Pareto front (default: max_qd,max_pos_err)")
+    s.add_argument("--pareto", default="", metavar="A,B",
+                   help="smoothness and tracking metrics of the Pareto front (default: max_qd and --metric's default)")
     s.add_argument("--trace", default="", metavar="I,J", help="points whose full trace is kept (default: none)")
     s.add_argument("--t-max", type=argparse_ranged, default=None, metavar="S",
                    help="end every run at this simulated time, s (default: the task's own limit)")

@@ -46,10 +46,10 @@ class Options:
     grids: list[str]
     random: int = 0
     seed: int = 0
-    metric: str = "max_pos_err"
+    metric: str = ""  # "": the task's (default_metrics)
     subject_to: list[str] = field(default_factory=list)
     axes: str = ""  # "C,C": the heatmaps' axes, two columns (default: the first two)
-    pareto: str = "max_qd,max_pos_err"  # smoothness, tracking
+    pareto: str = ""  # smoothness, tracking; "": the task's (default_metrics)
     jobs: int = 1
     cluster: str = ""
     traces: list[int] = field(default_factory=list)  # points whose full trace is kept
@@ -178,6 +178,18 @@ def _criteria(opt: Options, plan: Plan) -> tuple[list[Condition], list[str]]:
     return conditions, errors
 
 
+def default_metrics(opt: Options, metrics: list[str]) -> None:
+    """The metric and the Pareto pair a study not given them minimises, from the metrics the
+    task's classes contribute: its first tracking error (`max_..._err`: a position error in
+    task space, a joint error in joint space), against the joint speeds (the smoothness)."""
+    tracking = next((m for m in metrics if m.startswith("max_") and m.endswith("_err")), None)
+    tracking = tracking or (metrics[0] if metrics else "t_end")
+    others = [m for m in metrics if m != tracking] or [c for c in ("t_end", "warnings") if c != tracking]
+    smooth = "max_qd" if "max_qd" in others else others[0]
+    opt.metric = opt.metric or tracking
+    opt.pareto = opt.pareto or f"{smooth},{tracking}"
+
+
 def prepare(study: Study, opt: Options) -> Plan | list[str]:
     """Every point checked and its block written; or every problem found, nothing run.
 
@@ -188,6 +200,7 @@ def prepare(study: Study, opt: Options) -> Plan | list[str]:
     description = json.loads(study.compiled.files["trace.json"])
     metrics = metric_keys(description)
     plan = Plan(study, axes, [], [], metrics, [], description, perturbations)
+    default_metrics(opt, metrics)
     plan.conditions, more = _criteria(opt, plan)
     errors += more
     size = too_many_points(axes, opt.random)
