@@ -68,11 +68,13 @@ property: $(STAMP)
 	ORC_PROPERTY_TASKS=$(PROPERTY_TASKS) ORC_PROPERTY_CHECKS=$(PROPERTY_CHECKS) \
 	  $(PY) -m pytest tests/test_check_compile_property.py
 
-## Coverage-guided fuzzing of the front end (atheris) for FUZZ_SECONDS (`make test`: 20 s);
-## a crash becomes an input in tests/fuzz/regressions/.
+## Coverage-guided fuzzing (atheris) of each target of tests/fuzz/ (the front end, the option
+## texts, orc.toml and goldens, the language server's stream) for FUZZ_SECONDS each (`make test`:
+## 20 s for the front end, 5 s for the others); a crash becomes a regression input of its target.
 FUZZ_SECONDS ?= 600
 fuzz: $(STAMP)
-	ORC_FUZZ_SECONDS=$(FUZZ_SECONDS) $(PY) -m pytest tests/test_fuzz.py
+	ORC_FUZZ_SECONDS=$(FUZZ_SECONDS) $(PY) -m pytest -n 2 tests/test_fuzz.py tests/test_fuzz_options.py \
+	  tests/test_fuzz_project.py tests/test_fuzz_lsp.py
 
 ## The soak run alone (one hour of simulated time; also part of `make test`).
 soak: $(STAMP)

@@ -7,49 +7,31 @@ tests/fuzz/seeds_project/crashes/, replayed. The budget's run checks docs/reliab
 """
 from __future__ import annotations
 
-import os
-import re
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 from doc_blocks import check_block
+from fuzz_budget import budget, fuzz, limits, target
 
 ROOT = Path(__file__).resolve().parents[1]
-TARGET = ROOT / "tests" / "fuzz" / "fuzz_project.py"
 SEED_DIR = ROOT / "tests" / "fuzz" / "seeds_project"
 CRASHES = sorted((SEED_DIR / "crashes").iterdir())
 SEEDS = [SEED_DIR, ROOT / "examples" / "golden_suite"]
 DEFAULT_SECONDS = 5
 MIN_INPUTS = 50
-LIBFUZZER_LIMITS = ["-timeout=20", "-rss_limit_mb=2048", "-max_len=16384"]  # per input: s; the process: MB; bytes
+EXTRA_LIMITS = ("-max_len=16384",)  # bytes an input
 
 
 @pytest.mark.parametrize("path", CRASHES, ids=[p.name for p in CRASHES])
 def test_inputs_that_crashed_are_diagnostics_now(path: Path) -> None:
-    sys.path.insert(0, str(TARGET.parent))
-    try:
-        import fuzz_project
-    finally:
-        sys.path.pop(0)
-    fuzz_project.run_one(path.read_bytes())
+    target("fuzz_project").run_one(path.read_bytes())
 
 
 def test_fuzz_the_project_files_for_a_fixed_budget(tmp_path: Path) -> None:
-    seconds = int(os.environ.get("ORC_FUZZ_PROJECT_SECONDS", str(DEFAULT_SECONDS)))
-    corpus = tmp_path / "corpus"
-    corpus.mkdir()
-    cmd = [sys.executable, str(TARGET), f"-max_total_time={seconds}", *LIBFUZZER_LIMITS,
-           f"-artifact_prefix={tmp_path}/", str(corpus), *map(str, SEEDS)]
-    r = subprocess.run(cmd, cwd=tmp_path, capture_output=True, text=True, timeout=seconds + 120)
-    crashes = sorted(p.name for p in tmp_path.iterdir() if p.name.startswith(("crash-", "timeout-", "oom-")))
-    assert r.returncode == 0 and not crashes, r.stderr[-3000:]
-    done = re.search(r"Done (\d+) runs", r.stderr)
-    assert done and int(done.group(1)) > MIN_INPUTS
-    entries = len(list(corpus.iterdir()))
-    if seconds == DEFAULT_SECONDS:  # a longer budget is not the page's
-        _check_doc(int(done.group(1)), entries)
+    run = fuzz("fuzz_project", SEEDS, tmp_path, budget("ORC_FUZZ_PROJECT_SECONDS", DEFAULT_SECONDS), MIN_INPUTS,
+               EXTRA_LIMITS)
+    if run.seconds == DEFAULT_SECONDS:  # a longer budget is not the page's
+        _check_doc(run.inputs, run.entries)
 
 
 def _files(d: Path) -> int:
@@ -62,7 +44,7 @@ def _check_doc(inputs: int, entries: int) -> None:
     seeds = (f"`{SEED_DIR.relative_to(ROOT)}/` ({_files(SEED_DIR)} files), `{SEEDS[1].relative_to(ROOT)}/` "
              "(its orc.toml, specs and goldens: not counted here, they change with the goldens)")
     body = (f"Budget in `make test`: {DEFAULT_SECONDS} s, no crash, timeout or out-of-memory (libFuzzer's "
-            f"`{' '.join(LIBFUZZER_LIMITS)}`). Seed corpora (read recursively): {seeds}. Inputs that "
+            f"`{limits(EXTRA_LIMITS)}`). Seed corpora (read recursively): {seeds}. Inputs that "
             f"crashed orc, replayed on every run ({len(CRASHES)}, `tests/fuzz/seeds_project/crashes/`): "
             f"{', '.join(f'`{p.name}`' for p in CRASHES)}. On the machine that last wrote this page: "
             f"{{inputs}} inputs tried in the budget, {{entries}} new corpus entries (every run asserts more "

@@ -10,11 +10,11 @@ tests/test_fuzz.py to replay tests/fuzz/regressions/ without atheris.
 """
 from __future__ import annotations
 
-import os
 import shutil
-import sys
 import tempfile
 from pathlib import Path
+
+from fuzz_common import fuzz_main  # tests/fuzz/fuzz_common.py, beside this script
 
 ROOT = Path(__file__).resolve().parents[2]
 # small automata: the limits themselves are tested elsewhere; here they keep each input fast
@@ -74,13 +74,7 @@ def run_one(data: bytes) -> None:
 
 
 def main() -> None:
-    import atheris
-
-    os.environ.update(SMALL_LIMITS)
-    with atheris.instrument_imports(include=["orc"]):
-        _imports()
-    atheris.Setup(sys.argv, run_one)
-    atheris.Fuzz()
+    fuzz_main(run_one, _imports, environ=SMALL_LIMITS)
 
 
 if __name__ == "__main__":

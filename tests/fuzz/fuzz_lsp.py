@@ -22,12 +22,13 @@ import json
 import os
 import re
 import shutil
-import sys
 import tempfile
 from collections import Counter
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
+
+from fuzz_common import fuzz_main  # tests/fuzz/fuzz_common.py, beside this script
 
 ROOT = Path(__file__).resolve().parents[2]
 # The seeds name the spec's folder by a placeholder uri; the work copy of specs/ is made at a
@@ -219,22 +220,20 @@ def _setup(quiet: bool) -> None:
         _INDEX = analyse(SPEC.name, {}).index
 
 
-def main() -> None:
-    import atheris
-
-    # the rest of orc first, not instrumented: the front end has its own target, and
-    # instrumenting its hundred modules costs more than the budget of `make test`
+def _uninstrumented() -> None:
+    """The rest of orc first, not instrumented: the front end has its own target, and
+    instrumenting its hundred modules costs more than the budget of `make test`."""
     import orc.classes
     import orc.diagnostics
     import orc.files
     import orc.loader
     import orc.pipeline
     import orc.project.settings  # noqa: F401
-    with atheris.instrument_imports(include=["orc.lsp", "pygls"]):
-        _imports()
-    _setup(quiet=True)
-    atheris.Setup(sys.argv, run_one)
-    atheris.Fuzz()
+
+
+def main() -> None:
+    fuzz_main(run_one, _imports, include=("orc.lsp", "pygls"), before=_uninstrumented,
+              after=lambda: _setup(quiet=True))
 
 
 if __name__ == "__main__":

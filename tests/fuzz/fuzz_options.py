@@ -19,9 +19,10 @@ from __future__ import annotations
 
 import argparse
 import re
-import sys
 from pathlib import Path
 from typing import Any
+
+from fuzz_common import fuzz_main  # tests/fuzz/fuzz_common.py, beside this script
 
 ROOT = Path(__file__).resolve().parents[2]
 OPTIONS = ("--grid", "--perturb", "--subject-to", "--metric", "--axes", "--pareto", "--trace", "--inject",
@@ -161,12 +162,7 @@ def run_one(data: bytes) -> None:
 
 
 def main() -> None:
-    import atheris
-
-    with atheris.instrument_imports(include=["orc"]):
-        _imports()
-    atheris.Setup(sys.argv, run_one)
-    atheris.Fuzz()
+    fuzz_main(run_one, _imports)
 
 
 if __name__ == "__main__":

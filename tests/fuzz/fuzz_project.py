@@ -17,10 +17,11 @@ tests/test_fuzz_project.py to replay tests/fuzz/seeds_project/crashes/ without a
 from __future__ import annotations
 
 import os
-import sys
 import tempfile
 from pathlib import Path
 from typing import Any
+
+from fuzz_common import fuzz_main  # tests/fuzz/fuzz_common.py, beside this script
 
 _WORK = Path(tempfile.mkdtemp(prefix="orc-fuzz-project-"))
 _TOML = _WORK / "fuzzed" / "orc.toml"  # the input as a project file
@@ -84,13 +85,7 @@ def run_one(data: bytes) -> None:
 
 
 def main() -> None:
-    import atheris
-
-    with atheris.instrument_imports(include=["orc.project", "orc.diagnostics", "orc.files"]):
-        _imports()
-    _setup()
-    atheris.Setup(sys.argv, run_one)
-    atheris.Fuzz()
+    fuzz_main(run_one, _imports, include=("orc.project", "orc.diagnostics", "orc.files"), after=_setup)
 
 
 if __name__ == "__main__":
