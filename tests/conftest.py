@@ -1,6 +1,34 @@
 """The test run's own report: tables that tests record (record_property("orc_table", text)) are
-printed after the summary, so that CI's log shows what was compared (tests/test_portable_output.py)."""
+printed after the summary, so that CI's log shows what was compared (tests/test_portable_output.py).
+And a guard: no test leaves orc's environment (ORC_*) changed for the tests after it in its worker."""
 from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+
+import pytest
+
+
+def _orc_environment() -> dict[str, str]:
+    return {k: v for k, v in os.environ.items() if k.startswith("ORC_")}
+
+
+@pytest.fixture(autouse=True)
+def _orc_environment_kept() -> Iterator[None]:
+    """Set up before the test's own monkeypatch and torn down after it: what monkeypatch set is
+    undone by then. A variable set otherwise (`os.environ[...] =` in a test, or by a module a test
+    imports) made later tests in the same worker fail far away (the grammar cache's, once)."""
+    before = _orc_environment()
+    yield
+    after = _orc_environment()
+    if after != before:
+        changed = sorted(k for k in before.keys() | after.keys() if before.get(k) != after.get(k))
+        for k in changed:  # the rest of the worker's run starts from what it had
+            if k in before:
+                os.environ[k] = before[k]
+            else:
+                os.environ.pop(k, None)
+        pytest.fail(f"the test left orc's environment changed: {', '.join(changed)} (use monkeypatch)")
 
 
 def pytest_terminal_summary(terminalreporter, exitstatus, config) -> None:  # noqa: ARG001

@@ -266,3 +266,17 @@ def test_a_study_without_metric_minimises_the_tasks_tracking_error() -> None:
     bare = Options([])
     default_metrics(bare, [])
     assert (bare.metric, bare.pareto) == ("t_end", "warnings,t_end")  # two different columns
+
+
+@pytest.mark.parametrize("content", [None, b"", b"[]", b"null", b"{\"t_end\": 1", b"\xff\xfe"])
+def test_a_point_without_a_readable_summary_is_the_chunks_error(tmp_path: Path, content: bytes | None) -> None:
+    """Was a FileNotFoundError or JSONDecodeError traceback after the study's runs."""
+    from orc.sweep.local import ChunkError, _summary
+
+    path = tmp_path / "3.summary.json"
+    if content is not None:
+        path.write_bytes(content)
+    with pytest.raises(ChunkError, match="no readable summary for point 3"):
+        _summary(path, 3)
+    path.write_text('{"t_end": 1.5}')
+    assert _summary(path, 3) == {"t_end": 1.5}

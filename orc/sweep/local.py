@@ -22,6 +22,8 @@ from ..sim import proc as proc_mod
 Chunk = list[tuple[int, str, bool]]
 
 
+SUMMARY_LIMIT = 16 * 1024 * 1024  # bytes of one point's summary.json (a few kB)
+
 class ChunkError(Exception):
     """The simulator refused the table or failed (message: its stderr)."""
 
@@ -56,9 +58,21 @@ def run_chunk(binary: str, chunk: Chunk, jobs: int = 1, t_max: float | None = No
             raise ChunkError(f"the simulator exited with status {proc.returncode}: {proc.stderr.strip()}")
         out = {}
         for i, _, keep in chunk:
-            out[i] = json.loads((Path(tmp) / f"{i}.summary.json").read_text())
+            out[i] = _summary(Path(tmp) / f"{i}.summary.json", i)
             if keep and traces is not None:
                 # no link followed out of the study's folder; `traces/` itself made there too
                 dest = files.inside(Path(traces).parent, f"{Path(traces).name}/{i}/trace.csv")
                 files.place(work / f"{i}.trace.csv", dest.parent, "trace.csv")
         return out
+
+
+def _summary(path: Path, index: int) -> dict[str, Any]:
+    """Point `index`'s summary as the simulator wrote it; a missing or damaged one (a simulator
+    killed mid-write, a full disk) is the chunk's error, not a traceback after the study."""
+    try:
+        data = json.loads(files.read_nofollow(path, SUMMARY_LIMIT) or b"")
+    except ValueError:
+        data = None
+    if not isinstance(data, dict):
+        raise ChunkError(f"the simulator wrote no readable summary for point {index}")
+    return data

@@ -16,7 +16,6 @@ tests/test_fuzz_project.py to replay tests/fuzz/seeds_project/crashes/ without a
 """
 from __future__ import annotations
 
-import os
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -85,7 +84,10 @@ def run_one(data: bytes) -> None:
 
 
 def main() -> None:
-    fuzz_main(run_one, _imports, include=("orc.project", "orc.diagnostics", "orc.files"), after=_setup)
+    # nothing here reads a spec: no front-end cache to fill (set for the fuzzing process only, never
+    # in a test process that imports this file to replay an input)
+    fuzz_main(run_one, _imports, include=("orc.project", "orc.diagnostics", "orc.files"), after=_setup,
+              environ={"ORC_FRONT_CACHE": "0"})
 
 
 if __name__ == "__main__":
@@ -93,4 +95,3 @@ if __name__ == "__main__":
 else:
     _imports()
     _setup()
-os.environ.setdefault("ORC_FRONT_CACHE", "0")  # nothing here reads a spec; no cache to fill either
