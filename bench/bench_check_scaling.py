@@ -27,7 +27,6 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-os.environ["ORC_FRONT_CACHE"] = "0"  # before orc is imported: the checker, not its cache
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -149,6 +148,8 @@ def ratio(kind: str, n: int, repeat: int, root: Path) -> float:
 
 
 def main() -> int:
+    os.environ["ORC_FRONT_CACHE"] = "0"  # the checker, not its cache (read at each check); here, not
+    # on import: tests/test_check_scaling.py imports this file, and the tests after it need the cache
     ap = argparse.ArgumentParser()
     ap.add_argument("--sizes", help="N of each doubling, for every kind (default: 500,1000,2000; "
                                     "events: 64,128, up to the bound of 256)")

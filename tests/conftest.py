@@ -1,6 +1,7 @@
 """The test run's own report: tables that tests record (record_property("orc_table", text)) are
 printed after the summary, so that CI's log shows what was compared (tests/test_portable_output.py).
-And a guard: no test leaves orc's environment (ORC_*) changed for the tests after it in its worker."""
+And a guard: no test, and no test module on import, leaves orc's environment (ORC_*) changed for
+the tests after it in its worker."""
 from __future__ import annotations
 
 import os
@@ -11,6 +12,22 @@ import pytest
 
 def _orc_environment() -> dict[str, str]:
     return {k: v for k, v in os.environ.items() if k.startswith("ORC_")}
+
+
+_AT_START: dict[str, str] = {}
+
+
+def pytest_configure(config) -> None:  # noqa: ARG001
+    _AT_START.update(_orc_environment())
+
+
+def pytest_collection_finish(session) -> None:  # noqa: ARG001
+    """A test module (or a file it imports) that sets ORC_* on import changes every test of its
+    worker, before any test runs: the fixture below cannot see it (bench_check_scaling.py did)."""
+    now = _orc_environment()
+    if now != _AT_START:
+        changed = sorted(k for k in now.keys() | _AT_START.keys() if now.get(k) != _AT_START.get(k))
+        raise pytest.UsageError(f"collecting the tests changed orc's environment: {', '.join(changed)}")
 
 
 @pytest.fixture(autouse=True)

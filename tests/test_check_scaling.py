@@ -36,6 +36,12 @@ _spec.loader.exec_module(bench)
 LINEAR = 1.25  # the largest growth (below) that passes as linear: 1 is linear, 3 quadratic
 
 
+@pytest.fixture(autouse=True)
+def _checker_not_its_cache(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The lines counted are the checker's: a front-end cache hit would run none of them."""
+    monkeypatch.setenv("ORC_FRONT_CACHE", "0")
+
+
 @contextmanager
 def counted_lines() -> Iterator[list[int]]:
     """Count the lines of orc's code run inside the block (frames of other code not traced)."""

@@ -219,7 +219,7 @@ def test_the_automaton_limits_read_from_the_environment(monkeypatch: pytest.Monk
 @pytest.mark.parametrize("argv, option", [
     (["run", FAULTS, "--timed", "--seed", "５"], "--seed"), (["run", FAULTS, "--realtime", "--duration", "１"], "--duration"),
     (["report", FAULTS, "--t-max", "nan"], "--t-max"), (["report", FAULTS, "--t-max", "-1"], "--t-max"),
-    (["report", FAULTS, "--t-max", "1_0"], "--t-max"),
+    (["report", FAULTS, "--t-max", "1_0"], "--t-max"), (["test", "-j", "４"], "-j/--jobs"),
 ])
 def test_numbers_of_run_and_report_options_are_ascii_and_in_range(argv: list[str], option: str) -> None:
     """Usage errors (exit 2) before anything is compiled: int() and float() took other scripts'

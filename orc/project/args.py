@@ -5,6 +5,8 @@ import argparse
 from collections.abc import Callable
 from typing import Any
 
+from ..sim.ascii_numbers import argparse_int
+
 
 def add_test_init(sub: Any, command: Callable[..., argparse.ArgumentParser]) -> None:
     t = command(sub, "test", "run a project's golden-output suite (orc.toml) and compare",
@@ -16,7 +18,7 @@ def add_test_init(sub: Any, command: Callable[..., argparse.ArgumentParser]) -> 
                    help="record the goldens from these runs and list what changed (default: compare)")
     t.add_argument("-k", metavar="PATTERN", help="only the runs whose name holds PATTERN, or matches "
                                                  "it as a glob with * ? [ (default: every run)")
-    t.add_argument("-j", "--jobs", type=int, metavar="N",
+    t.add_argument("-j", "--jobs", type=argparse_int, metavar="N",
                    help="builds and simulations at once (default: the number of cores)")
     t.add_argument("--junit", metavar="FILE", help="also write a JUnit XML report (default: none)")
     t.add_argument("--report", metavar="DIR",
