@@ -13,6 +13,7 @@ from ..compile_cli import error, spec_stem
 from ..front.plan import run_plan
 from .bounds import sim_arguments
 from .build import BuildError, build
+from .inject_cli import idle_injections, inject_usage
 from .outcome import EXIT_BUILD, FailOnError, end_line, exit_code, joints_at_bounds, parse_fail_on
 from .run import RunError, read_description, simulate, summary_table
 
@@ -40,22 +41,6 @@ def _realtime_problem(args: argparse.Namespace) -> str | None:
     given = [o for o, v in (("--duration", getattr(args, "duration", None) is not None),
                             ("--pin", getattr(args, "pin", False))) if v]
     return f"{given[0]} is an option of the real-time target: give --realtime with it" if given else None
-
-
-def inject_usage(texts: list[str] | None) -> int:
-    """2 after printing the diagnostics of `--inject` texts malformed on their own (a usage
-    error, found before the spec is compiled), else 0."""
-    if not texts:  # a run without --inject imports nothing of the compiler (a cached run)
-        return 0
-    from ..diagnostics import DiagnosticSink
-    from ..pipeline import print_diagnostics
-    from .inject import usage_errors
-
-    sink, sources = DiagnosticSink(), {}  # type: ignore[var-annotated]
-    if usage_errors(list(texts), sink, sources):
-        print_diagnostics(sink.items, sources)
-        return 2
-    return 0
 
 
 def cmd_run(args: argparse.Namespace) -> int:
@@ -117,19 +102,6 @@ def _outcome(args: argparse.Namespace, plan: Any, summary: dict[str, Any], fail_
         print(f"orc: the run failed (exit {code}): {end_line(summary)}", file=sys.stderr)
     context = plan.compilation.context if plan.compilation is not None else None
     return code or idle_injections(getattr(args, "inject", None), context, summary)
-
-
-def idle_injections(texts: list[str] | None, ctx: Any, summary: dict[str, Any]) -> int:
-    """1 after naming each --inject that changed nothing (a run that looked fault-free only
-    because its fault came too early or too late), else 0."""
-    if not texts or ctx is None:
-        return 0
-    from .inject import without_effect
-
-    idle = without_effect(list(texts), ctx, summary)
-    for line in idle:
-        error(line)
-    return 1 if idle else 0
 
 
 def _report(args: argparse.Namespace, summary: dict[str, Any], joints: Any, out: Path) -> None:

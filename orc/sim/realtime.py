@@ -122,7 +122,7 @@ def _stop(duration: float | None, compiled: Compilation) -> tuple[int, str] | No
 
 
 def _idle(args: argparse.Namespace, compiled: Compilation, summary: dict[str, Any]) -> int:
-    from .cli import idle_injections  # orc/sim/cli.py imports this module when --realtime is given
+    from .inject_cli import idle_injections
 
     return idle_injections(getattr(args, "inject", None), compiled.context, summary)
 

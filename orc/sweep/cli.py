@@ -20,8 +20,8 @@ from ..compile_cli import compile_args, error, spec_stem
 from ..sim.ascii_numbers import parse_int
 from ..sim.bounds import inject_arguments
 from ..sim.build import BuildError, build
-from ..sim.cli import inject_usage
 from ..sim.inject import IdleInjections
+from ..sim.inject_cli import inject_usage
 from ..sim.outcome import EXIT_BUILD
 from .cluster import ClusterError, parse_address
 from .grid import Located
