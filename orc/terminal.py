@@ -98,8 +98,8 @@ def guard() -> None:
 def open_standard_descriptors() -> None:
     """/dev/null on descriptors 0, 1 and 2 when they are closed (`orc ... >&-`): else the first
     file orc opens would take the number, and a child's output (the compiler's, the
-    simulator's) would be written into it."""
-    for fd in (0, 1, 2):
+    simulator's) would be written into it; and a stream on it where Python left None."""
+    for fd, name in ((0, "stdin"), (1, "stdout"), (2, "stderr")):
         try:
             os.fstat(fd)
         except OSError:
@@ -107,6 +107,8 @@ def open_standard_descriptors() -> None:
             if null != fd:  # the lowest free number: fd itself, as the lower ones are open
                 os.dup2(null, fd)
                 os.close(null)
+        if getattr(sys, name) is None:  # Python found it closed at start: every write() would raise
+            setattr(sys, name, os.fdopen(fd, "r" if fd == 0 else "w", encoding="utf-8", closefd=False))
 
 
 def finish_output() -> str | None:

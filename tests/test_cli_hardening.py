@@ -64,9 +64,10 @@ def test_a_fault_is_exit_8_with_nobody_reading() -> None:
 def test_a_closed_descriptor_and_a_full_disk() -> None:
     """stdout closed (`>&-`): the command's status; stdout on /dev/full: the output is lost,
     which fails a command that would succeed, with one line (was: a traceback, exit 120)."""
-    closed = subprocess.run(f"{sys.executable} -m orc check specs/wrist_2.rt >&-", shell=True, cwd=ROOT,
-                            env=ENV, capture_output=False, stderr=subprocess.PIPE, timeout=300)
-    assert closed.returncode == 0 and b"Traceback" not in closed.stderr
+    for _ in ("computed (or replayed)", "replayed from the front-end cache"):  # a replay wrote to None
+        closed = subprocess.run(f"{sys.executable} -m orc check specs/wrist_2.rt >&-", shell=True, cwd=ROOT,
+                                env=ENV, capture_output=False, stderr=subprocess.PIPE, timeout=300)
+        assert closed.returncode == 0 and b"Traceback" not in closed.stderr, closed.stderr
     with open("/dev/full", "w") as full:
         r = subprocess.run([sys.executable, "-m", "orc", "dump", "--stage", "tokens", "specs/wrist_2.rt"],
                            cwd=ROOT, env=ENV, stdout=full, stderr=subprocess.PIPE, timeout=300)
@@ -227,3 +228,12 @@ def test_numbers_of_run_and_report_options_are_ascii_and_in_range(argv: list[str
     r = subprocess.run([sys.executable, "-m", "orc", *argv], cwd=ROOT, env=ENV, capture_output=True, text=True,
                        timeout=300)
     assert r.returncode == 2 and f"argument {option}:" in r.stderr and "Traceback" not in r.stderr, r.stderr
+
+
+@pytest.mark.parametrize("command", ["dump --stage tokens", "dump --stage tree", "dump --stage ir", "check"])
+def test_every_command_writes_nothing_to_a_closed_stdout_and_keeps_its_status(command: str) -> None:
+    """`>&-`: Python starts with sys.stdout None, and each `sys.stdout.write` of the dumps was an
+    AttributeError traceback, exit 1 (print() alone was silent)."""
+    r = subprocess.run(f"{sys.executable} -m orc {command} specs/wrist_2.rt >&-", shell=True, cwd=ROOT, env=ENV,
+                       stderr=subprocess.PIPE, timeout=300)
+    assert r.returncode == 0 and r.stderr == b"", r.stderr

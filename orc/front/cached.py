@@ -71,8 +71,9 @@ def lookup(key: str) -> dict[str, Any] | None:
 def replay(payload: dict[str, Any]) -> int:
     """Print what the computation printed; its exit status."""
     for name, text in payload.get("output", []):
-        getattr(sys, "stdout" if name == "stdout" else "stderr").write(text)
-    sys.stdout.flush()
+        # print, not write: a stream Python found closed at start (`orc check ... >&-`) is None,
+        # and print to None writes nothing, as the computation's own prints did
+        print(text, end="", file=sys.stdout if name == "stdout" else sys.stderr, flush=True)
     return int(payload.get("status", 1))
 
 
