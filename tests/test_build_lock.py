@@ -20,7 +20,6 @@ import pytest
 
 from orc.sim import lock
 from orc.sim.cache import LOCK_MARK
-from orc.sim.cache_root import CacheError
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = "tests/specs/faults.rt"
@@ -126,7 +125,9 @@ def test_a_holder_without_a_record_is_said_to_be_one(tmp_path: Path) -> None:
 @pytest.mark.parametrize("value", ["５", "nan", "inf", "-1", "1_0", "ten"])
 def test_a_bad_bound_is_one_line(value: str, monkeypatch) -> None:
     monkeypatch.setenv(lock.ENV, value)
-    with pytest.raises(CacheError, match=r"ORC_LOCK_TIMEOUT=.* is not a number of seconds \(0 or more, ASCII digits\)"):
+    from orc.envvars import EnvironmentValueError
+
+    with pytest.raises(EnvironmentValueError, match=r"ORC_LOCK_TIMEOUT=.* is not a number of seconds \(0 or more, ASCII digits\)"):
         lock.timeout_s()
 
 

@@ -201,7 +201,8 @@ def test_an_automaton_limit_in_the_environment_is_a_number_or_one_error_line(val
     r = subprocess.run([sys.executable, "-m", "orc", "check", FAULTS], cwd=ROOT, capture_output=True, text=True,
                        env={**ENV, "ORC_MAX_STATES": value, "ORC_FRONT_CACHE": "0"}, timeout=300)
     assert r.returncode == 1 and "Traceback" not in r.stderr, r.stderr
-    assert r.stderr.strip() == f"orc: error: ORC_MAX_STATES={value.strip()!r} is not a whole number of 1 or more in ASCII digits"
+    assert r.stderr.strip() == (f"orc: error: ORC_MAX_STATES={value.strip()!r} is not a whole number of states "
+                                "(1 or more, ASCII digits)")
 
 
 def test_the_automaton_limits_read_from_the_environment(monkeypatch: pytest.MonkeyPatch) -> None:

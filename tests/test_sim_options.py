@@ -225,11 +225,11 @@ def test_a_study_names_the_injections_that_changed_nothing(tmp_path: Path) -> No
 def test_a_trace_bound_in_other_digits_is_one_error(value: str, monkeypatch: pytest.MonkeyPatch) -> None:
     """ORC_MAX_TRACE_BYTES=４ read as 4 bytes (every run cut at its first row); a text that is no
     number fell back to the default without a word."""
+    from orc.envvars import EnvironmentValueError
     from orc.sim.bounds import max_trace_bytes
-    from orc.sim.cache_root import CacheError
 
     monkeypatch.setenv("ORC_MAX_TRACE_BYTES", value)
-    with pytest.raises(CacheError, match=r"ORC_MAX_TRACE_BYTES=.* is not a number of bytes"):
+    with pytest.raises(EnvironmentValueError, match=r"ORC_MAX_TRACE_BYTES=.* is not a whole number of bytes \(0 or more"):
         max_trace_bytes()
     monkeypatch.setenv("ORC_MAX_TRACE_BYTES", "100000")
     assert max_trace_bytes() == 100000

@@ -283,8 +283,9 @@ class Limits:
     def current() -> Limits:
         from ..envvars import env_float, env_int
 
-        return Limits(env_int("ORC_MAX_STATES", 20_000), env_int("ORC_MAX_TRANSITIONS", 100_000),
-                      env_float("ORC_MAX_AUTOMATON_SECONDS", 60.0))
+        return Limits(env_int("ORC_MAX_STATES", 20_000, 1, "states"),
+                      env_int("ORC_MAX_TRANSITIONS", 100_000, 1, "transitions"),
+                      env_float("ORC_MAX_AUTOMATON_SECONDS", 60.0, 0.0, "seconds"))
 
     def check(self, prog: KProgram, states: int, transitions: int, seconds: float, mask: int) -> None:
         """Raise past a limit; `mask`: the pauses of the state at hand (named in notes)."""

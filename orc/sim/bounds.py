@@ -8,13 +8,10 @@ rows and columns, before the build.
 """
 from __future__ import annotations
 
-import os
 from typing import TYPE_CHECKING, Any
 
 from ..diagnostics import DiagnosticSink
 from ..source import SourceFile
-from .ascii_numbers import parse_int
-from .cache_root import CacheError
 
 if TYPE_CHECKING:
     from ..codegen.model import TaskContext
@@ -36,14 +33,9 @@ def max_trace_bytes() -> int:
     """ORC_MAX_TRACE_BYTES (a whole number of bytes in ASCII digits: `int` would read `４` as 4
     and `1_0` as 10), else DEFAULT_MAX_TRACE_BYTES; another text is one error line (it fell back
     to the default without a word)."""
-    text = os.environ.get("ORC_MAX_TRACE_BYTES", "").strip()
-    if not text:
-        return DEFAULT_MAX_TRACE_BYTES
-    value = parse_int(text)
-    if value is None or value < 0:
-        raise CacheError(f"ORC_MAX_TRACE_BYTES={text[:40]!r} is not a number of bytes (a whole number, "
-                         "0 or more, in ASCII digits)")
-    return value
+    from ..envvars import env_int
+
+    return env_int("ORC_MAX_TRACE_BYTES", DEFAULT_MAX_TRACE_BYTES, 0, "bytes")
 
 
 def trace_too_large(ctx: TaskContext, t_max_us: int | None = None) -> str | None:

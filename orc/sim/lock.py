@@ -29,7 +29,6 @@ from typing import IO
 
 from .. import files as files_mod
 from .. import terminal
-from .ascii_numbers import parse_float
 from .cache_root import CacheError
 
 __all__ = ["DEFAULT_TIMEOUT_S", "ENV", "NOTICE_S", "LockTimeout", "held", "holder_text", "timeout_s"]
@@ -49,13 +48,9 @@ class LockTimeout(CacheError):
 def timeout_s() -> float:
     """The bound from ORC_LOCK_TIMEOUT (seconds in ASCII digits, 0: do not wait), else
     DEFAULT_TIMEOUT_S."""
-    text = os.environ.get(ENV, "").strip()
-    if not text:
-        return DEFAULT_TIMEOUT_S
-    value = parse_float(text)
-    if value is None or value < 0:
-        raise CacheError(f"{ENV}={text[:40]!r} is not a number of seconds (0 or more, ASCII digits)")
-    return value
+    from ..envvars import env_float
+
+    return env_float(ENV, DEFAULT_TIMEOUT_S, 0.0, "seconds")
 
 
 @contextlib.contextmanager
