@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 from .. import classes, ir, resources
 from ..digest import content_hash
 from ..files import write_tree
-from . import atr, context, names, plotinfo, runtime_params
+from . import atr, context, names, plotinfo, runtime_params, targets
 from .model import TaskContext, to_json
 
 if TYPE_CHECKING:
@@ -70,7 +70,7 @@ def render_files(task: ir.RobotTask, ctx: TaskContext,
     files: dict[str, str] = {}
     for m in ctx.modules:
         files[m.file] = env.get_template(m.template).render(m=m).rstrip() + "\n"
-    files["task.cpp"] = env.get_template("task/task.cpp.j2").render(**vars(ctx))
+    files["task.cpp"] = entry_source(task, ctx, targets.target_of(ctx))
     files["Makefile"] = env.get_template("task/Makefile.j2").render(**vars(ctx))
     files.update(automaton if automaton is not None else atr.automaton_files(task, ctx.banner))
     files[ctx.robot["header"]] = robot_header(task.robot)
@@ -81,6 +81,17 @@ def render_files(task: ir.RobotTask, ctx: TaskContext,
     files[runtime_params.PARAMS_FILE] = runtime_params.file_text(ctx.params, ctx.params_shape)
     _no_case_collision(files)
     return dict(sorted(files.items()))
+
+
+def entry_source(task: ir.RobotTask, ctx: TaskContext, target: str) -> str:
+    """task.cpp of `target` (orc/codegen/targets.py) from the task's context: a simulator's
+    context (build_context's `timed`) for logical and timed, the logical one for realtime."""
+    extra: dict[str, object] = {"shared": targets.shared_view(ctx)}
+    if target == "realtime":
+        from .realtime import realtime_context
+
+        extra["rt"] = realtime_context(task, ctx)
+    return _env().get_template(targets.ENTRY_TEMPLATES[target]).render(**vars(ctx), **extra)
 
 
 def _no_case_collision(files: dict[str, str]) -> None:

@@ -15,8 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from ..codegen.names import CodegenError
-from ..codegen.realtime import realtime_context
-from ..codegen.render import _env
+from ..codegen.render import entry_source
 from ..compile_cli import compile_args, error, spec_stem
 from ..compiler import Compilation
 from .bounds import sim_arguments, trace_too_large
@@ -29,8 +28,7 @@ def realtime_files(compiled: Compilation) -> dict[str, str]:
     """The generated files, task.cpp the real-time entry point."""
     ctx = compiled.context
     files = dict(compiled.files)
-    text = _env().get_template("task/realtime.cpp.j2").render(**vars(ctx), rt=realtime_context(compiled.task, ctx))
-    files["task.cpp"] = text
+    files["task.cpp"] = entry_source(compiled.task, ctx, "realtime")
     return files
 
 
