@@ -77,6 +77,60 @@ class RtOutput:
     commands: list[tuple[int, int]]  # (job index, command id) sent to a module thread
 
 
+@dataclass(frozen=True)
+class RtPolicy:
+    """The run-time sizes and instants of the real-time target, each decided here (realtime.cpp.j2)."""
+
+    queue: int  # messages of one thread's queue to the automaton, and of its command queue back
+    pending: int  # messages the automaton thread takes from the queues in one drain
+    log_per_tick: int  # the automaton's event log: entries per base tick of the run ...
+    log_slack: int  # ... and these more
+    automaton_offset_us: int  # the automaton thread's release, after each base-tick instant
+    start_delay_us: int  # logical instant 0, after the process's start of the threads
+
+
+# A power of two (orc::rt::SpscQueue): one second of events of a thread released every
+# millisecond, so an automaton thread starved for that long on a loaded machine loses none.
+QUEUE_CAPACITY = 1024
+# Messages per drain: a drain runs every base tick and each thread sends at most one message per
+# release, so 256 covers 255 module threads; more wait in their queues for the next drain.
+PENDING_MESSAGES = 256
+# The log holds an event per entry: a task raising four events per base tick is far above any
+# spec's rate (the observers raise an event once, at a change), and 1024 more cover a short run.
+LOG_EVENTS_PER_TICK = 4
+LOG_SLACK = 1024
+# Every thread is created and waiting within 50 ms on an ordinary machine, so no thread misses
+# instant 0 by its own creation.
+START_DELAY_US = 50_000
+
+
+def policy(base_tick_us: int) -> RtPolicy:
+    # The automaton reacts half a base tick after each instant: the modules released at the
+    # instant have had that long to finish and send their events, and a drain ends before the
+    # next instant's releases, so the events of one instant react together.
+    return RtPolicy(QUEUE_CAPACITY, PENDING_MESSAGES, LOG_EVENTS_PER_TICK, LOG_SLACK, base_tick_us // 2,
+                    START_DELAY_US)
+
+
+@dataclass(frozen=True)
+class RtEvent:
+    mask: str  # the C++ literal of its bit in its thread's EventMask
+    hook: Any  # its EventHook (cond "": raised by the thread's loop, a deadline miss)
+
+
+@dataclass(frozen=True)
+class RtThread:
+    """A thread that sends the automaton events: a module's (its job index) or the plant's (last)."""
+
+    index: int
+    name: str
+    events: list[RtEvent]
+
+
+def mask_literal(mask: int) -> str:
+    return f"{mask}ull"
+
+
 @dataclass
 class RtContext:
     jobs: list[RtJob]
@@ -90,6 +144,10 @@ class RtContext:
     nan_bits: dict[int, int]  # thread -> mask of its bits that are NaN guards (orc_nan): `nan_port`
     stop_bits: dict[int, int] = field(default_factory=dict)  # thread -> its NaN bits handled by a T3: held back
     processors: list[str] = field(default_factory=list)  # C string literals of the declared processors
+    policy: RtPolicy | None = None
+    threads: list[RtThread] = field(default_factory=list)  # the modules' in job order, the plant's last
+    nan_masks: list[str] = field(default_factory=list)  # per thread, nan_bits as C++ literals
+    stop_masks: list[str] = field(default_factory=list)  # per thread, stop_bits as C++ literals
 
 
 MAX_EVENT_BITS = 64  # a thread's events travel as one std::uint64_t mask (realtime.cpp.j2 EventMask)
@@ -229,6 +287,15 @@ def realtime_context(task: ir.RobotTask, ctx: TaskContext) -> RtContext:
     bits = _bits(task, ctx, jobs)
     nan = _nan_bits(task, ctx, bits)
     plant_writes = [b.name for b in buffers.all if b.writer == plant.var]
+    stop = _stop_bits(task, ctx, bits, nan)
+    threads = [RtThread(t, jobs[t].name if t < len(jobs) else plant.name,
+                        [RtEvent(mask_literal(1 << b), hook) for b, hook in bits[t]]) for t in range(len(jobs) + 1)]
     return RtContext(jobs, buffers.all, plant_reads, plant_copies, plant_writes, 11 + len(steps),
-                     _outputs(ctx, buffers.index, jobs), bits, nan, _stop_bits(task, ctx, bits, nan),
-                     [names.c_string(p) for p in procs])
+                     _outputs(ctx, buffers.index, jobs), bits, nan, stop,
+                     [names.c_string(p) for p in procs], policy(ctx.base_tick_us), threads,
+                     [mask_literal(nan[t]) for t in range(len(jobs) + 1)],
+                     [mask_literal(stop[t]) for t in range(len(jobs) + 1)])
+
+
+# The real-time target's own runtime headers, beside the simulators' (context.BASE_RUNTIME)
+RUNTIME = ("rt.hpp", "rt_log.hpp", "rt_threads.hpp")

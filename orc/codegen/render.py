@@ -1,6 +1,7 @@
 """Template context -> generated files (text), and writing them only when they change."""
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 from pathlib import Path
@@ -88,9 +89,10 @@ def entry_source(task: ir.RobotTask, ctx: TaskContext, target: str) -> str:
     context (build_context's `timed`) for logical and timed, the logical one for realtime."""
     extra: dict[str, object] = {"shared": targets.shared_view(ctx)}
     if target == "realtime":
-        from .realtime import realtime_context
+        from . import realtime
 
-        extra["rt"] = realtime_context(task, ctx)
+        extra["rt"] = realtime.realtime_context(task, ctx)
+        ctx = dataclasses.replace(ctx, runtime=sorted(set(ctx.runtime) | set(realtime.RUNTIME)))
     return _env().get_template(targets.ENTRY_TEMPLATES[target]).render(**vars(ctx), **extra)
 
 
