@@ -135,9 +135,13 @@ class EventColumn {
   }
 
  private:
-  void append(const char* name) noexcept {  // a name that does not fit is left out
+  /// A name that does not fit is left out whole, as the logical trace's EventList leaves it.
+  void append(const char* name) noexcept {
     const int m = std::snprintf(text_ + len_, sizeof text_ - len_, "%s%s", len_ ? " " : "", name);
-    if (m > 0 && len_ + static_cast<std::size_t>(m) < sizeof text_) len_ += static_cast<std::size_t>(m);
+    if (m > 0 && len_ + static_cast<std::size_t>(m) < sizeof text_)
+      len_ += static_cast<std::size_t>(m);
+    else
+      text_[len_] = '\0';  // snprintf wrote the part that fitted
   }
   const EventLog& log_;
   long next_ = 0;
