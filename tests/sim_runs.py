@@ -49,15 +49,44 @@ def spec(exp: str) -> str:
 
 
 @functools.cache
-def files(exp: str, suffix: str = "") -> dict[str, str]:
+def files(exp: str, suffix: str = "", target: str = "logical") -> dict[str, str]:
+    """`orc compile --target TARGET` of the experiment (orc/codegen/targets.py)."""
+    from orc.codegen.render import target_files
     from orc.compiler import compile_file
 
     cwd = os.getcwd()
     os.chdir(ROOT)  # spec paths (banners) relative to the repository
     try:
-        return compile_file(spec(exp), VARIANTS[suffix]).files
+        compiled = compile_file(spec(exp), VARIANTS[suffix], timed=target == "timed")
+        if target == "realtime":
+            return dict(sorted((compiled.files | target_files(compiled.task, compiled.context, target)).items()))
+        return compiled.files
     finally:
         os.chdir(cwd)
+
+
+# The specs whose timed and real-time targets are golden too (generated/<exp>/timed/, .../realtime/):
+# shoulder 2 (an SE3 task with a singularity treatment, a pre-condition and event posts) and
+# wrist 2 (another robot pose and observer set); each the treated variant only.
+TARGET_GOLDENS = ("shoulder_2", "wrist_2")
+OTHER_TARGETS = ("timed", "realtime")
+
+
+def target_difference(exp: str, target: str) -> dict[str, str]:
+    """The files of `target` that differ from the logical target's (the rest is the same text)."""
+    logical, other = files(exp), files(exp, "", target)
+    assert set(other) == set(logical), sorted(set(other) ^ set(logical))
+    return {name: text for name, text in other.items() if logical[name] != text}
+
+
+def golden_tree(exp: str, suffix: str = "") -> dict[str, str]:
+    """generated/<exp><suffix>/: golden_view of the logical target, and for TARGET_GOLDENS the
+    other targets' differing files under `<target>/`."""
+    tree = golden_view(files(exp, suffix))
+    if not suffix and exp in TARGET_GOLDENS:
+        for target in OTHER_TARGETS:
+            tree |= {f"{target}/{name}": text for name, text in target_difference(exp, target).items()}
+    return dict(sorted(tree.items()))
 
 
 @functools.cache

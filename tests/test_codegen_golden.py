@@ -1,11 +1,12 @@
-"""The generated C++ of every experiment (with and without treatment) matches generated/."""
+"""The generated C++ of every experiment (with and without treatment) matches generated/, and
+for a few the timed and real-time targets' too (generated/<exp>/timed/, realtime/)."""
 from __future__ import annotations
 
 import difflib
 import json
 
 import pytest
-from sim_runs import EXPERIMENTS, ROOT, VARIANTS, files, golden_view
+from sim_runs import EXPERIMENTS, OTHER_TARGETS, ROOT, TARGET_GOLDENS, VARIANTS, files, golden_tree, golden_view
 
 from orc.classes import CLASSES
 
@@ -15,7 +16,7 @@ CASES = [(e, s) for e in EXPERIMENTS for s in VARIANTS]
 @pytest.mark.parametrize("exp,suffix", CASES, ids=[f"{e}{s}" for e, s in CASES])
 def test_generated_code_matches_golden(exp: str, suffix: str) -> None:
     gold = ROOT / "generated" / f"{exp}{suffix}"
-    new = golden_view(files(exp, suffix))
+    new = golden_tree(exp, suffix)
     old = {p.relative_to(gold).as_posix(): p.read_text() for p in gold.rglob("*") if p.is_file()} \
         if gold.exists() else {}
     problems = []
@@ -28,6 +29,24 @@ def test_generated_code_matches_golden(exp: str, suffix: str) -> None:
                                         f"golden/{name}", f"new/{name}", lineterm="", n=2)
             problems.append("\n".join(list(diff)[:60]))
     assert not problems, "\n".join(problems) + "\nrun `make golden` and review git diff"
+
+
+@pytest.mark.parametrize("exp", TARGET_GOLDENS)
+def test_targets_differ_only_in_their_entry_point(exp: str) -> None:
+    """The three targets share every module task, the automaton, the robot header, the runtime
+    and the parameter file; the timed one differs in task.cpp and its context (the scheduler's
+    part), the real-time one in task.cpp and the Makefile (-pthread)."""
+    from orc.codegen.targets import TARGETS
+
+    expected = {"timed": {"task.cpp", "context.json"}, "realtime": {"task.cpp", "Makefile"}}
+    logical = files(exp)
+    for target in OTHER_TARGETS:
+        other = files(exp, "", target)
+        assert {n for n in logical if other[n] != logical[n]} == expected[target], target
+        assert (ROOT / "generated" / exp / target / "task.cpp").read_text() == other["task.cpp"]
+    assert ("Makefile" in expected["realtime"] and
+            "-pthread" in files(exp, "", "realtime")["Makefile"] and "-pthread" not in logical["Makefile"])
+    assert tuple(["logical", *OTHER_TARGETS]) == TARGETS
 
 
 def test_compile_output_carries_the_runtime_and_robot_header_verbatim() -> None:

@@ -63,16 +63,16 @@ def runtime_files(task: ir.RobotTask) -> dict[str, str]:
     return out
 
 
-def render_files(task: ir.RobotTask, ctx: TaskContext,
-                 automaton: dict[str, str] | None = None) -> dict[str, str]:
+def render_files(task: ir.RobotTask, ctx: TaskContext, automaton: dict[str, str] | None = None,
+                 target: str | None = None) -> dict[str, str]:
     """Every file of the generated task from its context, relative path -> content (sorted).
-    automaton: the ATR files (atr.automaton_files) when the caller has them already."""
+    automaton: the ATR files (atr.automaton_files) when the caller has them already. target
+    (orc/codegen/targets.py): the simulator the context was built for when None."""
     env = _env()
     files: dict[str, str] = {}
     for m in ctx.modules:
         files[m.file] = env.get_template(m.template).render(m=m).rstrip() + "\n"
-    files["task.cpp"] = entry_source(task, ctx, targets.target_of(ctx))
-    files["Makefile"] = env.get_template("task/Makefile.j2").render(**vars(ctx))
+    files.update(target_files(task, ctx, target or targets.target_of(ctx)))
     files.update(automaton if automaton is not None else atr.automaton_files(task, ctx.banner))
     files[ctx.robot["header"]] = robot_header(task.robot)
     files.update(ctx.extra_files)
@@ -84,9 +84,19 @@ def render_files(task: ir.RobotTask, ctx: TaskContext,
     return dict(sorted(files.items()))
 
 
+def target_files(task: ir.RobotTask, ctx: TaskContext, target: str) -> dict[str, str]:
+    """The files a target writes its own way: task.cpp (its entry template) and the Makefile
+    (the target's build flags)."""
+    make = vars(ctx) | {"target_flags": targets.BUILD_FLAGS[target]}
+    return {"task.cpp": entry_source(task, ctx, target), "Makefile": _env().get_template("task/Makefile.j2").render(**make)}
+
+
 def entry_source(task: ir.RobotTask, ctx: TaskContext, target: str) -> str:
     """task.cpp of `target` (orc/codegen/targets.py) from the task's context: a simulator's
     context (build_context's `timed`) for logical and timed, the logical one for realtime."""
+    if (ctx.timed is not None) != (target == "timed"):
+        raise ValueError(f"a context built {'with' if ctx.timed else 'without'} the timed simulation "
+                         f"cannot give the {target} target")
     extra: dict[str, object] = {"shared": targets.shared_view(ctx)}
     if target == "realtime":
         from . import realtime
@@ -106,8 +116,9 @@ def _no_case_collision(files: dict[str, str]) -> None:
             raise names.CodegenError(f"generated files '{other}' and '{name}' differ only by case")
 
 
-def generate(task: ir.RobotTask) -> dict[str, str]:
-    """Every file of the generated task, relative path -> content (sorted, deterministic)."""
-    return render_files(task, context.build_context(task))
+def generate(task: ir.RobotTask, target: str = "logical") -> dict[str, str]:
+    """Every file of the generated task for `target` (orc/codegen/targets.py TARGETS), relative
+    path -> content (sorted, deterministic)."""
+    return render_files(task, context.build_context(task, timed=target == "timed"), target=target)
 
 

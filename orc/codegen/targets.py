@@ -10,11 +10,14 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .model import MetricContext, TaskContext
+from .model import MetricContext, ParamMember, TaskContext
 
 TARGETS = ("logical", "timed", "realtime")
 ENTRY_TEMPLATES = {"logical": "task/task.cpp.j2", "timed": "task/timed.cpp.j2",
                    "realtime": "task/realtime.cpp.j2"}
+# Added to the Makefile's compile and link flags (templates/task/Makefile.j2): the real-time
+# target's threads are POSIX threads (orc/sim/realtime.py builds it with the same flag)
+BUILD_FLAGS = {"logical": "", "timed": "", "realtime": " -pthread"}
 
 # orc::MetricKind (templates/runtime/orc/run.hpp) of a metric over trace columns; a
 # first_event metric reads the first-instant table and has no entry in the MetricTable
@@ -32,6 +35,23 @@ class MetricAdd:
     slots: tuple[int, ...]
 
 
+# orc::ParamReader's method (templates/runtime/orc/params.hpp) per kind of run-time slot
+PARAM_READERS = {"double": "scalar", "bool": "flag", "micros": "micros", "matrix": "matrix", "array": "array"}
+
+
+@dataclass(frozen=True)
+class ParamRead:
+    """One `ok = ok && r.<reader>("<key>", S.<member>);` of load_params (templates/task/params.j2)."""
+
+    reader: str
+    key: str
+    member: str  # in the state S: `m_X.p_y`, or `t_limit_us` for the run's time limit (no owner)
+
+
+def param_read(slot: ParamMember) -> ParamRead:
+    return ParamRead(PARAM_READERS[slot.kind], slot.key, f"{slot.owner}.{slot.member}" if slot.owner else slot.member)
+
+
 @dataclass(frozen=True)
 class SharedView:
     """What templates/task/_common.j2 and the entry templates read that is computed, not named."""
@@ -39,6 +59,7 @@ class SharedView:
     metric_values: int  # the MetricTable's values: one per column slot of every non-event metric
     metric_adds: tuple[MetricAdd, ...]  # in the metrics' (summary) order
     t_act: dict[str, str]  # step name -> the activation instant its compute reads
+    param_reads: tuple[ParamRead, ...]  # the parameter file's slots, in its order
 
 
 def metric_add(metric: MetricContext) -> MetricAdd:
@@ -51,7 +72,7 @@ def shared_view(ctx: TaskContext) -> SharedView:
     adds = tuple(metric_add(m) for m in ctx.metrics)
     # a procedure's task gives some steps their own activation instant (orc/procedure/codegen.py)
     t_act = {s.name: ctx.step_t_act.get(s.name, T_ACT) for s in ctx.steps}
-    return SharedView(sum(len(a.slots) for a in adds), adds, t_act)
+    return SharedView(sum(len(a.slots) for a in adds), adds, t_act, tuple(param_read(p) for p in ctx.params))
 
 
 def target_of(ctx: TaskContext) -> str:

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from ..codegen.names import CodegenError
-from ..codegen.render import entry_source
+from ..codegen.render import target_files
 from ..compile_cli import compile_args, error, spec_stem
 from ..compiler import Compilation
 from .bounds import sim_arguments, trace_too_large
@@ -25,11 +25,8 @@ from .run import RunError, read_description, simulate, summary_table
 
 
 def realtime_files(compiled: Compilation) -> dict[str, str]:
-    """The generated files, task.cpp the real-time entry point."""
-    ctx = compiled.context
-    files = dict(compiled.files)
-    files["task.cpp"] = entry_source(compiled.task, ctx, "realtime")
-    return files
+    """The generated files, task.cpp the real-time entry point and its Makefile."""
+    return dict(sorted((compiled.files | target_files(compiled.task, compiled.context, "realtime")).items()))
 
 
 def realtime_toolchain() -> Toolchain:
