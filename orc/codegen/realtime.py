@@ -95,8 +95,10 @@ QUEUE_CAPACITY = 1024
 # Messages per drain: a drain runs every base tick and each thread sends at most one message per
 # release, so 256 covers 255 module threads; more wait in their queues for the next drain.
 PENDING_MESSAGES = 256
-# The log holds an event per entry: a task raising four events per base tick is far above any
-# spec's rate (the observers raise an event once, at a change), and 1024 more cover a short run.
+# The automaton's log takes every event it receives and emits, one entry each: four per base
+# tick of the run, and 1024 more for a short run's start (start, init_ok, ... at one instant), is
+# above what any spec of the repository raises; a full log counts in summary.json's
+# events_lost, so a task that raises more shows it.
 LOG_EVENTS_PER_TICK = 4
 LOG_SLACK = 1024
 # Every thread is created and waiting within 50 ms on an ordinary machine, so no thread misses
