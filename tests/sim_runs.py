@@ -51,16 +51,14 @@ def spec(exp: str) -> str:
 @functools.cache
 def files(exp: str, suffix: str = "", target: str = "logical") -> dict[str, str]:
     """`orc compile --target TARGET` of the experiment (orc/codegen/targets.py)."""
-    from orc.codegen.render import target_files
+    from orc.codegen.render import retarget
     from orc.compiler import compile_file
 
     cwd = os.getcwd()
     os.chdir(ROOT)  # spec paths (banners) relative to the repository
     try:
         compiled = compile_file(spec(exp), VARIANTS[suffix], timed=target == "timed")
-        if target == "realtime":
-            return dict(sorted((compiled.files | target_files(compiled.task, compiled.context, target)).items()))
-        return compiled.files
+        return retarget(compiled.files, compiled.task, compiled.context, target)
     finally:
         os.chdir(cwd)
 

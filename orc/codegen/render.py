@@ -16,7 +16,7 @@ from .model import TaskContext, to_json
 if TYPE_CHECKING:
     import jinja2
 
-__all__ = ["content_hash", "generate", "render_files", "runtime_files", "write_tree"]
+__all__ = ["content_hash", "generate", "render_files", "retarget", "runtime_files", "target_files", "write_tree"]
 
 TEMPLATES = resources.TEMPLATES
 RUNTIME = TEMPLATES / "runtime" / "orc"
@@ -82,6 +82,15 @@ def render_files(task: ir.RobotTask, ctx: TaskContext, automaton: dict[str, str]
     files[runtime_params.PARAMS_FILE] = runtime_params.file_text(ctx.params, ctx.params_shape)
     _no_case_collision(files)
     return dict(sorted(files.items()))
+
+
+def retarget(files: dict[str, str], task: ir.RobotTask, ctx: TaskContext, target: str) -> dict[str, str]:
+    """A compilation's files as `target` writes them (sorted): its context is the one of the
+    target's simulator (timed for timed, logical for logical and realtime), its other files
+    are every target's (`orc compile --target`, `orc run --realtime`)."""
+    if target == targets.target_of(ctx):
+        return files  # render_files wrote them for it
+    return dict(sorted((files | target_files(task, ctx, target)).items()))
 
 
 def target_files(task: ir.RobotTask, ctx: TaskContext, target: str) -> dict[str, str]:

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from ..codegen.names import CodegenError
-from ..codegen.render import target_files
+from ..codegen.render import retarget
 from ..compile_cli import compile_args, error, spec_stem
 from ..compiler import Compilation
 from .bounds import sim_arguments, trace_too_large
@@ -26,7 +26,7 @@ from .run import RunError, read_description, simulate, summary_table
 
 def realtime_files(compiled: Compilation) -> dict[str, str]:
     """The generated files, task.cpp the real-time entry point and its Makefile."""
-    return dict(sorted((compiled.files | target_files(compiled.task, compiled.context, "realtime")).items()))
+    return retarget(compiled.files, compiled.task, compiled.context, "realtime")
 
 
 def realtime_toolchain() -> Toolchain:
