@@ -11,11 +11,16 @@
 //   trace PATH MAX_BYTES          write_trace of the rows and the sorted log; "rows N ok 0|1"
 //   summary PATH                  write_thread_facts of two module threads and a plant with fixed
 //                                 counts (send_events from each), then j.close()
+//   automaton TICK OFFSET SPAN BACKLOG  run_automaton in a thread over SPAN us from 2 ms ahead; the
+//                                 modules "end" after it; drain() takes one of BACKLOG messages
+//                                 per call once they have ended: "automaton releases R skipped K
+//                                 drains D left L"
 #include <array>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "orc/rt_log.hpp"
@@ -74,6 +79,27 @@ void summary(const char* path) {
   std::cout << "closed " << j.close() << "\n";
 }
 
+void automaton(orc::Micros tick, orc::Micros offset, orc::Micros span, long backlog) {
+  std::atomic<bool> stop{false}, modules_done{false};
+  std::atomic<long> left{backlog}, drains{0};
+  orc::rt::PeriodicStats st;
+  st.jitter.reserve(span / tick + 2);
+  const orc::Micros t0 = orc::rt::now_us() + 2000;
+  std::thread th([&] {
+    orc::rt::run_automaton(t0, tick, offset, t0 + span + 1, stop, modules_done, st, [&]() noexcept {
+      ++drains;
+      if (!modules_done.load() || left.load() == 0) return false;
+      --left;
+      return true;
+    });
+  });
+  orc::rt::sleep_until(t0 + span + 3 * tick);  // the periodic part has ended: the modules end now
+  modules_done.store(true);
+  th.join();
+  std::cout << "automaton releases " << st.releases << " skipped " << st.skipped << " drains " << drains.load()
+            << " left " << left.load() << "\n";
+}
+
 }  // namespace
 
 int main() {
@@ -129,6 +155,11 @@ int main() {
       long n = static_cast<long>(rows.size());
       const bool ok = orc::rt::write_trace(path.c_str(), columns, rows.data(), n, log, max_bytes);
       std::cout << "rows " << n << " ok " << ok << "\n";
+    } else if (cmd == "automaton") {
+      long long tick, offset, span;
+      long backlog;
+      std::cin >> tick >> offset >> span >> backlog;
+      automaton(tick, offset, span, backlog);
     } else if (cmd == "summary") {
       std::string path;
       std::cin >> path;

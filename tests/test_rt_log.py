@@ -188,6 +188,19 @@ def test_thread_facts_in_summary(driver: Path, tmp_path: Path) -> None:
     assert (s["instants_out_of_order"], s["trace_rows"], s["warnings"]) == (6, 11, 7 + 8)
 
 
+def test_automaton_loop_drains_until_the_modules_end_and_the_queues_are_empty(driver: Path) -> None:
+    """run_automaton: every release instant of its span is run or skipped (on a loaded machine
+    some are skipped), one drain per release run, then drains until one takes nothing after the
+    modules' end: the backlog left then is taken whole."""
+    tick, offset, span, backlog = 1000, 500, 20_000, 3
+    line = _run(driver, f"automaton {tick} {offset} {span} {backlog}\n")[0].split()
+    got = {line[k]: int(line[k + 1]) for k in range(1, len(line), 2)}
+    instants = -(-(span + 1 - offset) // tick)  # releases before t0 + span + 1
+    assert got["releases"] + got["skipped"] == instants == 20
+    assert got["left"] == 0
+    assert got["drains"] >= got["releases"] + backlog + 1  # the periodic ones, the backlog's, the empty last
+
+
 @sanitized("address,undefined", "tests/rt_log_driver.cpp: the real-time target's event log, by-instant drain, "
            "trace writer and thread summary (-O1)",
            "no memory error or undefined behaviour over random logs, queues and traces")

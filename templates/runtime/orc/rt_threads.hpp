@@ -8,6 +8,7 @@
 #include <sched.h>
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <cstdio>
 
@@ -66,6 +67,22 @@ bool start_modules(std::array<ModuleThread<Q>, J>& mods, const ModuleTable& tabl
     if (pin) m.cpu = pin_thread(m.th, table.processor[i]);
   }
   return true;
+}
+
+/// The automaton thread's loop: released every `tick` at `offset` after each instant until
+/// `end_us` or `stop`, each release a drain(); then, the module threads possibly finishing a
+/// job, a drain every tick until `modules_done`, and drains until one takes nothing (the
+/// queues' last events). drain() returns whether it took anything.
+template <class Drain>
+void run_automaton(Micros t0_us, Micros tick_us, Micros offset_us, Micros end_us, const std::atomic<bool>& stop,
+                   const std::atomic<bool>& modules_done, PeriodicStats& st, Drain&& drain) noexcept {
+  run_periodic(t0_us, tick_us, offset_us, end_us, stop, st, [&](long, Micros) noexcept { drain(); });
+  while (!modules_done.load(std::memory_order_acquire)) {
+    drain();
+    sleep_until(now_us() + tick_us);
+  }
+  while (drain()) {
+  }
 }
 
 /// p50, p99 and max of a thread's release lateness (us), for summary.json.
