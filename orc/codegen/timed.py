@@ -1,6 +1,6 @@
 """The template context of the timed simulation (`orc run --timed`, docs/timing.md).
 
-The generated scheduler (templates/task/timed.j2, templates/runtime/orc/timed.hpp) simulates
+The generated scheduler (templates/task/timed.cpp.j2, templates/runtime/orc/timed.hpp) simulates
 fixed-priority preemptive scheduling per processor: a job copies its inputs and computes at its
 start, its outputs become visible to the other modules (and the plant) at its completion. So
 the copies of a consumer read a *published* copy of each producer's outputs (`P.m_X.out_p`),
