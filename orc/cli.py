@@ -74,6 +74,10 @@ def _compile_run(sub: Any) -> None:
         _root(r)
         r.add_argument("--timed", action="store_true", help="simulate the implementation: durations, "
                        "processors, priorities (docs/timing.md; default: logical time)")
+        if name == "compile":
+            r.add_argument("--target", choices=("logical", "timed", "realtime"),
+                           help="the generated program: the logical-time simulator, the timed simulation "
+                                "(--timed) or the real-time threads (docs/timing.md; default: logical)")
         if name == "run":
             r.add_argument("--timeline", action="store_true", help="--timed, and draw the Gantt chart "
                            "of trace_timeline.csv (default: off)")

@@ -59,16 +59,37 @@ def compile_args(args: argparse.Namespace, compile_file: Any = None) -> Compilat
     return compiled
 
 
+def compile_target(args: argparse.Namespace) -> str | int:
+    """The target `orc compile` writes (orc/codegen/targets.py): --target, `--timed` being
+    `--target timed`; an exit status for both naming different targets."""
+    target = getattr(args, "target", None)
+    if getattr(args, "timed", False):
+        if target not in (None, "timed"):
+            return error(f"--timed is --target timed: give --timed or --target {target}, not both")
+        target = "timed"
+    return target or "logical"
+
+
 def cmd_compile(args: argparse.Namespace) -> int:
+    from .codegen.names import CodegenError
+    from .codegen.render import retarget
     from .files import write_tree
 
+    target = compile_target(args)
+    if isinstance(target, int):
+        return target
+    args.timed = target == "timed"  # the context of the timed simulation
     compiled = compile_args(args)
     if isinstance(compiled, int):
         return compiled
+    try:
+        files = retarget(compiled.files, compiled.task, compiled.context, target)
+    except CodegenError as err:
+        return error(str(err))
     out = Path(args.output or Path("generated") / spec_stem(args.file))
     try:
-        changed = write_tree(compiled.files, out, manifest=True)  # only over files orc wrote there
+        changed = write_tree(files, out, manifest=True)  # only over files orc wrote there
     except OSError as err:
         return error(f"cannot write the generated files in '{out}': {err.strerror or err}")
-    print(f"orc: {len(compiled.files)} files in {out} ({len(changed)} changed)")
+    print(f"orc: {len(files)} files in {out} ({len(changed)} changed)")
     return 0

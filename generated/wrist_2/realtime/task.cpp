@@ -756,15 +756,8 @@ bool g_atr_fifo = false;
 void* automaton_thread(void*) {
   // Released every base tick, 500 us after the modules' releases: the events of the
   // modules released at one instant come together.
-  orc::rt::run_periodic(g_t0, 1000, 500, g_t0 + g_limit_us + 1, g_stop, g_atr_stats,
-                        [](long, orc::Micros) noexcept { drain(); });
-  // The module threads may still be finishing a job: drain until every one has ended.
-  while (!g_modules_done.load(std::memory_order_acquire)) {
-    drain();
-    orc::rt::sleep_until(orc::rt::now_us() + 1000);
-  }
-  while (drain()) {
-  }
+  orc::rt::run_automaton(g_t0, 1000, 500, g_t0 + g_limit_us + 1, g_stop,
+                         g_modules_done, g_atr_stats, drain);
   return nullptr;
 }
 
