@@ -163,6 +163,7 @@ TABLE = [
     ("a real-time duration without --realtime", ["run", SPEC, "--duration", "1"], None),
     ("--pin without --realtime", ["run", SPEC, "--pin"], None),
     ("--timed with --realtime", ["run", SPEC, "--realtime", "--timed"], None),
+    ("--timed with another --target", ["compile", SPEC, "--timed", "--target", "realtime", "-o", "gen"], None),
     ("a study's negative seed", ["sweep", SPEC, "--grid", "SING.det_s=0.01", "--random", "2", "--seed", "-1"], None),
 ]
 
