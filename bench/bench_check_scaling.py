@@ -5,7 +5,7 @@ observers each emitting an event handled as a T3 (`events`: the task's automaton
 them), of N via frames (`via`: TG.via through N frames, TG.durations of N - 1 segments), and
 an orc.toml of N runs with an error each (`toml`: validated, located and rendered). For each
 size it checks the text in this process (ORC_FRONT_CACHE=0: the checker itself, not the
-front-end cache; orc/check_size.py's bounds lifted, to see the growth past them) and prints,
+front-end cache; orc/check/size.py's bounds lifted, to see the growth past them) and prints,
 for each doubling N -> 2N, the ratio t(2N) / t(N) of CPU times measured side by side (the two
 sizes alternated, the best of REPEAT each). Linear work gives about 2, quadratic about 4; the
 absolute times depend on the machine and are not the result.
@@ -126,8 +126,8 @@ KINDS: dict[str, tuple[Make, Callable[[Path], float]]] = {
 
 
 def lift_bounds() -> None:
-    """orc/check_size.py's bounds out of the way: the benchmark measures the growth past them."""
-    from orc import check_size
+    """orc/check/size.py's bounds out of the way: the benchmark measures the growth past them."""
+    from orc.check import size as check_size
 
     check_size.MAX_MODULES = check_size.MAX_EVENTS = check_size.MAX_LIST_ITEMS = 10**9
     sys.setrecursionlimit(100_000)  # the automaton's BDDs recurse once per signal

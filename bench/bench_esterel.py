@@ -19,12 +19,12 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 from orc import ir
-from orc.esterel import ast
 from orc.esterel.atr import generate_atr
 from orc.esterel.automaton import build
 from orc.esterel.cpp import emit_automaton
-from orc.esterel.syntax import parse_module_file
 from orc.source import SourceFile, Span
+from orc.syntax import esterel_ast as ast
+from orc.syntax.esterel_parser import parse_module_file
 
 S = Span("bench.rt", 1, 1, 1, 2)
 KINDS = ("T1", "T2", "T3")

@@ -4,7 +4,7 @@ Rows, each measured side by side in this one run (alternating, best of REPEAT, s
 sees the same load; CPU = user + system time of the process and its children, the fair measure
 on a shared machine; wall as seen):
 
-  orc check       `orc check specs/shoulder_2.rt`: now (the front-end cache answers, orc/front/)
+  orc check       `orc check specs/shoulder_2.rt`: now (the front-end cache answers, orc/result_cache/)
                   vs this tree with ORC_FRONT_CACHE=0 vs BASELINE
   cached orc run  `orc run specs/shoulder_2.rt --quiet`, binary built, simulation included
   new value       `orc run ... --set SING.det_s=<a value never run before>`: now (the whole

@@ -1,7 +1,7 @@
 """Benchmark (not a test): ns per call of the generated models next to Pinocchio's C++.
 
 One C++ translation unit holds every benchmarked robot's generated header and the same robot as a
-pinocchio::Model (built from the IR by orc.model.reference, linked against the `pin` wheel's
+pinocchio::Model (built from the IR by tests.support.pinocchio_model, linked against the `pin` wheel's
 libpinocchio_default), compiled with g++ -O2 and run once; both sides are timed in the same
 process on the same 1000 random states, best of 5 passes. Rows:
 
@@ -26,9 +26,9 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from orc.files import write_if_changed
-from orc.model.codegen import generate_header, header_name
-from orc.model.loading import load_robot
-from orc.model.reference import cpp_model_builder
+from orc.model.header import generate_header, header_name
+from tests.support.pinocchio_model import cpp_model_builder
+from tests.support.robot_loading import load_robot
 
 ROBOTS = ["specs/robots/aid_v5.robot", "specs/robots/puma560.robot",
           "specs/robots/scara_rrpr.robot"]

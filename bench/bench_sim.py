@@ -22,9 +22,9 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 from sim_runs import EXPERIMENTS, files  # noqa: E402
 
-from orc.model.reference import cpp_model_builder  # noqa: E402
 from orc.sim import proc as proc_mod  # noqa: E402
 from orc.sim.build import build, toolchain  # noqa: E402
+from tests.support.pinocchio_model import cpp_model_builder  # noqa: E402
 
 REPEAT = 5
 PREFIX = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix"
@@ -99,7 +99,7 @@ struct @NAME@ {
 
 
 def pinocchio_files(exp: str) -> dict[str, str]:
-    from orc.model.loading import load_robot
+    from tests.support.robot_loading import load_robot
 
     f = dict(files(exp))
     robot = load_robot(str(ROOT / "specs/robots/aid_v5.robot"))

@@ -6,7 +6,7 @@
    cost before parameters were read at run time). Target: the rerun under 0.3 s wall.
 2. A 1000-point sweep of shoulder 2 (10 x 10 x 10 over det_s, lambda_max, T_lambda; 3 s
    simulated each), `orc sweep -j 2`, build cached, checking and writing included, against the
-   same runs as separate processes (`orc.sim.run.simulate` per point, measured on SAMPLE points
+   same runs as separate processes (`orc.sim.simulate.simulate` per point, measured on SAMPLE points
    and scaled). Target: under 30 s wall.
 3. Sweep runs per second of the simulator's batch on 1 and 2 threads and on `--cluster local:2`
    (chunks on 2 Dask worker processes), against the separate processes.
@@ -78,7 +78,7 @@ def sweep_with_build(out: Path, cache: Path) -> None:
 
 
 def vector_study(out: Path) -> None:
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     from orc.sweep.points import Study
     from orc.sweep.study import Options, prepare
 
@@ -94,9 +94,9 @@ def vector_study(out: Path) -> None:
 
 
 def separate_runs_per_s(out: Path) -> float:
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     from orc.sim.build import build
-    from orc.sim.run import simulate
+    from orc.sim.simulate import simulate
     from orc.sweep.grid import grid_points, parse_axis
     from orc.sweep.local import run_chunk
     from orc.sweep.points import Study

@@ -12,18 +12,18 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING, Any
 
-__version__ = "0.1.0"
+from .release import __version__
 
 # public name -> (module, name in it)
 _EXPORTS: dict[str, tuple[str, str]] = {
-    "compile_file": ("orc.compiler", "compile_file"),
-    "Compilation": ("orc.compiler", "Compilation"),
-    "TaskChoiceError": ("orc.compiler", "TaskChoiceError"),
+    "compile_file": ("orc.pipeline", "compile_file"),
+    "Compilation": ("orc.pipeline", "Compilation"),
+    "TaskChoiceError": ("orc.pipeline", "TaskChoiceError"),
     "CompileError": ("orc.diagnostics", "CompileError"),
     "Diagnostic": ("orc.diagnostics", "Diagnostic"),
     "Severity": ("orc.diagnostics", "Severity"),
     "render_diagnostics": ("orc.diagnostics", "render_all"),
-    "CodegenError": ("orc.codegen.names", "CodegenError"),
+    "CodegenError": ("orc.cpp_names", "CodegenError"),
     # the stages, for callers that stop early or look at one
     "check_file": ("orc.pipeline", "check_file"),
     "load_program": ("orc.pipeline", "load_program"),
@@ -42,15 +42,14 @@ __all__ = [  # the same names as _EXPORTS (tests/test_api.py), spelt out for lin
 
 if TYPE_CHECKING:
     from .codegen.context import build_context
-    from .codegen.names import CodegenError
     from .codegen.render import generate as generate_files
-    from .compiler import Compilation, TaskChoiceError, compile_file
+    from .cpp_names import CodegenError
     from .diagnostics import CompileError, Diagnostic, Severity
     from .diagnostics import render_all as render_diagnostics
     from .esterel.atr import generate_atr
     from .esterel.automaton import build as build_automaton
     from .files import write_tree
-    from .pipeline import check_file, load_program
+    from .pipeline import Compilation, TaskChoiceError, check_file, compile_file, load_program
 
 
 def __getattr__(name: str) -> Any:

@@ -5,6 +5,7 @@ A bug in orc stays a Python exception; a user error is always a Diagnostic.
 from __future__ import annotations
 
 import enum
+import sys
 from dataclasses import dataclass, field
 
 from .source import SourceFile, Span
@@ -103,3 +104,12 @@ def _caret_lines(line: int, text: str, col: int, end_col: int, first: bool) -> l
 
 def render_all(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> str:
     return "\n".join(render(d, sources) for d in diagnostics)
+
+
+def print_diagnostics(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> None:
+    """Each diagnostic rendered gcc-style on stderr, then the count of errors."""
+    for d in diagnostics:
+        print(render(d, sources), file=sys.stderr)
+    errors = sum(d.severity is Severity.ERROR for d in diagnostics)
+    if errors:
+        print(f"{errors} error{'s' if errors != 1 else ''} generated.", file=sys.stderr)

@@ -1,12 +1,12 @@
 """Numbers orc reads from its environment variables (ORC_MAX_STATES, ORC_MAX_TRACE_BYTES,
-ORC_LOCK_TIMEOUT, ...): ASCII digits only (orc/sim/ascii_numbers.py), at least a minimum, else
+ORC_LOCK_TIMEOUT, ...): ASCII digits only (orc/ascii_numbers.py), at least a minimum, else
 one error line naming the variable (`abc` was a ValueError traceback, `５` read as 5). Light: no
 import of the compiler."""
 from __future__ import annotations
 
 import os
 
-from .sim.ascii_numbers import parse_float, parse_int
+from .ascii_numbers import parse_float, parse_int
 
 __all__ = ["EnvironmentValueError", "env_float", "env_int"]
 

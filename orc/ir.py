@@ -8,12 +8,11 @@ keeps the span of the declaration it came from, for diagnostics of later stages.
 """
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any, Union
 
-from .esterel import ast as es
 from .source import Span
+from .syntax import esterel_ast as es
 
 Frame = tuple[tuple[float, float, float, float], ...]  # 3 rows of 4: [R | p]
 Vector = tuple[float, ...]
@@ -230,7 +229,7 @@ class TrackingLimit:
 
 @dataclass(frozen=True, slots=True)
 class FaultLimits:
-    """The bounds of the numerical-fault guards a task declares (orc/check_faults.py)."""
+    """The bounds of the numerical-fault guards a task declares (orc/check/faults.py)."""
 
     saturation_us: int | None = None  # orc_saturation: a joint saturated this long, in a row
     velocity: tuple[float, ...] | None = None  # orc_velocity: per joint, rad/s or m/s
@@ -274,7 +273,6 @@ class Program:
 
     robots: tuple[Robot, ...]
     tasks: tuple[RobotTask, ...]
-    procedures: tuple[Any, ...] = ()  # orc.procedure.model.Procedure (docs/procedures.md)
+    procedures: tuple[Any, ...] = ()  # orc.check.procedure_ir.Procedure (docs/procedures.md)
 
 
-INF = math.inf

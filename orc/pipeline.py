@@ -1,28 +1,36 @@
-"""The stages in order: load (parse + AST) -> check (IR) -> later stages. The only module besides
-the CLI that does I/O; every stage it calls is a pure function of its inputs.
+"""The stages in order, a Robot-task file in and the value of every stage out: load (parse +
+AST, orc/syntax/) -> check (IR, orc/check/) -> the task's ATR as an Esterel module
+(orc/esterel/atr.py) -> its automaton (orc/esterel/automaton.py) -> the template context
+(orc/codegen/context.py) -> the generated files (orc/codegen/render.py). Every stage is a pure
+function of its inputs; nothing here prints (the commands, orc/cli/, do). `compile_file` is what
+`orc compile` and `orc run`, the tests and the scripts call; commands that stop earlier
+(`orc check`, `orc dump`, `orc verify`) call the stage they need.
 """
 from __future__ import annotations
 
-import argparse
 import os
-import sys
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
 
-from . import ast, ir, terminal
-from .check_bounds import check_horizon
-from .checker import check_program
+from . import ir
+from .check.bounds import check_horizon
+from .check.procedure_ir import Procedure
+from .check.program import check_program
 from .classes.user import check_body
-from .diagnostics import CompileError, Diagnostic, DiagnosticSink, Severity, render, sort_key
-from .dump import dump
-from .esterel import ast as esterel_ast
+from .diagnostics import CompileError, Diagnostic, DiagnosticSink, Severity, sort_key
 from .esterel.atr import generate_atr
-from .front.memo import memoized
-from .loader import Loaded, load, project_root, read_source
-from .parser import _lark, parse
-from .procedure.stages import check_procedure_automata, dump_procedures
-from .project.settings import settings_of
+from .memo import memoized
 from .source import SourceFile, Span, blanked
-from .to_ast import value_to_ast
+from .syntax import ast, esterel_ast
+from .syntax.loader import Loaded, load, project_root
+from .syntax.parser import parse
+from .syntax.to_ast import value_to_ast
+
+if TYPE_CHECKING:  # the automaton, the templates and jinja2 are imported when a task is generated
+    from .context_types import TaskContext
+    from .esterel.automaton import Automaton
 
 
 def parse_set(text: str, index: int, sink: DiagnosticSink,
@@ -83,9 +91,9 @@ def check_file(path: str, overrides: Sequence[str] = (), root: str | None = None
                horizon_us: int | None = None, unsaved: Mapping[str, str] | None = None,
                robots: Sequence[str] = ()) -> tuple[ir.Program, dict[str, SourceFile], list[Diagnostic]]:
     """Load, then check with every well-formed `--set`: a malformed one does not hide spec errors.
-    horizon_us: the longest run allowed (orc/check_bounds.py; default 2 h); unsaved: real path ->
+    horizon_us: the longest run allowed (orc/check/bounds.py; default 2 h); unsaved: real path ->
     text read instead of that file (an editor's buffers, orc/lsp); robots: the robot library
-    folders a `use` is looked up in (orc/loader.py)."""
+    folders a `use` is looked up in (orc/syntax/loader.py)."""
     load_sink = DiagnosticSink()
     loaded = load(path, load_sink, root, unsaved, robots)
     if load_sink.has_errors:
@@ -129,7 +137,7 @@ def _check_behaviors(program: ir.Program, sink: DiagnosticSink) -> None:
 
 def automaton_builds(module: esterel_ast.Module) -> bool:
     """True when the module's automaton builds; CompileError (its diagnostics) otherwise. A kernel
-    of the checker (orc/front/memo.py): a module that built once is not built again by a rerun
+    of the checker (orc/memo.py): a module that built once is not built again by a rerun
     (an error raises, so it is never kept)."""
     from .esterel.automaton import build
 
@@ -151,41 +159,6 @@ def _check_user_bodies(program: ir.Program, root: str, sink: DiagnosticSink) -> 
                 check_body(m, sink)
 
 
-def print_diagnostics(diagnostics: list[Diagnostic], sources: dict[str, SourceFile]) -> None:
-    for d in diagnostics:
-        print(render(d, sources), file=sys.stderr)
-    errors = sum(d.severity is Severity.ERROR for d in diagnostics)
-    if errors:
-        print(f"{errors} error{'s' if errors != 1 else ''} generated.", file=sys.stderr)
-
-
-# ---------------------------------------------------------------- commands
-def cmd_check(args: argparse.Namespace) -> int:
-    from .check_bounds import parse_duration
-
-    try:
-        horizon = parse_duration(args.horizon) if getattr(args, "horizon", None) else None
-    except ValueError as err:
-        print(f"orc: error: --horizon: {err}", file=sys.stderr)
-        return 1
-    status = 0
-    for path in args.files:
-        use = settings_of(args, path)
-        if isinstance(use, int):
-            status = 1
-            continue
-        program, sources, diagnostics = check_file(path, getattr(args, "set", ()), use.root, horizon,
-                                                   robots=use.robots)
-        print_diagnostics(diagnostics, sources)
-        if any(d.severity is Severity.ERROR for d in diagnostics):
-            status = 1
-        elif getattr(args, "schedule", False) and program.tasks:
-            from .check_schedule import schedule_report  # docs/timing.md
-
-            print("\n".join(schedule_report(t) for t in program.tasks))
-    return status
-
-
 def select_tasks(program: ir.Program, name: str | None) -> tuple[ir.RobotTask, ...] | None:
     if name is None:
         return program.tasks
@@ -193,56 +166,136 @@ def select_tasks(program: ir.Program, name: str | None) -> tuple[ir.RobotTask, .
     return chosen or None
 
 
-def cmd_dump(args: argparse.Namespace) -> int:
-    if args.stage in ("tokens", "tree", "ast"):
-        return _dump_syntax(args)
-    use = settings_of(args, args.file)
-    if isinstance(use, int):
-        return use
-    program, sources, diagnostics = check_file(args.file, args.set, use.root, robots=use.robots)
+def chosen_procedures(program: ir.Program, path: str, name: str | None) -> list[Procedure]:
+    if name is not None:
+        return [p for p in program.procedures if p.name == name]
+    here = Path(path).resolve() if path != "-" else None
+    return [p for p in program.procedures if here is not None and Path(p.span.path).resolve() == here]
+
+
+def check_procedure_automata(program: ir.Program, sink: DiagnosticSink) -> None:
+    if not program.procedures:  # the automaton's modules are imported for a procedure only
+        return
+    from .esterel.automaton import build
+    from .esterel.compose import compose
+
+    for proc in program.procedures:
+        try:
+            build(compose(proc))
+        except CompileError as err:
+            sink.extend(err.diagnostics)
+
+
+class TaskChoiceError(Exception):
+    """The file declares no robot task to compile, or several and none was chosen."""
+
+
+@dataclass(frozen=True)
+class Compilation:
+    """Every stage's value for one robot task."""
+
+    program: ir.Program  # the checked program: every robot and task of the file and its imports
+    task: ir.RobotTask  # the task compiled
+    esterel: esterel_ast.Module  # its ATR (with its `behavior` block)
+    automaton: Automaton  # the minimised automaton of `esterel`
+    context: TaskContext  # the typed template context (`orc dump --stage context`)
+    files: dict[str, str]  # the generated files, relative path -> text
+    warnings: tuple[Diagnostic, ...]  # what the checker warned about (no errors: they raise)
+    sources: dict[str, SourceFile]  # every file read, to render the warnings with
+
+
+def compile_file(path: str, overrides: Sequence[str] = (), task: str | None = None,
+                 root: str | None = None, horizon_us: int | None = None, timed: bool = False,
+                 robots: Sequence[str] = ()) -> Compilation:
+    """Compile robot task `task` (default: the file's only one) of `path`.
+
+    overrides: `MODULE.PARAM=VALUE` texts, as `--set` takes them. root: the project root
+    (orc/syntax/loader.py). robots: the robot library folders a `use` is looked up in, in order
+    (orc/syntax/loader.py; orc.toml's `[project] robots`). horizon_us: the longest run allowed (orc/check/bounds.py). timed: generate
+    the timed simulation of the implementation (docs/timing.md). Raises CompileError (with `.sources`) when the program has errors,
+    TaskChoiceError when there is no task to choose, CodegenError when the generator rejects
+    the task.
+    """
+    program, sources, diagnostics = checked_file(path, overrides, root, horizon_us, robots)
+    return compile_checked(program, sources, diagnostics, path, task, timed)
+
+
+def checked_file(path: str, overrides: Sequence[str], root: str | None, horizon_us: int | None,
+                 robots: Sequence[str]) -> tuple[ir.Program, dict[str, SourceFile], list[Diagnostic]]:
+    """compile_file's check: its program, or CompileError when it has errors."""
+    program, sources, diagnostics = check_file(path, overrides, root, horizon_us, robots=robots)
     if any(d.severity is Severity.ERROR for d in diagnostics):
-        print_diagnostics(diagnostics, sources)
-        return 1
-    if dump_procedures(args.stage, program, args.file, args.task):  # docs/procedures.md
-        return 0
-    tasks = select_tasks(program, args.task)
-    if tasks is None:
-        terminal.error(f"no robot task '{args.task}' in '{args.file}'")
-        return 1
-    if args.stage == "ir":
-        sys.stdout.write(dump(ir.Program(program.robots, tasks), spans=False))
-        return 0
-    from .stages import dump_later_stage  # the code generator: not loaded by `orc check`
-
-    return dump_later_stage(args.stage, program, tasks)
+        raise CompileError(diagnostics, sources)
+    return program, sources, diagnostics
 
 
-def _dump_syntax(args: argparse.Namespace) -> int:
-    sink = DiagnosticSink()
-    if args.stage == "ast":
-        use = settings_of(args, args.file)
-        if isinstance(use, int):
-            return use
-        loaded, diagnostics = load_ast(args.file, use.root, use.robots)
-        if diagnostics:
-            print_diagnostics(diagnostics, loaded.sources)
-        if any(d.severity is Severity.ERROR for d in diagnostics):
-            return 1
-        for f in loaded.files:
-            sys.stdout.write(dump(f))
-        return 0
-    src = read_source(args.file, sink, None)
-    if src is None:
-        print_diagnostics(sink.items, {})
-        return 1
+def compile_checked(program: ir.Program, sources: dict[str, SourceFile], diagnostics: list[Diagnostic],
+                    path: str, task: str | None, timed: bool) -> Compilation:
+    """compile_file after its check (orc/result_cache/structure.py checks first, then compiles only a
+    task whose structure it has not seen)."""
+    from .codegen.context import build_context  # the generator: not loaded by `orc check`
+    from .esterel.automaton import build as build_automaton
+
+    proc = choose_procedure(program, path, task)
+    if proc is not None:  # docs/procedures.md: one controller for the procedure and its tasks
+        from .codegen.procedure_controller import generate_procedure
+
+        try:
+            merged, module, aut, ctx, files = generate_procedure(proc, timed)
+        except CompileError as err:
+            raise CompileError(err.diagnostics, sources) from None
+        return Compilation(program, merged, module, aut, ctx, files, tuple(diagnostics), sources)
+    chosen = choose_task(program, path, task)
     try:
-        tree = parse(src)
-    except CompileError as err:
-        print_diagnostics(err.diagnostics, {src.path: src})
-        return 1
-    if args.stage == "tree":
-        sys.stdout.write(tree.pretty())
-    else:
-        for tok in _lark().lex(src.text, dont_ignore=False):
-            sys.stdout.write(f"{tok.line}:{tok.column} {tok.type} {tok!r}\n")
-    return 0
+        esterel = generate_atr(chosen)
+        automaton = build_automaton(esterel)
+    except CompileError as err:  # the stages after the checker do not know the sources
+        raise CompileError(err.diagnostics, sources) from None
+    context = build_context(chosen, timed=timed)
+    files = generate_files(chosen, context, esterel, automaton)
+    return Compilation(program, chosen, esterel, automaton, context, files, tuple(diagnostics), sources)
+
+
+def generate_files(task: ir.RobotTask, context: TaskContext, esterel: esterel_ast.Module,
+                   automaton: Automaton) -> dict[str, str]:
+    """The generated files of a task from its context and its ATR (the templates, jinja2)."""
+    from .codegen.automaton_class import automaton_files
+    from .codegen.render import render_files
+
+    return render_files(task, context, automaton_files(task, context.banner, esterel, automaton))
+
+
+def choose_procedure(program: ir.Program, path: str, name: str | None) -> Procedure | None:
+    """The procedure `name`, or the file's only own procedure when no name is given."""
+    if name is not None:
+        return next((p for p in program.procedures if p.name == name), None)
+    own = [p for p in program.procedures if _same_file(p.span.path, path)]
+    if len(own) > 1:
+        raise TaskChoiceError(f"'{path}' declares {len(own)} procedures ({', '.join(p.name for p in own)}); "
+                              "choose one with --task")
+    return own[0] if own else None
+
+
+def choose_task(program: ir.Program, path: str, name: str | None) -> ir.RobotTask:
+    """Task `name` of the program, or its only task when `name` is None."""
+    tasks = [t for t in program.tasks if name is None or t.name == name]
+    own = [t for t in tasks if _same_file(t.span.path, path)]
+    if name is None and len(own) == 1:  # the one task the file itself declares, not its `use`s'
+        return own[0]
+    if not tasks:
+        raise TaskChoiceError(f"no robot task '{name}' in '{path}'" if name
+                              else f"'{path}' declares no robot task")
+    if len(tasks) > 1:
+        names = ", ".join(t.name for t in tasks)
+        raise TaskChoiceError(f"'{path}' declares {len(tasks)} robot tasks ({names}); "
+                              "choose one with --task")
+    return tasks[0]
+
+
+def _same_file(a: str, b: str) -> bool:
+    if b == "-":  # the standard input (orc/syntax/loader.py)
+        return a == "<stdin>"
+    try:
+        return Path(a).resolve() == Path(b).resolve()
+    except OSError:
+        return a == b

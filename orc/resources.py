@@ -21,5 +21,5 @@ else:  # a checkout: the folders at the top of the repository
     TEMPLATES = _PACKAGE.parent / "templates"
     ROBOTS = _PACKAGE.parent / "specs" / "robots"
 
-# `use "orc:NAME/FILE"` reads FILE from library NAME (orc/loader.py)
+# `use "orc:NAME/FILE"` reads FILE from library NAME (orc/syntax/loader.py)
 LIBRARIES: dict[str, Path] = {"robots": ROBOTS}

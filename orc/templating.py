@@ -31,10 +31,10 @@ def _bytecode_cache() -> jinja2.BytecodeCache | None:
     """Compiled templates kept in the build cache (`<cache>/jinja/`): compiling orc's templates
     costs about 0.1 s per run; jinja2 checks each against its source's checksum before use.
     None (compile every time) when `ORC_FRONT_CACHE=0` or the folder cannot be made, or a
-    `jinja` folder there is not orc's (orc/sim/cache.py front_folder: a user's is left alone)."""
+    `jinja` folder there is not orc's (orc/cache_root.py front_folder: a user's is left alone)."""
     if os.environ.get("ORC_FRONT_CACHE", "1") == "0":
         return None
-    from .sim.cache import front_folder
+    from .cache_root import front_folder
 
     folder = front_folder("jinja")
     return None if folder is None else jinja2.FileSystemBytecodeCache(str(folder))

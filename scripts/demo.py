@@ -11,12 +11,12 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from orc.compiler import compile_file  # noqa: E402
 from orc.files import write_tree  # noqa: E402
+from orc.pipeline import compile_file  # noqa: E402
 from orc.plot.runs import load_run  # noqa: E402
 from orc.plot.write import write_figures  # noqa: E402
 from orc.sim.build import build  # noqa: E402
-from orc.sim.run import read_description, simulate, summary_table  # noqa: E402
+from orc.sim.simulate import read_description, simulate, summary_table  # noqa: E402
 
 SPEC = "specs/shoulder_2.rt"
 OUT = Path("runs/demo")

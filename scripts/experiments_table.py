@@ -13,9 +13,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from orc.compiler import compile_file  # noqa: E402
+from orc.pipeline import compile_file  # noqa: E402
 from orc.sim.build import build  # noqa: E402
-from orc.sim.run import simulate  # noqa: E402
+from orc.sim.simulate import simulate  # noqa: E402
 
 sys.path.insert(0, str(ROOT / "tests"))
 from sim_runs import EXPERIMENTS  # noqa: E402  (the one list of the seven experiments)

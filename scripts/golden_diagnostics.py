@@ -39,7 +39,7 @@ def command_of(case: Path) -> list[str]:
 def run_case(case: Path) -> tuple[str, int]:
     """(stderr, exit code) of orc on `case`, run in-process from the repository root."""
     sys.path.insert(0, str(ROOT))
-    from orc.cli import main
+    from orc.cli.arguments import main
 
     err = io.StringIO()
     here = os.getcwd()

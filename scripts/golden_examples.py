@@ -8,7 +8,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from orc.cli import main  # noqa: E402
+from orc.cli.arguments import main  # noqa: E402
 
 if __name__ == "__main__":
     sys.exit(main(["test", "--update", str(ROOT / "examples" / "golden_suite")]))

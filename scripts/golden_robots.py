@@ -13,8 +13,8 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from orc.files import write_if_changed
-from orc.model.codegen import generate_header, header_name
-from orc.model.loading import load_robots
+from orc.model.header import generate_header, header_name
+from tests.support.robot_loading import load_robots
 
 SPECS = "specs/robots"
 OUT = Path("generated/robots")

@@ -1,6 +1,6 @@
 """The reference tables of docs/language.md, generated from the code that enforces them.
 
-Tables: units (orc.units), joint properties (orc.check_robot), port types (orc.ir), and every
+Tables: units (orc.units), joint properties (orc.check.robot), port types (orc.ir), and every
 library class with its ports and parameters, each with what it is (their `doc`, orc/classes). They sit in docs/language.md between
 the BEGIN/END markers below; tests/test_frontend_docs.py fails when they are out of date.
 
@@ -17,7 +17,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from orc import ir
-from orc.check_robot import _PRISMATIC_UNITS, JOINT_PROPS, ROBOT_PROPS
+from orc.check.robot import _PRISMATIC_UNITS, JOINT_PROPS, ROBOT_PROPS
 from orc.classes import CLASSES, ParamSpec
 from orc.classes import ClassUnit as ClassSpec
 from orc.units import UNITS, format_dim

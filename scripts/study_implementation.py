@@ -8,7 +8,7 @@ other modules 100 us, one processor), against the logical-time run; then CO's du
 timing_implementation.rt (written by `--write-specs` from VARIANTS); an overloaded variant
 handles the deadline misses in a `behavior` block (`every M_deadline_miss do emit overrun end`)
 so that the run goes on, and `orc check` reports the overload as warnings. The analysis
-columns come from orc/check_schedule.py (`analyse`), the rest from each run's summary.json and
+columns come from orc/check/schedule.py (`analyse`), the rest from each run's summary.json and
 trace_timeline.csv.
 
     .venv/bin/python scripts/study_implementation.py [--write-specs] [--write-docs] [--no-plots]
@@ -71,8 +71,8 @@ def label(key: str) -> str:
 
 def analysis(key: str) -> tuple[str, str, str]:
     """(utilisation of cpu0, R_CO, worst chain latency) from orc's analysis of the variant."""
-    from orc.check_schedule import analyse
-    from orc.compiler import compile_file
+    from orc.check.schedule import analyse
+    from orc.pipeline import compile_file
 
     path, task = (("specs/shoulder_2.rt", None) if key in ("logical", "paper") else (str(SPEC), key))
     c = compile_file(str(ROOT / path), task=task, root=str(ROOT))
@@ -160,7 +160,7 @@ def plot(runs: dict[str, Run]) -> None:
     fig.tight_layout()
     fig.savefig(FIG_DIR / "timing_shoulder2.png", dpi=80)
     plt.close(fig)
-    from orc.timing.gantt import draw_timeline
+    from orc.plot.gantt import draw_timeline
 
     for key in ("paper", "S2_CO90", "S2_CO110", "S2_TG_CPU1"):
         tmp = runs[key].out / "gantt"

@@ -3,7 +3,7 @@
 
 `CO.model = perturbed` with `CO.perturbation = p` gives CO_SE3 a wrong dynamic model (the
 plant keeps the true one). Its definition is the code generator's, printed with the table
-(`definition()`): orc/classes/co_se3/perturb.py (per-link factors c_i) when it exists, else M and N
+(`definition()`): orc/classes/co_se3/disturbance.py (per-link factors c_i) when it exists, else M and N
 scaled by 1 + p (the first version, orc/codegen/modules.py `_co`). Runs the treated shoulder 2
 and wrist 2 (the specs as written) and shoulder 1 (a regular crossing, as a control) at every
 p of PERTURBATIONS, prints the table and writes docs/studies/robustness.png.
@@ -30,13 +30,13 @@ EXPS = ("shoulder_2", "wrist_2", "shoulder_1")
 def definition() -> str:
     sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
     try:
-        from orc.classes.co_se3.perturb import factors
+        from orc.classes.co_se3.disturbance import factors
     except ImportError:
         return "M(q) and N(q, qdot) of the control law scaled by 1 + p (every link alike)"
     per = "; ".join(f"p = {p:g}: c = ({', '.join(f'{c:g}' for c in factors(6, p))})"
                     for p in PERTURBATIONS if p > 0)
     return ("every dynamic parameter of link i (mass, inertia, rotor inertia, friction) of the "
-            f"control law's model scaled by c_i (orc/classes/co_se3/perturb.py): {per}")
+            f"control law's model scaled by c_i (orc/classes/co_se3/disturbance.py): {per}")
 
 
 def run_all() -> tuple[dict[str, Run], dict[tuple[str, float], Run]]:

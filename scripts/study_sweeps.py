@@ -40,7 +40,7 @@ def _sweep(exp: str, grid: list[str], label: str) -> dict[str, Any]:
 
 
 def _paper(exp: str) -> list[str]:
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
 
     task = compile_file(str(ROOT / "specs" / f"{exp}.rt")).task
     vals = {k: task.module(k.split(".")[0]).param(k.split(".")[1]).value  # type: ignore[union-attr]

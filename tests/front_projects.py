@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from orc.front import store
+from orc import memo_store as store
 
 ROOT = Path(__file__).resolve().parents[1]
 COPIED = ("specs/shoulder_2.rt", "specs/common/se3_tracking.rt", "specs/robots/aid_v5.robot")

@@ -48,7 +48,7 @@ from typing import Any, TypeVar
 import numpy as np
 
 from orc import ir
-from orc.check_params import port_shape
+from orc.check.params import port_shape
 from orc.classes import CLASSES, ClassUnit, ParamSpec
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -22,9 +22,9 @@ ROOT = Path(__file__).resolve().parents[1]
 def run(spec: str, sets: tuple[str, ...] = (), task: str | None = None, root: str = "") -> Path:
     """Generates, builds and runs `spec` (relative to `root`, default the repository); returns
     the run directory (trace.csv, summary.json, trace.json, aux.csv)."""
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     from orc.sim.build import build
-    from orc.sim.run import simulate
+    from orc.sim.simulate import simulate
 
     base = Path(root) if root else ROOT
     cwd = os.getcwd()

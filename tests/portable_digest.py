@@ -38,8 +38,8 @@ def own_units(program, path: str) -> list[str]:
 
 
 def digest_spec(path: str, forbid: list[str]) -> tuple[dict[str, str], list[str]]:
-    from orc.compiler import checked_file, compile_checked
     from orc.diagnostics import CompileError
+    from orc.pipeline import checked_file, compile_checked
 
     out: dict[str, str] = {}
     found: list[str] = []

@@ -50,7 +50,7 @@ def spec(exp: str) -> str:
 
 @functools.cache
 def files(exp: str, suffix: str = "") -> dict[str, str]:
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
 
     cwd = os.getcwd()
     os.chdir(ROOT)  # spec paths (banners) relative to the repository
@@ -64,7 +64,7 @@ def files(exp: str, suffix: str = "") -> dict[str, str]:
 def run(exp: str, suffix: str = "", out_root: str = "") -> Path:
     """Builds (cached) and runs; returns the run directory (trace.csv, summary.json, aux.csv)."""
     from orc.sim.build import build
-    from orc.sim.run import simulate
+    from orc.sim.simulate import simulate
 
     out = Path(out_root or scratch("test-runs")) / f"{exp}{suffix}"
     binary, _ = build(files(exp, suffix))
@@ -80,9 +80,9 @@ def summary(exp: str, suffix: str = "") -> dict:
 def run_variant(exp: str, sets: tuple[str, ...]) -> Path:
     """Builds (cached) and runs `exp` with extra `--set` overrides; returns the run directory
     (trace.csv, summary.json, aux.csv), each variant computed once per process."""
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     from orc.sim.build import build
-    from orc.sim.run import simulate
+    from orc.sim.simulate import simulate
 
     cwd = os.getcwd()
     os.chdir(ROOT)

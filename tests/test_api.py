@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 
 import orc
-from orc.cli import build_parser
-from orc.commands import HANDLERS
+from orc.cli.arguments import build_parser
+from orc.cli.handlers import HANDLERS
 from orc.esterel import printer
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -81,3 +81,11 @@ def test_every_command_has_a_handler() -> None:
     parser = build_parser()
     sub = next(a for a in parser._actions if a.dest == "command")
     assert set(sub.choices) == set(HANDLERS)  # type: ignore[arg-type]
+
+
+def test_the_version_is_written_once_more_in_pyproject():
+    import tomllib
+    from pathlib import Path
+
+    project = tomllib.loads((Path(__file__).resolve().parent.parent / "pyproject.toml").read_text())
+    assert project["project"]["version"] == orc.__version__

@@ -2,7 +2,7 @@
 of a build made a second orc of the same code wait silently, forever. Now the wait says who holds
 the lock (pid, command, stopped, since when) after orc.sim.lock.NOTICE_S and gives up after
 ORC_LOCK_TIMEOUT seconds with one `orc: error:` line, exit 1. orc has one lock (grep flock,
-lockf, O_EXCL in orc/: the cache entry's, orc/sim/cache.py entry_lock, taken by every build and
+lockf, O_EXCL in orc/: the cache entry's, orc/sim/build_cache.py entry_lock, taken by every build and
 by the precompiled parts, orc/sim/precompiled.py); O_EXCL elsewhere creates files, it locks
 nothing."""
 from __future__ import annotations
@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 
 from orc.sim import lock
-from orc.sim.cache import LOCK_MARK
+from orc.sim.build_cache import LOCK_MARK
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = "tests/specs/faults.rt"
@@ -43,7 +43,7 @@ def stop(*args, **kwargs):
     raise SystemExit(1)
 build._reuse_or_make = stop
 sys.argv = ["orc", "run", sys.argv[1], "--quiet", "-o", sys.argv[2]]
-from orc.cli import main
+from orc.cli.arguments import main
 sys.exit(main())
 """
 

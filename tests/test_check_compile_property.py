@@ -183,7 +183,7 @@ FIXED_BUGS: dict[str, Bug] = {
         {"u.hpp": "int compute(orc::Micros) noexcept {\n  out_g.setZero();\n  return orc::kOk;\n}\n"}),
     "robot-constant-model": Bug(
         "a robot whose Jacobian or mass matrix does not depend on q (one joint; two parallel "
-        "joints with centres of mass on the axes) gets a model header (orc/model/codegen.py) "
+        "joints with centres of mass on the axes) gets a model header (orc/model/header.py) "
         "whose functions leave `q` or `d` unused: -Werror=unused-parameter (jacobian, "
         "jacobian_frame, mass_matrix)",
         'use "robots/one.robot";\n\nrobot_task Main on ONE {\n'
@@ -195,7 +195,7 @@ FIXED_BUGS: dict[str, Bug] = {
     "robot-singular-mass": Bug(
         "a robot whose mass matrix is singular (a revolute joint moving a point mass on its axis, "
         "no rotor inertia) checks; codegen of its model header raises ZeroDivisionError "
-        "(orc/model/codegen.py _cholesky_solve, via orc/model/scalar.py recip): a traceback",
+        "(orc/model/header.py _cholesky_solve, via orc/model/scalar.py recip): a traceback",
         'use "robots/one.robot";\n\nrobot_task Main on ONE {\n'
         "  plant PR : AID_PR { in Gamma: jointvec; out q: jointvec; out qd: jointvec; q0 = [0]; }\n"
         '  module U : user "u.hpp" { out g: jointvec; }\n  U.g -> PR.Gamma : async/async;\n}\n',
@@ -319,7 +319,7 @@ def test_every_class_is_generated() -> None:
 
 # ---------------------------------------------------------------- checked -> compiled -> ran
 def _toolchain(cxxflags: str | None = None) -> Any:
-    from orc.sim.build import toolchain
+    from orc.sim.toolchain import toolchain
 
     flags = cxxflags or CXXFLAGS
     flags = flags if WERROR in flags else f"{flags} {WERROR}"
@@ -328,7 +328,7 @@ def _toolchain(cxxflags: str | None = None) -> Any:
 
 def _build_and_run(gen: g.Generated, files: dict[str, str], out: Path) -> dict[str, Any]:
     from orc.sim.build import BuildError, build
-    from orc.sim.run import RunError, simulate
+    from orc.sim.simulate import RunError, simulate
 
     t0 = time.monotonic()
     try:
@@ -411,7 +411,7 @@ def test_fixed_bug_stays_fixed(key: str, tmp_path: Path) -> None:
         return
     from orc.codegen.render import generate
     from orc.sim.build import build
-    from orc.sim.run import simulate
+    from orc.sim.simulate import simulate
 
     with g.inside(tmp_path / "w"):
         files = generate(task)

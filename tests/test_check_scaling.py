@@ -1,6 +1,6 @@
 """`orc check` is bounded and linear in the size of a task (issue 30, finding 17).
 
-The bounds of orc/check_size.py each give one diagnostic, at the first item past them, and
+The bounds of orc/check/size.py each give one diagnostic, at the first item past them, and
 stop the work there. Linearity is checked by counting, never by timing: the lines of orc's
 own code executed (a trace function counting `line` events in orc/) for tasks of 0, N and 2N
 items; the second N items cost as many lines as the first for linear work, up to three times
@@ -22,7 +22,7 @@ from typing import Any
 
 import pytest
 
-from orc import check_size
+from orc.check import size as check_size
 from orc.diagnostics import DiagnosticSink, render_all
 from orc.pipeline import check_file, check_loaded, load
 from orc.project.config import ProjectError, load_project

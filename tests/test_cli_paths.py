@@ -171,7 +171,7 @@ def _first_error(argv: list[str], cache: str | None, where: Path, monkeypatch: p
     import contextlib
     import io
 
-    from orc.cli import main
+    from orc.cli.arguments import main
 
     err = io.StringIO()
     monkeypatch.chdir(where)

@@ -1,4 +1,4 @@
-"""The data-flow order of the modules (orc/codegen/context.py `_order`): the same order as the
+"""The data-flow order of the modules (orc/check/order.py `execution_order`): the same order as the
 definition (docs/simulation.md, "Scheduler": topological over the connections, ties by
 priority then declaration order, a cycle broken at the first module left in declaration
 order), and in about linear time (2000 modules took 47 s when it grew like n^3)."""
@@ -8,7 +8,7 @@ import random
 import time
 from types import SimpleNamespace
 
-from orc.codegen.context import _order
+from orc.check.order import execution_order
 
 
 def _task(n: int, edges: list[tuple[int, int]], prio: list[int]) -> SimpleNamespace:
@@ -40,12 +40,12 @@ def test_order_matches_its_definition_on_random_graphs() -> None:
         n = rng.randint(1, 9)
         edges = [(rng.randrange(n), rng.randrange(n)) for _ in range(rng.randint(0, 2 * n))]
         task = _task(n, edges, [rng.randint(0, 3) for _ in range(n)])
-        assert [m.name for m in _order(task, "PR")] == _reference(task)
+        assert [m.name for m in execution_order(task, "PR")] == _reference(task)
 
 
 def test_two_thousand_modules_order_in_well_under_a_second() -> None:
     n = 2000
     task = _task(n, [(i + 1, i) for i in range(n - 1)] + [(0, n - 1)], [0] * n)  # one long cycle
     start = time.monotonic()
-    assert len(_order(task, "PR")) == n
+    assert len(execution_order(task, "PR")) == n
     assert time.monotonic() - start < 1.0

@@ -13,8 +13,8 @@ from pathlib import Path
 import pytest
 
 from orc.diagnostics import CompileError
-from orc.parser import parse
 from orc.source import SourceFile
+from orc.syntax.parser import parse
 
 ROOT = Path(__file__).resolve().parent.parent
 DOC = ROOT / "docs" / "language.md"
@@ -85,7 +85,7 @@ def test_the_user_module_examples_compile_and_run(tmp_path: Path) -> None:
     """Issue 9, item 4: the worked controller and observer build as written (-Werror) and run."""
     from orc import compile_file
     from orc.sim.build import build
-    from orc.sim.run import simulate
+    from orc.sim.simulate import simulate
 
     files = _user_module_files()
     assert set(files) == {"arm.rt", "pd.hpp", "far.hpp"}

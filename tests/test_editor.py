@@ -1,5 +1,5 @@
 """The VS Code folder (editors/vscode): the TextMate grammar colours every keyword of the
-language's lark grammar (read from orc.parser, not listed here) and its regexes compile, with
+language's lark grammar (read from orc.syntax.parser, not listed here) and its regexes compile, with
 Oniguruma itself (onigurumacffi, the engine of TextMate grammars) and with Python's re; and
 package.json points at files that exist. `orc lsp`'s pygls stays out of the other commands."""
 from __future__ import annotations
@@ -15,7 +15,7 @@ from typing import Any
 
 import pytest
 
-from orc.parser import _lark
+from orc.syntax.parser import lexer
 
 ROOT = Path(__file__).resolve().parent.parent
 VSCODE = ROOT / "editors" / "vscode"
@@ -33,7 +33,7 @@ ENGINES = {"oniguruma": _oniguruma, "python-re": lambda: re.compile}
 
 def _keywords() -> set[str]:
     """Every literal word of the Robot-task grammar (its Esterel blocks included)."""
-    return {t.pattern.value for t in _lark().terminals
+    return {t.pattern.value for t in lexer().terminals
             if t.pattern.type == "str" and re.fullmatch(r"[A-Za-z_]\w*", t.pattern.value)}
 
 
@@ -125,7 +125,7 @@ def test_extension_js_parses() -> None:
 
 
 def test_other_commands_do_not_import_pygls() -> None:
-    code = "import sys, orc.commands; print('pygls' in sys.modules, 'lsprotocol' in sys.modules)"
+    code = "import sys, orc.cli.handlers; print('pygls' in sys.modules, 'lsprotocol' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60,
                          cwd=ROOT, check=True)
     assert out.stdout.split() == ["False", "False"]

@@ -10,12 +10,12 @@ from __future__ import annotations
 import re
 
 from orc import ir
-from orc.esterel import ast
 from orc.esterel.atr import generate_atr
 from orc.esterel.automaton import build
 from orc.esterel.printer import print_module
-from orc.esterel.syntax import parse_module_file, parse_statement
 from orc.source import SourceFile, Span
+from orc.syntax import esterel_ast as ast
+from orc.syntax.esterel_parser import parse_module_file, parse_statement
 
 S = Span("spec.rt", 1, 1, 1, 2)
 

@@ -5,7 +5,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from orc.cli import main
+from orc.cli.arguments import main
 
 HERE = Path(__file__).parent / "esterel"
 ABRO = str(HERE / "abro.strl")

@@ -26,9 +26,9 @@ from orc.esterel.atr import generate_atr
 from orc.esterel.automaton import Automaton, build
 from orc.esterel.counters import for_verification
 from orc.esterel.cpp import emit_automaton
-from orc.esterel.syntax import parse_module_file, parse_statement
 from orc.esterel.verify import verify_task
 from orc.source import SourceFile
+from orc.syntax.esterel_parser import parse_module_file, parse_statement
 
 GXX = shutil.which("g++")
 EXPRS = ("A", "B", "C", "[A and not B]", "L")
@@ -344,8 +344,7 @@ def test_an_over_approximated_counterexample_is_shown_when_it_is_real(monkeypatc
 def counted_procedure():
     from sim_runs import ROOT
 
-    from orc.pipeline import check_file
-    from orc.procedure.stages import chosen_procedures
+    from orc.pipeline import check_file, chosen_procedures
 
     path = str(ROOT / "tests/specs/procedures/counted.rt")
     program, _, diags = check_file(path)
@@ -355,8 +354,8 @@ def counted_procedure():
 
 
 def test_a_procedure_composes_its_tasks_counters() -> None:
-    from orc.procedure.compose import compose
-    from orc.procedure.verify import verify_procedure
+    from orc.esterel.compose import compose
+    from orc.esterel.procedure_verify import verify_procedure
 
     proc = counted_procedure()
     a = build(compose(proc))
@@ -371,7 +370,7 @@ def test_a_procedure_composes_its_tasks_counters() -> None:
 
 
 def test_a_procedure_over_approximated_says_so(monkeypatch: pytest.MonkeyPatch) -> None:
-    from orc.procedure.verify import verify_procedure
+    from orc.esterel.procedure_verify import verify_procedure
 
     monkeypatch.setenv("ORC_MAX_STATES", "5")  # the 4 control states fit, the 6 configurations do not
     report = verify_procedure(counted_procedure())

@@ -7,10 +7,10 @@ from pathlib import Path
 import pytest
 
 from orc.diagnostics import CompileError, render_all
-from orc.esterel import ast
 from orc.esterel.printer import print_module
-from orc.esterel.syntax import parse_module_file, parse_statement
 from orc.source import SourceFile
+from orc.syntax import esterel_ast as ast
+from orc.syntax.esterel_parser import parse_module_file, parse_statement
 
 HERE = Path(__file__).parent / "esterel"
 
@@ -93,8 +93,8 @@ def test_syntax_error_is_a_diagnostic_with_position():
 
 def test_full_grammar_accepts_the_esterel_entry_rules():
     # the lead's parser concatenates common + orc + esterel: the rules must not clash
-    parser = pytest.importorskip("orc.parser")
-    from orc.esterel.syntax import _Converter
+    parser = pytest.importorskip("orc.syntax.parser")
+    from orc.syntax.esterel_parser import _Converter
 
     src = SourceFile("abro.strl", (HERE / "abro.strl").read_text())
     tree = parser.parse(src, start="es_module_file")

@@ -17,8 +17,8 @@ import pytest
 
 from orc.diagnostics import CompileError, render_all
 from orc.esterel.automaton import build
-from orc.esterel.syntax import parse_module_file
 from orc.source import SourceFile
+from orc.syntax.esterel_parser import parse_module_file
 
 
 def automaton(text: str, path: str = "t.strl"):

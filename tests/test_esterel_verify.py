@@ -11,9 +11,9 @@ from test_esterel_atr import make_task
 
 from orc import ir
 from orc.diagnostics import CompileError
-from orc.esterel.syntax import parse_module_file, parse_statement
 from orc.esterel.verify import verify_task
 from orc.source import SourceFile
+from orc.syntax.esterel_parser import parse_module_file, parse_statement
 
 
 def checks(task, props=()) -> dict:
@@ -89,10 +89,10 @@ def test_observer_reading_unknown_signal_is_a_diagnostic():
 
 def test_cmd_verify_prints_report_and_exit_code(monkeypatch, capsys):
     good, bad = make_task(name="Good"), make_task(name="Bad", extra=("forgotten",))
-    # the front end is imported statically by orc.esterel.cli: replace its loader there
-    monkeypatch.setattr("orc.esterel.cli.load_program",
+    # the front end is imported statically by orc.cli.esterel: replace its loader there
+    monkeypatch.setattr("orc.cli.esterel.load_program",
                         lambda path, overrides=(), root=None, robots=(): (ir.Program((), (good, bad)), {}))
-    from orc.cli import main
+    from orc.cli.arguments import main
 
     assert main(["verify", "spec.rt", "--task", "Good"]) == 0
     assert capsys.readouterr().out.startswith("verify Good: 6 states")

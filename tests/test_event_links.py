@@ -18,8 +18,8 @@ from pathlib import Path
 import pytest
 from sim_runs import ROOT
 
-from orc.check_schedule import data_flow_order
-from orc.compiler import compile_file
+from orc.check.schedule import data_flow_order
+from orc.pipeline import compile_file
 
 SPEC = ROOT / "tests" / "specs" / "event_link.rt"
 WRITER, READER = "TICK", "COUNT"

@@ -23,10 +23,11 @@ from sim_runs import ROOT
 
 from orc import compile_file
 from orc.diagnostics import DiagnosticSink
-from orc.sim.build import build, toolchain
+from orc.sim.build import build
 from orc.sim.inject import parse_injection, parse_injections
 from orc.sim.outcome import EXIT_FAULT, EXIT_TIME_LIMIT, exit_code
-from orc.sim.run import simulate
+from orc.sim.simulate import simulate
+from orc.sim.toolchain import toolchain
 
 FAULTS = "tests/specs/faults.rt"
 PIVOT = "tests/specs/faults_t1.rt"

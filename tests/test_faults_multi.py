@@ -24,7 +24,7 @@ from orc.diagnostics import DiagnosticSink
 from orc.sim.build import build
 from orc.sim.inject import MAX_INJECTIONS, parse_injections
 from orc.sim.outcome import EXIT_FAULT
-from orc.sim.run import simulate
+from orc.sim.simulate import simulate
 
 FAULTS = "tests/specs/faults.rt"
 

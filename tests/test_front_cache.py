@@ -1,4 +1,4 @@
-"""The front end's result cache (orc/front/): a hit prints and writes exactly what a miss does,
+"""The front end's result cache (orc/result_cache/): a hit prints and writes exactly what a miss does,
 every input invalidates an entry, a damaged entry is rebuilt, and ORC_FRONT_CACHE=0 is off.
 
 Hits and misses are told apart by counting calls of the full path (the compiler), never by time.
@@ -15,11 +15,13 @@ from typing import Any
 import pytest
 from front_projects import shoulder_project
 
-from orc import cli, resources
-from orc.front import check as front_check
-from orc.front import key as front_key
-from orc.front import plan as front_plan
-from orc.front import record, store
+from orc import memo_store as store
+from orc import resources
+from orc.cli import arguments as cli
+from orc.cli import check as front_check
+from orc.result_cache import key as front_key
+from orc.result_cache import record
+from orc.result_cache import run_plan as front_plan
 
 ROOT = Path(__file__).resolve().parent.parent
 SPEC = "specs/shoulder_2.rt"
@@ -281,7 +283,7 @@ def test_a_lost_code_store_sends_the_run_down_the_full_path(project: Path, monke
 
 def test_the_build_names_the_parameter_file_as_the_generator_does() -> None:
     """orc/sim/build.py spells the name out (importing the generator would load the IR)."""
-    from orc.codegen.runtime_params import PARAMS_FILE
+    from orc.classes.runtime_params import PARAMS_FILE
     from orc.sim import build
 
     assert build.PARAMS_FILE == PARAMS_FILE
@@ -300,8 +302,8 @@ def test_a_cached_run_imports_no_compiler(project: Path) -> None:
     assert first.returncode == 0, first.stderr
     second = subprocess.run(argv, cwd=project, env=env, capture_output=True, text=True, timeout=600)
     loaded = set(second.stdout.split())
-    assert "orc.front.plan" in loaded and "orc.sim.build" in loaded
-    for heavy in ("numpy", "lark", "jinja2", "orc.checker", "orc.parser", "orc.codegen.context", "orc.ir"):
+    assert "orc.result_cache.run_plan" in loaded and "orc.sim.build" in loaded
+    for heavy in ("numpy", "lark", "jinja2", "orc.check.program", "orc.syntax.parser", "orc.codegen.context", "orc.ir"):
         assert heavy not in loaded, heavy
     assert "lark" in set(first.stdout.split())  # the miss did compile
 

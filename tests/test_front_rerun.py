@@ -1,7 +1,7 @@
 """A rerun with a changed run-time value (issue 16 item 2): the spec is checked again by the whole
-checker, its numeric kernels and syntax trees read from the memo (orc/front/memo.py,
-orc/front/syntax.py), and the generated code of a task of the same structure reused
-(orc/front/structure.py). Every shortcut is compared with the full path it replaces.
+checker, its numeric kernels and syntax trees read from the memo (orc/memo.py,
+orc/syntax/tree_memo.py), and the generated code of a task of the same structure reused
+(orc/result_cache/structure.py). Every shortcut is compared with the full path it replaces.
 """
 from __future__ import annotations
 
@@ -18,16 +18,18 @@ from typing import Any
 import pytest
 from front_projects import shoulder_project
 
-from orc import cli, compiler
-from orc.compile_cli import compile_args
+from orc import memo
+from orc import memo_store as store
+from orc import pipeline as compiler
+from orc.cli import arguments as cli
+from orc.cli.compile import compile_args
 from orc.diagnostics import DiagnosticSink, render
-from orc.front import memo, store
-from orc.front import plan as front_plan
-from orc.front import syntax as front_syntax
-from orc.front.syntax import syntax_tree
-from orc.loader import load
 from orc.pipeline import check_file
+from orc.result_cache import run_plan as front_plan
 from orc.source import SourceFile
+from orc.syntax import tree_memo as front_syntax
+from orc.syntax.loader import load
+from orc.syntax.tree_memo import syntax_tree
 
 ROOT = Path(__file__).resolve().parent.parent
 SPEC = "specs/shoulder_2.rt"
@@ -90,7 +92,7 @@ def test_new_run_time_values_reuse_the_code_and_equal_the_full_path(project: Pat
     for i in range(6):
         sets = _random_sets(rng)
         before = compiled.calls
-        plan = front_plan.run_plan(_run_args(sets))
+        plan = front_plan.run_plan(_run_args(sets), compile_args)
         assert not isinstance(plan, int)
         assert compiled.calls - before == (i == 0), (i, sets)  # the first value compiled, the others reused
         assert plan.files == _full_files(sets, monkeypatch), sets
@@ -98,11 +100,11 @@ def test_new_run_time_values_reuse_the_code_and_equal_the_full_path(project: Pat
 
 
 def test_no_template_reads_the_time_limit(project: Path) -> None:
-    """The structure's key leaves the context's t_max_us out (orc/front/structure.py): the code
+    """The structure's key leaves the context's t_max_us out (orc/result_cache/structure.py): the code
     generated with another one is the same."""
     import dataclasses
 
-    from orc.front.structure import VALUE_FILES
+    from orc.result_cache.structure import VALUE_FILES
 
     c = compiler.compile_file(SPEC)
     other = dataclasses.replace(c.context, t_max_us=c.context.t_max_us * 3 + 12345)
@@ -116,8 +118,8 @@ STRUCTURAL = "JD.model=full"  # a word choosing the code
 
 def test_a_structural_change_is_compiled_and_says_so(project: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     compiled = Counter(monkeypatch, compiler, "compile_checked")
-    first = front_plan.run_plan(_run_args(["SING.det_s=0.02"]))
-    changed = front_plan.run_plan(_run_args(["SING.det_s=0.021", STRUCTURAL]))
+    first = front_plan.run_plan(_run_args(["SING.det_s=0.02"]), compile_args)
+    changed = front_plan.run_plan(_run_args(["SING.det_s=0.021", STRUCTURAL]), compile_args)
     assert not isinstance(first, int) and not isinstance(changed, int)
     assert compiled.calls == 2
     assert any(changed.files.get(k) != v for k, v in first.files.items() if k not in ("params.txt", "trace.json"))
@@ -158,8 +160,8 @@ def test_a_rerun_imports_no_numpy_nor_the_templates(project: Path) -> None:
                             timeout=600)
     assert second.returncode == 0, second.stderr
     loaded = set(second.stdout.split())
-    assert {"orc.checker", "lark", "orc.codegen.context"} <= loaded  # checked, its context built
-    for heavy in ("numpy", "jinja2", "orc.esterel.automaton", "orc.model.codegen"):
+    assert {"orc.check.program", "lark", "orc.codegen.context"} <= loaded  # checked, its context built
+    for heavy in ("numpy", "jinja2", "orc.esterel.automaton", "orc.model.header"):
         assert heavy not in loaded, heavy
     assert b"SING.det_s 1 0.0232" in (project / "out" / "params.txt").read_bytes()
 
@@ -199,8 +201,8 @@ def test_memoized_equals_the_kernel_and_refuses_inexact_inputs(kept: memo.MemoSt
 
     import numpy as np
 
-    from orc.check_robot import inertia_problem
-    from orc.frame_values import frame_product
+    from orc.check.robot import inertia_problem
+    from orc.check.values import frame_product
 
     b = ((0.0, -1.0, 0.0, 0.1), (1.0, 0.0, 0.0, 0.2), (0.0, 0.0, 1.0, 0.3))
     square = np.vstack([np.array(b), [0.0, 0.0, 0.0, 1.0]])
@@ -219,7 +221,7 @@ def test_memoized_equals_the_kernel_and_refuses_inexact_inputs(kept: memo.MemoSt
 
 
 def test_a_damaged_memo_entry_is_computed_again(kept: memo.MemoStore) -> None:
-    from orc.values import nearest_rotation
+    from orc.check.values import nearest_rotation
 
     rows = [(0.0, -1.0, 0.0), (1.0, 0.0, 0.0), (0.0, 0.0, 1.0)]
     with memo.active(kept):

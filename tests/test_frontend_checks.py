@@ -8,12 +8,12 @@ from pathlib import Path
 
 import pytest
 
-from orc.check_behavior import signals_tested
+from orc.check.signals import signals_tested
 from orc.diagnostics import CompileError, Severity
-from orc.esterel.syntax import parse_statement
-from orc.parser import MAX_DEPTH, parse
 from orc.pipeline import check_file
 from orc.source import SourceFile
+from orc.syntax.esterel_parser import parse_statement
+from orc.syntax.parser import MAX_DEPTH, parse
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from orc import __version__
-from orc.cli import main
+from orc.cli.arguments import main
 
 ROOT = Path(__file__).resolve().parent.parent
 SPECS = sorted(str(p.relative_to(ROOT)) for p in (ROOT / "specs").glob("*.rt"))
@@ -175,7 +175,7 @@ def test_every_option_has_a_help_line_and_every_command_an_example() -> None:
     """Issue 9, item 6: `--help` of every command documents each option and ends with an example."""
     import argparse
 
-    from orc.cli import build_parser
+    from orc.cli.arguments import build_parser
 
     sub = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
     for name, parser in sub.choices.items():

@@ -5,7 +5,7 @@ import importlib.util
 import re
 from pathlib import Path
 
-from orc.check_robot import JOINT_PROPS
+from orc.check.robot import JOINT_PROPS
 from orc.classes import CLASSES
 from orc.units import UNITS
 

@@ -21,7 +21,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from orc.cli import main
+from orc.cli.arguments import main
 
 ROOT = Path(__file__).resolve().parent.parent
 SOURCES = sorted(str(p.relative_to(ROOT)) for p in (ROOT / "specs").rglob("*")

@@ -9,8 +9,8 @@ import pytest
 
 from orc import resources
 from orc.diagnostics import Severity
-from orc.loader import LibraryError, library_file
 from orc.pipeline import check_file
+from orc.syntax.loader import LibraryError, library_file
 
 ROOT = Path(__file__).resolve().parent.parent
 

@@ -6,12 +6,12 @@ import math
 import numpy as np
 import pytest
 
+from orc.check.values import Q, as_frame, as_int, as_scalar, as_vector, fold
 from orc.diagnostics import DiagnosticSink
-from orc.parser import parse
 from orc.source import SourceFile
-from orc.to_ast import value_to_ast
+from orc.syntax.parser import parse
+from orc.syntax.to_ast import value_to_ast
 from orc.units import DIMLESS, format_dim, parse_unit_string
-from orc.values import Q, as_frame, as_int, as_scalar, as_vector, fold
 
 
 def value(text: str, consts: dict[str, Q] | None = None) -> tuple[Q | None, DiagnosticSink]:

@@ -1,4 +1,4 @@
-"""The grammar's LALR tables cached as JSON (orc/grammar_cache.py): a parser loaded from the
+"""The grammar's LALR tables cached as JSON (orc/syntax/grammar_cache.py): a parser loaded from the
 cache parses exactly as one built from the grammar, a damaged or foreign file is rebuilt, and
 the file holds no pickle."""
 from __future__ import annotations
@@ -9,7 +9,8 @@ from pathlib import Path
 import lark
 import pytest
 
-from orc import grammar_cache, parser, resources
+from orc import resources
+from orc.syntax import grammar_cache, parser
 
 ROOT = Path(__file__).resolve().parent.parent
 OPTIONS = dict(parser="lalr", lexer="contextual", propagate_positions=True, maybe_placeholders=False,

@@ -10,8 +10,8 @@ from pathlib import Path
 import pydot
 import pytest
 
-from orc.cli import main
-from orc.compiler import compile_file
+from orc.cli.arguments import main
+from orc.pipeline import compile_file
 from tests import sim_runs
 
 SPEC = "specs/shoulder_2.rt"

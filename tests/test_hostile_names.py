@@ -1,5 +1,5 @@
 """Hostile names (issue 10, item 1): text from a spec reaches a generated file or the terminal
-only through the escaping function of its sink (orc/codegen/names.py, orc/terminal.py), and a
+only through the escaping function of its sink (orc/cpp_names.py, orc/terminal.py), and a
 name from a spec never becomes one of orc's own file names or a C macro.
 
 One spec, a robot and their folders carry newlines, `$(...)`, quotes, backslashes, `*/`, escape
@@ -18,9 +18,9 @@ import pytest
 from doc_blocks import check_block
 from sim_runs import ROOT
 
-from orc.codegen import names
+from orc import cpp_names as names
 from orc.diagnostics import Diagnostic, DiagnosticSink, Severity, render
-from orc.names import check_identifier
+from orc.identifiers import check_identifier
 from orc.source import SourceFile, Span
 from orc.terminal import field
 
@@ -187,7 +187,7 @@ def _html_text(text: str, out: str) -> bool:
 
 
 def _report(text: str) -> str:
-    from orc.plot.report import _environment
+    from orc.cli.report import _environment
     return _environment().from_string("<p>{{ x }}</p>").render(x=text)[3:-4]
 
 
@@ -254,7 +254,7 @@ def test_reliability_doc_sinks_table(errno_run: dict[str, Any], atr_compiled: tu
         assert not check_identifier(name, Span("s.rt", 1, 1, 1, 2), "module", DiagnosticSink())
     with pytest.raises(names.CodegenError) as refusal:
         names.module_var(HOSTILE)
-    rows.append(f"| C++ identifiers, file names | `orc.names.check_identifier` (front end), then `names.ident`, "
+    rows.append(f"| C++ identifiers, file names | `orc.identifiers.check_identifier` (front end), then `names.ident`, "
                 f"`robot_header`, `robot_struct`, `module_file` | {', '.join(f'`{n}`' for n in reserved)} (reserved), "
                 f"the hostile name, `a b`, `1a`, `class`, `orc_x`, `a__b`, `await` | prefixed (`robot_errno.hpp`, "
                 f"`robot_errno`, `mt_TG.hpp`); anything else refused by both | `{_shown(field(str(refusal.value)))}` |")

@@ -75,8 +75,8 @@ def _l1(h: float) -> tuple[float, float]:
 @pytest.fixture(scope="module")
 def drift():
     """D per joint: the largest |d/dt qdd| of the robot under a held torque along the motion."""
-    from orc.model.loading import load_robot
-    from orc.model.reference import pinocchio_model
+    from tests.support.pinocchio_model import pinocchio_model
+    from tests.support.robot_loading import load_robot
 
     runs = runs_cache()  # writes the Coulomb-free copy first (a fresh clone has no build/ yet)
     robot = load_robot(str(COPY / "robots" / "aid_v5.robot"))

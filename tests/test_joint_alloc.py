@@ -12,9 +12,10 @@ ROOT = Path(__file__).resolve().parents[1]
 
 @pytest.mark.parametrize("spec", ["specs/examples/scara_joint_move.rt", "specs/examples/puma560_joint_pd.rt"])
 def test_no_heap_allocation_in_the_loop(spec: str, tmp_path: Path, monkeypatch) -> None:
-    from orc.compiler import compile_file
-    from orc.sim.build import build, toolchain
-    from orc.sim.run import simulate
+    from orc.pipeline import compile_file
+    from orc.sim.build import build
+    from orc.sim.simulate import simulate
+    from orc.sim.toolchain import toolchain
 
     monkeypatch.chdir(ROOT)
     binary, _ = build(compile_file(spec).files, toolchain("-DORC_COUNT_ALLOC"))

@@ -28,7 +28,7 @@ def test_speed_bound_on_the_prismatic_joint():
 
 
 def test_range_margin_on_the_puma():
-    from orc.model.loading import load_robot
+    from tests.support.robot_loading import load_robot
 
     spec = "specs/examples/puma560_joint_pd.rt"
     margin = np.array([2.5, 0.01, 0.01, 0.01, 0.01, 0.01])  # rad: joint 1 within [-0.29, 0.29]

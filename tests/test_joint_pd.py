@@ -24,8 +24,8 @@ H = 1e-3
 
 
 def _model():
-    from orc.model.loading import load_robot
-    from orc.model.reference import pinocchio_model
+    from tests.support.pinocchio_model import pinocchio_model
+    from tests.support.robot_loading import load_robot
 
     model = pinocchio_model(load_robot("specs/robots/puma560.robot"))
     return model, model.createData()

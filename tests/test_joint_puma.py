@@ -34,8 +34,8 @@ K, MU = 15.0, 17.0
 
 @pytest.fixture(scope="module")
 def ref():
-    from orc.model.loading import load_robot
-    from orc.model.reference import pinocchio_model
+    from tests.support.pinocchio_model import pinocchio_model
+    from tests.support.robot_loading import load_robot
 
     out = run(SPEC)
     tr = table(out / "trace.csv")

@@ -92,8 +92,8 @@ def test_joint_error_metrics_match_the_trace(out):
 def _tool_errors(tr) -> tuple[np.ndarray, np.ndarray]:
     """|p(q) - p(qr)| (m) and angle(R(q) R(qr)^T) (rad) of the tool, from Pinocchio's FK."""
     pin = pytest.importorskip("pinocchio")
-    from orc.model.loading import load_robot
-    from orc.model.reference import pinocchio_model
+    from tests.support.pinocchio_model import pinocchio_model
+    from tests.support.robot_loading import load_robot
 
     model = pinocchio_model(load_robot("specs/robots/scara_rrpr.robot"))
     data, tool = model.createData(), model.getFrameId("tool")

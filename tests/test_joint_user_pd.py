@@ -33,8 +33,8 @@ def trace():
 
 
 def _simulate(n: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    from orc.model.loading import load_robot
-    from orc.model.reference import pinocchio_model
+    from tests.support.pinocchio_model import pinocchio_model
+    from tests.support.robot_loading import load_robot
 
     robot = load_robot("specs/robots/puma560.robot")
     assert all(j.viscous == 0 and j.coulomb == 0 for j in robot.joints)

@@ -22,7 +22,7 @@ from orc.diagnostics import DiagnosticSink, Severity
 from orc.pipeline import check_file
 from orc.sim.build import build
 from orc.sim.inject import parse_injections
-from orc.sim.run import simulate
+from orc.sim.simulate import simulate
 
 SPEC = "tests/specs/limits_inherit.rt"
 PULSE = "torque_pulse:3:300Nm@1.0s..1.1s"

@@ -17,7 +17,7 @@ from lsprotocol import types as lsp
 from pytest_lsp import ClientServerConfig, LanguageClient
 
 from orc.classes import CLASSES
-from orc.cli import main
+from orc.cli.arguments import main
 from orc.pipeline import check_file
 
 ROOT = Path(__file__).resolve().parent.parent

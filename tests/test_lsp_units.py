@@ -11,11 +11,11 @@ from typing import Any
 import pytest
 
 from orc.classes import CLASSES
-from orc.loader import MAX_FILE_BYTES
 from orc.lsp.analysis import analyse
 from orc.lsp.checks import debounce_seconds
 from orc.lsp.complete import complete, enclosing_class
 from orc.lsp.framing import NOT_JSON, Framer
+from orc.syntax.loader import MAX_FILE_BYTES
 
 ROOT = Path(__file__).resolve().parent.parent
 SPEC = ROOT / "specs" / "shoulder_2.rt"

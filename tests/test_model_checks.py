@@ -72,7 +72,7 @@ def test_mdot_minus_2c_is_skew_symmetric(name):
     """C from the Christoffel symbols of M (finite differences): C qd is RNEA's Coriolis term and
     dM/dt - 2C is skew; and with Pinocchio's own C, our dM/dt - 2 C_pin is skew too."""
     pin = pytest.importorskip("pinocchio")
-    from orc.model.reference import pinocchio_model
+    from tests.support.pinocchio_model import pinocchio_model
 
     r = robot(name)
     model = pinocchio_model(r)

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from orc.cli import main
+from orc.cli.arguments import main
 
 ROOT = Path(__file__).resolve().parent.parent
 

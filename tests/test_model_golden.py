@@ -12,8 +12,8 @@ from pathlib import Path
 import pytest
 
 from orc.files import write_if_changed
-from orc.model.codegen import generate_header, header_name
-from orc.model.loading import load_robots
+from orc.model.header import generate_header, header_name
+from tests.support.robot_loading import load_robots
 
 ROOT = Path(__file__).resolve().parent.parent
 GOLDEN = ROOT / "generated" / "robots"

@@ -1,6 +1,6 @@
 """The numpy model and the generated C++ against Pinocchio, an independent implementation.
 
-Same parameters (orc.model.reference builds the pin.Model from the IR), 200 random states inside
+Same parameters (tests.support.pinocchio_model builds the pin.Model from the IR), 200 random states inside
 the joint ranges per robot; FK of every frame and the tool, the tool and per-frame Jacobians, M,
 N (Pinocchio's nonLinearEffects + the IR friction law, Pinocchio having no joint friction) and
 forward dynamics (Pinocchio's ABA, armature = rotor inertia) agree to 1e-9 relative.
@@ -20,7 +20,7 @@ except ImportError:  # tests/ imported as a package
 pin = pytest.importorskip("pinocchio")
 
 from orc.model import numeric as nm
-from orc.model.reference import pinocchio_model
+from tests.support.pinocchio_model import pinocchio_model
 
 ROBOTS = ["AID_V5", "AID_V5_TABLE1", "PUMA560", "SCARA_RRPR"]
 COUNT, TOL = 200, 1e-9

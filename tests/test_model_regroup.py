@@ -20,14 +20,15 @@ import numpy as np
 import pytest
 
 from orc import ir
-from orc.model import codegen, regroup
+from orc.model import header as codegen
+from orc.model import regroup
 from orc.model import scalar as s
 from orc.source import Span
 
 pin = pytest.importorskip("pinocchio")
 
 from orc.model.numeric import friction  # noqa: E402
-from orc.model.reference import pinocchio_model  # noqa: E402
+from tests.support.pinocchio_model import pinocchio_model  # noqa: E402
 
 ROBOTS, STATES, TOL = 40, 5, 1e-9
 SPAN = Span("random.robot", 1, 1, 1, 2)

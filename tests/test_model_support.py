@@ -16,8 +16,8 @@ import numpy as np
 
 from orc.files import write_if_changed
 from orc.ir import Robot
-from orc.model import codegen
-from orc.model.loading import load_robot
+from orc.model import header as codegen
+from tests.support.robot_loading import load_robot
 
 ROOT = Path(__file__).resolve().parent.parent
 ROBOT_FILES = {

@@ -12,7 +12,7 @@ import pytest
 from matplotlib.colors import to_rgb
 from PIL import Image
 
-from orc.cli import main
+from orc.cli.arguments import main
 from orc.files import MANIFEST
 from orc.plot.figures import DPI, figure_set
 from orc.plot.runs import default_axes, label_runs, load_run, singular_axes
@@ -25,7 +25,7 @@ pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 @pytest.fixture(scope="module")
 def run_dirs(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
     from orc.sim.build import build
-    from orc.sim.run import simulate
+    from orc.sim.simulate import simulate
 
     out = tmp_path_factory.mktemp("plot_runs")
     dirs = []
@@ -155,14 +155,14 @@ def test_cli_formats_and_errors(run_dirs, tmp_path: Path, capsys) -> None:
 def test_timeline_without_the_timing_module(run_dirs, tmp_path: Path, capsys, monkeypatch) -> None:
     import sys
 
-    monkeypatch.setitem(sys.modules, "orc.timing.gantt", None)  # absent: import fails
+    monkeypatch.setitem(sys.modules, "orc.plot.gantt", None)  # absent: import fails
     assert main(["plot", str(run_dirs[0]), "-o", str(tmp_path / "t"), "--timeline"]) == 1
     assert "has no timeline" in capsys.readouterr().err
     assert not (tmp_path / "t").exists()  # refused before any figure was written
 
 
 def test_timeline_hook_is_called(run_dirs, tmp_path: Path, monkeypatch) -> None:
-    """With the timing module present, its draw_timeline(run_dir, out_dir) adds its files."""
+    """The Gantt module (orc/plot/gantt.py): its draw_timeline(run_dir, out_dir) adds its files."""
     import sys
     import types
 
@@ -173,8 +173,7 @@ def test_timeline_hook_is_called(run_dirs, tmp_path: Path, monkeypatch) -> None:
         (out_dir / "timeline.png").write_bytes(b"x")
         return [out_dir / "timeline.png"]
 
-    monkeypatch.setitem(sys.modules, "orc.timing", types.ModuleType("orc.timing"))
-    monkeypatch.setitem(sys.modules, "orc.timing.gantt", types.SimpleNamespace(draw_timeline=draw_timeline))
+    monkeypatch.setitem(sys.modules, "orc.plot.gantt", types.SimpleNamespace(draw_timeline=draw_timeline))
     assert main(["plot", str(run_dirs[0]), "-o", str(tmp_path), "--timeline", "--axes", "1"]) == 0
     assert calls == [(run_dirs[0], tmp_path)] and (tmp_path / "timeline.png").is_file()
 
@@ -198,9 +197,9 @@ def test_atomic_write_keeps_the_old_file_on_failure(tmp_path: Path) -> None:
 def test_a_joint_space_run_gets_its_own_figures(tmp_path: Path, monkeypatch) -> None:
     """No singularity measure, no band: every joint; the pose figure pairs q_i with TG_JOINT's
     qr_i (declared `reference_of`), with each joint's unit (q3 of the SCARA is prismatic: m)."""
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     from orc.sim.build import build
-    from orc.sim.run import simulate
+    from orc.sim.simulate import simulate
 
     monkeypatch.chdir(sim_runs.ROOT)  # as tests/joint_runs.py compiles it: the same build
     binary, _ = build(compile_file("specs/examples/scara_joint_move.rt").files)

@@ -1,4 +1,4 @@
-"""Numerical-fault guards in a Robot-procedure (orc/codegen/faults.py, orc/procedure/): each
+"""Numerical-fault guards in a Robot-procedure (orc/codegen/fault_guards.py, orc/check/): each
 task's guards raise that task's own fault event (`TASK_orc_nan`), so a fault in a module of a
 task that is not running is not heard, and one in the running task stops the application by
 the task's default T3 (exit 8). specs/procedures/joint_limit.rt: Track drives from 0 s, Back
@@ -18,7 +18,7 @@ PERIOD = 0.01  # s, the release period of the modules of both tasks
 
 
 def test_each_task_s_guards_raise_its_own_fault_event() -> None:
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
 
     ctx = compile_file(str(ROOT / SPEC)).context
     assert {"Track_orc_nan", "Back_orc_nan"} <= set(ctx.event_names)

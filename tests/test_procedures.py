@@ -13,11 +13,10 @@ import pytest
 from sim_runs import ROOT
 
 from orc.esterel.automaton import build
+from orc.esterel.compose import compose
+from orc.esterel.procedure_verify import verify_procedure
 from orc.model.numeric import forward_dynamics, forward_kinematics
-from orc.pipeline import check_file
-from orc.procedure.compose import compose
-from orc.procedure.stages import chosen_procedures
-from orc.procedure.verify import verify_procedure
+from orc.pipeline import check_file, chosen_procedures
 
 SPECS = "tests/specs/procedures"
 
@@ -81,7 +80,7 @@ def test_verify_rejects_unhandled_t2():
 def test_run_restarts_the_task_observers():
     # `run Retry` value-initialises Retry's observer, so an edge it saw while Retry was not
     # running does not hide the robot already being inside its region
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     cpp = compile_file(str(ROOT / RETRY)).files["task.cpp"]
     block = cpp[cpp.index("output_Retry_Run()"):]
     assert "S.m_Retry_LIM = proc_fresh_m_Retry_LIM;" in block[:block.index("}")]

@@ -16,12 +16,13 @@ from pathlib import Path
 import pytest
 from sim_runs import ROOT
 
+from orc.cache_root import CacheError
 from orc.files import TEMP_PREFIX
-from orc.sim import cache
-from orc.sim.build import build, toolchain
-from orc.sim.cache_root import CacheError
+from orc.sim import build_cache as cache
+from orc.sim.build import build
 from orc.sim.commit import trace_matches
-from orc.sim.run import simulate
+from orc.sim.simulate import simulate
+from orc.sim.toolchain import toolchain
 
 PY = sys.executable
 SLEEPER = f"""#!{PY}
@@ -66,8 +67,8 @@ def _script(path: Path, text: str) -> Path:
 
 
 def _orc_simulating(binary: Path, out: Path) -> subprocess.Popen:
-    code = ("import sys; from pathlib import Path; from orc.cli import main; import orc.sim.run as r; "
-            "import orc.commands as c; "
+    code = ("import sys; from pathlib import Path; from orc.cli import main; import orc.sim.simulate as r; "
+            "import orc.cli.handlers as c; "
             f"c.HANDLERS['run'] = lambda a: r.simulate(Path({str(binary)!r}), Path({str(out)!r})) and 0; "
             "sys.exit(main(['run', 'x']))")
     # SIGINT at its default: a test run started in the background (`make test &`) inherits it
@@ -133,7 +134,7 @@ def test_an_interrupted_build_leaves_no_temporary_folder_and_no_make(tmp_path: P
     cache_dir = tmp_path / "cache"
     env = {**os.environ, "PATH": f"{tmp_path / 'bin'}:{os.environ['PATH']}", "ORC_CACHE_DIR": str(cache_dir),
            "PIDFILE": str(tmp_path / "make.pid")}
-    code = ("import signal; from orc import cli; from orc.sim.build import build; "
+    code = ("import signal; from orc.cli import arguments as cli; from orc.sim.build import build; "
             f"signal.signal(signal.SIGTERM, cli._exit_on_signal); build({TINY!r})")
     orc = subprocess.Popen([PY, "-c", code], cwd=ROOT, env=env)
     _wait_for(tmp_path / "make.pid")
@@ -142,7 +143,7 @@ def test_an_interrupted_build_leaves_no_temporary_folder_and_no_make(tmp_path: P
     assert orc.wait(timeout=20) == 128 + signal.SIGTERM
     time.sleep(0.2)
     assert not _alive(make)
-    # nothing but the entry's advisory lock file (orc/sim/cache.py entry_lock) and the mark of a
+    # nothing but the entry's advisory lock file (orc/sim/build_cache.py entry_lock) and the mark of a
     # cache folder orc made: no scratch folder
     assert [p.name for p in cache_dir.iterdir() if not p.name.endswith(".lock")] == [cache.ROOT_MARK]
 

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from orc.cli import main
+from orc.cli.arguments import main
 from orc.project.compare import compare_events, compare_trace, decimate, event_sequence
 from orc.project.config import Tolerance
 

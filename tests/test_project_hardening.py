@@ -15,8 +15,9 @@ from pathlib import Path
 import pytest
 
 from orc import __version__
-from orc.cli import main
-from orc.project import runner, store
+from orc.cli.arguments import main
+from orc.project import golden_store as store
+from orc.project import runner
 from orc.project.compare import compare_code, number_difference, ulp_distance
 from orc.project.config import ProjectError, load_project
 from orc.project.runner import Outcome, check, record
@@ -224,7 +225,7 @@ def test_a_golden_summary_that_is_not_a_summary_is_one_line_naming_it(text: str,
     assert d.file == "goldens/a/summary.json" and why in d.message and "\n" not in d.message
     assert len(d.message) < 300
     # `orc test` on it (its build and run replaced by the outcome): exit 1, the line, no traceback
-    monkeypatch.setattr("orc.project.cli.execute", lambda project, runs, work, jobs, done: done(outcome(project)))
+    monkeypatch.setattr("orc.cli.project.execute", lambda project, runs, work, jobs, done: done(outcome(project)))
     code, out, err = orc(capsys, "test", str(tmp_path / "orc.toml"))
     assert code == 1 and err == "" and f"FAIL a\n    goldens/a/summary.json: {d.message}\n" in out
     assert "Traceback" not in out

@@ -15,8 +15,8 @@ from typing import Any
 
 import pytest
 
-from orc.check_schedule import analyse
-from orc.compiler import compile_file
+from orc.check.schedule import analyse
+from orc.pipeline import compile_file
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = ROOT / "specs" / "shoulder_2.rt"
@@ -135,8 +135,8 @@ def test_the_binary_keeps_its_trace_under_max_trace_bytes(run: tuple[dict[str, A
                                                          out: Path, tmp_path: Path) -> None:
     """The built real-time simulator run by hand with --max-trace-bytes: the rows after the one
     that crossed the cap are not written, and summary.json's trace_rows counts the rows kept."""
+    from orc.cli.run_realtime import realtime_files, realtime_toolchain
     from orc.sim.build import build
-    from orc.sim.realtime import realtime_files, realtime_toolchain
 
     binary, cached = build(realtime_files(compile_file(str(SPEC))), tc=realtime_toolchain(), progress=False)
     assert cached  # the module's run built it

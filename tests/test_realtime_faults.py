@@ -24,8 +24,8 @@ from typing import Any
 
 import pytest
 
-from orc.check_schedule import analyse
-from orc.compiler import compile_file
+from orc.check.schedule import analyse
+from orc.pipeline import compile_file
 from orc.sim.outcome import EXIT_DIVERGED, EXIT_FAIL_ON, EXIT_FAULT, EXIT_OK
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -111,7 +111,7 @@ def test_synchronised_links_wait_for_the_writers_value(tmp_path: Path) -> None:
 def test_the_allocation_counter_counts_every_thread(tmp_path: Path) -> None:
     """The positive control of every "allocations_in_loop == 0": the counter sees each of two
     threads' 10000 allocations (atomics: a plain counter loses increments to the race)."""
-    from orc.sim.build import toolchain
+    from orc.sim.toolchain import toolchain
 
     tc = toolchain()
     out = tmp_path / "count"

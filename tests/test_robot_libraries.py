@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from orc.cli import main
+from orc.cli.arguments import main
 from orc.lsp.analysis import analyse
 from orc.pipeline import check_file
 

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 from sanitizers import TSAN_ARGS, sanitized
 
-from orc.sim.build import toolchain
+from orc.sim.toolchain import toolchain
 
 ROOT = Path(__file__).resolve().parents[1]
 PERIODS_US = (1000, 2000, 5000)

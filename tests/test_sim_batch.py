@@ -3,7 +3,7 @@ run-time value, and batch runs on threads equal to single runs exactly.
 
 The batch/single comparison draws 20 random points over (det_s, lambda_max, T_lambda, q0's
 first joint), each validated by the spec's own checker (orc.sweep.points.Study), then runs
-each point alone (`orc.sim.run.simulate`, one process per run) and all of them in one
+each point alone (`orc.sim.simulate.simulate`, one process per run) and all of them in one
 `--batch` process on 2 threads: every summary (less the wall time) and every kept trace must
 be identical, byte for byte.
 """
@@ -25,7 +25,7 @@ T_MAX = 1.5  # s of simulated time per run: the detection (before 1.1 s here) an
 def built(tmp_path_factory: pytest.TempPathFactory):
     import os
 
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     from orc.sim.build import build
 
     cwd = os.getcwd()
@@ -67,7 +67,7 @@ def _without_wall(s: dict) -> dict:
 
 
 def test_batch_equals_single_runs(built, tmp_path: Path) -> None:
-    from orc.sim.run import simulate
+    from orc.sim.simulate import simulate
     from orc.sweep.local import run_chunk
 
     compiled, binary = built
@@ -89,7 +89,7 @@ def test_batch_equals_single_runs(built, tmp_path: Path) -> None:
 def test_a_set_value_reaches_the_run(built, tmp_path: Path) -> None:
     """The value in the file is the one the binary uses: det_s = 0 never detects, as the
     untreated spec; a det_s above |det J(q0)| detects at t = 0."""
-    from orc.sim.run import simulate
+    from orc.sim.simulate import simulate
 
     compiled, binary = built
     text = compiled.files["params.txt"]
@@ -125,9 +125,9 @@ def test_run_time_values_share_a_build_structural_ones_do_not() -> None:
     a structural --set (a model option that selects code) changes it; `orc run` says which."""
     import os
 
+    from orc.classes.runtime_params import rebuild_reason
     from orc.codegen.render import content_hash
-    from orc.codegen.runtime_params import rebuild_reason
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     from orc.sim.build import build_inputs
 
     os.chdir(ROOT)

@@ -10,11 +10,11 @@ import pytest
 from sim_runs import ROOT, files, run
 
 from orc.model import numeric
-from orc.model.loading import load_robot
 from orc.sim.trace import read_trace
+from tests.support.robot_loading import load_robot
 
 pin = pytest.importorskip("pinocchio")
-from orc.model.reference import pinocchio_model  # noqa: E402
+from tests.support.pinocchio_model import pinocchio_model  # noqa: E402
 
 ROBOT = load_robot(str(ROOT / "specs/robots/aid_v5.robot"))
 MODEL = pinocchio_model(ROBOT)

@@ -12,8 +12,9 @@ import pytest
 from sanitizers import ASAN_UBSAN_CXXFLAGS, ASAN_UBSAN_LDFLAGS, sanitized
 from sim_runs import ROOT, files
 
-from orc.sim.build import build, toolchain
-from orc.sim.run import RunError, simulate
+from orc.sim.build import build
+from orc.sim.simulate import RunError, simulate
+from orc.sim.toolchain import toolchain
 
 PY = sys.executable
 

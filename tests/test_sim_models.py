@@ -11,7 +11,7 @@ logged state (tests/reference: numpy + Pinocchio, its own robot-file parser and 
   symmetrised): W from central differences in q of sin(theta) u (eq. 29), and the distance to
   the exact de/dq (central differences of eq. 27) bounded by the neglected O(|eps|) terms.
 * CO_SE3 model = perturbed: the command equals eq. (4) with M and N from a Pinocchio model
-  whose link i dynamic parameters are scaled by c_i = 1 +/- p (orc/classes/co_se3/perturb.py).
+  whose link i dynamic parameters are scaled by c_i = 1 +/- p (orc/classes/co_se3/disturbance.py).
 The aux trace (--aux) logs e, y, dy, dlambda, dedt, dedq and CO's unsaturated command."""
 from __future__ import annotations
 
@@ -212,7 +212,7 @@ def test_perturbed_model_is_pinocchio_with_the_documented_scaling() -> None:
 
 
 def test_perturbed_model_header_is_generated_and_deterministic() -> None:
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
 
     cwd = os.getcwd()
     os.chdir(ROOT)

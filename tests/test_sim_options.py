@@ -23,7 +23,7 @@ LAM = "TF.lambda_max=0.001,0.01"
 
 @pytest.fixture(scope="module")
 def study() -> Any:
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     from orc.sweep.points import Study
 
     os.chdir(ROOT)
@@ -132,7 +132,7 @@ def test_a_traced_point_the_checker_refuses_is_named(study: Any) -> None:
 def test_an_injection_is_checked_against_the_points_last_instant(study: Any, capsys: pytest.CaptureFixture[str]) -> None:
     """A study's runs end at their own time limits (a longer motion: a later one) or --t-max:
     a fault after the task's own limit but before a point's is accepted; one after --t-max is not."""
-    from orc.sim.bounds import inject_arguments
+    from orc.sim.trace_bounds import inject_arguments
     from orc.sweep.study import Options, prepare
 
     plan = prepare(study, Options(["TG.durations[0]=1.5 s,3 s"]))
@@ -189,7 +189,7 @@ def test_a_study_option_is_refused_before_anything_is_built(tmp_path: Path, args
 @pytest.mark.parametrize("text", ["５", "١٢", "1_0", " 1", "1 ", "", "+", ".", "e3", "0x10", "nan", "inf", "-Infinity",
                                   "1e400", "1" * 5000])
 def test_numbers_are_ascii_digits_only(text: str) -> None:
-    from orc.sim.ascii_numbers import argparse_float, argparse_int, parse_float, parse_int
+    from orc.ascii_numbers import argparse_float, argparse_int, parse_float, parse_int
 
     assert parse_float(text) is None and parse_int(text) is None
     for parse in (argparse_int, argparse_float):
@@ -198,7 +198,7 @@ def test_numbers_are_ascii_digits_only(text: str) -> None:
 
 
 def test_ascii_numbers_read_as_written() -> None:
-    from orc.sim.ascii_numbers import argparse_ranged, parse_float, parse_int
+    from orc.ascii_numbers import argparse_ranged, parse_float, parse_int
 
     assert [parse_int(t) for t in ("0", "-3", "+12", "007")] == [0, -3, 12, 7]
     assert [parse_float(t) for t in ("12", "-0.5", ".5", "5.", "1e-3", "2E+2")] == [12.0, -0.5, 0.5, 5.0, 1e-3, 200.0]
@@ -226,7 +226,7 @@ def test_a_trace_bound_in_other_digits_is_one_error(value: str, monkeypatch: pyt
     """ORC_MAX_TRACE_BYTES=４ read as 4 bytes (every run cut at its first row); a text that is no
     number fell back to the default without a word."""
     from orc.envvars import EnvironmentValueError
-    from orc.sim.bounds import max_trace_bytes
+    from orc.sim.trace_bounds import max_trace_bytes
 
     monkeypatch.setenv("ORC_MAX_TRACE_BYTES", value)
     with pytest.raises(EnvironmentValueError, match=r"ORC_MAX_TRACE_BYTES=.* is not a whole number of bytes \(0 or more"):
@@ -238,9 +238,9 @@ def test_a_trace_bound_in_other_digits_is_one_error(value: str, monkeypatch: pyt
 def test_a_real_time_fault_after_the_duration_is_refused(capsys: pytest.CaptureFixture[str]) -> None:
     """`orc run --realtime --duration 1`: a fault at 1.5 s would never come (was: accepted, ran,
     exit 0); a --duration past the task's own limit changes nothing of the check."""
-    from orc.compiler import compile_file
-    from orc.sim.bounds import sim_arguments
-    from orc.sim.realtime import _stop
+    from orc.cli.run_realtime import _stop
+    from orc.pipeline import compile_file
+    from orc.sim.trace_bounds import sim_arguments
 
     compiled = compile_file(str(ROOT / "tests" / "specs" / "faults.rt"))
     assert _stop(1.0, compiled) == (1_000_000, "--duration") and _stop(60.0, compiled) is None and _stop(None, compiled) is None

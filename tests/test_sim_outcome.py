@@ -24,7 +24,7 @@ from orc.sim.outcome import (
     exit_code,
     parse_fail_on,
 )
-from orc.sim.run import simulate
+from orc.sim.simulate import simulate
 
 OFF = "tests/diagnostics/precondition_start_far.rt"  # Shoulder 2 with q0 0.9 rad off on joint 1
 
@@ -109,8 +109,8 @@ def test_the_end_line_gives_the_event_instant_and_the_end_of_braking() -> None:
 
 
 def test_the_cache_lives_in_the_users_cache_folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    from orc.cli import main
-    from orc.sim.cache import cache_root
+    from orc.cli.arguments import main
+    from orc.sim.build_cache import cache_root
 
     monkeypatch.delenv("ORC_CACHE_DIR", raising=False)
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))

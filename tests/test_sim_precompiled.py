@@ -11,8 +11,10 @@ import pytest
 from sim_runs import ROOT, files
 
 from orc.codegen.render import content_hash
-from orc.sim import cache, precompiled
-from orc.sim.build import build, toolchain
+from orc.sim import build_cache as cache
+from orc.sim import precompiled
+from orc.sim.build import build
+from orc.sim.toolchain import toolchain
 
 MAKEFILE = (ROOT / "generated" / "shoulder_2" / "Makefile").read_text()
 

@@ -100,9 +100,9 @@ def no_coulomb():
     text, n = re.subn(r"coulomb = [0-9.]+ N\*m", "coulomb = 0 N*m", rf.read_text())
     assert n == 6
     rf.write_text(text)
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     from orc.sim.build import build
-    from orc.sim.run import simulate as orc_simulate
+    from orc.sim.simulate import simulate as orc_simulate
 
     cwd = os.getcwd()
     os.chdir(root)

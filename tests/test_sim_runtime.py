@@ -10,7 +10,7 @@ import subprocess
 
 from sim_runs import ROOT, files
 
-from orc.sim.build import toolchain
+from orc.sim.toolchain import toolchain
 
 SOURCE = ROOT / "tests" / "test_sim_runtime_kernels.cpp"
 TG_OF = ("shoulder_1", "shoulder_2", "shoulder_3", "wrist_2")  # quintic, 4-4, 4-3-4, unequal

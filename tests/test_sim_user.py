@@ -19,7 +19,7 @@ LOW = 0.05  # reached during shoulder 2 (max ||e|| about 0.2); the default 1.0 i
 
 
 def _files(sets: tuple[str, ...]) -> dict[str, str]:
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
 
     cwd = os.getcwd()
     os.chdir(ROOT)
@@ -31,7 +31,7 @@ def _files(sets: tuple[str, ...]) -> dict[str, str]:
 
 def _run(tmp: Path, sets: tuple[str, ...] = ()) -> tuple[list[dict[str, str]], dict]:
     from orc.sim.build import build
-    from orc.sim.run import simulate
+    from orc.sim.simulate import simulate
 
     binary, _ = build(_files(sets))
     simulate(binary, tmp, quiet=True)

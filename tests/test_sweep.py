@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 from sim_runs import ROOT, orc_sweep
 
-from orc.sim.cache import FRONT, ROOT_MARK
+from orc.cache_root import FRONT, ROOT_MARK
 
 SPEC = "specs/shoulder_2.rt"
 
@@ -57,9 +57,9 @@ def test_every_error_is_reported_at_once(tmp_path: Path) -> None:
 
 
 def test_a_small_study(tmp_path: Path) -> None:
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     from orc.sim.build import build
-    from orc.sim.run import simulate
+    from orc.sim.simulate import simulate
 
     out = tmp_path / "study"
     r = _orc(["--grid", "SING.det_s=0.015:0.025:2", "--grid", "TF.T_lambda=300ms,600ms", "--t-max", "1.5",

@@ -18,7 +18,7 @@ T_MAX = 0.6  # s per run: short, the chunks are what the test is about
 
 
 def _plan(tmp: Path, cluster: str):
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     from orc.sim.build import build
     from orc.sweep.points import Study
     from orc.sweep.study import Options, prepare

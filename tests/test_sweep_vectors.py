@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 from sim_runs import ROOT, orc_sweep
 
-from orc.sim.cache import FRONT, ROOT_MARK
+from orc.cache_root import FRONT, ROOT_MARK
 
 SPEC = "specs/shoulder_2.rt"
 T_MAX = 1.0  # s per run: the start and the first approach to the singularity
@@ -37,9 +37,9 @@ def _rows(out: Path) -> list[dict[str, str]]:
 
 def _alone(q0: list[float], tmp: Path, sets: tuple[str, ...] = ()) -> dict:
     """The run of one configuration by itself, as `orc run --set PR.q0=[...]` does it."""
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     from orc.sim.build import build
-    from orc.sim.run import simulate
+    from orc.sim.simulate import simulate
 
     os.chdir(ROOT)
     c = compile_file(SPEC, [*sets, "PR.q0=[" + ", ".join(repr(x) for x in q0) + "]"])
@@ -110,7 +110,7 @@ def test_a_whole_vector_axis_equals_the_runs_of_its_values(studies: dict[str, Pa
 
 
 def _prepare(perturb: list[str], n: int, seed: int, sets: list[str] | None = None):
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     from orc.sweep.points import Study
     from orc.sweep.study import Options, prepare
 
@@ -208,7 +208,7 @@ def _located(text: str, args: list[str], where: str) -> None:
 
 @pytest.fixture(scope="module")
 def study():
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     from orc.sweep.points import Study
 
     os.chdir(ROOT)
@@ -265,7 +265,7 @@ def test_q0_outside_the_joint_range_is_a_checker_error() -> None:
 def test_a_point_is_the_parameter_file_of_its_values_set_alone() -> None:
     """Via frames written from `start` = FK(q0) move with q0: a point's parameter block is the
     file the compiler writes for `--set PR.q0=[...]` (TG's trajectory block included)."""
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     from orc.sweep.points import Study
     from orc.sweep.study import Options, prepare
 
@@ -286,7 +286,7 @@ def test_a_point_is_the_parameter_file_of_its_values_set_alone() -> None:
 def test_frames_and_durations_points_are_the_files_of_their_sets() -> None:
     """A number of a via frame (p_y of the last one) and whole duration lists: each point's block
     is the parameter file the compiler writes for `--set TG.via=[...] --set TG.durations=[...]`."""
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     from orc.sweep.leaves import literal
     from orc.sweep.points import Study
     from orc.sweep.study import Options, prepare
@@ -307,7 +307,7 @@ def test_frames_and_durations_points_are_the_files_of_their_sets() -> None:
 def test_a_trajectory_perturbation_moves_the_via_positions_only() -> None:
     """`--perturb TG.via=normal(...)` with a spread per number of the frames (2 mm on p, 0 on R):
     one column per position; the blocks are the compiler's files of the drawn frames."""
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     from orc.sweep.leaves import literal
 
     frame = "[[0, 0, 0, 2 mm], [0, 0, 0, 2 mm], [0, 0, 0, 2 mm]]"

@@ -1,4 +1,4 @@
-"""Response-time analysis and utilisation (orc/timing/analysis.py) against textbook examples
+"""Response-time analysis and utilisation (orc/check/schedulability.py) against textbook examples
 with their published numbers, and the latency of hand-computed chains."""
 from __future__ import annotations
 
@@ -6,14 +6,14 @@ import math
 
 import pytest
 
-from orc.timing.analysis import (
+from orc.check.schedulability import (
     chain_latency,
     chains,
     liu_layland_bound,
     response_times,
     utilisation,
 )
-from orc.timing.taskset import RtTask
+from orc.check.taskset import RtTask
 
 
 def rm(*tasks: tuple[str, int, int], proc: str = "cpu0") -> list[RtTask]:
@@ -85,7 +85,7 @@ def test_chains_are_every_simple_path() -> None:
 
 
 def test_chains_are_bounded_on_a_dense_graph() -> None:
-    from orc.timing.analysis import MAX_CHAINS
+    from orc.check.schedulability import MAX_CHAINS
 
     names = [f"M{i}" for i in range(24)]  # every edge forward: 2^22 paths from M0 to M23
     edges = {a: names[i + 1:] for i, a in enumerate(names)}

@@ -1,4 +1,4 @@
-"""`orc check` on the temporal properties (orc/check_timing.py, orc/check_schedule.py): duration
+"""`orc check` on the temporal properties (orc/check/timing.py, orc/check/schedule.py): duration
 ranges and offsets, unschedulable modules (error, or warning when a deadline miss is handled),
 latency bounds; hand-computed response times and latencies in the messages."""
 from __future__ import annotations

@@ -14,9 +14,9 @@ from pathlib import Path
 
 import pytest
 
-from orc.sim.build import toolchain
-from orc.timing.analysis import response_times
-from orc.timing.taskset import RtTask
+from orc.check.schedulability import response_times
+from orc.check.taskset import RtTask
+from orc.sim.toolchain import toolchain
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -122,7 +122,7 @@ def test_analysis_agrees_with_the_simulation(driver: Path, tmp_path: Path) -> No
 
 
 def test_gantt_segments_and_files(driver: Path, tmp_path: Path) -> None:
-    from orc.timing.gantt import draw_timeline, hyperperiod, misses, read_timeline
+    from orc.plot.gantt import draw_timeline, hyperperiod, misses, read_timeline
 
     tasks = [RtTask("A", 4000, 2000, 2000, "cpu0", 0), RtTask("B", 6000, 3000, 3000, "cpu0", 1),
              RtTask("C", 5000, 2000, 2000, "cpu1", 0, offset=1000)]

@@ -10,10 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from orc.compiler import compile_file
-from orc.pipeline import check_file
+from orc.pipeline import check_file, compile_file
 from orc.sim.build import build
-from orc.sim.run import simulate
+from orc.sim.simulate import simulate
 
 ROOT = Path(__file__).resolve().parents[1]
 ZERO = "tests/specs/timing_zero.rt"
@@ -95,10 +94,10 @@ def test_cli_timeline(zero: Path, tmp_path: Path) -> None:
 def test_synchronised_waits_are_in_the_analysis(tmp_path: Path) -> None:
     """tests/specs/rt_sync.rt: R and S wait (async/sync, sync/sync) for W's 3 ms job of the same
     release. In the timed simulation their worst responses include that wait; the analysis
-    (orc/timing/analysis.py, holistic) bounds every module's, R's and S's above W's, where the
+    (orc/check/schedulability.py, holistic) bounds every module's, R's and S's above W's, where the
     analysis without the waits (Joseph & Pandya alone) gave them a tenth of what they take."""
-    from orc.check_schedule import analyse
-    from orc.timing.analysis import response_times
+    from orc.check.schedulability import response_times
+    from orc.check.schedule import analyse
 
     s = run_timed("tests/specs/rt_sync.rt", tmp_path, t_max=1.0)
     with open(tmp_path / "trace_timeline.csv") as f:

@@ -10,7 +10,7 @@ import sys
 import pytest
 from sim_runs import ROOT
 
-from orc.sim.run import summary_table
+from orc.sim.simulate import summary_table
 
 PY = sys.executable
 

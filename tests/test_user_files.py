@@ -15,8 +15,8 @@ import pytest
 from sim_runs import ROOT
 
 from orc import files
-from orc.cli import main
-from orc.sim.run import RunError, simulate
+from orc.cli.arguments import main
+from orc.sim.simulate import RunError, simulate
 
 PY = sys.executable
 SPEC = ROOT / "examples" / "golden_suite" / "specs" / "move.rt"  # standalone, 0.3 s of motion
@@ -103,7 +103,7 @@ def test_cache_clean_removes_only_orcs_own_entries(tmp_path: Path, monkeypatch: 
 def test_a_cache_folder_orc_made_is_cleaned_whole(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """The caches orc makes for itself (grammar/, jinja/, front/) carry its marker and go."""
     monkeypatch.setenv("ORC_CACHE_DIR", str(tmp_path / "c"))
-    from orc.sim.cache import front_folder
+    from orc.cache_root import front_folder
 
     made = [front_folder(n) for n in ("front", "grammar", "jinja")]
     assert all(p is not None and (p / files.MARK).is_file() for p in made)
@@ -115,8 +115,8 @@ def test_the_front_end_never_writes_into_a_users_folder(tmp_path: Path, monkeypa
     user = tmp_path / "stuff"
     before = _user_tree(user)
     monkeypatch.setenv("ORC_CACHE_DIR", str(user))
-    from orc.front import store
-    from orc.grammar_cache import cached_lark
+    from orc import memo_store as store
+    from orc.syntax.grammar_cache import cached_lark
 
     store._usable.cache_clear()
     store.write("k" * 20, {"x": 1})

@@ -1,4 +1,4 @@
-"""`orc verify --timeline DIR`: a counterexample drawn as a timeline (orc/esterel/timeline.py).
+"""`orc verify --timeline DIR`: a counterexample drawn as a timeline (orc/plot/counterexample.py).
 
 The procedure of tests/specs/procedures/unhandled.rt runs task Move, whose T2 exception `lim`
 has no `on T2(Move, lim)` handler: the shortest counterexample is one instant with the input
@@ -12,10 +12,10 @@ from pathlib import Path
 
 from matplotlib.patches import Rectangle
 
-from orc.esterel.timeline import draw_counterexample
+from orc.esterel.procedure_verify import verify_procedure
 from orc.esterel.verify import Check
 from orc.pipeline import load_program
-from orc.procedure.verify import verify_procedure
+from orc.plot.counterexample import draw_counterexample
 
 ROOT = Path(__file__).resolve().parents[1]
 SPEC = "tests/specs/procedures/unhandled.rt"

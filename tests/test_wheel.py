@@ -18,9 +18,9 @@ from pathlib import Path
 
 import pytest
 
-from orc.compiler import compile_file
 from orc.files import MANIFEST
-from orc.sim.build import eigen_include
+from orc.pipeline import compile_file
+from orc.sim.toolchain import eigen_include
 
 ROOT = Path(__file__).resolve().parent.parent
 SKIP = ("build", "runs", "generated", "tests", "docs", "bench", "__pycache__", "*.egg-info")

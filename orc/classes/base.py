@@ -5,7 +5,7 @@ is (ports, parameters with kinds, units, defaults, bounds and tunability, the ev
 emit), what the checker must verify beyond the table (`check`, with spans), what its template
 needs (`build`: the class's own constants), and what it adds to a run (`contribute`: trace
 columns, summary metrics, extra generated files; `motion` names the parameter whose sum ends the
-motion it commands, orc/check_bounds.py). Generic
+motion it commands, orc/check/bounds.py). Generic
 code (checker, context builder, task template, summary) only loops over these declarations.
 """
 from __future__ import annotations
@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 from .. import ir
 
 if TYPE_CHECKING:
-    from ..codegen.model import ModuleContext
+    from ..context_types import ModuleContext
     from ..diagnostics import DiagnosticSink
 
 
@@ -42,14 +42,14 @@ class ParamSpec:
     kind: str  # "scalar" | "bool" | "word" | "string" | "vector" | "matrix" | "frames" | "int"
     #             | "configs" (a list of joint configurations, each one value per joint)
     # SI unit; in a joint vector "rad" reads "m" for prismatic joints; of "frames", the unit of
-    # each frame's position p, a length (its rotation R is dimensionless; orc/check_params.py)
+    # each frame's position p, a length (its rotation R is dimensionless; orc/check/params.py)
     unit: str = "1"
     default: Default = None  # None: required
     tunable: bool = False  # changed by T1 actions; read at run time (implies `runtime`)
     words: tuple[str, ...] = ()  # allowed values of a "word" parameter
     size: str = ""  # "dof": one value per joint; "6": 6; "6x6"; "" any
     bound: str = ""  # "" | "positive" | "nonnegative" (scalars and every element of a vector)
-    # read by the built simulator at start from the parameter file (orc/codegen/runtime_params.py):
+    # read by the built simulator at start from the parameter file (orc/classes/runtime_params.py):
     # its value does not change the generated code, so `orc run --set` of it never rebuilds.
     # "member": a member of the module struct (m.p[name]), one slot of the file; "derived": the
     # unit's `build` adds a block it computes from it (runtime_params.array); "": structural (a
@@ -180,7 +180,7 @@ class ClassUnit:
     # user modules: rewrite the generic member context (ports and parameters from the spec)
     adapt: Callable[[ir.RobotTask, ir.Module, ModuleContext], ModuleContext] | None = None
     ports_from_spec: bool = False
-    # numerical faults the template raises: (event, bool member compute() sets), orc/check_faults.py
+    # numerical faults the template raises: (event, bool member compute() sets), orc/check/faults.py
     faults: tuple[tuple[str, str], ...] = ()
     folder: Path = field(default=Path("."))  # set by the registry
 

@@ -11,8 +11,8 @@ atomics shared by its threads.
 """
 from __future__ import annotations
 
+from .. import cpp_names as names
 from .. import ir
-from . import names
 
 
 def event_links(task: ir.RobotTask) -> list[ir.Connection]:

@@ -7,12 +7,12 @@ returns.
 """
 from __future__ import annotations
 
+from .. import cpp_names as names
 from .. import ir
-from ..classes import ClassUnit, unit_of
+from ..classes import ClassUnit, runtime_params, unit_of
 from ..classes.base import floats
-from . import names, runtime_params
-from .model import ModuleContext, ModuleEvent, ParamMember, PortMember
-from .names import dbl
+from ..context_types import ModuleContext, ModuleEvent, ParamMember, PortMember
+from ..cpp_names import dbl
 
 CTYPES = {"scalar": "double", "bool": "bool", "event": "bool", "vec3": "orc::Vec3",
           "vec6": "orc::Vec6", "twist": "orc::Twist", "mat6": "orc::Mat6", "frame": "orc::Frame",

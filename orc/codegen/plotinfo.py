@@ -10,8 +10,8 @@ from typing import Any
 from .. import ir
 from ..classes import unit_of
 from ..classes.base import Band, Column
+from ..context_types import TaskContext
 from . import context as context_mod
-from .model import TaskContext
 
 SHORT_KINDS = ("scalar", "int", "bool", "word")  # parameters short enough for a figure's title
 

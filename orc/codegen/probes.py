@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from .. import ir
 from ..classes import unit_of
-from .model import ModuleContext, TraceColumn
+from ..context_types import ModuleContext, TraceColumn
 from .modules import port_kinds
 
 _UNITS = {"bool": "1", "event": "1"}

@@ -24,13 +24,14 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from .. import cpp_names as names
 from .. import ir
-from ..check_faults import NAN
-from ..timing.events import DEADLINE_SUFFIX
-from ..timing.taskset import processors, task_set
-from . import faults, names
+from ..check.deadline_events import DEADLINE_SUFFIX
+from ..check.faults import NAN
+from ..check.taskset import processors, task_set
+from ..context_types import EventHook, Step, TaskContext
+from . import fault_guards as faults
 from .event_links import takes
-from .model import EventHook, Step, TaskContext
 
 
 @dataclass

@@ -7,10 +7,13 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from .. import classes, ir, resources
+from .. import cpp_names as names
+from ..classes import runtime_params
+from ..context_types import TaskContext, to_json
 from ..digest import content_hash
 from ..files import write_tree
-from . import atr, context, names, plotinfo, runtime_params
-from .model import TaskContext, to_json
+from . import automaton_class as atr
+from . import context, plotinfo
 
 if TYPE_CHECKING:
     import jinja2
@@ -22,16 +25,16 @@ RUNTIME = TEMPLATES / "runtime" / "orc"
 CLASS_DIR = Path(classes.__file__).resolve().parent  # class templates: "classes/<unit>/<file>"
 
 
-def _env() -> jinja2.Environment:
-    # jinja2: not imported for trace.json and params.txt alone (orc/front/structure.py)
+def environment() -> jinja2.Environment:
+    # jinja2: not imported for trace.json and params.txt alone (orc/result_cache/structure.py)
     from .. import templating
 
     return templating.environment(CLASS_DIR.parent)
 
 
 def robot_header(robot: ir.Robot) -> str:
-    """The robot's unrolled model header (orc.model.codegen; its own banner names the robot file)."""
-    from ..model import codegen as model_codegen
+    """The robot's unrolled model header (orc.model.header; its own banner names the robot file)."""
+    from ..model import header as model_codegen
 
     return model_codegen.generate_header(robot)
 
@@ -66,7 +69,7 @@ def render_files(task: ir.RobotTask, ctx: TaskContext,
                  automaton: dict[str, str] | None = None) -> dict[str, str]:
     """Every file of the generated task from its context, relative path -> content (sorted).
     automaton: the ATR files (atr.automaton_files) when the caller has them already."""
-    env = _env()
+    env = environment()
     files: dict[str, str] = {}
     for m in ctx.modules:
         files[m.file] = env.get_template(m.template).render(m=m).rstrip() + "\n"

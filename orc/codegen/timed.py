@@ -11,12 +11,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from .. import cpp_names as names
 from .. import ir
-from ..timing.events import DEADLINE_SUFFIX
-from ..timing.taskset import task_set
-from . import names
+from ..check.deadline_events import DEADLINE_SUFFIX
+from ..check.taskset import task_set
+from ..context_types import ModuleContext, Step
 from .event_links import takes
-from .model import ModuleContext, Step
 
 
 @dataclass

@@ -33,7 +33,7 @@ from __future__ import annotations
 from ..diagnostics import CompileError, DiagnosticSink
 from ..ir import RobotTask
 from ..source import Span
-from . import ast
+from ..syntax import esterel_ast as ast
 
 START = "start"
 STANDARD_OUTPUTS = ("Activate", "GoodEnd", "KillRT", "SafeStop")

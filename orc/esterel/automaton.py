@@ -27,7 +27,7 @@ from typing import NamedTuple
 
 from ..diagnostics import CompileError, Diagnostic, Severity
 from ..source import Span
-from . import ast
+from ..syntax import esterel_ast as ast
 from .bdd import FALSE, TRUE, Manager
 from .kernel import KProgram
 from .kernel_expand import expand_module

@@ -201,5 +201,3 @@ class Manager:
             r = self.or_(r, c)
         return r
 
-
-MANAGER = Manager()

@@ -3,7 +3,7 @@
 The control automaton keeps counters beside its states (orc/esterel/automaton.py); a search needs
 their values. `expand` gives an ordinary `Automaton` without counters, one state per reachable
 configuration (state, values of the tracked counters), so every search of orc/esterel/verify.py
-and orc/procedure/verify.py runs on it unchanged:
+and orc/esterel/procedure_verify.py runs on it unchanged:
 
 * **exact** (every counter tracked): guards with the counters' zero tests replaced by their
   truth in each configuration. Used while the configurations stay within the automaton state

@@ -24,7 +24,7 @@ from typing import Any
 
 from ..diagnostics import CompileError, DiagnosticSink
 from ..source import Span
-from . import ast
+from ..syntax import esterel_ast as ast
 from .kernel import (
     CounterInfo,
     KAnd,
@@ -55,10 +55,9 @@ from .kernel import (
 MAX_COUNT = 2**63 - 1  # a delay count is a counter: it must fit the generated C++'s `long long`
 
 
-@dataclass(eq=False)  # compared by identity: synthetic entries look alike
+@dataclass(eq=False)  # compared by identity: the entries of generated traps look alike
 class _TrapEntry:
     names: dict[str, Ref | None]  # user names -> flag signal (multi-trap handlers) or None
-    synthetic: bool = False
 
 
 @dataclass
@@ -159,7 +158,7 @@ class _Expander:
         return len(self.st.traps) - 1 - next(i for i, e in enumerate(self.st.traps) if e is entry)
 
     def push_trap(self, names: dict[str, Ref | None] | None = None) -> _TrapEntry:
-        entry = _TrapEntry(names or {}, synthetic=names is None)
+        entry = _TrapEntry(names or {})
         self.st.traps.append(entry)
         return entry
 

@@ -1,4 +1,4 @@
-"""orc.esterel.ast -> Esterel v5 source text (the `atr.strl` a reader, or the Esterel tools, use).
+"""orc.syntax.esterel_ast -> Esterel v5 source text (the `atr.strl` a reader, or the Esterel tools, use).
 
 Layout: two-space indentation, long closings (`end loop`, `end trap`, ...), every parallel
 bracketed with `||` on its own line, compound signal expressions bracketed. Parsing the output
@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from . import ast
+from ..syntax import esterel_ast as ast
 
 _IND = "  "
 

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 from ..diagnostics import CompileError, DiagnosticSink
 from ..ir import RobotTask
-from . import ast
+from ..syntax import esterel_ast as ast
 from .atr import generate_atr
 from .automaton import Automaton, Transition, build
 from .bdd import FALSE, TRUE, Manager
@@ -37,7 +37,7 @@ class Check:
     ok: bool
     message: str
     counterexample: tuple[str, ...] = ()
-    steps: tuple[Step, ...] = ()  # the counterexample as data, drawn by orc/esterel/timeline.py
+    steps: tuple[Step, ...] = ()  # the counterexample as data, drawn by orc/plot/counterexample.py
 
 
 @dataclass(frozen=True, slots=True)

@@ -6,10 +6,10 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 
 from ..diagnostics import Diagnostic, DiagnosticSink, Severity
-from ..loader import load
 from ..pipeline import check_file
 from ..project.settings import quiet_settings
 from ..source import SourceFile
+from ..syntax.loader import load
 from .index import Index, build_index
 
 

@@ -16,7 +16,7 @@ import re
 from dataclasses import dataclass
 from typing import Any
 
-MAX_BODY = 64 * 1024 * 1024  # bytes; the largest buffer orc checks is 4 MiB (orc/loader.py)
+MAX_BODY = 64 * 1024 * 1024  # bytes; the largest buffer orc checks is 4 MiB (orc/syntax/loader.py)
 MAX_HEADER = 8 * 1024  # bytes of one header block
 _MARKER = re.compile(rb"Content-Length[ \t]*:[ \t]*\d+[ \t]*\r?\n", re.I)
 _HEADER = re.compile(rb"([!-9;-~]+)[ \t]*:[ \t]*(.*?)[ \t]*")  # a token, a colon, a value

@@ -12,10 +12,11 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
-from .. import ast, ir
+from .. import ir
 from ..classes import CLASSES
-from ..loader import LibraryError, _target, resolve
 from ..source import Span
+from ..syntax import ast
+from ..syntax.loader import LibraryError, resolve, use_target
 from . import describe
 
 
@@ -183,7 +184,7 @@ class _Builder:
 def _uses(index: Index, f: ast.File) -> None:
     for use in f.uses:
         try:
-            real = resolve(_target(f.path, use.path))[1]
+            real = resolve(use_target(f.path, use.path))[1]
         except LibraryError:
             continue
         if os.path.isfile(real):

@@ -3,7 +3,7 @@ definition, completion. Positions: orc's spans count code points from 1, the cli
 the encoding it negotiated (UTF-16 by default) from 0; pygls's position codec converts.
 
 The folder the editor opens is taken as the current directory, so diagnostics are those of
-`orc check FILE` run from that folder (the project-root rule of orc/loader.py, paths relative
+`orc check FILE` run from that folder (the project-root rule of orc/syntax/loader.py, paths relative
 to it in messages). Checks run in the background, debounced (checks.py); the messages are read
 and answered by rpc.py.
 """
@@ -23,11 +23,11 @@ from pygls.lsp.server import LanguageServer
 from pygls.protocol import default_converter
 from pygls.workspace.position_codec import ServerTextPosition, ServerTextRange
 
-from .. import __version__
 from ..diagnostics import Diagnostic, Severity
 from ..files import ReadError, read_text_file
-from ..loader import LIBRARY_PREFIX, MAX_FILE_BYTES, LibraryError, library_file
+from ..release import __version__
 from ..source import SourceFile, Span
+from ..syntax.loader import LIBRARY_PREFIX, MAX_FILE_BYTES, LibraryError, library_file
 from .analysis import Analysis, Cancelled, analyse
 from .checks import Scheduler, Work
 from .complete import complete

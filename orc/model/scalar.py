@@ -32,7 +32,7 @@ class Sym:
         return self.const is not None
 
 
-ZERO, ONE = Sym(0.0), Sym(1.0)
+ZERO = Sym(0.0)
 Vec3 = list[Sym]
 Mat3 = list[list[Sym]]
 Term = tuple  # (coefficient: float, *factors: Sym)

@@ -178,7 +178,7 @@ def summary_view(summary: dict[str, Any]) -> dict[str, Any]:
     return {k: v for k, v in summary.items() if k not in RUN_ONLY_KEYS}
 
 
-# The summary's own per-joint peaks (orc/sim/run.py): a speed and a force in each joint's unit
+# The summary's own per-joint peaks (orc/sim/simulate.py): a speed and a force in each joint's unit
 JOINT_RATES = {"max_qd": {"rad": "rad/s", "m": "m/s"}, "max_tau": {"rad": "N*m", "m": "N"}}
 
 

@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..check_bounds import parse_duration
+from ..check.bounds import parse_duration
 from ..diagnostics import CompileError, DiagnosticSink, sort_key
 from ..files import ReadError, read_text_file
 from ..source import SourceFile, Span

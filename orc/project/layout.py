@@ -3,11 +3,11 @@
 A layout is a path relative to orc.toml's folder in which `{run}` stands for the run's name.
 It is not a Python format string: `{run}` is the only placeholder, with no format spec, index or
 attribute, and every other brace is an error, so a layout can neither raise nor allocate more
-than its bounded text (issue 30, finding 7). A layout is a plain relative path: no `..`, no
+than its bounded text. A layout is a plain relative path: no `..`, no
 `.`, no empty or absolute part, no backslash or control character, so that what it names lies
 inside the project by construction (finding 1); the folders it passes through are checked not
 to be symbolic links when the project is read and again before anything is written
-(orc/project/store.py, finding 2).
+(orc/project/golden_store.py, finding 2).
 """
 from __future__ import annotations
 

@@ -5,7 +5,7 @@ inline tables). A key it cannot find points at its table's header, else at line 
 The text is read once into an index (a Locator): the header of each table, and the lines of
 each table by the first key they write. Each error then looks at the few lines that can hold
 its key, so the errors of a file are located in time linear in their number and the file's
-size (issue 30, finding 17: a scan of every line per error was quadratic).
+size (a scan of every line per error would be quadratic).
 """
 from __future__ import annotations
 

@@ -57,8 +57,8 @@ class OrcRun(pytest.Item):
         self.funcargs: dict[str, Any] = {}
 
     def runtest(self) -> None:
+        from .golden_store import GoldenError
         from .runner import check, compile_run, record, simulate_run
-        from .store import GoldenError
 
         update = self.config.getoption("orc_update")
         with tempfile.TemporaryDirectory(prefix="orc-test-") as work:

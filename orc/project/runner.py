@@ -19,15 +19,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .. import __version__
-from ..codegen.names import CodegenError
 from ..codegen.render import content_hash
-from ..compiler import TaskChoiceError, compile_file
+from ..cpp_names import CodegenError
 from ..diagnostics import CompileError, render_all
 from ..files import ReadError
+from ..pipeline import TaskChoiceError, compile_file
+from ..release import __version__
 from ..sim.build import BuildError, build
-from ..sim.run import RunError, simulate
-from . import store
+from ..sim.simulate import RunError, simulate
+from . import golden_store as store
 from .compare import (
     Difference,
     compare_code,

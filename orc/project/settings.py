@@ -1,4 +1,4 @@
-"""The project root and robot library folders a `use` sees (orc/loader.py), for the commands
+"""The project root and robot library folders a `use` sees (orc/syntax/loader.py), for the commands
 that read a spec (`orc check`, `dump`, `compile`, `run`, `verify`, `graph`, the language server).
 
 `--robots DIR` (repeatable) names the folders, in order, checked here: each a folder inside the
@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..loader import PROJECT_FILE, project_root
+from ..syntax.loader import PROJECT_FILE, project_root
 from .config import ProjectError, load_use_settings
 
 
@@ -62,7 +62,7 @@ def settings_of(args: argparse.Namespace, top: str) -> UseSettings | int:
     try:
         return use_settings(top, getattr(args, "root", None), getattr(args, "robots", None))
     except ProjectError as err:
-        from ..pipeline import print_diagnostics  # the pipeline imports this module
+        from ..diagnostics import print_diagnostics
 
         print_diagnostics(list(err.diagnostics), err.sources)
         return 1

@@ -1,6 +1,6 @@
 """Building a generated task: a cache keyed by a hash of the generated code and the toolchain.
 
-Cache layout: orc/sim/cache.py cache_root() ($ORC_CACHE_DIR, else $XDG_CACHE_HOME/orc, else
+Cache layout: orc/sim/build_cache.py cache_root() ($ORC_CACHE_DIR, else $XDG_CACHE_HOME/orc, else
 ~/.cache/orc) / <key> / with the sources, the `task` binary and `manifest.json` (an entry is
 verified before it is reused, and rebuilt when it fails). A build happens in a scratch folder
 of orc's (`.orc-tmp-<token>`, marked: orc/files.py) renamed to <key> only when it succeeded, so
@@ -11,26 +11,20 @@ The runtime and Eigen are compiled once per toolchain into an entry of their own
 """
 from __future__ import annotations
 
-import os
-import shutil
-import subprocess
-import sys
-import sysconfig
-from dataclasses import dataclass
 from pathlib import Path, PosixPath
 
-from .. import terminal
+from ..cache_root import CacheError
 from ..digest import content_hash
-from ..files import make_scratch, write_tree
 from ..progress import elapsed
-from . import cache, precompiled
+from . import build_cache as cache
+from . import precompiled
 from . import proc as proc_mod
-from .cache import cache_root
-from .cache_root import CacheError
+from .build_cache import cache_root
+from .toolchain import Toolchain, toolchain
 
-PARAMS_FILE = "params.txt"  # orc.codegen.runtime_params.PARAMS_FILE, which loads the IR to import
+PARAMS_FILE = "params.txt"  # orc.classes.runtime_params.PARAMS_FILE, which loads the IR to import
 LAYOUT = "\ncache layout 2: manifest.json"  # in the key: entries of another layout never meet
-# Generated files a build does not read: the run-time values (orc/codegen/runtime_params.py) and
+# Generated files a build does not read: the run-time values (orc/classes/runtime_params.py) and
 # the context printed for review. Left out of the key, so that a run-time value never rebuilds.
 # trace.json describes a run (units, and the values of the parameters its figures name): it is
 # written into each run's folder from the program's own files, not from the cache entry.
@@ -39,7 +33,7 @@ NOT_BUILT = (PARAMS_FILE, "context.json", "trace.json")
 
 class Binary(PosixPath):
     """A built simulator (its path in the cache) with the parameter file text it runs with
-    (`params`: the values of the program it was built from; orc.sim.run.simulate writes it) and
+    (`params`: the values of the program it was built from; orc.sim.simulate.simulate writes it) and
     that program's trace description (`described`: trace.json's text)."""
 
     params: str | None = None
@@ -58,35 +52,6 @@ def build_inputs(files: dict[str, str]) -> dict[str, str]:
 
 class BuildError(Exception):
     """The generated code did not compile (message: the compiler's output, shortened)."""
-
-
-@dataclass(frozen=True)
-class Toolchain:
-    cxx: str
-    cxxflags: str
-    ldflags: str
-    eigen: str
-
-    def describe(self) -> str:
-        try:
-            v = subprocess.run([self.cxx, "--version"], capture_output=True, text=True, timeout=30)
-            version = v.stdout.splitlines()[0] if v.stdout else self.cxx
-        except (OSError, subprocess.SubprocessError):
-            version = self.cxx
-        return f"{version}\n{self.cxxflags}\n{self.ldflags}\n{self.eigen}"
-
-
-def eigen_include() -> str:
-    if os.environ.get("EIGEN_INC"):
-        return os.environ["EIGEN_INC"]
-    cmeel = Path(sysconfig.get_paths()["purelib"]) / "cmeel.prefix" / "include" / "eigen3"
-    return str(cmeel) if cmeel.is_dir() else "/usr/include/eigen3"
-
-
-def toolchain(extra_cxxflags: str = "", ldflags: str | None = None) -> Toolchain:
-    flags = os.environ.get("CXXFLAGS", "-O2 -Wall -Wextra -Werror")
-    return Toolchain(os.environ.get("CXX", "g++"), (flags + " " + extra_cxxflags).strip(),
-                     os.environ.get("LDFLAGS", "") if ldflags is None else ldflags, eigen_include())
 
 
 def build(files: dict[str, str], tc: Toolchain | None = None,
@@ -112,39 +77,20 @@ def build(files: dict[str, str], tc: Toolchain | None = None,
 def _reuse_or_make(files: dict[str, str], tc: Toolchain, key: str, root: Path,
                    progress: bool, pre: bool) -> tuple[Path, bool]:
     final = root / key
-    why = cache.problem(final, key)
-    if why is None:
+    if cache.usable(final, key):
         return final / "task", True
-    if why != "missing":
-        print(terminal.field(f"orc: warning: cache entry {final} refused: {why}; rebuilding"), file=sys.stderr)
-        cache.discard(final)
     proc_mod.clean_stale(root)  # the temporary folders of builds killed with SIGKILL
     shared = precompiled.prepare(files, tc, root, BuildError) if pre else []
     with elapsed("orc: building the simulator (C++)", progress):
-        _make(files, tc, key, make_scratch(root), final, shared)
+        _make(files, tc, key, final, shared)
     return final / "task", False
 
 
-def _make(files: dict[str, str], tc: Toolchain, key: str, tmp: Path, final: Path,
-          shared: list[str]) -> None:
-    """Build in `tmp`, then rename it to `final`; `tmp` never outlives this call. With `shared`
-    (make variables naming the precompiled parts' entries) the runtime headers are not written:
-    they are read there."""
-    try:
-        parts = precompiled.split(files) if shared else None
-        write_tree(parts[1] if parts else files, tmp)
-        cmd = ["make", "-s", f"CXX={tc.cxx}", f"CXXFLAGS={tc.cxxflags}", f"LDFLAGS={tc.ldflags}",
-               f"EIGEN_INC={tc.eigen}", *shared]
-        proc = proc_mod.run(cmd, cwd=tmp, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        if proc.returncode != 0:
-            lines = (proc.stdout + proc.stderr).strip().splitlines()
-            raise BuildError("\n".join(lines[:40]) + ("\n..." if len(lines) > 40 else ""))
-        cache.write_manifest(tmp, key, files)
-        try:
-            os.replace(tmp, final)
-        except OSError:  # another process won the race: use its build
-            pass
-    except OSError as err:
-        raise BuildError(f"cannot build in '{tmp}': {err.strerror or err}") from None
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
+def _make(files: dict[str, str], tc: Toolchain, key: str, final: Path, shared: list[str]) -> None:
+    """Build the entry `final` (orc/sim/build_cache.py make_entry). With `shared` (make variables
+    naming the precompiled parts' entries) the runtime headers are not written: they are read
+    there."""
+    parts = precompiled.split(files) if shared else None
+    cmd = ["make", "-s", f"CXX={tc.cxx}", f"CXXFLAGS={tc.cxxflags}", f"LDFLAGS={tc.ldflags}",
+           f"EIGEN_INC={tc.eigen}", *shared]
+    cache.make_entry(final, key, parts[1] if parts else files, files, ("task",), [cmd], BuildError)

@@ -28,7 +28,7 @@ def commit(out: Path, trace_tmp: Path, summary_tmp: Path, described: Path | str 
     """Move the run's files into `out`; returns the summary (with the trace's checksum).
     `described`: the run's trace.json, as text or as a file to copy. The temporaries are in a
     scratch folder of orc's (orc/files.py, the one of `trace_tmp`); the names in `out` are orc's
-    own (its manifest, orc/sim/run.py): a rename replaces a link there, never writes through it."""
+    own (its manifest, orc/sim/simulate.py): a rename replaces a link there, never writes through it."""
     data = json.loads(summary_tmp.read_text())
     data["trace_sha256"], data["trace_bytes"] = sha256_file(trace_tmp), trace_tmp.stat().st_size
     summary_tmp.write_text(json.dumps(data, indent=1, allow_nan=False) + "\n")

@@ -1,4 +1,4 @@
-"""`orc run --inject KIND:...@WHEN`: faults injected into the simulation (issue 10, item 5).
+"""`orc run --inject KIND:...@WHEN`: faults injected into the simulation.
 
     nan:M.p@1.2s                      the output port M.p is NaN after M's first release at or
                                       after 1.2 s (`@A..B`: every release in [A, B))
@@ -12,7 +12,7 @@ the same target are refused where one would hide or double the other (two NaN or
 of one port at once, a NaN and a dropout of one port at once, two pulses on one joint at once).
 The text is checked here, as diagnostics pointing into it (`--inject:1:5: error: ...`, with
 several `--inject[2]:1:5: ...`); the simulator receives only numbers (`nan:PORT:FROM_US:TO_US`,
-ports numbered by orc/codegen/faults.py's port table; one `--inject` each, at most
+ports numbered by orc/codegen/fault_guards.py's port table; one `--inject` each, at most
 `orc::kMaxInjections` of templates/runtime/orc/faults.hpp, fixed-size storage), never text
 from the spec or the command line.
 
@@ -33,7 +33,7 @@ import re
 from dataclasses import dataclass
 from typing import Any
 
-from ..codegen.model import TaskContext
+from ..context_types import TaskContext
 from ..diagnostics import DiagnosticSink
 from ..source import SourceFile, Span
 

@@ -29,7 +29,7 @@ from typing import IO
 
 from .. import files as files_mod
 from .. import terminal
-from .cache_root import CacheError
+from ..cache_root import CacheError
 
 __all__ = ["DEFAULT_TIMEOUT_S", "ENV", "NOTICE_S", "LockTimeout", "held", "holder_text", "timeout_s"]
 

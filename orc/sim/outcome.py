@@ -47,7 +47,7 @@ def exit_code(summary: dict[str, Any], fail_on: frozenset[str] = frozenset(),
     if reason in _BY_REASON:
         return _BY_REASON[reason]
     kind, _, event = reason.partition(":")
-    # a procedure reports `T3:TASK.orc_nan` for its merged task's `TASK_orc_nan` (orc/procedure/)
+    # a procedure reports `T3:TASK.orc_nan` for its merged task's `TASK_orc_nan` (orc/check/)
     if kind == "T3" and event.replace(".", "_") in {f.replace(".", "_") for f in default_faults}:
         return EXIT_FAULT
     if kind in ("T2", "T3") and kind in fail_on:

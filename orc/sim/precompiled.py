@@ -28,20 +28,11 @@ from __future__ import annotations
 import functools
 import os
 import shlex
-import shutil
-import subprocess
-import sys
 from pathlib import Path
-from typing import TYPE_CHECKING
 
-from .. import terminal
 from ..digest import content_hash
-from ..files import make_scratch, write_tree
-from . import cache
-from . import proc as proc_mod
-
-if TYPE_CHECKING:
-    from .build import Toolchain
+from . import build_cache as cache
+from .toolchain import Toolchain
 
 LAYOUT = "\nprecompiled layout 1: orc_pre.hpp.gch orc_pre.o"
 ARTIFACTS = ("orc_pre.hpp.gch", "orc_pre.o")
@@ -150,27 +141,6 @@ def _entry(root: Path, key: str, src: dict[str, str], artifacts: tuple[str, ...]
 def _locked_entry(root: Path, key: str, src: dict[str, str], artifacts: tuple[str, ...],
                   error: type[Exception], commands: list[list[str]]) -> Path:
     final = root / key
-    why = cache.problem(final, key, artifacts)
-    if why is None:
-        return final
-    if why != "missing":
-        print(terminal.field(f"orc: warning: cache entry {final} refused: {why}; rebuilding"), file=sys.stderr)
-        cache.discard(final)
-    tmp = make_scratch(root)  # marked: what a SIGKILL leaves goes with the next build
-    try:
-        write_tree(src, tmp)
-        for cmd in commands:
-            proc = proc_mod.run(cmd, cwd=tmp, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-            if proc.returncode != 0:
-                lines = proc.stdout.strip().splitlines()
-                raise error("\n".join(lines[:40]) + ("\n..." if len(lines) > 40 else ""))
-        cache.write_manifest(tmp, key, src, artifacts)
-        try:
-            os.replace(tmp, final)
-        except OSError:  # another process built it first: use its entry
-            pass
-    except OSError as err:
-        raise error(f"cannot build in '{tmp}': {err.strerror or err}") from None
-    finally:
-        shutil.rmtree(tmp, ignore_errors=True)
+    if not cache.usable(final, key, artifacts):
+        cache.make_entry(final, key, src, src, artifacts, commands, error)
     return final

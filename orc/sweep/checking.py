@@ -10,12 +10,12 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from .. import ir
-from ..check_bounds import check_horizon
-from ..check_task import TaskEnv, check_task
+from ..check.bounds import check_horizon
+from ..check.task import TaskEnv, check_task
+from ..check.values import BROKEN, Consts, Q, fold
 from ..diagnostics import Diagnostic, DiagnosticSink, Severity
-from ..loader import Loaded
 from ..pipeline import check_loaded, parse_set
-from ..values import BROKEN, Consts, Q, fold
+from ..syntax.loader import Loaded
 
 
 class TaskChecker:

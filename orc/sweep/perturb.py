@@ -17,12 +17,12 @@ import re
 from dataclasses import dataclass
 from typing import Any
 
+from ..check.values import Q, fold
 from ..diagnostics import CompileError, DiagnosticSink
-from ..parser import parse
 from ..source import SourceFile, blanked
-from ..to_ast import value_to_ast
+from ..syntax.parser import parse
+from ..syntax.to_ast import value_to_ast
 from ..units import parse_unit_string
-from ..values import Q, fold
 from .grid import GridError, Option, Piece, Target, parse_target
 from .leaves import Value, index_text, leaf, paths, with_leaf
 

@@ -17,14 +17,14 @@ from collections.abc import Sequence
 from typing import Any
 
 from .. import ir
-from ..check_bounds import run_end_us
-from ..codegen import runtime_params
+from ..check.bounds import run_end_us
+from ..classes import runtime_params
 from ..codegen.context import banner
-from ..codegen.model import ParamMember
 from ..codegen.modules import module_context
-from ..compiler import Compilation
+from ..context_types import ParamMember
 from ..diagnostics import Diagnostic, DiagnosticSink
-from ..loader import load
+from ..pipeline import Compilation
+from ..syntax.loader import load
 from .checking import TaskChecker
 from .grid import Axis, AxisText, GridError, Option, Piece, Target, axis_values
 from .leaves import Raw, Value, is_number, leaf, literal, shape, with_leaf

@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from .. import files
-from ..sim.ascii_numbers import parse_float
+from ..ascii_numbers import parse_float
 
 RUN_COLUMNS = ("end_reason", "t_end", "t_event", "end_by", "warnings")
 

@@ -1,6 +1,6 @@
 """A study from its options to its files: check every point, build once, run, write, draw.
 
-The Python API of `orc sweep` (orc/sweep/cli.py prints and exits): `prepare` checks the axes and
+The Python API of `orc sweep` (orc/cli/sweep.py prints and exits): `prepare` checks the axes and
 every point before anything is built or run (errors: a list of messages); `execute` runs the
 points (locally on threads, or on a Dask cluster) and streams their rows; `finish` writes
 sweep.csv, sweep.json and the figures and returns the best row.
@@ -57,7 +57,7 @@ class Options:
     chunk: int = 0  # points per chunk (0: from the number of points and workers)
     perturb: list[str] = field(default_factory=list)  # --perturb M.P=normal(S) (with --random)
     inject: list[str] = field(default_factory=list)  # `--inject` texts, for sweep.json
-    sim_args: tuple[str, ...] = ()  # their simulator arguments (orc/sim/bounds.py inject_arguments)
+    sim_args: tuple[str, ...] = ()  # their simulator arguments (orc/sim/trace_bounds.py inject_arguments)
 
 
 @dataclass

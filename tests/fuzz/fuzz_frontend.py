@@ -27,12 +27,12 @@ _SPEC = _WORK / "specs" / "fuzz.rt"
 
 def _imports() -> None:
     global CompileError, SourceFile, check_file, render_all, parse_module_file, build, parse_instants
+    from orc.cli.esterel import parse_instants
     from orc.diagnostics import CompileError, render_all
     from orc.esterel.automaton import build
-    from orc.esterel.cli import parse_instants
-    from orc.esterel.syntax import parse_module_file
     from orc.pipeline import check_file
     from orc.source import SourceFile
+    from orc.syntax.esterel_parser import parse_module_file
 
 
 def _check_rt(text: str) -> None:

@@ -226,7 +226,6 @@ def _uninstrumented() -> None:
     import orc.classes
     import orc.diagnostics
     import orc.files
-    import orc.loader
     import orc.pipeline
     import orc.project.settings  # noqa: F401
 

@@ -36,7 +36,7 @@ _ROWS = [{"index": 0, "SING.det_s": 0.01, "end_reason": "good_end", "t_event": N
 
 def _imports() -> None:
     global STUDY, PLAN, CONTEXTS, Located
-    from orc.compiler import compile_file
+    from orc.pipeline import compile_file
     from orc.sweep.grid import Located
     from orc.sweep.points import Study
     from orc.sweep.study import Plan
@@ -103,8 +103,8 @@ def _columns(option: str, texts: list[str]) -> None:
 
 
 def _numbers(option: str, texts: list[str]) -> None:
-    from orc.sim.ascii_numbers import argparse_int, argparse_ranged
-    from orc.sweep.cli import _traces
+    from orc.ascii_numbers import argparse_int, argparse_ranged
+    from orc.cli.sweep import _traces
 
     for text in texts:
         if option == "--trace":

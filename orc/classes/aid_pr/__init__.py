@@ -10,7 +10,7 @@ from __future__ import annotations
 from typing import Any
 
 from ... import ir
-from ...codegen.names import boolean, dbl
+from ...cpp_names import boolean, dbl
 from ..base import ClassUnit, ParamSpec, PlantInterface, PortSpec, floats, param_value, per_joint
 
 

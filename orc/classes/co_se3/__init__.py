@@ -3,12 +3,12 @@ from __future__ import annotations
 
 from typing import Any
 
+from ... import cpp_names as names
 from ... import ir
-from ...codegen import names
-from ...codegen.names import dbl
+from ...cpp_names import dbl
 from ..base import ClassUnit, Contribution, ParamSpec, PortSpec, param_value
 from ..dif import check_six_joints
-from .perturb import factors, perturbed_robot
+from .disturbance import factors, perturbed_robot
 
 I6 = tuple(tuple(1.0 if i == j else 0.0 for j in range(6)) for i in range(6))
 
@@ -46,7 +46,7 @@ def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
     pr = _perturbed(task, m)
     if pr is None:
         return Contribution()
-    from ...model.codegen import generate_header
+    from ...model.header import generate_header
 
     header = names.robot_header(pr.name)
     return Contribution(files=((header, generate_header(pr)),), includes=(header,))

@@ -1,6 +1,6 @@
 """JL_SE3: the inverse of the task Jacobian, as its Cholesky factor (never an explicit inverse).
 
-A pivot <= 0 (dedq not positive definite) raises the fault event `orc_pivot` (orc/check_faults.py);
+A pivot <= 0 (dedq not positive definite) raises the fault event `orc_pivot` (orc/check/faults.py);
 the factor is then clamped (orc/chol.hpp) so the release stays finite."""
 from __future__ import annotations
 

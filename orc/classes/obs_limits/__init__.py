@@ -9,7 +9,7 @@ from __future__ import annotations
 from typing import Any
 
 from ... import ir
-from ...codegen.names import dbl
+from ...cpp_names import dbl
 from ..base import ClassUnit, ParamSpec, PortSpec, per_joint
 
 

@@ -1,6 +1,6 @@
 """TF_SE3: the task function eq. (27), with lambda(t) of eq. (33) and the y filter of eq. (13).
 
-Option (issue 14, 'staying on, tracked'): a posture for the regularising term. Between
+Option ('staying on, tracked', docs/experiments.md): a posture for the regularising term. Between
 `posture_from` and `posture_until` the y filter is fed `q + w (posture - q)` (w = `posture_weight`,
 per joint in [0, 1]) instead of q, so that lambda (q - y) draws the weighted joints toward the
 posture at the filter's rate while lambda > 0. On a singular set the task leaves a joint
@@ -15,7 +15,7 @@ from __future__ import annotations
 from typing import Any
 
 from ... import ir
-from ...codegen.names import dbl
+from ...cpp_names import dbl
 from ..base import (
     ClassUnit,
     Column,

@@ -16,7 +16,7 @@ import math
 from typing import Any
 
 from ... import ir
-from ...codegen import runtime_params
+from .. import runtime_params
 from ..base import (
     ClassUnit,
     Contribution,

@@ -4,8 +4,8 @@ from __future__ import annotations
 from typing import Any
 
 from ... import ir
-from ...codegen import runtime_params
-from ...front.memo import memoized
+from ...memo import memoized
+from .. import runtime_params
 from ..base import ClassUnit, ParamSpec, PortSpec, floats, param_value
 from .start import check_start, start_frame
 
@@ -49,7 +49,7 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
 
 def coefficient_block(via: Any, dur: list[float], interpolation: str, path: str) -> tuple[int, list[float]]:
     """(segments, their coefficients as the block lists them, T_total last). A kernel of the
-    generator (orc/front/memo.py), in orc.portable's arithmetic (trajectory.py)."""
+    generator (orc/memo.py), in orc.portable's arithmetic (trajectory.py)."""
     from ...portable import fsum
     from .trajectory import segments
 

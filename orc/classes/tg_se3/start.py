@@ -3,7 +3,7 @@
 The pre-condition observer of an SE(3) task waits for ||e(q0, 0)|| < eps, e the task function
 of eq. (27) at t = 0 (lambda = 0): the position error and sin(theta) u of the attitude error.
 When FK(q0) is farther than that from the first via frame the run can never start; `orc check`
-says so, with both poses (issue 9, item 1).
+says so, with both poses.
 """
 from __future__ import annotations
 
@@ -12,8 +12,8 @@ from collections.abc import Sequence
 from typing import Any
 
 from ... import ir
-from ...frame_values import forward_frames
-from ...front.memo import memoized
+from ...check.values import forward_frames
+from ...memo import memoized
 
 Rows = Sequence[Sequence[float]]
 
@@ -45,7 +45,7 @@ def _eps(task: ir.RobotTask) -> tuple[str, float, str] | None:
 
 def start_error(frame: Rows, via0: Rows) -> float:
     """||e|| at t = 0: position error and sin(theta) u = vex(R Rd^T) (eq. 29), of two frames
-    (rows [R | p], 3x4 or 4x4). A kernel of the checker (orc/front/memo.py), in orc.portable's
+    (rows [R | p], 3x4 or 4x4). A kernel of the checker (orc/memo.py), in orc.portable's
     arithmetic (the number reaches a warning's text)."""
     from ...portable import dot, matmul, transpose, vex_of_antisymmetric
 

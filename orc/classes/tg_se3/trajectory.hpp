@@ -2,7 +2,7 @@
 // Segment k runs on [t0, t0 + T] (s, from activation). Its position is a polynomial per
 // coordinate (m) and its attitude A0 Rot(u, r(tau) theta), r the segment's local path parameter.
 // With path = scalar (default), the position polynomials are p0 + r(tau) (p1 - p0): eq. (32)
-// per segment. All coefficients are decided by orc (orc/codegen/trajectory.py).
+// per segment. All coefficients are decided by orc (orc/classes/tg_se3/trajectory.py).
 #pragma once
 #include <array>
 

@@ -12,11 +12,12 @@ import os
 import re
 from typing import Any
 
+from ... import cpp_names as names
 from ... import ir
-from ...codegen import names, runtime_params
-from ...codegen.model import ModuleContext, ModuleEvent, ParamMember
-from ...codegen.names import CodegenError
+from ...context_types import ModuleContext, ModuleEvent, ParamMember
+from ...cpp_names import CodegenError
 from ...files import ReadError, read_text_file
+from .. import runtime_params
 from ..base import ClassUnit, Contribution, floats
 
 _BODY_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*\.(hpp|h|hh|hxx|inc)$")

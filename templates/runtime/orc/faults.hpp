@@ -1,5 +1,5 @@
-// orc runtime: numerical-fault guards and fault injection (issue 10; docs/simulation.md,
-// "Numerical faults"). The generator decides which guard watches what (orc/codegen/faults.py);
+// orc runtime: numerical-fault guards and fault injection (docs/simulation.md,
+// "Numerical faults"). The generator decides which guard watches what (orc/codegen/fault_guards.py);
 // here: the checks, their per-run state and the injections given on the simulator's command
 // line (`--inject KIND:...` up to kMaxInjections times, numbers only, written by orc from
 // validated `orc run --inject`s).

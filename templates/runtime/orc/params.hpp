@@ -1,4 +1,4 @@
-// orc runtime: the parameter file (orc/codegen/runtime_params.py) and batch tables.
+// orc runtime: the parameter file (orc/classes/runtime_params.py) and batch tables.
 // A parameter file is `orc-params 1 <shape> <slots>`, one line per slot `<key> <n> v1 .. vn`,
 // then `end`. The shape (a hash of every slot's key, kind and count) must be the one the binary
 // was generated for; then each key and count in order, every number finite and the whole line

@@ -64,7 +64,7 @@ class EventList {
 /// [--max-trace-bytes N] (end reason `trace_limit` past N bytes) [--inject SPEC]... (faults.hpp, at most
 /// kMaxInjections)
 /// [--timeline F] [--seed N] (a timed simulation, docs/timing.md);
-/// or --batch TABLE --out DIR [--jobs N]: every run of the table (orc/codegen/runtime_params.py)
+/// or --batch TABLE --out DIR [--jobs N]: every run of the table (orc/classes/runtime_params.py)
 /// on N threads, DIR/<index>.summary.json per run, DIR/<index>.trace.csv for the runs marked.
 struct SimArgs {
   const char* params = nullptr;

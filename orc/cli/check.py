@@ -1,0 +1,56 @@
+"""`orc check` through the front-end cache: a spec checked before, unchanged, is not checked
+again; its diagnostics (or the schedule report) are printed as they were, with the same status."""
+from __future__ import annotations
+
+import argparse
+import sys
+
+from ..result_cache import cached
+
+
+def _full(args: argparse.Namespace) -> int:
+    """The whole checker: only when the cache cannot answer."""
+    from ..check.bounds import parse_duration
+    from ..diagnostics import Severity, print_diagnostics
+    from ..pipeline import check_file
+    from ..project.settings import settings_of
+
+    try:
+        horizon = parse_duration(args.horizon) if getattr(args, "horizon", None) else None
+    except ValueError as err:
+        print(f"orc: error: --horizon: {err}", file=sys.stderr)
+        return 1
+    status = 0
+    for path in args.files:
+        use = settings_of(args, path)
+        if isinstance(use, int):
+            status = 1
+            continue
+        program, sources, diagnostics = check_file(path, getattr(args, "set", ()), use.root, horizon,
+                                                   robots=use.robots)
+        print_diagnostics(diagnostics, sources)
+        if any(d.severity is Severity.ERROR for d in diagnostics):
+            status = 1
+        elif getattr(args, "schedule", False) and program.tasks:
+            from ..check.schedule import schedule_report  # docs/timing.md
+
+            print("\n".join(schedule_report(t) for t in program.tasks))
+    return status
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    if not cached.enabled() or "-" in args.files:  # the standard input: read once, not cached
+        return _full(args)
+    options = {"schedule": bool(getattr(args, "schedule", False)), "root": getattr(args, "root", None),
+               "robots": getattr(args, "robots", None), "set": list(getattr(args, "set", None) or []),
+               "horizon": getattr(args, "horizon", None)}
+    key, context = cached.keys("check", options, list(args.files))
+    payload = cached.lookup(key) if key is not None else None
+    if payload is not None:
+        return cached.replay(payload)
+
+    def run() -> tuple[int, None, int]:
+        status = _full(args)
+        return status, None, status
+
+    return cached.compute(key, run, context)

@@ -1,0 +1,121 @@
+"""Gantt chart of a timed run (`trace_timeline.csv`, docs/timing.md "Timeline"): one hyperperiod
+from t = 0, and a window around the first deadline miss if there is one.
+
+The timeline holds one row per completed job: release, start, completion, preemptions, and the
+releases it made the module miss. Under fixed-priority preemptive scheduling the jobs of one
+processor nest (a job that preempts another completes before it resumes), so the execution
+segments of a job are its [start, completion] less the jobs of its processor started inside it.
+"""
+from __future__ import annotations
+
+import csv
+import math
+import pathlib
+from dataclasses import dataclass
+
+MAX_WINDOW_S = 0.2  # a hyperperiod longer than this is drawn over its first 200 ms only
+
+
+@dataclass(frozen=True)
+class Job:
+    module: str
+    processor: int
+    release: float  # s
+    start: float
+    completion: float
+    period: float
+    missed: int  # releases skipped while it ran
+
+    def segments(self, jobs: list[Job]) -> list[tuple[float, float]]:
+        """[start, completion] less the jobs of its processor that started inside it."""
+        inner = sorted((j.start, j.completion) for j in jobs if j.processor == self.processor
+                       and self.start < j.start < self.completion and j.completion > j.start)
+        out, t = [], self.start
+        for a, b in inner:
+            if a < t:  # nested in an inner job already removed
+                continue
+            out.append((t, a))
+            t = b
+        out.append((t, self.completion))
+        return [(a, b) for a, b in out if b > a]
+
+
+def read_timeline(path: pathlib.Path) -> list[Job]:
+    with open(path, newline="") as f:
+        return [Job(r["module"], int(float(r["processor"])), float(r["release"]), float(r["start"]),
+                    float(r["completion"]), float(r["deadline"]) - float(r["release"]), int(float(r["missed"])))
+                for r in csv.DictReader(f)]
+
+
+def hyperperiod(jobs: list[Job]) -> float:
+    """The least common multiple of the module periods (s), computed in microseconds."""
+    us = {round(j.period * 1e6) for j in jobs}
+    return math.lcm(*us) / 1e6 if us else 0.0
+
+
+def misses(jobs: list[Job]) -> list[tuple[float, str]]:
+    """(instant, module) of every deadline miss: the releases a running job made its module skip."""
+    return sorted((j.release + k * j.period, j.module) for j in jobs for k in range(1, j.missed + 1))
+
+
+def draw_timeline(run_dir: pathlib.Path, out_dir: pathlib.Path) -> list[pathlib.Path]:
+    """timeline.png (one hyperperiod) and, if a deadline was missed, timeline_miss.png (three
+    periods of the module around its first miss), from run_dir/trace_timeline.csv."""
+    jobs = read_timeline(run_dir / "trace_timeline.csv")
+    if not jobs:
+        return []
+    out_dir.mkdir(parents=True, exist_ok=True)
+    h = min(hyperperiod(jobs), MAX_WINDOW_S)
+    paths = [_draw(jobs, (0.0, h), out_dir / "timeline.png", f"one hyperperiod ({1e3 * h:g} ms)")]
+    missed = misses(jobs)
+    if missed:
+        t, module = missed[0]
+        period = next(j.period for j in jobs if j.module == module)
+        window = (max(0.0, t - 2 * period), t + period)
+        paths.append(_draw(jobs, window, out_dir / "timeline_miss.png",
+                           f"first deadline miss: {module} at {1e3 * t:g} ms"))
+    return paths
+
+
+def _rows(jobs: list[Job]) -> list[tuple[int, str]]:
+    """(processor, module) rows, by processor then first appearance."""
+    rows: list[tuple[int, str]] = []
+    for j in sorted(jobs, key=lambda j: (j.processor, j.release)):
+        if (j.processor, j.module) not in rows:
+            rows.append((j.processor, j.module))
+    return rows
+
+
+def _draw(jobs: list[Job], window: tuple[float, float], path: pathlib.Path, title: str) -> pathlib.Path:
+    import matplotlib.pyplot as plt
+
+    from . import mpl  # noqa: F401  (Agg, no mathtext: orc/plot/mpl.py)
+
+    lo, hi = window
+    rows = _rows(jobs)
+    y = {r: len(rows) - 1 - i for i, r in enumerate(rows)}
+    fig, ax = plt.subplots(figsize=(10.0, 0.45 * len(rows) + 1.4))
+    colours = plt.get_cmap("tab10")
+    for j in jobs:
+        if j.completion < lo or j.release > hi:
+            continue
+        row = y[(j.processor, j.module)]
+        c = colours(j.processor % 10)
+        segs = [(1e3 * a, 1e3 * (b - a)) for a, b in j.segments(jobs)]
+        ax.broken_barh(segs, (row - 0.35, 0.7), color=c, alpha=0.85)
+        if j.completion == j.start:  # a job of duration 0
+            ax.plot([1e3 * j.start], [row], marker="|", color=c, ms=9)
+        ax.plot([1e3 * j.release], [row + 0.42], marker="v", color="k", ms=3)
+    for t, module in misses(jobs):
+        for (_p, m), row in y.items():
+            if m == module and lo <= t <= hi:
+                ax.plot([1e3 * t], [row], marker="x", color="red", ms=10, mew=2)
+    ax.set_yticks(list(y.values()), [f"{m} (cpu {p})" for p, m in y])
+    ax.set_xlim(1e3 * lo, 1e3 * hi)
+    ax.set_xlabel("time (ms)")
+    ax.set_title(f"{title}; v release, x deadline miss", fontsize=9)
+    ax.grid(True, axis="x", alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
