@@ -115,7 +115,7 @@ struct Sim {
 
 constexpr const char* kParamsShape = "0b129407f12e1486";  // the parameter file this binary reads
 
-/// The run-time parameters (orc/codegen/runtime_params.py), in the file's order.
+/// The run-time parameters (orc/classes/runtime_params.py), in the file's order.
 bool load_params(Sim& S, const orc::ParamSet& set, std::string& error) {
   orc::ParamReader r(set);
   bool ok = true;
@@ -974,7 +974,7 @@ int run_task(Sim& S, const orc::SimArgs& args) noexcept {
       w.end_row();
       if (aux) probe_row(S, t, S.aux);
       if (args.max_trace_bytes >= 0 && w.bytes() > args.max_trace_bytes) {
-        end_reason = "trace_limit";  // the trace-size cap (orc/sim/bounds.py): rows kept up to here
+        end_reason = "trace_limit";  // the trace-size cap (orc/sim/trace_bounds.py): rows kept up to here
         ended = true;
       }
       if (S.m_PR.diverged()) {
