@@ -211,8 +211,10 @@ def inside(base: Path, name: str, make: bool = True) -> Path:
         cur = cur / part
         st = lstat(cur)
         if st is None and make:
-            os.mkdir(cur)
-        elif st is not None and stat.S_ISLNK(st.st_mode):
+            with contextlib.suppress(FileExistsError):  # another process made it meanwhile
+                os.mkdir(cur)
+            st = lstat(cur)  # and what stands there now is judged as any other
+        if st is not None and stat.S_ISLNK(st.st_mode):
             raise UnsafePath(f"{_shown(cur)} is a symbolic link: orc does not write through it")
         elif st is not None and not stat.S_ISDIR(st.st_mode):
             raise UnsafePath(f"{_shown(cur)} is not a folder")
