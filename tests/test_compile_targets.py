@@ -54,8 +54,8 @@ def test_timed_is_target_timed_and_both_disagreeing_is_an_error(tmp_path: Path) 
 
 
 def test_run_realtime_builds_what_compile_writes(tmp_path: Path) -> None:
-    from orc.compiler import compile_file
-    from orc.sim.realtime import realtime_files
+    from orc.cli.run_realtime import realtime_files
+    from orc.pipeline import compile_file
 
     r = orc("compile", SPEC, "--target", "realtime", "-o", str(tmp_path / "out"))
     assert r.returncode == 0, r.stderr

@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 from sanitizers import ASAN_UBSAN_ARGS, sanitized
 
-from orc.sim.build import toolchain
+from orc.sim.toolchain import toolchain
 
 ROOT = Path(__file__).resolve().parents[1]
 THREADS = 4  # the driver's: threads 0..2 are modules, 3 the plant

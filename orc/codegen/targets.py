@@ -10,13 +10,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .model import MetricContext, ParamMember, TaskContext
+from ..context_types import MetricContext, ParamMember, TaskContext
 
 TARGETS = ("logical", "timed", "realtime")
 ENTRY_TEMPLATES = {"logical": "task/task.cpp.j2", "timed": "task/timed.cpp.j2",
                    "realtime": "task/realtime.cpp.j2"}
 # Added to the Makefile's compile and link flags (templates/task/Makefile.j2): the real-time
-# target's threads are POSIX threads (orc/sim/realtime.py builds it with the same flag)
+# target's threads are POSIX threads (orc/cli/run_realtime.py builds it with the same flag)
 BUILD_FLAGS = {"logical": "", "timed": "", "realtime": " -pthread"}
 
 # orc::MetricKind (templates/runtime/orc/run.hpp) of a metric over trace columns; a

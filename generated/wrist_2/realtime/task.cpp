@@ -124,7 +124,7 @@ RtState g_live;  // each module object is touched by its own thread only
 
 constexpr const char* kParamsShape = "a72248a4ac1442cf";  // the parameter file this binary reads
 
-/// The run-time parameters (orc/codegen/runtime_params.py), in the file's order.
+/// The run-time parameters (orc/classes/runtime_params.py), in the file's order.
 bool load_params(RtState& S, const orc::ParamSet& set, std::string& error) {
   orc::ParamReader r(set);
   bool ok = true;
