@@ -1,4 +1,4 @@
-// orc runtime: the real-time target's primitives (issue 11 item 4, docs/timing.md "Real-time
+// orc runtime: the real-time target's primitives (docs/timing.md "Real-time
 // target"). Module tasks become POSIX threads released at absolute instants by
 // clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME) (no drift: a late release does not shift the
 // next ones); SCHED_FIFO with the task's priorities where permitted, the default policy
