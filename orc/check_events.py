@@ -20,7 +20,7 @@ def collect_events(modules: dict[str, ir.Module], decls: dict[str, ast.ModuleDec
     events: dict[str, ir.Event] = {}
     idents: dict[str, str] = {}
     for m in modules.values():
-        for name in m.emits:
+        for name in m.raises:
             ident = name.replace(".", "_")
             span = _emit_span(decls[m.name], name)
             if ident in ATR_SIGNALS or ident.startswith(ATR_PREFIXES):

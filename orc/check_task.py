@@ -293,8 +293,7 @@ def _build_modules(decls: dict[str, ast.ModuleDecl], broken: set[str], overrides
         ports = check_ports(m, robot, sink)
         emits = _check_emits(m, sink)
         params = check_params(m, props[name], robot, consts, sink)
-        out_events = tuple(f"{name}.{p.name}" for p in ports if p.type.kind == "event" and p.direction == "out")
-        built[name] = ir.Module(name, m.cls, m.role, ports, params, emits + out_events, m.user_source,
+        built[name] = ir.Module(name, m.cls, m.role, ports, params, emits, m.user_source,
                                 timings.get(name) or _plant_timing(params, m), m.span)
         unit_of(m.cls).check(built[name], robot, sink)  # the class's own constraints
         if m.role == "plant":

@@ -142,7 +142,7 @@ class Module:
     role: str  # "module" | "observer" | "plant"
     ports: tuple[Port, ...]
     params: tuple[Param, ...]
-    emits: tuple[str, ...]  # event names this module can emit (observers, event out-ports)
+    emits: tuple[str, ...]  # the events an observer's `emits` names (its out event ports: out_events)
     user_source: str | None  # user module: C++ body file, relative to the spec
     timing: Timing
     span: Span
@@ -153,6 +153,16 @@ class Module:
 
     def port(self, name: str) -> Port | None:
         return next((p for p in self.ports if p.name == name), None)
+
+    @property
+    def out_events(self) -> tuple[str, ...]:
+        """The events its `out` event ports raise (`TG.done`): ports the template sets, no flag."""
+        return tuple(f"{self.name}.{p.name}" for p in self.ports if p.type.kind == "event" and p.direction == "out")
+
+    @property
+    def raises(self) -> tuple[str, ...]:
+        """Every event the module can raise: its `emits`, then its out event ports."""
+        return self.emits + self.out_events
 
     def written_name(self, event: str) -> str:
         """The spec's own name of `event`, one of `emits`."""

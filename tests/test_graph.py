@@ -48,7 +48,7 @@ def test_block_diagram_one_node_per_module_one_edge_per_connection(compiled, cap
     syncs = sorted(str(e.get_attributes()["label"]).strip("<>") for e in edges
                    if _classes([e]) == ["connection"])
     assert syncs == sorted(c.sync for c in task.connections)
-    emitters = {m.name for m in task.modules if m.emits}
+    emitters = {m.name for m in task.modules if m.raises}
     assert _classes(edges).count("event") == len(emitters)  # TG (done), PREC, SING, LIM
     labels = " ".join(str(n.get_attributes().get("label", "")) for n in g.get_nodes())
     for m in task.modules:  # name, class and period on each box

@@ -103,7 +103,7 @@ def test_y_velocity_bound_of_eq15_holds(trace) -> None:
     _, tr, _, aux = trace
     exp = trace[0]
     tf = next(m for m in json.loads(files(exp)["context.json"])["modules"] if m["cls"] == "TF_SE3")
-    per_release = tf["k"]["substeps"] if tf["k"]["mode"] == "orc::YMode::Plant" else 1
+    per_release = tf["value"]["substeps"] if tf["value"]["mode"] == "orc::YMode::Plant" else 1
     y = np.array([aux[f"TF.y{j}"] for j in range(1, 7)]).T
     steps = np.linalg.norm(np.diff(y, axis=0), axis=1)
     # eq. (15): |dy/dt| <= v_max per filter step (0.0015 rad per 10 ms tick, or per 1 ms step)

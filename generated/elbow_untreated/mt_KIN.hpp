@@ -5,13 +5,13 @@ struct MT_KIN {
   Robot::Vec in_q{};  // in q
   orc::Frame out_x{};  // out x
   orc::Vec3 out_o4{};  // out o4
-  Robot::Data data{};
+  Robot::Data c_data{};
 
   int compute(orc::Micros, orc::Micros) noexcept {
-    Robot::forward_kinematics(in_q, data);
-    out_x.R = data.R[6];
-    out_x.p = data.p[6];
-    out_o4 = data.p[3];  // O4 (m)
+    Robot::forward_kinematics(in_q, c_data);
+    out_x.R = c_data.R[6];
+    out_x.p = c_data.p[6];
+    out_o4 = c_data.p[3];  // O4 (m)
     return orc::kOk;
   }
 };

@@ -6,20 +6,20 @@ struct MT_PREC {
   double p_eps{};  // run-time: eps (1), parameter file key PREC.eps
   double p_start_at{};  // run-time: start_at (s), parameter file key PREC.start_at
   std::array<bool, 2> ev{};  // start, init_ok
-  std::array<bool, 2> fired{};
-  orc::Micros start_us{};  // start_at in us
+  std::array<bool, 2> c_fired{};
+  orc::Micros c_start_us{};  // start_at in us
 
-  void params_loaded() noexcept { start_us = static_cast<orc::Micros>(std::llround(p_start_at * 1e6)); }
+  void params_loaded() noexcept { c_start_us = static_cast<orc::Micros>(std::llround(p_start_at * 1e6)); }
 
   // Event 0: the user's start at start_at. Event 1 (when declared):
   // ||e(q0, 0)|| < eps. With a single event, the start waits for both conditions.
   int compute(orc::Micros t_us, orc::Micros) noexcept {
     ev.fill(false);
-    const bool start = t_us >= start_us;
+    const bool start = t_us >= c_start_us;
     const bool init_ok = in_e.norm() < p_eps;
     const std::array<bool, 2> cond{start, init_ok};
     for (std::size_t i = 0; i < cond.size(); ++i) {
-      if (cond[i] && !fired[i]) ev[i] = fired[i] = true;
+      if (cond[i] && !c_fired[i]) ev[i] = c_fired[i] = true;
     }
     return orc::kOk;
   }

@@ -13,14 +13,14 @@ struct MT_CO {
   Eigen::Matrix<double, 6, 6> p_G{};  // run-time: G (1), parameter file key CO.G
   double p_k{};  // run-time: k (1/s), parameter file key CO.k
   double p_mu{};  // run-time: mu (1/s), parameter file key CO.mu
-  Robot::Data data{};
-  Robot::Mat M{};
-  Robot::Vec N{};
+  Robot::Data c_data{};
+  Robot::Mat c_M{};
+  Robot::Vec c_N{};
 
   int compute(orc::Micros, orc::Micros) noexcept {
-    Robot::mass_matrix(in_q, data, M);
-    Robot::nonlinear_effects(in_q, in_qd, data, N);
-    orc::control_law<Robot::nq>(in_e, in_dedq, in_L, in_dedt, in_qd, M, N,
+    Robot::mass_matrix(in_q, c_data, c_M);
+    Robot::nonlinear_effects(in_q, in_qd, c_data, c_N);
+    orc::control_law<Robot::nq>(in_e, in_dedq, in_L, in_dedt, in_qd, c_M, c_N,
                         p_k, p_mu, p_G, p_D, out_Gamma);
     return orc::kOk;
   }

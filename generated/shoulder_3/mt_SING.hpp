@@ -5,15 +5,15 @@ struct MT_SING {
   orc::Mat6 in_J{};  // in J
   double p_det_s{};  // run-time: det_s (1), parameter file key SING.det_s
   std::array<bool, 2> ev{};  // sing_in, sing_out
-  bool inside = false;
+  bool c_inside = false;
 
   int compute(orc::Micros, orc::Micros) noexcept {
     ev.fill(false);
     const double v = std::abs(Robot::det6(in_J));  // |det J|
     const bool now = v < p_det_s;
-    if (now && !inside) ev[0] = true;  // entering the singular region
-    if (!now && inside) ev[1] = true;  // leaving it
-    inside = now;
+    if (now && !c_inside) ev[0] = true;  // entering the singular region
+    if (!now && c_inside) ev[1] = true;  // leaving it
+    c_inside = now;
     return orc::kOk;
   }
 };

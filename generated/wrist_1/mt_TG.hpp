@@ -8,14 +8,13 @@ struct MT_TG {
   orc::Twist out_ddRd{};  // out ddRd
   bool out_done{};  // out done
   std::array<double, 79> p_trajectory{};  // run-time: segment coefficients from TG.via and TG.durations, parameter file key TG.trajectory
-  std::array<bool, 1> ev{};  // TG.done
-  orc::TrajectorySE3<2> traj{};  // from the run-time block p_trajectory
+  orc::TrajectorySE3<2> c_traj{};  // from the run-time block p_trajectory
 
-  void params_loaded() noexcept { traj.unpack(p_trajectory.data()); }
+  void params_loaded() noexcept { c_traj.unpack(p_trajectory.data()); }
 
   int compute(orc::Micros t_us, orc::Micros t_act_us) noexcept {
     const double t = t_act_us < 0 ? 0.0 : orc::seconds(t_us - t_act_us);  // s since activation
-    traj.eval(t, out_Rd, out_dRd, out_ddRd, out_done);
+    c_traj.eval(t, out_Rd, out_dRd, out_ddRd, out_done);
     return orc::kOk;
   }
 };

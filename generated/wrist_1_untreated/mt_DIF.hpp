@@ -6,15 +6,15 @@ struct MT_DIF {
   orc::Mat6 out_J{};  // out J
   double out_detJ{};  // out detJ
   double out_sigma_min{};  // out sigma_min
-  Robot::Data data{};
-  Robot::Jac jac{};
+  Robot::Data c_data{};
+  Robot::Jac c_jac{};
 
   int compute(orc::Micros, orc::Micros) noexcept {
-    Robot::forward_kinematics(in_q, data);
-    Robot::jacobian(data, jac);
-    out_J = jac;
-    out_detJ = Robot::det6(jac);
-    out_sigma_min = orc::sigma_min(jac);
+    Robot::forward_kinematics(in_q, c_data);
+    Robot::jacobian(c_data, c_jac);
+    out_J = c_jac;
+    out_detJ = Robot::det6(c_jac);
+    out_sigma_min = orc::sigma_min(c_jac);
     return orc::kOk;
   }
 };

@@ -10,42 +10,42 @@ struct MT_PR {
   Eigen::Matrix<double, 6, 1> p_q0{};  // run-time: q0 (rad), parameter file key PR.q0
   Eigen::Matrix<double, 6, 1> p_qd0{};  // run-time: qd0 (rad/s), parameter file key PR.qd0
   Eigen::Matrix<double, 6, 1> p_rest_speed{};  // run-time: rest_speed (rad/s), parameter file key PR.rest_speed
-  orc::Plant<Robot> robot{};
-  Robot::Data brake_data{};
-  std::array<double, Robot::nq> decel{};  // rad/s^2 or m/s^2: the brake's bounds
+  orc::Plant<Robot> c_plant{};
+  Robot::Data c_brake_data{};
+  std::array<double, Robot::nq> c_decel{};  // rad/s^2 or m/s^2: the brake's bounds
 
   void init() noexcept {
-    robot.configure({ 150.0, 150.0, 80.0, 20.0, 20.0, 10.0 });
-    robot.q = p_q0;
-    robot.qd = p_qd0;
+    c_plant.configure({ 150.0, 150.0, 80.0, 20.0, 20.0, 10.0 });
+    c_plant.q = p_q0;
+    c_plant.qd = p_qd0;
   }
   void params_loaded() noexcept {
-    for (int i = 0; i < Robot::nq; ++i) decel[i] = p_brake_decel(i);
+    for (int i = 0; i < Robot::nq; ++i) c_decel[i] = p_brake_decel(i);
   }
   /// Outputs at the current instant: the robot's measured state.
   void sample() noexcept {
-    out_q = robot.q;
-    out_qd = robot.qd;
+    out_q = c_plant.q;
+    out_qd = c_plant.qd;
   }
   /// Saturated torque the robot receives for the held command (N*m, N for prismatic joints).
-  Robot::Vec applied(const Robot::Vec& cmd) const noexcept { return robot.saturate(cmd); }
+  Robot::Vec applied(const Robot::Vec& cmd) const noexcept { return c_plant.saturate(cmd); }
   /// Advances one step of 1000 us with the applied torque held.
-  void advance(const Robot::Vec& tau) noexcept { robot.step(tau, 0.001, true); }
+  void advance(const Robot::Vec& tau) noexcept { c_plant.step(tau, 0.001, true); }
   /// Safe stop: the brake command for a command period h (s), per-joint deceleration bounds.
   void brake(double h, Robot::Vec& tau) noexcept {
-    orc::brake_torque<Robot>(robot.q, robot.qd, decel, h, brake_data, tau);
+    orc::brake_torque<Robot>(c_plant.q, c_plant.qd, c_decel, h, c_brake_data, tau);
   }
   /// Every joint slower than its rest speed.
   bool at_rest() const noexcept {
     for (int i = 0; i < Robot::nq; ++i)  // rad/s or m/s
-      if (!(std::fabs(robot.qd(i)) < p_rest_speed(i))) return false;
+      if (!(std::fabs(c_plant.qd(i)) < p_rest_speed(i))) return false;
     return true;
   }
   /// A non-finite state, or a joint faster than its divergence speed.
   bool diverged() const noexcept {
-    if (!robot.q.allFinite() || !robot.qd.allFinite()) return true;
+    if (!c_plant.q.allFinite() || !c_plant.qd.allFinite()) return true;
     for (int i = 0; i < Robot::nq; ++i)  // rad/s or m/s
-      if (std::fabs(robot.qd(i)) > p_diverge_speed(i)) return true;
+      if (std::fabs(c_plant.qd(i)) > p_diverge_speed(i)) return true;
     return false;
   }
 };

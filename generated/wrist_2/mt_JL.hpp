@@ -4,11 +4,11 @@
 struct MT_JL {
   orc::Mat6 in_dedq{};  // in dedq
   orc::Mat6 out_L{};  // out L
-  bool pivot_fault = false;  // this release met a pivot <= 0: the fault event orc_pivot
+  bool c_pivot_fault = false;  // this release met a pivot <= 0: the fault event orc_pivot
 
   int compute(orc::Micros, orc::Micros) noexcept {
     const int status = orc::cholesky<Robot::nq>(in_dedq, out_L);
-    pivot_fault = status == orc::kNotPositive;
+    c_pivot_fault = status == orc::kNotPositive;
     return status;
   }
 };

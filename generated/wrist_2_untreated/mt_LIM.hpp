@@ -5,7 +5,7 @@ struct MT_LIM {
   Robot::Vec in_q{};  // in q
   double p_margin{};  // run-time: margin (rad), parameter file key LIM.margin
   std::array<bool, 1> ev{};  // joint_lim
-  bool inside = false;
+  bool c_inside = false;
 
   int compute(orc::Micros, orc::Micros) noexcept {
     ev.fill(false);
@@ -14,8 +14,8 @@ struct MT_LIM {
     bool now = false;
     for (int i = 0; i < Robot::nq; ++i)
       now = now || in_q(i) < lo[i] + p_margin || in_q(i) > hi[i] - p_margin;
-    if (now && !inside) ev[0] = true;
-    inside = now;
+    if (now && !c_inside) ev[0] = true;
+    c_inside = now;
     return orc::kOk;
   }
 };

@@ -15,18 +15,18 @@ struct MT_TF {
   double p_lambda_max{};  // run-time: lambda_max (1), parameter file key TF.lambda_max
   bool p_singular{};  // run-time: singular (1), parameter file key TF.singular
   double p_v_max{};  // run-time: v_max (rad), parameter file key TF.v_max
-  orc::LambdaSchedule schedule{};
-  orc::YFilter<Robot::nq> yfilter{};
+  orc::LambdaSchedule c_schedule{};
+  orc::YFilter<Robot::nq> c_yfilter{};
 
   int compute(orc::Micros t_us, orc::Micros) noexcept {
-    const orc::Jet lam = schedule.update(p_singular, p_lambda_max, p_T_lambda, t_us);
-    const Robot::Vec& y = yfilter.step(in_q, p_v_max, orc::YMode::Plant, 10, 0.01);
+    const orc::Jet lam = c_schedule.update(p_singular, p_lambda_max, p_T_lambda, t_us);
+    const Robot::Vec& y = c_yfilter.step(in_q, p_v_max, orc::YMode::Plant, 10, 0.01);
     const orc::Vec6 err = orc::frame_error(in_x, in_Rd);
     orc::task_function<Robot::nq>(in_J, err, lam.x, in_q, y, out_e);
     out_lambda = lam.x;
     out_dlambda = lam.xd;
     out_y = y;
-    out_dy = yfilter.dy();
+    out_dy = c_yfilter.dy();
     return orc::kOk;
   }
 };

@@ -17,14 +17,16 @@ from .base import (
     ClassUnit,
     Column,
     Contribution,
+    MemberSpec,
     Metric,
     ParamSpec,
     PlantInterface,
     PortSpec,
+    ValueSpec,
 )
 
-__all__ = ["CLASSES", "COLUMN_GROUPS", "USER", "USER_UNIT", "ClassUnit", "Column", "Contribution", "Metric",
-           "ParamSpec", "PlantInterface", "PortSpec", "unit_of"]
+__all__ = ["CLASSES", "COLUMN_GROUPS", "USER", "USER_UNIT", "ClassUnit", "Column", "Contribution", "MemberSpec",
+           "Metric", "ParamSpec", "PlantInterface", "PortSpec", "ValueSpec", "unit_of"]
 
 USER = "USER"  # the class name the front end gives `user "FILE"` modules
 

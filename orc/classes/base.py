@@ -3,10 +3,11 @@
 A class unit (`orc/classes/<name>/__init__.py`, with its template beside it) says what the class
 is (ports, parameters with kinds, units, defaults, bounds and tunability, the events it may
 emit), what the checker must verify beyond the table (`check`, with spans), what its template
-needs (`build`: the class's own constants), and what it adds to a run (`contribute`: trace
-columns, summary metrics, extra generated files; `motion` names the parameter whose sum ends the
-motion it commands, orc/check_bounds.py). Generic
-code (checker, context builder, task template, summary) only loops over these declarations.
+needs (`members`: the data members and helper functions of its struct, each named by the
+generic code; `values`: the numbers and flags `build` computes from the IR), and what it adds
+to a run (`contribute`: trace columns, summary metrics, extra generated files; `motion` names
+the parameter whose sum ends the motion it commands, orc/check_bounds.py). Generic code
+(checker, context builder, task template, summary) only loops over these declarations.
 """
 from __future__ import annotations
 
@@ -30,6 +31,28 @@ class PortSpec:
     required: bool = True
     # what the port carries, one line without a final period, its unit in words (the editor's
     # hover, docs/language.md's class tables); required, never empty (tests/test_class_docs.py)
+    doc: str = field(kw_only=True)
+
+
+@dataclass(frozen=True, slots=True)
+class MemberSpec:
+    """A member of the class's struct (data or helper function) beyond its ports, parameters and
+    event flags. The template writes `{{ m.member.<name> }}`; the generic code gives it the C++
+    name `c_<name>` (orc/codegen/names.py class_member), a prefix no port, parameter, event
+    flag or template local has, so a local can never shadow it."""
+
+    name: str
+    # what it holds, one line without a final period, with its unit in words (tests/test_class_units.py)
+    doc: str = field(kw_only=True)
+
+
+@dataclass(frozen=True, slots=True)
+class ValueSpec:
+    """A value the unit's `build` computes for its template (`{{ m.value.<name> }}`): a number,
+    a flag, a list of C++ literals; never a C++ name (those are `MemberSpec`s). `build` may
+    leave out a value its template only reads under a condition."""
+
+    name: str
     doc: str = field(kw_only=True)
 
 
@@ -168,11 +191,16 @@ class ClassUnit:
     params: tuple[ParamSpec, ...]
     doc: str
     template: str  # file name beside the unit's __init__.py
-    runtime: tuple[str, ...] = ()  # headers of templates/runtime/orc/ the template uses
-    min_events: int = 0  # observers: how many events `emits` must name
+    # headers the template uses: the class's own, beside its template, or templates/runtime/orc/'s
+    runtime: tuple[str, ...] = ()
+    min_events: int = 0  # observers: how many events `emits` must name (at least 1)
     max_events: int = 0
+    members: tuple[MemberSpec, ...] = ()  # `{{ m.member.<name> }}`: every one used by the template
+    values: tuple[ValueSpec, ...] = ()  # `{{ m.value.<name> }}`: the keys `build` may return
     check: Callable[[ir.Module, ir.Robot, DiagnosticSink], None] = _no_check
     check_task: Callable[[ir.RobotTask, DiagnosticSink], None] = _no_task_check  # once per task
+    # the template's values (`values`' names -> a number, flag or list of literals); it may add a
+    # run-time block it derives to mc.tunables (runtime_params.array)
     build: Callable[[ir.RobotTask, ir.Module, ModuleContext], dict[str, Any]] = _no_build
     contribute: Callable[[ir.RobotTask, ir.Module, ModuleContext], Contribution] = _no_contribution
     plant: PlantInterface | None = None  # plant classes only
@@ -180,7 +208,7 @@ class ClassUnit:
     # user modules: rewrite the generic member context (ports and parameters from the spec)
     adapt: Callable[[ir.RobotTask, ir.Module, ModuleContext], ModuleContext] | None = None
     ports_from_spec: bool = False
-    # numerical faults the template raises: (event, bool member compute() sets), orc/check_faults.py
+    # numerical faults the template raises: (event, a declared bool member compute() sets), orc/check_faults.py
     faults: tuple[tuple[str, str], ...] = ()
     folder: Path = field(default=Path("."))  # set by the registry
 
@@ -208,6 +236,12 @@ def floats(m: ir.Module, name: str) -> list[float]:
 def ref(mc: ModuleContext, port: str) -> str:
     """The C++ expression of a port of this module instance in the scheduler's state `S`."""
     return f"S.{mc.var}.{mc.io[port]}"
+
+
+def member_ref(mc: ModuleContext, name: str) -> str:
+    """The C++ expression of a declared member (`MemberSpec`) of this module instance in the
+    scheduler's state `S`: what a trace column of a value the struct holds reads."""
+    return f"S.{mc.var}.{mc.member[name]}"
 
 
 def joint_unit(joint: ir.Joint, unit: str) -> str:

@@ -103,7 +103,7 @@ def _event_names(task: ir.RobotTask) -> list[str]:
     """Every event a module raises, in module then emission order (the first-instant table)."""
     out: list[str] = []
     for m in task.modules:
-        out += [names.event_text(e) for e in m.emits if e not in out]
+        out += [names.event_text(e) for e in m.raises if e not in out]
     return out
 
 

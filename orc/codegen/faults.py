@@ -71,7 +71,7 @@ def step_hooks(task: ir.RobotTask, m: ir.Module, mc: ModuleContext, table: list[
     if exprs:
         out += _hooks(f"faults.nonfinite(t, {first}, {', '.join(exprs)})", NAN, event_index, m.name, task)
     for event, member in unit_of(m.cls).faults:
-        out += _hooks(f"S.{mc.var}.{member}", event, event_index, m.name, task)
+        out += _hooks(f"S.{mc.var}.{mc.member[member]}", event, event_index, m.name, task)
     for k, lim in enumerate(task.limits.tracking):
         if lim.module == m.name:
             cond = f"faults.tracking({k}, S.{mc.var}.{mc.io[lim.port]}, {names.dbl(lim.bound)})"

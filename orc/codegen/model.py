@@ -1,7 +1,8 @@
 """The typed template context: what the templates read, every C++ name already decided.
 
 `orc dump --stage context` and the generated `context.json` print these dataclasses as JSON.
-Jinja reads attributes and dict keys alike, so templates write `m.io.q`, `m.k.step_us`.
+Jinja reads attributes and dict keys alike, so templates write `m.io.q`, `m.member.plant`,
+`m.value.step_us`.
 """
 from __future__ import annotations
 
@@ -40,7 +41,7 @@ class ModuleEvent:
     index: int  # position in the module's `emits`
     event: str  # text as in the trace
     ident: str  # identifier of the automaton input
-    member: str = ""  # a user observer's flag; library classes use ev_member[index]
+    member: str = ""  # a user observer's flag; library classes use {{ m.ev_member }}[index]
 
 
 @dataclass
@@ -66,7 +67,8 @@ class ModuleContext:
     events: list[ModuleEvent]
     ev_member: str = "ev"
     banner: str = ""
-    k: dict[str, Any] = field(default_factory=dict)  # the class's own constants (its `build`)
+    member: dict[str, str] = field(default_factory=dict)  # the class's declared members -> C++ names
+    value: dict[str, Any] = field(default_factory=dict)  # what the class's `build` returns
 
 
 @dataclass

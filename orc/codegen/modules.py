@@ -1,11 +1,13 @@
-"""Per-module template context: ports, parameters, events, then the class's own constants.
+"""Per-module template context: ports, parameters, events, then the class's own members and values.
 
 Generic over the class units (orc/classes): `m.io[port]` is the C++ member of each port of the
 class (declared by the spec or not, so templates may use optional ports), `m.p[param]` the
-member of a tunable parameter or the literal of a fixed one, `m.k` what the unit's `build`
-returns.
+member of a tunable parameter or the literal of a fixed one, `m.member[name]` the C++ name of
+each member the unit declares, `m.value` what the unit's `build` returns (its declared values).
 """
 from __future__ import annotations
+
+from typing import Any
 
 from .. import ir
 from ..classes import ClassUnit, unit_of
@@ -69,6 +71,16 @@ def event_ident(task: ir.RobotTask, name: str) -> str:
     return names.ident(ev.ident if ev is not None else name, "event identifier")
 
 
+def _values(unit: ClassUnit, built: dict[str, Any]) -> dict[str, Any]:
+    """What `build` returned, each key one of the unit's declared `values` (a class author's
+    slip, reported as theirs: no spec can cause it)."""
+    declared = {v.name for v in unit.values}
+    extra = sorted(set(built) - declared)
+    if extra:
+        raise RuntimeError(f"class {unit.name}: build returned {', '.join(extra)}, not declared in its `values`")
+    return built
+
+
 def module_context(task: ir.RobotTask, m: ir.Module, banner: str) -> ModuleContext:
     unit = unit_of(m.cls)
     ports = port_kinds(unit, m)
@@ -86,7 +98,8 @@ def module_context(task: ir.RobotTask, m: ir.Module, banner: str) -> ModuleConte
         p=p, consts=[], tunables=tunables, events=events, banner=banner)
     if unit.adapt is not None:
         mc = unit.adapt(task, m, mc)
-    mc.k = unit.build(task, m, mc)  # may add a block it derives (runtime_params.array)
+    mc.member = {d.name: names.class_member(d.name) for d in unit.members}
+    mc.value = _values(unit, unit.build(task, m, mc))  # may add a block it derives (runtime_params.array)
     for pm in mc.tunables:
         pm.owner = mc.var
     return mc

@@ -2,7 +2,7 @@
 
 Spec names (modules, ports, parameters, events) were checked by the front end
 (orc.names.check_identifier); they are checked again here and only ever used as parts of
-prefixed identifiers (`m_TG`, `in_q`, `p_det_s`) or inside validated string literals.
+prefixed identifiers (`m_TG`, `in_q`, `p_det_s`, `c_inside`) or inside validated string literals.
 """
 from __future__ import annotations
 
@@ -43,6 +43,14 @@ def port_member(direction: str, port: str) -> str:
 
 def param_member(param: str) -> str:
     return "p_" + ident(param, "parameter name")
+
+
+CLASS_MEMBER_PREFIX = "c_"  # no other member (in_, out_, p_, ev, ev_) and no template local has it
+
+
+def class_member(name: str) -> str:
+    """A member a class unit declares (`MemberSpec`): `c_<name>`."""
+    return CLASS_MEMBER_PREFIX + ident(name, "class member name")
 
 
 def event_text(name: str) -> str:

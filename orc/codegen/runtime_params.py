@@ -16,7 +16,7 @@ import hashlib
 
 from .. import ir
 from . import names
-from .model import ParamMember
+from .model import ModuleContext, ParamMember
 
 PARAMS_FILE = "params.txt"
 FORMAT = "orc-params 1"
@@ -53,6 +53,15 @@ def array(module: str, name: str, values: list[float], comment: str) -> ParamMem
     """A block a unit derives from its run-time parameters: a std::array<double, N> member."""
     return ParamMember(names.param_member(name), f"std::array<double, {len(values)}>", "", comment,
                        key(module, name), "array", [number(v) for v in values])
+
+
+def add_block(mc: ModuleContext, module: str, name: str, values: list[float], comment: str) -> None:
+    """Adds a derived block (`array`) to the module's run-time members; its template reads it as
+    `{{ m.p.<name> }}`, like a parameter, so its name must be none of the class's parameters."""
+    if name in mc.p:
+        raise RuntimeError(f"module {module}: the derived block '{name}' has a parameter's name")
+    mc.tunables.append(array(module, name, values, comment))
+    mc.p[name] = mc.tunables[-1].member
 
 
 def shape(slots: list[ParamMember]) -> str:

@@ -85,8 +85,8 @@ def _atr(g: graphviz.Digraph, task: ir.RobotTask, ids: dict[str, str]) -> None:
     g.node(ATR, label=f"<<B>ATR</B><BR/>{_html(task.name)}>", shape="box", style="rounded,filled",
            fillcolor="#fff8d0", **{"class": "atr"})
     for m in task.modules:
-        if m.emits:
-            text = "<BR/>".join(_html(f"{e} ({roles[e]})" if e in roles else e) for e in m.emits)
+        if m.raises:
+            text = "<BR/>".join(_html(f"{e} ({roles[e]})" if e in roles else e) for e in m.raises)
             g.edge(ids[m.name], ATR, label=f"<{text}>", style="dashed", **{"class": "event"})
     for h in task.exceptions:
         targets = sorted({a.module for a in h.actions if a.module in ids})

@@ -11,7 +11,17 @@ from typing import Any
 
 from ... import ir
 from ...codegen.names import boolean, dbl
-from ..base import ClassUnit, ParamSpec, PlantInterface, PortSpec, floats, param_value, per_joint
+from ..base import (
+    ClassUnit,
+    MemberSpec,
+    ParamSpec,
+    PlantInterface,
+    PortSpec,
+    ValueSpec,
+    floats,
+    param_value,
+    per_joint,
+)
 
 
 def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
@@ -40,9 +50,9 @@ def _check_q0(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
     step_us = int(round(float(param_value(m, "step")) * 1e6))
     # q0, qd0 and the brake's bounds are run-time members (mc.p); the step is structural
-    return {"plant": "robot", "tau_max": [dbl(j.tau_max) for j in task.robot.joints], "step_us": step_us,
+    return {"tau_max": [dbl(j.tau_max) for j in task.robot.joints], "step_us": step_us,
             "h": dbl(step_us * 1e-6), "rk4": boolean(param_value(m, "integrator") == "rk4"),
-            "brake_data": "brake_data", "decel": "decel", **_pulse(m, step_us)}
+            **_pulse(m, step_us)}
 
 
 def _pulse(m: ir.Module, step_us: int) -> dict[str, Any]:
@@ -53,7 +63,7 @@ def _pulse(m: ir.Module, step_us: int) -> dict[str, Any]:
         return {"pulse": False}
     on = int(round(float(param_value(m, "disturbance_at")) * 1e6 / step_us))
     return {"pulse": True, "pulse_tau": [dbl(x) for x in torque], "pulse_on": on,
-            "pulse_off": on + max(1, int(round(duration * 1e6 / step_us))), "steps": "steps"}
+            "pulse_off": on + max(1, int(round(duration * 1e6 / step_us)))}
 
 
 UNIT = ClassUnit(
@@ -100,4 +110,16 @@ UNIT = ClassUnit(
                    "0: no pulse")),
     "the simulated robot: forward dynamics integrated between control instants",
     "AID_PR.hpp.j2", runtime=("plant.hpp",), check=_check, build=_build,
+    members=(MemberSpec("plant", doc="the integrated robot state q, qd and its torque saturation (orc::Plant)"),
+             MemberSpec("brake_data", doc="the robot model's workspace for the safe stop's brake torque"),
+             MemberSpec("decel", doc="the brake's deceleration bound per joint, rad/s^2 (m/s^2 on a prismatic joint)"),
+             MemberSpec("steps", doc="the plant steps done so far, which place the disturbance pulse")),
+    values=(ValueSpec("tau_max", doc="the robot file's torque saturation per joint, C++ literals in N*m (N)"),
+            ValueSpec("step_us", doc="the integration step in microseconds"),
+            ValueSpec("h", doc="the integration step in seconds, a C++ literal"),
+            ValueSpec("rk4", doc="true for Runge-Kutta 4, false for Euler, a C++ literal"),
+            ValueSpec("pulse", doc="whether the spec asks for a disturbance pulse"),
+            ValueSpec("pulse_tau", doc="the pulse's torque per joint, C++ literals in N*m (N)"),
+            ValueSpec("pulse_on", doc="the first plant step of the pulse"),
+            ValueSpec("pulse_off", doc="the plant step after the pulse's last")),
     plant=PlantInterface(command="Gamma", position="q", velocity="qd", initial="q0"))

@@ -10,11 +10,7 @@ from __future__ import annotations
 from typing import Any
 
 from ... import ir
-from ..base import ClassUnit, ParamSpec, PortSpec
-
-
-def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
-    return {"kKp": "kKp", "kKd": "kKd", "data": "data", "M": "M", "N": "N", "a": "a"}
+from ..base import ClassUnit, MemberSpec, ParamSpec, PortSpec
 
 
 def _uniform(value: float) -> Any:
@@ -41,4 +37,10 @@ UNIT = ClassUnit(
                doc="the velocity gain of each joint's error dynamics, in 1/s for both joint types "
                    "(2 w: critically damped)")),
     "joint computed torque: M(q) (ddqr + Kd (dqr - qd) + Kp (qr - q)) + N(q, qd)",
-    "CO_JOINT_CT.hpp.j2", build=_build)
+    "CO_JOINT_CT.hpp.j2",
+    members=(MemberSpec("Kp", doc="the run-time position gains per joint, 1/s^2"),
+             MemberSpec("Kd", doc="the run-time velocity gains per joint, 1/s"),
+             MemberSpec("data", doc="the robot model's workspace"),
+             MemberSpec("M", doc="the mass matrix M(q)"),
+             MemberSpec("N", doc="the nonlinear effects N(q, qd), N*m (N on a prismatic joint)"),
+             MemberSpec("a", doc="the commanded joint acceleration, rad/s^2 (m/s^2 on a prismatic joint)")))

@@ -6,15 +6,7 @@ N*m/rad and N*m*s/rad (N/m and N*s/m on a prismatic joint).
 """
 from __future__ import annotations
 
-from typing import Any
-
-from ... import ir
-from ..base import ClassUnit, ParamSpec, PortSpec, per_joint
-
-
-def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
-    return {"kKp": "kKp", "kKd": "kKd", "data": "data", "g": "g"}
-
+from ..base import ClassUnit, MemberSpec, ParamSpec, PortSpec, per_joint
 
 UNIT = ClassUnit(
     "CO_JOINT_PD", "module",
@@ -29,4 +21,8 @@ UNIT = ClassUnit(
                doc="the derivative gain on dqr - qd of each joint, N*m*s/rad (N*s/m on a prismatic "
                    "joint)")),
     "joint PD plus gravity compensation: Kp (qr - q) + Kd (dqr - qd) + g(q)",
-    "CO_JOINT_PD.hpp.j2", build=_build)
+    "CO_JOINT_PD.hpp.j2",
+    members=(MemberSpec("Kp", doc="the run-time proportional gains per joint, N*m/rad (N/m on a prismatic joint)"),
+             MemberSpec("Kd", doc="the run-time derivative gains per joint, N*m*s/rad (N*s/m on a prismatic joint)"),
+             MemberSpec("data", doc="the robot model's workspace"),
+             MemberSpec("g", doc="the gravity torque g(q) = N(q, 0), N*m (N on a prismatic joint)")))

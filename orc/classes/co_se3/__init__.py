@@ -6,7 +6,7 @@ from typing import Any
 from ... import ir
 from ...codegen import names
 from ...codegen.names import dbl
-from ..base import ClassUnit, Contribution, ParamSpec, PortSpec, param_value
+from ..base import ClassUnit, Contribution, MemberSpec, ParamSpec, PortSpec, ValueSpec, param_value
 from ..dif import check_six_joints
 from .perturb import factors, perturbed_robot
 
@@ -31,8 +31,7 @@ def _perturbed(task: ir.RobotTask, m: ir.Module) -> ir.Robot | None:
 
 
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
-    k: dict[str, Any] = {"data": "data", "M": "M", "N": "N",
-                         "model": mc.robot, "model_header": None, "factors": []}
+    k: dict[str, Any] = {"model": mc.robot, "model_header": None, "factors": []}
     pr = _perturbed(task, m)
     if pr is not None:  # perturb.py: the controller's own model, a second generated header
         p = float(param_value(m, "perturbation"))
@@ -81,4 +80,11 @@ UNIT = ClassUnit(
                    "parameters times 1 + p on odd joints, 1 - p on even ones")),
     "computed-torque control law, eq. (4)",
     "CO_SE3.hpp.j2", runtime=("chol.hpp", "control.hpp"), check=_check, build=_build,
-    contribute=_contribute)
+    contribute=_contribute,
+    members=(MemberSpec("data", doc="the control law's robot model's workspace"),
+             MemberSpec("M", doc="the mass matrix M(q) of the control law's model"),
+             MemberSpec("N", doc="the nonlinear effects N(q, qd) of the control law's model, N*m")),
+    values=(ValueSpec("model", doc="the C++ robot model type the control law uses"),
+            ValueSpec("model_header", doc="the header of the perturbed model, None for the exact one"),
+            ValueSpec("factors", doc="the perturbed model's scaling c_i of link i's dynamic parameters, C++ literals"),
+            ValueSpec("perturbation", doc="the relative perturbation, a C++ literal")))

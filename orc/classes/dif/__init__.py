@@ -4,7 +4,7 @@ from __future__ import annotations
 from typing import Any
 
 from ... import ir
-from ..base import ClassUnit, Column, Contribution, PortSpec, ref
+from ..base import ClassUnit, Column, Contribution, MemberSpec, PortSpec, ref
 
 
 def check_six_joints(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
@@ -12,10 +12,6 @@ def check_six_joints(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
     if robot.dof != 6:
         sink.error(m.span, f"module '{m.name}' of class '{m.cls}' needs a 6-joint robot "
                            f"(its Jacobian is 6x6); '{robot.name}' has {robot.dof} joints")
-
-
-def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
-    return {"data": "data", "jac": "jac"}
 
 
 def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
@@ -32,4 +28,6 @@ UNIT = ClassUnit(
      PortSpec("sigma_min", "out", "scalar", False, doc="the smallest singular value of J")),
     (),
     "differential model: base-frame Jacobian of the tool frame",
-    "DIF.hpp.j2", runtime=("se3.hpp",), check=check_six_joints, build=_build, contribute=_contribute)
+    "DIF.hpp.j2", runtime=("se3.hpp",), check=check_six_joints, contribute=_contribute,
+    members=(MemberSpec("data", doc="the robot model's workspace (forward kinematics)"),
+             MemberSpec("jac", doc="the base-frame Jacobian of the tool frame")))

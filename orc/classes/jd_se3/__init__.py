@@ -4,7 +4,7 @@ from __future__ import annotations
 from typing import Any
 
 from ... import ir
-from ..base import ClassUnit, ParamSpec, PortSpec, param_value
+from ..base import ClassUnit, ParamSpec, PortSpec, ValueSpec, param_value
 from ..dif import check_six_joints
 
 
@@ -23,4 +23,5 @@ UNIT = ClassUnit(
                doc="the task Jacobian: simplified is eq. (31) J^T J + lambda I, full is eq. (25) "
                    "with W(r) of eq. (28), second-order terms neglected"),),
     "task Jacobian: eq. (31), or eq. (25) with W(r) of eq. (28)",
-    "JD_SE3.hpp.j2", runtime=("se3.hpp", "control.hpp"), check=check_six_joints, build=_build)
+    "JD_SE3.hpp.j2", runtime=("se3.hpp", "control.hpp"), check=check_six_joints, build=_build,
+    values=(ValueSpec("model", doc="the model parameter's word, which chooses the code"),))

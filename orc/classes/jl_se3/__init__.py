@@ -4,7 +4,7 @@ A pivot <= 0 (dedq not positive definite) raises the fault event `orc_pivot` (or
 the factor is then clamped (orc/chol.hpp) so the release stays finite."""
 from __future__ import annotations
 
-from ..base import ClassUnit, PortSpec
+from ..base import ClassUnit, MemberSpec, PortSpec
 from ..dif import check_six_joints
 
 UNIT = ClassUnit(
@@ -14,4 +14,5 @@ UNIT = ClassUnit(
     (),
     "inverse of the task Jacobian, as its Cholesky factor (never an explicit inverse)",
     "JL_SE3.hpp.j2", runtime=("chol.hpp",), check=check_six_joints,
-    build=lambda task, m, mc: {"pivot": "pivot_fault"}, faults=(("orc_pivot", "pivot_fault"),))
+    members=(MemberSpec("pivot_fault", doc="whether this release met a pivot <= 0, the fault event orc_pivot"),),
+    faults=(("orc_pivot", "pivot_fault"),))

@@ -4,7 +4,17 @@ from __future__ import annotations
 from typing import Any
 
 from ... import ir
-from ..base import ClassUnit, Column, Contribution, ParamSpec, PortSpec, param_value, ref
+from ..base import (
+    ClassUnit,
+    Column,
+    Contribution,
+    MemberSpec,
+    ParamSpec,
+    PortSpec,
+    ValueSpec,
+    param_value,
+    ref,
+)
 
 
 def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
@@ -20,7 +30,7 @@ def _point_index(robot: ir.Robot) -> int:
 
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
     frame, n = int(param_value(m, "frame")), task.robot.dof
-    return {"data": "data", "frame_index": n if frame == 0 else frame - 1,
+    return {"frame_index": n if frame == 0 else frame - 1,
             "o4_index": _point_index(task.robot)}
 
 
@@ -42,4 +52,7 @@ UNIT = ClassUnit(
     (ParamSpec("frame", "int", default=0,
                doc="the frame of interest: 0 the tool frame, k in 1..joints the frame of link k"),),
     "geometric model: pose of the frame of interest (0: the tool frame)",
-    "KIN.hpp.j2", runtime=("se3.hpp",), check=_check, build=_build, contribute=_contribute)
+    "KIN.hpp.j2", runtime=("se3.hpp",), check=_check, build=_build, contribute=_contribute,
+    members=(MemberSpec("data", doc="the robot model's workspace (forward kinematics)"),),
+    values=(ValueSpec("frame_index", doc="the 0-based index of the frame of interest in the model's frames"),
+            ValueSpec("o4_index", doc="the 0-based index of frame 4, the wrist centre")))

@@ -10,7 +10,7 @@ from typing import Any
 
 from ... import ir
 from ...codegen.names import dbl
-from ..base import ClassUnit, ParamSpec, PortSpec, per_joint
+from ..base import ClassUnit, MemberSpec, ParamSpec, PortSpec, ValueSpec, per_joint
 
 
 def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
@@ -29,8 +29,7 @@ def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
     joints = task.robot.joints
     return {"q_min": [dbl(j.q_min) for j in joints], "q_max": [dbl(j.q_max) for j in joints],
-            "speed": len(m.emits) > 1,
-            "klo": "kLo", "khi": "kHi", "kv": "kVmax", "in_lim": "at_limit", "in_speed": "too_fast"}
+            "speed": len(m.emits) > 1}
 
 
 UNIT = ClassUnit(
@@ -47,4 +46,12 @@ UNIT = ClassUnit(
                doc="per joint, the speed above which the speed event is emitted, rad/s (m/s on a "
                    "prismatic joint)")),
     "joint range and speed bounds: a joint within `margin` of its range; a joint faster than `qd_max`",
-    "OBS_LIMITS.hpp.j2", min_events=1, max_events=2, check=_check, build=_build)
+    "OBS_LIMITS.hpp.j2", min_events=1, max_events=2, check=_check, build=_build,
+    members=(MemberSpec("low", doc="each joint's lower limit plus its margin, rad (m on a prismatic joint)"),
+             MemberSpec("high", doc="each joint's upper limit minus its margin, rad (m on a prismatic joint)"),
+             MemberSpec("speed_max", doc="each joint's speed bound, rad/s (m/s on a prismatic joint)"),
+             MemberSpec("at_limit", doc="whether some joint was outside [low, high] at the last release"),
+             MemberSpec("too_fast", doc="whether some joint was faster than its bound at the last release")),
+    values=(ValueSpec("q_min", doc="the robot file's lower joint limits, C++ literals in rad (m)"),
+            ValueSpec("q_max", doc="the robot file's upper joint limits, C++ literals in rad (m)"),
+            ValueSpec("speed", doc="whether the spec names the second event, the speed event")))

@@ -1,15 +1,7 @@
 """OBS_PREC: the pre-conditions, the user's start at `start_at`, then ||e(q0, 0)|| < eps."""
 from __future__ import annotations
 
-from typing import Any
-
-from ... import ir
-from ..base import ClassUnit, ParamSpec, PortSpec
-
-
-def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
-    return {"fired": "fired", "start_us": "start_us"}  # from start_at (s), when it is loaded
-
+from ..base import ClassUnit, MemberSpec, ParamSpec, PortSpec
 
 UNIT = ClassUnit(
     "OBS_PREC", "observer",
@@ -21,4 +13,6 @@ UNIT = ClassUnit(
                doc="the bound on ||e(q0, 0)||, dimensionless as e is: the pre-condition holds "
                    "while the norm is below it")),
     "pre-conditions: the user's start at `start_at`, then ||e(q0, 0)|| < eps",
-    "OBS_PREC.hpp.j2", min_events=1, max_events=2, build=_build)
+    "OBS_PREC.hpp.j2", min_events=1, max_events=2,
+    members=(MemberSpec("fired", doc="per event, whether it has been raised (each is raised once)"),
+             MemberSpec("start_us", doc="start_at in microseconds, set once the parameter file is read")))

@@ -7,12 +7,22 @@ from __future__ import annotations
 from typing import Any
 
 from ... import ir
-from ..base import Band, ClassUnit, Contribution, Metric, ParamSpec, PortSpec, param_value
+from ..base import (
+    Band,
+    ClassUnit,
+    Contribution,
+    MemberSpec,
+    Metric,
+    ParamSpec,
+    PortSpec,
+    ValueSpec,
+    param_value,
+)
 from ..dif import check_six_joints
 
 
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
-    return {"inside": "inside", "measure": str(param_value(m, "measure"))}
+    return {"measure": str(param_value(m, "measure"))}
 
 
 def _band(m: ir.Module) -> Band:
@@ -38,4 +48,6 @@ UNIT = ClassUnit(
                    "sigma_min < det_s) is singular (m^3 for det J of the AID-V5); 0: never")),
     "singular region: |det J| < det_s (or sigma_min < det_s); enter, leave",
     "OBS_SING.hpp.j2", runtime=("se3.hpp",), min_events=1, max_events=2,
-    check=check_six_joints, build=_build, contribute=_contribute)
+    check=check_six_joints, build=_build, contribute=_contribute,
+    members=(MemberSpec("inside", doc="whether the measure was inside the singular region at the last release"),),
+    values=(ValueSpec("measure", doc="the measure parameter's word, det or sigma_min"),))

@@ -5,7 +5,7 @@ max_ori_err (rad), the angle in [0, pi] of the relative rotation (orc::rotation_
 """
 from __future__ import annotations
 
-from ..base import ClassUnit, ParamSpec, PortSpec
+from ..base import ClassUnit, MemberSpec, ParamSpec, PortSpec
 
 UNIT = ClassUnit(
     "OBS_TRACK", "observer",
@@ -18,4 +18,4 @@ UNIT = ClassUnit(
                    "the event is emitted")),
     "task-space error bound: |p - p_d| above `max_pos_err` or angle(R R_d^T) above `max_ori_err`",
     "OBS_TRACK.hpp.j2", runtime=("se3.hpp",), min_events=1, max_events=1,
-    build=lambda task, m, mc: {"inside": "outside_bound"})
+    members=(MemberSpec("outside", doc="whether the pose was outside the error bounds at the last release"),))

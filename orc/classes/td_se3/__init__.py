@@ -4,7 +4,7 @@ from __future__ import annotations
 from typing import Any
 
 from ... import ir
-from ..base import ClassUnit, ParamSpec, PortSpec, param_value
+from ..base import ClassUnit, ParamSpec, PortSpec, ValueSpec, param_value
 from ..dif import check_six_joints
 
 
@@ -29,4 +29,5 @@ UNIT = ClassUnit(
                doc="simplified is eq. (30) without its last two terms; full adds "
                    "dlambda (q - y) - lambda dy"),),
     "partial time derivative of the task function, eq. (30)",
-    "TD_SE3.hpp.j2", runtime=("se3.hpp", "control.hpp"), check=check_six_joints, build=_build)
+    "TD_SE3.hpp.j2", runtime=("se3.hpp", "control.hpp"), check=check_six_joints, build=_build,
+    values=(ValueSpec("model", doc="the model parameter's word, which chooses the code"),))

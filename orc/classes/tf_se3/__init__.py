@@ -20,9 +20,11 @@ from ..base import (
     ClassUnit,
     Column,
     Contribution,
+    MemberSpec,
     Metric,
     ParamSpec,
     PortSpec,
+    ValueSpec,
     floats,
     param_value,
     ref,
@@ -58,11 +60,11 @@ def _check(m: ir.Module, robot: ir.Robot, sink: Any) -> None:
 
 def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
     period = m.timing.period_us
-    out = {"sched": "schedule", "filter": "yfilter", "mode": _YMODES[str(param_value(m, "y_filter"))],
-           "substeps": period // plant_step_us(task), "dt": dbl(period * 1e-6), "posture": _posture_on(m)}
-    if out["posture"]:
-        out.update(kpost="kPosture", kw="kPostureWeight", input="y_input",
-                   post=[dbl(x) for x in floats(m, "posture")], w=[dbl(x) for x in floats(m, "posture_weight")],
+    out = {"mode": _YMODES[str(param_value(m, "y_filter"))],
+           "substeps": period // plant_step_us(task), "dt": dbl(period * 1e-6), "posture_on": _posture_on(m)}
+    if out["posture_on"]:
+        out.update(posture=[dbl(x) for x in floats(m, "posture")],
+                   posture_weight=[dbl(x) for x in floats(m, "posture_weight")],
                    from_us=round(float(param_value(m, "posture_from")) * 1e6),
                    until_us=round(float(param_value(m, "posture_until")) * 1e6))
     return out
@@ -128,4 +130,16 @@ UNIT = ClassUnit(
                    "posture_from")),
     "task function eq. (27) with lambda(t) eq. (33) and y(t) eq. (13)",
     "TF_SE3.hpp.j2", runtime=("se3.hpp", "control.hpp", "lambda.hpp", "filters.hpp"),
-    check=_check, build=_build, contribute=_contribute)
+    check=_check, build=_build, contribute=_contribute,
+    members=(MemberSpec("schedule", doc="the schedule of lambda(t), eq. (33)"),
+             MemberSpec("yfilter", doc="the filter of y, eq. (13), and its rate"),
+             MemberSpec("posture", doc="the posture option's configuration per joint, rad"),
+             MemberSpec("posture_weight", doc="the posture option's weight per joint, dimensionless")),
+    values=(ValueSpec("mode", doc="the y filter's mode, an orc::YMode C++ literal"),
+            ValueSpec("substeps", doc="the plant steps in one period of the module"),
+            ValueSpec("dt", doc="the module's period in seconds, a C++ literal"),
+            ValueSpec("posture_on", doc="whether some posture weight is positive"),
+            ValueSpec("posture", doc="the posture per joint, C++ literals in rad"),
+            ValueSpec("posture_weight", doc="the posture weight per joint, C++ literals"),
+            ValueSpec("from_us", doc="the start of the posture's interval, us"),
+            ValueSpec("until_us", doc="the end of the posture's interval, us")))

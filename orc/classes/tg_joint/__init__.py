@@ -20,9 +20,11 @@ from ...codegen import runtime_params
 from ..base import (
     ClassUnit,
     Contribution,
+    MemberSpec,
     Metric,
     ParamSpec,
     PortSpec,
+    ValueSpec,
     joint_columns,
     param_value,
     ref,
@@ -62,12 +64,9 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
     t0 = [math.fsum(dur[:k]) for k in range(len(dur))]  # `sum` rounds differently from 3.12 on
     if dur:
         block = [x for row in via for x in row] + t0 + dur + [math.fsum(dur)]
-        mc.tunables.append(runtime_params.array(m.name, "trajectory", block,
-                                                f"via configurations and durations of {m.name}"))
-    return {"nseg": len(dur), "block": mc.tunables[-1].member if dur else "",
-            "from_velocity": m.port("qd") is not None,  # the spec declares (so connects) `in qd`
-            "start": "start", "start_v": "start_v", "via_fn": "via", "seg_fn": "segment", "first_fn": "first_segment",
-            "kvia": "kVia", "kt0": "kT0", "kT": "kT", "ktotal": "kTotal"}
+        runtime_params.add_block(mc, m.name, "trajectory", block, f"via configurations and durations of {m.name}")
+    return {"nseg": len(dur),
+            "from_velocity": m.port("qd") is not None}  # the spec declares (so connects) `in qd`
 
 
 def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
@@ -105,4 +104,15 @@ UNIT = ClassUnit(
     "joint-space reference: rest-to-rest quintics from the configuration at activation through "
     "via configurations, or a hold of it",
     "TG_JOINT.hpp.j2", runtime=("poly.hpp",), check=_check, build=_build, contribute=_contribute,
-    motion="durations")
+    motion="durations",
+    members=(MemberSpec("start", doc="the configuration at activation, rad (m on a prismatic joint)"),
+             MemberSpec("start_v", doc="the velocity at activation, rad/s (m/s on a prismatic joint)"),
+             MemberSpec("via_table", doc="the via configurations from the run-time block, rad (m)"),
+             MemberSpec("t0", doc="each segment's start in seconds after activation"),
+             MemberSpec("T", doc="each segment's duration in seconds"),
+             MemberSpec("total", doc="the end of the motion in seconds after activation"),
+             MemberSpec("via", doc="the function returning via configuration k as a joint vector"),
+             MemberSpec("segment", doc="the function writing the rest-to-rest quintic of one segment"),
+             MemberSpec("first_segment", doc="the function writing the first segment from the state at activation")),
+    values=(ValueSpec("nseg", doc="the number of segments, 0 in hold mode"),
+            ValueSpec("from_velocity", doc="whether the spec declares `in qd`: the first segment starts from it")))

@@ -6,7 +6,7 @@ from typing import Any
 from ... import ir
 from ...codegen import runtime_params
 from ...front.memo import memoized
-from ..base import ClassUnit, ParamSpec, PortSpec, floats, param_value
+from ..base import ClassUnit, MemberSpec, ParamSpec, PortSpec, ValueSpec, floats, param_value
 from .start import check_start, start_frame
 
 
@@ -34,17 +34,16 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
     dur = floats(m, "durations")
     nseg, block = memoized(coefficient_block, param_value(m, "via"), dur, str(param_value(m, "interpolation")),
                            str(param_value(m, "path")))
-    mc.tunables.append(runtime_params.array(m.name, "trajectory", block,
-                                            f"segment coefficients from {m.name}.via and {m.name}.durations"))
-    k = {"nseg": nseg, "traj": "traj", "block": mc.tunables[-1].member, "anchor": False}
-    if param_value(m, "anchor") == "activation":
+    runtime_params.add_block(mc, m.name, "trajectory", block,
+                             f"segment coefficients from {m.name}.via and {m.name}.durations")
+    anchor = param_value(m, "anchor") == "activation"
+    if anchor:
         # Xs = FK(q0), from which the via frames are written: a run-time block as well (q0 is)
         Xs = start_frame(task, m)
-        mc.tunables.append(runtime_params.array(
-            m.name, "anchor_start", [float(x) for row in Xs[:3] for x in row[:3]] + [float(row[3]) for row in Xs[:3]],
-            f"the start frame of {m.name}'s via frames: R row by row, then p (m)"))
-        k.update(anchor=True, start=mc.tunables[-1].member, A_R="anchor_R", A_p="anchor_p")
-    return k
+        runtime_params.add_block(
+            mc, m.name, "anchor_start", [float(x) for row in Xs[:3] for x in row[:3]] + [float(row[3]) for row in Xs[:3]],
+            f"the start frame of {m.name}'s via frames: R row by row, then p (m)")
+    return {"nseg": nseg, "anchor": anchor}
 
 
 def coefficient_block(via: Any, dur: list[float], interpolation: str, path: str) -> tuple[int, list[float]]:
@@ -89,4 +88,9 @@ UNIT = ClassUnit(
                    "rigidly onto the frame x measured at activation")),
     "reference trajectory in SE(3), eq. (32), through via frames",
     "TG_SE3.hpp.j2", runtime=("se3.hpp", "poly.hpp", "trajectory.hpp"),
-    check=_check, check_task=check_start, build=_build, motion="durations")
+    check=_check, check_task=check_start, build=_build, motion="durations",
+    members=(MemberSpec("traj", doc="the trajectory's segments, unpacked from the run-time block"),
+             MemberSpec("anchor_R", doc="the rotation of the rigid move onto the frame at activation"),
+             MemberSpec("anchor_p", doc="the translation of the rigid move onto the frame at activation, m")),
+    values=(ValueSpec("nseg", doc="the number of segments"),
+            ValueSpec("anchor", doc="whether the trajectory is moved onto the frame measured at activation")))

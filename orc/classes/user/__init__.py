@@ -17,7 +17,7 @@ from ...codegen import names, runtime_params
 from ...codegen.model import ModuleContext, ModuleEvent, ParamMember
 from ...codegen.names import CodegenError
 from ...files import ReadError, read_text_file
-from ..base import ClassUnit, Contribution, floats
+from ..base import ClassUnit, Contribution, ValueSpec, floats
 
 _BODY_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*\.(hpp|h|hh|hxx|inc)$")
 _WORD_TEXT = re.compile(r"^[A-Za-z0-9_ ./+:-]*$")
@@ -101,15 +101,14 @@ def _param(m: ir.Module, prm: ir.Param) -> tuple[ParamMember, bool]:
 
 
 def adapt(task: ir.RobotTask, m: ir.Module, mc: ModuleContext) -> ModuleContext:
-    """Every parameter a member; one flag per emitted event (not the `out` event ports)."""
+    """Every parameter a member; one flag per emitted event (its `out` event ports are ports)."""
     mc.tunables, mc.consts, mc.p = [], [], {}
     for prm in m.params:
         pm, const = _param(m, prm)
         (mc.consts if const else mc.tunables).append(pm)
         mc.p[prm.name] = pm.member
-    own = {f"{m.name}.{q.name}" for q in m.ports if q.type.kind == "event" and q.direction == "out"}
-    mc.events = [ModuleEvent(i, e.event, e.ident, "ev_" + names.ident(m.written_name(e.event), "event name"))
-                 for i, e in enumerate(e for e in mc.events if e.event not in own)]
+    mc.events = [ModuleEvent(e.index, e.event, e.ident, "ev_" + names.ident(m.written_name(e.event), "event name"))
+                 for e in mc.events]
     mc.doc = names.cpp_comment(f"user {m.role}, body {user_body(m)[0]}")
     return mc
 
@@ -117,7 +116,7 @@ def adapt(task: ir.RobotTask, m: ir.Module, mc: ModuleContext) -> ModuleContext:
 def _build(task: ir.RobotTask, m: ir.Module, mc: ModuleContext) -> dict[str, Any]:
     clears = [e.member for e in mc.events] + [mc.io[q.name] for q in m.ports
                                              if q.type.kind == "event" and q.direction == "out"]
-    return {"body": user_body(m)[0], "clears": clears, "t_act": "t_act_us"}
+    return {"body": user_body(m)[0], "clears": clears}
 
 
 def _contribute(task: ir.RobotTask, m: ir.Module, mc: ModuleContext) -> Contribution:
@@ -128,4 +127,6 @@ UNIT = ClassUnit(
     "USER", "any", (), (), "a user module: ports and parameters from the spec, body from FILE",
     "USER.hpp.j2", check=_check, build=_build, contribute=_contribute, adapt=adapt,
     check_task=check_task_bodies,
-    ports_from_spec=True)
+    ports_from_spec=True,
+    values=(ValueSpec("body", doc="the body file's path in the generated tree"),
+            ValueSpec("clears", doc="the flags and out event ports cleared before each release of the body")))

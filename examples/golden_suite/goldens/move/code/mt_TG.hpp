@@ -9,28 +9,27 @@ struct MT_TG {
   Robot::Vec out_ddqr{};  // out ddqr
   bool out_done{};  // out done
   std::array<double, 7> p_trajectory{};  // run-time: via configurations and durations of TG, parameter file key TG.trajectory
-  std::array<bool, 1> ev{};  // TG.done
-  Robot::Vec start{};  // configuration at activation (rad, m for prismatic joints)
-  // Via configurations (rad, m for prismatic joints); segment k starts at kT0[k] s after
-  // activation and lasts kT[k] s, from via k-1 (the configuration at activation for k = 0).
-  std::array<std::array<double, Robot::nq>, 1> kVia{};
-  std::array<double, 1> kT0{};  // s
-  std::array<double, 1> kT{};  // s
-  double kTotal = 0.0;  // s, end of the motion
+  Robot::Vec c_start{};  // configuration at activation (rad, m for prismatic joints)
+  // Via configurations (rad, m for prismatic joints); segment k starts at t0[k] s after
+  // activation and lasts T[k] s, from via k-1 (the configuration at activation for k = 0).
+  std::array<std::array<double, Robot::nq>, 1> c_via_table{};
+  std::array<double, 1> c_t0{};  // s
+  std::array<double, 1> c_T{};  // s
+  double c_total = 0.0;  // s, end of the motion
 
   void params_loaded() noexcept {  // from the run-time block: via rows, t0, T, total
     const double* b = p_trajectory.data();
-    for (auto& row : kVia)
+    for (auto& row : c_via_table)
       for (double& x : row) x = *b++;
-    for (double& x : kT0) x = *b++;
-    for (double& x : kT) x = *b++;
-    kTotal = *b;
+    for (double& x : c_t0) x = *b++;
+    for (double& x : c_T) x = *b++;
+    c_total = *b;
   }
 
-  Robot::Vec via(int k) const noexcept { return Eigen::Map<const Robot::Vec>(kVia[k].data()); }
+  Robot::Vec c_via(int k) const noexcept { return Eigen::Map<const Robot::Vec>(c_via_table[k].data()); }
 
   /// Rest-to-rest quintic from a to b at tau in [0, 1] of a segment of T s.
-  void segment(const Robot::Vec& a, const Robot::Vec& b, double tau, double T) noexcept {
+  void c_segment(const Robot::Vec& a, const Robot::Vec& b, double tau, double T) noexcept {
     const double s = tau * tau * tau * (10.0 + tau * (-15.0 + 6.0 * tau));
     const double ds = 30.0 * tau * tau * (1.0 - tau) * (1.0 - tau) / T;            // 1/s
     const double dds = 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau) / (T * T);     // 1/s^2
@@ -40,19 +39,19 @@ struct MT_TG {
   }
 
   int compute(orc::Micros t_us, orc::Micros t_act_us) noexcept {
-    if (t_act_us < 0) start = in_q;  // the robot is held still until activation
-    out_qr = start;
+    if (t_act_us < 0) c_start = in_q;  // the robot is held still until activation
+    out_qr = c_start;
     out_dqr.setZero();
     out_ddqr.setZero();
     const double t = t_act_us < 0 ? 0.0 : orc::seconds(t_us - t_act_us);  // s since activation
-    out_done = t >= kTotal;
+    out_done = t >= c_total;
     for (int k = 0; k < 1; ++k) {
-      if (t < kT0[k] + kT[k]) {
-        segment(k == 0 ? start : via(k - 1), via(k), (t - kT0[k]) / kT[k], kT[k]);
+      if (t < c_t0[k] + c_T[k]) {
+        c_segment(k == 0 ? c_start : c_via(k - 1), c_via(k), (t - c_t0[k]) / c_T[k], c_T[k]);
         return orc::kOk;
       }
     }
-    out_qr = via(1 - 1);
+    out_qr = c_via(1 - 1);
     return orc::kOk;
   }
 };

@@ -376,11 +376,6 @@ int run_task(Sim& S, const orc::SimArgs& args) noexcept {
     if (orc::released(t, 1000, 0)) {  // TG
       S.m_TG.in_q = S.m_PR.out_q;
       warnings += S.m_TG.compute(t, t_act) != orc::kOk;
-      if (S.m_TG.ev[0]) {
-        S.atr.input_TG_done();
-        events.add("TG.done");
-        if (first_us[0] < 0) first_us[0] = t;
-      }
       if (S.m_TG.out_done) {
         S.atr.input_TG_done();
         events.add("TG.done");

@@ -11,26 +11,26 @@ struct MT_CO {
   Eigen::Matrix<double, 4, 1> p_Kd{};  // run-time: Kd (1/s), parameter file key CO.Kd
   Eigen::Matrix<double, 4, 1> p_Kp{};  // run-time: Kp (1/s^2), parameter file key CO.Kp
   // Gains per joint: 1/s^2 and 1/s (they scale a joint acceleration, rad/s^2 or m/s^2).
-  std::array<double, Robot::nq> kKp{}, kKd{};  // the run-time gains, per joint
+  std::array<double, Robot::nq> c_Kp{}, c_Kd{};  // the run-time gains, per joint
 
   void params_loaded() noexcept {
     for (int i = 0; i < Robot::nq; ++i) {
-      kKp[i] = p_Kp(i);
-      kKd[i] = p_Kd(i);
+      c_Kp[i] = p_Kp(i);
+      c_Kd[i] = p_Kd(i);
     }
   }
-  Robot::Data data{};
-  Robot::Mat M{};
-  Robot::Vec N{};
-  Robot::Vec a{};  // commanded joint acceleration (rad/s^2, m/s^2)
+  Robot::Data c_data{};
+  Robot::Mat c_M{};
+  Robot::Vec c_N{};
+  Robot::Vec c_a{};  // commanded joint acceleration (rad/s^2, m/s^2)
 
   int compute(orc::Micros, orc::Micros) noexcept {
-    Robot::mass_matrix(in_q, data, M);
-    Robot::nonlinear_effects(in_q, in_qd, data, N);
+    Robot::mass_matrix(in_q, c_data, c_M);
+    Robot::nonlinear_effects(in_q, in_qd, c_data, c_N);
     for (int i = 0; i < Robot::nq; ++i)
-      a(i) = in_ddqr(i) + kKd[i] * (in_dqr(i) - in_qd(i)) + kKp[i] * (in_qr(i) - in_q(i));
-    out_Gamma.noalias() = M * a;
-    out_Gamma += N;
+      c_a(i) = in_ddqr(i) + c_Kd[i] * (in_dqr(i) - in_qd(i)) + c_Kp[i] * (in_qr(i) - in_q(i));
+    out_Gamma.noalias() = c_M * c_a;
+    out_Gamma += c_N;
     return orc::kOk;
   }
 };

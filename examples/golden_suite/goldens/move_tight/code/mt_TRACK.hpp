@@ -7,15 +7,15 @@ struct MT_TRACK {
   double p_max_ori_err{};  // run-time: max_ori_err (rad), parameter file key TRACK.max_ori_err
   double p_max_pos_err{};  // run-time: max_pos_err (m), parameter file key TRACK.max_pos_err
   std::array<bool, 1> ev{};  // track_err
-  bool outside_bound = false;
+  bool c_outside = false;
 
   int compute(orc::Micros, orc::Micros) noexcept {
     ev.fill(false);
     const double pos = (in_x.p - in_xd.p).norm();                                 // m
     const double ori = orc::rotation_angle(in_x.R * in_xd.R.transpose());        // rad
     const bool now = !(pos <= p_max_pos_err && ori <= p_max_ori_err);  // NaN counts as out
-    if (now && !outside_bound) ev[0] = true;  // entering
-    outside_bound = now;
+    if (now && !c_outside) ev[0] = true;  // entering
+    c_outside = now;
     return orc::kOk;
   }
 };
