@@ -20,7 +20,11 @@ from orc.classes import CLASSES, USER_UNIT, ClassUnit, MemberSpec
 from orc.codegen.modules import module_context
 from orc.diagnostics import Severity
 from orc.pipeline import check_file
-from unit_completeness import omissions
+
+try:
+    from unit_completeness import omissions
+except ImportError:  # tests/ imported as a package
+    from tests.unit_completeness import omissions
 
 ROOT = Path(__file__).resolve().parents[1]
 GENERIC = [p for d in ("orc", "templates", "grammar") for p in (ROOT / d).rglob("*")
