@@ -263,7 +263,10 @@ def _check_emits(m: ast.ModuleDecl, sink: DiagnosticSink) -> tuple[str, ...]:
             if check_identifier(name, span, "event", sink):
                 names.append(name)
     spec = CLASSES.get(m.cls)
-    if m.role == "observer" and spec is not None and not spec.min_events <= len(written) <= spec.max_events:
+    if m.role == "observer" and spec is not None and spec.max_events < 1:  # the class's author's omission
+        sink.error(m.name_span, f"class '{m.cls}' is incomplete: its unit declares no event count "
+                                "(min_events, max_events), so no spec can use it")
+    elif m.role == "observer" and spec is not None and not spec.min_events <= len(written) <= spec.max_events:
         want = (str(spec.min_events) if spec.min_events == spec.max_events
                 else f"{spec.min_events} to {spec.max_events}")
         sink.error(m.name_span, f"observer '{m.name}' of class '{m.cls}' emits {want} event(s), "

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from orc.classes import CLASSES, USER_UNIT, ParamSpec, PortSpec
+from orc.classes import CLASSES, USER_UNIT, MemberSpec, ParamSpec, PortSpec, ValueSpec
 from orc.lsp.analysis import analyse
 from orc.pipeline import check_file
 
@@ -21,7 +21,7 @@ tables = importlib.util.module_from_spec(_spec)
 _spec.loader.exec_module(tables)
 
 UNITS = [*CLASSES.values(), USER_UNIT]
-SPECS = [(u.name, s) for u in UNITS for s in (*u.params, *u.ports)]
+SPECS = [(u.name, s) for u in UNITS for s in (*u.params, *u.ports, *u.members, *u.values)]
 
 
 def test_every_class_declares_its_parameters_and_ports_with_a_doc() -> None:
@@ -33,7 +33,7 @@ def test_every_class_declares_its_parameters_and_ports_with_a_doc() -> None:
 
 
 @pytest.mark.parametrize(("cls", "spec"), SPECS, ids=[f"{c}.{s.name}" for c, s in SPECS])
-def test_a_doc_is_one_sentence_in_the_style_of_the_messages(cls: str, spec: ParamSpec | PortSpec) -> None:
+def test_a_doc_is_one_sentence_in_the_style_of_the_messages(cls: str, spec: ParamSpec | PortSpec | MemberSpec | ValueSpec) -> None:
     """One line, no final period, lower-case start, as orc's messages (a table cell, a line of a
     hover); more than a restatement of the name."""
     doc = spec.doc

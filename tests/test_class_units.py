@@ -109,6 +109,18 @@ def test_a_fault_flag_must_be_a_declared_member() -> None:
         in omissions(dataclasses.replace(unit, members=()))
 
 
+def test_a_spec_using_an_observer_class_without_event_counts_is_told_the_class_is_incomplete(
+        monkeypatch: pytest.MonkeyPatch) -> None:
+    spec = str(ROOT / "specs" / "elbow.rt")
+    program, _, _ = check_file(spec, root=str(ROOT))
+    cls = next(m.cls for m in program.tasks[0].modules if m.role == "observer" and m.cls in CLASSES)
+    monkeypatch.setitem(CLASSES, cls, dataclasses.replace(CLASSES[cls], min_events=0, max_events=0))
+    _, _, diags = check_file(spec, root=str(ROOT))
+    errors = [d.message for d in diags if d.severity is Severity.ERROR]
+    assert errors == [f"class '{cls}' is incomplete: its unit declares no event count (min_events, max_events), "
+                      "so no spec can use it"]
+
+
 def test_a_value_build_returns_undeclared_is_its_authors_error(monkeypatch: pytest.MonkeyPatch) -> None:
     program, _, diags = check_file(str(ROOT / "specs" / "elbow.rt"), root=str(ROOT))
     assert not [d for d in diags if d.severity is Severity.ERROR]
