@@ -168,7 +168,7 @@ auto loaded(const Block& block) {
   TG tg;
   tg.p_trajectory = block;
   tg.params_loaded();
-  return tg.traj;
+  return tg.c_traj;
 }
 
 void test_paths() {
