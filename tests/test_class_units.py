@@ -102,6 +102,19 @@ def test_a_template_local_with_a_generated_members_prefix_is_named(tmp_path: Pat
     assert [line.split("`")[1] for line in found] == ["c_load", "ev"]
 
 
+def test_an_observer_that_never_clears_its_flags_is_named(tmp_path: Path) -> None:
+    base = _observer()
+    folder = tmp_path / base.folder.name
+    shutil.copytree(base.folder, folder)
+    template = folder / base.template
+    text = template.read_text(encoding="utf-8")
+    assert "{{ m.ev_member }}.fill(false);" in text
+    template.write_text(text.replace("{{ m.ev_member }}.fill(false);", ""), encoding="utf-8")
+    assert omissions(dataclasses.replace(base, folder=folder)) == [
+        f"class {base.name}: {base.template} never clears its event flags: the scheduler does not, so write "
+        "{{ m.ev_member }}.fill(false); first in compute"]
+
+
 def test_a_fault_flag_must_be_a_declared_member() -> None:
     unit = next(u for u in CLASSES.values() if u.faults)
     event, flag = unit.faults[0]

@@ -85,6 +85,9 @@ def _template(unit: ClassUnit, text: str) -> list[str]:
         out += [f"{key} {n} is declared but {unit.template} never uses it" for n in sorted(declared - used)]
     out += [f"{unit.template} writes `{n}` itself: a local or member with a generated member's prefix "
             f"(declare a member and write {{{{ m.member.<name> }}}})" for n in sorted(literal_generic_names(text))]
+    if unit.role == "observer" and not re.search(r"\{\{\s*m\.ev_member\s*\}\}\.fill\(false\)", text):
+        out.append(f"{unit.template} never clears its event flags: the scheduler does not, so write "
+                   f"{{{{ m.ev_member }}}}.fill(false); first in compute")
     if re.search(r"\bm\.k\b", text):
         out.append(f"{unit.template} reads m.k: members are `m.member.<name>`, values `m.value.<name>`")
     declared = {s.name for s in unit.members}
