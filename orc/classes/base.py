@@ -42,7 +42,7 @@ class MemberSpec:
     flag or template local has, so a local can never shadow it."""
 
     name: str
-    # what it holds, one line without a final period, with its unit in words (tests/test_class_units.py)
+    # what it holds, one line without a final period, with its unit in words (tests/test_class_docs.py)
     doc: str = field(kw_only=True)
 
 
@@ -200,7 +200,7 @@ class ClassUnit:
     check: Callable[[ir.Module, ir.Robot, DiagnosticSink], None] = _no_check
     check_task: Callable[[ir.RobotTask, DiagnosticSink], None] = _no_task_check  # once per task
     # the template's values (`values`' names -> a number, flag or list of literals); it may add a
-    # run-time block it derives to mc.tunables (runtime_params.array)
+    # run-time block it derives (runtime_params.add_block, read as `{{ m.p.<block> }}`)
     build: Callable[[ir.RobotTask, ir.Module, ModuleContext], dict[str, Any]] = _no_build
     contribute: Callable[[ir.RobotTask, ir.Module, ModuleContext], Contribution] = _no_contribution
     plant: PlantInterface | None = None  # plant classes only
