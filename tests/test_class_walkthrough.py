@@ -36,7 +36,7 @@ from ... import ir
 from ..base import ClassUnit, Column, Contribution, MemberSpec, Metric, ParamSpec, PortSpec, member_ref
 
 if TYPE_CHECKING:
-    from ...codegen.model import ModuleContext
+    from ...context_types import ModuleContext
     from ...diagnostics import DiagnosticSink
 
 

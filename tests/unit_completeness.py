@@ -10,7 +10,7 @@ import re
 from pathlib import Path
 
 from orc.classes import ClassUnit
-from orc.codegen.names import CLASS_MEMBER_PREFIX
+from orc.cpp_names import CLASS_MEMBER_PREFIX
 
 ROOT = Path(__file__).resolve().parents[1]
 RUNTIME = ROOT / "templates" / "runtime" / "orc"
