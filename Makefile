@@ -86,8 +86,11 @@ write-docs: $(STAMP)
 	ORC_WRITE_DOCS=1 $(PY) -m pytest -n $(TEST_JOBS) --dist loadfile $$(grep -l '^from doc_blocks import' tests/test_*.py)
 
 ## Rewrite every golden file (generated C++, diagnostics, traces); review with `git diff`.
+## The robot headers first: generated/<exp>/ leaves out a robot header identical to
+## generated/robots/ (tests/sim_runs.py golden_view), so it must compare with the new one.
+GOLDEN_SCRIPTS = scripts/golden_robots.py $(filter-out scripts/golden_robots.py,$(sort $(wildcard scripts/golden_*.py)))
 golden: $(STAMP)
-	@for s in $(sort $(wildcard scripts/golden_*.py)); do echo "== $$s"; $(PY) $$s || exit 1; done
+	@for s in $(GOLDEN_SCRIPTS); do echo "== $$s"; $(PY) $$s || exit 1; done
 
 ## Benchmarks: ratios against a baseline run side by side (not tests).
 bench: $(STAMP)

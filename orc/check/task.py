@@ -264,7 +264,10 @@ def _check_emits(m: ast.ModuleDecl, sink: DiagnosticSink) -> tuple[str, ...]:
             if check_identifier(name, span, "event", sink):
                 names.append(name)
     spec = CLASSES.get(m.cls)
-    if m.role == "observer" and spec is not None and not spec.min_events <= len(written) <= spec.max_events:
+    if m.role == "observer" and spec is not None and spec.max_events < 1:  # the class's author's omission
+        sink.error(m.name_span, f"class '{m.cls}' is incomplete: its unit declares no event count "
+                                "(min_events, max_events), so no spec can use it")
+    elif m.role == "observer" and spec is not None and not spec.min_events <= len(written) <= spec.max_events:
         want = (str(spec.min_events) if spec.min_events == spec.max_events
                 else f"{spec.min_events} to {spec.max_events}")
         sink.error(m.name_span, f"observer '{m.name}' of class '{m.cls}' emits {want} event(s), "
@@ -294,8 +297,7 @@ def _build_modules(decls: dict[str, ast.ModuleDecl], broken: set[str], overrides
         ports = check_ports(m, robot, sink)
         emits = _check_emits(m, sink)
         params = check_params(m, props[name], robot, consts, sink)
-        out_events = tuple(f"{name}.{p.name}" for p in ports if p.type.kind == "event" and p.direction == "out")
-        built[name] = ir.Module(name, m.cls, m.role, ports, params, emits + out_events, m.user_source,
+        built[name] = ir.Module(name, m.cls, m.role, ports, params, emits, m.user_source,
                                 timings.get(name) or _plant_timing(params, m), m.span)
         unit_of(m.cls).check(built[name], robot, sink)  # the class's own constraints
         if m.role == "plant":
