@@ -88,21 +88,21 @@ class MemoStore:
 
     def get(self, key: str, kind: str = "") -> tuple[bool, Any]:
         """(found, the result kept under `key`); `kind` "trees": the syntax trees' folder."""
-        from . import memo_store as store
+        from . import memo_store
 
         if key in self.seen:
             return True, self.seen[key]
-        payload = store.read_in(self.folder / kind if kind else self.folder, key)
+        payload = memo_store.read_in(self.folder / kind if kind else self.folder, key)
         if payload is None or "result" not in payload:
             return False, None
         self.seen[key] = payload["result"]
         return True, payload["result"]
 
     def put(self, key: str, result: Any, kind: str = "") -> None:
-        from . import memo_store as store
+        from . import memo_store
 
         self.seen[key] = result
-        store.write_in(self.folder / kind if kind else self.folder, key, {"result": result},
+        memo_store.write_in(self.folder / kind if kind else self.folder, key, {"result": result},
                        MAX_TREES if kind else MAX_MEMOS)
 
 

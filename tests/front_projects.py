@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from orc import memo_store as store
+from orc import memo_store
 
 ROOT = Path(__file__).resolve().parents[1]
 COPIED = ("specs/shoulder_2.rt", "specs/common/se3_tracking.rt", "specs/robots/aid_v5.robot")
@@ -22,5 +22,5 @@ def shoulder_project(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     (proj / ".orc-project").write_text("")
     monkeypatch.chdir(proj)
     monkeypatch.delenv("ORC_FRONT_CACHE", raising=False)
-    monkeypatch.setattr(store, "folder", lambda: tmp_path / "cache" / "front")
+    monkeypatch.setattr(memo_store, "folder", lambda: tmp_path / "cache" / "front")
     return proj

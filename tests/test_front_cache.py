@@ -15,8 +15,7 @@ from typing import Any
 import pytest
 from front_projects import shoulder_project
 
-from orc import memo_store as store
-from orc import resources
+from orc import memo_store, resources
 from orc.cli import arguments as cli
 from orc.cli import check as front_check
 from orc.result_cache import key as front_key
@@ -68,7 +67,7 @@ def test_diagnostics_goldens_are_replayed_byte_for_byte(tmp_path: Path, monkeypa
     golden = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
     spec.loader.exec_module(golden)  # type: ignore[union-attr]
     monkeypatch.delenv("ORC_FRONT_CACHE", raising=False)
-    monkeypatch.setattr(store, "folder", lambda: tmp_path / "cache" / "front")
+    monkeypatch.setattr(memo_store, "folder", lambda: tmp_path / "cache" / "front")
     checked = kept = 0
     for case in golden.cases():
         if golden.command_of(case)[0] != "check":
@@ -163,7 +162,7 @@ def test_the_key_changes_with_every_other_input(project: Path, monkeypatch: pyte
 def test_orc_own_files_are_in_the_key(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, folder: str) -> None:
     """orc's sources, grammar and templates: an edit (even of the same size) changes the key."""
     assert str(resources.GRAMMAR) in front_key.orc_folders() and str(resources.TEMPLATES) in front_key.orc_folders()
-    monkeypatch.setattr(store, "folder", lambda: tmp_path / "cache" / "front")
+    monkeypatch.setattr(memo_store, "folder", lambda: tmp_path / "cache" / "front")
     monkeypatch.setattr(front_key, "_memo_folder", lambda: tmp_path / "memo")
     copies = {name: tmp_path / name for name in ("package", "grammar", "templates")}
     for copy in copies.values():
@@ -215,10 +214,10 @@ def test_a_damaged_entry_is_ignored_and_rewritten(project: Path, monkeypatch: py
         entry.write_text(json.dumps(data))
     else:  # a well-formed entry whose reads are garbage: checksum recomputed by a forger
         data["payload"]["reads"] = {"files": 3}
-        data["sha256"] = store._checksum(data["payload"])
+        data["sha256"] = memo_store._checksum(data["payload"])
         entry.write_text(json.dumps(data))
     assert orc(argv, capsys) == first and spy.calls == 2
-    assert store.read(entry.stem) is not None  # rewritten, sound
+    assert memo_store.read(entry.stem) is not None  # rewritten, sound
     assert orc(argv, capsys) == first and spy.calls == 2
 
 
@@ -310,15 +309,15 @@ def test_a_cached_run_imports_no_compiler(project: Path) -> None:
 
 
 def test_the_store_keeps_a_bounded_number_of_entries(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(store, "folder", lambda: tmp_path / "front")
-    monkeypatch.setattr(store, "MAX_ENTRIES", 4)
+    monkeypatch.setattr(memo_store, "folder", lambda: tmp_path / "front")
+    monkeypatch.setattr(memo_store, "MAX_ENTRIES", 4)
     for i in range(5):
-        store.write(f"{i:064x}", {"n": i})
+        memo_store.write(f"{i:064x}", {"n": i})
         os.utime(tmp_path / "front" / f"{i:064x}.json", ns=(i * 10**9, i * 10**9))
-    store.write("f" * 64, {"n": 5})
+    memo_store.write("f" * 64, {"n": 5})
     kept = sorted(p.stem for p in (tmp_path / "front").glob("*.json"))
     assert len(kept) <= 4 and "f" * 64 in kept and f"{0:064x}" not in kept
-    assert store.read("f" * 64) == {"n": 5}
+    assert memo_store.read("f" * 64) == {"n": 5}
 
 
 def test_the_horizon_is_part_of_the_key(project: Path, monkeypatch: pytest.MonkeyPatch,

@@ -18,16 +18,14 @@ from typing import Any
 import pytest
 from front_projects import shoulder_project
 
-from orc import memo
-from orc import memo_store as store
-from orc import pipeline as compiler
+from orc import memo, memo_store, pipeline
 from orc.cli import arguments as cli
 from orc.cli.compile import compile_args
 from orc.diagnostics import DiagnosticSink, render
 from orc.pipeline import check_file
 from orc.result_cache import run_plan as front_plan
 from orc.source import SourceFile
-from orc.syntax import tree_memo as front_syntax
+from orc.syntax import tree_memo
 from orc.syntax.loader import load
 from orc.syntax.tree_memo import syntax_tree
 
@@ -87,7 +85,7 @@ def test_new_run_time_values_reuse_the_code_and_equal_the_full_path(project: Pat
                                                                      monkeypatch: pytest.MonkeyPatch) -> None:
     """For random run-time values: the plan's files (code, params.txt, trace.json) equal the
     compiler's, and the templates ran only for the first value (the structure is known after)."""
-    compiled = Counter(monkeypatch, compiler, "compile_checked")
+    compiled = Counter(monkeypatch, pipeline, "compile_checked")
     rng = random.Random(16)
     for i in range(6):
         sets = _random_sets(rng)
@@ -106,9 +104,9 @@ def test_no_template_reads_the_time_limit(project: Path) -> None:
 
     from orc.result_cache.structure import VALUE_FILES
 
-    c = compiler.compile_file(SPEC)
+    c = pipeline.compile_file(SPEC)
     other = dataclasses.replace(c.context, t_max_us=c.context.t_max_us * 3 + 12345)
-    files = compiler.generate_files(c.task, other, c.esterel, c.automaton)
+    files = pipeline.generate_files(c.task, other, c.esterel, c.automaton)
     assert {k: v for k, v in files.items() if k not in VALUE_FILES} == {
         k: v for k, v in c.files.items() if k not in VALUE_FILES}
 
@@ -117,7 +115,7 @@ STRUCTURAL = "JD.model=full"  # a word choosing the code
 
 
 def test_a_structural_change_is_compiled_and_says_so(project: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    compiled = Counter(monkeypatch, compiler, "compile_checked")
+    compiled = Counter(monkeypatch, pipeline, "compile_checked")
     first = front_plan.run_plan(_run_args(["SING.det_s=0.02"]), compile_args)
     changed = front_plan.run_plan(_run_args(["SING.det_s=0.021", STRUCTURAL]), compile_args)
     assert not isinstance(first, int) and not isinstance(changed, int)
@@ -138,7 +136,7 @@ def test_a_rerun_writes_what_the_full_path_writes(project: Path, monkeypatch: py
 
     base = ["run", SPEC, "--quiet", "--set", "SING.det_s=0.0213"]
     assert cli.main(["run", SPEC, "--quiet", "--set", "SING.det_s=0.0212", "-o", str(tmp_path / "a")]) == 0
-    compiled = Counter(monkeypatch, compiler, "compile_checked")
+    compiled = Counter(monkeypatch, pipeline, "compile_checked")
     assert cli.main(base + ["-o", str(tmp_path / "b")]) == 0 and compiled.calls == 0
     monkeypatch.setenv("ORC_FRONT_CACHE", "0")
     assert cli.main(base + ["-o", str(tmp_path / "c")]) == 0 and compiled.calls == 1
@@ -237,7 +235,7 @@ def test_a_kept_syntax_tree_equals_the_parse(kept: memo.MemoStore, monkeypatch: 
     back from the memo equal a fresh parse, and so do the load's diagnostics."""
     specs = sorted(p for top in ("specs", "examples", "tests") for p in (ROOT / top).glob("**/*.rt"))
     assert len(specs) >= 100
-    parses = Counter(monkeypatch, front_syntax, "parsed")
+    parses = Counter(monkeypatch, tree_memo, "parsed")
     for spec in specs:
         fresh_sink, again_sink = DiagnosticSink(), DiagnosticSink()
         fresh = load(str(spec), fresh_sink)
@@ -263,7 +261,7 @@ def test_the_cached_runs_of_the_goldens_print_them(tmp_path: Path, monkeypatch: 
     golden = importlib.util.module_from_spec(spec)  # type: ignore[arg-type]
     spec.loader.exec_module(golden)  # type: ignore[union-attr]
     monkeypatch.delenv("ORC_FRONT_CACHE", raising=False)
-    monkeypatch.setattr(store, "folder", lambda: tmp_path / "front")
+    monkeypatch.setattr(memo_store, "folder", lambda: tmp_path / "front")
     for case in (c for c in golden.cases() if c.name in GOLDEN_CASES):
         expected = golden.golden_path(case).read_text(encoding="utf-8")
         assert golden.run_case(case)[0] == expected

@@ -18,7 +18,7 @@ import pytest
 from doc_blocks import check_block
 from sim_runs import ROOT
 
-from orc import cpp_names as names
+from orc import cpp_names
 from orc.diagnostics import Diagnostic, DiagnosticSink, Severity, render
 from orc.identifiers import check_identifier
 from orc.source import SourceFile, Span
@@ -56,21 +56,21 @@ def _project(tmp: Path, robot: str) -> Path:
 
 def test_sinks_escape_everything() -> None:
     for text in (HOSTILE, "a*/b", "x\\", "\0", "??/"):
-        for sink in (names.cpp_comment, names.make_comment):
+        for sink in (cpp_names.cpp_comment, cpp_names.make_comment):
             out = sink(text)
             assert out.isprintable() and "\n" not in out and not out.endswith("\\")
             assert _comment_readback(text, out)  # every backslash starts an escape that reads back
-        lit = names.c_string(text)
+        lit = cpp_names.c_string(text)
         assert lit.isprintable() and lit.startswith('"') and '"' not in lit[1:-1].replace('\\"', "")
-        assert json.loads(names.json_string(text)) == text
+        assert json.loads(cpp_names.json_string(text)) == text
         assert field(text).isprintable()
-    assert json.loads('"' + bytes(names.json_in_c_string(HOSTILE)[1:-1], "ascii").decode("unicode_escape") + '"') == HOSTILE
+    assert json.loads('"' + bytes(cpp_names.json_in_c_string(HOSTILE)[1:-1], "ascii").decode("unicode_escape") + '"') == HOSTILE
 
 
 def test_reserved_robot_names_get_prefixed_files_and_structs() -> None:
     for robot in ("ATR", "errno", "task", "EOF"):
-        assert names.robot_header(robot).startswith("robot_")
-        assert names.robot_struct(robot) == "robot_" + robot
+        assert cpp_names.robot_header(robot).startswith("robot_")
+        assert cpp_names.robot_struct(robot) == "robot_" + robot
 
 
 def _diagnostic_about(path: str) -> str:
@@ -187,7 +187,7 @@ def _html_text(text: str, out: str) -> bool:
 
 
 def _report(text: str) -> str:
-    from orc.cli.report import _environment
+    from orc.plot.report_page import _environment
     return _environment().from_string("<p>{{ x }}</p>").render(x=text)[3:-4]
 
 
@@ -196,16 +196,16 @@ def _sinks() -> list[tuple[str, str, Any, Any, str]]:
     from orc.plot.graph import _html
     from orc.plot.mpl import figure_text
     return [
-        ("C++ `//` comment", "`names.cpp_comment`", names.cpp_comment, _comment_readback,
+        ("C++ `//` comment", "`cpp_names.cpp_comment`", cpp_names.cpp_comment, _comment_readback,
          "printable, one line, no `\\` but a fixed-width `\\xNN`/`\\uNNNN`/`\\UNNNNNNNN`; decodes back to the input"),
-        ("Makefile `#` comment", "`names.make_comment`", names.make_comment, _comment_readback,
+        ("Makefile `#` comment", "`cpp_names.make_comment`", cpp_names.make_comment, _comment_readback,
          "the same (no continuation; `$` is inert in a comment)"),
-        ("C++ string literal", "`names.c_string`", names.c_string,
+        ("C++ string literal", "`cpp_names.c_string`", cpp_names.c_string,
          lambda t, o: _c_literal(o) and _c_bytes(o) == t.encode("utf-8"),
          "printable ASCII, quoted, no unescaped `\"`, no `??` (trigraph); reads back as the input"),
-        ("JSON string", "`names.json_string`", names.json_string, lambda t, o: o.isascii() and json.loads(o) == t,
+        ("JSON string", "`cpp_names.json_string`", cpp_names.json_string, lambda t, o: o.isascii() and json.loads(o) == t,
          "ASCII, parses back to the input"),
-        ("JSON in a C literal (summary.json, written by C++)", "`names.json_in_c_string`", names.json_in_c_string,
+        ("JSON in a C literal (summary.json, written by C++)", "`cpp_names.json_in_c_string`", cpp_names.json_in_c_string,
          _c_json, "a C literal whose text parses as JSON back to the input"),
         ("terminal (messages, diagnostics)", "`terminal.field`", field, lambda t, o: o.isprintable() and ESC not in o,
          "printable, one line"),
@@ -213,7 +213,7 @@ def _sinks() -> list[tuple[str, str, Any, Any, str]]:
          lambda t, o: o.isprintable() and ("$" in o) == ("$" in t), "printable; `$` kept (no mathtext)"),
         ("DOT labels (`orc graph`)", "`plot.graph._html`", _html, _html_text,
          "no `<` or `\"`; unescapes to the input, control characters as spaces"),
-        ("HTML report (`orc report`)", "jinja2 autoescape, `plot.report._visible` (its `finalize`)", _report,
+        ("HTML report (`orc report`)", "jinja2 autoescape, `plot.report_page._visible` (its `finalize`)", _report,
          lambda t, o: "<" not in o and '"' not in o and all(c.isprintable() or c in "\n\t" for c in o),
          "no `<` or `\"` (no element, no attribute); no control character but line breaks and tabs"),
     ]
@@ -246,15 +246,15 @@ def test_reliability_doc_sinks_table(errno_run: dict[str, Any], atr_compiled: tu
                 f"U+202E; the caret under the escaped text | `{_shown(text.splitlines()[0])}` |")
     reserved = ("ATR", "errno", "task", "EOF")
     for name in reserved:
-        assert names.robot_header(name) == "robot_" + name.lower() + ".hpp" and names.robot_struct(name) == "robot_" + name
+        assert cpp_names.robot_header(name) == "robot_" + name.lower() + ".hpp" and cpp_names.robot_struct(name) == "robot_" + name
     for name in (HOSTILE, "a b", "1a", "class"):
-        with pytest.raises(names.CodegenError):
-            names.module_var(name)
+        with pytest.raises(cpp_names.CodegenError):
+            cpp_names.module_var(name)
     for name in (HOSTILE, "orc_x", "a__b", "await"):
         assert not check_identifier(name, Span("s.rt", 1, 1, 1, 2), "module", DiagnosticSink())
-    with pytest.raises(names.CodegenError) as refusal:
-        names.module_var(HOSTILE)
-    rows.append(f"| C++ identifiers, file names | `orc.identifiers.check_identifier` (front end), then `names.ident`, "
+    with pytest.raises(cpp_names.CodegenError) as refusal:
+        cpp_names.module_var(HOSTILE)
+    rows.append(f"| C++ identifiers, file names | `orc.identifiers.check_identifier` (front end), then `cpp_names.ident`, "
                 f"`robot_header`, `robot_struct`, `module_file` | {', '.join(f'`{n}`' for n in reserved)} (reserved), "
                 f"the hostile name, `a b`, `1a`, `class`, `orc_x`, `a__b`, `await` | prefixed (`robot_errno.hpp`, "
                 f"`robot_errno`, `mt_TG.hpp`); anything else refused by both | `{_shown(field(str(refusal.value)))}` |")
@@ -271,6 +271,6 @@ def test_reliability_doc_sinks_table(errno_run: dict[str, Any], atr_compiled: tu
                 f"no errno.hpp | Makefile: `{_shown(header)}` |")
     atr, atr_gen = atr_compiled
     assert atr.returncode == 0 and "struct robot_ATR" in (atr_gen / "robot_atr.hpp").read_text()
-    rows.append(f"| orc's own files | `names.robot_header` | a robot named `ATR` | `atr.hpp` is the automaton's, "
+    rows.append(f"| orc's own files | `cpp_names.robot_header` | a robot named `ATR` | `atr.hpp` is the automaton's, "
                 f"the robot's `robot_atr.hpp` | `{', '.join(sorted(p.name for p in atr_gen.glob('*.hpp') if 'atr' in p.name))}` |")
     check_block("hostile-name sinks", "tests/test_hostile_names.py", "\n".join(rows))

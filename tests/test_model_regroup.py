@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 from orc import ir
-from orc.model import header as codegen
+from orc.model import header as robot_header
 from orc.model import regroup
 from orc.model import scalar as s
 from orc.source import Span
@@ -103,9 +103,9 @@ def run(lines: list[str], **inputs) -> dict:
 
 def generated(r: ir.Robot, params, q, qd, tau) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     n = r.dof
-    M = run(codegen.gen_mass_matrix(r, params), q=q, M=np.zeros((n, n)))["M"]
-    N = run(codegen.gen_nonlinear(r, params), q=q, qd=qd, n=np.zeros(n))["n"]
-    qdd = run(codegen.gen_forward_dynamics(r, params), q=q, qd=qd, tau=tau, qdd=np.zeros(n))["qdd"]
+    M = run(robot_header.gen_mass_matrix(r, params), q=q, M=np.zeros((n, n)))["M"]
+    N = run(robot_header.gen_nonlinear(r, params), q=q, qd=qd, n=np.zeros(n))["n"]
+    qdd = run(robot_header.gen_forward_dynamics(r, params), q=q, qd=qd, tau=tau, qdd=np.zeros(n))["qdd"]
     return M, N, qdd
 
 
@@ -144,5 +144,5 @@ def test_regrouping_removes_what_the_rules_say(seed: int) -> None:
             assert not p.J.any() and p.m >= j.mass  # plus the masses of the links it carries
     # the same number of operations at most: a zero parameter only removes terms
     std = [regroup.standard(j) for j in r.joints]
-    for gen in (codegen.gen_mass_matrix, codegen.gen_nonlinear, codegen.gen_forward_dynamics):
+    for gen in (robot_header.gen_mass_matrix, robot_header.gen_nonlinear, robot_header.gen_forward_dynamics):
         assert s.op_count(gen(r, None))[0] <= s.op_count(gen(r, std))[0]

@@ -16,7 +16,7 @@ import numpy as np
 
 from orc.files import write_if_changed
 from orc.ir import Robot
-from orc.model import header as codegen
+from orc.model import header as robot_header
 from tests.support.robot_loading import load_robot
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -177,8 +177,8 @@ atexit.register(shutil.rmtree, _BUILD_DIR, ignore_errors=True)
 
 
 def generated_header(r: Robot, directory: Path) -> Path:
-    path = directory / codegen.header_name(r)
-    write_if_changed(path, codegen.generate_header(r))
+    path = directory / robot_header.header_name(r)
+    write_if_changed(path, robot_header.generate_header(r))
     return path
 
 

@@ -18,7 +18,7 @@ from sim_runs import ROOT
 
 from orc.cache_root import CacheError
 from orc.files import TEMP_PREFIX
-from orc.sim import build_cache as cache
+from orc.sim import build_cache
 from orc.sim.build import build
 from orc.sim.commit import trace_matches
 from orc.sim.simulate import simulate
@@ -145,7 +145,7 @@ def test_an_interrupted_build_leaves_no_temporary_folder_and_no_make(tmp_path: P
     assert not _alive(make)
     # nothing but the entry's advisory lock file (orc/sim/build_cache.py entry_lock) and the mark of a
     # cache folder orc made: no scratch folder
-    assert [p.name for p in cache_dir.iterdir() if not p.name.endswith(".lock")] == [cache.ROOT_MARK]
+    assert [p.name for p in cache_dir.iterdir() if not p.name.endswith(".lock")] == [build_cache.ROOT_MARK]
 
 
 def test_a_damaged_cache_entry_is_reported_and_rebuilt(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
@@ -160,9 +160,9 @@ def test_a_damaged_cache_entry_is_reported_and_rebuilt(tmp_path: Path, monkeypat
     damages = {"truncated": lambda: binary.write_bytes(good[: len(good) // 2]),
                "empty": lambda: binary.write_bytes(b""),
                "swapped": lambda: binary.write_bytes(other_binary.read_bytes()),
-               "no manifest": lambda: (binary.parent / cache.MANIFEST).unlink(),
-               "moved": lambda: (binary.parent / cache.MANIFEST).write_text(
-                   (other_binary.parent / cache.MANIFEST).read_text()),
+               "no manifest": lambda: (binary.parent / build_cache.MANIFEST).unlink(),
+               "moved": lambda: (binary.parent / build_cache.MANIFEST).write_text(
+                   (other_binary.parent / build_cache.MANIFEST).read_text()),
                "not executable": lambda: binary.chmod(0o644)}  # issue 30, finding 10
     for what, damage in damages.items():
         damage()

@@ -16,8 +16,7 @@ import pytest
 
 from orc import __version__
 from orc.cli.arguments import main
-from orc.project import golden_store as store
-from orc.project import runner
+from orc.project import golden_store, runner
 from orc.project.compare import compare_code, number_difference, ulp_distance
 from orc.project.config import ProjectError, load_project
 from orc.project.runner import Outcome, check, record
@@ -82,11 +81,11 @@ def test_the_checks_hold_when_a_folder_becomes_a_link_after_the_project_was_read
     victim = tmp_path / "victim"
     (victim / "a" / "code").mkdir(parents=True)
     (victim / "a" / "code" / "mine.txt").write_text("the user's")
-    (victim / "a" / "code.sha256").write_text(store.manifest({"mine.txt": "x"}))  # a lure
+    (victim / "a" / "code.sha256").write_text(golden_store.manifest({"mine.txt": "x"}))  # a lure
     shutil.rmtree(tmp_path / "p" / "goldens")
     (tmp_path / "p" / "goldens").symlink_to(victim)
     before = tree(victim)
-    with pytest.raises(store.GoldenError, match="'goldens' is a symbolic link"):
+    with pytest.raises(golden_store.GoldenError, match="'goldens' is a symbolic link"):
         record(p, outcome(p))
     assert tree(victim) == before
     (d,) = check(p, outcome(p))
@@ -129,7 +128,7 @@ def test_a_linked_file_in_the_code_folder_is_never_written_through(tmp_path: Pat
     task = tmp_path / "p" / "goldens" / "a" / "code" / "task.cpp"
     task.unlink()
     task.symlink_to(target)
-    with pytest.raises(store.GoldenError, match="'goldens/a/code/task.cpp' is a symbolic link"):
+    with pytest.raises(golden_store.GoldenError, match="'goldens/a/code/task.cpp' is a symbolic link"):
         record(p, outcome(p, {**FILES, "task.cpp": "changed"}))
     assert target.read_text() == "the user's" and task.is_symlink()
 

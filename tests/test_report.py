@@ -78,7 +78,7 @@ def test_page_text_spec_lines_and_events(report: Path) -> None:
 
 def test_spec_text_is_escaped() -> None:
     """Markup in the spec's text, names or overrides reaches the page as text, never as an element."""
-    from orc.cli.report import _environment
+    from orc.plot.report_page import _environment
 
     hostile = '<script>alert(1)</script> & "q" \\'
     page = _environment().get_template("report.html.j2").render(

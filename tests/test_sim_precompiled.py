@@ -11,8 +11,7 @@ import pytest
 from sim_runs import ROOT, files
 
 from orc.codegen.render import content_hash
-from orc.sim import build_cache as cache
-from orc.sim import precompiled
+from orc.sim import build_cache, precompiled
 from orc.sim.build import build
 from orc.sim.toolchain import toolchain
 
@@ -79,15 +78,15 @@ def test_two_tasks_share_one_entry_and_a_damaged_one_is_rebuilt(
     assert [subprocess.run([str(b)]).returncode for b in (first, second)] == [0, 1]
     assert not (first.parent / "orc").exists()  # headers read from the entry: one copy each
     (robot,) = sorted(p.parent for p in tmp_path.glob("*/robot.o"))  # one robot, one object
-    assert cache.problem(robot, robot.name, ("robot.o",)) is None
+    assert build_cache.problem(robot, robot.name, ("robot.o",)) is None
     src = precompiled.sources(LIBRARY)
     assert entry.name == content_hash(src, tc.describe() + precompiled.LAYOUT)
-    assert cache.problem(entry, entry.name, precompiled.ARTIFACTS) is None
+    assert build_cache.problem(entry, entry.name, precompiled.ARTIFACTS) is None
     (entry / "orc_pre.o").write_bytes(b"")
     capsys.readouterr()
     third, cached = build(tiny(2), tc)
     assert not cached and "refused" in capsys.readouterr().err
-    assert cache.problem(entry, entry.name, precompiled.ARTIFACTS) is None
+    assert build_cache.problem(entry, entry.name, precompiled.ARTIFACTS) is None
     assert subprocess.run([str(third)]).returncode == 2
 
 
@@ -104,10 +103,10 @@ def test_a_task_of_the_paper_uses_the_shared_entry() -> None:
     binary, _ = build(f)
     tc = toolchain()
     src = precompiled.library_runtime()
-    entry = cache.cache_root() / content_hash(precompiled.sources(src), tc.describe() + precompiled.LAYOUT)
-    assert cache.problem(entry, entry.name, precompiled.ARTIFACTS) is None
+    entry = build_cache.cache_root() / content_hash(precompiled.sources(src), tc.describe() + precompiled.LAYOUT)
+    assert build_cache.problem(entry, entry.name, precompiled.ARTIFACTS) is None
     assert (binary.parent / "robot_aid_v5.hpp").is_file() and not (binary.parent / "orc").exists()
     header = "robot_aid_v5.hpp"
     robot_src = {header: f[header], "robot.cpp": precompiled.ROBOT_OBJECT.format(header=header)}
-    robot = cache.cache_root() / content_hash(robot_src, tc.describe() + precompiled.ROBOT_LAYOUT + entry.name)
-    assert cache.problem(robot, robot.name, ("robot.o",)) is None
+    robot = build_cache.cache_root() / content_hash(robot_src, tc.describe() + precompiled.ROBOT_LAYOUT + entry.name)
+    assert build_cache.problem(robot, robot.name, ("robot.o",)) is None

@@ -115,12 +115,12 @@ def test_the_front_end_never_writes_into_a_users_folder(tmp_path: Path, monkeypa
     user = tmp_path / "stuff"
     before = _user_tree(user)
     monkeypatch.setenv("ORC_CACHE_DIR", str(user))
-    from orc import memo_store as store
+    from orc import memo_store
     from orc.syntax.grammar_cache import cached_lark
 
-    store._usable.cache_clear()
-    store.write("k" * 20, {"x": 1})
-    store.write_code({"a.txt": "1"})
+    memo_store._usable.cache_clear()
+    memo_store.write("k" * 20, {"x": 1})
+    memo_store.write_code({"a.txt": "1"})
     cached_lark('start: "a"\n', parser="lalr")
     assert _snapshot(user) == before
 

@@ -14,8 +14,7 @@ from __future__ import annotations
 
 import hashlib
 
-from .. import cpp_names as names
-from .. import ir
+from .. import cpp_names, ir
 from ..context_types import ModuleContext, ParamMember
 
 PARAMS_FILE = "params.txt"
@@ -32,12 +31,12 @@ def number(x: float) -> str:
 
 
 def key(module: str, param: str) -> str:
-    return names.event_text(f"{module}.{param}")
+    return cpp_names.event_text(f"{module}.{param}")
 
 
 def scalar(m: ir.Module, prm: ir.Param, ctype: str) -> ParamMember:
     """A scalar or boolean parameter as a run-time member."""
-    member = names.param_member(prm.name)
+    member = cpp_names.param_member(prm.name)
     value = (1.0 if prm.value else 0.0) if ctype == "bool" else float(prm.value)  # type: ignore[arg-type]
     return ParamMember(member, ctype, "", f"{prm.name} ({prm.unit})", key(m.name, prm.name),
                        "bool" if ctype == "bool" else "double", [number(value)])
@@ -45,13 +44,13 @@ def scalar(m: ir.Module, prm: ir.Param, ctype: str) -> ParamMember:
 
 def matrix(m: ir.Module, prm: ir.Param, ctype: str, values: list[float]) -> ParamMember:
     """A vector (one column) or matrix parameter (row by row) as a run-time Eigen member."""
-    return ParamMember(names.param_member(prm.name), ctype, "", f"{prm.name} ({prm.unit})",
+    return ParamMember(cpp_names.param_member(prm.name), ctype, "", f"{prm.name} ({prm.unit})",
                        key(m.name, prm.name), "matrix", [number(v) for v in values])
 
 
 def array(module: str, name: str, values: list[float], comment: str) -> ParamMember:
     """A block a unit derives from its run-time parameters: a std::array<double, N> member."""
-    return ParamMember(names.param_member(name), f"std::array<double, {len(values)}>", "", comment,
+    return ParamMember(cpp_names.param_member(name), f"std::array<double, {len(values)}>", "", comment,
                        key(module, name), "array", [number(v) for v in values])
 
 

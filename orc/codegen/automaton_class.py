@@ -7,8 +7,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from .. import cpp_names as names
-from .. import ir
+from .. import cpp_names, ir
 from ..esterel import atr as e_atr
 
 
@@ -17,9 +16,9 @@ def outputs(task: ir.RobotTask) -> list[dict[str, Any]]:
     out: list[dict[str, Any]] = [{"name": "Activate", "stmts": ["active = true;", "t_act = t;"]}]
     for h in task.exceptions:
         ident = _ident(task, h.event)
-        text = names.event_text(h.event)
+        text = cpp_names.event_text(h.event)
         if h.kind == "T1":
-            stmts = [f"S.{names.module_var(a.module)}.{names.param_member(a.param)} = "
+            stmts = [f"S.{cpp_names.module_var(a.module)}.{cpp_names.param_member(a.param)} = "
                      f"{_value(a.value)};" for a in h.actions]
             out.append({"name": f"T1_{ident}", "stmts": stmts})
         elif h.kind == "T2":
@@ -44,20 +43,20 @@ def _fired(task: ir.RobotTask, events: tuple[str, ...]) -> list[str]:
     for e in events:
         ev = task.event(e)
         by += [m for m in (ev.emitted_by if ev is not None else ()) if m not in by]
-    return ["t_event = t;", f'end_by = "{" ".join(names.event_text(m) for m in by)}";']
+    return ["t_event = t;", f'end_by = "{" ".join(cpp_names.event_text(m) for m in by)}";']
 
 
 def _ident(task: ir.RobotTask, event: str) -> str:
     ev = task.event(event)
-    return names.ident(ev.ident if ev is not None else event, "event identifier")
+    return cpp_names.ident(ev.ident if ev is not None else event, "event identifier")
 
 
 def _value(v: object) -> str:
     if isinstance(v, bool):
-        return names.boolean(v)
+        return cpp_names.boolean(v)
     if isinstance(v, (int, float)):
-        return names.dbl(float(v))
-    raise names.CodegenError(f"a T1 action sets a parameter to '{v}', which the simulator "
+        return cpp_names.dbl(float(v))
+    raise cpp_names.CodegenError(f"a T1 action sets a parameter to '{v}', which the simulator "
                              "cannot assign at run time")
 
 
@@ -71,5 +70,5 @@ def automaton_files(task: ir.RobotTask, banner: str, module: Any = None, aut: An
 
     module = module if module is not None else e_atr.generate_atr(task)
     aut = aut if aut is not None else e_aut.build(module)
-    return {"atr.hpp": e_cpp.emit_automaton(aut, names.task_class(task.name), banner.removeprefix("// ")),
+    return {"atr.hpp": e_cpp.emit_automaton(aut, cpp_names.task_class(task.name), banner.removeprefix("// ")),
             "atr.strl": e_pr.print_module(module), "atr.txt": aut.to_text()}

@@ -11,8 +11,7 @@ atomics shared by its threads.
 """
 from __future__ import annotations
 
-from .. import cpp_names as names
-from .. import ir
+from .. import cpp_names, ir
 
 
 def event_links(task: ir.RobotTask) -> list[ir.Connection]:
@@ -28,5 +27,5 @@ def posts(task: ir.RobotTask, module: str, port: str) -> tuple[str, ...]:
 
 def takes(task: ir.RobotTask, module: str) -> list[str]:
     """The reader `module`'s copies of its event inputs, at the start of its job."""
-    return [f"S.{names.module_var(module)}.{names.port_member('in', c.dst_port)} = take_link(S, {k});"
+    return [f"S.{cpp_names.module_var(module)}.{cpp_names.port_member('in', c.dst_port)} = take_link(S, {k});"
             for k, c in enumerate(event_links(task)) if c.dst_module == module]

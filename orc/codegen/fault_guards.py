@@ -13,8 +13,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from .. import cpp_names as names
-from .. import ir
+from .. import cpp_names, ir
 from ..check.faults import NAN, SATURATION, TRACKING, VELOCITY
 from ..classes import unit_of
 from ..context_types import EventHook, ModuleContext, PlantContext
@@ -59,7 +58,7 @@ def raised(task: ir.RobotTask, event_index: dict[str, int], fault: str, module: 
 
 def _hooks(cond: str, fault: str, event_index: dict[str, int], module: str | None,
            task: ir.RobotTask) -> list[EventHook]:
-    return [EventHook(cond, names.ident(e, "event"), e, event_index[e])
+    return [EventHook(cond, cpp_names.ident(e, "event"), e, event_index[e])
             for e in raised(task, event_index, fault, module)]
 
 
@@ -74,7 +73,7 @@ def step_hooks(task: ir.RobotTask, m: ir.Module, mc: ModuleContext, table: list[
         out += _hooks(f"S.{mc.var}.{mc.member[member]}", event, event_index, m.name, task)
     for k, lim in enumerate(task.limits.tracking):
         if lim.module == m.name:
-            cond = f"faults.tracking({k}, S.{mc.var}.{mc.io[lim.port]}, {names.dbl(lim.bound)})"
+            cond = f"faults.tracking({k}, S.{mc.var}.{mc.io[lim.port]}, {cpp_names.dbl(lim.bound)})"
             out += _hooks(cond, TRACKING, event_index, m.name, task)
     return out
 
@@ -94,7 +93,7 @@ def fault_context(task: ir.RobotTask, mods: dict[str, ModuleContext], plant: Pla
     return {
         "type": f"orc::FaultGuards<Robot::nq, {len(table)}, {len(lim.tracking)}>",
         "args": guard_args(task, plant, "args.inject"),
-        "port_names": [names.json_in_c_string(f"{m}.{p}") for m, p, _ in table],
+        "port_names": [cpp_names.json_in_c_string(f"{m}.{p}") for m, p, _ in table],
         "after_sample": after_sample, "instant": instant, "event_chars": event_chars}
 
 
@@ -104,7 +103,7 @@ def guard_args(task: ir.RobotTask, plant: PlantContext, injection: str) -> str:
     lim = task.limits
     speed = lim.velocity if lim.velocity is not None else (0.0,) * task.robot.dof
     return (f"{injection}, {lim.saturation_us or 0}, {plant.period_us}, "
-            f"{{ {', '.join(names.dbl(v) for v in speed)} }}, {names.boolean(lim.velocity is not None)}")
+            f"{{ {', '.join(cpp_names.dbl(v) for v in speed)} }}, {cpp_names.boolean(lim.velocity is not None)}")
 
 
 def event_chars(event_names: list[str], outputs: list[dict[str, Any]]) -> int:

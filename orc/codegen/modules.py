@@ -9,8 +9,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from .. import cpp_names as names
-from .. import ir
+from .. import cpp_names, ir
 from ..classes import ClassUnit, runtime_params, unit_of
 from ..classes.base import floats
 from ..context_types import ModuleContext, ModuleEvent, ParamMember, PortMember
@@ -32,7 +31,7 @@ def port_kinds(unit: ClassUnit, m: ir.Module) -> list[tuple[str, str, str]]:
 def _literal(p: ir.Param) -> tuple[str, str]:
     """(C++ type, literal) of a scalar-like parameter."""
     if p.kind == "bool":
-        return "bool", names.boolean(bool(p.value))
+        return "bool", cpp_names.boolean(bool(p.value))
     return "double", dbl(float(p.value))  # type: ignore[arg-type]
 
 
@@ -68,7 +67,7 @@ def _params(unit: ClassUnit, m: ir.Module) -> tuple[dict[str, str], list[ParamMe
 
 def event_ident(task: ir.RobotTask, name: str) -> str:
     ev = task.event(name)
-    return names.ident(ev.ident if ev is not None else name, "event identifier")
+    return cpp_names.ident(ev.ident if ev is not None else name, "event identifier")
 
 
 def _values(unit: ClassUnit, built: dict[str, Any]) -> dict[str, Any]:
@@ -84,13 +83,13 @@ def _values(unit: ClassUnit, built: dict[str, Any]) -> dict[str, Any]:
 def module_context(task: ir.RobotTask, m: ir.Module, banner: str) -> ModuleContext:
     unit = unit_of(m.cls)
     ports = port_kinds(unit, m)
-    io = {n: names.port_member(d, n) for n, d, _ in ports}
+    io = {n: cpp_names.port_member(d, n) for n, d, _ in ports}
     members = [PortMember(n, io[n], CTYPES[k]) for n, d, k in ports]
     p, tunables = _params(unit, m)
-    events = [ModuleEvent(i, names.event_text(e), event_ident(task, e)) for i, e in enumerate(m.emits)]
+    events = [ModuleEvent(i, cpp_names.event_text(e), event_ident(task, e)) for i, e in enumerate(m.emits)]
     mc = ModuleContext(
-        name=m.name, cls=m.cls, role=m.role, doc=unit.doc, cpp_class=names.module_class(m.name),
-        var=names.module_var(m.name), file=names.module_file(m.name),
+        name=m.name, cls=m.cls, role=m.role, doc=unit.doc, cpp_class=cpp_names.module_class(m.name),
+        var=cpp_names.module_var(m.name), file=cpp_names.module_file(m.name),
         template=f"classes/{unit.folder.name}/{unit.template}", period_us=m.timing.period_us,
         offset_us=0, priority=m.timing.priority, robot=ROBOT, io=io,
         inputs=[pm for pm, (_, d, _) in zip(members, ports) if d == "in"],
@@ -98,7 +97,7 @@ def module_context(task: ir.RobotTask, m: ir.Module, banner: str) -> ModuleConte
         p=p, consts=[], tunables=tunables, events=events, banner=banner)
     if unit.adapt is not None:
         mc = unit.adapt(task, m, mc)
-    mc.member = {d.name: names.class_member(d.name) for d in unit.members}
+    mc.member = {d.name: cpp_names.class_member(d.name) for d in unit.members}
     mc.value = _values(unit, unit.build(task, m, mc))  # may add a block it derives (runtime_params.array)
     for pm in mc.tunables:
         pm.owner = mc.var

@@ -19,8 +19,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from .. import cpp_names as names
-from .. import ir
+from .. import cpp_names, ir
 from ..check.bounds import MOTION_MARGIN_US, run_end_us
 from ..check.procedure_ir import Procedure
 from ..classes import runtime_params
@@ -109,14 +108,14 @@ def _handover(n: int) -> list[str]:
 
 
 def _fired(text: str) -> list[str]:
-    return ["t_event = t;", f'end_by = "{names.event_text(text)}";']
+    return ["t_event = t;", f'end_by = "{cpp_names.event_text(text)}";']
 
 
 def _fresh_observers(task: ir.RobotTask) -> list[str]:
     """At `run T`, T's observers start afresh (value-initialised: no allocation): one that
     raises its event on entering a region raises it again if the robot is inside already,
     though it entered while the task was not running."""
-    return [f"S.{names.module_var(n)} = proc_fresh_{names.module_var(n)};" for n in _observers(task)]
+    return [f"S.{cpp_names.module_var(n)} = proc_fresh_{cpp_names.module_var(n)};" for n in _observers(task)]
 
 
 def _observers(task: ir.RobotTask) -> list[str]:
@@ -127,7 +126,7 @@ def _fresh_decls(proc: Procedure) -> list[str]:
     """A copy of each observer as the run starts (its run-time parameters loaded, its state
     initial), copied over the observer at its task's `run` (a value-initialised copy would
     lose the parameters the parameter file gave it)."""
-    return [f"const {names.module_class(n)} proc_fresh_{names.module_var(n)} = S.{names.module_var(n)};  // state at `run`"
+    return [f"const {cpp_names.module_class(n)} proc_fresh_{cpp_names.module_var(n)} = S.{cpp_names.module_var(n)};  // state at `run`"
             for t in proc.tasks for n in _observers(t)]
 
 
@@ -144,9 +143,9 @@ def _outputs(proc: Procedure, merged: ir.RobotTask) -> list[dict[str, object]]:
         for x in t.exceptions:
             ev = t.event(x.event)
             ident = ev.ident if ev is not None else x.event
-            text = names.event_text(f"{t.name}.{x.event}")
+            text = cpp_names.event_text(f"{t.name}.{x.event}")
             if x.kind == "T1":
-                stmts = [f"S.{names.module_var(task_signal(t.name, a.module))}.{names.param_member(a.param)} = "
+                stmts = [f"S.{cpp_names.module_var(task_signal(t.name, a.module))}.{cpp_names.param_member(a.param)} = "
                          f"{_value(a.value)};" for a in x.actions]
                 starts.append({"name": sig(f"T1_{ident}"), "stmts": stmts})
             elif x.kind == "T2":
@@ -166,9 +165,9 @@ def _outputs(proc: Procedure, merged: ir.RobotTask) -> list[dict[str, object]]:
 
 def _value(v: object) -> str:
     if isinstance(v, bool):
-        return names.boolean(v)
+        return cpp_names.boolean(v)
     assert isinstance(v, (int, float))  # T1 actions set numbers and booleans (checked)
-    return names.dbl(float(v))
+    return cpp_names.dbl(float(v))
 
 
 def _plant_copies(proc: Procedure, copies: list[str], ctx: TaskContext) -> list[str]:
@@ -181,7 +180,7 @@ def _plant_copies(proc: Procedure, copies: list[str], ctx: TaskContext) -> list[
     out = [f"if (proc_driver < 0 && orc::released(t, {ctx.trace_period_us}, 0)) {{  // no task drives: brake, hold",
            f"  S.{plant.var}.brake({ctx.brake_h}, S.{plant.var}.{plant.command});", "}"]
     for k, t in enumerate(proc.tasks):
-        own = {f"= {s}.{names.module_var(m)}." for m in _owned(t) for s in ("S", "P")}
+        own = {f"= {s}.{cpp_names.module_var(m)}." for m in _owned(t) for s in ("S", "P")}
         mine = [c for c in copies if any(o in c for o in own)]
         if mine:
             out.append(f"if (proc_driver == {k}) {{")
@@ -200,7 +199,7 @@ def procedure_context(proc: Procedure, merged: ir.RobotTask, timed: bool = False
     ctx.plant.copies = _plant_copies(proc, ctx.plant.copies, ctx)
     if ctx.timed is not None:
         ctx.timed.plant_copies = _plant_copies(proc, ctx.timed.plant_copies, ctx)
-    ctx.atr = {"cls": names.task_class(proc.name), "var": "atr", "header": "atr.hpp",
+    ctx.atr = {"cls": cpp_names.task_class(proc.name), "var": "atr", "header": "atr.hpp",
                "outputs": _outputs(proc, merged)}
     ctx.loop_decls = ["int proc_driver = -1;  // the task driving the plant (procedure order), -1: none",
                       "int proc_from = -1;  // the driver before this instant's outputs",
@@ -208,7 +207,7 @@ def procedure_context(proc: Procedure, merged: ir.RobotTask, timed: bool = False
     ctx.loop_decls += _fresh_decls(proc)
     ctx.atr_before = ["proc_from = proc_driver;", "proc_on = 0u;", "proc_off = 0u;"]
     ctx.atr_after = _handover(len(proc.tasks))
-    ctx.loop_decls += [f"orc::Micros t_act_{k} = -1;  // us, activation instant of task {names.comment_text(t.name)}"
+    ctx.loop_decls += [f"orc::Micros t_act_{k} = -1;  // us, activation instant of task {cpp_names.comment_text(t.name)}"
                        for k, t in enumerate(proc.tasks)]
     ctx.step_t_act = {m: f"t_act_{k}" for k, t in enumerate(proc.tasks) for m in _owned(t)}
     motions = sum(run_end_us(t)[0] - MOTION_MARGIN_US for t in proc.tasks)
@@ -223,7 +222,7 @@ def procedure_context(proc: Procedure, merged: ir.RobotTask, timed: bool = False
 def automaton_files(proc: Procedure, banner: str, module: es.Module, aut: Automaton) -> dict[str, str]:
     from ..esterel import cpp as e_cpp
     from ..esterel import printer as e_pr
-    return {"atr.hpp": e_cpp.emit_automaton(aut, names.task_class(proc.name), banner.removeprefix("// ")),
+    return {"atr.hpp": e_cpp.emit_automaton(aut, cpp_names.task_class(proc.name), banner.removeprefix("// ")),
             "atr.strl": e_pr.print_module(module), "atr.txt": aut.to_text()}
 
 

@@ -20,8 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import cpp_names as names
-from .. import portable, templating
+from .. import cpp_names, portable, templating
 from ..ir import Robot
 from . import regroup
 from . import scalar as s
@@ -38,7 +37,7 @@ class Local:
 
 
 def header_name(robot: Robot) -> str:
-    return names.robot_header(robot.name)
+    return cpp_names.robot_header(robot.name)
 
 
 # --------------------------------------------------------------------------- shared pieces
@@ -346,14 +345,14 @@ def generate_header(robot: Robot) -> str:
     }
     cases = [(f, gen_jacobian(robot, frames, f - 1)) for f in range(1, n + 1)]
     return templating.environment(trim=True).get_template("robot/robot.hpp.j2").render(
-        robot=robot, source=names.cpp_comment(robot.source_path), nq=n,
-        struct=names.robot_struct(robot.name), name=names.ident(robot.name, "robot name"), guard=f"ORC_ROBOTS_{names.ident(robot.name, 'robot name').upper()}_HPP",
+        robot=robot, source=cpp_names.cpp_comment(robot.source_path), nq=n,
+        struct=cpp_names.robot_struct(robot.name), name=cpp_names.ident(robot.name, "robot name"), guard=f"ORC_ROBOTS_{cpp_names.ident(robot.name, 'robot name').upper()}_HPP",
         q_min=", ".join(s.num(j.q_min) for j in robot.joints),
         q_max=", ".join(s.num(j.q_max) for j in robot.joints),
         tau_max=", ".join(s.num(j.tau_max) for j in robot.joints),
         sigma=", ".join(str(j.sigma) for j in robot.joints),
         revolute=[i for i, j in enumerate(robot.joints) if j.revolute],
-        names=", ".join(names.c_string(j.name) for j in robot.joints),
+        names=", ".join(cpp_names.c_string(j.name) for j in robot.joints),
         folded=folded_terms(robot),
         ops={k: s.op_count(v) for k, v in bodies.items()},
         bodies=bodies, frame_cases=cases)

@@ -27,7 +27,7 @@ from ..pipeline import TaskChoiceError, compile_file
 from ..release import __version__
 from ..sim.build import BuildError, build
 from ..sim.simulate import RunError, simulate
-from . import golden_store as store
+from . import golden_store
 from .compare import (
     Difference,
     compare_code,
@@ -134,7 +134,7 @@ def version_line() -> str:
 
 
 def _shown(project: Project, p: Path) -> str:
-    return store.shown(project.file.parent, p)
+    return golden_store.shown(project.file.parent, p)
 
 
 def check(project: Project, o: Outcome, update: bool = False) -> list[Difference]:
@@ -145,8 +145,8 @@ def check(project: Project, o: Outcome, update: bool = False) -> list[Difference
     parts = {k: p for k in GOLDEN_PARTS if (p := project.golden(k, o.run.name)) is not None}
     for p in parts.values():  # not even whether it exists, through a link
         try:
-            store.check_path(project.file.parent, p)
-        except store.GoldenError as err:
+            golden_store.check_path(project.file.parent, p)
+        except golden_store.GoldenError as err:
             return [Difference(_shown(project, p), f"cannot read the golden: {err}")]
     missing = {k: p for k, p in parts.items() if not os.path.lexists(p)}
     if missing and len(missing) == len(parts):  # a first recording
@@ -165,7 +165,7 @@ NO_GOLDEN = "no golden recorded (run `orc test --update` and review it)"
 def _version(project: Project, p: Path) -> list[Difference]:
     """One line when the goldens were recorded by another orc (or one before versions were kept)."""
     base, now = project.file.parent, version_line()
-    recorded = store.read(base, p, store.SMALL_LIMIT).strip() if os.path.lexists(p) else ""
+    recorded = golden_store.read(base, p, golden_store.SMALL_LIMIT).strip() if os.path.lexists(p) else ""
     if recorded == now:
         return []
     was = recorded.splitlines()[0][:60] if recorded else "an orc that kept no version"
@@ -177,11 +177,11 @@ def _compare_goldens(project: Project, o: Outcome, parts: dict[str, Path]) -> li
     tol = lambda col, unit: project.tolerance(o.run, col, unit)
     units = {c["name"]: c["unit"] for c in o.described.get("columns", [])}
     def trace(p: Path) -> list[Difference]:
-        return compare_trace(store.read(base, p), o.trace, units, tol, _shown(project, p))
+        return compare_trace(golden_store.read(base, p), o.trace, units, tol, _shown(project, p))
     def events(p: Path) -> list[Difference]:
-        return compare_events(store.read(base, p), o.events, _shown(project, p))
+        return compare_events(golden_store.read(base, p), o.events, _shown(project, p))
     def summary(p: Path) -> list[Difference]:
-        return compare_summary(store.read_json(base, p), o.summary, o.described, tol, _shown(project, p))
+        return compare_summary(golden_store.read_json(base, p), o.summary, o.described, tol, _shown(project, p))
     def code(p: Path) -> list[Difference]:
         return compare_code(_golden_code(base, p), user_files(o.files), _shown(project, p), project.ulps)
     if "trace" in parts:
@@ -207,13 +207,13 @@ def _part(project: Project, p: Path, compare: Callable[[Path], list[Difference]]
 
 def _golden_code(base: Path, folder: Path) -> dict[str, str]:
     """The files a code golden's manifest lists; before manifests, every file but orc's own."""
-    store.check_path(base, folder)
+    golden_store.check_path(base, folder)
     if not folder.is_dir():
-        raise store.GoldenError(f"'{store.shown(base, folder)}' is not a folder")
-    names = store.listed(base, folder.with_name(folder.name + ".sha256"))
+        raise golden_store.GoldenError(f"'{golden_store.shown(base, folder)}' is not a folder")
+    names = golden_store.listed(base, folder.with_name(folder.name + ".sha256"))
     if names is None:
-        names = [n for n in store.legacy_names(base, folder, "") if not n.startswith(ORC_OWN)]
-    return store.read_code(base, folder, names)
+        names = [n for n in golden_store.legacy_names(base, folder, "") if not n.startswith(ORC_OWN)]
+    return golden_store.read_code(base, folder, names)
 
 
 def record(project: Project, o: Outcome) -> list[str]:
@@ -231,25 +231,25 @@ def record(project: Project, o: Outcome) -> list[str]:
     code = project.golden("code", o.run.name)
     files = user_files(o.files)
     if code is not None:
-        texts[code.with_name(code.name + ".sha256")] = store.manifest(files)
+        texts[code.with_name(code.name + ".sha256")] = golden_store.manifest(files)
     if (p := project.golden("version", o.run.name)) is not None:
         texts[p] = version_line() + "\n"
     for path in texts:  # every file checked before any is written
-        store.check_file(base, path)
+        golden_store.check_file(base, path)
     if code is not None:
-        store.check_path(base, code)
+        golden_store.check_path(base, code)
     changed = [] if code is None else [_shown(project, code / n)
-                                       for n in store.write_code(base, code, files, _previous(base, code))]
-    return changed + [_shown(project, path) for path, text in texts.items() if store.write(base, path, text)]
+                                       for n in golden_store.write_code(base, code, files, _previous(base, code))]
+    return changed + [_shown(project, path) for path, text in texts.items() if golden_store.write(base, path, text)]
 
 
 def _previous(base: Path, code: Path) -> list[str]:
     """What the code golden's previous recording wrote (its manifest; before manifests: orc's
     runtime headers, now left out)."""
-    names = store.listed(base, code.with_name(code.name + ".sha256"))
+    names = golden_store.listed(base, code.with_name(code.name + ".sha256"))
     if names is not None:
         return names
-    return store.legacy_names(base, code, ORC_OWN) if os.path.isdir(code) else []
+    return golden_store.legacy_names(base, code, ORC_OWN) if os.path.isdir(code) else []
 
 
 def temporary_work() -> tempfile.TemporaryDirectory[str]:

@@ -11,7 +11,7 @@ import sys
 from collections.abc import Callable, Iterator
 from typing import Any, TypeVar
 
-from .. import memo_store as store
+from .. import memo_store
 from . import record
 from .key import context_digest, environment, front_key, orc_folders
 
@@ -32,7 +32,7 @@ def ignored_folders() -> tuple[str, ...]:
 
     paths = sysconfig.get_paths()
     python = tuple(paths[k] for k in ("stdlib", "platstdlib", "purelib", "platlib") if k in paths)
-    caches = tuple(str(store.folder().parent / name) for name in ("grammar", "jinja", "front"))
+    caches = tuple(str(memo_store.folder().parent / name) for name in ("grammar", "jinja", "front"))
     return orc_folders() + python + caches + SYSTEM_FOLDERS
 
 
@@ -63,7 +63,7 @@ def _captured() -> Iterator[list[tuple[str, str]]]:
 
 def lookup(key: str) -> dict[str, Any] | None:
     """The entry's payload when it is sound and every read it recorded still holds."""
-    payload = store.read(key)
+    payload = memo_store.read(key)
     if payload is None or not isinstance(payload.get("reads"), dict) or not record.still_holds(payload["reads"]):
         return None
     return payload
@@ -91,11 +91,11 @@ def compute(key: str | None, run: Callable[[], tuple[int, dict[str, Any] | None,
     from .. import memo  # a hit replays without it
 
     # the ORC_* environment too: the automaton's limits (ORC_MAX_STATES ...) bound a kernel's result
-    kernels = memo.MemoStore(store.folder() / "memo", f"{context} {environment()}") if context is not None else None
+    kernels = memo.MemoStore(memo_store.folder() / "memo", f"{context} {environment()}") if context is not None else None
     with record.recording(ignored_folders()) as reads, _captured() as output, memo.active(kernels):
         status, data, result = run()
     if status == 0:
-        store.write(key, {"reads": reads.to_json(), "output": [list(c) for c in output], "status": status,
+        memo_store.write(key, {"reads": reads.to_json(), "output": [list(c) for c in output], "status": status,
                           "data": data})
     return result
 

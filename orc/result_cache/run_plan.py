@@ -13,7 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
-from .. import memo_store as store
+from .. import memo_store
 from . import cached
 
 # orc/cli/compile.py compile_args: (args, compile_file=None) -> a Compilation, or an exit status
@@ -52,9 +52,9 @@ class RunPlan:
         return self.reasons[0] if cached else self.reasons[1]
 
     def to_json(self) -> dict[str, Any]:
-        """The entry's data; the built files go to the shared code store (store.write_code)."""
+        """The entry's data; the built files go to the shared code store (memo_store.write_code)."""
         built = {k: v for k, v in self.files.items() if k not in NOT_BUILT_KEPT}
-        return {"code": store.write_code(built), "kept": {k: self.files[k] for k in NOT_BUILT_KEPT if k in self.files},
+        return {"code": memo_store.write_code(built), "kept": {k: self.files[k] for k in NOT_BUILT_KEPT if k in self.files},
                 "bound": list(self.bound), "t_max_us": self.t_max_us, "timed": self.timed,
                 "t1": sorted(self.t1), "defaults": sorted(self.defaults),
                 "joints": [list(j) for j in self.joints], "reasons": list(self.reasons)}
@@ -63,7 +63,7 @@ class RunPlan:
 def from_json(data: dict[str, Any]) -> RunPlan | None:
     """The plan an entry keeps, or None when its code is gone or damaged (then: the full path)."""
     try:
-        code = store.read_code(str(data["code"]))
+        code = memo_store.read_code(str(data["code"]))
         if code is None:
             return None
         b0, b1, b2 = (int(x) for x in data["bound"])

@@ -23,8 +23,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from .. import ir, memo
-from .. import memo_store as store
+from .. import ir, memo, memo_store
 from ..context_types import ParamMember, TaskContext
 from ..diagnostics import Diagnostic
 from ..source import SourceFile
@@ -121,13 +120,13 @@ def _reused(task: ir.RobotTask, timed: bool, context: str) -> tuple[tuple[TaskCo
         return None, None
     ctx = build_context(task, timed=timed)
     key = structure_key(task, ctx, esterel, context)
-    known = store.read_in(store.folder() / "structure", key) if key is not None else None
-    code = store.read_code(str(known.get("code"))) if known is not None else None
+    known = memo_store.read_in(memo_store.folder() / "structure", key) if key is not None else None
+    code = memo_store.read_code(str(known.get("code"))) if known is not None else None
     if code is None or any(name in code for name in VALUE_FILES):
         return None, key
     return (ctx, dict(sorted({**code, **value_files(task, ctx)}.items()))), key
 
 
 def _keep(key: str, files: dict[str, str]) -> None:
-    name = store.write_code({k: v for k, v in files.items() if k not in VALUE_FILES})
-    store.write_in(store.folder() / "structure", key, {"code": name}, MAX_STRUCTURES)
+    name = memo_store.write_code({k: v for k, v in files.items() if k not in VALUE_FILES})
+    memo_store.write_in(memo_store.folder() / "structure", key, {"code": name}, MAX_STRUCTURES)

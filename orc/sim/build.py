@@ -16,8 +16,7 @@ from pathlib import Path, PosixPath
 from ..cache_root import CacheError
 from ..digest import content_hash
 from ..progress import elapsed
-from . import build_cache as cache
-from . import precompiled
+from . import build_cache, precompiled
 from . import proc as proc_mod
 from .build_cache import cache_root
 from .toolchain import Toolchain, toolchain
@@ -67,7 +66,7 @@ def build(files: dict[str, str], tc: Toolchain | None = None,
     if root.exists() and not root.is_dir():
         raise CacheError(f"the build cache '{root}' is not a directory (ORC_CACHE_DIR)")
     try:
-        with cache.entry_lock(root, key):  # a concurrent build of the same code waits, then reuses
+        with build_cache.entry_lock(root, key):  # a concurrent build of the same code waits, then reuses
             path, reused = _reuse_or_make(files, tc, key, root, progress, pre)
             return Binary(path).with_params(params, described), reused
     except OSError as err:  # _make reports its own; this is the cache folder itself
@@ -77,7 +76,7 @@ def build(files: dict[str, str], tc: Toolchain | None = None,
 def _reuse_or_make(files: dict[str, str], tc: Toolchain, key: str, root: Path,
                    progress: bool, pre: bool) -> tuple[Path, bool]:
     final = root / key
-    if cache.usable(final, key):
+    if build_cache.usable(final, key):
         return final / "task", True
     proc_mod.clean_stale(root)  # the temporary folders of builds killed with SIGKILL
     shared = precompiled.prepare(files, tc, root, BuildError) if pre else []
@@ -93,4 +92,4 @@ def _make(files: dict[str, str], tc: Toolchain, key: str, final: Path, shared: l
     parts = precompiled.split(files) if shared else None
     cmd = ["make", "-s", f"CXX={tc.cxx}", f"CXXFLAGS={tc.cxxflags}", f"LDFLAGS={tc.ldflags}",
            f"EIGEN_INC={tc.eigen}", *shared]
-    cache.make_entry(final, key, parts[1] if parts else files, files, ("task",), [cmd], BuildError)
+    build_cache.make_entry(final, key, parts[1] if parts else files, files, ("task",), [cmd], BuildError)

@@ -31,7 +31,7 @@ import shlex
 from pathlib import Path
 
 from ..digest import content_hash
-from . import build_cache as cache
+from . import build_cache
 from .toolchain import Toolchain
 
 LAYOUT = "\nprecompiled layout 1: orc_pre.hpp.gch orc_pre.o"
@@ -134,13 +134,13 @@ def _entry(root: Path, key: str, src: dict[str, str], artifacts: tuple[str, ...]
            commands: list[list[str]]) -> Path:
     """The verified entry `root/key` holding `src` and the `artifacts` that `commands` make; a
     concurrent build of the same entry (a parallel test worker) waits for it and reuses it."""
-    with cache.entry_lock(root, key):
+    with build_cache.entry_lock(root, key):
         return _locked_entry(root, key, src, artifacts, error, commands)
 
 
 def _locked_entry(root: Path, key: str, src: dict[str, str], artifacts: tuple[str, ...],
                   error: type[Exception], commands: list[list[str]]) -> Path:
     final = root / key
-    if not cache.usable(final, key, artifacts):
-        cache.make_entry(final, key, src, src, artifacts, commands, error)
+    if not build_cache.usable(final, key, artifacts):
+        build_cache.make_entry(final, key, src, src, artifacts, commands, error)
     return final

@@ -21,11 +21,10 @@ def _tree_classes() -> dict[str, type]:
     """The node classes a syntax tree is made of: orc.syntax.ast, orc.syntax.esterel_ast (behaviours),
     orc.syntax.procedure_ast (procedures) and spans; nothing else is built from a kept text."""
     from .. import source
-    from . import esterel_ast
-    from . import procedure_ast as syntax
+    from . import esterel_ast, procedure_ast
 
     out = {}
-    for module in (ast, esterel_ast, syntax, source):
+    for module in (ast, esterel_ast, procedure_ast, source):
         for value in vars(module).values():
             if (isinstance(value, type) and dataclasses.is_dataclass(value) and value.__module__ == module.__name__
                     and all(f.init for f in dataclasses.fields(value))):

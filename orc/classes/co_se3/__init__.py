@@ -3,8 +3,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from ... import cpp_names as names
-from ... import ir
+from ... import cpp_names, ir
 from ...cpp_names import dbl
 from ..base import ClassUnit, Contribution, MemberSpec, ParamSpec, PortSpec, ValueSpec, param_value
 from ..dif import check_six_joints
@@ -35,8 +34,8 @@ def _build(task: ir.RobotTask, m: ir.Module, mc: Any) -> dict[str, Any]:
     pr = _perturbed(task, m)
     if pr is not None:  # perturb.py: the controller's own model, a second generated header
         p = float(param_value(m, "perturbation"))
-        k.update(model=f"orc::robots::{names.robot_struct(pr.name)}",
-                 model_header=names.robot_header(pr.name),
+        k.update(model=f"orc::robots::{cpp_names.robot_struct(pr.name)}",
+                 model_header=cpp_names.robot_header(pr.name),
                  factors=[dbl(c) for c in factors(task.robot.dof, p)], perturbation=dbl(p))
     return k
 
@@ -47,7 +46,7 @@ def _contribute(task: ir.RobotTask, m: ir.Module, mc: Any) -> Contribution:
         return Contribution()
     from ...model.header import generate_header
 
-    header = names.robot_header(pr.name)
+    header = cpp_names.robot_header(pr.name)
     return Contribution(files=((header, generate_header(pr)),), includes=(header,))
 
 

@@ -12,8 +12,7 @@ import os
 import re
 from typing import Any
 
-from ... import cpp_names as names
-from ... import ir
+from ... import cpp_names, ir
 from ...context_types import ModuleContext, ModuleEvent, ParamMember
 from ...cpp_names import CodegenError
 from ...files import ReadError, read_text_file
@@ -97,8 +96,8 @@ def _param(m: ir.Module, prm: ir.Param) -> tuple[ParamMember, bool]:
     if prm.kind == "vector":
         xs = floats(m, prm.name)
         return runtime_params.matrix(m, prm, f"Eigen::Matrix<double, {len(xs)}, 1>", xs), False
-    member, comment = names.param_member(prm.name), f"{prm.name} ({prm.unit})"
-    return ParamMember(member, "const char*", names.c_string(str(prm.value)), comment), True  # checked by _check
+    member, comment = cpp_names.param_member(prm.name), f"{prm.name} ({prm.unit})"
+    return ParamMember(member, "const char*", cpp_names.c_string(str(prm.value)), comment), True  # checked by _check
 
 
 def adapt(task: ir.RobotTask, m: ir.Module, mc: ModuleContext) -> ModuleContext:
@@ -108,9 +107,9 @@ def adapt(task: ir.RobotTask, m: ir.Module, mc: ModuleContext) -> ModuleContext:
         pm, const = _param(m, prm)
         (mc.consts if const else mc.tunables).append(pm)
         mc.p[prm.name] = pm.member
-    mc.events = [ModuleEvent(e.index, e.event, e.ident, "ev_" + names.ident(m.written_name(e.event), "event name"))
+    mc.events = [ModuleEvent(e.index, e.event, e.ident, "ev_" + cpp_names.ident(m.written_name(e.event), "event name"))
                  for e in mc.events]
-    mc.doc = names.cpp_comment(f"user {m.role}, body {user_body(m)[0]}")
+    mc.doc = cpp_names.cpp_comment(f"user {m.role}, body {user_body(m)[0]}")
     return mc
 
 
