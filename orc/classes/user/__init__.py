@@ -12,13 +12,12 @@ import os
 import re
 from typing import Any
 
-from ... import cpp_names as names
-from ... import ir
+from ... import cpp_names, ir
 from ...context_types import ModuleContext, ModuleEvent, ParamMember
 from ...cpp_names import CodegenError
 from ...files import ReadError, read_text_file
 from .. import runtime_params
-from ..base import ClassUnit, Contribution, floats
+from ..base import ClassUnit, Contribution, ValueSpec, floats
 
 _BODY_NAME = re.compile(r"^[A-Za-z0-9_][A-Za-z0-9_.-]*\.(hpp|h|hh|hxx|inc)$")
 _WORD_TEXT = re.compile(r"^[A-Za-z0-9_ ./+:-]*$")
@@ -97,28 +96,27 @@ def _param(m: ir.Module, prm: ir.Param) -> tuple[ParamMember, bool]:
     if prm.kind == "vector":
         xs = floats(m, prm.name)
         return runtime_params.matrix(m, prm, f"Eigen::Matrix<double, {len(xs)}, 1>", xs), False
-    member, comment = names.param_member(prm.name), f"{prm.name} ({prm.unit})"
-    return ParamMember(member, "const char*", names.c_string(str(prm.value)), comment), True  # checked by _check
+    member, comment = cpp_names.param_member(prm.name), f"{prm.name} ({prm.unit})"
+    return ParamMember(member, "const char*", cpp_names.c_string(str(prm.value)), comment), True  # checked by _check
 
 
 def adapt(task: ir.RobotTask, m: ir.Module, mc: ModuleContext) -> ModuleContext:
-    """Every parameter a member; one flag per emitted event (not the `out` event ports)."""
+    """Every parameter a member; one flag per emitted event (its `out` event ports are ports)."""
     mc.tunables, mc.consts, mc.p = [], [], {}
     for prm in m.params:
         pm, const = _param(m, prm)
         (mc.consts if const else mc.tunables).append(pm)
         mc.p[prm.name] = pm.member
-    own = {f"{m.name}.{q.name}" for q in m.ports if q.type.kind == "event" and q.direction == "out"}
-    mc.events = [ModuleEvent(i, e.event, e.ident, "ev_" + names.ident(m.written_name(e.event), "event name"))
-                 for i, e in enumerate(e for e in mc.events if e.event not in own)]
-    mc.doc = names.cpp_comment(f"user {m.role}, body {user_body(m)[0]}")
+    mc.events = [ModuleEvent(e.index, e.event, e.ident, "ev_" + cpp_names.ident(m.written_name(e.event), "event name"))
+                 for e in mc.events]
+    mc.doc = cpp_names.cpp_comment(f"user {m.role}, body {user_body(m)[0]}")
     return mc
 
 
 def _build(task: ir.RobotTask, m: ir.Module, mc: ModuleContext) -> dict[str, Any]:
     clears = [e.member for e in mc.events] + [mc.io[q.name] for q in m.ports
                                              if q.type.kind == "event" and q.direction == "out"]
-    return {"body": user_body(m)[0], "clears": clears, "t_act": "t_act_us"}
+    return {"body": user_body(m)[0], "clears": clears}
 
 
 def _contribute(task: ir.RobotTask, m: ir.Module, mc: ModuleContext) -> Contribution:
@@ -129,4 +127,6 @@ UNIT = ClassUnit(
     "USER", "any", (), (), "a user module: ports and parameters from the spec, body from FILE",
     "USER.hpp.j2", check=_check, build=_build, contribute=_contribute, adapt=adapt,
     check_task=check_task_bodies,
-    ports_from_spec=True)
+    ports_from_spec=True,
+    values=(ValueSpec("body", doc="the body file's path in the generated tree"),
+            ValueSpec("clears", doc="the flags and out event ports cleared before each release of the body")))
