@@ -946,11 +946,6 @@ int run_task(Sim& S, const orc::SimArgs& args) noexcept {
       case 0:  // TG
         P.m_TG.out_Rd = S.m_TG.out_Rd;
         P.m_TG.out_dRd = S.m_TG.out_dRd;
-        if (S.m_TG.ev[0]) {
-          S.atr.input_TG_done();
-          events.add("TG.done");
-          if (first_us[0] < 0) first_us[0] = t;
-        }
         if (S.m_TG.out_done) {
           S.atr.input_TG_done();
           events.add("TG.done");
@@ -1005,7 +1000,7 @@ int run_task(Sim& S, const orc::SimArgs& args) noexcept {
           events.add("orc_nan");
           if (first_us[6] < 0) first_us[6] = t;
         }
-        if (S.m_JL.pivot_fault) {
+        if (S.m_JL.c_pivot_fault) {
           S.atr.input_orc_pivot();
           events.add("orc_pivot");
           if (first_us[7] < 0) first_us[7] = t;

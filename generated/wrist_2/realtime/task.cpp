@@ -267,8 +267,8 @@ std::array<RtModule, kJobs> g_mod;
 RtModule g_plant_io;  // the plant thread's events (its fault guards) to the automaton, its release counts
 RtModule& thread_io(int i) noexcept { return i < kJobs ? g_mod[static_cast<std::size_t>(i)] : g_plant_io; }
 // Per thread (the plant last): the bits of its NaN guards, and the bit of its deadline miss.
-constexpr EventMask kNanBits[kJobs + 1] = {4ull, 1ull, 1ull, 1ull, 1ull, 1ull, 1ull, 1ull, 0ull, 0ull, 0ull, 1ull};
-constexpr EventMask kStopBits[kJobs + 1] = {4ull, 1ull, 1ull, 1ull, 1ull, 1ull, 1ull, 1ull, 0ull, 0ull, 0ull, 1ull};
+constexpr EventMask kNanBits[kJobs + 1] = {2ull, 1ull, 1ull, 1ull, 1ull, 1ull, 1ull, 1ull, 0ull, 0ull, 0ull, 1ull};
+constexpr EventMask kStopBits[kJobs + 1] = {2ull, 1ull, 1ull, 1ull, 1ull, 1ull, 1ull, 1ull, 0ull, 0ull, 0ull, 1ull};
 constexpr int kMissBit[kJobs] = {-1, -1, -1, -1, -1, -1, -1, -1, -1, -1, -1};
 std::array<bool, 35> g_seen{};  // a first value read (each by its reader thread only)
 std::atomic<bool> g_stop{false};
@@ -311,9 +311,8 @@ void job(int i, orc::Micros t) noexcept {
         return;
       }
       M.warnings += S.m_TG.compute(t, t_act.load()) != orc::kOk;
-      if (S.m_TG.ev[0]) mask |= 1ull;
-      if (S.m_TG.out_done) mask |= 2ull;
-      if (faults.nonfinite(t, 0, S.m_TG.out_Rd, S.m_TG.out_dRd, S.m_TG.out_ddRd)) mask |= 4ull;
+      if (S.m_TG.out_done) mask |= 1ull;
+      if (faults.nonfinite(t, 0, S.m_TG.out_Rd, S.m_TG.out_dRd, S.m_TG.out_ddRd)) mask |= 2ull;
       if ((mask & kStopBits[i]) != 0) break;  // a non-finite output the T3 stops on: not published
       g_tb_0.write(S.m_TG);
       g_tb_24.write(S.m_TG);
@@ -410,7 +409,7 @@ void job(int i, orc::Micros t) noexcept {
       S.m_JL.in_dedq = V.m_JD.out_dedq;
       M.warnings += S.m_JL.compute(t, t_act.load()) != orc::kOk;
       if (faults.nonfinite(t, 14, S.m_JL.out_L)) mask |= 1ull;
-      if (S.m_JL.pivot_fault) mask |= 2ull;
+      if (S.m_JL.c_pivot_fault) mask |= 2ull;
       if ((mask & kStopBits[i]) != 0) break;  // a non-finite output the T3 stops on: not published
       g_tb_5.write(S.m_JL);
       g_tb_33.write(S.m_JL);
@@ -556,12 +555,6 @@ void deliver(int module, EventMask mask, orc::Micros t) noexcept {
         if (first_us[0] < 0) first_us[0] = t;
       }
       if (mask & 2ull) {
-        A.input_TG_done();
-        if (g_logged_at[0] != t) g_log.add(t, "TG.done");
-        g_logged_at[0] = t;
-        if (first_us[0] < 0) first_us[0] = t;
-      }
-      if (mask & 4ull) {
         A.input_orc_nan();
         if (g_logged_at[6] != t) g_log.add(t, "orc_nan");
         g_logged_at[6] = t;
