@@ -6,7 +6,16 @@ import difflib
 import json
 
 import pytest
-from sim_runs import EXPERIMENTS, OTHER_TARGETS, ROOT, TARGET_GOLDENS, VARIANTS, files, golden_tree, golden_view
+from sim_runs import (
+    EXPERIMENTS,
+    OTHER_TARGETS,
+    ROOT,
+    TARGET_GOLDENS,
+    VARIANTS,
+    files,
+    golden_tree,
+    golden_view,
+)
 
 from orc.classes import CLASSES
 

@@ -24,13 +24,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from .. import cpp_names as names
-from .. import ir
+from .. import cpp_names, ir
 from ..check.deadline_events import DEADLINE_SUFFIX
 from ..check.faults import NAN
 from ..check.taskset import processors, task_set
 from ..context_types import EventHook, Step, TaskContext
-from . import fault_guards as faults
+from . import fault_guards
 from .event_links import takes
 
 
@@ -167,14 +166,14 @@ def _bits(task: ir.RobotTask, ctx: TaskContext, jobs: list[RtJob]) -> dict[int, 
         ev = task.event(j.name + DEADLINE_SUFFIX)
         if ev is not None:
             j.miss_bit = len(hooks)
-            hooks.append(EventHook("", names.ident(ev.ident, "event identifier"), names.event_text(ev.name),
-                                   index[names.event_text(ev.name)]))
+            hooks.append(EventHook("", cpp_names.ident(ev.ident, "event identifier"), cpp_names.event_text(ev.name),
+                                   index[cpp_names.event_text(ev.name)]))
         bits[j.index] = list(enumerate(hooks))
     bits[len(jobs)] = list(enumerate(ctx.faults.get("instant", [])))
     for t, numbered in bits.items():
         if len(numbered) > MAX_EVENT_BITS:
             who = f"module '{jobs[t].name}'" if t < len(jobs) else f"the plant '{ctx.plant.name}'"
-            raise names.CodegenError(f"{who} raises {len(numbered)} events (its observers', its guards' and its "
+            raise cpp_names.CodegenError(f"{who} raises {len(numbered)} events (its observers', its guards' and its "
                                      f"deadline miss): the real-time target carries at most {MAX_EVENT_BITS} "
                                      "a thread; split the module")
     return bits
@@ -184,7 +183,7 @@ def _nan_bits(task: ir.RobotTask, ctx: TaskContext, bits: dict[int, list[tuple[i
     """Per thread, the mask of the bits its NaN guards raise (the guard whose event the automaton
     takes first names `nan_port` in the summary)."""
     index = {e: i for i, e in enumerate(ctx.event_names)}
-    nan = set(faults.raised(task, index, NAN))
+    nan = set(fault_guards.raised(task, index, NAN))
     return {t: sum(1 << b for b, e in hooks if e.name in nan)
             for t, hooks in bits.items()}
 
@@ -200,8 +199,8 @@ def _stop_bits(task: ir.RobotTask, ctx: TaskContext, bits: dict[int, list[tuple[
 
 
 def _copy(c: ir.Connection) -> str:
-    return (f"S.{names.module_var(c.dst_module)}.{names.port_member('in', c.dst_port)} = "
-            f"V.{names.module_var(c.src_module)}.{names.port_member('out', c.src_port)};")
+    return (f"S.{cpp_names.module_var(c.dst_module)}.{cpp_names.port_member('in', c.dst_port)} = "
+            f"V.{cpp_names.module_var(c.src_module)}.{cpp_names.port_member('out', c.src_port)};")
 
 
 def _outputs(ctx: TaskContext, index: dict[str, int], jobs: list[RtJob]) -> list[RtOutput]:
@@ -246,7 +245,7 @@ def _module_reads(task: ir.RobotTask, buffers: _Buffers, plant_i: int) -> None:
     for c in task.connections:
         if c.sync == "event":
             continue
-        src, dst = names.module_var(c.src_module), names.module_var(c.dst_module)
+        src, dst = cpp_names.module_var(c.src_module), cpp_names.module_var(c.dst_module)
         reader = index.get(dst, plant_i)
         b = buffers.get(src, reader)
         wait = src in index and index[src] < reader  # an earlier producer: its first value is awaited
@@ -295,7 +294,7 @@ def realtime_context(task: ir.RobotTask, ctx: TaskContext) -> RtContext:
                         [RtEvent(mask_literal(1 << b), hook) for b, hook in bits[t]]) for t in range(len(jobs) + 1)]
     return RtContext(jobs, buffers.all, plant_reads, plant_copies, plant_writes, 11 + len(steps),
                      _outputs(ctx, buffers.index, jobs), bits, nan, stop,
-                     [names.c_string(p) for p in procs], policy(ctx.base_tick_us), threads,
+                     [cpp_names.c_string(p) for p in procs], policy(ctx.base_tick_us), threads,
                      [mask_literal(nan[t]) for t in range(len(jobs) + 1)],
                      [mask_literal(stop[t]) for t in range(len(jobs) + 1)])
 

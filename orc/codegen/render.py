@@ -7,14 +7,12 @@ import os
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from .. import classes, ir, resources
-from .. import cpp_names as names
+from .. import classes, cpp_names, ir, resources
 from ..classes import runtime_params
 from ..context_types import TaskContext, to_json
 from ..digest import content_hash
 from ..files import write_tree
-from . import automaton_class as atr
-from . import context, plotinfo, targets
+from . import automaton_class, context, plotinfo, targets
 
 if TYPE_CHECKING:
     import jinja2
@@ -35,9 +33,9 @@ def environment() -> jinja2.Environment:
 
 def robot_header(robot: ir.Robot) -> str:
     """The robot's unrolled model header (orc.model.header; its own banner names the robot file)."""
-    from ..model import header as model_codegen
+    from ..model import header as robot_header
 
-    return model_codegen.generate_header(robot)
+    return robot_header.generate_header(robot)
 
 
 def trace_description(task: ir.RobotTask, ctx: TaskContext) -> str:
@@ -69,14 +67,14 @@ def runtime_files(task: ir.RobotTask) -> dict[str, str]:
 def render_files(task: ir.RobotTask, ctx: TaskContext, automaton: dict[str, str] | None = None,
                  target: str | None = None) -> dict[str, str]:
     """Every file of the generated task from its context, relative path -> content (sorted).
-    automaton: the ATR files (atr.automaton_files) when the caller has them already. target
+    automaton: the ATR files (automaton_class.automaton_files) when the caller has them already. target
     (orc/codegen/targets.py): the simulator the context was built for when None."""
     env = environment()
     files: dict[str, str] = {}
     for m in ctx.modules:
         files[m.file] = env.get_template(m.template).render(m=m).rstrip() + "\n"
     files.update(target_files(task, ctx, target or targets.target_of(ctx)))
-    files.update(automaton if automaton is not None else atr.automaton_files(task, ctx.banner))
+    files.update(automaton if automaton is not None else automaton_class.automaton_files(task, ctx.banner))
     files[ctx.robot["header"]] = robot_header(task.robot)
     files.update(ctx.extra_files)
     files.update(runtime_files(task))
@@ -125,7 +123,7 @@ def _no_case_collision(files: dict[str, str]) -> None:
     for name in files:
         other = seen.setdefault(name.casefold(), name)
         if other != name:
-            raise names.CodegenError(f"generated files '{other}' and '{name}' differ only by case")
+            raise cpp_names.CodegenError(f"generated files '{other}' and '{name}' differ only by case")
 
 
 def generate(task: ir.RobotTask, target: str = "logical") -> dict[str, str]:

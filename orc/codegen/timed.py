@@ -11,8 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from .. import cpp_names as names
-from .. import ir
+from .. import cpp_names, ir
 from ..check.deadline_events import DEADLINE_SUFFIX
 from ..check.taskset import task_set
 from ..context_types import ModuleContext, Step
@@ -52,12 +51,12 @@ class TimedContext:
 
 
 def _source(task: ir.RobotTask, c: ir.Connection, plant: str) -> str:
-    src = f"{names.module_var(c.src_module)}.{names.port_member('out', c.src_port)}"
+    src = f"{cpp_names.module_var(c.src_module)}.{cpp_names.port_member('out', c.src_port)}"
     return f"S.{src}" if c.src_module == plant else f"P.{src}"
 
 
 def _copies(task: ir.RobotTask, dst: str, plant: str) -> list[str]:
-    return [f"S.{names.module_var(dst)}.{names.port_member('in', c.dst_port)} = {_source(task, c, plant)};"
+    return [f"S.{cpp_names.module_var(dst)}.{cpp_names.port_member('in', c.dst_port)} = {_source(task, c, plant)};"
             for c in task.connections if c.dst_module == dst and c.sync != "event"] + takes(task, dst)
 
 
@@ -73,7 +72,7 @@ def _published(task: ir.RobotTask, mods: dict[str, ModuleContext], plant: str) -
             continue
         mc = mods[m.name]
         ctype = {pm.port: pm.ctype for pm in mc.outputs}
-        members = [(ctype[p], names.port_member("out", p)) for p in read[m.name]]
+        members = [(ctype[p], cpp_names.port_member("out", p)) for p in read[m.name]]
         out.append(PublishedStruct(f"Pub_{mc.var}", mc.var, members))
     return out
 
@@ -101,7 +100,7 @@ def _miss_hook(task: ir.RobotTask, module: str, event_index: dict[str, int]) -> 
     ev = task.event(module + DEADLINE_SUFFIX)
     if ev is None:
         return None
-    return {"ident": names.ident(ev.ident, "event identifier"), "name": names.event_text(ev.name),
+    return {"ident": cpp_names.ident(ev.ident, "event identifier"), "name": cpp_names.event_text(ev.name),
             "index": event_index[ev.name]}
 
 
@@ -115,9 +114,9 @@ def timed_context(task: ir.RobotTask, steps: list[Step], mods: dict[str, ModuleC
     pub_members = {p.var: p.members for p in published}
     jobs = []
     for rt in task_set(task, order):
-        var = names.module_var(rt.name)
+        var = cpp_names.module_var(rt.name)
         publish = [f"P.{var}.{member} = S.{var}.{member};" for _, member in pub_members.get(var, [])]
-        jobs.append(TimedJob(names.ident(rt.name, "module name"), rt.period, rt.offset, rt.bcet, rt.wcet,
+        jobs.append(TimedJob(cpp_names.ident(rt.name, "module name"), rt.period, rt.offset, rt.bcet, rt.wcet,
                              procs.index(rt.processor), rt.rank, _copies(task, rt.name, plant), publish,
                              _miss_hook(task, rt.name, event_index)))
     return TimedContext(jobs, procs, _links(task, index), published, _copies(task, plant, plant))
@@ -125,4 +124,4 @@ def timed_context(task: ir.RobotTask, steps: list[Step], mods: dict[str, ModuleC
 
 def deadline_event_names(task: ir.RobotTask) -> list[str]:
     """The deadline-miss events the task names (after the modules' events)."""
-    return [names.event_text(e.name) for e in task.events if e.name.endswith(DEADLINE_SUFFIX)]
+    return [cpp_names.event_text(e.name) for e in task.events if e.name.endswith(DEADLINE_SUFFIX)]
