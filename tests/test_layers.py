@@ -94,8 +94,8 @@ def test_the_layers_block_names_every_module_once():
     assert not missing, f"the layers block names paths that do not exist: {missing}"
 
 
-def test_no_module_imports_a_later_stage():
-    order = layers()
+def upward_imports(order: list[list[str]]) -> list[str]:
+    """Every import of the package from a layer of `order` to a higher one."""
     upward = []
     for name, deps in graph().items():
         here = layer_of(name, order)
@@ -104,6 +104,11 @@ def test_no_module_imports_a_later_stage():
             if there > here:
                 upward.append(f"{name.replace('.', '/')}:{line} imports {dep} "
                               f"({' '.join(order[there])} is above {' '.join(order[here])})")
+    return upward
+
+
+def test_no_module_imports_a_later_stage():
+    upward = upward_imports(layers())
     assert not upward, "imports against the pipeline's order:\n" + "\n".join(upward)
 
 
@@ -170,12 +175,13 @@ def test_the_circle_finder_finds_circles(edges, expected):
     assert circles(edges) == expected
 
 
-def test_an_upward_import_is_reported(tmp_path, monkeypatch):
-    """The layer check itself can fail: a root module placed below the CLI importing it."""
-    order = [["orc/"], ["orc/cli/"]]
-    assert layer_of("orc.terminal", order) == 0
-    assert layer_of("orc.cli.check", order) == 1
-    assert layer_of("orc.cli", order) == 1
+def test_an_upward_import_is_reported():
+    """The layer check itself can fail: with the commands placed below the root services, every
+    command's import of a root module (orc/cli/check.py takes the pipeline, say) runs upward."""
+    order = [["orc/cli/"], ["orc/"]]  # lowest first: orc/cli/ below the root modules
+    assert layer_of("orc.terminal", order) == 1 and layer_of("orc.cli.check", order) == 0
+    reported = upward_imports(order)
+    assert any(line.startswith("orc/cli/check:") and "imports orc.pipeline" in line for line in reported)
 
 
 def test_every_command_is_handled_in_the_cli_package():

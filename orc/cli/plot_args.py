@@ -23,7 +23,7 @@ def add_plot(sub: Any, command: Command) -> None:
                         "joints of largest |qd| inside the region the run declares, e.g. the singular "
                         "region; else every joint)")
     p.add_argument("--timeline", action="store_true",
-                   help="also draw the run's timeline (module releases; from orc.timing) (default: off)")
+                   help="also draw the run's timeline (module releases: a run of `orc run --timed`) (default: off)")
 
 
 def add_graph(sub: Any, command: Command) -> None:

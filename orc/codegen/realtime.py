@@ -148,8 +148,16 @@ class RtContext:
     processors: list[str] = field(default_factory=list)  # C string literals of the declared processors
     policy: RtPolicy | None = None
     threads: list[RtThread] = field(default_factory=list)  # the modules' in job order, the plant's last
-    nan_masks: list[str] = field(default_factory=list)  # per thread, nan_bits as C++ literals
-    stop_masks: list[str] = field(default_factory=list)  # per thread, stop_bits as C++ literals
+
+    @property
+    def nan_masks(self) -> list[str]:
+        """Per thread (the plant's last), nan_bits as C++ literals."""
+        return [mask_literal(self.nan_bits[t]) for t in range(len(self.jobs) + 1)]
+
+    @property
+    def stop_masks(self) -> list[str]:
+        """Per thread (the plant's last), stop_bits as C++ literals."""
+        return [mask_literal(self.stop_bits[t]) for t in range(len(self.jobs) + 1)]
 
 
 MAX_EVENT_BITS = 64  # a thread's events travel as one std::uint64_t mask (realtime.cpp.j2 EventMask)
@@ -294,9 +302,7 @@ def realtime_context(task: ir.RobotTask, ctx: TaskContext) -> RtContext:
                         [RtEvent(mask_literal(1 << b), hook) for b, hook in bits[t]]) for t in range(len(jobs) + 1)]
     return RtContext(jobs, buffers.all, plant_reads, plant_copies, plant_writes, 11 + len(steps),
                      _outputs(ctx, buffers.index, jobs), bits, nan, stop,
-                     [cpp_names.c_string(p) for p in procs], policy(ctx.base_tick_us), threads,
-                     [mask_literal(nan[t]) for t in range(len(jobs) + 1)],
-                     [mask_literal(stop[t]) for t in range(len(jobs) + 1)])
+                     [cpp_names.c_string(p) for p in procs], policy(ctx.base_tick_us), threads)
 
 
 # The real-time target's own runtime headers, beside the simulators' (context.BASE_RUNTIME)

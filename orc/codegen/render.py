@@ -33,9 +33,9 @@ def environment() -> jinja2.Environment:
 
 def robot_header(robot: ir.Robot) -> str:
     """The robot's unrolled model header (orc.model.header; its own banner names the robot file)."""
-    from ..model import header as robot_header
+    from ..model.header import generate_header
 
-    return robot_header.generate_header(robot)
+    return generate_header(robot)
 
 
 def trace_description(task: ir.RobotTask, ctx: TaskContext) -> str:

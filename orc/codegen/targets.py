@@ -70,7 +70,7 @@ def metric_add(metric: MetricContext) -> MetricAdd:
 
 def shared_view(ctx: TaskContext) -> SharedView:
     adds = tuple(metric_add(m) for m in ctx.metrics)
-    # a procedure's task gives some steps their own activation instant (orc/procedure/codegen.py)
+    # a procedure's task gives some steps their own activation instant (orc/codegen/procedure_controller.py)
     t_act = {s.name: ctx.step_t_act.get(s.name, T_ACT) for s in ctx.steps}
     return SharedView(sum(len(a.slots) for a in adds), adds, t_act, tuple(param_read(p) for p in ctx.params))
 
